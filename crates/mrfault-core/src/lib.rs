@@ -1,0 +1,54 @@
+//! # mrfault-core
+//!
+//! Observer-based fault detection for magnetorheological dampers and hysteretic
+//! base isolators, after Y. Vidal, L. Acho, F. Pozo, *Fault Detection for
+//! Magnetorheological Dampers in Base-Isolation Systems*, NOLCOS 2010.
+//!
+//! Equations (numbered as in the paper):
+//!
+//! ```text
+//! (1)     m x'' + c x' + Phi = f(t),             f = -m a_g
+//! (2)     Phi = alpha0 kappa x + (1 - alpha0) D kappa w
+//! (3)     w'  = (A v - beta0 |v| |w|^(n-1) w - lam v |w|^n) / D + Delta(t)
+//! (7)     stiffness fault  Delta = dA(t) v  / D
+//! (8)     damping fault    Delta = dA(t) v' / D
+//! (9)     y_hat' = k1 (v - y_hat) + (f_hat - Phi - c v) / m
+//! (10)    z'     = -k2 z - y_hat + (k2 c - k2^2 m) v - k2 x + k2 Phi
+//! (11)    f_hat  = z + x + k2 m v
+//! (13-15) x_h' = y_h,
+//!         y_h' = f_hat/m - (c/m) y_h - (alpha0 kappa/m) x_h - ((1-alpha0) D kappa/m) w_h + u,
+//!         w_h' = (A y_h - beta0 |y_h| |w_h|^(n-1) w_h - lam y_h |w_h|^n) / D,
+//!         u    = -(Phi - alpha0 kappa x)/m + ((1-alpha0) D kappa/m) w_h
+//! (16)    r = K (w_hat' - w_h'),   w_hat = (Phi - alpha0 kappa x) / ((1-alpha0) D kappa)
+//! ```
+//!
+//! * [`simulate`] integrates the plant (1)-(8) under a [`GroundMotion`] and a [`Fault`].
+//! * [`detect`] runs the detector offline over sampled `x, v, Phi`.
+//! * [`Detector`] runs it sample by sample with a fixed lag and no allocation per step.
+//!
+//! All integration is fixed-step RK4 ([`rk4`]) over stack-allocated nalgebra vectors.
+
+pub mod bouc_wen;
+pub mod detect;
+pub mod detector;
+pub mod error;
+pub mod fault;
+pub mod ground_motion;
+pub mod healthy;
+pub mod observer;
+pub mod params;
+mod pipeline;
+pub mod plant;
+pub mod rk4;
+pub mod simulate;
+pub mod spline;
+
+pub use detect::{detect, uniform_step, Detection, TIME_GRID_TOLERANCE};
+pub use detector::{Detector, DEFAULT_LAG, MAX_LAG, MIN_LAG};
+pub use error::{Error, Result};
+pub use fault::{Fault, FaultKind, Profile};
+pub use ground_motion::GroundMotion;
+pub use observer::Measurement;
+pub use params::{DetectorGains, IsolatorParams};
+pub use pipeline::SampleSignals;
+pub use simulate::{simulate, Simulation, DIVERGENCE_FACTOR};

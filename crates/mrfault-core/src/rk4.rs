@@ -1,0 +1,97 @@
+//! Classical fixed-step fourth-order Runge-Kutta over fixed-size nalgebra states: the
+//! stages live on the stack, so a step never allocates.
+
+use nalgebra::SVector;
+
+/// A state vector of `N` components.
+pub type State<const N: usize> = SVector<f64, N>;
+
+/// Where in a step a right-hand side is evaluated. RK4 only ever looks at a step's start,
+/// its midpoint (twice) and its end, so inputs that are sampled or interpolated can be
+/// prepared once per step for exactly these three instants.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// `t`
+    Start,
+    /// `t + h/2`
+    Mid,
+    /// `t + h`
+    End,
+}
+
+impl Stage {
+    /// The stage's position in the step, as a fraction of `h`.
+    pub fn fraction(self) -> f64 {
+        match self {
+            Stage::Start => 0.0,
+            Stage::Mid => 0.5,
+            Stage::End => 1.0,
+        }
+    }
+}
+
+/// An ODE `y' = F(stage, y)` over one step, with whatever inputs it needs already fixed
+/// for the three stage instants.
+pub trait System<const N: usize> {
+    /// The right-hand side at `stage` of the current step.
+    fn derivative(&self, stage: Stage, y: &State<N>) -> State<N>;
+}
+
+/// One RK4 step of size `h` from `y`.
+#[inline(always)]
+pub fn rk4_step<S: System<N>, const N: usize>(system: &S, y: &State<N>, h: f64) -> State<N> {
+    let k1 = system.derivative(Stage::Start, y);
+    let k2 = system.derivative(Stage::Mid, &(y + k1 * (0.5 * h)));
+    let k3 = system.derivative(Stage::Mid, &(y + k2 * (0.5 * h)));
+    let k4 = system.derivative(Stage::End, &(y + k3 * h));
+    y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Damped rotation `y' = [[-a, -b], [b, -a]] y + [cos t, 0]`, with time-dependent
+    /// forcing so that the stage times matter.
+    struct Spiral {
+        t0: f64,
+        h: f64,
+    }
+
+    impl System<2> for Spiral {
+        fn derivative(&self, stage: Stage, y: &State<2>) -> State<2> {
+            let t = self.t0 + stage.fraction() * self.h;
+            State::<2>::new(-0.3 * y[0] - 2.0 * y[1] + t.cos(), 2.0 * y[0] - 0.3 * y[1])
+        }
+    }
+
+    fn integrate(h: f64, t_end: f64) -> State<2> {
+        let steps = (t_end / h).round() as usize;
+        let mut y = State::<2>::new(1.0, 0.0);
+        for k in 0..steps {
+            y = rk4_step(
+                &Spiral {
+                    t0: k as f64 * h,
+                    h,
+                },
+                &y,
+                h,
+            );
+        }
+        y
+    }
+
+    #[test]
+    fn fourth_order_convergence() {
+        // Richardson: with y_h - y = C h^4, (y_h - y_{h/2}) / (y_{h/2} - y_{h/4}) = 16.
+        let (t_end, h) = (5.0, 0.05);
+        let (a, b, c) = (
+            integrate(h, t_end),
+            integrate(h / 2.0, t_end),
+            integrate(h / 4.0, t_end),
+        );
+        let ratio = (a - b).norm() / (b - c).norm();
+        // 16 up to the next term of the error expansion, O(h) relative: 10 % at h = 0.05.
+        assert!((ratio - 16.0).abs() < 1.6, "ratio {ratio}");
+    }
+}
