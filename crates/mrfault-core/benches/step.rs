@@ -1,1 +1,110 @@
-fn main() {}
+//! Cost of one detector step and one plant step against the 1 kHz real-time budget (1 ms).
+//!
+//! `cargo bench -p mrfault-core --bench step`: criterion's statistics, then a summary of
+//! medians over repeated runs, each beside the budget.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use criterion::{criterion_group, Criterion, Throughput};
+use mrfault_core::{detect, simulate, Detector, DetectorGains, Fault, FaultKind, GroundMotion, IsolatorParams, Simulation};
+
+const BUDGET_NS: f64 = 1e6; // one sample at 1 kHz
+
+/// A deterministic earthquake-like record: a chirp with a rise-decay envelope, 30 s at
+/// 0.01 s (the benches need no randomness, only realistic amplitudes).
+fn record() -> GroundMotion {
+    let accel = (0..3001)
+        .map(|k| {
+            let t = k as f64 * 0.01;
+            3.0 * (t / 3.0).min(1.0) * (-(t - 10.0).max(0.0) / 8.0).exp() * (2.0 * (1.0 + 0.1 * t) * t).sin()
+        })
+        .collect();
+    GroundMotion::new(accel, 0.01, "chirp").unwrap()
+}
+
+fn scenario() -> (GroundMotion, Fault, Simulation) {
+    let gm = record();
+    let fault = Fault::step(FaultKind::Stiffness, -0.2, 10.0, 20.0).unwrap();
+    let sim = simulate(&gm, &IsolatorParams::default(), Some(&fault), 1e-3, None).unwrap();
+    (gm, fault, sim)
+}
+
+fn benches(c: &mut Criterion) {
+    let (gm, fault, sim) = scenario();
+    let p = IsolatorParams::default();
+    let g = DetectorGains::default();
+    let n = sim.t.len();
+
+    let mut group = c.benchmark_group("per_step");
+    group.throughput(Throughput::Elements(n as u64));
+    group.bench_function("detector_step", |b| {
+        let mut det = Detector::new(&p, &g, 1e-3, 20).unwrap();
+        b.iter(|| {
+            det.reset();
+            let mut sum = 0.0;
+            for k in 0..n {
+                if let Some(r) = det.step(sim.x[k], sim.v[k], sim.phi[k]).unwrap() {
+                    sum += r;
+                }
+            }
+            black_box(sum)
+        })
+    });
+    group.bench_function("simulate_step", |b| {
+        b.iter(|| black_box(simulate(&gm, &p, Some(&fault), 1e-3, None).unwrap()))
+    });
+    group.bench_function("detect_sample", |b| {
+        b.iter(|| black_box(detect(&sim.t, &sim.x, &sim.v, &sim.phi, &p, &g).unwrap()))
+    });
+    group.finish();
+}
+
+/// Median over `runs` of the time per element of `f`, which processes `elements` items.
+fn median_ns(runs: usize, elements: usize, mut f: impl FnMut()) -> f64 {
+    let mut samples: Vec<f64> = (0..runs)
+        .map(|_| {
+            let start = Instant::now();
+            f();
+            start.elapsed().as_nanos() as f64 / elements as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    samples[runs / 2]
+}
+
+fn budget_summary() {
+    let (gm, fault, sim) = scenario();
+    let p = IsolatorParams::default();
+    let g = DetectorGains::default();
+    let n = sim.t.len();
+    let mut det = Detector::new(&p, &g, 1e-3, 20).unwrap();
+    let runs = 31;
+    let rows = [
+        ("Detector::step", median_ns(runs, n, || {
+            det.reset();
+            for k in 0..n {
+                black_box(det.step(sim.x[k], sim.v[k], sim.phi[k]).unwrap());
+            }
+        })),
+        ("simulate, per step", median_ns(runs, n, || {
+            black_box(simulate(&gm, &p, Some(&fault), 1e-3, None).unwrap());
+        })),
+        ("detect, per sample", median_ns(runs, n, || {
+            black_box(detect(&sim.t, &sim.x, &sim.v, &sim.phi, &p, &g).unwrap());
+        })),
+    ];
+    println!("\nReal-time budget at 1 kHz: {BUDGET_NS:.0} ns per sample (medians of {runs} runs of {n} steps)");
+    println!("{:<22} {:>10} {:>14} {:>16}", "", "ns/step", "% of budget", "x real time");
+    for (name, ns) in rows {
+        println!("{name:<22} {ns:>10.1} {:>13.4}% {:>15.0}x", 100.0 * ns / BUDGET_NS, BUDGET_NS / ns);
+    }
+}
+
+criterion_group!(step_benches, benches);
+
+fn main() {
+    step_benches();
+    Criterion::default().configure_from_args().final_summary();
+    budget_summary();
+}

@@ -19,7 +19,7 @@ pub const DEFAULT_LAG: usize = 20;
 /// looks at, so that indices wrap with a mask.
 const RING: usize = 128;
 const RING_MASK: usize = RING - 1;
-const _: () = assert!(RING >= 2 * MAX_LAG + 1 && RING.is_power_of_two());
+const _: () = assert!(RING > 2 * MAX_LAG && RING.is_power_of_two());
 
 /// Streaming fault detector: observer + healthy model + fixed-lag spline residual,
 /// `r = K (w_hat' - w_h')` (eq 16).

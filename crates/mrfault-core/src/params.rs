@@ -163,7 +163,8 @@ mod tests {
 
     #[test]
     fn each_bound_is_enforced_and_named() {
-        let cases: &[(&str, fn(&mut IsolatorParams))] = &[
+        type Spoil = fn(&mut IsolatorParams);
+        let cases: &[(&str, Spoil)] = &[
             ("`m`", |p| p.m = 0.0),
             ("`c`", |p| p.c = -1.0),
             ("`kappa`", |p| p.kappa = f64::NAN),

@@ -26,9 +26,13 @@
 //! `s_i = sum_{m>=1} b_m (y_{i+m} - y_{i-m})` with
 //! `b_m = (sqrt(3)/2) (1 - rho^2) (-rho)^(m-1) / h`, `rho = 2 - sqrt(3) ≈ 0.268`: the
 //! influence of a knot decays by `rho` per sample. Truncating at `m = L` gives a causal
-//! differentiator with a lag of `L` samples whose truncation error is of order
-//! `rho^L |y'|` (about 4e-12 |y'| for L = 20), and the offline spline's own end effects
-//! decay at the same rate, so the two agree in the interior to that order.
+//! differentiator with a lag of `L` samples. Plain truncation would miss the tail's share
+//! of a linear trend, `sum_{m>L} 2 m h b_m ≈ L rho^L`, an error proportional to `|y'|`; so
+//! the tail is folded into the last tap as `b_L += sum_{m>L} m b_m / L`, which keeps the
+//! filter exact on straight lines (and all odd terms up to O(rho^L L^2 h^2 y''')). What
+//! remains is of order `rho^L` times the signal's departure from a cubic over the window;
+//! the offline spline's own end effects decay at the same rate, so the two agree in the
+//! interior to that order.
 
 /// Fewest samples a not-a-knot cubic spline needs.
 pub const MIN_SPLINE_SAMPLES: usize = 4;
@@ -63,15 +67,23 @@ pub fn not_a_knot_slopes(y: &[f64], h: f64, slopes: &mut [f64], scratch: &mut [f
     }
 }
 
-/// Taps `b_1 .. b_L` of the fixed-lag spline differentiator for step `h`, written to
-/// `taps[..lag]`.
+/// Taps `b_1 .. b_L` of the fixed-lag spline differentiator for step `h` (`L =
+/// taps.len() >= 1`), the truncated tail folded into `b_L` (see the module docs).
 pub fn streaming_taps(h: f64, taps: &mut [f64]) {
     let scale = 0.5 * 3f64.sqrt() * (1.0 - RHO * RHO) / h;
+    let lag = taps.len();
     let mut power = 1.0; // (-rho)^(m-1)
     for tap in taps.iter_mut() {
         *tap = scale * power;
         power *= -RHO;
     }
+    // sum_{m>L} m b_m, summed until the terms fall below rounding (rho^60 ≈ 1e-34).
+    let mut tail = 0.0;
+    for m in lag + 1..lag + 60 {
+        tail += m as f64 * scale * power;
+        power *= -RHO;
+    }
+    taps[lag - 1] += tail / lag as f64;
 }
 
 #[cfg(test)]

@@ -1,0 +1,87 @@
+//! Zero heap allocation per step, counted by a global allocator in this test binary
+//! alone. Set-up happens before counting starts.
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use common::synthetic_quake;
+use mrfault_core::{detect, simulate, Detector, DetectorGains, Fault, FaultKind, IsolatorParams};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator unchanged; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+/// One test function, so that no other test thread allocates while this one counts.
+#[test]
+fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
+    let p = IsolatorParams::default();
+    let g = DetectorGains::default();
+    let gm = synthetic_quake(1, 12.0, 0.01, 3.0);
+    let fault = Fault::step(FaultKind::Stiffness, -0.2, 2.0, 8.0).unwrap();
+    let sim = simulate(&gm, &p, Some(&fault), 1e-3, None).unwrap();
+    let mut det = Detector::new(&p, &g, 1e-3, 20).unwrap();
+
+    // 10^5 detector steps, including warm-ups and resets. (A rejected non-finite sample
+    // builds its error message, one allocation, and is not counted here.)
+    let count = allocations_during(|| {
+        let mut sum = 0.0;
+        for j in 0..100_000 {
+            let k = j % sim.t.len();
+            if k == 0 {
+                det.reset();
+            }
+            if let Some(r) = det.step(sim.x[k], sim.v[k], sim.phi[k]).unwrap() {
+                sum += r;
+            }
+        }
+        std::hint::black_box(sum);
+    });
+    eprintln!("detector: {count} allocations in 1e5 steps");
+    assert_eq!(count, 0);
+
+    // Batch calls: 100 and 10 000 steps allocate the same number of times (the outputs).
+    let simulate_allocs = |duration: f64| {
+        allocations_during(|| {
+            std::hint::black_box(simulate(&gm, &p, Some(&fault), 1e-3, Some(duration)).unwrap());
+        })
+    };
+    let (short, long) = (simulate_allocs(0.099), simulate_allocs(9.999));
+    eprintln!("simulate: {short} allocations for 100 steps, {long} for 10 000");
+    assert_eq!(short, long);
+    let detect_allocs = |n: usize| {
+        allocations_during(|| {
+            std::hint::black_box(
+                detect(&sim.t[..n], &sim.x[..n], &sim.v[..n], &sim.phi[..n], &p, &g).unwrap(),
+            );
+        })
+    };
+    let (short, long) = (detect_allocs(100), detect_allocs(10_000));
+    eprintln!("detect: {short} allocations for 100 samples, {long} for 10 000");
+    assert_eq!(short, long);
+}

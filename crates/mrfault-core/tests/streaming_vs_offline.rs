@@ -1,0 +1,118 @@
+//! The streaming detector agrees with the offline one once aligned: the fixed-lag spline
+//! filter differs from the whole-record spline by O(rho^lag), rho = 2 - sqrt(3).
+
+mod common;
+
+use common::synthetic_quake;
+use mrfault_core::spline::RHO;
+use mrfault_core::{detect, simulate, Detector, DetectorGains, Fault, FaultKind, IsolatorParams};
+
+/// Rounding floor of the comparison: slopes are sums of terms of size |w|/h ≈ 1e3 with
+/// relative rounding 1e-16 over ~50 terms, times K = 45: ~1e-12. 1e-10 leaves margin.
+const ROUNDING_FLOOR: f64 = 1e-10;
+/// The error after folding the tail (crate::spline) is rho^L times the data's departure
+/// from a cubic over the window, which is below |w'| for sampled seismic response; the
+/// bound K rho^L max|w'| is the order estimate with a factor 1 (measured: 2e-3 of it).
+const TRUNCATION_FACTOR: f64 = 1.0;
+
+#[test]
+fn streaming_residual_matches_offline_after_alignment() {
+    let p = IsolatorParams::default();
+    let g = DetectorGains::default();
+    let gm = synthetic_quake(3, 30.0, 0.01, 3.0);
+    let fault = Fault::step(FaultKind::Stiffness, -0.2, 10.0, 20.0).unwrap();
+    let sim = simulate(&gm, &p, Some(&fault), 1e-3, None).unwrap();
+    let offline = detect(&sim.t, &sim.x, &sim.v, &sim.phi, &p, &g).unwrap();
+    let max_rate = offline
+        .w_hat_dot
+        .iter()
+        .fold(0.0_f64, |m, r| m.max(r.abs()));
+
+    for lag in [3, 5, 10, 20, 50] {
+        let mut det = Detector::new(&p, &g, 1e-3, lag).unwrap();
+        let mut worst = 0.0_f64;
+        for k in 0..sim.t.len() {
+            let out = det.step(sim.x[k], sim.v[k], sim.phi[k]).unwrap();
+            if k < lag {
+                assert!(out.is_none(), "lag {lag}: output at warm-up sample {k}");
+                continue;
+            }
+            let r = out.expect("a residual once warmed up");
+            worst = worst.max((r - offline.residual[k - lag]).abs());
+        }
+        let bound =
+            TRUNCATION_FACTOR * g.k_residual * RHO.powi(lag as i32) * max_rate + ROUNDING_FLOOR;
+        eprintln!("lag {lag:2}: max |streaming - offline| = {worst:.2e} (bound {bound:.2e})");
+        assert!(worst <= bound, "lag {lag}: {worst} > {bound}");
+    }
+}
+
+#[test]
+fn reset_and_blocks_reproduce_a_fresh_stream() {
+    let p = IsolatorParams::default();
+    let g = DetectorGains::default();
+    let sim = simulate(&synthetic_quake(5, 5.0, 0.01, 2.0), &p, None, 1e-3, None).unwrap();
+    let mut det = Detector::new(&p, &g, 1e-3, 20).unwrap();
+    let first: Vec<Option<f64>> = (0..sim.t.len())
+        .map(|k| det.step(sim.x[k], sim.v[k], sim.phi[k]).unwrap())
+        .collect();
+    det.reset();
+    assert_eq!(det.samples_seen(), 0);
+    let mut block = vec![0.0; sim.t.len()];
+    det.step_many(&sim.x, &sim.v, &sim.phi, &mut block).unwrap();
+    for (k, (a, b)) in first.iter().zip(&block).enumerate() {
+        match a {
+            None => assert!(b.is_nan(), "sample {k}"),
+            Some(a) => assert_eq!(a.to_bits(), b.to_bits(), "sample {k}"),
+        }
+    }
+}
+
+#[test]
+fn non_finite_sample_is_rejected_without_touching_the_state() {
+    let p = IsolatorParams::default();
+    let g = DetectorGains::default();
+    let sim = simulate(&synthetic_quake(5, 2.0, 0.01, 2.0), &p, None, 1e-3, None).unwrap();
+    let (mut clean, mut dirty) = (
+        Detector::new(&p, &g, 1e-3, 20).unwrap(),
+        Detector::new(&p, &g, 1e-3, 20).unwrap(),
+    );
+    for k in 0..sim.t.len() {
+        if k == 500 {
+            let e = dirty.step(f64::NAN, sim.v[k], sim.phi[k]).unwrap_err();
+            assert!(
+                e.to_string().contains("`x`") && e.to_string().contains("sample 500"),
+                "{e}"
+            );
+        }
+        assert_eq!(
+            clean.step(sim.x[k], sim.v[k], sim.phi[k]),
+            dirty.step(sim.x[k], sim.v[k], sim.phi[k])
+        );
+    }
+}
+
+#[test]
+fn absurd_gains_are_reported_as_divergence() {
+    let p = IsolatorParams::default();
+    // k1 dt = 10 is far outside RK4's stability interval (|lambda h| < 2.78).
+    let g = DetectorGains {
+        k1: 1e4,
+        ..DetectorGains::default()
+    };
+    let sim = simulate(&synthetic_quake(5, 5.0, 0.01, 2.0), &p, None, 1e-3, None).unwrap();
+    let mut det = Detector::new(&p, &g, 1e-3, 20).unwrap();
+    let error = (0..sim.t.len()).find_map(|k| det.step(sim.x[k], sim.v[k], sim.phi[k]).err());
+    match error {
+        Some(mrfault_core::Error::Diverged { time, .. }) => {
+            assert!(time > 0.0 && time < 5.0);
+            // Every later call repeats it until reset.
+            assert!(det.step(0.0, 0.0, 0.0).is_err());
+            det.reset();
+            assert!(det.step(0.0, 0.0, 0.0).is_ok());
+        }
+        other => panic!("expected divergence, got {other:?}"),
+    }
+    let offline = detect(&sim.t, &sim.x, &sim.v, &sim.phi, &p, &g);
+    assert!(matches!(offline, Err(mrfault_core::Error::Diverged { .. })));
+}
