@@ -7,7 +7,10 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{criterion_group, Criterion, Throughput};
-use mrfault_core::{detect, simulate, Detector, DetectorGains, Fault, FaultKind, GroundMotion, IsolatorParams, Simulation};
+use mrfault_core::{
+    detect, simulate, Detector, DetectorGains, Fault, FaultKind, GroundMotion, IsolatorParams,
+    Simulation,
+};
 
 const BUDGET_NS: f64 = 1e6; // one sample at 1 kHz
 
@@ -17,7 +20,9 @@ fn record() -> GroundMotion {
     let accel = (0..3001)
         .map(|k| {
             let t = k as f64 * 0.01;
-            3.0 * (t / 3.0).min(1.0) * (-(t - 10.0).max(0.0) / 8.0).exp() * (2.0 * (1.0 + 0.1 * t) * t).sin()
+            3.0 * (t / 3.0).min(1.0)
+                * (-(t - 10.0).max(0.0) / 8.0).exp()
+                * (2.0 * (1.0 + 0.1 * t) * t).sin()
         })
         .collect();
     GroundMotion::new(accel, 0.01, "chirp").unwrap()
@@ -81,23 +86,39 @@ fn budget_summary() {
     let mut det = Detector::new(&p, &g, 1e-3, 20).unwrap();
     let runs = 31;
     let rows = [
-        ("Detector::step", median_ns(runs, n, || {
-            det.reset();
-            for k in 0..n {
-                black_box(det.step(sim.x[k], sim.v[k], sim.phi[k]).unwrap());
-            }
-        })),
-        ("simulate, per step", median_ns(runs, n, || {
-            black_box(simulate(&gm, &p, Some(&fault), 1e-3, None).unwrap());
-        })),
-        ("detect, per sample", median_ns(runs, n, || {
-            black_box(detect(&sim.t, &sim.x, &sim.v, &sim.phi, &p, &g).unwrap());
-        })),
+        (
+            "Detector::step",
+            median_ns(runs, n, || {
+                det.reset();
+                for k in 0..n {
+                    black_box(det.step(sim.x[k], sim.v[k], sim.phi[k]).unwrap());
+                }
+            }),
+        ),
+        (
+            "simulate, per step",
+            median_ns(runs, n, || {
+                black_box(simulate(&gm, &p, Some(&fault), 1e-3, None).unwrap());
+            }),
+        ),
+        (
+            "detect, per sample",
+            median_ns(runs, n, || {
+                black_box(detect(&sim.t, &sim.x, &sim.v, &sim.phi, &p, &g).unwrap());
+            }),
+        ),
     ];
     println!("\nReal-time budget at 1 kHz: {BUDGET_NS:.0} ns per sample (medians of {runs} runs of {n} steps)");
-    println!("{:<22} {:>10} {:>14} {:>16}", "", "ns/step", "% of budget", "x real time");
+    println!(
+        "{:<22} {:>10} {:>14} {:>16}",
+        "", "ns/step", "% of budget", "x real time"
+    );
     for (name, ns) in rows {
-        println!("{name:<22} {ns:>10.1} {:>13.4}% {:>15.0}x", 100.0 * ns / BUDGET_NS, BUDGET_NS / ns);
+        println!(
+            "{name:<22} {ns:>10.1} {:>13.4}% {:>15.0}x",
+            100.0 * ns / BUDGET_NS,
+            BUDGET_NS / ns
+        );
     }
 }
 

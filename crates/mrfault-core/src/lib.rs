@@ -29,6 +29,7 @@
 //! All integration is fixed-step RK4 ([`rk4`]) over stack-allocated nalgebra vectors.
 
 pub mod bouc_wen;
+pub mod checkpoint;
 pub mod detect;
 pub mod detector;
 pub mod error;
@@ -43,6 +44,7 @@ pub mod rk4;
 pub mod simulate;
 pub mod spline;
 
+pub use checkpoint::CHECKPOINT_VERSION;
 pub use detect::{detect, uniform_step, Detection, TIME_GRID_TOLERANCE};
 pub use detector::{Detector, DEFAULT_LAG, MAX_LAG, MIN_LAG};
 pub use error::{Error, Result};

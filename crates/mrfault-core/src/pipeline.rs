@@ -37,6 +37,15 @@ pub struct SampleSignals {
     pub w_h_dot: f64,
 }
 
+/// The evolving part of a [`Pipeline`]; the rest follows from parameters, gains and `dt`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PipelineSnapshot {
+    pub(crate) state: [f64; 5],
+    pub(crate) previous: Measurement,
+    pub(crate) samples: u64,
+    pub(crate) w_limit: f64,
+}
+
 /// Observer and healthy model with their state and the last sample seen.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Pipeline {
@@ -100,9 +109,22 @@ impl Pipeline {
         self.samples = 0;
     }
 
-    /// Number of samples taken in so far.
-    pub(crate) fn samples(&self) -> u64 {
-        self.samples
+    /// Everything that evolves, for a checkpoint.
+    pub(crate) fn snapshot(&self) -> PipelineSnapshot {
+        PipelineSnapshot {
+            state: self.state.into(),
+            previous: self.previous,
+            samples: self.samples,
+            w_limit: self.w_limit,
+        }
+    }
+
+    /// Puts back what [`Pipeline::snapshot`] took.
+    pub(crate) fn restore(&mut self, snapshot: &PipelineSnapshot) {
+        self.state = PipelineState::from(snapshot.state);
+        self.previous = snapshot.previous;
+        self.samples = snapshot.samples;
+        self.w_limit = snapshot.w_limit;
     }
 
     /// Takes in the next sample (finite values) and returns the signals at it.

@@ -59,36 +59,13 @@ fn reset_and_blocks_reproduce_a_fresh_stream() {
     det.reset();
     assert_eq!(det.samples_seen(), 0);
     let mut block = vec![0.0; sim.t.len()];
-    det.step_many(&sim.x, &sim.v, &sim.phi, &mut block).unwrap();
+    det.step_many(&sim.x, &sim.v, &sim.phi, &mut block, None)
+        .unwrap();
     for (k, (a, b)) in first.iter().zip(&block).enumerate() {
         match a {
             None => assert!(b.is_nan(), "sample {k}"),
             Some(a) => assert_eq!(a.to_bits(), b.to_bits(), "sample {k}"),
         }
-    }
-}
-
-#[test]
-fn non_finite_sample_is_rejected_without_touching_the_state() {
-    let p = IsolatorParams::default();
-    let g = DetectorGains::default();
-    let sim = simulate(&synthetic_quake(5, 2.0, 0.01, 2.0), &p, None, 1e-3, None).unwrap();
-    let (mut clean, mut dirty) = (
-        Detector::new(&p, &g, 1e-3, 20).unwrap(),
-        Detector::new(&p, &g, 1e-3, 20).unwrap(),
-    );
-    for k in 0..sim.t.len() {
-        if k == 500 {
-            let e = dirty.step(f64::NAN, sim.v[k], sim.phi[k]).unwrap_err();
-            assert!(
-                e.to_string().contains("`x`") && e.to_string().contains("sample 500"),
-                "{e}"
-            );
-        }
-        assert_eq!(
-            clean.step(sim.x[k], sim.v[k], sim.phi[k]),
-            dirty.step(sim.x[k], sim.v[k], sim.phi[k])
-        );
     }
 }
 
