@@ -2,11 +2,21 @@
 
 use crate::params::IsolatorParams;
 
-/// `|w|^(n-1)`, with `powi` when `n` is an integer (the common case, `n = 3` in the paper):
-/// `powf` costs several times more and `n` is fixed for the life of a model.
+/// How to raise `|w|` to `n - 1`. `n` is fixed for the life of a model and almost always
+/// a small integer (`n = 3` in the paper), where plain multiplications beat both `powf`
+/// and `powi` (which, with an exponent unknown at compile time, is a library call); the
+/// branch on the variant is perfectly predictable.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Exponent {
+    /// `n = 1`: `|w|^0 = 1`.
+    Zero,
+    /// `n = 2`.
+    One,
+    /// `n = 3`.
+    Two,
+    /// Any other integer `n - 1 >= 3`.
     Integer(i32),
+    /// Non-integer `n`.
     Real(f64),
 }
 
@@ -29,7 +39,12 @@ impl BoucWen {
     pub fn new(params: &IsolatorParams) -> Self {
         let nm1 = params.n - 1.0;
         let exponent_minus_one = if nm1.fract() == 0.0 && nm1 <= MAX_INTEGER_EXPONENT {
-            Exponent::Integer(nm1 as i32)
+            match nm1 as i32 {
+                0 => Exponent::Zero,
+                1 => Exponent::One,
+                2 => Exponent::Two,
+                k => Exponent::Integer(k),
+            }
         } else {
             Exponent::Real(nm1)
         };
@@ -47,6 +62,9 @@ impl BoucWen {
         let abs_w = w.abs();
         // |w|^(n-1); |w|^n is that times |w|, so one power serves both terms.
         let abs_w_nm1 = match self.exponent_minus_one {
+            Exponent::Zero => 1.0,
+            Exponent::One => abs_w,
+            Exponent::Two => abs_w * abs_w,
             Exponent::Integer(k) => abs_w.powi(k),
             Exponent::Real(e) => abs_w.powf(e),
         };
@@ -60,17 +78,37 @@ mod tests {
     use super::*;
 
     #[test]
-    fn integer_and_real_paths_agree() {
-        let p = IsolatorParams::default();
-        let integer = BoucWen::new(&p);
-        let real = BoucWen {
-            exponent_minus_one: Exponent::Real(p.n - 1.0),
-            ..integer
-        };
-        assert_eq!(integer.exponent_minus_one, Exponent::Integer(2));
-        for &(v, w) in &[(0.3, 0.9), (-0.2, -1.1), (0.1, -0.5), (0.0, 1.0)] {
-            let (a, b) = (integer.rate(v, w), real.rate(v, w));
-            assert!((a - b).abs() <= 1e-14 * a.abs().max(1.0), "{a} vs {b}");
+    fn every_fast_path_agrees_with_powf() {
+        for (n, path) in [
+            (1.0, Exponent::Zero),
+            (2.0, Exponent::One),
+            (3.0, Exponent::Two),
+            (6.0, Exponent::Integer(5)),
+            (2.5, Exponent::Real(1.5)),
+        ] {
+            let p = IsolatorParams {
+                n,
+                ..IsolatorParams::default()
+            };
+            let fast = BoucWen::new(&p);
+            assert_eq!(fast.exponent_minus_one, path);
+            let real = BoucWen {
+                exponent_minus_one: Exponent::Real(n - 1.0),
+                ..fast
+            };
+            for &(v, w) in &[
+                (0.3, 0.9),
+                (-0.2, -1.1),
+                (0.1, -0.5),
+                (0.0, 1.0),
+                (0.4, 0.0),
+            ] {
+                let (a, b) = (fast.rate(v, w), real.rate(v, w));
+                assert!(
+                    (a - b).abs() <= 1e-14 * a.abs().max(1.0),
+                    "n {n}: {a} vs {b}"
+                );
+            }
         }
     }
 

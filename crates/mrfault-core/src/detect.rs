@@ -35,7 +35,7 @@ pub struct Detection {
     pub w_hat_dot: Vec<f64>,
     /// Healthy-model rate `w_h'` [1/s], eq (15).
     pub w_h_dot: Vec<f64>,
-    /// Residual `r = K (w_hat' - w_h')` [-], eq (16).
+    /// Residual `r = K (w_hat' - w_h')` [1/s], eq (16).
     pub residual: Vec<f64>,
 }
 

@@ -7,6 +7,8 @@ use crate::error::{check_finite, check_param, Error, Result};
 pub struct GroundMotion {
     accel: Vec<f64>,
     dt: f64,
+    /// `1 / dt`, so that interpolation multiplies instead of dividing.
+    inv_dt: f64,
     name: String,
 }
 
@@ -24,6 +26,7 @@ impl GroundMotion {
         Ok(Self {
             accel,
             dt,
+            inv_dt: 1.0 / dt,
             name: name.into(),
         })
     }
@@ -52,7 +55,7 @@ impl GroundMotion {
     /// after it ends (the ground is at rest outside the record).
     #[inline]
     pub fn accel_at(&self, t: f64) -> f64 {
-        let position = t / self.dt;
+        let position = t * self.inv_dt;
         if !(position >= 0.0) {
             return 0.0;
         }

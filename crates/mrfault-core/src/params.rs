@@ -119,7 +119,7 @@ pub struct DetectorGains {
     pub k1: f64,
     /// Disturbance-error gain `k2` [1/s], > 0.
     pub k2: f64,
-    /// Residual weight `K` [s], > 0.
+    /// Residual weight `K` [-], > 0 (the residual `K (w_hat' - w_h')` is then in 1/s).
     pub k_residual: f64,
 }
 
