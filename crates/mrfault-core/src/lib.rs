@@ -28,6 +28,7 @@
 //!
 //! All integration is fixed-step RK4 ([`rk4`]) over stack-allocated nalgebra vectors.
 
+pub mod batch;
 pub mod bouc_wen;
 pub mod checkpoint;
 pub mod detect;
@@ -44,6 +45,7 @@ pub mod rk4;
 pub mod simulate;
 pub mod spline;
 
+pub use batch::{detect_many, simulate_many, DetectionCase, SimulationCase};
 pub use checkpoint::CHECKPOINT_VERSION;
 pub use detect::{detect, uniform_step, Detection, TIME_GRID_TOLERANCE};
 pub use detector::{Detector, DEFAULT_LAG, MAX_LAG, MIN_LAG};
