@@ -11,15 +11,15 @@ use crate::detector::{Detector, DetectorState, RAW_RING, W_RING};
 use crate::error::{Error, Result};
 use crate::observer::Measurement;
 use crate::params::{DetectorGains, IsolatorParams};
-use crate::pipeline::PipelineSnapshot;
+use crate::pipeline::{PipelineSnapshot, SampleSignals};
 
 const MAGIC: &[u8; 8] = b"MRFAULT\0";
 /// Bumped whenever the payload changes; older versions are refused, not guessed at.
 pub const CHECKPOINT_VERSION: u32 = 1;
 const HEADER_LEN: usize = 8 + 4 + 4;
 /// 9 parameters, 3 gains, dt, 5 states, 1 + RAW_RING measurements of 3, w_limit, the
-/// divergence time, W_RING values of w_hat, and 7 counters.
-const PAYLOAD_LEN: usize = 8 * (9 + 3 + 1 + 5 + 3 * (1 + RAW_RING) + 2 + W_RING + 7);
+/// divergence time, W_RING values of w_hat, 8 signals and 7 counters.
+const PAYLOAD_LEN: usize = 8 * (9 + 3 + 1 + 5 + 3 * (1 + RAW_RING) + 2 + W_RING + 8 + 7);
 /// An absent index (no valid sample yet, no dropout yet).
 const NONE: u64 = u64::MAX;
 const CHECKSUM_LEN: usize = 8;
@@ -94,6 +94,19 @@ impl Detector {
         put(s.pipeline.w_limit);
         put(s.diverged_at.unwrap_or(f64::NAN));
         for v in s.w_hat {
+            put(v);
+        }
+        let g = &s.signals;
+        for v in [
+            g.f_hat,
+            g.y_hat,
+            g.y_hat_dot,
+            g.x_h,
+            g.y_h,
+            g.w_h,
+            g.w_hat,
+            g.w_h_dot,
+        ] {
             put(v);
         }
         let index = |i: Option<u64>| i.unwrap_or(NONE);
@@ -187,6 +200,16 @@ impl Detector {
         for v in &mut w_hat {
             *v = r.f64()?;
         }
+        let signals = SampleSignals {
+            f_hat: r.f64()?,
+            y_hat: r.f64()?,
+            y_hat_dot: r.f64()?,
+            x_h: r.f64()?,
+            y_h: r.f64()?,
+            w_h: r.f64()?,
+            w_hat: r.f64()?,
+            w_h_dot: r.f64()?,
+        };
         let lag = r.u64()?;
         let consumed = r.u64()?;
         let received = r.u64()?;
@@ -198,7 +221,21 @@ impl Detector {
         // Everything evolving must be finite and the counters consistent; the rest is
         // re-validated by `Detector::new`.
         let raw_values = raw.iter().flat_map(|y| [y.x, y.v, y.phi]);
-        let scalars = [previous.x, previous.v, previous.phi, w_limit];
+        let g = &signals;
+        let scalars = [
+            previous.x,
+            previous.v,
+            previous.phi,
+            w_limit,
+            g.f_hat,
+            g.y_hat,
+            g.y_hat_dot,
+            g.x_h,
+            g.y_h,
+            g.w_h,
+            g.w_hat,
+            g.w_h_dot,
+        ];
         let mut evolving = state
             .iter()
             .chain(&w_hat)
@@ -238,6 +275,7 @@ impl Detector {
             dropped,
             last_dropout: index(last_dropout),
             last_output_valid: last_output_valid == 1,
+            signals,
             diverged_at: diverged_time.is_finite().then_some(diverged_time),
         });
         Ok(detector)

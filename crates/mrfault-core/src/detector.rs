@@ -4,7 +4,7 @@
 use crate::error::{check_param, Error, Result};
 use crate::observer::Measurement;
 use crate::params::{check_dt, DetectorGains, IsolatorParams};
-use crate::pipeline::{Pipeline, PipelineSnapshot};
+use crate::pipeline::{Pipeline, PipelineSnapshot, SampleSignals};
 use crate::spline::{not_a_knot_slopes, streaming_taps, MIN_SPLINE_SAMPLES};
 
 /// Largest supported lag [samples]: 50 ms at 1 kHz.
@@ -40,6 +40,7 @@ pub(crate) struct DetectorState {
     pub(crate) dropped: u64,
     pub(crate) last_dropout: Option<u64>,
     pub(crate) last_output_valid: bool,
+    pub(crate) signals: SampleSignals,
     pub(crate) diverged_at: Option<f64>,
 }
 
@@ -82,6 +83,7 @@ pub struct Detector {
     dropped: u64,
     last_dropout: Option<u64>,
     last_output_valid: bool,
+    signals: SampleSignals,
     diverged: Option<Error>,
 }
 
@@ -119,6 +121,7 @@ impl Detector {
             dropped: 0,
             last_dropout: None,
             last_output_valid: false,
+            signals: SampleSignals::default(),
             diverged: None,
         })
     }
@@ -159,6 +162,12 @@ impl Detector {
         self.last_output_valid
     }
 
+    /// The observer's and healthy model's signals at the sample of the last residual
+    /// (`f_hat`, `y_hat`, `y_hat'`, `x_h`, `y_h`, `w_h`, `w_hat`, `w_h'`); all zero before it.
+    pub fn last_signals(&self) -> &SampleSignals {
+        &self.signals
+    }
+
     /// The time [s] (from the first sample) at which the detector diverged, if it has.
     pub fn diverged_at(&self) -> Option<f64> {
         match &self.diverged {
@@ -177,6 +186,7 @@ impl Detector {
         self.dropped = 0;
         self.last_dropout = None;
         self.last_output_valid = false;
+        self.signals = SampleSignals::default();
         self.diverged = None;
     }
 
@@ -214,7 +224,7 @@ impl Detector {
 
         // The pipeline takes in sample i, whose residual is due now.
         let i = k - self.lag;
-        let signals = match self.pipeline.advance(self.raw[i & RAW_MASK]) {
+        self.signals = match self.pipeline.advance(self.raw[i & RAW_MASK]) {
             Ok(s) => s,
             Err(e) => {
                 self.diverged = Some(e.clone());
@@ -229,7 +239,9 @@ impl Detector {
         // The window [i - lag, k] is free of dropouts iff the latest one is older.
         let lag = self.lag as u64;
         self.last_output_valid = self.last_dropout.is_none_or(|d| d + lag < i as u64);
-        Ok(Some(self.gains.k_residual * (w_hat_dot - signals.w_h_dot))) // (16)
+        Ok(Some(
+            self.gains.k_residual * (w_hat_dot - self.signals.w_h_dot),
+        )) // (16)
     }
 
     /// Feeds a block; `out[j]` gets the residual of input `j - lag` (NaN while warming up)
@@ -350,6 +362,7 @@ impl Detector {
             dropped: self.dropped,
             last_dropout: self.last_dropout,
             last_output_valid: self.last_output_valid,
+            signals: self.signals,
             diverged_at: self.diverged_at(),
         }
     }
@@ -365,6 +378,7 @@ impl Detector {
         self.dropped = s.dropped;
         self.last_dropout = s.last_dropout;
         self.last_output_valid = s.last_output_valid;
+        self.signals = s.signals;
         self.diverged = s.diverged_at.map(|time| Error::Diverged {
             time,
             reason: "restored from the checkpoint of a diverged detector".into(),

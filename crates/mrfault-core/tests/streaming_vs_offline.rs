@@ -39,6 +39,18 @@ fn streaming_residual_matches_offline_after_alignment() {
             }
             let r = out.expect("a residual once warmed up");
             worst = worst.max((r - offline.residual[k - lag]).abs());
+            // The observer and healthy model follow the very same arithmetic offline.
+            let s = det.last_signals();
+            assert_eq!(
+                s.f_hat.to_bits(),
+                offline.f_hat[k - lag].to_bits(),
+                "lag {lag}, sample {k}"
+            );
+            assert_eq!(
+                s.w_h.to_bits(),
+                offline.w_h[k - lag].to_bits(),
+                "lag {lag}, sample {k}"
+            );
         }
         let bound =
             TRUNCATION_FACTOR * g.k_residual * RHO.powi(lag as i32) * max_rate + ROUNDING_FLOOR;
