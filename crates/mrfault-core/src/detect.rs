@@ -158,5 +158,12 @@ pub fn detect(
         out.residual[k] = gains.k_residual * (out.w_hat_dot[k] - out.w_h_dot[k]);
         // (16)
     }
+    if let Some(k) = out.residual.iter().position(|r| !r.is_finite()) {
+        // Finite inputs so large that f64 arithmetic overflows: as good as divergence.
+        return Err(Error::Diverged {
+            time: t[k],
+            reason: format!("the residual overflowed: inputs near sample {k} are too large"),
+        });
+    }
     Ok(out)
 }

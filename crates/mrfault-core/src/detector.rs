@@ -239,9 +239,19 @@ impl Detector {
         // The window [i - lag, k] is free of dropouts iff the latest one is older.
         let lag = self.lag as u64;
         self.last_output_valid = self.last_dropout.is_none_or(|d| d + lag < i as u64);
-        Ok(Some(
-            self.gains.k_residual * (w_hat_dot - self.signals.w_h_dot),
-        )) // (16)
+        let r = self.gains.k_residual * (w_hat_dot - self.signals.w_h_dot); // (16)
+        if !r.is_finite() {
+            // Finite inputs so large that f64 arithmetic overflows: as good as divergence.
+            let e = Error::Diverged {
+                time: i as f64 * self.dt,
+                reason: format!(
+                    "the residual overflowed ({r}): inputs near sample {i} are too large"
+                ),
+            };
+            self.diverged = Some(e.clone());
+            return Err(e);
+        }
+        Ok(Some(r))
     }
 
     /// Feeds a block; `out[j]` gets the residual of input `j - lag` (NaN while warming up)
