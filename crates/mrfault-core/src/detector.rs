@@ -16,7 +16,9 @@ pub const MIN_LAG: usize = MIN_SPLINE_SAMPLES - 1;
 pub const DEFAULT_LAG: usize = 20;
 
 /// Ring of `w_hat`: a power of two holding the `2 MAX_LAG + 1` samples the differentiator
-/// looks at, so that indices wrap with a mask.
+/// looks at, so that indices wrap with a mask. It is stored twice over (`w_hat[j]` and
+/// `w_hat[j + W_RING]`), so that every window is one contiguous slice and the filter is two
+/// plain dot products the compiler can vectorise.
 pub(crate) const W_RING: usize = 128;
 const W_MASK: usize = W_RING - 1;
 const _: () = assert!(W_RING > 2 * MAX_LAG && W_RING.is_power_of_two());
@@ -58,7 +60,8 @@ pub(crate) struct DetectorState {
 /// the healthy model run `lag` samples behind the input at no extra latency; the samples in
 /// between wait in a small ring.
 ///
-/// **Dropouts.** A sample with a non-finite value is a dropout, counted in
+/// **Dropouts.** A sample with a non-finite value (or one so large that `w_hat`
+/// overflows) is a dropout, counted in
 /// [`Detector::dropped_samples`]. Until a valid sample arrives it is held (the previous
 /// sample repeated); when one does, every missing sample still waiting in the ring is
 /// replaced by linear interpolation between the valid samples on either side. The
@@ -77,7 +80,9 @@ pub struct Detector {
     dt: f64,
     taps: [f64; MAX_LAG],
     raw: [Measurement; RAW_RING],
-    w_hat: [f64; W_RING],
+    w_hat: [f64; 2 * W_RING],
+    /// `taps` reversed: `reversed_taps[j] = taps[lag - 1 - j]`.
+    reversed_taps: [f64; MAX_LAG],
     received: u64,
     last_valid: Option<u64>,
     dropped: u64,
@@ -107,6 +112,13 @@ impl Detector {
         )?;
         let mut taps = [0.0; MAX_LAG];
         streaming_taps(dt, &mut taps[..lag]);
+        let mut reversed_taps = [0.0; MAX_LAG];
+        for (r, t) in reversed_taps[..lag]
+            .iter_mut()
+            .zip(taps[..lag].iter().rev())
+        {
+            *r = *t;
+        }
         Ok(Self {
             params: *params,
             gains: *gains,
@@ -115,7 +127,8 @@ impl Detector {
             dt,
             taps,
             raw: [Measurement::default(); RAW_RING],
-            w_hat: [0.0; W_RING],
+            w_hat: [0.0; 2 * W_RING],
+            reversed_taps,
             received: 0,
             last_valid: None,
             dropped: 0,
@@ -180,7 +193,7 @@ impl Detector {
     pub fn reset(&mut self) {
         self.pipeline.reset();
         self.raw = [Measurement::default(); RAW_RING];
-        self.w_hat = [0.0; W_RING];
+        self.w_hat = [0.0; 2 * W_RING];
         self.received = 0;
         self.last_valid = None;
         self.dropped = 0;
@@ -203,8 +216,11 @@ impl Detector {
         }
         let k = self.received as usize;
         self.received += 1;
-        if x.is_finite() && v.is_finite() && phi.is_finite() {
-            self.store(k, Measurement { x, v, phi });
+        let sample = Measurement { x, v, phi };
+        // A sample is usable if its values and the w_hat they give are finite (finite
+        // values near f64's limit can still overflow eq (2)).
+        if x.is_finite() && v.is_finite() && self.pipeline.w_hat_of(&sample).is_finite() {
+            self.store(k, sample);
             self.bridge_gap(k);
             self.last_valid = Some(k as u64);
         } else {
@@ -296,7 +312,9 @@ impl Detector {
     #[inline]
     fn store(&mut self, k: usize, y: Measurement) {
         self.raw[k & RAW_MASK] = y;
-        self.w_hat[k & W_MASK] = self.params.w_from_measurements(y.x, y.phi); // eq (2)
+        let w_hat = self.pipeline.w_hat_of(&y); // eq (2)
+        self.w_hat[k & W_MASK] = w_hat;
+        self.w_hat[(k & W_MASK) + W_RING] = w_hat;
     }
 
     /// After a valid sample `k`, replaces the held samples since the last valid one by
@@ -332,15 +350,15 @@ impl Detector {
         }
     }
 
-    /// `w_hat'(i) = sum_m b_m (w_hat(i+m) - w_hat(i-m))`, the fixed-lag spline filter.
+    /// `w_hat'(i) = sum_m b_m (w_hat(i+m) - w_hat(i-m))`, the fixed-lag spline filter, as
+    /// two dot products over the contiguous window `w_hat[i - lag ..= i + lag]`.
     #[inline]
     fn filtered_slope(&self, i: usize) -> f64 {
-        let mut sum = 0.0;
-        for (m, tap) in self.taps[..self.lag].iter().enumerate() {
-            let m = m + 1;
-            sum += tap * (self.w_hat[(i + m) & W_MASK] - self.w_hat[(i - m) & W_MASK]);
-        }
-        sum
+        let lag = self.lag;
+        let start = (i - lag) & W_MASK;
+        let before = &self.w_hat[start..start + lag]; // w_hat(i - lag) .. w_hat(i - 1)
+        let after = &self.w_hat[start + lag + 1..start + 2 * lag + 1]; // w_hat(i + 1) ..
+        dot(&self.taps[..lag], after) - dot(&self.reversed_taps[..lag], before)
     }
 
     /// `w_hat'(i)` from the not-a-knot spline through samples `0..=k`, for `i < lag`
@@ -366,7 +384,9 @@ impl Detector {
             lag: self.lag,
             pipeline: self.pipeline.snapshot(),
             raw: self.raw,
-            w_hat: self.w_hat,
+            w_hat: self.w_hat[..W_RING]
+                .try_into()
+                .expect("the first copy of the ring"),
             received: self.received,
             last_valid: self.last_valid,
             dropped: self.dropped,
@@ -382,7 +402,8 @@ impl Detector {
     pub(crate) fn restore(&mut self, s: DetectorState) {
         self.pipeline.restore(&s.pipeline);
         self.raw = s.raw;
-        self.w_hat = s.w_hat;
+        self.w_hat[..W_RING].copy_from_slice(&s.w_hat);
+        self.w_hat[W_RING..].copy_from_slice(&s.w_hat);
         self.received = s.received;
         self.last_valid = s.last_valid;
         self.dropped = s.dropped;
@@ -394,4 +415,10 @@ impl Detector {
             reason: "restored from the checkpoint of a diverged detector".into(),
         });
     }
+}
+
+/// `sum a[j] b[j]` (four partial sums measured no faster at lag 20).
+#[inline(always)]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }

@@ -57,6 +57,9 @@ pub(crate) struct Pipeline {
     previous: Measurement,
     samples: u64,
     w_limit: f64,
+    /// `alpha0 kappa` and `1 / ((1 - alpha0) D kappa)`, for `w_hat` without a division.
+    elastic: f64,
+    inv_hysteretic: f64,
 }
 
 /// The pipeline over one sampling interval, its inputs at the stage instants.
@@ -99,7 +102,15 @@ impl Pipeline {
             previous: Measurement::default(),
             samples: 0,
             w_limit: DIVERGENCE_FACTOR * params.w0().max(1.0),
+            elastic: params.alpha0 * params.kappa,
+            inv_hysteretic: 1.0 / ((1.0 - params.alpha0) * params.d * params.kappa),
         }
+    }
+
+    /// `w_hat = (Phi - alpha0 kappa x) / ((1 - alpha0) D kappa)`, eq (2) inverted.
+    #[inline(always)]
+    pub(crate) fn w_hat_of(&self, y: &Measurement) -> f64 {
+        (y.phi - self.elastic * y.x) * self.inv_hysteretic
     }
 
     /// Forgets every sample seen.
@@ -135,7 +146,7 @@ impl Pipeline {
     /// `w_h = w_hat`.
     #[inline]
     pub(crate) fn advance(&mut self, y: Measurement) -> Result<SampleSignals> {
-        let w_hat = self.params.w_from_measurements(y.x, y.phi);
+        let w_hat = self.w_hat_of(&y);
         if self.samples == 0 {
             let f0 = y.phi + self.params.c * y.v;
             self.state =

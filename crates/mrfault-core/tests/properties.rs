@@ -126,7 +126,9 @@ proptest! {
         let mut dropped = 0;
         for (k, (x, v, phi)) in stream.iter().enumerate() {
             let (x, v, phi) = (x * 0.01, v * 0.01, phi * 1e4);
-            if !(x.is_finite() && v.is_finite() && phi.is_finite()) {
+            // As the detector decides it: non-finite values, or w_hat overflowing eq (2).
+            let w_hat = (phi - 0.6 * 6e6 * x) / (0.4 * 0.6 * 6e6);
+            if !(x.is_finite() && v.is_finite() && w_hat.is_finite()) {
                 dropped += 1;
             }
             match det.step(x, v, phi) {
