@@ -12,6 +12,10 @@ pub struct GroundMotion {
     name: String,
 }
 
+/// How far past the last sample [in samples] a time still counts as the last sample: a few
+/// ulps of `duration / dt` for records of up to 10^7 samples.
+const END_SLACK: f64 = 1e-6;
+
 impl GroundMotion {
     /// A record from its samples [m/s^2] and step [s]; non-empty, finite, `dt > 0`.
     pub fn new(accel: Vec<f64>, dt: f64, name: impl Into<String>) -> Result<Self> {
@@ -62,7 +66,9 @@ impl GroundMotion {
         let k = position as usize; // floor, as position >= 0
         let last = self.accel.len() - 1;
         if k >= last {
-            return if k == last && position == last as f64 {
+            // `t = duration` may land a rounding error past the last sample: it is still the
+            // last sample, not the silence after the record.
+            return if position <= last as f64 + END_SLACK {
                 self.accel[last]
             } else {
                 0.0
@@ -86,6 +92,10 @@ mod tests {
         assert_eq!(gm.accel_at(1.01), 0.0);
         assert_eq!(gm.accel_at(-0.1), 0.0);
         assert_eq!(gm.duration(), 1.0);
+        // The end of a record that dt does not divide exactly is still its last sample.
+        let gm = GroundMotion::new(vec![1.0; 5372], 0.01, "El Centro's length").unwrap();
+        assert_eq!(gm.accel_at(gm.duration()), 1.0);
+        assert_eq!(gm.accel_at(53_710.0 * 1e-3), 1.0);
     }
 
     #[test]

@@ -33,6 +33,10 @@ pub struct Simulation {
 /// unstable run grows exponentially and crosses it within a few periods.
 pub const DIVERGENCE_FACTOR: f64 = 10.0;
 
+/// Longest simulation, in steps: 2^32 (50 days at 1 kHz), far beyond any record, and a
+/// bound that keeps `duration / dt` from overflowing the index type.
+pub const MAX_SAMPLES: u64 = 1 << 32;
+
 /// Runs the plant, eqs (1)-(8), from rest with fixed-step RK4 on `t[k] = k dt` up to
 /// `duration` (default: the record's duration). `a_g` is interpolated linearly from the
 /// record at every RK4 stage time and is zero after the record ends.
@@ -55,17 +59,34 @@ pub fn simulate(
 
     // Grid t[k] = k dt; the small allowance keeps a duration that is a multiple of dt
     // (54.0 / 1e-3) from losing its last sample to rounding.
-    let steps = (duration / dt * (1.0 + 1e-12)).floor() as usize;
+    let steps_f = (duration / dt * (1.0 + 1e-12)).floor();
+    if !(steps_f < MAX_SAMPLES as f64) {
+        return Err(Error::Parameter {
+            name: "duration",
+            value: duration,
+            bound: format!("at most {MAX_SAMPLES} steps of dt = {dt} s, not {steps_f:e}"),
+        });
+    }
+    let steps = steps_f as usize;
     let len = steps + 1;
-    let mut out = Simulation {
-        t: Vec::with_capacity(len),
-        x: Vec::with_capacity(len),
-        v: Vec::with_capacity(len),
-        w: Vec::with_capacity(len),
-        phi: Vec::with_capacity(len),
-        f: Vec::with_capacity(len),
-        delta_a: Vec::with_capacity(len),
-    };
+    let mut out = Simulation::default();
+    for column in [
+        &mut out.t,
+        &mut out.x,
+        &mut out.v,
+        &mut out.w,
+        &mut out.phi,
+        &mut out.f,
+        &mut out.delta_a,
+    ] {
+        column
+            .try_reserve_exact(len)
+            .map_err(|_| Error::Parameter {
+                name: "duration",
+                value: duration,
+                bound: format!("small enough for {len} samples of 7 signals to fit in memory"),
+            })?;
+    }
 
     let plant = Plant::new(params);
     let inputs_at = |time: f64| {

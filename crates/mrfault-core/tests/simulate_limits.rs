@@ -1,0 +1,29 @@
+//! `simulate` refuses impossible grids with a typed error instead of aborting the process
+//! on a huge allocation or returning an empty result.
+
+mod common;
+
+use common::synthetic_quake;
+use mrfault_core::{simulate, Error, IsolatorParams};
+
+#[test]
+fn absurd_durations_are_parameter_errors_not_crashes() {
+    let p = IsolatorParams::default();
+    let gm = synthetic_quake(1, 2.0, 0.01, 1.0);
+    for (dt, duration) in [(1e-3, 1e12), (1e-300, 1.0), (1e-3, f64::INFINITY)] {
+        let e = simulate(&gm, &p, None, dt, Some(duration)).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::Parameter {
+                    name: "duration",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+    // The last sample of a full-length run is the record's last sample, not zero.
+    let sim = simulate(&gm, &p, None, 1e-3, None).unwrap();
+    assert_eq!(*sim.f.last().unwrap(), -p.m * gm.accel().last().unwrap());
+}
