@@ -1,1 +1,43 @@
+//! Python bindings of `mrfault-core`: conversions, GIL release and exceptions only; every
+//! equation lives in the core. One file per domain:
+//!
+//! * [`params`] holds `IsolatorParams` and `DetectorGains`,
+//! * [`ground_motion`] holds `GroundMotion`,
+//! * [`fault`] holds `Fault`,
+//! * [`simulate`] holds `simulate` and `Simulation`,
+//! * [`detect`] holds `detect` and `Detection`,
+//! * [`detector`] holds `Detector`,
+//! * [`errors`] maps core errors onto `mrfault._errors`, [`arrays`] converts NumPy in and
+//!   out, [`repr`] prints floats as Python does.
 
+use pyo3::prelude::*;
+
+mod arrays;
+mod detect;
+mod detector;
+mod errors;
+mod fault;
+mod ground_motion;
+mod params;
+mod repr;
+mod simulate;
+
+/// Compiled core of mrfault: the observer-based fault detector of Vidal, Acho & Pozo
+/// (NOLCOS 2010) for MR dampers in base-isolation systems.
+///
+/// Import the public names from :mod:`mrfault`, which re-exports this module.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<params::PyIsolatorParams>()?;
+    m.add_class::<params::PyDetectorGains>()?;
+    m.add_class::<ground_motion::PyGroundMotion>()?;
+    m.add_class::<fault::PyFault>()?;
+    m.add_class::<simulate::PySimulation>()?;
+    m.add_class::<detect::PyDetection>()?;
+    m.add_class::<detector::PyDetector>()?;
+    m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(detect::detect, m)?)?;
+    errors::register(m)?;
+    Ok(())
+}

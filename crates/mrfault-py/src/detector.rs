@@ -1,0 +1,320 @@
+//! `Detector`: the streaming detector for data-acquisition loops.
+
+use mrfault_core::{Detector, Error, DEFAULT_LAG, MAX_LAG, MIN_LAG};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::{PyAny, PyBytes, PyTuple};
+
+use crate::arrays::{samples, to_numpy};
+use crate::errors::{to_py_err, OrRaise};
+use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
+use crate::repr;
+
+// The signature below spells the default lag out so that it shows in `help()`.
+const _: () = assert!(DEFAULT_LAG == 20);
+
+/// Blocks at least this long are processed with the GIL released; for shorter ones the
+/// release and re-acquisition would cost more than it frees.
+const DETACH_MIN_SAMPLES: usize = 1024;
+
+/// Streaming fault detector: one sample in, the residual of the sample `lag` steps back
+/// out, with no allocation per sample.
+///
+/// It runs the same observer (9)-(11), healthy model (13)-(15) and residual (16) as
+/// :func:`detect`, sample by sample::
+///
+///     (16)  r[k - lag] = K (w_hat'[k - lag] - w_h'[k - lag])
+///
+/// ``w_hat'`` at sample ``i`` needs the spline through samples after ``i``: it comes from
+/// the cubic spline's differentiator truncated to ``lag`` samples on each side, whose
+/// influence decays as ``rho**m``, ``rho = 2 - sqrt(3)``. Once aligned (``rs[i]`` with
+/// ``res.residual[i - lag]``) the streaming residual agrees with :func:`detect`'s to
+/// ``O(rho**lag)`` relative to ``K max|w_hat'|`` (rho**20 = 4e-12 for the default lag).
+///
+/// Parameters
+/// ----------
+/// params : IsolatorParams, optional
+///     The model of the structure; the paper's values if omitted.
+/// gains : DetectorGains, optional
+///     ``k1, k2, K``; the paper's values if omitted.
+/// dt : float, default 1e-3
+///     Sampling step [s], > 0.
+/// lag : int, default 20
+///     Samples between an input and its residual, in ``[MIN_LAG, MAX_LAG]`` (3 to 50).
+///
+/// Attributes
+/// ----------
+/// lag : int
+///     Samples between an input and its residual.
+/// dt : float
+///     Sampling step [s].
+/// samples_seen : int
+///     Samples taken in since construction or the last :meth:`reset`.
+/// params : IsolatorParams
+///     The model of the structure.
+/// gains : DetectorGains
+///     The design gains.
+///
+/// Raises
+/// ------
+/// ParameterError
+///     If `params`, `gains`, `dt` or `lag` are out of range.
+///
+/// See Also
+/// --------
+/// detect : the offline detector over a whole record.
+///
+/// Examples
+/// --------
+/// >>> import mrfault as mf
+/// >>> det = mf.Detector(dt=1e-3)
+/// >>> [det.update(0.0, 0.0, 0.0) for _ in range(det.lag)].count(None)
+/// 20
+/// >>> det.update(0.0, 0.0, 0.0)
+/// 0.0
+#[pyclass(module = "mrfault._core", name = "Detector")]
+pub struct PyDetector {
+    inner: Detector,
+}
+
+#[pymethods]
+impl PyDetector {
+    /// Default lag [samples]: 20 ms at 1 kHz, truncation ``rho**20 ~ 4e-12``.
+    #[classattr]
+    const DEFAULT_LAG: usize = DEFAULT_LAG;
+    /// Smallest lag [samples]: the warm-up spline needs four knots.
+    #[classattr]
+    const MIN_LAG: usize = MIN_LAG;
+    /// Largest lag [samples].
+    #[classattr]
+    const MAX_LAG: usize = MAX_LAG;
+
+    #[new]
+    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20))]
+    fn new(
+        py: Python<'_>,
+        params: Option<&Bound<'_, PyIsolatorParams>>,
+        gains: Option<&Bound<'_, PyDetectorGains>>,
+        dt: f64,
+        lag: i64,
+    ) -> PyResult<Self> {
+        let params = params_or_default(params);
+        let gains = gains_or_default(gains);
+        let lag = usize::try_from(lag).map_err(|_| {
+            to_py_err(
+                py,
+                Error::Parameter {
+                    name: "lag",
+                    value: lag as f64,
+                    bound: format!("an integer in [{MIN_LAG}, {MAX_LAG}]"),
+                },
+            )
+        })?;
+        let inner = Detector::new(&params, &gains, dt, lag).or_raise(py)?;
+        Ok(Self { inner })
+    }
+
+    /// Samples between an input and its residual.
+    #[getter]
+    fn lag(&self) -> usize {
+        self.inner.lag()
+    }
+
+    /// Sampling step [s].
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.inner.dt()
+    }
+
+    /// Samples taken in since construction or the last :meth:`reset`.
+    #[getter]
+    fn samples_seen(&self) -> u64 {
+        self.inner.samples_seen()
+    }
+
+    /// The model of the structure.
+    #[getter]
+    fn params(&self) -> PyIsolatorParams {
+        PyIsolatorParams {
+            inner: *self.inner.params(),
+        }
+    }
+
+    /// The design gains.
+    #[getter]
+    fn gains(&self) -> PyDetectorGains {
+        PyDetectorGains {
+            inner: *self.inner.gains(),
+        }
+    }
+
+    /// Samples reconstructed (interpolated or held) because a value was NaN or infinite.
+    #[getter]
+    fn dropped_samples(&self) -> u64 {
+        self.inner.dropped_samples()
+    }
+
+    /// Whether the last residual returned came from a spline window free of dropouts
+    /// (False before the first residual).
+    #[getter]
+    fn last_output_valid(&self) -> bool {
+        self.inner.last_output_valid()
+    }
+
+    /// Take in one sample; return the residual (16) of the sample `lag` steps back.
+    ///
+    /// Parameters
+    /// ----------
+    /// x : float
+    ///     Displacement [m].
+    /// v : float
+    ///     Velocity [m/s].
+    /// phi : float
+    ///     Restoring force ``Phi`` [N].
+    ///
+    /// Returns
+    /// -------
+    /// float or None
+    ///     ``r`` of sample ``samples_seen - 1 - lag``, or None while fewer than ``lag + 1``
+    ///     samples have been seen.
+    ///
+    /// Notes
+    /// -----
+    /// A sample with a NaN or infinite value is a sensor dropout, counted in
+    /// :attr:`dropped_samples`. The detector runs `lag` samples behind its input, so a gap
+    /// shorter than `lag` is bridged by linear interpolation once the next valid sample
+    /// arrives (the part of a longer gap that reaches the observer first is held).
+    /// Residuals whose spline window contains a reconstructed sample are flagged by
+    /// :attr:`last_output_valid`.
+    ///
+    /// Raises
+    /// ------
+    /// SimulationDiverged
+    ///     If the detector's states leave their bounds; raised again by every later call
+    ///     until :meth:`reset`.
+    fn update(&mut self, py: Python<'_>, x: f64, v: f64, phi: f64) -> PyResult<Option<f64>> {
+        self.inner.step(x, v, phi).or_raise(py)
+    }
+
+    /// Take in a block of samples; return the residual (16) for each.
+    ///
+    /// Parameters
+    /// ----------
+    /// x, v, phi : array_like
+    ///     Displacement [m], velocity [m/s] and restoring force [N], 1-D, of one length.
+    ///     NaN or infinite values are dropouts, bridged as in :meth:`update`.
+    /// return_valid : bool, default False
+    ///     Also return, for each output, whether it is a residual whose spline window was
+    ///     free of dropouts (False while warming up).
+    ///
+    /// Returns
+    /// -------
+    /// rs : numpy.ndarray
+    ///     ``rs[i]`` is the residual of the input ``lag`` samples before input ``i``
+    ///     (counting across calls); NaN while warming up, i.e. for the first `lag` samples
+    ///     after construction or :meth:`reset`.
+    /// valid : numpy.ndarray of bool
+    ///     Only if `return_valid`: the :attr:`last_output_valid` flag of each output.
+    ///
+    /// Raises
+    /// ------
+    /// InputError
+    ///     If the arrays differ in length or are not 1-D.
+    /// SimulationDiverged
+    ///     If the detector's states leave their bounds (the samples before have been taken
+    ///     in).
+    /// TypeError
+    ///     If an array is not numeric.
+    ///
+    /// Notes
+    /// -----
+    /// Blocks of 1024 samples or more are processed with the GIL released.
+    #[pyo3(signature = (x, v, phi, *, return_valid=false))]
+    fn update_many(
+        &mut self,
+        py: Python<'_>,
+        x: &Bound<'_, PyAny>,
+        v: &Bound<'_, PyAny>,
+        phi: &Bound<'_, PyAny>,
+        return_valid: bool,
+    ) -> PyResult<Py<PyAny>> {
+        let (x, v, phi) = (samples(x, "x")?, samples(v, "v")?, samples(phi, "phi")?);
+        let mut out = vec![f64::NAN; x.len()];
+        let mut valid = vec![false; if return_valid { x.len() } else { 0 }];
+        let detector = &mut self.inner;
+        let mut run = || {
+            let valid = return_valid.then_some(valid.as_mut_slice());
+            detector.step_many(&x, &v, &phi, &mut out, valid)
+        };
+        let result = if x.len() >= DETACH_MIN_SAMPLES {
+            py.detach(run)
+        } else {
+            run()
+        };
+        result.or_raise(py)?;
+        let out = to_numpy(py, out).into_any();
+        if return_valid {
+            let valid = PyArray1::from_vec(py, valid).into_any().unbind();
+            Ok(PyTuple::new(py, [out, valid])?.into_any().unbind())
+        } else {
+            Ok(out)
+        }
+    }
+
+    /// Forget every sample: back to the freshly constructed state.
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    /// The detector's complete state as a versioned, checksummed byte string.
+    ///
+    /// Returns
+    /// -------
+    /// bytes
+    ///     A checkpoint; :meth:`from_bytes` restores a detector that continues
+    ///     bit-identically. Pickling a detector uses the same bytes.
+    fn to_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
+        PyBytes::new(py, &self.inner.to_bytes())
+    }
+
+    /// A detector restored from :meth:`to_bytes`.
+    ///
+    /// Parameters
+    /// ----------
+    /// data : bytes
+    ///     A checkpoint.
+    ///
+    /// Returns
+    /// -------
+    /// Detector
+    ///
+    /// Raises
+    /// ------
+    /// InputError
+    ///     If `data` is not a checkpoint of this format version, or is truncated or
+    ///     corrupted.
+    /// ParameterError
+    ///     If the stored parameters are invalid.
+    #[staticmethod]
+    fn from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
+        let inner = Detector::from_bytes(data).or_raise(py)?;
+        Ok(Self { inner })
+    }
+
+    /// Pickle support through the checkpoint bytes.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let bytes = slf.borrow().to_bytes(slf.py());
+        Ok((slf.get_type().getattr("from_bytes")?, (bytes,)))
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!(
+            "Detector(dt={}, lag={}, samples_seen={})",
+            repr::float(py, self.inner.dt())?,
+            self.inner.lag(),
+            self.inner.samples_seen()
+        ))
+    }
+}

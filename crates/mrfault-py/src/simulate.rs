@@ -1,0 +1,164 @@
+//! `simulate`: the plant (1)-(8) under a ground motion, and its result `Simulation`.
+
+use mrfault_core::{simulate as core_simulate, Simulation};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+
+use crate::arrays::to_numpy;
+use crate::errors::OrRaise;
+use crate::fault::PyFault;
+use crate::ground_motion::PyGroundMotion;
+use crate::params::{params_or_default, PyIsolatorParams};
+use crate::repr;
+
+/// The plant's signals on the integration grid ``t[k] = k dt``, as returned by
+/// :func:`simulate`. All arrays have the same length, ``len(sim)``.
+///
+/// Attributes
+/// ----------
+/// t : numpy.ndarray
+///     Time [s].
+/// x : numpy.ndarray
+///     Displacement [m].
+/// v : numpy.ndarray
+///     Velocity [m/s].
+/// w : numpy.ndarray
+///     Bouc-Wen variable [-], eq (3).
+/// phi : numpy.ndarray
+///     Restoring force ``Phi`` [N], eq (2).
+/// f : numpy.ndarray
+///     Seismic force ``f = -m a_g`` [N], eq (1).
+/// delta_a : numpy.ndarray
+///     Fault size ``dA(t)`` [-], eqs (7)-(8); zero without a fault.
+#[pyclass(module = "mrfault._core", name = "Simulation", frozen)]
+pub struct PySimulation {
+    /// Time [s].
+    #[pyo3(get)]
+    t: Py<PyArray1<f64>>,
+    /// Displacement ``x`` [m].
+    #[pyo3(get)]
+    x: Py<PyArray1<f64>>,
+    /// Velocity ``v`` [m/s].
+    #[pyo3(get)]
+    v: Py<PyArray1<f64>>,
+    /// Bouc-Wen variable ``w`` [-], eq (3).
+    #[pyo3(get)]
+    w: Py<PyArray1<f64>>,
+    /// Restoring force ``Phi`` [N], eq (2).
+    #[pyo3(get)]
+    phi: Py<PyArray1<f64>>,
+    /// Seismic force ``f = -m a_g`` [N], eq (1).
+    #[pyo3(get)]
+    f: Py<PyArray1<f64>>,
+    /// Fault size ``dA(t)`` [-], eqs (7)-(8).
+    #[pyo3(get)]
+    delta_a: Py<PyArray1<f64>>,
+    len: usize,
+    span: (f64, f64),
+}
+
+impl PySimulation {
+    fn new(py: Python<'_>, sim: Simulation) -> Self {
+        let len = sim.t.len();
+        let span = (
+            sim.t.first().copied().unwrap_or(0.0),
+            sim.t.last().copied().unwrap_or(0.0),
+        );
+        Self {
+            t: to_numpy(py, sim.t),
+            x: to_numpy(py, sim.x),
+            v: to_numpy(py, sim.v),
+            w: to_numpy(py, sim.w),
+            phi: to_numpy(py, sim.phi),
+            f: to_numpy(py, sim.f),
+            delta_a: to_numpy(py, sim.delta_a),
+            len,
+            span,
+        }
+    }
+}
+
+#[pymethods]
+impl PySimulation {
+    fn __len__(&self) -> usize {
+        self.len
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!(
+            "Simulation(len={}, t=[{}, {}] s)",
+            self.len,
+            repr::float(py, self.span.0)?,
+            repr::float(py, self.span.1)?
+        ))
+    }
+}
+
+/// Simulate the base-isolated structure under a ground motion, paper eqs (1)-(8).
+///
+/// ::
+///
+///     (1)  m x'' + c x' + Phi = f(t),         f = -m a_g(t)
+///     (2)  Phi = alpha0 kappa x + (1 - alpha0) D kappa w
+///     (3)  w'  = (A v - beta0 |v| |w|^(n-1) w - lam v |w|^n) / D + Delta(t)
+///     (7)  Delta = dA(t) v / D                (stiffness fault)
+///     (8)  Delta = dA(t) v' / D               (damping fault)
+///
+/// The plant starts from rest and is integrated with fixed-step RK4 on the grid
+/// ``t[k] = k dt``; ``a_g`` is interpolated linearly from the record at every RK4 stage and
+/// is zero after the record ends. The GIL is released while integrating.
+///
+/// Parameters
+/// ----------
+/// ground_motion : GroundMotion
+///     The record ``a_g`` [m/s^2].
+/// params : IsolatorParams, optional
+///     The plant; the paper's values if omitted.
+/// fault : Fault, optional
+///     The fault ``Delta(t)``; healthy (``Delta = 0``) if omitted.
+/// dt : float, default 1e-3
+///     Integration step [s], > 0.
+/// duration : float, optional
+///     Simulated time [s], >= 0; the record's duration if omitted. Beyond the record the
+///     ground is at rest.
+///
+/// Returns
+/// -------
+/// Simulation
+///     ``t, x, v, w, phi, f, delta_a`` on the grid, ``floor(duration / dt) + 1`` samples.
+///
+/// Raises
+/// ------
+/// ParameterError
+///     If `dt` or `duration` is out of range, or a stiffness fault makes ``A + dA <= 0``.
+/// SimulationDiverged
+///     If a state becomes non-finite or ``|w|`` leaves ten times its Bouc-Wen bound (e.g.
+///     a large negative damping fault); ``.time`` is when it happened.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np, mrfault as mf
+/// >>> gm = mf.GroundMotion(np.sin(np.linspace(0.0, 20.0, 501)), dt=0.01)
+/// >>> sim = mf.simulate(gm, fault=mf.Fault.stiffness(delta_a=-0.2, start=1.0, end=3.0))
+/// >>> len(sim), float(sim.t[-1])
+/// (5001, 5.0)
+#[pyfunction]
+#[pyo3(signature = (ground_motion, *, params=None, fault=None, dt=1e-3, duration=None))]
+pub fn simulate(
+    py: Python<'_>,
+    ground_motion: &Bound<'_, PyGroundMotion>,
+    params: Option<&Bound<'_, PyIsolatorParams>>,
+    fault: Option<&Bound<'_, PyFault>>,
+    dt: f64,
+    duration: Option<f64>,
+) -> PyResult<PySimulation> {
+    let params = params_or_default(params);
+    // Frozen classes: their Rust data is immutable and kept alive by the borrowed
+    // references, so the core may read it while detached.
+    let ground = &ground_motion.get().inner;
+    let fault = fault.map(|f| &f.get().inner);
+    let sim = py
+        .detach(|| core_simulate(ground, &params, fault, dt, duration))
+        .or_raise(py)?;
+    Ok(PySimulation::new(py, sim))
+}

@@ -1,0 +1,58 @@
+"""mrfault: real-time observer-based fault detection for MR dampers in base isolation.
+
+An implementation of Y. Vidal, L. Acho, F. Pozo, *Fault Detection for Magnetorheological
+Dampers in Base-Isolation Systems*, NOLCOS 2010: a seismic-force observer (eqs 9-11)
+drives a healthy model of the Bouc-Wen isolator (eqs 13-15); the residual
+``r = K (w_hat' - w_h')`` (eq 16) is near zero while the damper is healthy and tracks the
+size of a stiffness (eq 7) or damping (eq 8) fault.
+
+Quick start::
+
+    import mrfault as mf
+
+    gm = mf.records.el_centro()
+    fault = mf.Fault.stiffness(delta_a=-0.2, start=10.0, end=20.0)
+    sim = mf.simulate(gm, fault=fault)                   # the plant, eqs (1)-(8)
+    res = mf.detect(sim.t, sim.x, sim.v, sim.phi)        # offline, eqs (9)-(16)
+
+    det = mf.Detector(dt=1e-3)                           # streaming, fixed lag
+    rs = det.update_many(sim.x, sim.v, sim.phi)          # rs[i] = r[i - det.lag]
+
+All arrays are 1-D float64 NumPy arrays in SI units. Errors derive from
+:class:`MrFaultError`.
+"""
+
+from __future__ import annotations
+
+from . import records
+from ._core import (
+    Detection,
+    Detector,
+    DetectorGains,
+    Fault,
+    GroundMotion,
+    IsolatorParams,
+    Simulation,
+    __version__,
+    detect,
+    simulate,
+)
+from ._errors import InputError, MrFaultError, ParameterError, SimulationDiverged
+
+__all__ = [
+    "Detection",
+    "Detector",
+    "DetectorGains",
+    "Fault",
+    "GroundMotion",
+    "InputError",
+    "IsolatorParams",
+    "MrFaultError",
+    "ParameterError",
+    "Simulation",
+    "SimulationDiverged",
+    "__version__",
+    "detect",
+    "records",
+    "simulate",
+]
