@@ -81,6 +81,22 @@ pub fn uniform_step(t: &[f64]) -> Result<f64> {
     Ok(dt)
 }
 
+/// Checks that `t` is a uniform grid whose step agrees with the stated `dt` (within
+/// [`TIME_GRID_TOLERANCE`] of `dt`), for callers that know their sampling rate.
+pub fn check_step(t: &[f64], dt: f64) -> Result<f64> {
+    crate::params::check_dt(dt)?;
+    let step = uniform_step(t)?;
+    if (step - dt).abs() > TIME_GRID_TOLERANCE * dt {
+        return Err(Error::Input {
+            name: "dt",
+            problem: format!(
+                "= {dt} s disagrees with the step of `t`, {step} s (tolerance {TIME_GRID_TOLERANCE} dt)"
+            ),
+        });
+    }
+    Ok(step)
+}
+
 /// Runs the paper's detector on measured `x [m], v [m/s], Phi [N]` sampled at times `t`
 /// [s] (uniform): observer (9)-(11), healthy model (13)-(15), `w_hat` from eq (2), its
 /// derivative from the not-a-knot cubic spline through all samples, and the residual (16).

@@ -15,17 +15,14 @@ pub const MIN_LAG: usize = MIN_SPLINE_SAMPLES - 1;
 /// Default lag: truncation error of order `rho^20 ≈ 4e-12`, 20 ms at 1 kHz.
 pub const DEFAULT_LAG: usize = 20;
 
-/// Ring of `w_hat`: a power of two holding the `2 MAX_LAG + 1` samples the differentiator
-/// looks at, so that indices wrap with a mask. It is stored twice over (`w_hat[j]` and
-/// `w_hat[j + W_RING]`), so that every window is one contiguous slice and the filter is two
-/// plain dot products the compiler can vectorise.
-pub(crate) const W_RING: usize = 128;
-const W_MASK: usize = W_RING - 1;
-const _: () = assert!(W_RING > 2 * MAX_LAG && W_RING.is_power_of_two());
-/// Ring of raw samples not yet taken in by the pipeline (at most `MAX_LAG + 1`).
-pub(crate) const RAW_RING: usize = 64;
-const RAW_MASK: usize = RAW_RING - 1;
-const _: () = assert!(RAW_RING > MAX_LAG && RAW_RING.is_power_of_two());
+/// Ring of `w_hat`: exactly the `2 MAX_LAG + 1` samples the differentiator looks at
+/// (indices wrap with `%` by this constant, which compiles to a multiply and a shift). It
+/// is stored twice over (`w_hat[j]` and `w_hat[j + W_RING]`), so that every window is one
+/// contiguous slice and the filter two plain dot products.
+pub(crate) const W_RING: usize = 2 * MAX_LAG + 1;
+/// Ring of raw samples from the last one the pipeline took in (`k - lag - 1`, the anchor
+/// of a gap's interpolation) to the newest (`k`).
+pub(crate) const RAW_RING: usize = MAX_LAG + 2;
 
 /// Everything a checkpoint holds: the construction arguments and what evolves.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,8 +78,6 @@ pub struct Detector {
     taps: [f64; MAX_LAG],
     raw: [Measurement; RAW_RING],
     w_hat: [f64; 2 * W_RING],
-    /// `taps` reversed: `reversed_taps[j] = taps[lag - 1 - j]`.
-    reversed_taps: [f64; MAX_LAG],
     received: u64,
     last_valid: Option<u64>,
     dropped: u64,
@@ -112,13 +107,6 @@ impl Detector {
         )?;
         let mut taps = [0.0; MAX_LAG];
         streaming_taps(dt, &mut taps[..lag]);
-        let mut reversed_taps = [0.0; MAX_LAG];
-        for (r, t) in reversed_taps[..lag]
-            .iter_mut()
-            .zip(taps[..lag].iter().rev())
-        {
-            *r = *t;
-        }
         Ok(Self {
             params: *params,
             gains: *gains,
@@ -128,7 +116,6 @@ impl Detector {
             taps,
             raw: [Measurement::default(); RAW_RING],
             w_hat: [0.0; 2 * W_RING],
-            reversed_taps,
             received: 0,
             last_valid: None,
             dropped: 0,
@@ -228,7 +215,7 @@ impl Detector {
             let held = if k == 0 {
                 Measurement::default()
             } else {
-                self.raw[(k - 1) & RAW_MASK]
+                self.raw[(k - 1) % RAW_RING]
             };
             self.store(k, held);
             self.dropped += 1;
@@ -240,7 +227,7 @@ impl Detector {
 
         // The pipeline takes in sample i, whose residual is due now.
         let i = k - self.lag;
-        self.signals = match self.pipeline.advance(self.raw[i & RAW_MASK]) {
+        self.signals = match self.pipeline.advance(self.raw[i % RAW_RING]) {
             Ok(s) => s,
             Err(e) => {
                 self.diverged = Some(e.clone());
@@ -311,10 +298,10 @@ impl Detector {
     /// Puts sample `k` in the rings.
     #[inline]
     fn store(&mut self, k: usize, y: Measurement) {
-        self.raw[k & RAW_MASK] = y;
+        self.raw[k % RAW_RING] = y;
         let w_hat = self.pipeline.w_hat_of(&y); // eq (2)
-        self.w_hat[k & W_MASK] = w_hat;
-        self.w_hat[(k & W_MASK) + W_RING] = w_hat;
+        self.w_hat[k % W_RING] = w_hat;
+        self.w_hat[k % W_RING + W_RING] = w_hat;
     }
 
     /// After a valid sample `k`, replaces the held samples since the last valid one by
@@ -324,7 +311,7 @@ impl Detector {
             // Dropouts before the first valid sample: nothing to interpolate from, so the
             // first valid sample is held backwards over those still waiting.
             let first_waiting = k.saturating_sub(self.lag);
-            let y = self.raw[k & RAW_MASK];
+            let y = self.raw[k % RAW_RING];
             for j in first_waiting..k {
                 self.store(j, y);
             }
@@ -337,7 +324,7 @@ impl Detector {
         // The anchor is the last valid sample, or, if the pipeline has already taken in
         // held samples after it, the last of those.
         let anchor = last_valid.max((k + 1).saturating_sub(self.lag + 1).max(1) - 1);
-        let (a, b) = (self.raw[anchor & RAW_MASK], self.raw[k & RAW_MASK]);
+        let (a, b) = (self.raw[anchor % RAW_RING], self.raw[k % RAW_RING]);
         let span = (k - anchor) as f64;
         for j in anchor + 1..k {
             let s = (j - anchor) as f64 / span;
@@ -355,10 +342,17 @@ impl Detector {
     #[inline]
     fn filtered_slope(&self, i: usize) -> f64 {
         let lag = self.lag;
-        let start = (i - lag) & W_MASK;
+        let start = (i - lag) % W_RING;
         let before = &self.w_hat[start..start + lag]; // w_hat(i - lag) .. w_hat(i - 1)
         let after = &self.w_hat[start + lag + 1..start + 2 * lag + 1]; // w_hat(i + 1) ..
-        dot(&self.taps[..lag], after) - dot(&self.reversed_taps[..lag], before)
+        let taps = &self.taps[..lag];
+        let forward: f64 = taps.iter().zip(after).map(|(b, w)| b * w).sum();
+        let backward: f64 = taps
+            .iter()
+            .zip(before.iter().rev())
+            .map(|(b, w)| b * w)
+            .sum();
+        forward - backward
     }
 
     /// `w_hat'(i)` from the not-a-knot spline through samples `0..=k`, for `i < lag`
@@ -369,7 +363,7 @@ impl Detector {
         let mut slopes = [0.0; 2 * MAX_LAG];
         let mut scratch = [0.0; 2 * MAX_LAG];
         for (j, yj) in y[..n].iter_mut().enumerate() {
-            *yj = self.w_hat[j & W_MASK];
+            *yj = self.w_hat[j % W_RING];
         }
         not_a_knot_slopes(&y[..n], self.dt, &mut slopes[..n], &mut scratch[..n]);
         slopes[i]
@@ -415,10 +409,4 @@ impl Detector {
             reason: "restored from the checkpoint of a diverged detector".into(),
         });
     }
-}
-
-/// `sum a[j] b[j]` (four partial sums measured no faster at lag 20).
-#[inline(always)]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }

@@ -47,7 +47,7 @@ pub mod spline;
 
 pub use batch::{detect_many, simulate_many, DetectionCase, SimulationCase};
 pub use checkpoint::CHECKPOINT_VERSION;
-pub use detect::{detect, uniform_step, Detection, TIME_GRID_TOLERANCE};
+pub use detect::{check_step, detect, uniform_step, Detection, TIME_GRID_TOLERANCE};
 pub use detector::{Detector, DEFAULT_LAG, MAX_LAG, MIN_LAG};
 pub use error::{Error, Result};
 pub use fault::{Fault, FaultKind, Profile};

@@ -105,3 +105,12 @@ fn absurd_gains_are_reported_as_divergence() {
     let offline = detect(&sim.t, &sim.x, &sim.v, &sim.phi, &p, &g);
     assert!(matches!(offline, Err(mrfault_core::Error::Diverged { .. })));
 }
+
+/// The streaming detector fits in 4 KiB, so thousands of them (one per isolator of a
+/// campus) stay in cache; the figure is printed for BENCHMARKS.md.
+#[test]
+fn a_detector_holds_at_most_4_kib() {
+    let size = std::mem::size_of::<Detector>();
+    eprintln!("size_of::<Detector>() = {size} bytes");
+    assert!(size <= 4096, "{size} bytes");
+}
