@@ -25,6 +25,8 @@
 //! * [`simulate`] integrates the plant (1)-(8) under a [`GroundMotion`] and a [`Fault`].
 //! * [`detect`] runs the detector offline over sampled `x, v, Phi`.
 //! * [`Detector`] runs it sample by sample with a fixed lag and no allocation per step.
+//! * [`FaultEstimator`] turns the residual into fault sizes and a verdict (beyond the
+//!   paper: least squares on the regressors `K v / D` and `K v' / D`).
 //!
 //! All integration is fixed-step RK4 ([`rk4`]) over stack-allocated nalgebra vectors.
 
@@ -34,6 +36,7 @@ pub mod checkpoint;
 pub mod detect;
 pub mod detector;
 pub mod error;
+pub mod estimator;
 pub mod fault;
 pub mod ground_motion;
 pub mod healthy;
@@ -50,6 +53,7 @@ pub use checkpoint::CHECKPOINT_VERSION;
 pub use detect::{check_step, detect, uniform_step, Detection, TIME_GRID_TOLERANCE};
 pub use detector::{Detector, DEFAULT_LAG, MAX_LAG, MIN_LAG};
 pub use error::{Error, Result};
+pub use estimator::{estimate_faults, EstimatorSettings, FaultEstimate, FaultEstimator};
 pub use fault::{Fault, FaultKind, Profile};
 pub use ground_motion::GroundMotion;
 pub use observer::Measurement;

@@ -1,0 +1,227 @@
+//! Beyond the paper (PAPER.md §7): from the residual to a fault estimate and a decision.
+//!
+//! The paper observes that the residual tracks the fault's size: a stiffness fault adds
+//! `dA v / D` to `w'` and a damping fault `dA v' / D`, so, with `r = K (w_hat' - w_h')`,
+//!
+//! ```text
+//! r ≈ theta_s phi_s + theta_d phi_d,   phi_s = K v / D,   phi_d = K v' / D,
+//! ```
+//!
+//! where `theta_s`, `theta_d` are the stiffness and damping fault sizes `dA`. The velocity
+//! `v` is measured; the acceleration `v'` is the observer's estimate `y_hat'` (eq 9, which
+//! the paper notes "is an estimation of x''"). Both sizes follow by least squares with
+//! exponential forgetting (time constant `memory`): per sample, with `l = exp(-dt/memory)`,
+//!
+//! ```text
+//! P <- l P + phi phi^T,   q <- l q + phi r,   theta = P^-1 q.
+//! ```
+//!
+//! Dividing by the regressors' energy normalises away the excitation: `theta` is a fault
+//! size in the units of `dA`, comparable across earthquakes, where the raw residual grows
+//! with the shaking. For harmonic motion `v` and `v'` are in quadrature, so the two
+//! regressors are nearly orthogonal and the 2x2 system well conditioned; when the building
+//! barely moves (`P` small) there is nothing to estimate from and no decision is made.
+//!
+//! The decision: an alarm when `|theta_s|` or `|theta_d|` exceeds `threshold`, the kind
+//! being the larger of the two in units of the threshold.
+
+use crate::error::{check_param, Error, Result};
+
+/// What the estimator concludes at one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FaultEstimate {
+    /// Estimated stiffness fault size `dA` [-] (NaN while not excited enough).
+    pub stiffness: f64,
+    /// Estimated damping fault size `dA` [-] (NaN while not excited enough).
+    pub damping: f64,
+    /// `+1` stiffness fault, `+2` damping fault, `0` healthy, `-1` not enough excitation.
+    pub verdict: i8,
+}
+
+/// Verdicts of [`FaultEstimate::verdict`].
+pub mod verdict {
+    /// Too little motion over the memory to tell.
+    pub const UNDETERMINED: i8 = -1;
+    /// Both estimated sizes below the threshold.
+    pub const HEALTHY: i8 = 0;
+    /// The stiffness fault estimate exceeds the threshold (and the damping one relatively).
+    pub const STIFFNESS: i8 = 1;
+    /// The damping fault estimate exceeds the threshold (and the stiffness one relatively).
+    pub const DAMPING: i8 = 2;
+}
+
+/// Settings of the estimator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimatorSettings {
+    /// Forgetting time constant [s]: how far back the least squares look, and so about
+    /// how long a fault takes to be estimated in full. > 0.
+    pub memory: f64,
+    /// Fault size `|dA|` above which the verdict is a fault. > 0.
+    pub threshold: f64,
+    /// Least rms velocity [m/s] over the memory for any verdict: below it the residual's
+    /// floor dominates and the estimate is undetermined. >= 0.
+    pub min_velocity: f64,
+}
+
+impl Default for EstimatorSettings {
+    /// `memory = 1 s` (a few isolation periods), `threshold = 0.1` (half the paper's
+    /// dA = 0.2; healthy synthetic quakes give |theta_s| up to about 0.04 and |theta_d|
+    /// up to 0.003), `min_velocity = 0.01 m/s` (a barely felt motion).
+    fn default() -> Self {
+        Self {
+            memory: 1.0,
+            threshold: 0.1,
+            min_velocity: 0.01,
+        }
+    }
+}
+
+impl EstimatorSettings {
+    /// Checks every setting.
+    pub fn validate(&self) -> Result<()> {
+        check_param("memory", self.memory, |v| v > 0.0, "> 0 [s]")?;
+        check_param("threshold", self.threshold, |v| v > 0.0, "> 0")?;
+        check_param(
+            "min_velocity",
+            self.min_velocity,
+            |v| v >= 0.0,
+            ">= 0 [m/s]",
+        )?;
+        Ok(())
+    }
+}
+
+/// Streaming least-squares fault estimator fed with the residual and its regressors.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FaultEstimator {
+    settings: EstimatorSettings,
+    /// `K / D`, the regressors' scale.
+    k_over_d: f64,
+    forget: f64,
+    /// `[P_ss, P_sd, P_dd]`, `[q_s, q_d]`, and the forgetting-weighted count of samples.
+    p: [f64; 3],
+    q: [f64; 2],
+    weight: f64,
+}
+
+impl FaultEstimator {
+    /// An estimator for residuals weighted by `k_residual` (the `K` of eq 16), yield
+    /// displacement `d` [m] and samples `dt` [s] apart.
+    pub fn new(settings: &EstimatorSettings, k_residual: f64, d: f64, dt: f64) -> Result<Self> {
+        settings.validate()?;
+        check_param("K", k_residual, |v| v > 0.0, "> 0")?;
+        check_param("D", d, |v| v > 0.0, "> 0")?;
+        crate::params::check_dt(dt)?;
+        Ok(Self {
+            settings: *settings,
+            k_over_d: k_residual / d,
+            forget: (-dt / settings.memory).exp(),
+            p: [0.0; 3],
+            q: [0.0; 2],
+            weight: 0.0,
+        })
+    }
+
+    /// Forgets everything.
+    pub fn reset(&mut self) {
+        self.p = [0.0; 3];
+        self.q = [0.0; 2];
+        self.weight = 0.0;
+    }
+
+    /// Takes in the residual `r` [1/s] of a sample with velocity `v` [m/s] and acceleration
+    /// estimate `accel` [m/s^2]; returns the estimate over the memory up to it.
+    pub fn update(&mut self, r: f64, v: f64, accel: f64) -> Result<FaultEstimate> {
+        for (name, value) in [("r", r), ("v", v), ("accel", accel)] {
+            if !value.is_finite() {
+                return Err(Error::Input {
+                    name,
+                    problem: format!("is {value}, must be finite"),
+                });
+            }
+        }
+        let (phi_s, phi_d) = (self.k_over_d * v, self.k_over_d * accel);
+        let l = self.forget;
+        self.p = [
+            l * self.p[0] + phi_s * phi_s,
+            l * self.p[1] + phi_s * phi_d,
+            l * self.p[2] + phi_d * phi_d,
+        ];
+        self.q = [l * self.q[0] + phi_s * r, l * self.q[1] + phi_d * r];
+        self.weight = l * self.weight + 1.0;
+        Ok(self.estimate())
+    }
+
+    /// The estimate from what has been taken in so far.
+    pub fn estimate(&self) -> FaultEstimate {
+        let undetermined = FaultEstimate {
+            stiffness: f64::NAN,
+            damping: f64::NAN,
+            verdict: verdict::UNDETERMINED,
+        };
+        // rms velocity over the memory: P_ss / weight = (K/D)^2 mean(v^2).
+        let mean_v2 = self.p[0] / (self.weight * self.k_over_d * self.k_over_d);
+        if !(self.weight > 0.0) || !(mean_v2.sqrt() >= self.settings.min_velocity) || mean_v2 == 0.0
+        {
+            return undetermined;
+        }
+        let det = self.p[0] * self.p[2] - self.p[1] * self.p[1];
+        // Nearly collinear regressors (a pure drift, or no acceleration at all): the two
+        // kinds cannot be told apart. 1e-9 of the product of the energies is far below
+        // anything seismic motion gives (their correlation is at most 0.99995 there).
+        if !(det > 1e-9 * self.p[0] * self.p[2]) {
+            return undetermined;
+        }
+        let stiffness = (self.p[2] * self.q[0] - self.p[1] * self.q[1]) / det;
+        let damping = (self.p[0] * self.q[1] - self.p[1] * self.q[0]) / det;
+        let threshold = self.settings.threshold;
+        let verdict = if stiffness.abs().max(damping.abs()) <= threshold {
+            verdict::HEALTHY
+        } else if stiffness.abs() >= damping.abs() {
+            verdict::STIFFNESS
+        } else {
+            verdict::DAMPING
+        };
+        FaultEstimate {
+            stiffness,
+            damping,
+            verdict,
+        }
+    }
+}
+
+/// Runs the estimator over whole arrays (`r`, `v`, `accel` of equal length).
+pub fn estimate_faults(
+    settings: &EstimatorSettings,
+    k_residual: f64,
+    d: f64,
+    dt: f64,
+    r: &[f64],
+    v: &[f64],
+    accel: &[f64],
+) -> Result<Vec<FaultEstimate>> {
+    for (name, len) in [("v", v.len()), ("accel", accel.len())] {
+        if len != r.len() {
+            return Err(Error::Input {
+                name,
+                problem: format!("has length {len}, must match r ({})", r.len()),
+            });
+        }
+    }
+    let mut estimator = FaultEstimator::new(settings, k_residual, d, dt)?;
+    let mut out = Vec::with_capacity(r.len());
+    for k in 0..r.len() {
+        out.push(
+            estimator
+                .update(r[k], v[k], accel[k])
+                .map_err(|e| match e {
+                    Error::Input { name, problem } => Error::Input {
+                        name,
+                        problem: format!("at index {k}: {problem}"),
+                    },
+                    other => other,
+                })?,
+        );
+    }
+    Ok(out)
+}
