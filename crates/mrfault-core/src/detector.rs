@@ -168,6 +168,13 @@ impl Detector {
         &self.signals
     }
 
+    /// The sample `(x, v, Phi)` of the last residual as the pipeline took it in (after
+    /// dropout repair): with [`Detector::last_signals`], what a [`crate::FaultEstimator`]
+    /// needs (`v` and `y_hat'`).
+    pub fn last_input(&self) -> Measurement {
+        self.pipeline.previous()
+    }
+
     /// The time [s] (from the first sample) at which the detector diverged, if it has.
     pub fn diverged_at(&self) -> Option<f64> {
         match &self.diverged {

@@ -120,6 +120,11 @@ impl Pipeline {
         self.samples = 0;
     }
 
+    /// The last sample taken in (zeros before the first).
+    pub(crate) fn previous(&self) -> Measurement {
+        self.previous
+    }
+
     /// Everything that evolves, for a checkpoint.
     pub(crate) fn snapshot(&self) -> PipelineSnapshot {
         PipelineSnapshot {

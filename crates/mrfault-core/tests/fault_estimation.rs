@@ -128,3 +128,51 @@ fn no_motion_no_verdict() {
     .unwrap_err();
     assert!(e.to_string().contains("index 1"), "{e}");
 }
+
+#[test]
+fn streaming_estimates_match_offline_ones() {
+    use mrfault_core::{Detector, FaultEstimator};
+    let p = IsolatorParams::default();
+    let g = DetectorGains::default();
+    let fault = Fault::step(FaultKind::Damping, 0.2, 5.0, 10.0).unwrap();
+    let sim = simulate(
+        &synthetic_quake(7, 15.0, 0.01, 3.0),
+        &p,
+        Some(&fault),
+        1e-3,
+        None,
+    )
+    .unwrap();
+    let res = detect(&sim.t, &sim.x, &sim.v, &sim.phi, &p, &g).unwrap();
+    let settings = EstimatorSettings::default();
+    let offline = estimate_faults(
+        &settings,
+        g.k_residual,
+        p.d,
+        1e-3,
+        &res.residual,
+        &sim.v,
+        &res.y_hat_dot,
+    )
+    .unwrap();
+    let mut det = Detector::new(&p, &g, 1e-3, 20).unwrap();
+    let mut est = FaultEstimator::new(&settings, g.k_residual, p.d, 1e-3).unwrap();
+    for k in 0..sim.t.len() {
+        if let Some(r) = det.step(sim.x[k], sim.v[k], sim.phi[k]).unwrap() {
+            let e = est
+                .update(r, det.last_input().v, det.last_signals().y_hat_dot)
+                .unwrap();
+            let i = k - 20;
+            assert_eq!(det.last_input().v, sim.v[i]);
+            // The residuals agree to ~1e-11 (tests/streaming_vs_offline.rs); so do these.
+            if !e.stiffness.is_nan() {
+                assert!(
+                    (e.stiffness - offline[i].stiffness).abs() < 1e-8,
+                    "sample {i}"
+                );
+                assert!((e.damping - offline[i].damping).abs() < 1e-8, "sample {i}");
+            }
+            assert_eq!(e.verdict, offline[i].verdict, "sample {i}");
+        }
+    }
+}
