@@ -132,7 +132,7 @@ impl FaultEstimator {
     /// Takes in the residual `r` [1/s] of a sample with velocity `v` [m/s] and acceleration
     /// estimate `accel` [m/s^2]; returns the estimate over the memory up to it.
     pub fn update(&mut self, r: f64, v: f64, accel: f64) -> Result<FaultEstimate> {
-        for (name, value) in [("r", r), ("v", v), ("accel", accel)] {
+        for (name, value) in [("residual", r), ("v", v), ("accel", accel)] {
             if !value.is_finite() {
                 return Err(Error::Input {
                     name,
@@ -204,7 +204,7 @@ pub fn estimate_faults(
         if len != r.len() {
             return Err(Error::Input {
                 name,
-                problem: format!("has length {len}, must match r ({})", r.len()),
+                problem: format!("has length {len}, must match residual ({})", r.len()),
             });
         }
     }
