@@ -250,7 +250,9 @@ impl Detector {
             && dropped <= received
             && index_ok(last_valid)
             && index_ok(last_dropout)
-            && consumed == received.saturating_sub(lag);
+            && (consumed == received.saturating_sub(lag)
+                // A diverged detector counted the sample its pipeline failed on.
+                || (diverged_time.is_finite() && consumed + 1 == received.saturating_sub(lag)));
         if !consistent {
             return Err(corrupt("holds inconsistent counters"));
         }

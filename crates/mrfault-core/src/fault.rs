@@ -35,7 +35,7 @@ pub enum Profile {
 }
 
 impl Profile {
-    /// `dA(t)`.
+    /// `dA(t)` (NaN for a NaN time on a piecewise-linear profile; a step is zero there).
     #[inline]
     pub fn at(&self, time: f64) -> f64 {
         match self {
@@ -51,6 +51,9 @@ impl Profile {
                 }
             }
             Profile::PiecewiseLinear { t, delta_a } => {
+                if time.is_nan() {
+                    return f64::NAN; // no knot to interpolate from; callers pass finite times
+                }
                 let last = t.len() - 1;
                 if time <= t[0] {
                     return delta_a[0];
@@ -194,6 +197,7 @@ mod tests {
         assert_eq!(f.profile.at(2.0), 0.0);
         assert_eq!(f.profile.at(5.0), -1.0);
         assert_eq!((f.profile.min(), f.profile.max()), (-1.0, 1.0));
+        assert!(f.profile.at(f64::NAN).is_nan());
     }
 
     #[test]

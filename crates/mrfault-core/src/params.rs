@@ -59,6 +59,21 @@ impl IsolatorParams {
         check_param("beta0", self.beta0, |_| true, "a real number")?;
         check_param("lam", self.lam, |_| true, "a real number")?;
         check_param("n", self.n, |v| v >= 1.0, ">= 1")?;
+        // The products the equations use must be representable too (eq 2's coefficients).
+        for (name, value) in [
+            ("alpha0 kappa", self.elastic_stiffness()),
+            ("(1 - alpha0) D kappa", self.hysteretic_force()),
+            ("A / D", self.a / self.d),
+            ("c / m", self.c / self.m),
+        ] {
+            if !value.is_finite() {
+                return Err(Error::Parameter {
+                    name,
+                    value,
+                    bound: "finite (the parameters' product overflows f64)".into(),
+                });
+            }
+        }
         let sum = self.beta0 + self.lam;
         if sum <= 0.0 {
             return Err(Error::Parameter {
@@ -174,6 +189,10 @@ mod tests {
             ("`n`", |p| p.n = 0.5),
             ("`beta0 + lam`", |p| p.lam = -0.2),
             ("`beta0`", |p| p.beta0 = f64::INFINITY),
+            ("`(1 - alpha0) D kappa`", |p| {
+                p.kappa = 1e300;
+                p.d = 1e10;
+            }),
         ];
         for (name, spoil) in cases {
             let mut p = IsolatorParams::default();

@@ -97,15 +97,38 @@ pub fn simulate(
             damping_delta,
         }
     };
+    if let Some(i) = ground
+        .accel()
+        .iter()
+        .position(|a| !(params.m * a).is_finite())
+    {
+        return Err(Error::Input {
+            name: "accel",
+            problem: format!(
+                "m a_g overflows f64 at sample {i} (a_g = {:e})",
+                ground.accel()[i]
+            ),
+        });
+    }
     let mut y = State::<3>::zeros();
     let mut start = inputs_at(0.0);
     for k in 0..len {
         let time = k as f64 * dt;
+        let phi = plant.restoring_force(&y);
+        if !phi.is_finite() {
+            return Err(Error::Diverged {
+                time,
+                reason: format!(
+                    "the restoring force overflowed (x = {:e}, w = {:e})",
+                    y[0], y[2]
+                ),
+            });
+        }
         out.t.push(time);
         out.x.push(y[0]);
         out.v.push(y[1]);
         out.w.push(y[2]);
-        out.phi.push(plant.restoring_force(&y));
+        out.phi.push(phi);
         out.f.push(start.force);
         out.delta_a
             .push(start.stiffness_delta + start.damping_delta);

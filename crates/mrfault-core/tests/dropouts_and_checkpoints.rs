@@ -167,3 +167,23 @@ fn corrupted_truncated_or_foreign_checkpoints_are_refused() {
     newer[8..12].copy_from_slice(&(CHECKPOINT_VERSION + 1).to_le_bytes());
     assert!(refused(&newer).contains("version"));
 }
+
+#[test]
+fn a_diverged_detectors_checkpoint_restores_as_diverged() {
+    let p = IsolatorParams::default();
+    let g = DetectorGains {
+        k1: 1e4,
+        ..DetectorGains::default()
+    };
+    let sim = stream();
+    let mut det = Detector::new(&p, &g, 1e-3, LAG).unwrap();
+    let k = (0..sim.t.len())
+        .find(|&k| det.step(sim.x[k], sim.v[k], sim.phi[k]).is_err())
+        .unwrap();
+    let restored = Detector::from_bytes(&det.to_bytes()).unwrap();
+    assert_eq!(restored.diverged_at(), det.diverged_at());
+    let mut restored = restored;
+    assert!(restored
+        .step(sim.x[k + 1], sim.v[k + 1], sim.phi[k + 1])
+        .is_err());
+}

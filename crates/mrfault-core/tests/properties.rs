@@ -65,6 +65,14 @@ fn in_range(p: &IsolatorParams) -> bool {
         && p.a > 0.0
         && p.n >= 1.0
         && p.beta0 + p.lam > 0.0
+        && [
+            p.alpha0 * p.kappa,
+            (1.0 - p.alpha0) * p.d * p.kappa,
+            p.a / p.d,
+            p.c / p.m,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
 }
 
 /// A finite result is all finite; an error is one of the typed ones.
