@@ -338,6 +338,19 @@ def test_detect_accepts_lists_and_uses_its_arguments(sim: mf.Simulation) -> None
     np.testing.assert_allclose(other.residual * 45.0, from_arrays.residual, rtol=1e-12)
 
 
+def test_detect_checks_a_stated_dt_and_otherwise_ignores_it(sim: mf.Simulation) -> None:
+    columns = [sim.t[:200], sim.x[:200], sim.v[:200], sim.phi[:200]]
+    plain = mf.detect(*columns)
+    # The step of t is what the detector uses; a stated dt within TIME_GRID_TOLERANCE
+    # (1e-3 of dt) of it only confirms it.
+    for dt in [1e-3, 1e-3 * (1 + 0.9e-3), 1e-3 * (1 - 0.9e-3)]:
+        stated = mf.detect(*columns, dt=dt)
+        np.testing.assert_array_equal(stated.residual, plain.residual)
+    with pytest.raises(mf.InputError, match="`dt` is invalid: = 0.01 s disagrees"):
+        mf.detect(*columns, dt=1e-2)  # e.g. a 100 Hz label on 1 kHz data
+    assert inspect.signature(mf.detect).parameters["dt"].default is None
+
+
 def test_residual_flags_the_fault(res: mf.Detection) -> None:
     # PAPER.md section 6: small without the fault, large during it.
     during = np.abs(res.residual[(res.t >= 10.5) & (res.t < 20.0)]).max()

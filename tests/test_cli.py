@@ -466,3 +466,15 @@ def test_unwritable_output(capsys, tmp_path, record):
     target = tmp_path / "no" / "such" / "dir" / "out.csv"
     code, _, err = run(capsys, "simulate", record, "--duration", 1, "-o", target)
     assert_one_line_error(code, err, "No such file")
+
+
+def test_bench_passes_its_options_to_the_runner(monkeypatch):
+    # Leading options such as --quick must reach the runner in order, not be refused as
+    # options of `mrfault` itself (argparse's REMAINDER alone would do that).
+    from mrfault.benchmarks import runner
+
+    seen = []
+    monkeypatch.setattr(runner, "main", lambda argv: seen.append(argv) or 0)
+    assert cli.main(["bench", "--quick", "--repeats", "3"]) == 0
+    assert cli.main(["bench"]) == 0
+    assert seen == [["--quick", "--repeats", "3"], []]

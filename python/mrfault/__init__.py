@@ -35,7 +35,9 @@ from ._core import (
     Simulation,
     __version__,
     detect,
+    detect_many,
     simulate,
+    simulate_many,
 )
 from ._errors import InputError, MrFaultError, ParameterError, SimulationDiverged
 
@@ -53,6 +55,8 @@ __all__ = [
     "SimulationDiverged",
     "__version__",
     "detect",
+    "detect_many",
     "records",
     "simulate",
+    "simulate_many",
 ]

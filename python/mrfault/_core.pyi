@@ -1,6 +1,6 @@
 """Type stubs of the compiled module ``mrfault._core`` (PyO3 bindings of mrfault-core)."""
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from typing import Literal, final, overload
 
 import numpy as np
@@ -26,7 +26,9 @@ __all__ = [
     "SimulationDiverged",
     "__version__",
     "detect",
+    "detect_many",
     "simulate",
+    "simulate_many",
 ]
 
 __version__: str
@@ -242,6 +244,7 @@ class Detector:
     @staticmethod
     def from_bytes(data: bytes) -> Detector: ...
     def __reduce__(self) -> tuple[object, tuple[bytes]]: ...
+    def __sizeof__(self) -> int: ...
 
 def simulate(
     ground_motion: GroundMotion,
@@ -259,4 +262,23 @@ def detect(
     *,
     params: IsolatorParams | None = None,
     gains: DetectorGains | None = None,
+    dt: float | None = None,
 ) -> Detection: ...
+def simulate_many(
+    ground_motions: Iterable[GroundMotion],
+    *,
+    params: IsolatorParams | Iterable[IsolatorParams] | None = None,
+    faults: Fault | Iterable[Fault | None] | None = None,
+    dt: float = 1e-3,
+    duration: float | None = None,
+    threads: int | None = None,
+) -> list[Simulation]: ...
+def detect_many(
+    simulations_or_tuples: Iterable[
+        Simulation | tuple[npt.ArrayLike, npt.ArrayLike, npt.ArrayLike, npt.ArrayLike]
+    ],
+    *,
+    params: IsolatorParams | Iterable[IsolatorParams] | None = None,
+    gains: DetectorGains | Iterable[DetectorGains] | None = None,
+    threads: int | None = None,
+) -> list[Detection]: ...

@@ -728,7 +728,10 @@ def _cmd_detect(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from .benchmarks import runner
 
-    return runner.main(list(args.runner_args))
+    runner_args = list(args.runner_args)
+    if runner_args[:1] == ["--"]:  # put there by main(), see there
+        runner_args = runner_args[1:]
+    return runner.main(runner_args)
 
 
 def _one_line(exc: BaseException) -> str:
@@ -762,6 +765,11 @@ def _exit_code(code: Any) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``mrfault`` with ``argv`` (default ``sys.argv[1:]``) and return the exit code."""
     parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["bench"]:
+        # Everything after `bench` is the runner's: without the "--", argparse takes leading
+        # options such as `--quick` for options of `mrfault` itself and refuses them.
+        argv.insert(1, "--")
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, --version, usage errors: argparse already printed

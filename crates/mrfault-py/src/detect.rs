@@ -1,6 +1,6 @@
 //! `detect`: the offline detector over recorded measurements, and its result `Detection`.
 
-use mrfault_core::{detect as core_detect, Detection};
+use mrfault_core::{check_step, detect as core_detect, Detection};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyAny;
@@ -72,7 +72,8 @@ pub struct PyDetection {
 }
 
 impl PyDetection {
-    fn new(py: Python<'_>, d: Detection) -> Self {
+    /// The Python object of a core result; the arrays take ownership of its vectors.
+    pub(crate) fn new(py: Python<'_>, d: Detection) -> Self {
         Self {
             len: d.t.len(),
             t: to_numpy(py, d.t),
@@ -131,6 +132,10 @@ impl PyDetection {
 ///     The model of the structure; the paper's values if omitted.
 /// gains : DetectorGains, optional
 ///     ``k1, k2, K``; the paper's values if omitted.
+/// dt : float, optional
+///     The sampling step [s] the data are known to have, > 0. If given, the step of `t`
+///     must agree with it to within 1e-3 of `dt` (a guard against a mislabelled time
+///     column or a resampled record); if omitted, the step is taken from `t`.
 ///
 /// Returns
 /// -------
@@ -141,9 +146,10 @@ impl PyDetection {
 /// ------
 /// InputError
 ///     If an array is not 1-D, holds NaN or infinity, differs in length from `t`, has fewer
-///     than 4 samples, or `t` is not a uniform increasing grid.
+///     than 4 samples, or `t` is not a uniform increasing grid, or its step disagrees
+///     with `dt`.
 /// ParameterError
-///     If `params` or `gains` are out of range.
+///     If `params` or `gains` are out of range, or `dt` is not finite and positive.
 /// SimulationDiverged
 ///     If the observer or healthy model leaves its bounds (gains too large for the step).
 /// TypeError
@@ -162,7 +168,8 @@ impl PyDetection {
 /// >>> res.residual.shape == sim.t.shape
 /// True
 #[pyfunction]
-#[pyo3(signature = (t, x, v, phi, *, params=None, gains=None))]
+#[pyo3(signature = (t, x, v, phi, *, params=None, gains=None, dt=None))]
+#[allow(clippy::too_many_arguments)] // the four signals and three keyword options
 pub fn detect(
     py: Python<'_>,
     t: &Bound<'_, PyAny>,
@@ -171,6 +178,7 @@ pub fn detect(
     phi: &Bound<'_, PyAny>,
     params: Option<&Bound<'_, PyIsolatorParams>>,
     gains: Option<&Bound<'_, PyDetectorGains>>,
+    dt: Option<f64>,
 ) -> PyResult<PyDetection> {
     let params = params_or_default(params);
     let gains = gains_or_default(gains);
@@ -181,7 +189,13 @@ pub fn detect(
         samples(phi, "phi")?,
     );
     let detection = py
-        .detach(|| core_detect(&t, &x, &v, &phi, &params, &gains))
+        .detach(|| {
+            if let Some(dt) = dt {
+                // The stated step against t's own, to `TIME_GRID_TOLERANCE` of dt.
+                check_step(&t, dt)?;
+            }
+            core_detect(&t, &x, &v, &phi, &params, &gains)
+        })
         .or_raise(py)?;
     Ok(PyDetection::new(py, detection))
 }

@@ -2,6 +2,7 @@
 
 use mrfault_core::{Detector, Error, DEFAULT_LAG, MAX_LAG, MIN_LAG};
 use numpy::PyArray1;
+use pyo3::exceptions::PyOverflowError;
 use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyBytes, PyTuple};
 
@@ -12,6 +13,44 @@ use crate::repr;
 
 // The signature below spells the default lag out so that it shows in `help()`.
 const _: () = assert!(DEFAULT_LAG == 20);
+
+/// The `lag` argument: any Python integer (anything with `__index__`). One that does not
+/// fit in an `i64` is out of range like any other, a `ParameterError` naming `lag`, rather
+/// than the `OverflowError` of a plain `i64` argument.
+struct LagArg(i64);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for LagArg {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        match obj.extract::<i64>() {
+            Ok(lag) => Ok(Self(lag)),
+            Err(e) if e.is_instance_of::<PyOverflowError>(obj.py()) => {
+                // Beyond f64 too (|lag| > 1.8e308): reported as infinite, with its sign.
+                let fallback = if obj.lt(0).unwrap_or(false) {
+                    f64::NEG_INFINITY
+                } else {
+                    f64::INFINITY
+                };
+                let value = obj.extract::<f64>().unwrap_or(fallback);
+                Err(lag_error(obj.py(), value))
+            }
+            Err(e) => Err(e),
+        }
+    }
+}
+
+/// `ParameterError` for a lag out of `[MIN_LAG, MAX_LAG]`.
+fn lag_error(py: Python<'_>, value: f64) -> PyErr {
+    to_py_err(
+        py,
+        Error::Parameter {
+            name: "lag",
+            value,
+            bound: format!("an integer in [{MIN_LAG}, {MAX_LAG}]"),
+        },
+    )
+}
 
 /// Blocks at least this long are processed with the GIL released; for shorter ones the
 /// release and re-acquisition would cost more than it frees.
@@ -90,26 +129,20 @@ impl PyDetector {
     const MAX_LAG: usize = MAX_LAG;
 
     #[new]
-    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20))]
+    #[pyo3(
+        signature = (*, params=None, gains=None, dt=1e-3, lag=LagArg(20)),
+        text_signature = "(*, params=None, gains=None, dt=1e-3, lag=20)"
+    )]
     fn new(
         py: Python<'_>,
         params: Option<&Bound<'_, PyIsolatorParams>>,
         gains: Option<&Bound<'_, PyDetectorGains>>,
         dt: f64,
-        lag: i64,
+        lag: LagArg,
     ) -> PyResult<Self> {
         let params = params_or_default(params);
         let gains = gains_or_default(gains);
-        let lag = usize::try_from(lag).map_err(|_| {
-            to_py_err(
-                py,
-                Error::Parameter {
-                    name: "lag",
-                    value: lag as f64,
-                    bound: format!("an integer in [{MIN_LAG}, {MAX_LAG}]"),
-                },
-            )
-        })?;
+        let lag = usize::try_from(lag.0).map_err(|_| lag_error(py, lag.0 as f64))?;
         let inner = Detector::new(&params, &gains, dt, lag).or_raise(py)?;
         Ok(Self { inner })
     }
@@ -316,5 +349,15 @@ impl PyDetector {
             self.inner.lag(),
             self.inner.samples_seen()
         ))
+    }
+
+    /// Bytes of the whole object: the core ``Detector`` (``size_of``, 3848 bytes, all
+    /// inline: it owns no heap memory) plus the Python object header and PyO3's borrow
+    /// flag, i.e. ``type(det).__basicsize__``. ``sys.getsizeof`` adds the 16-byte header
+    /// of the garbage collector.
+    fn __sizeof__(slf: &Bound<'_, Self>) -> PyResult<usize> {
+        let basic: usize = slf.get_type().getattr("__basicsize__")?.extract()?;
+        // The object embeds the core detector, so it can be no smaller.
+        Ok(basic.max(std::mem::size_of::<Detector>()))
     }
 }

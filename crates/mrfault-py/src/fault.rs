@@ -1,11 +1,11 @@
 //! `Fault`: a stiffness or damping fault with its time profile `dA(t)`, eqs (7)-(8).
 
-use mrfault_core::{Fault, FaultKind, Profile};
+use mrfault_core::{Error, Fault, FaultKind, Profile};
 use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyTuple};
 
 use crate::arrays::{samples, to_numpy, ScalarOrArray};
-use crate::errors::{parameter_error, type_error, OrRaise};
+use crate::errors::{parameter_error, to_py_err, type_error, OrRaise};
 use crate::repr;
 
 /// A fault of the MR damper: a time profile ``dA(t)`` entering the Bouc-Wen rate, eq (3),
@@ -161,12 +161,23 @@ impl PyFault {
     /// float or numpy.ndarray
     ///     ``dA`` at `t`: a float for a scalar `t`, else an array of the same length.
     ///     A step is ``delta_a`` on ``[start, end)`` and 0 elsewhere; a profile is
-    ///     interpolated linearly and held beyond its ends.
+    ///     interpolated linearly and held beyond its ends (also at ``t = +-inf``).
+    ///
+    /// Raises
+    /// ------
+    /// InputError
+    ///     If a time is NaN, or `t` is an array that is not 1-D.
+    /// TypeError
+    ///     If `t` is not numeric.
     fn delta_a_at(&self, py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
         let profile = &self.inner.profile;
         Ok(match ScalarOrArray::extract(t, "t")? {
-            ScalarOrArray::Scalar(time) => profile.at(time).into_pyobject(py)?.into_any().unbind(),
+            ScalarOrArray::Scalar(time) => {
+                check_not_nan(py, std::slice::from_ref(&time))?;
+                profile.at(time).into_pyobject(py)?.into_any().unbind()
+            }
             ScalarOrArray::Array(times) => {
+                check_not_nan(py, &times)?;
                 let values = times.iter().map(|&time| profile.at(time)).collect();
                 to_numpy(py, values).into_any()
             }
@@ -246,6 +257,21 @@ impl PyFault {
     }
 }
 
+/// `InputError` naming the first NaN of the times `t` (a NaN time has no `dA`; infinite
+/// times are before or after every knot and well defined).
+fn check_not_nan(py: Python<'_>, t: &[f64]) -> PyResult<()> {
+    match t.iter().position(|time| time.is_nan()) {
+        None => Ok(()),
+        Some(i) => Err(to_py_err(
+            py,
+            Error::Input {
+                name: "t",
+                problem: format!("element {i} is NaN, must be a time [s]"),
+            },
+        )),
+    }
+}
+
 fn kind_name(kind: FaultKind) -> &'static str {
     match kind {
         FaultKind::Stiffness => "stiffness",
@@ -314,8 +340,13 @@ fn profile_arrays(profile: &Bound<'_, PyAny>) -> PyResult<(Vec<f64>, Vec<f64>)> 
     if profile.len().ok() != Some(2) {
         return Err(type_error("profile", EXPECTED, &got()));
     }
-    let t = profile.get_item(0)?;
-    let delta_a = profile.get_item(1)?;
+    // A mapping of length 2 (or anything else not indexable by 0 and 1) is not a pair.
+    let item = |i: usize| {
+        profile
+            .get_item(i)
+            .map_err(|_| type_error("profile", EXPECTED, &got()))
+    };
+    let (t, delta_a) = (item(0)?, item(1)?);
     Ok((
         samples(&t, "profile t")?,
         samples(&delta_a, "profile delta_a")?,

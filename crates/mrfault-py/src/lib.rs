@@ -7,12 +7,14 @@
 //! * [`simulate`] holds `simulate` and `Simulation`,
 //! * [`detect`] holds `detect` and `Detection`,
 //! * [`detector`] holds `Detector`,
+//! * [`batch`] holds `simulate_many` and `detect_many` (many scenarios in parallel),
 //! * [`errors`] maps core errors onto `mrfault._errors`, [`arrays`] converts NumPy in and
 //!   out, [`repr`] prints floats as Python does.
 
 use pyo3::prelude::*;
 
 mod arrays;
+mod batch;
 mod detect;
 mod detector;
 mod errors;
@@ -38,6 +40,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<detector::PyDetector>()?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(detect::detect, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::simulate_many, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::detect_many, m)?)?;
     errors::register(m)?;
     Ok(())
 }

@@ -58,7 +58,8 @@ pub struct PySimulation {
 }
 
 impl PySimulation {
-    fn new(py: Python<'_>, sim: Simulation) -> Self {
+    /// The Python object of a core result; the arrays take ownership of its vectors.
+    pub(crate) fn new(py: Python<'_>, sim: Simulation) -> Self {
         let len = sim.t.len();
         let span = (
             sim.t.first().copied().unwrap_or(0.0),
@@ -75,6 +76,11 @@ impl PySimulation {
             len,
             span,
         }
+    }
+
+    /// The measured signals ``t, x, v, phi``, the inputs of the detector.
+    pub(crate) fn measurements(&self) -> [&Py<PyArray1<f64>>; 4] {
+        [&self.t, &self.x, &self.v, &self.phi]
     }
 }
 

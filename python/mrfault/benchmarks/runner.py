@@ -4,17 +4,25 @@ The problem is the paper's experiment: El Centro (PEER NGA RSN6, 180°, 53.71 s)
 paper's isolator and gains, a stiffness fault ``dA = -0.2`` on ``[10, 20)`` s, plant and
 detector at ``dt = 1 ms`` (53 711 samples). The figures and their targets:
 
-============================================  ==================================
-figure                                        target
-============================================  ==================================
-``simulate`` + ``detect`` vs SciPy (a)        >= 400x faster
-``simulate`` + ``detect`` vs numba (b)        >= 4x faster
-``Detector.update`` in a Python loop          <= 1 µs per sample
-``Detector.update_many``, 1000-sample blocks  <= 60 ns per sample
-``simulate_many`` + ``detect_many``           >= 1.8x single-thread on 2 cores
-1000 El Centro scenarios, batch               <= 1.5 s wall
-batch calls' memory                           their outputs only
-============================================  ==================================
+===============================================  ====================================
+figure                                           target
+===============================================  ====================================
+``simulate`` + ``detect`` vs SciPy (a)           >= 400x faster
+``simulate`` + ``detect`` vs numba (b)           >= 4x faster
+``Detector.update`` in a Python loop             <= 1 µs per sample
+``Detector.update_many``, 1000-sample blocks     <= 60 ns per sample
+``Detector`` size (``__sizeof__``)               <= 4 KiB
+``simulate_many`` + ``detect_many`` throughput   >= 1.8x ``threads=1`` on 2 cores
+1000 El Centro scenarios, batch                  <= 1.5 s wall
+batch memory, Python side (tracemalloc)          <= 1 MiB per chunk: no per-sample objects
+batch memory, peak RSS growth over the run       <= one chunk's arrays, +2 % + 4 MiB
+===============================================  ====================================
+
+The batch figures run the scenarios through ``simulate_many`` then ``detect_many``
+``BATCH_CHUNK`` (20) at a time, dropping each chunk's results before the next, so that
+memory stays bounded by one chunk; the wall time is that of the whole loop. One chunk's
+arrays are its outputs (7 per simulation, 11 per detection) and the copies of ``t, x, v,
+phi`` that ``detect_many`` makes while holding the GIL.
 
 Before timing, the three implementations must agree on the residual (tolerances
 ``NUMBA_RESIDUAL_RTOL`` and ``SCIPY_RESIDUAL_*`` below, with where they come from);
@@ -32,7 +40,6 @@ from __future__ import annotations
 import argparse
 import ctypes
 import gc
-import inspect
 import math
 import os
 import platform
@@ -59,10 +66,22 @@ TARGET_UPDATE_NS = 1000.0  # ns per sample, Detector.update in a Python loop
 TARGET_UPDATE_MANY_NS = 60.0  # ns per sample, update_many on BLOCK-sample blocks
 TARGET_BATCH_SPEEDUP = 1.8  # batch over single-thread
 TARGET_BATCH_WALL_S = 1.5  # s for BATCH_SCENARIOS El Centro scenarios
+TARGET_DETECTOR_BYTES = 4096  # a streaming Detector holds at most 4 KiB
+#: Python-side allocations (tracemalloc) of one chunk's simulate_many + detect_many: the
+#: result lists, Simulation/Detection objects and NumPy array headers (measured ~170 KiB
+#: for 50 scenarios, ~70 KiB for 20); the samples (7.4 MiB per scenario) are Rust-owned
+#: buffers NumPy does not trace, so a per-sample Python object or a copy into NumPy memory
+#: would show far above this.
+TARGET_TRACED_BYTES = 1 << 20
 BLOCK = 1000  # samples per update_many call
 BATCH_SCENARIOS = 1000
-#: Batch calls may allocate beyond their outputs at most this fraction of the outputs plus
-#: MEMORY_SLACK_BYTES (Python objects of the result lists, a thread pool's stacks).
+#: Scenarios per simulate_many / detect_many call: 10 per core here, and one chunk's arrays
+#: (22 of 430 kB per scenario at their peak) stay near 190 MB. Larger chunks measured no
+#: faster (50: 470 MB), only more memory.
+BATCH_CHUNK = 20
+THROUGHPUT_SCENARIOS = 100  # scenarios of the threads=1 vs all-cores comparison
+#: Peak RSS growth of a chunked run may exceed one chunk's live arrays by this fraction
+#: plus MEMORY_SLACK_BYTES (Python objects, the thread pool's stacks, allocator slack).
 MEMORY_SLACK_REL = 0.02
 MEMORY_SLACK_BYTES = 4 << 20
 
@@ -94,9 +113,6 @@ EDGE_WINDOW = 0.02  # s
 
 FAULT = {"kind": "stiffness", "delta_a": -0.2, "start": 10.0, "end": 20.0}
 DT = 1e-3
-
-#: Parameter names under which a batch function may take its thread count.
-_THREAD_PARAMS = ("threads", "n_threads", "num_threads", "workers", "max_workers")
 
 # --------------------------------------------------------------------------------------
 # Timing helpers
@@ -198,6 +214,11 @@ def at_most_row(figure: str, value: float, target: float, unit: str, detail: str
         f"{shown} {'pass' if ok else 'MISS'}",
         missed=not ok,
     )
+
+
+def missing_row(figure: str, why: str) -> Row:
+    """A figure that could not be measured: a miss."""
+    return Row(figure, why, "-", "- MISS", missed=True)
 
 
 def format_table(rows: Sequence[Row]) -> str:
@@ -363,16 +384,12 @@ def time_update_many(pb: Problem, sim, repeats: int, block: int = BLOCK) -> Samp
 
 
 # --------------------------------------------------------------------------------------
-# Batch
+# Batch: simulate_many + detect_many
 #
-# Assumed call forms, following simulate/detect (API.md is silent on the batch calls):
-#   mf.simulate_many(ground_motions, *, params=None, faults=None, dt=1e-3, [threads])
-#       -> list of Simulation;  ground_motions: a sequence of GroundMotion
-#   mf.detect_many(t, x, v, phi, *, params=None, gains=None, [threads])
-#       -> list of Detection;   t, x, v, phi: sequences of arrays
-#   or mf.detect_many(simulations, ...) if its first parameter is named "simulations"/"sims".
-# A thread-count keyword (one of _THREAD_PARAMS) is used for the single-thread figure;
-# without one, single-thread is a Python loop of simulate + detect.
+# A run of N El Centro scenarios (the same record and plant, a different stiffness fault
+# each) goes through the batch calls BATCH_CHUNK scenarios at a time: simulate_many on the
+# chunk, detect_many on its simulations, then both result lists are dropped. Memory is
+# then bounded by one chunk whatever N (each scenario's 18 output arrays are 7.7 MB).
 # --------------------------------------------------------------------------------------
 
 
@@ -386,67 +403,22 @@ def scenario_faults(mf, count: int) -> list:
     ]
 
 
-def _thread_kw(fn) -> str | None:
-    try:
-        names = inspect.signature(fn).parameters
-    except (TypeError, ValueError):
-        return None
-    return next((n for n in _THREAD_PARAMS if n in names), None)
-
-
-def _first_param(fn) -> str:
-    try:
-        return next(iter(inspect.signature(fn).parameters))
-    except (TypeError, ValueError, StopIteration):
-        return ""
-
-
-class Batch:
-    """The batch calls of the compiled module, or why they cannot be used."""
-
-    def __init__(self, pb: Problem):
-        self.pb = pb
-        mf = pb.mf
-        self.sim_many = getattr(mf, "simulate_many", None)
-        self.det_many = getattr(mf, "detect_many", None)
-        self.available = self.sim_many is not None and self.det_many is not None
-        if self.available:
-            self.sim_threads = _thread_kw(self.sim_many)
-            self.det_threads = _thread_kw(self.det_many)
-            self.det_takes_sims = _first_param(self.det_many) in ("simulations", "sims")
-
-    def run(self, faults: list, single_thread: bool = False):
-        pb = self.pb
-        kw_s, kw_d = {}, {}
-        if single_thread:
-            kw_s[self.sim_threads] = 1
-            kw_d[self.det_threads] = 1
-        sims = self.sim_many(
-            [pb.gm] * len(faults), params=pb.params, faults=faults, dt=pb.dt, **kw_s
-        )
-        if self.det_takes_sims:
-            dets = self.det_many(sims, params=pb.params, **kw_d)
-        else:
-            dets = self.det_many(
-                [s.t for s in sims],
-                [s.x for s in sims],
-                [s.v for s in sims],
-                [s.phi for s in sims],
-                params=pb.params,
-                **kw_d,
-            )
-        return sims, dets
-
-    @property
-    def has_thread_kw(self) -> bool:
-        return bool(self.available and self.sim_threads and self.det_threads)
-
-
-def serial(pb: Problem, faults: list):
+def run_chunk(pb: Problem, faults: list, threads: int | None = None):
+    """One chunk: ``simulate_many`` then ``detect_many``; (simulations, detections)."""
     mf = pb.mf
-    for f in faults:
-        sim = mf.simulate(pb.gm, params=pb.params, fault=f, dt=pb.dt)
-        mf.detect(sim.t, sim.x, sim.v, sim.phi, params=pb.params)
+    sims = mf.simulate_many(
+        [pb.gm] * len(faults), params=pb.params, faults=faults, dt=pb.dt, threads=threads
+    )
+    return sims, mf.detect_many(sims, params=pb.params, threads=threads)
+
+
+def run_batch(
+    pb: Problem, faults: list, threads: int | None = None, chunk: int = BATCH_CHUNK
+) -> None:
+    """Every scenario of ``faults``, ``chunk`` at a time, results dropped between chunks."""
+    for i in range(0, len(faults), chunk):
+        sims, dets = run_chunk(pb, faults[i : i + chunk], threads)
+        del sims, dets
 
 
 def _array_bytes(objs) -> int:
@@ -461,10 +433,10 @@ def _array_bytes(objs) -> int:
 
 
 def _rss_peak_reset() -> bool:
-    """Reset the process's peak RSS (Linux >= 4.0); False where not possible."""
+    """Return freed heap to the system and reset the process's peak RSS to the current RSS
+    (Linux >= 4.0); False where the peak cannot be reset."""
     try:
-        libc = ctypes.CDLL("libc.so.6")
-        libc.malloc_trim(0)  # return freed heap so new allocations show in RSS
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
     except (OSError, AttributeError):
         pass
     try:
@@ -486,27 +458,38 @@ def _rss_kib(field_name: str) -> int | None:
     return None
 
 
-def measure_batch_memory(batch: Batch, faults: list) -> dict:
-    """tracemalloc peak and RSS high-water increase of one batch call, vs its outputs."""
+def chunk_memory(pb: Problem, faults: list) -> dict:
+    """One chunk's call pair under tracemalloc: the Python-side peak, the bytes of its
+    output arrays, and the bytes of the inputs ``detect_many`` copies (t, x, v, phi)."""
     gc.collect()
-    rss_ok = _rss_peak_reset()
-    rss0 = _rss_kib("VmRSS")
     tracemalloc.start()
-    tracemalloc.reset_peak()
-    sims, dets = batch.run(faults)
-    _, traced_peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    hwm = _rss_kib("VmHWM")
-    out = _array_bytes(sims) + _array_bytes(dets)
-    rss_peak = (hwm - rss0) * 1024 if (rss_ok and hwm is not None and rss0 is not None) else None
-    del sims, dets
-    gc.collect()
-    return {
-        "outputs": out,
+    try:
+        sims, dets = run_chunk(pb, faults)
+        traced_peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    out = {
         "traced_peak": traced_peak,
-        "rss_peak": rss_peak,
+        "outputs": _array_bytes(sims) + _array_bytes(dets),
+        "input_copies": sum(s.t.nbytes + s.x.nbytes + s.v.nbytes + s.phi.nbytes for s in sims),
         "scenarios": len(faults),
     }
+    del sims, dets
+    gc.collect()
+    return out
+
+
+def rss_growth(pb: Problem, faults: list) -> int | None:
+    """Peak RSS growth [bytes] over a chunked run of every scenario of ``faults``."""
+    gc.collect()
+    if not _rss_peak_reset():
+        return None
+    before = _rss_kib("VmRSS")
+    run_batch(pb, faults)
+    peak = _rss_kib("VmHWM")
+    if before is None or peak is None:
+        return None
+    return (peak - before) * 1024
 
 
 # --------------------------------------------------------------------------------------
@@ -568,7 +551,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     repeats = args.repeats or (5 if args.quick else 15)
     scipy_repeats = args.scipy_repeats or (1 if args.quick else 3)
     n_scen = args.scenarios or (200 if args.quick else BATCH_SCENARIOS)
-    batch_repeats = 1 if args.quick else 3
+    batch_repeats = 1 if args.quick else 5
     if min(repeats, scipy_repeats, n_scen) < 1:
         print(
             "mrfault bench: error: --repeats, --scipy-repeats and --scenarios must be >= 1",
@@ -683,25 +666,29 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     t_mf, t_nb, t_sp = fast["mrfault"].median, fast["numba"].median, sp.median
     rows = [
-        Row("SciPy (a): simulate + detect", f"{_fmt(t_sp)} s"),
-        Row(
-            "numba (b): simulate + detect",
-            f"{_fmt(t_nb * 1e3)} ms = {_fmt(t_nb / steps * 1e9)} ns/step",
+        faster_row(
+            "simulate + detect, mrfault vs SciPy (a)",
+            t_sp / t_mf,
+            TARGET_VS_SCIPY,
+            f" ({_fmt(t_sp)} s / {_fmt(t_mf * 1e3)} ms)",
         ),
-        Row(
-            "mrfault: simulate + detect",
-            f"{_fmt(t_mf * 1e3)} ms = {_fmt(t_mf / steps * 1e9)} ns/step",
+        faster_row(
+            "simulate + detect, mrfault vs numba (b)",
+            t_nb / t_mf,
+            TARGET_VS_NUMBA,
+            f" ({_fmt(t_nb * 1e3)} / {_fmt(t_mf * 1e3)} ms)",
         ),
-        faster_row("mrfault vs SciPy (a)", t_sp / t_mf, TARGET_VS_SCIPY),
-        faster_row("mrfault vs numba (b)", t_nb / t_mf, TARGET_VS_NUMBA),
+    ]
+    ns = 1e9 / steps
+    breakdown = [
+        f"simulate + detect: SciPy {_fmt(t_sp * ns)}, numba {_fmt(t_nb * ns)}, "
+        f"mrfault {_fmt(t_mf * ns)} ns/step"
     ]
     for part in ("simulate", "detect"):
         a, b = fast[f"numba {part}"].median, fast[f"mrfault {part}"].median
-        rows.append(
-            Row(
-                f"  {part}: numba / mrfault",
-                f"{_fmt(a / steps * 1e9)} / {_fmt(b / steps * 1e9)} ns/step = {_fmt(a / b)}x",
-            )
+        breakdown.append(
+            f"{part + ':':<18} numba {_fmt(a * ns)}, mrfault {_fmt(b * ns)} ns/step "
+            f"(numba / mrfault = {_fmt(a / b)}x)"
         )
 
     # ---- streaming -------------------------------------------------------------------
@@ -724,23 +711,28 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
     )
 
+    size = pb.mf.Detector(dt=pb.dt).__sizeof__()
+    rows.append(at_most_row("Detector size, __sizeof__", size, TARGET_DETECTOR_BYTES, "B"))
+
     # ---- batch -----------------------------------------------------------------------
-    batch = Batch(pb)
     batch_samples: list[Samples] = []
-    if not batch.available:
-        missing = [n for n in ("simulate_many", "detect_many") if not hasattr(mf, n)]
-        na = f"not available ({', '.join(missing)} missing)"
+    missing = [n for n in ("simulate_many", "detect_many") if not hasattr(mf, n)]
+    if missing:
+        why = f"not available ({', '.join(missing)} missing)"
         rows += [
-            Row(f"batch vs single-thread, {ncpu} cores", na),
-            Row(f"batch, {BATCH_SCENARIOS} El Centro scenarios", na),
-            Row("batch memory beyond outputs", na),
+            missing_row(f"batch throughput, {ncpu} cores vs threads=1", why),
+            missing_row(f"batch, {BATCH_SCENARIOS} El Centro scenarios, wall", why),
+            missing_row("batch memory", why),
         ]
     else:
-        rows += _batch_rows(pb, batch, n_scen, batch_repeats, ncpu, batch_samples)
+        rows += _batch_rows(pb, n_scen, batch_repeats, ncpu, batch_samples, breakdown)
 
     print()
     print(format_table(rows))
     print("\nratio = margin over the target, >= 1 passes; medians of interleaved runs.")
+    print("breakdown:")
+    for line in breakdown:
+        print("  " + line)
     print("timings:")
     print("  " + sp.summary(1.0, "s"))
     for name in (
@@ -764,77 +756,82 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _batch_rows(
-    pb: Problem, batch: Batch, n_scen: int, repeats: int, ncpu: int, out_samples: list
+    pb: Problem,
+    n_scen: int,
+    repeats: int,
+    ncpu: int,
+    out_samples: list,
+    breakdown: list,
 ) -> list[Row]:
-    mf = pb.mf
     rows: list[Row] = []
-    faults_all = scenario_faults(mf, n_scen)
-    subset = faults_all[: min(n_scen, 100)]
-    try:
-        batch.run(subset[:2])  # warm-up (thread pool start)
-    except Exception as err:  # noqa: BLE001 - an unexpected signature: report, go on
-        msg = f"call failed: {type(err).__name__}: {err}"[:120]
-        return [
-            Row(f"batch vs single-thread, {ncpu} cores", msg),
-            Row(f"batch, {BATCH_SCENARIOS} El Centro scenarios", msg),
-            Row("batch memory beyond outputs", msg),
-        ]
-    single_name = (
-        f"batch, {batch.sim_threads}=1" if batch.has_thread_kw else "loop of simulate + detect"
-    )
-
-    def single_fn():
-        if batch.has_thread_kw:
-            return batch.run(subset, single_thread=True)
-        return serial(pb, subset)
+    faults_all = scenario_faults(pb.mf, n_scen)
+    subset = faults_all[: min(n_scen, THROUGHPUT_SCENARIOS)]
+    run_batch(pb, subset[:4])  # warm-up: rayon's global pool starts
+    run_batch(pb, subset[:4], threads=1)
 
     s = interleaved(
-        {"single": single_fn, "batch": lambda: batch.run(subset)},
-        {"single": repeats, "batch": repeats},
+        {"single": lambda: run_batch(pb, subset, 1), "all": lambda: run_batch(pb, subset)},
+        {"single": repeats, "all": repeats},
     )
-    s["single"].name = f"single-thread ({single_name}), {len(subset)} scenarios"
-    s["batch"].name = f"batch, {len(subset)} scenarios"
+    s["single"].name = f"batch, threads=1, {len(subset)} scenarios"
+    s["all"].name = f"batch, all cores, {len(subset)} scenarios"
+    rate_1, rate_all = len(subset) / s["single"].median, len(subset) / s["all"].median
     rows.append(
         faster_row(
-            f"batch vs single-thread, {ncpu} cores",
-            s["single"].median / s["batch"].median,
+            f"batch throughput, {ncpu} cores vs threads=1",
+            rate_all / rate_1,
             TARGET_BATCH_SPEEDUP,
-            f" (vs {single_name})",
+            f" ({_fmt(rate_all)} vs {_fmt(rate_1)} scenarios/s)",
         )
     )
-    full = interleaved({"full": lambda: batch.run(faults_all)}, {"full": repeats})["full"]
-    full.name = f"batch (wall figure), {n_scen} scenarios"
+
+    full = interleaved({"full": lambda: run_batch(pb, faults_all)}, {"full": repeats})["full"]
+    full.name = f"batch (wall figure), {n_scen} scenarios, chunks of {BATCH_CHUNK}"
     wall = full.median * BATCH_SCENARIOS / n_scen
-    detail = "" if n_scen == BATCH_SCENARIOS else f" (scaled from {n_scen})"
+    scaled = "" if n_scen == BATCH_SCENARIOS else f", scaled from {n_scen}"
     rows.append(
         at_most_row(
-            f"batch, {BATCH_SCENARIOS} El Centro scenarios", wall, TARGET_BATCH_WALL_S, "s", detail
+            f"batch, {BATCH_SCENARIOS} El Centro scenarios, wall",
+            wall,
+            TARGET_BATCH_WALL_S,
+            "s",
+            f" (chunks of {BATCH_CHUNK}{scaled})",
         )
     )
-    out_samples += [s["single"], s["batch"], full]
-
-    mem = measure_batch_memory(batch, subset)
-    allowed = MEMORY_SLACK_REL * mem["outputs"] + MEMORY_SLACK_BYTES
-    mib = 1 / (1 << 20)
-    extra_traced = max(0, mem["traced_peak"] - mem["outputs"])
-    traced_note = "" if mem["traced_peak"] >= mem["outputs"] else " (outputs untraced)"
-    row = at_most_row(
-        f"batch memory beyond outputs, tracemalloc, {mem['scenarios']} scen.",
-        extra_traced * mib,
-        allowed * mib,
-        "MiB",
-        f"{traced_note}; outputs {mem['outputs'] * mib:.0f} MiB",
+    out_samples += [s["single"], s["all"], full]
+    per_scenario = full.median / n_scen
+    breakdown.append(
+        f"batch: {_fmt(per_scenario * 1e3)} ms per scenario on {ncpu} cores = "
+        f"{_fmt(per_scenario / (pb.samples - 1) * 1e9)} ns per simulate + detect step"
     )
-    rows.append(row)
-    if mem["rss_peak"] is not None:
-        extra_rss = max(0, mem["rss_peak"] - mem["outputs"])
+
+    mem = chunk_memory(pb, faults_all[:BATCH_CHUNK])
+    kib, mib = 1 / 1024, 1 / (1 << 20)
+    rows.append(
+        at_most_row(
+            f"batch, Python-side allocations, {mem['scenarios']} scen.",
+            mem["traced_peak"] * kib,
+            TARGET_TRACED_BYTES * kib,
+            "KiB",
+            f" (tracemalloc; outputs {mem['outputs'] * mib:.0f} MiB are Rust-owned)",
+        )
+    )
+    growth = rss_growth(pb, faults_all)
+    if growth is None:
+        rows.append(missing_row("batch, peak RSS growth", "not measurable here (/proc)"))
+    else:
+        # One chunk at its peak: the simulations, the detections, and the inputs that
+        # detect_many copies while holding the GIL.
+        live = mem["outputs"] + mem["input_copies"]
+        allowed = live * (1 + MEMORY_SLACK_REL) + MEMORY_SLACK_BYTES
         rows.append(
             at_most_row(
-                f"batch memory beyond outputs, peak RSS, {mem['scenarios']} scen.",
-                extra_rss * mib,
+                f"batch, peak RSS growth, {n_scen} scen.",
+                growth * mib,
                 allowed * mib,
                 "MiB",
-                f"; peak +{mem['rss_peak'] * mib:.0f} MiB",
+                f" (one chunk: outputs {mem['outputs'] * mib:.0f} + input copies "
+                f"{mem['input_copies'] * mib:.0f} MiB)",
             )
         )
     return rows

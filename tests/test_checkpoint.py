@@ -1,0 +1,318 @@
+"""Checkpoints of the streaming Detector: ``to_bytes``/``from_bytes`` and pickling.
+
+A stream split at any sample, checkpointed, and resumed in a new interpreter gives
+residuals bit-identical to the unsplit stream (also inside the warm-up lag and inside a
+dropout gap); corrupted, truncated, foreign or other-version bytes raise ``InputError``
+naming ``checkpoint`` and never load.
+
+The byte layout (crates/mrfault-core/src/checkpoint.rs, version 1): magic ``MRFAULT\\0``,
+format version u32, payload length u32, payload, FNV-1a 64-bit checksum u64 of everything
+before it; all little-endian.
+"""
+
+# mypy: disable-error-code="arg-type"
+
+from __future__ import annotations
+
+import json
+import pickle
+import struct
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+from typing import Any
+
+import mrfault as mf
+import numpy as np
+import pytest
+from synthetic import el_centro_like
+
+LAG = 20
+#: The seeded stream: 3 s of an El Centro-like record at 1 kHz with a stiffness fault.
+DURATION = 3.0
+N = round(DURATION / 1e-3) + 1
+#: Split points: the very start, inside the warm-up lag, at and around its end, well past
+#: it, and just before the last sample.
+SPLITS = [0, 1, LAG - 1, LAG, LAG + 1, 2 * LAG, 1234, N - 1]
+
+#: A dropout gap longer than the lag (part of it reaches the observer held) and a short
+#: one (bridged by interpolation), in different channels.
+LONG_GAP = (1000, 1030)
+SHORT_GAP = (1500, 1505)
+#: Checkpoints inside the gaps, at their first sample and at their last.
+GAP_SPLITS = [1000, 1010, 1029, 1502]
+
+# Byte offsets of version 1 (see the module docstring and checkpoint.rs).
+VERSION_AT = 8
+PAYLOAD_AT = 16
+ALPHA0_AT = PAYLOAD_AT + 3 * 8  # params m, c, kappa, alpha0, ...
+STATE_AT = PAYLOAD_AT + 13 * 8  # after 9 params, 3 gains and dt
+COUNTERS_FROM_END = 8 + 7 * 8  # 7 u64 counters, then the checksum
+DROPPED_COUNTER = 4  # lag, consumed, received, last_valid, dropped, ...
+
+#: The resuming process: load the checkpoint (bytes or pickle), stream the rest, save.
+CHILD = textwrap.dedent(
+    """
+    import json, pickle, sys
+    import numpy as np
+    import mrfault as mf
+
+    mode, checkpoint, rest, out = sys.argv[1:]
+    with open(checkpoint, "rb") as f:
+        data = f.read()
+    det = mf.Detector.from_bytes(data) if mode == "bytes" else pickle.loads(data)
+    assert type(det) is mf.Detector
+    seen_before = det.samples_seen
+    arrays = np.load(rest)
+    rs, valid = det.update_many(arrays["x"], arrays["v"], arrays["phi"], return_valid=True)
+    np.save(out + ".rs.npy", rs)
+    np.save(out + ".valid.npy", valid)
+    print(json.dumps({
+        "seen_before": seen_before,
+        "seen": det.samples_seen,
+        "dropped": det.dropped_samples,
+        "lag": det.lag,
+    }))
+    """
+)
+
+
+def fnv1a(data: bytes) -> int:
+    """FNV-1a, 64 bit, as checkpoint.rs computes it."""
+    h = 0xCBF29CE484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def resealed(data: bytes | bytearray) -> bytes:
+    """`data` with its checksum recomputed, so that only the content checks can object."""
+    body = bytes(data[:-8])
+    return body + struct.pack("<Q", fnv1a(body))
+
+
+def patched(data: bytes, offset: int, fmt: str, value: Any) -> bytes:
+    """`data` with `value` packed as `fmt` at `offset` (from the end if negative), resealed."""
+    out = bytearray(data)
+    struct.pack_into(fmt, out, offset % len(out), value)
+    return resealed(out)
+
+
+def bits(a: np.ndarray) -> np.ndarray:
+    """The float64 samples as their bit patterns (NaNs compare equal, -0.0 != 0.0)."""
+    return np.ascontiguousarray(a, dtype=np.float64).view(np.uint64)
+
+
+@pytest.fixture(scope="module")
+def stream() -> dict[str, np.ndarray]:
+    gm = el_centro_like(seed=2010, duration=DURATION)
+    fault = mf.Fault.stiffness(delta_a=-0.2, start=1.0, end=2.5)
+    sim = mf.simulate(gm, fault=fault)
+    assert len(sim) == N
+    return {"x": sim.x.copy(), "v": sim.v.copy(), "phi": sim.phi.copy()}
+
+
+@pytest.fixture(scope="module")
+def gappy(stream: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    out = {k: v.copy() for k, v in stream.items()}
+    out["x"][slice(*LONG_GAP)] = np.nan
+    out["phi"][slice(*SHORT_GAP)] = np.inf
+    return out
+
+
+def unsplit(s: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, int]:
+    det = mf.Detector(lag=LAG)
+    rs, valid = det.update_many(s["x"], s["v"], s["phi"], return_valid=True)
+    return rs, valid, det.dropped_samples
+
+
+def resume_elsewhere(
+    tmp_path: Path, s: dict[str, np.ndarray], split: int, mode: str
+) -> tuple[np.ndarray, np.ndarray, dict[str, int], np.ndarray, np.ndarray]:
+    """Stream s[:split] here, checkpoint to a file, resume s[split:] in a new process."""
+    det = mf.Detector(lag=LAG)
+    head = {k: v[:split] for k, v in s.items()}
+    rs_head, valid_head = det.update_many(head["x"], head["v"], head["phi"], return_valid=True)
+    checkpoint = tmp_path / f"detector.{mode}"
+    checkpoint.write_bytes(det.to_bytes() if mode == "bytes" else pickle.dumps(det))
+    rest = tmp_path / "rest.npz"
+    np.savez(rest, **{k: v[split:] for k, v in s.items()})
+    out = tmp_path / "resumed"
+    done = subprocess.run(
+        [sys.executable, "-c", CHILD, mode, str(checkpoint), str(rest), str(out)],
+        check=False,
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    info = json.loads(done.stdout)
+    rs_tail = np.load(f"{out}.rs.npy")
+    valid_tail = np.load(f"{out}.valid.npy")
+    return rs_head, valid_head, info, rs_tail, valid_tail
+
+
+@pytest.mark.parametrize(
+    "split, mode",
+    [(split, "bytes") for split in SPLITS] + [(LAG - 1, "pickle")],
+    ids=[f"{split}-bytes" for split in SPLITS] + [f"{LAG - 1}-pickle"],
+)
+def test_a_stream_resumed_in_a_new_process_is_bit_identical(
+    tmp_path: Path, stream: dict[str, np.ndarray], split: int, mode: str
+) -> None:
+    expected_rs, expected_valid, _ = unsplit(stream)
+    rs_head, valid_head, info, rs_tail, valid_tail = resume_elsewhere(tmp_path, stream, split, mode)
+    assert info == {"seen_before": split, "seen": N, "dropped": 0, "lag": LAG}
+    rs = np.concatenate([rs_head, rs_tail])
+    assert np.array_equal(bits(rs), bits(expected_rs))
+    assert np.array_equal(np.concatenate([valid_head, valid_tail]), expected_valid)
+    # The warm-up NaN prefix and nothing else.
+    assert np.all(np.isnan(rs[:LAG])) and np.all(np.isfinite(rs[LAG:]))
+
+
+@pytest.mark.parametrize("split", GAP_SPLITS)
+def test_a_checkpoint_inside_a_dropout_gap_resumes_identically(
+    tmp_path: Path, gappy: dict[str, np.ndarray], split: int
+) -> None:
+    expected_rs, expected_valid, expected_dropped = unsplit(gappy)
+    gaps = LONG_GAP[1] - LONG_GAP[0] + SHORT_GAP[1] - SHORT_GAP[0]
+    assert expected_dropped == gaps
+    rs_head, valid_head, info, rs_tail, valid_tail = resume_elsewhere(
+        tmp_path, gappy, split, "bytes"
+    )
+    assert info["dropped"] == expected_dropped and info["seen"] == N
+    rs = np.concatenate([rs_head, rs_tail])
+    assert np.array_equal(bits(rs), bits(expected_rs))
+    assert np.array_equal(np.concatenate([valid_head, valid_tail]), expected_valid)
+    assert np.all(np.isfinite(rs[LAG:]))
+
+
+# --------------------------------------------------------------------------------------
+# Bytes that are not a checkpoint of this version
+# --------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def checkpoint(gappy: dict[str, np.ndarray]) -> bytes:
+    """A checkpoint with every part of the state in use: past warm-up, after dropouts."""
+    det = mf.Detector(lag=LAG)
+    det.update_many(gappy["x"][:1234], gappy["v"][:1234], gappy["phi"][:1234])
+    assert det.dropped_samples > 0
+    return det.to_bytes()
+
+
+def assert_refused(data: bytes, fragment: str = "") -> None:
+    with pytest.raises(mf.InputError) as info:
+        mf.Detector.from_bytes(data)
+    message = str(info.value)
+    assert "input `checkpoint` is invalid" in message
+    assert fragment in message
+
+
+def test_a_checkpoint_round_trips_to_the_same_bytes(checkpoint: bytes) -> None:
+    assert mf.Detector.from_bytes(checkpoint).to_bytes() == checkpoint
+    assert resealed(checkpoint) == checkpoint  # the test's FNV-1a is the core's
+    assert checkpoint[:8] == b"MRFAULT\0"
+    assert struct.unpack_from("<I", checkpoint, VERSION_AT) == (1,)
+
+
+#: Evenly spaced byte positions to corrupt, over the header, payload and checksum.
+FLIPS = 64
+
+
+@pytest.mark.parametrize("mask", [0x01, 0x80, 0xFF], ids=["bit0", "bit7", "byte"])
+def test_every_corrupted_byte_is_refused(checkpoint: bytes, mask: int) -> None:
+    positions = np.unique(np.linspace(0, len(checkpoint) - 1, FLIPS).round().astype(int))
+    assert positions.size == FLIPS
+    for position in positions:
+        data = bytearray(checkpoint)
+        data[position] ^= mask
+        assert_refused(bytes(data))
+
+
+def test_truncated_and_padded_checkpoints_are_refused(checkpoint: bytes) -> None:
+    n = len(checkpoint)
+    for length in [0, 1, 7, 8, 12, 16, 23, 24, n // 2, n - 9, n - 8, n - 1]:
+        assert_refused(checkpoint[:length])
+    assert_refused(checkpoint + b"\0", "truncated or padded")
+    assert_refused(checkpoint + checkpoint, "truncated or padded")
+
+
+def test_foreign_bytes_are_refused(checkpoint: bytes) -> None:
+    rng = np.random.default_rng(20100901)
+    n = len(checkpoint)
+    for length in [0, 8, 16, 24, n - 1, n, n + 1, 4 * n]:
+        assert_refused(rng.bytes(length))
+    # Random content behind a valid header: only the checksum can tell.
+    header = checkpoint[:PAYLOAD_AT]
+    for _ in range(16):
+        assert_refused(header + rng.bytes(n - PAYLOAD_AT), "checksum mismatch")
+    others = [
+        mf.IsolatorParams(),
+        mf.DetectorGains(),
+        mf.GroundMotion([0.0, 1.0], dt=0.01),
+        mf.Fault.stiffness(delta_a=-0.2, start=1.0),
+        np.zeros(n // 8),
+        {"magic": b"MRFAULT\0"},
+        "MRFAULT",
+    ]
+    for obj in others:
+        for protocol in range(2, pickle.HIGHEST_PROTOCOL + 1):
+            assert_refused(pickle.dumps(obj, protocol=protocol))
+    assert_refused(checkpoint[::-1])
+    assert_refused(b"MRFAULT\0", "bad magic or too short")
+    assert_refused(b"MRFAULT\0" + bytes(n - 8))  # zeros: version 0
+
+
+@pytest.mark.parametrize("version", [0, 2, 2**31, 2**32 - 1])
+def test_other_versions_are_refused(checkpoint: bytes, version: int) -> None:
+    # Resealed, so that the version check itself must object, not the checksum.
+    fragment = f"has format version {version}, this build reads version 1"
+    assert_refused(patched(checkpoint, VERSION_AT, "<I", version), fragment)
+    unsealed = bytearray(checkpoint)
+    struct.pack_into("<I", unsealed, VERSION_AT, version)
+    assert_refused(bytes(unsealed), fragment)
+
+
+def test_a_well_sealed_checkpoint_is_still_validated(checkpoint: bytes) -> None:
+    # A valid checksum over bad content (a bug or a deliberate forgery) loads no garbage.
+    with pytest.raises(mf.ParameterError, match="`alpha0` = 1.5"):
+        mf.Detector.from_bytes(patched(checkpoint, ALPHA0_AT, "<d", 1.5))
+    assert_refused(patched(checkpoint, STATE_AT, "<d", np.nan), "non-finite state")
+    assert_refused(patched(checkpoint, STATE_AT + 8, "<d", -np.inf), "non-finite state")
+    dropped_at = -COUNTERS_FROM_END + DROPPED_COUNTER * 8
+    assert_refused(patched(checkpoint, dropped_at, "<Q", 2**63), "inconsistent counters")
+    lag_at = -COUNTERS_FROM_END
+    assert_refused(patched(checkpoint, lag_at, "<Q", LAG + 1), "inconsistent counters")
+
+
+@pytest.mark.parametrize(
+    "data",
+    [
+        "MRFAULT",
+        None,
+        7,
+        1.5,
+        [1, 2, 3],
+        bytearray(b"MRFAULT\0"),
+        memoryview(b"MRFAULT\0"),
+        np.frombuffer(b"MRFAULT\0", dtype=np.uint8),
+    ],
+    ids=lambda d: type(d).__name__,
+)
+def test_from_bytes_wants_bytes(data: object) -> None:
+    with pytest.raises(TypeError) as info:
+        mf.Detector.from_bytes(data)
+    assert "'data'" in "\n".join([str(info.value), *getattr(info.value, "__notes__", [])])
+
+
+def test_a_diverged_detectors_checkpoint_stays_diverged(stream: dict[str, np.ndarray]) -> None:
+    det = mf.Detector(gains=mf.DetectorGains(k1=1e4))  # k1 dt = 10: RK4 diverges
+    with pytest.raises(mf.SimulationDiverged) as info:
+        det.update_many(stream["x"], stream["v"], stream["phi"])
+    restored = mf.Detector.from_bytes(det.to_bytes())
+    with pytest.raises(mf.SimulationDiverged) as again:
+        restored.update(0.0, 0.0, 0.0)
+    assert again.value.time == info.value.time
