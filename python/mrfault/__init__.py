@@ -30,16 +30,20 @@ from ._core import (
     Detector,
     DetectorGains,
     Fault,
+    FaultEstimates,
+    FaultEstimator,
     GroundMotion,
     IsolatorParams,
     Simulation,
     __version__,
     detect,
     detect_many,
+    estimate_faults,
     simulate,
     simulate_many,
 )
 from ._errors import InputError, MrFaultError, ParameterError, SimulationDiverged
+from ._verdict import Verdict
 
 __all__ = [
     "Detection",
@@ -55,7 +59,11 @@ __all__ = [
     "SimulationDiverged",
     "__version__",
     "detect",
+    "FaultEstimates",
+    "FaultEstimator",
+    "Verdict",
     "detect_many",
+    "estimate_faults",
     "records",
     "simulate",
     "simulate_many",

@@ -17,6 +17,8 @@ __all__ = [
     "Detector",
     "DetectorGains",
     "Fault",
+    "FaultEstimates",
+    "FaultEstimator",
     "GroundMotion",
     "InputError",
     "IsolatorParams",
@@ -27,6 +29,7 @@ __all__ = [
     "__version__",
     "detect",
     "detect_many",
+    "estimate_faults",
     "simulate",
     "simulate_many",
 ]
@@ -211,6 +214,10 @@ class Detector:
     def dropped_samples(self) -> int: ...
     @property
     def last_output_valid(self) -> bool: ...
+    @property
+    def last_input(self) -> tuple[float, float, float]: ...
+    @property
+    def last_signals(self) -> dict[str, float]: ...
     def update(self, x: float, v: float, phi: float) -> float | None: ...
     @overload
     def update_many(
@@ -282,3 +289,47 @@ def detect_many(
     gains: DetectorGains | Iterable[DetectorGains] | None = None,
     threads: int | None = None,
 ) -> list[Detection]: ...
+
+@final
+class FaultEstimator:
+    def __new__(
+        cls,
+        *,
+        params: IsolatorParams | None = None,
+        gains: DetectorGains | None = None,
+        dt: float = 1e-3,
+        memory: float = 1.0,
+        threshold: float = 0.1,
+        min_velocity: float = 0.01,
+    ) -> FaultEstimator: ...
+    @property
+    def memory(self) -> float: ...
+    @property
+    def threshold(self) -> float: ...
+    @property
+    def min_velocity(self) -> float: ...
+    def update(self, r: float, v: float, accel: float) -> tuple[float, float, int]: ...
+    def reset(self) -> None: ...
+
+@final
+class FaultEstimates:
+    @property
+    def stiffness(self) -> _FloatArray: ...
+    @property
+    def damping(self) -> _FloatArray: ...
+    @property
+    def verdict(self) -> npt.NDArray[np.int8]: ...
+    def __len__(self) -> int: ...
+
+def estimate_faults(
+    residual: npt.ArrayLike,
+    v: npt.ArrayLike,
+    accel: npt.ArrayLike,
+    *,
+    params: IsolatorParams | None = None,
+    gains: DetectorGains | None = None,
+    dt: float = 1e-3,
+    memory: float = 1.0,
+    threshold: float = 0.1,
+    min_velocity: float = 0.01,
+) -> FaultEstimates: ...

@@ -13,8 +13,13 @@
 //! exponential forgetting (time constant `memory`): per sample, with `l = exp(-dt/memory)`,
 //!
 //! ```text
-//! P <- l P + phi phi^T,   q <- l q + phi r,   theta = P^-1 q.
+//! P <- l P + w phi phi^T,   q <- l q + w phi r,   theta = P^-1 q,
 //! ```
+//!
+//! weighted by `w = 1 / (mean v^2 over the memory + min_velocity^2)`: the residual's
+//! healthy floor grows with the shaking, so each epoch of the memory counts alike instead
+//! of the strongest one dominating (which would make the estimate lag far behind a fault
+//! that begins as the shaking decays, as in the paper's El Centro experiment).
 //!
 //! Dividing by the regressors' energy normalises away the excitation: `theta` is a fault
 //! size in the units of `dA`, comparable across earthquakes, where the raw residual grows
@@ -98,10 +103,12 @@ pub struct FaultEstimator {
     /// `K / D`, the regressors' scale.
     k_over_d: f64,
     forget: f64,
-    /// `[P_ss, P_sd, P_dd]`, `[q_s, q_d]`, and the forgetting-weighted count of samples.
+    /// `[P_ss, P_sd, P_dd]`, `[q_s, q_d]` (weighted, see the module docs), the
+    /// forgetting-weighted count of samples and sum of `v^2`.
     p: [f64; 3],
     q: [f64; 2],
     weight: f64,
+    v2: f64,
 }
 
 impl FaultEstimator {
@@ -119,6 +126,7 @@ impl FaultEstimator {
             p: [0.0; 3],
             q: [0.0; 2],
             weight: 0.0,
+            v2: 0.0,
         })
     }
 
@@ -127,6 +135,7 @@ impl FaultEstimator {
         self.p = [0.0; 3];
         self.q = [0.0; 2];
         self.weight = 0.0;
+        self.v2 = 0.0;
     }
 
     /// Takes in the residual `r` [1/s] of a sample with velocity `v` [m/s] and acceleration
@@ -142,13 +151,20 @@ impl FaultEstimator {
         }
         let (phi_s, phi_d) = (self.k_over_d * v, self.k_over_d * accel);
         let l = self.forget;
-        self.p = [
-            l * self.p[0] + phi_s * phi_s,
-            l * self.p[1] + phi_s * phi_d,
-            l * self.p[2] + phi_d * phi_d,
-        ];
-        self.q = [l * self.q[0] + phi_s * r, l * self.q[1] + phi_d * r];
         self.weight = l * self.weight + 1.0;
+        self.v2 = l * self.v2 + v * v;
+        // Weight 1 / (mean v^2 over the memory + min_velocity^2): the residual's healthy
+        // floor grows with the shaking, so strong epochs are no more reliable than weak
+        // ones; without it the estimate is an energy-weighted average of dA over the
+        // memory and lags far behind a fault that starts as the shaking decays.
+        let floor = self.settings.min_velocity * self.settings.min_velocity;
+        let w = 1.0 / (self.v2 / self.weight + floor).max(f64::MIN_POSITIVE);
+        self.p = [
+            l * self.p[0] + w * phi_s * phi_s,
+            l * self.p[1] + w * phi_s * phi_d,
+            l * self.p[2] + w * phi_d * phi_d,
+        ];
+        self.q = [l * self.q[0] + w * phi_s * r, l * self.q[1] + w * phi_d * r];
         Ok(self.estimate())
     }
 
@@ -159,8 +175,7 @@ impl FaultEstimator {
             damping: f64::NAN,
             verdict: verdict::UNDETERMINED,
         };
-        // rms velocity over the memory: P_ss / weight = (K/D)^2 mean(v^2).
-        let mean_v2 = self.p[0] / (self.weight * self.k_over_d * self.k_over_d);
+        let mean_v2 = self.v2 / self.weight;
         if !(self.weight > 0.0) || !(mean_v2.sqrt() >= self.settings.min_velocity) || mean_v2 == 0.0
         {
             return undetermined;

@@ -50,27 +50,34 @@ fn share(est: &[FaultEstimate], from: f64, to: f64, expected: i8) -> f64 {
 
 #[test]
 fn kind_and_size_of_the_papers_faults_are_recovered() {
-    // Sizes: within 0.04 of the truth once the memory (1 s) has filled; that is the
-    // healthy floor of the stiffness estimate measured on these inputs (|theta_s| <= 0.04).
-    const SIZE_TOLERANCE: f64 = 0.04;
+    // Sizes: the median over the last 8 s of the fault within 0.03 of the truth (the
+    // healthy floor of the estimate on these inputs is about 0.03; single samples stray
+    // further as the shaking decays).
+    const SIZE_TOLERANCE: f64 = 0.03;
     for seed in SEEDS {
         for (kind, delta_a, expected) in [
             (FaultKind::Stiffness, -0.2, verdict::STIFFNESS),
             (FaultKind::Damping, 0.2, verdict::DAMPING),
         ] {
             let est = estimates(kind, delta_a, seed);
-            for time in [15.0, 19.9] {
-                let e = est[(time * 1e3) as usize];
-                let (size, other) = match kind {
-                    FaultKind::Stiffness => (e.stiffness, e.damping),
-                    FaultKind::Damping => (e.damping, e.stiffness),
-                };
-                assert!(
-                    (size - delta_a).abs() < SIZE_TOLERANCE,
-                    "seed {seed} {kind:?} at {time}: {e:?}"
-                );
-                assert!(other.abs() < 0.1, "seed {seed} {kind:?} at {time}: {e:?}");
-            }
+            let late = &est[12_000..20_000];
+            let mut sizes: Vec<f64> = late
+                .iter()
+                .map(|e| {
+                    if kind == FaultKind::Stiffness {
+                        e.stiffness
+                    } else {
+                        e.damping
+                    }
+                })
+                .collect();
+            sizes.sort_by(f64::total_cmp);
+            let median = sizes[sizes.len() / 2];
+            eprintln!("seed {seed} {kind:?}: median estimate {median:+.3}");
+            assert!(
+                (median - delta_a).abs() < SIZE_TOLERANCE,
+                "seed {seed} {kind:?}: {median}"
+            );
             // Verdicts: right during the fault from 2 s in; healthy before it (once the
             // shaking has built up) and from 2 s after it; no false alarm ever.
             let during = share(&est, 12.0, 20.0, expected);

@@ -4,7 +4,7 @@ use mrfault_core::{Detector, Error, DEFAULT_LAG, MAX_LAG, MIN_LAG};
 use numpy::PyArray1;
 use pyo3::exceptions::PyOverflowError;
 use pyo3::prelude::*;
-use pyo3::types::{PyAny, PyBytes, PyTuple};
+use pyo3::types::{PyAny, PyBytes, PyDict, PyTuple};
 
 use crate::arrays::{samples, to_numpy};
 use crate::errors::{to_py_err, OrRaise};
@@ -192,6 +192,38 @@ impl PyDetector {
     #[getter]
     fn last_output_valid(&self) -> bool {
         self.inner.last_output_valid()
+    }
+
+    /// The sample ``(x, v, phi)`` of the last residual, as the pipeline took it in (after
+    /// dropout repair); ``(0.0, 0.0, 0.0)`` before the first residual. With
+    /// :attr:`last_signals`, what a :class:`FaultEstimator` needs.
+    #[getter]
+    fn last_input(&self) -> (f64, f64, f64) {
+        let y = self.inner.last_input();
+        (y.x, y.v, y.phi)
+    }
+
+    /// The observer's and healthy model's signals at the sample of the last residual, a
+    /// dict with keys ``f_hat`` [N] (eq 11), ``y_hat`` [m/s], ``y_hat_dot`` [m/s^2] (eq 9),
+    /// ``x_h`` [m], ``y_h`` [m/s], ``w_h`` [-] (eqs 13-15), ``w_hat`` [-] (eq 2) and
+    /// ``w_h_dot`` [1/s] (eq 15); all zero before the first residual.
+    #[getter]
+    fn last_signals<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = self.inner.last_signals();
+        let d = PyDict::new(py);
+        for (key, value) in [
+            ("f_hat", s.f_hat),
+            ("y_hat", s.y_hat),
+            ("y_hat_dot", s.y_hat_dot),
+            ("x_h", s.x_h),
+            ("y_h", s.y_h),
+            ("w_h", s.w_h),
+            ("w_hat", s.w_hat),
+            ("w_h_dot", s.w_h_dot),
+        ] {
+            d.set_item(key, value)?;
+        }
+        Ok(d)
     }
 
     /// Take in one sample; return the residual (16) of the sample `lag` steps back.

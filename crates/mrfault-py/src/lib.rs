@@ -8,6 +8,7 @@
 //! * [`detect`] holds `detect` and `Detection`,
 //! * [`detector`] holds `Detector`,
 //! * [`batch`] holds `simulate_many` and `detect_many` (many scenarios in parallel),
+//! * [`estimator`] holds `FaultEstimator`, `estimate_faults` and `FaultEstimates`,
 //! * [`errors`] maps core errors onto `mrfault._errors`, [`arrays`] converts NumPy in and
 //!   out, [`repr`] prints floats as Python does.
 
@@ -18,6 +19,7 @@ mod batch;
 mod detect;
 mod detector;
 mod errors;
+mod estimator;
 mod fault;
 mod ground_motion;
 mod params;
@@ -42,6 +44,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(detect::detect, m)?)?;
     m.add_function(wrap_pyfunction!(batch::simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(batch::detect_many, m)?)?;
+    m.add_class::<estimator::PyFaultEstimator>()?;
+    m.add_class::<estimator::PyFaultEstimates>()?;
+    m.add_function(wrap_pyfunction!(estimator::estimate_faults, m)?)?;
     errors::register(m)?;
     Ok(())
 }
