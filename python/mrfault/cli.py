@@ -616,6 +616,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
     rows = []
     written = []
+    estimates = []
     for filename, label, kind in DEMO_FIGURES:
         delta_a = DEFAULT_DELTA_A[kind]
         fault = _make_fault(kind, delta_a, FAULT_START, FAULT_END)
@@ -627,6 +628,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         force_ratio = f_err / f_max if f_max > 0 else math.nan
         stats = _window_stats(res.t, res.residual, FAULT_START, FAULT_END)
         rows.append((f"{label}  {kind} {delta_a:+g}", stats, force_ratio))
+        estimates.append((label, kind, delta_a, _estimate_summary(mf, sim, res)))
 
         title = (
             f"{label} (reproduced): {kind} fault dA = {delta_a:+g} on "
@@ -658,9 +660,41 @@ def _cmd_demo(args: argparse.Namespace) -> int:
             )
             print(line.rstrip())
     print()
+    print(
+        "fault estimator (beyond the paper): median estimated dA and the verdict over the "
+        f"last {FAULT_END - FAULT_START - ESTIMATE_SETTLE:g} s of the fault"
+    )
+    for label, kind, delta_a, (stiffness, damping, verdict) in estimates:
+        print(
+            f"  {label}  {kind} {delta_a:+g}: stiffness dA {stiffness:+.3f}, "
+            f"damping dA {damping:+.3f}, verdict {verdict}"
+        )
+    print()
     for path in written:
         print(f"wrote {path}")
     return EXIT_OK
+
+
+#: Seconds into the fault before the estimator's 1 s memory is summarised (two memories).
+ESTIMATE_SETTLE = 2.0
+
+
+def _estimate_summary(mf: Any, sim: Any, res: Any) -> tuple[float, float, str]:
+    """Median estimated stiffness and damping dA, and the most common verdict, over the
+    fault window once the estimator has settled."""
+    np = _numpy()
+    est = mf.estimate_faults(res.residual, sim.v, res.y_hat_dot)
+    t = np.asarray(sim.t)
+    late = (t >= FAULT_START + ESTIMATE_SETTLE) & (t < FAULT_END)
+    if not np.any(late):
+        return math.nan, math.nan, "-"
+    codes, counts = np.unique(est.verdict[late], return_counts=True)
+    verdict = mf.Verdict(int(codes[np.argmax(counts)])).name.lower()
+    return (
+        float(np.nanmedian(est.stiffness[late])),
+        float(np.nanmedian(est.damping[late])),
+        verdict,
+    )
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
