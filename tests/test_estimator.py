@@ -24,6 +24,7 @@ SIZE_TOLERANCE = 0.03
 #: 1.00 on El Centro); a majority is what the test can promise.
 RIGHT_SHARE = {"stiffness": 0.95, "damping": 0.5}
 
+
 def _records() -> list[mf.GroundMotion]:
     records = [el_centro_like(seed=1940, duration=30.0)]
     try:

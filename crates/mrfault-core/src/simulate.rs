@@ -135,13 +135,17 @@ pub fn simulate(
         if k == steps {
             break;
         }
-        let end = inputs_at(time + dt);
+        // Stage times as multiples of dt, so that the end of step k is exactly the grid
+        // time t[k + 1] (`k dt + dt` can differ from `(k + 1) dt` by an ulp, enough to move
+        // a fault's onset by a stage).
+        let end_time = (k + 1) as f64 * dt;
+        let end = inputs_at(end_time);
         let step = PlantStep {
             plant: &plant,
-            inputs: [start, inputs_at(time + 0.5 * dt), end],
+            inputs: [start, inputs_at((k as f64 + 0.5) * dt), end],
         };
         y = rk4_step(&step, &y, dt);
-        check_state(&y, w_limit, time + dt)?;
+        check_state(&y, w_limit, end_time)?;
         start = end;
     }
     Ok(out)

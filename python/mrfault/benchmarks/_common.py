@@ -5,10 +5,10 @@ baselines solve exactly the problem ``mrfault.simulate`` + ``mrfault.detect`` so
 
 - grid ``t_k = k dt``, ``k = 0 .. floor(duration/dt (1 + 1e-12))`` (the factor keeps
   53.71 s / 1 ms at 53 710 steps although the quotient rounds just below it);
-- step ``k`` runs from ``k dt`` to ``k dt + dt`` (its end is computed so, and reused as the
-  start of step ``k + 1``), with its midpoint at ``k dt + dt/2``;
-- ``a_g`` linearly interpolated from the record at ``position = t / rec_dt``; zero after
-  the last sample (and before 0);
+- step ``k`` runs from ``k dt`` to ``(k + 1) dt`` (its end is reused as the start of step
+  ``k + 1``), with its midpoint at ``(k + 1/2) dt``;
+- ``a_g`` linearly interpolated from the record at ``position = t * (1 / rec_dt)``; the
+  last sample up to 1e-6 samples past it, zero after that (and before 0);
 - step fault ``dA(t) = delta_a`` on ``[start, end)``.
 """
 
@@ -102,19 +102,20 @@ def check_record(accel, rec_dt: float) -> np.ndarray:
 
 
 def stage_times(steps: int, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """``(nodes, mids)``: ``nodes[0] = 0``, ``nodes[k+1] = k dt + dt`` (end of step k, also
-    the start of step k + 1), ``mids[k] = k dt + dt/2``."""
-    start = np.arange(steps, dtype=np.float64) * dt
-    nodes = np.empty(steps + 1)
-    nodes[0] = 0.0
-    nodes[1:] = start + dt
-    return nodes, start + 0.5 * dt
+    """``(nodes, mids)``: ``nodes[k] = k dt`` (the end of step k - 1 and the start of step
+    k), ``mids[k] = (k + 1/2) dt``."""
+    k = np.arange(steps + 1, dtype=np.float64)
+    return k * dt, (k[:-1] + 0.5) * dt
+
+
+#: As the core: a time up to this many samples past the last one is still the last sample.
+END_SLACK = 1e-6
 
 
 def ground_at(accel: np.ndarray, rec_dt: float, times: np.ndarray) -> np.ndarray:
     """``a_g(times)``, linear in the record, ``accel[-1]`` at its last instant and zero
     after it or before 0 (vectorised; the same arithmetic as the Rust core)."""
-    pos = np.asarray(times, dtype=np.float64) / rec_dt
+    pos = np.asarray(times, dtype=np.float64) * (1.0 / rec_dt)
     last = accel.size - 1
     out = np.zeros_like(pos)
     k = np.floor(np.where(pos >= 0.0, pos, 0.0)).astype(np.int64)
@@ -122,7 +123,7 @@ def ground_at(accel: np.ndarray, rec_dt: float, times: np.ndarray) -> np.ndarray
     ki = k[inside]
     frac = pos[inside] - ki
     out[inside] = accel[ki] + frac * (accel[ki + 1] - accel[ki])
-    out[pos == last] = accel[last]
+    out[(pos >= last) & (pos <= last + END_SLACK)] = accel[last]
     return out
 
 

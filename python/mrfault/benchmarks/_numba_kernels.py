@@ -42,14 +42,15 @@ def _bouc_wen(v, w, a_d, b_d, l_d, nm1_int, nm1):
 
 @numba.njit(inline="always", **_JIT)
 def _accel_at(accel, rec_dt, t):
-    """a_g(t): linear in the record, zero after its last sample and before 0."""
-    pos = t / rec_dt
+    """a_g(t): linear in the record, the last sample up to 1e-6 samples past it, zero
+    after that and before 0 (as the core)."""
+    pos = t * (1.0 / rec_dt)
     if not pos >= 0.0:
         return 0.0
     k = int(pos)  # floor, as pos >= 0
     last = accel.size - 1
     if k >= last:
-        return accel[last] if (k == last and pos == last) else 0.0
+        return accel[last] if pos <= last + 1e-6 else 0.0
     return accel[k] + (pos - k) * (accel[k + 1] - accel[k])
 
 
@@ -58,13 +59,12 @@ def fill_inputs(
     accel, rec_dt, m, fault_da, fault_start, fault_end, dt, f_node, f_mid, da_node, da_mid
 ):
     """Pre-interpolate the force f = -m a_g and the fault dA at the RK4 stage times:
-    ``*_node[0]`` at 0, ``*_node[k+1]`` at k dt + dt, ``*_mid[k]`` at k dt + dt/2."""
+    ``*_node[k]`` at k dt, ``*_mid[k]`` at (k + 1/2) dt."""
     f_node[0] = -m * _accel_at(accel, rec_dt, 0.0)
     da_node[0] = fault_da if (fault_start <= 0.0 < fault_end) else 0.0
     for k in range(f_mid.size):
-        tk = k * dt
-        tm = tk + 0.5 * dt
-        te = tk + dt
+        tm = (k + 0.5) * dt
+        te = (k + 1) * dt
         f_mid[k] = -m * _accel_at(accel, rec_dt, tm)
         da_mid[k] = fault_da if (tm >= fault_start and tm < fault_end) else 0.0
         f_node[k + 1] = -m * _accel_at(accel, rec_dt, te)
