@@ -14,6 +14,13 @@
 
 use pyo3::prelude::*;
 
+/// mimalloc keeps freed pages for reuse: the outputs of one call (tens of MB for a long
+/// record) are written into memory the previous call released, instead of pages fresh
+/// from the kernel, whose first touch (a page fault each) cost as much as the numerics in
+/// `detect` on this VM; batches of scenarios gain the most.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 mod arrays;
 mod batch;
 mod detect;
