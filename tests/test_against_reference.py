@@ -18,7 +18,10 @@ import pytest
 from reference import PAPER_GAINS, PAPER_PARAMS, detect_ref, simulate_ref
 from synthetic import el_centro_like
 
-#: max|rust - reference| / max|reference| for plant and detector states.
+#: max|rust - reference| / max|reference| for the plant's states (measured 5e-15).
+PLANT_RTOL = 1e-12
+#: The same for the detector's states (measured 7e-13 for f_hat, a difference of larger
+#: terms; 8e-15 for the healthy model).
 STATE_RTOL = 1e-10
 #: The same for signals that are derivatives (residual, w_hat', y_hat').
 DERIVATIVE_RTOL = 1e-8
@@ -58,9 +61,9 @@ def test_rust_matches_the_reference(record: mf.GroundMotion, fault: str) -> None
     ref = simulate_ref(np.asarray(record.accel), record.dt, PAPER_PARAMS, FAULTS[fault], dt=1e-3)
     np.testing.assert_array_equal(sim.t, ref["t"])
     for name in ("x", "v", "w", "phi"):
-        assert _relative(getattr(sim, name), ref[name]) < STATE_RTOL, name
+        assert _relative(getattr(sim, name), ref[name]) < PLANT_RTOL, name
     # f and dA at the grid times (the last sample may differ: see ground_at's END_SLACK).
-    assert _relative(sim.f[:-1], ref["f"][:-1]) < STATE_RTOL
+    assert _relative(sim.f[:-1], ref["f"][:-1]) < PLANT_RTOL
     np.testing.assert_array_equal(sim.delta_a, ref["delta_a"])
 
     res = mf.detect(sim.t, sim.x, sim.v, sim.phi)

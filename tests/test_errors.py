@@ -900,20 +900,27 @@ def test_extreme_parameters_never_panic(name: str) -> None:
 
 @pytest.mark.parametrize("value", EXTREMES)
 def test_extreme_samples_never_panic(value: float) -> None:
+    # Each call returns finite values (or None while warming up) or raises a documented
+    # error; nothing panics, nothing returns NaN.
     det = mf.Detector()
     for _ in range(30):
         try:
-            det.update(value, value, value)
+            r = det.update(value, value, value)
         except mf.SimulationDiverged:
             break
+        assert r is None or np.isfinite(r)
     try:
-        mf.detect(T, np.full(10, value), ZEROS, ZEROS)
+        res = mf.detect(T, np.full(10, value), ZEROS, ZEROS)
     except mf.MrFaultError:
         pass
+    else:
+        assert all(np.all(np.isfinite(getattr(res, n))) for n in ("f_hat", "w_h", "residual"))
     try:
-        mf.simulate(mf.GroundMotion([value, value], dt=0.01))
+        sim = mf.simulate(mf.GroundMotion([value, value], dt=0.01))
     except mf.MrFaultError:
         pass
+    else:
+        assert all(np.all(np.isfinite(getattr(sim, n))) for n in ("x", "v", "w", "phi", "f"))
 
 
 def _run_isolated(code: str) -> subprocess.CompletedProcess[str]:

@@ -21,8 +21,13 @@ SIZE_TOLERANCE = 0.03
 #: at every sample (measured 1.000). A damping fault is weaker evidence: it also shifts w
 #: away from w_h, whose Bouc-Wen terms leak into the stiffness regressor, and on the
 #: El Centro-like record the shaking has decayed to a tenth by then (measured 0.69 there,
-#: 1.00 on El Centro); a majority is what the test can promise.
-RIGHT_SHARE = {"stiffness": 0.95, "damping": 0.5}
+#: 1.00 on the real El Centro).
+RIGHT_SHARE = {
+    ("stiffness", "synthetic"): 0.95,
+    ("stiffness", "el_centro"): 0.95,
+    ("damping", "synthetic"): 0.6,
+    ("damping", "el_centro"): 0.95,
+}
 
 
 def _records() -> list[mf.GroundMotion]:
@@ -58,7 +63,8 @@ def test_kind_and_size_are_recovered(record, make, delta_a, kind) -> None:
     late = (t >= 12.0) & (t < 20.0)
     size = est.stiffness if kind == mf.Verdict.STIFFNESS else est.damping
     assert abs(np.nanmedian(size[late]) - delta_a) < SIZE_TOLERANCE
-    assert np.mean(est.verdict[late] == kind) > RIGHT_SHARE[kind.name.lower()]
+    which = "synthetic" if record.name.startswith("El Centro-like") else "el_centro"
+    assert np.mean(est.verdict[late] == kind) > RIGHT_SHARE[(kind.name.lower(), which)]
     # No false alarm before the fault.
     before = t < 10.0
     assert not np.any(np.isin(est.verdict[before], [mf.Verdict.STIFFNESS, mf.Verdict.DAMPING]))

@@ -29,7 +29,7 @@ impl Measurement {
 /// Observer constants. Its states are `y_hat` (filtered velocity) and `z`, from which
 /// `f_hat = z + x + k2 m v` (11). Derived from `f_hat' = (v - y_hat) + k2 (f - f_hat)`
 /// with `f = m v' + c v + Phi` substituted, so that `V1 = (f - f_hat)^2/2 + m (v - y_hat)^2/2`
-/// decreases as `-k2 (f - f_hat)^2 - k1 (v - y_hat)^2` when `f' = 0`.
+/// decreases as `-k2 (f - f_hat)^2 - m k1 (v - y_hat)^2` when `f' = 0`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Observer {
     k1: f64,

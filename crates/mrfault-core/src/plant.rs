@@ -52,8 +52,9 @@ impl Plant {
     pub fn derivative(&self, y: &State<3>, input: &PlantInputs) -> State<3> {
         let (x, v, w) = (y[0], y[1], y[2]);
         let phi = self.params.restoring_force(x, w); // eq (2)
-        let accel = (input.force - self.params.c * v - phi) * self.inv_m; // eq (5)
-                                                                          // eq (6) + Delta: stiffness dA v / D (7) or damping dA v' / D (8).
+                                                     // eq (5)
+        let accel = (input.force - self.params.c * v - phi) * self.inv_m;
+        // eq (6) + Delta: stiffness dA v / D (7) or damping dA v' / D (8).
         let fault = (input.stiffness_delta * v + input.damping_delta * accel) * self.inv_d;
         State::<3>::new(v, accel, self.law.rate(v, w) + fault)
     }

@@ -8,7 +8,7 @@ use common::harmonic_force;
 use mrfault_core::{simulate, IsolatorParams};
 
 /// Relative tolerance on amplitude and absolute [rad] on phase. The neglected effects are
-/// far smaller: Bouc-Wen nonlinearity `(beta0 + lam) |w|^2 ≈ 2e-8` at |w| ≈ 2e-4, the
+/// far smaller: Bouc-Wen nonlinearity `(beta0 + lam) |w|^2 ≈ 1e-10` at |w| ≈ 1e-5, the
 /// linear interpolation of the 1 ms force (`(omega h)^2 / 8 ≈ 2e-6`), RK4's error
 /// (`(omega h)^4 ≈ 3e-10`) and the start-up transient, damped by `exp(-25)` by the window.
 /// A wrong spring (A = 1 instead of 0.5 in the stiffness) would be off by 25 %.

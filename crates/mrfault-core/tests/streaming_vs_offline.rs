@@ -11,9 +11,10 @@ use mrfault_core::{detect, simulate, Detector, DetectorGains, Fault, FaultKind, 
 /// relative rounding 1e-16 over ~50 terms, times K = 45: ~1e-12. 1e-10 leaves margin.
 const ROUNDING_FLOOR: f64 = 1e-10;
 /// The error after folding the tail (crate::spline) is rho^L times the data's departure
-/// from a cubic over the window, which is below |w'| for sampled seismic response; the
-/// bound K rho^L max|w'| is the order estimate with a factor 1 (measured: 2e-3 of it).
-const TRUNCATION_FACTOR: f64 = 1.0;
+/// from a cubic over the window, a small fraction of |w'| for sampled seismic response:
+/// measured 0.018 to 0.019 of K rho^L max|w'| at lags 3, 5 and 10 here (0.004 on El
+/// Centro at lag 3); 0.05 leaves a factor of 2.6.
+const TRUNCATION_FACTOR: f64 = 0.05;
 
 #[test]
 fn streaming_residual_matches_offline_after_alignment() {
