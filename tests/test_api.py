@@ -19,6 +19,7 @@ import mrfault as mf
 import numpy as np
 import numpy.typing as npt
 import pytest
+from fields import DETECTION_FIELDS, SIMULATION_FIELDS
 from mrfault import _core
 from synthetic import el_centro_like
 
@@ -247,21 +248,6 @@ def test_profile_fault_interpolates_like_numpy_interp() -> None:
 # --------------------------------------------------------------------------------------
 # simulate and detect
 # --------------------------------------------------------------------------------------
-
-SIMULATION_FIELDS = ("t", "x", "v", "w", "phi", "f", "delta_a")
-DETECTION_FIELDS = (
-    "t",
-    "f_hat",
-    "y_hat",
-    "y_hat_dot",
-    "x_h",
-    "y_h",
-    "w_h",
-    "w_hat",
-    "w_hat_dot",
-    "w_h_dot",
-    "residual",
-)
 
 
 @pytest.mark.parametrize(

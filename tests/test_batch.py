@@ -17,22 +17,9 @@ from typing import Callable
 import mrfault as mf
 import numpy as np
 import pytest
+from fields import DETECTION_FIELDS as DET_FIELDS
+from fields import SIMULATION_FIELDS as SIM_FIELDS
 from synthetic import el_centro_like
-
-SIM_FIELDS = ("t", "x", "v", "w", "phi", "f", "delta_a")
-DET_FIELDS = (
-    "t",
-    "f_hat",
-    "y_hat",
-    "y_hat_dot",
-    "x_h",
-    "y_h",
-    "w_h",
-    "w_hat",
-    "w_hat_dot",
-    "w_h_dot",
-    "residual",
-)
 
 #: The streaming detector's budget (performance issue, item 4).
 DETECTOR_BYTES_MAX = 4096
