@@ -72,9 +72,10 @@ def fill_inputs(
 
 
 @numba.njit(inline="always", **_JIT)
-def _plant_rhs(
-    x, v, w, f, da, c, inv_m, inv_d, k_lin, k_hys, on_v, on_acc, a_d, b_d, l_d, nm1_int, nm1
-):
+def _plant_rhs(x, v, w, f, da, consts):
+    """[x', v', w'], eqs (4)-(8); ``consts`` as built in :func:`simulate` (a tuple keeps
+    the call sites short; numba unpacks it at compile time)."""
+    c, inv_m, inv_d, k_lin, k_hys, on_v, on_acc, a_d, b_d, l_d, nm1_int, nm1 = consts
     phi = k_lin * x + k_hys * w  # eq (2)
     acc = (f - c * v - phi) * inv_m  # eq (1): m x'' + c x' + Phi = f
     fault = (on_v * da * v + on_acc * da * acc) * inv_d  # eqs (7)-(8)
@@ -112,6 +113,7 @@ def simulate(
     k_lin = alpha0 * kappa
     k_hys = (1.0 - alpha0) * D * kappa
     a_d, b_d, l_d, nm1 = A / D, beta0 / D, lam / D, n - 1.0
+    consts = (c, inv_m, inv_d, k_lin, k_hys, on_v, on_acc, a_d, b_d, l_d, nm1_int, nm1)
     h2, h6 = 0.5 * dt, dt / 6.0
     x = v = w = 0.0
     steps = f_mid.size
@@ -119,82 +121,10 @@ def simulate(
     for k in range(steps):
         f0, fm, f1 = f_node[k], f_mid[k], f_node[k + 1]
         d0, dm, d1 = da_node[k], da_mid[k], da_node[k + 1]
-        ax, av, aw = _plant_rhs(
-            x,
-            v,
-            w,
-            f0,
-            d0,
-            c,
-            inv_m,
-            inv_d,
-            k_lin,
-            k_hys,
-            on_v,
-            on_acc,
-            a_d,
-            b_d,
-            l_d,
-            nm1_int,
-            nm1,
-        )
-        bx, bv, bw = _plant_rhs(
-            x + h2 * ax,
-            v + h2 * av,
-            w + h2 * aw,
-            fm,
-            dm,
-            c,
-            inv_m,
-            inv_d,
-            k_lin,
-            k_hys,
-            on_v,
-            on_acc,
-            a_d,
-            b_d,
-            l_d,
-            nm1_int,
-            nm1,
-        )
-        cx, cv, cw = _plant_rhs(
-            x + h2 * bx,
-            v + h2 * bv,
-            w + h2 * bw,
-            fm,
-            dm,
-            c,
-            inv_m,
-            inv_d,
-            k_lin,
-            k_hys,
-            on_v,
-            on_acc,
-            a_d,
-            b_d,
-            l_d,
-            nm1_int,
-            nm1,
-        )
-        ex, ev, ew = _plant_rhs(
-            x + dt * cx,
-            v + dt * cv,
-            w + dt * cw,
-            f1,
-            d1,
-            c,
-            inv_m,
-            inv_d,
-            k_lin,
-            k_hys,
-            on_v,
-            on_acc,
-            a_d,
-            b_d,
-            l_d,
-            nm1_int,
-            nm1,
-        )
+        ax, av, aw = _plant_rhs(x, v, w, f0, d0, consts)
+        bx, bv, bw = _plant_rhs(x + h2 * ax, v + h2 * av, w + h2 * aw, fm, dm, consts)
+        cx, cv, cw = _plant_rhs(x + h2 * bx, v + h2 * bv, w + h2 * bw, fm, dm, consts)
+        ex, ev, ew = _plant_rhs(x + dt * cx, v + dt * cv, w + dt * cw, f1, d1, consts)
         x = x + (ax + (bx + cx) * 2.0 + ex) * h6
         v = v + (av + (bv + cv) * 2.0 + ev) * h6
         w = w + (aw + (bw + cw) * 2.0 + ew) * h6
@@ -206,29 +136,9 @@ def simulate(
 
 
 @numba.njit(inline="always", **_JIT)
-def _detector_rhs(
-    yh,
-    z,
-    xh,
-    vh,
-    wh,
-    xm,
-    vm,
-    pm,
-    k1,
-    k2,
-    k2_m,
-    v_gain,
-    c,
-    inv_m,
-    k_lin,
-    k_hys,
-    a_d,
-    b_d,
-    l_d,
-    nm1_int,
-    nm1,
-):
+def _detector_rhs(yh, z, xh, vh, wh, xm, vm, pm, consts):
+    """[y_hat', z', x_h', y_h', w_h'], eqs (9)-(15); ``consts`` as built in :func:`detect`."""
+    k1, k2, k2_m, v_gain, c, inv_m, k_lin, k_hys, a_d, b_d, l_d, nm1_int, nm1 = consts
     f_hat = z + xm + k2_m * vm  # eq (11): f_hat = z + x + k2 m v
     dyh = k1 * (vm - yh) + (f_hat - pm - c * vm) * inv_m  # eq (9)
     dz = -k2 * z - yh + v_gain * vm - k2 * xm + k2 * pm  # eq (10)
@@ -278,6 +188,7 @@ def detect(
     a_d, b_d, l_d, nm1 = A / D, beta0 / D, lam / D, n - 1.0
     k2_m = k2 * m
     v_gain = k2 * c - k2 * k2 * m
+    consts = (k1, k2, k2_m, v_gain, c, inv_m, k_lin, k_hys, a_d, b_d, l_d, nm1_int, nm1)
     h2, h6 = 0.5 * h, h / 6.0
     size = x.size
 
@@ -294,98 +205,19 @@ def detect(
         if i > 0:
             xa, va, pa = x[i - 1], v[i - 1], phi[i - 1]
             xm, vm, pm = 0.5 * (xa + xi), 0.5 * (va + vi), 0.5 * (pa + pi)  # midpoint input
-            a0, a1, a2, a3, a4 = _detector_rhs(
-                yh,
-                z,
-                xh,
-                vh,
-                wh,
-                xa,
-                va,
-                pa,
-                k1,
-                k2,
-                k2_m,
-                v_gain,
-                c,
-                inv_m,
-                k_lin,
-                k_hys,
-                a_d,
-                b_d,
-                l_d,
-                nm1_int,
-                nm1,
-            )
+            a0, a1, a2, a3, a4 = _detector_rhs(yh, z, xh, vh, wh, xa, va, pa, consts)
             b0, b1, b2, b3, b4 = _detector_rhs(
-                yh + h2 * a0,
-                z + h2 * a1,
-                xh + h2 * a2,
-                vh + h2 * a3,
-                wh + h2 * a4,
-                xm,
-                vm,
-                pm,
-                k1,
-                k2,
-                k2_m,
-                v_gain,
-                c,
-                inv_m,
-                k_lin,
-                k_hys,
-                a_d,
-                b_d,
-                l_d,
-                nm1_int,
-                nm1,
-            )
+                yh + h2 * a0, z + h2 * a1, xh + h2 * a2, vh + h2 * a3, wh + h2 * a4, xm, vm, pm,
+                consts,
+            )  # fmt: skip
             c0, c1, c2, c3, c4 = _detector_rhs(
-                yh + h2 * b0,
-                z + h2 * b1,
-                xh + h2 * b2,
-                vh + h2 * b3,
-                wh + h2 * b4,
-                xm,
-                vm,
-                pm,
-                k1,
-                k2,
-                k2_m,
-                v_gain,
-                c,
-                inv_m,
-                k_lin,
-                k_hys,
-                a_d,
-                b_d,
-                l_d,
-                nm1_int,
-                nm1,
-            )
+                yh + h2 * b0, z + h2 * b1, xh + h2 * b2, vh + h2 * b3, wh + h2 * b4, xm, vm, pm,
+                consts,
+            )  # fmt: skip
             e0, e1, e2, e3, e4 = _detector_rhs(
-                yh + h * c0,
-                z + h * c1,
-                xh + h * c2,
-                vh + h * c3,
-                wh + h * c4,
-                xi,
-                vi,
-                pi,
-                k1,
-                k2,
-                k2_m,
-                v_gain,
-                c,
-                inv_m,
-                k_lin,
-                k_hys,
-                a_d,
-                b_d,
-                l_d,
-                nm1_int,
-                nm1,
-            )
+                yh + h * c0, z + h * c1, xh + h * c2, vh + h * c3, wh + h * c4, xi, vi, pi,
+                consts,
+            )  # fmt: skip
             yh = yh + (a0 + (b0 + c0) * 2.0 + e0) * h6
             z = z + (a1 + (b1 + c1) * 2.0 + e1) * h6
             xh = xh + (a2 + (b2 + c2) * 2.0 + e2) * h6
