@@ -213,8 +213,9 @@ impl Detector {
         let sample = Measurement { x, v, phi };
         // A sample is usable if its values and the w_hat they give are finite (finite
         // values near f64's limit can still overflow eq (2)).
-        if x.is_finite() && v.is_finite() && self.pipeline.w_hat_of(&sample).is_finite() {
-            self.store(k, sample);
+        let w_hat = self.pipeline.w_hat_of(&sample);
+        if x.is_finite() && v.is_finite() && w_hat.is_finite() {
+            self.store_with(k, sample, w_hat);
             self.bridge_gap(k);
             self.last_valid = Some(k as u64);
         } else {
@@ -305,8 +306,14 @@ impl Detector {
     /// Puts sample `k` in the rings.
     #[inline]
     fn store(&mut self, k: usize, y: Measurement) {
-        self.raw[k % RAW_RING] = y;
         let w_hat = self.pipeline.w_hat_of(&y); // eq (2)
+        self.store_with(k, y, w_hat);
+    }
+
+    /// Puts sample `k` and its `w_hat` (already computed) in the rings.
+    #[inline]
+    fn store_with(&mut self, k: usize, y: Measurement, w_hat: f64) {
+        self.raw[k % RAW_RING] = y;
         self.w_hat[k % W_RING] = w_hat;
         self.w_hat[k % W_RING + W_RING] = w_hat;
     }

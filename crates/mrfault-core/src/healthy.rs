@@ -21,8 +21,8 @@ impl HealthyModel {
         Self {
             inv_m: 1.0 / params.m,
             c: params.c,
-            elastic: params.alpha0 * params.kappa,
-            hysteretic: (1.0 - params.alpha0) * params.d * params.kappa,
+            elastic: params.elastic_stiffness(),
+            hysteretic: params.hysteretic_force(),
             law: BoucWen::new(params),
         }
     }

@@ -118,12 +118,6 @@ impl IsolatorParams {
     pub fn restoring_force(&self, x: f64, w: f64) -> f64 {
         self.elastic_stiffness() * x + self.hysteretic_force() * w
     }
-
-    /// The Bouc-Wen variable recovered from measurements, eq (2) inverted:
-    /// `w_hat = (Phi - alpha0 kappa x) / ((1 - alpha0) D kappa)`.
-    pub fn w_from_measurements(&self, x: f64, phi: f64) -> f64 {
-        (phi - self.elastic_stiffness() * x) / self.hysteretic_force()
-    }
 }
 
 /// Design gains of the detector: observer gains `k1`, `k2` (eqs 9-10) and residual weight

@@ -102,8 +102,8 @@ impl Pipeline {
             previous: Measurement::default(),
             samples: 0,
             w_limit: DIVERGENCE_FACTOR * params.w0().max(1.0),
-            elastic: params.alpha0 * params.kappa,
-            inv_hysteretic: 1.0 / ((1.0 - params.alpha0) * params.d * params.kappa),
+            elastic: params.elastic_stiffness(),
+            inv_hysteretic: 1.0 / params.hysteretic_force(),
         }
     }
 

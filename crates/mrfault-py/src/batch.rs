@@ -133,14 +133,7 @@ pub fn simulate_many<'py>(
     })
     .collect::<PyResult<Vec<_>>>()?;
     let n = grounds.len();
-    let all_params = per_scenario(
-        params,
-        "params",
-        n,
-        "IsolatorParams",
-        IsolatorParams::default,
-        |obj| obj.cast::<PyIsolatorParams>().ok().map(|p| p.get().inner),
-    )?;
+    let all_params = params_per_scenario(params, n)?;
     let all_faults = per_scenario(
         faults,
         "faults",
@@ -269,14 +262,7 @@ pub fn detect_many<'py>(
         .map(|(i, item)| measurements(item, i, EXPECTED))
         .collect::<PyResult<Vec<_>>>()?;
     let n = measured.len();
-    let all_params = per_scenario(
-        params,
-        "params",
-        n,
-        "IsolatorParams",
-        IsolatorParams::default,
-        |obj| obj.cast::<PyIsolatorParams>().ok().map(|p| p.get().inner),
-    )?;
+    let all_params = params_per_scenario(params, n)?;
     let all_gains = per_scenario(
         gains,
         "gains",
@@ -322,6 +308,21 @@ impl<T> PerScenario<T> {
             Self::Each(values) => &values[i],
         }
     }
+}
+
+/// `params=` of either batch call: one `IsolatorParams` for all `n` scenarios or one each.
+fn params_per_scenario(
+    params: Option<&Bound<'_, PyAny>>,
+    n: usize,
+) -> PyResult<PerScenario<IsolatorParams>> {
+    per_scenario(
+        params,
+        "params",
+        n,
+        "IsolatorParams",
+        IsolatorParams::default,
+        |obj| obj.cast::<PyIsolatorParams>().ok().map(|p| p.get().inner),
+    )
 }
 
 /// An argument given as one value for all `n` scenarios or as a sequence of `n`: `arg`
