@@ -1,4 +1,4 @@
-"""The attribute names of ``Simulation`` and ``Detection`` (API.md), shared by the tests."""
+"""The attribute names of ``Simulation`` and ``Detection`` (the public API), shared by the tests."""
 
 SIMULATION_FIELDS = ("t", "x", "v", "w", "phi", "f", "delta_a")
 DETECTION_FIELDS = (

@@ -1,6 +1,6 @@
 """Independent pure NumPy/SciPy reference implementation of the method, for checking mrfault.
 
-Written from ``shared/design/PAPER.md`` alone (Vidal, Acho & Pozo, NOLCOS 2010), not from
+Written from ``docs/method.md`` alone (Vidal, Acho & Pozo, NOLCOS 2010), not from
 the Rust code, and deliberately plain: fixed-step classical RK4 in a Python loop over Python
 floats, every line commented with its equation. Speed is not a goal (an El Centro run at
 dt = 1e-3, 53 710 steps, takes a few seconds).

@@ -1,4 +1,4 @@
-"""The public Python interface end to end (design/API.md): defaults, value semantics,
+"""The public Python interface end to end: defaults, value semantics,
 shapes and grids, the streaming detector's lag, its agreement with the offline one, and the
 release of the GIL."""
 
@@ -86,7 +86,7 @@ def test_defaults_are_the_papers_values() -> None:
 
 
 def test_bouc_wen_bounds_of_the_paper() -> None:
-    # PAPER.md section 1: w0 = 1.1856, w1 = 1.3572.
+    # docs/method.md section 1: w0 = 1.1856, w1 = 1.3572.
     p = mf.IsolatorParams()
     assert p.w0 == pytest.approx(1.1856, abs=5e-5)
     assert p.w1 == pytest.approx(1.3572, abs=5e-5)
@@ -338,7 +338,7 @@ def test_detect_checks_a_stated_dt_and_otherwise_ignores_it(sim: mf.Simulation) 
 
 
 def test_residual_flags_the_fault(res: mf.Detection) -> None:
-    # PAPER.md section 6: small without the fault, large during it.
+    # docs/method.md section 6: small without the fault, large during it.
     during = np.abs(res.residual[(res.t >= 10.5) & (res.t < 20.0)]).max()
     before = np.abs(res.residual[res.t < 10.0]).max()
     assert during > 5 * before

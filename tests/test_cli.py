@@ -36,11 +36,11 @@ FAULT_START, FAULT_END, FAULT_DA = 10.0, 20.0, -0.2
 #: poles are at -k1 = -k2 = -400 1/s, i.e. gone in ~10 ms) and the spline's end effects.
 HEALTHY_FROM = 1.0
 #: Detection margin: rms(r) inside the fault window over rms(r) before it. During a
-#: stiffness fault r ~ K |dA| v / D = 15 v [1/s] (PAPER.md section 5), ~6 1/s on this record.
+#: stiffness fault r ~ K |dA| v / D = 15 v [1/s] (docs/method.md section 5), ~6 1/s on this record.
 #: Without a fault r is not zero: the force observer lags f by about 1/k2 = 2.5 ms, and that
 #: error drives the healthy model's error dynamics e_x' = e_y, e_y' = (f_hat - f)/m
 #: - (c/m) e_y - (alpha0 kappa/m) e_x, which are lightly damped (zeta ~ 0.013) and ring at the
-#: isolation frequency. A plain numpy transcription of PAPER.md's equations gives a healthy
+#: isolation frequency. A plain numpy transcription of docs/method.md gives a healthy
 #: rms of ~0.25 1/s here, a ratio of ~24 (12-50 over other seeds of this record family; only
 #: ~5.5 on El Centro, whose high-frequency content makes the observer lag larger). 10 is the
 #: floor ("clearly detected") with a factor ~2.4 of room for other integrators and splines.
@@ -456,7 +456,7 @@ def test_errors_are_one_line_exit_2(capsys, tmp_path, record, argv, fragment):
 
 def test_negative_damping_fault_diverges_cleanly(capsys, record):
     # dA = -0.2 adds -(1 - alpha0) kappa 0.2 v = -4.8e5 v [N] to Phi, 24x the viscous c v:
-    # the plant diverges (PAPER.md section 2) and the simulator must say so, not write NaN.
+    # the plant diverges (docs/method.md section 2) and the simulator must say so, not write NaN.
     code, out, err = run(capsys, "simulate", record, "--fault", "damping", "--delta-a", -0.2)
     assert_one_line_error(code, err, "positive --delta-a")
     assert out == ""

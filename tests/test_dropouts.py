@@ -112,7 +112,7 @@ def test_a_bridged_burst_is_counted_flagged_and_forgotten(sim: mf.Simulation) ->
     np.testing.assert_array_equal(held_valid, expected_flags(held_valid.size, BURST, HOLDING_LAG))
     assert rms(t, held_clean - held, SOON) > HELD_OVER_BRIDGED_MIN * soon
 
-    # The fault 7 s after the burst is detected as well as without it (PAPER.md section 6:
+    # The fault 7 s after the burst is detected as well as without it (docs/method.md section 6:
     # small without the fault, large during it).
     during = np.abs(dirty[(t[: dirty.size] >= FAULT[0] + 0.5) & (t[: dirty.size] < FAULT[1])])
     quiet = np.abs(dirty[(t[: dirty.size] >= 8.0) & (t[: dirty.size] < FAULT[0])])

@@ -123,7 +123,7 @@ def checkpoint_with(offset: int, value: bytes) -> bytes:
 
 
 PARAMETER_ERRORS = [
-    # IsolatorParams: every bound of PAPER.md section 1, NaN and +-inf.
+    # IsolatorParams: every bound of docs/method.md section 1, NaN and +-inf.
     case("IsolatorParams", lambda: mf.IsolatorParams(m=0.0), mf.ParameterError, "`m` = 0"),
     case("IsolatorParams", lambda: mf.IsolatorParams(m=-1.0), mf.ParameterError, "`m` = -1"),
     case("IsolatorParams", lambda: mf.IsolatorParams(m=NAN), mf.ParameterError, "`m` = NaN"),
@@ -800,7 +800,7 @@ def strong_record() -> mf.GroundMotion:
 
 
 def test_a_negative_damping_fault_diverges(strong_record: mf.GroundMotion) -> None:
-    # PAPER.md section 2: dA = -0.2 (damping) on El Centro destabilises the plant.
+    # docs/method.md section 2: dA = -0.2 (damping) on El Centro destabilises the plant.
     start, end = 10.0, 20.0
     fault = mf.Fault.damping(delta_a=-0.2, start=start, end=end)
     with pytest.raises(mf.SimulationDiverged) as info:

@@ -84,7 +84,7 @@ def is_real(v: Any) -> bool:
 
 
 # --------------------------------------------------------------------------------------
-# Parameters: constructed exactly when inside their ranges (PAPER.md section 1, API.md)
+# Parameters: constructed exactly when inside their ranges (docs/method.md section 1)
 # --------------------------------------------------------------------------------------
 
 #: Each parameter: a strategy that straddles its bounds, and its own range.
@@ -341,7 +341,7 @@ def positive(ordinary: tuple[float, float]) -> st.SearchStrategy[float]:
     )
 
 
-#: Valid plants: ordinary and extreme, drawn inside every range (PAPER.md section 1), kept
+#: Valid plants: ordinary and extreme, drawn inside every range (docs/method.md section 1), kept
 #: when their products (alpha0 kappa, (1 - alpha0) D kappa, ...) are representable too.
 plant_kwargs = st.fixed_dictionaries(
     {

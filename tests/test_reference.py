@@ -2,7 +2,7 @@
 
 The reference is what the Rust results are checked against, so it must itself be checked
 against things that do not depend on it: closed-form linear solutions, the Bouc-Wen bound,
-RK4's order, and the paper's qualitative claims (Section 6 of PAPER.md).
+RK4's order, and the paper's qualitative claims (docs/method.md section 6).
 """
 
 from __future__ import annotations
@@ -229,7 +229,7 @@ def test_fault_profile_is_half_open():
 
 
 def test_stiffness_fault_adds_phi_term():
-    # Integrated, a stiffness fault adds dA x / D to w while it acts (PAPER.md Section 2):
+    # Integrated, a stiffness fault adds dA x / D to w while it acts (docs/method.md section 2):
     # in the linear range w ~ (A + dA) x / D during the fault.
     da = -0.2
     rec_dt = 1e-3
@@ -242,7 +242,7 @@ def test_stiffness_fault_adds_phi_term():
 
 
 def test_large_negative_damping_fault_diverges_loudly():
-    # PAPER.md Section 2: dA = -0.2 (damping) on El Centro diverges. The reference must
+    # docs/method.md section 2: dA = -0.2 (damping) on El Centro diverges. The reference must
     # raise, never hand back NaN/inf arrays.
     accel, rec_dt = synthetic_quake(duration=20.0)
     fault = {"kind": "damping", "delta_a": -0.2, "start": 5.0, "end": 15.0}

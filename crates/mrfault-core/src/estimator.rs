@@ -1,4 +1,4 @@
-//! Beyond the paper (PAPER.md §7): from the residual to a fault estimate and a decision.
+//! Beyond the paper (docs/method.md §7): from the residual to a fault estimate and a decision.
 //!
 //! The paper observes that the residual tracks the fault's size: a stiffness fault adds
 //! `dA v / D` to `w'` and a damping fault `dA v' / D`, so, with `r = K (w_hat' - w_h')`,

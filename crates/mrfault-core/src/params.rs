@@ -1,4 +1,4 @@
-//! Model parameters of the base-isolated structure (PAPER.md §1) and the detector's design
+//! Model parameters of the base-isolated structure (docs/method.md §1) and the detector's design
 //! gains (§3-5), with their admissible ranges.
 
 use crate::error::{check_param, Error, Result};
@@ -47,7 +47,7 @@ impl Default for IsolatorParams {
 }
 
 impl IsolatorParams {
-    /// Checks every range of PAPER.md §1, including the Bouc-Wen bounded class of
+    /// Checks every range of docs/method.md §1, including the Bouc-Wen bounded class of
     /// Ikhouane, Manosa & Rodellar (2007): `A > 0` and `beta0 + lam > 0`.
     pub fn validate(&self) -> Result<()> {
         check_param("m", self.m, |v| v > 0.0, "> 0")?;
@@ -164,7 +164,7 @@ mod tests {
 
     #[test]
     fn paper_bounds_match_paper_md() {
-        // PAPER.md §1 quotes w0 = 1.1856 and w1 = 1.3572 to four decimals.
+        // docs/method.md §1 quotes w0 = 1.1856 and w1 = 1.3572 to four decimals.
         let p = IsolatorParams::default();
         assert!((p.w0() - 1.1856).abs() < 5e-5);
         assert!((p.w1().unwrap() - 1.3572).abs() < 5e-5);

@@ -1,6 +1,6 @@
 //! Real sensors are noisy. Differentiating an interpolating spline amplifies white noise
 //! on `w_hat` by about `1/dt`, so at realistic noise levels the paper's raw residual is
-//! buried (PAPER.md §7). The fault estimator projects the residual on the fault's own
+//! buried (docs/method.md §7). The fault estimator projects the residual on the fault's own
 //! regressors `K v / D`, `K v' / D` over its memory: white noise is uncorrelated with them
 //! and averages out over the ~1000 samples of a 1 s memory, so the fault is still found.
 

@@ -69,7 +69,7 @@ fn residual_detects_a_stiffness_fault_and_returns_after_it() {
     // Back to the no-fault level once the fault vanishes.
     assert!(after < 1.5 * before, "after {after} vs before {before}");
 
-    // Size tracks the fault: r ≈ K dA v / D (PAPER.md §5). 10 %: the healthy floor adds in
+    // Size tracks the fault: r ≈ K dA v / D (docs/method.md §5). 10 %: the healthy floor adds in
     // quadrature (< 1 %) and the offset w - w_h perturbs the Bouc-Wen terms by a few %.
     let v_rms = rms_between(t, &faulty_sim.v, FAULT_START, FAULT_END);
     let predicted = 45.0 * DELTA_A.abs() * v_rms / 0.6;
