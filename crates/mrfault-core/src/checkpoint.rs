@@ -1,28 +1,56 @@
-//! Checkpoints of a streaming [`Detector`]: a versioned, checksummed byte format, so that a
+//! Checkpoints of a streaming [`Detector`] or [`Monitor`] with the paper's stages: a
+//! versioned, checksummed envelope around a serde encoding of the state, so that a
 //! monitoring process can restart and go on exactly where it stopped.
 //!
-//! Layout (little-endian): magic `b"MRFAULT\0"`, format version `u32`, payload length
-//! `u32`, payload, FNV-1a 64-bit checksum `u64` of everything before it. The payload holds
-//! the parameters, gains, `dt` and `lag` (from which every derived constant is rebuilt) and
-//! the evolving state. Loading checks magic, version, length, checksum, and re-validates
-//! everything, so a corrupted, truncated or foreign checkpoint is an error, never garbage.
+//! Envelope (little-endian): magic `b"MRFAULT\0"`, format version `u32`, kind `u32`
+//! (`1` detector, `2` monitor), payload length `u32`, payload, FNV-1a 64-bit checksum `u64`
+//! of everything before it. The payload is [`bincode`] (fixed-width little-endian
+//! integers) of a struct that derives serde: the construction arguments (from which every
+//! derived constant is rebuilt) followed by what evolves. Loading checks the envelope,
+//! decodes, and re-validates everything, so a corrupted, truncated, foreign or
+//! other-version checkpoint is an error, never garbage.
 
-use crate::detector::{Detector, DetectorState, RAW_RING, W_RING};
+use serde::{Deserialize, Serialize};
+
+use crate::alarm::AlarmTracker;
+use crate::detector::Detector;
 use crate::error::{Error, Result};
-use crate::observer::Measurement;
+use crate::estimator::{EstimatorSettings, EstimatorSnapshot};
+use crate::input_window::InputWindowSnapshot;
+use crate::monitor::Monitor;
 use crate::params::{DetectorGains, IsolatorParams};
 use crate::pipeline::{PipelineSnapshot, SampleSignals};
 
 const MAGIC: &[u8; 8] = b"MRFAULT\0";
 /// Bumped whenever the payload changes; older versions are refused, not guessed at.
-pub const CHECKPOINT_VERSION: u32 = 1;
-const HEADER_LEN: usize = 8 + 4 + 4;
-/// 9 parameters, 3 gains, dt, 5 states, 1 + RAW_RING measurements of 3, w_limit, the
-/// divergence time, W_RING values of w_hat, 8 signals and 7 counters.
-const PAYLOAD_LEN: usize = 8 * (9 + 3 + 1 + 5 + 3 * (1 + RAW_RING) + 2 + W_RING + 8 + 7);
-/// An absent index (no valid sample yet, no dropout yet).
-const NONE: u64 = u64::MAX;
+/// Version 1 (mrfault 0.1.0) was a hand-laid-out detector state.
+pub const CHECKPOINT_VERSION: u32 = 2;
+const HEADER_LEN: usize = 8 + 4 + 4 + 4;
 const CHECKSUM_LEN: usize = 8;
+const DETECTOR_KIND: u32 = 1;
+const MONITOR_KIND: u32 = 2;
+
+/// A detector's checkpoint payload.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct DetectorPayload {
+    params: IsolatorParams,
+    gains: DetectorGains,
+    dt: f64,
+    lag: u64,
+    pipeline: PipelineSnapshot,
+    window: InputWindowSnapshot,
+    signals: SampleSignals,
+    diverged_at: Option<f64>,
+}
+
+/// A monitor's checkpoint payload: its detector's, then the decision stage and alarms.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct MonitorPayload {
+    detector: DetectorPayload,
+    settings: EstimatorSettings,
+    estimator: EstimatorSnapshot,
+    alarms: AlarmTracker,
+}
 
 /// FNV-1a, 64 bit: small, dependency-free, and catches any corrupted byte.
 fn fnv1a(bytes: &[u8]) -> u64 {
@@ -41,63 +69,98 @@ fn corrupt(problem: impl Into<String>) -> Error {
     }
 }
 
-/// Reads fixed-size little-endian fields off a payload.
-struct Reader<'a> {
-    bytes: &'a [u8],
-}
-
-impl Reader<'_> {
-    fn take<const N: usize>(&mut self) -> Result<[u8; N]> {
-        if self.bytes.len() < N {
-            return Err(corrupt("payload ends early"));
-        }
-        let (head, rest) = self.bytes.split_at(N);
-        self.bytes = rest;
-        Ok(head.try_into().expect("split_at(N) gives N bytes"))
-    }
-    fn f64(&mut self) -> Result<f64> {
-        Ok(f64::from_le_bytes(self.take()?))
-    }
-    fn u64(&mut self) -> Result<u64> {
-        Ok(u64::from_le_bytes(self.take()?))
-    }
-    fn measurement(&mut self) -> Result<Measurement> {
-        Ok(Measurement {
-            x: self.f64()?,
-            v: self.f64()?,
-            phi: self.f64()?,
-        })
+fn kind_name(kind: u32) -> &'static str {
+    match kind {
+        DETECTOR_KIND => "a detector",
+        MONITOR_KIND => "a monitor",
+        _ => "an unknown kind of",
     }
 }
 
-impl Detector {
-    /// The detector's complete state as bytes (see the module docs for the format).
-    pub fn to_bytes(&self) -> Vec<u8> {
-        let s = self.state();
-        let mut payload = Vec::with_capacity(PAYLOAD_LEN);
-        let mut put = |v: f64| payload.extend_from_slice(&v.to_le_bytes());
-        let p = &s.params;
-        for v in [p.m, p.c, p.kappa, p.alpha0, p.d, p.a, p.beta0, p.lam, p.n] {
-            put(v);
+/// The envelope around a payload.
+fn seal<T: Serialize>(kind: u32, payload: &T) -> Vec<u8> {
+    let payload = bincode::serialize(payload).expect("plain data always serialises");
+    let mut bytes = Vec::with_capacity(HEADER_LEN + payload.len() + CHECKSUM_LEN);
+    bytes.extend_from_slice(MAGIC);
+    bytes.extend_from_slice(&CHECKPOINT_VERSION.to_le_bytes());
+    bytes.extend_from_slice(&kind.to_le_bytes());
+    bytes.extend_from_slice(&(payload.len() as u32).to_le_bytes());
+    bytes.extend_from_slice(&payload);
+    let checksum = fnv1a(&bytes);
+    bytes.extend_from_slice(&checksum.to_le_bytes());
+    bytes
+}
+
+/// The payload inside a checked envelope of the expected kind.
+fn open<T: for<'de> Deserialize<'de>>(bytes: &[u8], kind: u32) -> Result<T> {
+    if bytes.len() < HEADER_LEN + CHECKSUM_LEN || &bytes[..8] != MAGIC {
+        return Err(corrupt(
+            "is not an mrfault checkpoint (bad magic or too short)",
+        ));
+    }
+    let word = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
+    let version = word(8);
+    if version != CHECKPOINT_VERSION {
+        return Err(corrupt(format!(
+            "has format version {version}, this build reads version {CHECKPOINT_VERSION} \
+             (checkpoints do not carry over between versions: start a fresh detector)"
+        )));
+    }
+    let found = word(12);
+    if found != kind {
+        return Err(corrupt(format!(
+            "is {} checkpoint, not {} one",
+            kind_name(found),
+            kind_name(kind)
+        )));
+    }
+    let payload_len = word(16) as usize;
+    if bytes.len() != HEADER_LEN + payload_len + CHECKSUM_LEN {
+        return Err(corrupt(format!(
+            "is {} bytes long but its header announces a payload of {payload_len} \
+             ({} in all): truncated or padded",
+            bytes.len(),
+            HEADER_LEN + payload_len + CHECKSUM_LEN
+        )));
+    }
+    let (body, tail) = bytes.split_at(HEADER_LEN + payload_len);
+    let stored = u64::from_le_bytes(tail.try_into().expect("8 bytes"));
+    if fnv1a(body) != stored {
+        return Err(corrupt("checksum mismatch: the bytes were corrupted"));
+    }
+    let payload = &body[HEADER_LEN..];
+    let mut reader = payload;
+    let decoded: T = bincode::deserialize_from(&mut reader)
+        .map_err(|e| corrupt(format!("does not decode ({e})")))?;
+    if !reader.is_empty() {
+        return Err(corrupt("has bytes after its payload"));
+    }
+    Ok(decoded)
+}
+
+impl DetectorPayload {
+    fn of(detector: &Detector) -> Self {
+        let parts = detector.parts();
+        Self {
+            params: *detector.params(),
+            gains: *detector.gains(),
+            dt: detector.dt(),
+            lag: detector.lag() as u64,
+            pipeline: parts.pipeline.snapshot(),
+            window: parts.window.snapshot(),
+            signals: *parts.signals,
+            diverged_at: parts.diverged_at,
         }
-        for v in [s.gains.k1, s.gains.k2, s.gains.k_residual, s.dt] {
-            put(v);
-        }
-        for v in s.pipeline.state {
-            put(v);
-        }
-        for y in std::iter::once(&s.pipeline.previous).chain(&s.raw) {
-            for v in [y.x, y.v, y.phi] {
-                put(v);
-            }
-        }
-        put(s.pipeline.w_limit);
-        put(s.diverged_at.unwrap_or(f64::NAN));
-        for v in s.w_hat {
-            put(v);
-        }
-        let g = &s.signals;
-        for v in [
+    }
+
+    /// The detector it describes, rebuilt from its arguments (validated) and restored.
+    fn restore(&self) -> Result<Detector> {
+        let lag = usize::try_from(self.lag).map_err(|_| corrupt("lag out of range"))?;
+        let mut detector = Detector::new(&self.params, &self.gains, self.dt, lag)?;
+        let p = &self.pipeline;
+        let g = &self.signals;
+        let scalars = [
+            p.w_limit,
             g.f_hat,
             g.y_hat,
             g.y_hat_dot,
@@ -106,32 +169,31 @@ impl Detector {
             g.w_h,
             g.w_hat,
             g.w_h_dot,
-        ] {
-            put(v);
-        }
-        let index = |i: Option<u64>| i.unwrap_or(NONE);
-        let counters = [
-            s.lag as u64,
-            s.pipeline.samples,
-            s.received,
-            index(s.last_valid),
-            s.dropped,
-            index(s.last_dropout),
-            u64::from(s.last_output_valid),
         ];
-        for v in counters {
-            payload.extend_from_slice(&v.to_le_bytes());
+        if p.state.iter().chain(&scalars).any(|v| !v.is_finite()) {
+            return Err(corrupt("holds a non-finite state value"));
         }
-        debug_assert_eq!(payload.len(), PAYLOAD_LEN);
+        if self.diverged_at.is_some_and(|t| !t.is_finite()) {
+            return Err(corrupt("holds inconsistent counters"));
+        }
+        let parts = detector.parts_mut();
+        parts.window.restore(&self.window).map_err(corrupt)?;
+        parts.pipeline.restore(p);
+        *parts.signals = self.signals;
+        *parts.diverged = self.diverged_at.map(|time| {
+            Box::new(Error::Diverged {
+                time,
+                reason: "restored from the checkpoint of a diverged detector".into(),
+            })
+        });
+        Ok(detector)
+    }
+}
 
-        let mut bytes = Vec::with_capacity(HEADER_LEN + PAYLOAD_LEN + CHECKSUM_LEN);
-        bytes.extend_from_slice(MAGIC);
-        bytes.extend_from_slice(&CHECKPOINT_VERSION.to_le_bytes());
-        bytes.extend_from_slice(&(PAYLOAD_LEN as u32).to_le_bytes());
-        bytes.extend_from_slice(&payload);
-        let checksum = fnv1a(&bytes);
-        bytes.extend_from_slice(&checksum.to_le_bytes());
-        bytes
+impl Detector {
+    /// The detector's complete state as bytes (see the module docs for the format).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        seal(DETECTOR_KIND, &DetectorPayload::of(self))
     }
 
     /// A detector restored from [`Detector::to_bytes`]; it continues bit-identically.
@@ -139,147 +201,41 @@ impl Detector {
     /// Errors: `Input` naming `checkpoint` for a foreign, truncated, corrupted or
     /// other-version byte string; `Parameter` if the stored parameters are invalid.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
-        if bytes.len() < HEADER_LEN + CHECKSUM_LEN || &bytes[..8] != MAGIC {
-            return Err(corrupt(
-                "is not an mrfault detector checkpoint (bad magic or too short)",
-            ));
-        }
-        let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
-        if version != CHECKPOINT_VERSION {
-            return Err(corrupt(format!(
-                "has format version {version}, this build reads version {CHECKPOINT_VERSION}"
-            )));
-        }
-        let payload_len = u32::from_le_bytes(bytes[12..16].try_into().expect("4 bytes")) as usize;
-        if payload_len != PAYLOAD_LEN || bytes.len() != HEADER_LEN + PAYLOAD_LEN + CHECKSUM_LEN {
-            return Err(corrupt(format!(
-                "is {} bytes long with a payload of {payload_len}, version {CHECKPOINT_VERSION} \
-                 has {} with {PAYLOAD_LEN} (truncated or padded)",
-                bytes.len(),
-                HEADER_LEN + PAYLOAD_LEN + CHECKSUM_LEN
-            )));
-        }
-        let (body, tail) = bytes.split_at(HEADER_LEN + PAYLOAD_LEN);
-        let stored = u64::from_le_bytes(tail.try_into().expect("8 bytes"));
-        if fnv1a(body) != stored {
-            return Err(corrupt("checksum mismatch: the bytes were corrupted"));
-        }
+        open::<DetectorPayload>(bytes, DETECTOR_KIND)?.restore()
+    }
+}
 
-        let mut r = Reader {
-            bytes: &body[HEADER_LEN..],
+impl Monitor {
+    /// The monitor's complete state as bytes (see the module docs for the format).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let payload = MonitorPayload {
+            detector: DetectorPayload::of(&self.detector),
+            settings: *self.decision.settings(),
+            estimator: self.decision.snapshot(),
+            alarms: self.alarms,
         };
-        let params = IsolatorParams {
-            m: r.f64()?,
-            c: r.f64()?,
-            kappa: r.f64()?,
-            alpha0: r.f64()?,
-            d: r.f64()?,
-            a: r.f64()?,
-            beta0: r.f64()?,
-            lam: r.f64()?,
-            n: r.f64()?,
-        };
-        let gains = DetectorGains {
-            k1: r.f64()?,
-            k2: r.f64()?,
-            k_residual: r.f64()?,
-        };
-        let dt = r.f64()?;
-        let mut state = [0.0; 5];
-        for v in &mut state {
-            *v = r.f64()?;
-        }
-        let previous = r.measurement()?;
-        let mut raw = [Measurement::default(); RAW_RING];
-        for y in &mut raw {
-            *y = r.measurement()?;
-        }
-        let w_limit = r.f64()?;
-        let diverged_time = r.f64()?;
-        let mut w_hat = [0.0; W_RING];
-        for v in &mut w_hat {
-            *v = r.f64()?;
-        }
-        let signals = SampleSignals {
-            f_hat: r.f64()?,
-            y_hat: r.f64()?,
-            y_hat_dot: r.f64()?,
-            x_h: r.f64()?,
-            y_h: r.f64()?,
-            w_h: r.f64()?,
-            w_hat: r.f64()?,
-            w_h_dot: r.f64()?,
-        };
-        let lag = r.u64()?;
-        let consumed = r.u64()?;
-        let received = r.u64()?;
-        let last_valid = r.u64()?;
-        let dropped = r.u64()?;
-        let last_dropout = r.u64()?;
-        let last_output_valid = r.u64()?;
+        seal(MONITOR_KIND, &payload)
+    }
 
-        // Everything evolving must be finite and the counters consistent; the rest is
-        // re-validated by `Detector::new`.
-        let raw_values = raw.iter().flat_map(|y| [y.x, y.v, y.phi]);
-        let g = &signals;
-        let scalars = [
-            previous.x,
-            previous.v,
-            previous.phi,
-            w_limit,
-            g.f_hat,
-            g.y_hat,
-            g.y_hat_dot,
-            g.x_h,
-            g.y_h,
-            g.w_h,
-            g.w_hat,
-            g.w_h_dot,
-        ];
-        let mut evolving = state
+    /// A monitor restored from [`Monitor::to_bytes`]; it continues bit-identically.
+    ///
+    /// Errors as [`Detector::from_bytes`].
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
+        let payload: MonitorPayload = open(bytes, MONITOR_KIND)?;
+        let detector = payload.detector.restore()?;
+        let mut monitor: Monitor = Monitor::with_stages(detector, &payload.settings)?;
+        let e = &payload.estimator;
+        let scalars = [e.weight, e.v2, e.rr];
+        if e.p
             .iter()
-            .chain(&w_hat)
+            .chain(&e.q)
             .chain(&scalars)
-            .copied()
-            .chain(raw_values);
-        if evolving.any(|v| !v.is_finite()) {
+            .any(|v| !v.is_finite())
+        {
             return Err(corrupt("holds a non-finite state value"));
         }
-        let index_ok = |i: u64| i == NONE || i < received;
-        let consistent = last_output_valid <= 1
-            && dropped <= received
-            && index_ok(last_valid)
-            && index_ok(last_dropout)
-            && (consumed == received.saturating_sub(lag)
-                // A diverged detector counted the sample its pipeline failed on.
-                || (diverged_time.is_finite() && consumed + 1 == received.saturating_sub(lag)));
-        if !consistent {
-            return Err(corrupt("holds inconsistent counters"));
-        }
-        let lag = usize::try_from(lag).map_err(|_| corrupt("lag out of range"))?;
-        let mut detector = Detector::new(&params, &gains, dt, lag)?;
-        let index = |i: u64| (i != NONE).then_some(i);
-        detector.restore(DetectorState {
-            params,
-            gains,
-            dt,
-            lag,
-            pipeline: PipelineSnapshot {
-                state,
-                previous,
-                samples: consumed,
-                w_limit,
-            },
-            raw,
-            w_hat,
-            received,
-            last_valid: index(last_valid),
-            dropped,
-            last_dropout: index(last_dropout),
-            last_output_valid: last_output_valid == 1,
-            signals,
-            diverged_at: diverged_time.is_finite().then_some(diverged_time),
-        });
-        Ok(detector)
+        monitor.decision.restore(e);
+        monitor.alarms = payload.alarms;
+        Ok(monitor)
     }
 }

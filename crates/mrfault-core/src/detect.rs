@@ -1,18 +1,32 @@
-//! The offline detector: the paper's pipeline over a whole recorded array of measurements,
-//! with the spline through every sample.
+//! The offline detector: the same stages as the streaming [`crate::Monitor`] over a whole
+//! recorded array of measurements, with the differentiator's offline form (the spline
+//! through every sample) in place of its streaming window.
+//!
+//! Dropouts (non-finite samples) are repaired exactly as in the streaming detector
+//! ([`crate::input_window`]), with the differentiator's lag: the pipeline takes in the
+//! same samples in both, so `f_hat`, the healthy model and the decisions' inputs agree, and
+//! the residuals agree to the streaming differentiator's truncation error.
 
+use crate::alarm::AlarmEvent;
+use crate::detector::DEFAULT_LAG;
 use crate::error::{check_finite, Error, Result};
-use crate::observer::Measurement;
+use crate::estimator::EstimatorSettings;
+use crate::monitor::Monitor;
 use crate::params::{DetectorGains, IsolatorParams};
-use crate::pipeline::Pipeline;
-use crate::spline::{not_a_knot_slopes, MIN_SPLINE_SAMPLES};
+use crate::sample::Sample;
+use crate::spline::MIN_SPLINE_SAMPLES;
+use crate::stages::{DecisionStage, Differentiator, DisturbanceObserver, HealthyModel};
+use crate::verdict::Verdict;
 
 /// How far a time stamp may stray from the uniform grid, as a fraction of `dt`. Time
 /// columns of CSV files are often printed with few decimals (`0.001234` for 1 kHz data
 /// carries 1e-6 s of rounding, 1e-3 of dt); anything larger is a real gap or jitter.
 pub const TIME_GRID_TOLERANCE: f64 = 1e-3;
 
-/// Every signal of the detector at every sample.
+/// Alarm events reserved up front by [`detect_with`].
+const EVENTS_RESERVED: usize = 16;
+
+/// Every signal of the detector and every decision at every sample.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Detection {
     /// Time [s].
@@ -31,12 +45,26 @@ pub struct Detection {
     pub w_h: Vec<f64>,
     /// `w_hat = (Phi - alpha0 kappa x) / ((1 - alpha0) D kappa)` [-].
     pub w_hat: Vec<f64>,
-    /// Spline derivative of `w_hat` [1/s].
+    /// Derivative of `w_hat` from the differentiator [1/s].
     pub w_hat_dot: Vec<f64>,
     /// Healthy-model rate `w_h'` [1/s], eq (15).
     pub w_h_dot: Vec<f64>,
     /// Residual `r = K (w_hat' - w_h')` [1/s], eq (16).
     pub residual: Vec<f64>,
+    /// Whether the residual's differentiator window was free of dropouts.
+    pub valid: Vec<bool>,
+    /// Estimated stiffness fault size `dA` [-] (NaN while undetermined).
+    pub stiffness: Vec<f64>,
+    /// Estimated damping fault size `dA` [-] (NaN while undetermined).
+    pub damping: Vec<f64>,
+    /// The verdict at each sample.
+    pub verdict: Vec<Verdict>,
+    /// Whether the verdict names a fault.
+    pub alarm: Vec<bool>,
+    /// The alarm events, in order (the last one may be open).
+    pub events: Vec<AlarmEvent>,
+    /// Samples that were dropouts.
+    pub dropped: u64,
 }
 
 /// Checks that `t` is a uniform increasing grid (within [`TIME_GRID_TOLERANCE`]) and
@@ -97,9 +125,11 @@ pub fn check_step(t: &[f64], dt: f64) -> Result<f64> {
     Ok(step)
 }
 
-/// Runs the paper's detector on measured `x [m], v [m/s], Phi [N]` sampled at times `t`
-/// [s] (uniform): observer (9)-(11), healthy model (13)-(15), `w_hat` from eq (2), its
-/// derivative from the not-a-knot cubic spline through all samples, and the residual (16).
+/// Runs the paper's detector (default lag) and fault estimator (default settings) on
+/// measured `x [m], v [m/s], Phi [N]` of a passive isolator sampled at times `t` [s]
+/// (uniform): observer (9)-(11), healthy model (13)-(15), `w_hat` from eq (2), its
+/// derivative from the not-a-knot cubic spline through all samples, the residual (16) and
+/// the decisions. See [`detect_with`] for other stages.
 pub fn detect(
     t: &[f64],
     x: &[f64],
@@ -110,8 +140,45 @@ pub fn detect(
 ) -> Result<Detection> {
     params.validate()?;
     gains.validate()?;
+    let dt = uniform_step(t)?;
+    let monitor = Monitor::new(
+        params,
+        gains,
+        dt,
+        DEFAULT_LAG,
+        &EstimatorSettings::default(),
+    )?;
+    detect_with(&monitor, t, x, v, phi, None)
+}
+
+/// The offline detector over the stages of `monitor` (a fresh one: its state is not
+/// used), on samples `x, v, Phi` and optional control input `u` at times `t`, which must
+/// be the uniform grid of the monitor's `dt`.
+///
+/// Errors: `Input` for mismatched lengths, too few samples, a bad time grid, or a record
+/// without a single valid sample; `Diverged` with the time of the sample.
+pub fn detect_with<O, H, Df, Dc>(
+    monitor: &Monitor<O, H, Df, Dc>,
+    t: &[f64],
+    x: &[f64],
+    v: &[f64],
+    phi: &[f64],
+    u: Option<&[f64]>,
+) -> Result<Detection>
+where
+    O: DisturbanceObserver,
+    H: HealthyModel,
+    Df: Differentiator,
+    Dc: DecisionStage,
+{
     let n = t.len();
-    for (name, len) in [("x", x.len()), ("v", v.len()), ("phi", phi.len())] {
+    let u_len = u.map_or(n, <[f64]>::len);
+    for (name, len) in [
+        ("x", x.len()),
+        ("v", v.len()),
+        ("phi", phi.len()),
+        ("u", u_len),
+    ] {
         if len != n {
             return Err(Error::Input {
                 name,
@@ -127,10 +194,21 @@ pub fn detect(
             ),
         });
     }
-    let dt = uniform_step(t)?;
-    check_finite("x", x)?;
-    check_finite("v", v)?;
-    check_finite("phi", phi)?;
+    check_step(t, monitor.dt())?;
+    let sample = |k: usize| Sample {
+        x: x[k],
+        v: v[k],
+        phi: phi[k],
+        u: u.map_or(0.0, |u| u[k]),
+    };
+    if !(0..n).any(|k| sample(k).is_finite()) {
+        check_finite("x", x)?;
+        check_finite("v", v)?;
+        check_finite("phi", phi)?;
+        if let Some(u) = u {
+            check_finite("u", u)?;
+        }
+    }
 
     let column = || Vec::with_capacity(n);
     let mut out = Detection {
@@ -145,19 +223,42 @@ pub fn detect(
         w_hat_dot: vec![0.0; n],
         w_h_dot: column(),
         residual: column(),
+        valid: Vec::with_capacity(n),
+        // Room for the events of a typical record up front, so that a record with a few
+        // events allocates no more often than one without.
+        events: Vec::with_capacity(EVENTS_RESERVED),
+        ..Detection::default()
     };
-    let mut pipeline = Pipeline::new(params, gains, dt);
-    for k in 0..n {
-        let s = pipeline
-            .advance(Measurement {
-                x: x[k],
-                v: v[k],
-                phi: phi[k],
-            })
+    let mut inputs = Vec::with_capacity(n);
+    let mut monitor = monitor.clone();
+    monitor.reset();
+    let detector = &mut monitor.detector;
+    let lag = detector.lag();
+    // The same ring and repair as streaming: sample k arrives, sample k - lag is taken in;
+    // after the last arrival the waiting samples are taken in as they are.
+    for k in 0..n + lag {
+        let parts = detector.parts_mut();
+        if k < n {
+            parts.window.push(sample(k), parts.pipeline.isolator(), lag);
+        }
+        let Some(i) = k.checked_sub(lag) else {
+            continue;
+        };
+        let input = parts.window.sample(i);
+        let previous = if i == 0 {
+            Sample::default()
+        } else {
+            parts.window.sample(i - 1)
+        };
+        let s = parts
+            .pipeline
+            .advance(i as u64, &previous, input)
             .map_err(|e| match e {
-                Error::Diverged { reason, .. } => Error::Diverged { time: t[k], reason },
+                Error::Diverged { reason, .. } => Error::Diverged { time: t[i], reason },
                 other => other,
             })?;
+        out.valid.push(parts.window.window_is_clean(i, lag));
+        inputs.push(input);
         out.f_hat.push(s.f_hat);
         out.y_hat.push(s.y_hat);
         out.y_hat_dot.push(s.y_hat_dot);
@@ -167,12 +268,15 @@ pub fn detect(
         out.w_hat.push(s.w_hat);
         out.w_h_dot.push(s.w_h_dot);
     }
-    // The residual column doubles as the spline's scratch before it is filled.
+    out.dropped = detector.dropped_samples();
+    let k_residual = detector.gains().k_residual;
+    // The residual column doubles as the differentiator's scratch before it is filled.
     out.residual.resize(n, 0.0);
-    not_a_knot_slopes(&out.w_hat, dt, &mut out.w_hat_dot, &mut out.residual);
+    detector
+        .differentiator()
+        .slopes(&out.w_hat, &mut out.w_hat_dot, &mut out.residual);
     for k in 0..n {
-        out.residual[k] = gains.k_residual * (out.w_hat_dot[k] - out.w_h_dot[k]);
-        // (16)
+        out.residual[k] = k_residual * (out.w_hat_dot[k] - out.w_h_dot[k]); // (16)
     }
     if let Some(k) = out.residual.iter().position(|r| !r.is_finite()) {
         // Finite inputs so large that f64 arithmetic overflows: as good as divergence.
@@ -180,6 +284,39 @@ pub fn detect(
             time: t[k],
             reason: format!("the residual overflowed: inputs near sample {k} are too large"),
         });
+    }
+
+    // Decisions in sample order, as the monitor makes them.
+    out.stiffness.reserve_exact(n);
+    out.damping.reserve_exact(n);
+    out.verdict.reserve_exact(n);
+    out.alarm.reserve_exact(n);
+    for i in 0..n {
+        let output = crate::detector::DetectorOutput {
+            index: i as u64,
+            time: t[i],
+            residual: out.residual[i],
+            valid: out.valid[i],
+            w_hat_dot: out.w_hat_dot[i],
+            signals: Default::default(),
+            input: inputs[i],
+        };
+        let mut output = output;
+        output.signals.y_hat_dot = out.y_hat_dot[i];
+        let step = monitor.decide(output);
+        out.stiffness.push(step.decision.stiffness);
+        out.damping.push(step.decision.damping);
+        out.verdict.push(step.decision.verdict);
+        out.alarm.push(step.decision.alarm());
+        if let Some(closed) = step.change.closed {
+            *out.events.last_mut().expect("a closed event was opened") = closed;
+        }
+        if step.change.opened {
+            out.events.push(*monitor.open_event().expect("just opened"));
+        }
+    }
+    if let Some(open) = monitor.open_event() {
+        *out.events.last_mut().expect("the open event was pushed") = *open;
     }
     Ok(out)
 }

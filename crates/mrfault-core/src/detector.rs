@@ -1,11 +1,15 @@
 //! The streaming detector for data-acquisition loops: one sample in, the residual of the
 //! sample `lag` steps back out, with no allocation after construction.
 
-use crate::error::{check_param, Error, Result};
-use crate::observer::Measurement;
+use crate::error::{Error, Result};
+use crate::healthy::BoucWenHealthyModel;
+use crate::input_window::InputWindow;
+use crate::observer::LyapunovObserver;
 use crate::params::{check_dt, DetectorGains, IsolatorParams};
-use crate::pipeline::{Pipeline, PipelineSnapshot, SampleSignals};
-use crate::spline::{not_a_knot_slopes, streaming_taps, MIN_SPLINE_SAMPLES};
+use crate::pipeline::{Pipeline, SampleSignals};
+use crate::sample::Sample;
+use crate::spline::{CubicSplineDifferentiator, MIN_SPLINE_SAMPLES};
+use crate::stages::{Differentiator, DisturbanceObserver, HealthyModel};
 
 /// Largest supported lag [samples]: 50 ms at 1 kHz.
 pub const MAX_LAG: usize = 50;
@@ -15,80 +19,53 @@ pub const MIN_LAG: usize = MIN_SPLINE_SAMPLES - 1;
 /// Default lag: truncation error of order `rho^20 ≈ 4e-12`, 20 ms at 1 kHz.
 pub const DEFAULT_LAG: usize = 20;
 
-/// Ring of `w_hat`: exactly the `2 MAX_LAG + 1` samples the differentiator looks at
-/// (indices wrap with `%` by this constant, which compiles to a multiply and a shift). It
-/// is stored twice over (`w_hat[j]` and `w_hat[j + W_RING]`), so that every window is one
-/// contiguous slice and the filter two plain dot products.
-pub(crate) const W_RING: usize = 2 * MAX_LAG + 1;
-/// Ring of raw samples from the last one the pipeline took in (`k - lag - 1`, the anchor
-/// of a gap's interpolation) to the newest (`k`).
-pub(crate) const RAW_RING: usize = MAX_LAG + 2;
-
-/// Everything a checkpoint holds: the construction arguments and what evolves.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct DetectorState {
-    pub(crate) params: IsolatorParams,
-    pub(crate) gains: DetectorGains,
-    pub(crate) dt: f64,
-    pub(crate) lag: usize,
-    pub(crate) pipeline: PipelineSnapshot,
-    pub(crate) raw: [Measurement; RAW_RING],
-    pub(crate) w_hat: [f64; W_RING],
-    pub(crate) received: u64,
-    pub(crate) last_valid: Option<u64>,
-    pub(crate) dropped: u64,
-    pub(crate) last_dropout: Option<u64>,
-    pub(crate) last_output_valid: bool,
-    pub(crate) signals: SampleSignals,
-    pub(crate) diverged_at: Option<f64>,
+/// What the detector says about one sample, `lag` samples after it arrived.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DetectorOutput {
+    /// Index of the sample described (0 for the first sample received).
+    pub index: u64,
+    /// Its time [s] from the first sample, `index dt`.
+    pub time: f64,
+    /// Residual `r = K (w_hat' - w_h')` [1/s], eq (16).
+    pub residual: f64,
+    /// Whether the differentiator's window `[i - lag, i + lag]` was free of dropouts.
+    pub valid: bool,
+    /// Slope of `w_hat` from the differentiator [1/s].
+    pub w_hat_dot: f64,
+    /// The observer's and healthy model's signals at the sample.
+    pub signals: SampleSignals,
+    /// The sample as the pipeline took it in (after dropout repair).
+    pub input: Sample,
 }
 
-/// Streaming fault detector: observer + healthy model + fixed-lag spline residual,
-/// `r = K (w_hat' - w_h')` (eq 16).
+/// Streaming fault detector: observer + healthy model + differentiator residual,
+/// `r = K (w_hat' - w_h')` (eq 16), generic over its stages; the defaults are the paper's.
 ///
 /// `step` returns `None` for the first `lag` samples and then, at every sample `k`, the
-/// residual of sample `i = k - lag`. The spline derivative at `i` needs `w_hat` up to
-/// `i + lag`; for `i >= lag` it is the truncated spline filter of [`crate::spline`], for
-/// the first `lag` samples the not-a-knot spline through every sample seen so far, exactly
-/// as the offline [`crate::detect`] treats the start of a record. The two agree to
-/// `O(rho^lag)` once aligned.
+/// residual of sample `i = k - lag`. The derivative at `i` needs `w_hat` up to `i + lag`;
+/// for `i >= lag` it is the differentiator's streaming form, for the first `lag` samples its
+/// start-of-record form, exactly as the offline [`crate::detect`] treats the start of a
+/// record. The two agree once aligned (to `O(rho^lag)` for the spline).
 ///
 /// Since the residual of sample `i` waits for sample `i + lag` anyway, the observer and
 /// the healthy model run `lag` samples behind the input at no extra latency; the samples in
-/// between wait in a small ring.
-///
-/// **Dropouts.** A sample with a non-finite value (or one so large that `w_hat`
-/// overflows) is a dropout, counted in
-/// [`Detector::dropped_samples`]. Until a valid sample arrives it is held (the previous
-/// sample repeated); when one does, every missing sample still waiting in the ring is
-/// replaced by linear interpolation between the valid samples on either side. The
-/// interpolated chord has the right mean slope, so the observer's force estimate
-/// integrates to the right velocity change and the healthy model is barely disturbed,
-/// where a hold would feed it a wrong acceleration for the whole gap. A gap longer than
-/// `lag` reaches the pipeline before it closes: that part is held. Residuals whose spline
-/// window `[i - lag, i + lag]` contains a reconstructed sample are flagged
+/// between wait in a small ring ([`crate::input_window`]), where dropouts are repaired.
+/// Residuals whose window contains a repaired sample are flagged
 /// ([`Detector::last_output_valid`]).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Detector {
+pub struct Detector<O = LyapunovObserver, H = BoucWenHealthyModel, Df = CubicSplineDifferentiator> {
     params: IsolatorParams,
     gains: DetectorGains,
-    pipeline: Pipeline,
-    lag: usize,
-    dt: f64,
-    taps: [f64; MAX_LAG],
-    raw: [Measurement; RAW_RING],
-    w_hat: [f64; 2 * W_RING],
-    received: u64,
-    last_valid: Option<u64>,
-    dropped: u64,
-    last_dropout: Option<u64>,
-    last_output_valid: bool,
+    pipeline: Pipeline<O, H>,
+    differentiator: Df,
+    window: InputWindow,
     signals: SampleSignals,
-    diverged: Option<Error>,
+    /// Boxed: it is rare, and inline it would cost 40 bytes of every detector.
+    diverged: Option<Box<Error>>,
 }
 
 impl Detector {
-    /// A detector for samples `dt` [s] apart and a lag in `MIN_LAG..=MAX_LAG` samples.
+    /// The paper's detector for samples `dt` [s] apart and a lag in `MIN_LAG..=MAX_LAG`.
     pub fn new(
         params: &IsolatorParams,
         gains: &DetectorGains,
@@ -98,42 +75,65 @@ impl Detector {
         params.validate()?;
         gains.validate()?;
         check_dt(dt)?;
-        let range = format!("an integer in [{MIN_LAG}, {MAX_LAG}]");
-        check_param(
-            "lag",
-            lag as f64,
-            |l| (MIN_LAG as f64..=MAX_LAG as f64).contains(&l),
-            &range,
-        )?;
-        let mut taps = [0.0; MAX_LAG];
-        streaming_taps(dt, &mut taps[..lag]);
+        let differentiator = CubicSplineDifferentiator::new(dt, lag)?;
+        Detector::with_stages(
+            params,
+            gains,
+            dt,
+            LyapunovObserver::new(params, gains),
+            BoucWenHealthyModel::new(params),
+            differentiator,
+        )
+    }
+}
+
+impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H, Df> {
+    /// A detector of the given stages for the structure `params` (its `c` sets the
+    /// observer's first force, its `D` the decision's regressors) and residual weight
+    /// `gains.k_residual`. The stages must have been built for the same `dt`.
+    pub fn with_stages(
+        params: &IsolatorParams,
+        gains: &DetectorGains,
+        dt: f64,
+        observer: O,
+        healthy: H,
+        differentiator: Df,
+    ) -> Result<Self> {
+        params.validate()?;
+        gains.validate()?;
+        check_dt(dt)?;
+        let lag = differentiator.lag();
+        if !(1..=MAX_LAG).contains(&lag) {
+            return Err(Error::Parameter {
+                name: "lag",
+                value: lag as f64,
+                bound: format!("an integer in [1, {MAX_LAG}] (the differentiator's lag)"),
+            });
+        }
         Ok(Self {
             params: *params,
             gains: *gains,
-            pipeline: Pipeline::new(params, gains, dt),
-            lag,
-            dt,
-            taps,
-            raw: [Measurement::default(); RAW_RING],
-            w_hat: [0.0; 2 * W_RING],
-            received: 0,
-            last_valid: None,
-            dropped: 0,
-            last_dropout: None,
-            last_output_valid: false,
+            pipeline: Pipeline::new(observer, healthy, dt),
+            differentiator,
+            window: InputWindow::new(),
             signals: SampleSignals::default(),
             diverged: None,
         })
     }
 
+    /// The differentiator.
+    pub fn differentiator(&self) -> &Df {
+        &self.differentiator
+    }
+
     /// Samples between an input and its residual.
     pub fn lag(&self) -> usize {
-        self.lag
+        self.differentiator.lag()
     }
 
     /// The sampling step [s].
     pub fn dt(&self) -> f64 {
-        self.dt
+        self.pipeline.dt()
     }
 
     /// The parameters it was built with.
@@ -148,36 +148,45 @@ impl Detector {
 
     /// Samples taken in since construction or the last [`Detector::reset`].
     pub fn samples_seen(&self) -> u64 {
-        self.received
+        self.window.received()
     }
 
     /// Samples that arrived with a non-finite value (dropouts).
     pub fn dropped_samples(&self) -> u64 {
-        self.dropped
+        self.window.dropped()
     }
 
-    /// Whether the last residual returned came from a spline window free of dropouts.
-    /// `false` before the first residual.
+    /// Whether the last residual returned came from a differentiator window free of
+    /// dropouts. `false` before the first residual.
     pub fn last_output_valid(&self) -> bool {
-        self.last_output_valid
+        // Derived rather than stored: the window knows its dropouts.
+        self.last_index()
+            .is_some_and(|i| self.window.window_is_clean(i, self.lag()))
     }
 
-    /// The observer's and healthy model's signals at the sample of the last residual
-    /// (`f_hat`, `y_hat`, `y_hat'`, `x_h`, `y_h`, `w_h`, `w_hat`, `w_h'`); all zero before it.
+    /// Index of the sample of the last residual, if any.
+    #[inline]
+    fn last_index(&self) -> Option<usize> {
+        let consumed = self.window.received().saturating_sub(self.lag() as u64);
+        let failed = u64::from(self.diverged_at().is_some());
+        consumed.checked_sub(1 + failed).map(|i| i as usize)
+    }
+
+    /// The observer's and healthy model's signals at the sample of the last residual; all
+    /// zero before it.
     pub fn last_signals(&self) -> &SampleSignals {
         &self.signals
     }
 
-    /// The sample `(x, v, Phi)` of the last residual as the pipeline took it in (after
-    /// dropout repair): with [`Detector::last_signals`], what a [`crate::FaultEstimator`]
-    /// needs (`v` and `y_hat'`).
-    pub fn last_input(&self) -> Measurement {
-        self.pipeline.previous()
+    /// The sample of the last residual as the pipeline took it in (after dropout repair).
+    pub fn last_input(&self) -> Sample {
+        self.last_index()
+            .map_or_else(Sample::default, |i| self.window.sample(i))
     }
 
     /// The time [s] (from the first sample) at which the detector diverged, if it has.
     pub fn diverged_at(&self) -> Option<f64> {
-        match &self.diverged {
+        match self.diverged.as_deref() {
             Some(Error::Diverged { time, .. }) => Some(*time),
             _ => None,
         }
@@ -186,83 +195,80 @@ impl Detector {
     /// Back to the freshly constructed state.
     pub fn reset(&mut self) {
         self.pipeline.reset();
-        self.raw = [Measurement::default(); RAW_RING];
-        self.w_hat = [0.0; 2 * W_RING];
-        self.received = 0;
-        self.last_valid = None;
-        self.dropped = 0;
-        self.last_dropout = None;
-        self.last_output_valid = false;
+        self.window.reset();
         self.signals = SampleSignals::default();
         self.diverged = None;
     }
 
-    /// Takes in one sample `(x [m], v [m/s], Phi [N])`; returns the residual of the sample
-    /// `lag` steps back, or `None` while fewer than `lag + 1` samples have been seen.
-    /// A sample with a non-finite value is a dropout (see the type's docs).
+    /// Takes in one passive sample `(x [m], v [m/s], Phi [N])`; returns the residual of
+    /// the sample `lag` steps back, or `None` while fewer than `lag + 1` samples have been
+    /// seen. A sample with a non-finite value is a dropout ([`crate::input_window`]).
     ///
     /// Errors: `Diverged` when the detector's states leave their bounds (every later call
     /// repeats that error until [`Detector::reset`]).
     #[inline]
     pub fn step(&mut self, x: f64, v: f64, phi: f64) -> Result<Option<f64>> {
+        Ok(self
+            .advance(Sample::passive(x, v, phi))?
+            .map(|o| o.residual))
+    }
+
+    /// Takes in one sample `(x, v, Phi, u)`; returns everything known about the sample
+    /// `lag` steps back, or `None` while warming up. Errors as [`Detector::step`].
+    #[inline]
+    pub fn advance(&mut self, sample: Sample) -> Result<Option<DetectorOutput>> {
         if let Some(e) = &self.diverged {
-            return Err(e.clone());
+            return Err(e.as_ref().clone());
         }
-        let k = self.received as usize;
-        self.received += 1;
-        let sample = Measurement { x, v, phi };
-        // A sample is usable if its values and the w_hat they give are finite (finite
-        // values near f64's limit can still overflow eq (2)).
-        let w_hat = self.pipeline.w_hat_of(&sample);
-        if x.is_finite() && v.is_finite() && w_hat.is_finite() {
-            self.store_with(k, sample, w_hat);
-            self.bridge_gap(k);
-            self.last_valid = Some(k as u64);
-        } else {
-            // Hold the newest sample until the gap closes (zeros before the first).
-            let held = if k == 0 {
-                Measurement::default()
-            } else {
-                self.raw[(k - 1) % RAW_RING]
-            };
-            self.store(k, held);
-            self.dropped += 1;
-            self.last_dropout = Some(k as u64);
-        }
-        if k < self.lag {
+        let lag = self.lag();
+        let k = self.window.push(sample, self.pipeline.isolator(), lag);
+        if k < lag {
             return Ok(None);
         }
-
         // The pipeline takes in sample i, whose residual is due now.
-        let i = k - self.lag;
-        self.signals = match self.pipeline.advance(self.raw[i % RAW_RING]) {
+        let i = k - lag;
+        let input = self.window.sample(i);
+        let previous = if i == 0 {
+            Sample::default()
+        } else {
+            self.window.sample(i - 1)
+        };
+        self.signals = match self.pipeline.advance(i as u64, &previous, input) {
             Ok(s) => s,
             Err(e) => {
-                self.diverged = Some(e.clone());
+                self.diverged = Some(Box::new(e.clone()));
                 return Err(e);
             }
         };
-        let w_hat_dot = if i >= self.lag {
-            self.filtered_slope(i)
+        let w_hat_dot = if i >= lag {
+            self.differentiator
+                .slope_in_window(self.window.window(i, lag))
         } else {
-            self.warm_up_slope(i, k)
+            self.differentiator
+                .slope_near_start(self.window.head(k + 1), i)
         };
-        // The window [i - lag, k] is free of dropouts iff the latest one is older.
-        let lag = self.lag as u64;
-        self.last_output_valid = self.last_dropout.is_none_or(|d| d + lag < i as u64);
+        let valid = self.window.window_is_clean(i, lag);
         let r = self.gains.k_residual * (w_hat_dot - self.signals.w_h_dot); // (16)
         if !r.is_finite() {
             // Finite inputs so large that f64 arithmetic overflows: as good as divergence.
             let e = Error::Diverged {
-                time: i as f64 * self.dt,
+                time: i as f64 * self.dt(),
                 reason: format!(
                     "the residual overflowed ({r}): inputs near sample {i} are too large"
                 ),
             };
-            self.diverged = Some(e.clone());
+            self.diverged = Some(Box::new(e.clone()));
             return Err(e);
         }
-        Ok(Some(r))
+        Ok(Some(DetectorOutput {
+            index: i as u64,
+            time: i as f64 * self.dt(),
+            residual: r,
+            valid,
+            w_hat_dot,
+            signals: self.signals,
+            input,
+        }))
     }
 
     /// Feeds a block; `out[j]` gets the residual of input `j - lag` (NaN while warming up)
@@ -294,133 +300,55 @@ impl Detector {
             }
         }
         for j in 0..n {
-            let r = self.step(x[j], v[j], phi[j])?;
-            out[j] = r.unwrap_or(f64::NAN);
+            let output = self.advance(Sample::passive(x[j], v[j], phi[j]))?;
+            out[j] = output.map_or(f64::NAN, |o| o.residual);
             if let Some(m) = valid.as_deref_mut() {
-                m[j] = r.is_some() && self.last_output_valid;
+                m[j] = output.is_some_and(|o| o.valid);
             }
         }
         Ok(())
     }
 
-    /// Puts sample `k` in the rings.
-    #[inline]
-    fn store(&mut self, k: usize, y: Measurement) {
-        let w_hat = self.pipeline.w_hat_of(&y); // eq (2)
-        self.store_with(k, y, w_hat);
-    }
-
-    /// Puts sample `k` and its `w_hat` (already computed) in the rings.
-    #[inline]
-    fn store_with(&mut self, k: usize, y: Measurement, w_hat: f64) {
-        self.raw[k % RAW_RING] = y;
-        self.w_hat[k % W_RING] = w_hat;
-        self.w_hat[k % W_RING + W_RING] = w_hat;
-    }
-
-    /// After a valid sample `k`, replaces the held samples since the last valid one by
-    /// linear interpolation, as far back as the pipeline has not taken them in yet.
-    fn bridge_gap(&mut self, k: usize) {
-        let Some(last_valid) = self.last_valid else {
-            // Dropouts before the first valid sample: nothing to interpolate from, so the
-            // first valid sample is held backwards over those still waiting.
-            let first_waiting = k.saturating_sub(self.lag);
-            let y = self.raw[k % RAW_RING];
-            for j in first_waiting..k {
-                self.store(j, y);
-            }
-            return;
-        };
-        let last_valid = last_valid as usize;
-        if last_valid + 1 == k {
-            return;
-        }
-        // The anchor is the last valid sample, or, if the pipeline has already taken in
-        // held samples after it, the last of those.
-        let anchor = last_valid.max((k + 1).saturating_sub(self.lag + 1).max(1) - 1);
-        let (a, b) = (self.raw[anchor % RAW_RING], self.raw[k % RAW_RING]);
-        let span = (k - anchor) as f64;
-        for j in anchor + 1..k {
-            let s = (j - anchor) as f64 / span;
-            let y = Measurement {
-                x: a.x + s * (b.x - a.x),
-                v: a.v + s * (b.v - a.v),
-                phi: a.phi + s * (b.phi - a.phi),
-            };
-            self.store(j, y);
+    /// The decision stage's context: this detector's `dt`, `K` and `D`.
+    pub fn decision_context(&self) -> crate::stages::DecisionContext {
+        crate::stages::DecisionContext {
+            dt: self.dt(),
+            k_residual: self.gains.k_residual,
+            d: self.params.d,
         }
     }
 
-    /// `w_hat'(i) = sum_m b_m (w_hat(i+m) - w_hat(i-m))`, the fixed-lag spline filter, as
-    /// two dot products over the contiguous window `w_hat[i - lag ..= i + lag]`.
-    #[inline]
-    fn filtered_slope(&self, i: usize) -> f64 {
-        let lag = self.lag;
-        let start = (i - lag) % W_RING;
-        let before = &self.w_hat[start..start + lag]; // w_hat(i - lag) .. w_hat(i - 1)
-        let after = &self.w_hat[start + lag + 1..start + 2 * lag + 1]; // w_hat(i + 1) ..
-        let taps = &self.taps[..lag];
-        let forward: f64 = taps.iter().zip(after).map(|(b, w)| b * w).sum();
-        let backward: f64 = taps
-            .iter()
-            .zip(before.iter().rev())
-            .map(|(b, w)| b * w)
-            .sum();
-        forward - backward
-    }
-
-    /// `w_hat'(i)` from the not-a-knot spline through samples `0..=k`, for `i < lag`
-    /// (nothing older exists to filter with). At most `2 lag` samples, on the stack.
-    fn warm_up_slope(&self, i: usize, k: usize) -> f64 {
-        let n = k + 1;
-        let mut y = [0.0; 2 * MAX_LAG];
-        let mut slopes = [0.0; 2 * MAX_LAG];
-        let mut scratch = [0.0; 2 * MAX_LAG];
-        for (j, yj) in y[..n].iter_mut().enumerate() {
-            *yj = self.w_hat[j % W_RING];
-        }
-        not_a_knot_slopes(&y[..n], self.dt, &mut slopes[..n], &mut scratch[..n]);
-        slopes[i]
-    }
-
-    /// A copy of everything a checkpoint needs.
-    pub(crate) fn state(&self) -> DetectorState {
-        DetectorState {
-            params: self.params,
-            gains: self.gains,
-            dt: self.dt,
-            lag: self.lag,
-            pipeline: self.pipeline.snapshot(),
-            raw: self.raw,
-            w_hat: self.w_hat[..W_RING]
-                .try_into()
-                .expect("the first copy of the ring"),
-            received: self.received,
-            last_valid: self.last_valid,
-            dropped: self.dropped,
-            last_dropout: self.last_dropout,
-            last_output_valid: self.last_output_valid,
-            signals: self.signals,
+    pub(crate) fn parts(&self) -> DetectorParts<'_, O, H> {
+        DetectorParts {
+            pipeline: &self.pipeline,
+            window: &self.window,
+            signals: &self.signals,
             diverged_at: self.diverged_at(),
         }
     }
 
-    /// Puts back a state taken by [`Detector::state`] into a detector built with the same
-    /// parameters, gains, `dt` and lag.
-    pub(crate) fn restore(&mut self, s: DetectorState) {
-        self.pipeline.restore(&s.pipeline);
-        self.raw = s.raw;
-        self.w_hat[..W_RING].copy_from_slice(&s.w_hat);
-        self.w_hat[W_RING..].copy_from_slice(&s.w_hat);
-        self.received = s.received;
-        self.last_valid = s.last_valid;
-        self.dropped = s.dropped;
-        self.last_dropout = s.last_dropout;
-        self.last_output_valid = s.last_output_valid;
-        self.signals = s.signals;
-        self.diverged = s.diverged_at.map(|time| Error::Diverged {
-            time,
-            reason: "restored from the checkpoint of a diverged detector".into(),
-        });
+    pub(crate) fn parts_mut(&mut self) -> DetectorPartsMut<'_, O, H> {
+        DetectorPartsMut {
+            pipeline: &mut self.pipeline,
+            window: &mut self.window,
+            signals: &mut self.signals,
+            diverged: &mut self.diverged,
+        }
     }
+}
+
+/// Read access to the evolving parts, for checkpoints.
+pub(crate) struct DetectorParts<'a, O, H> {
+    pub(crate) pipeline: &'a Pipeline<O, H>,
+    pub(crate) window: &'a InputWindow,
+    pub(crate) signals: &'a SampleSignals,
+    pub(crate) diverged_at: Option<f64>,
+}
+
+/// Write access to the evolving parts, for checkpoints.
+pub(crate) struct DetectorPartsMut<'a, O, H> {
+    pub(crate) pipeline: &'a mut Pipeline<O, H>,
+    pub(crate) window: &'a mut InputWindow,
+    pub(crate) signals: &'a mut SampleSignals,
+    pub(crate) diverged: &'a mut Option<Box<Error>>,
 }

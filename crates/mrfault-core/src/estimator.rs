@@ -30,7 +30,11 @@
 //! The decision: an alarm when `|theta_s|` or `|theta_d|` exceeds `threshold`, the kind
 //! being the larger of the two in units of the threshold.
 
+use serde::{Deserialize, Serialize};
+
 use crate::error::{check_param, Error, Result};
+use crate::stages::{Decision, DecisionContext, DecisionInput, DecisionStage};
+use crate::verdict::Verdict;
 
 /// What the estimator concludes at one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -39,24 +43,16 @@ pub struct FaultEstimate {
     pub stiffness: f64,
     /// Estimated damping fault size `dA` [-] (NaN while not excited enough).
     pub damping: f64,
-    /// `+1` stiffness fault, `+2` damping fault, `0` healthy, `-1` not enough excitation.
-    pub verdict: i8,
-}
-
-/// Verdicts of [`FaultEstimate::verdict`].
-pub mod verdict {
-    /// Too little motion over the memory to tell.
-    pub const UNDETERMINED: i8 = -1;
-    /// Both estimated sizes below the threshold.
-    pub const HEALTHY: i8 = 0;
-    /// The stiffness fault estimate exceeds the threshold (and the damping one relatively).
-    pub const STIFFNESS: i8 = 1;
-    /// The damping fault estimate exceeds the threshold (and the stiffness one relatively).
-    pub const DAMPING: i8 = 2;
+    /// Standard errors of `[stiffness, damping]` from the weighted least squares, as if the
+    /// residual's misfit were white (it is not: correlated over a few ms, so these are
+    /// optimistic by the square root of its correlation length in samples).
+    pub stderr: [f64; 2],
+    /// The verdict (threshold rule, see the module docs).
+    pub verdict: Verdict,
 }
 
 /// Settings of the estimator.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct EstimatorSettings {
     /// Forgetting time constant [s]: how far back the least squares look, and so about
     /// how long a fault takes to be estimated in full. > 0.
@@ -109,6 +105,18 @@ pub struct FaultEstimator {
     q: [f64; 2],
     weight: f64,
     v2: f64,
+    /// Forgetting- and weight-weighted sum of `r^2`, for the standard errors.
+    rr: f64,
+}
+
+/// The evolving part of a [`FaultEstimator`], for checkpoints.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(crate) struct EstimatorSnapshot {
+    pub(crate) p: [f64; 3],
+    pub(crate) q: [f64; 2],
+    pub(crate) weight: f64,
+    pub(crate) v2: f64,
+    pub(crate) rr: f64,
 }
 
 impl FaultEstimator {
@@ -127,6 +135,7 @@ impl FaultEstimator {
             q: [0.0; 2],
             weight: 0.0,
             v2: 0.0,
+            rr: 0.0,
         })
     }
 
@@ -136,6 +145,32 @@ impl FaultEstimator {
         self.q = [0.0; 2];
         self.weight = 0.0;
         self.v2 = 0.0;
+        self.rr = 0.0;
+    }
+
+    /// Its settings.
+    pub fn settings(&self) -> &EstimatorSettings {
+        &self.settings
+    }
+
+    /// Everything that evolves.
+    pub(crate) fn snapshot(&self) -> EstimatorSnapshot {
+        EstimatorSnapshot {
+            p: self.p,
+            q: self.q,
+            weight: self.weight,
+            v2: self.v2,
+            rr: self.rr,
+        }
+    }
+
+    /// Puts back what [`FaultEstimator::snapshot`] took.
+    pub(crate) fn restore(&mut self, s: &EstimatorSnapshot) {
+        self.p = s.p;
+        self.q = s.q;
+        self.weight = s.weight;
+        self.v2 = s.v2;
+        self.rr = s.rr;
     }
 
     /// Takes in the residual `r` [1/s] of a sample with velocity `v` [m/s] and acceleration
@@ -165,6 +200,7 @@ impl FaultEstimator {
             l * self.p[2] + w * phi_d * phi_d,
         ];
         self.q = [l * self.q[0] + w * phi_s * r, l * self.q[1] + w * phi_d * r];
+        self.rr = l * self.rr + w * r * r;
         Ok(self.estimate())
     }
 
@@ -173,7 +209,8 @@ impl FaultEstimator {
         let undetermined = FaultEstimate {
             stiffness: f64::NAN,
             damping: f64::NAN,
-            verdict: verdict::UNDETERMINED,
+            stderr: [f64::NAN; 2],
+            verdict: Verdict::Undetermined,
         };
         let mean_v2 = self.v2 / self.weight;
         if !(self.weight > 0.0) || !(mean_v2.sqrt() >= self.settings.min_velocity) || mean_v2 == 0.0
@@ -191,17 +228,58 @@ impl FaultEstimator {
         let damping = (self.p[0] * self.q[1] - self.p[1] * self.q[0]) / det;
         let threshold = self.settings.threshold;
         let verdict = if stiffness.abs().max(damping.abs()) <= threshold {
-            verdict::HEALTHY
+            Verdict::Healthy
         } else if stiffness.abs() >= damping.abs() {
-            verdict::STIFFNESS
+            Verdict::Stiffness
         } else {
-            verdict::DAMPING
+            Verdict::Damping
         };
+        // Weighted misfit per degree of freedom (two estimated sizes), then the
+        // least-squares covariance sigma^2 P^-1.
+        let misfit = (self.rr - stiffness * self.q[0] - damping * self.q[1]).max(0.0);
+        let sigma2 = misfit / (self.weight - 2.0).max(1.0);
+        let stderr = [
+            (sigma2 * self.p[2] / det).sqrt(),
+            (sigma2 * self.p[0] / det).sqrt(),
+        ];
         FaultEstimate {
             stiffness,
             damping,
+            stderr,
             verdict,
         }
+    }
+}
+
+impl DecisionStage for FaultEstimator {
+    type Settings = EstimatorSettings;
+
+    fn build(settings: &EstimatorSettings, context: &DecisionContext) -> Result<Self> {
+        Self::new(settings, context.k_residual, context.d, context.dt)
+    }
+
+    /// A residual flagged invalid (its window touched a dropout) is not taken in: the
+    /// estimate holds.
+    #[inline]
+    fn decide(&mut self, input: &DecisionInput) -> Decision {
+        let estimate = if input.valid {
+            // The detector hands over finite values only, so `update` cannot fail here;
+            // should it, the sample is skipped like an invalid one.
+            self.update(input.residual, input.v, input.accel)
+                .unwrap_or_else(|_| self.estimate())
+        } else {
+            self.estimate()
+        };
+        Decision {
+            stiffness: estimate.stiffness,
+            damping: estimate.damping,
+            stderr: estimate.stderr,
+            verdict: estimate.verdict,
+        }
+    }
+
+    fn reset(&mut self) {
+        FaultEstimator::reset(self);
     }
 }
 

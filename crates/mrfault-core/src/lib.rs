@@ -23,13 +23,20 @@
 //! ```
 //!
 //! * [`simulate`] integrates the plant (1)-(8) under a [`GroundMotion`] and a [`Fault`].
-//! * [`detect`] runs the detector offline over sampled `x, v, Phi`.
-//! * [`Detector`] runs it sample by sample with a fixed lag and no allocation per step.
-//! * [`FaultEstimator`] turns the residual into fault sizes and a verdict (beyond the
-//!   paper: least squares on the regressors `K v / D` and `K v' / D`).
+//! * [`Monitor`] runs the detector sample by sample with a fixed lag and no allocation per
+//!   step, and turns residuals into fault sizes, verdicts and alarm events; [`Detector`]
+//!   is its residual-only part.
+//! * [`detect`] / [`detect_with`] run the same stages offline over a whole record.
+//! * Each block is a trait in [`stages`] with the paper's block as the default:
+//!   [`IsolatorModel`] ([`BoucWenIsolator`]), [`DisturbanceObserver`]
+//!   ([`LyapunovObserver`]), [`HealthyModel`] ([`BoucWenHealthyModel`]),
+//!   [`Differentiator`] ([`CubicSplineDifferentiator`]) and [`DecisionStage`]
+//!   ([`FaultEstimator`], beyond the paper: least squares on the regressors `K v / D` and
+//!   `K v' / D`).
 //!
 //! All integration is fixed-step RK4 ([`rk4`]) over stack-allocated nalgebra vectors.
 
+pub mod alarm;
 pub mod batch;
 pub mod bouc_wen;
 pub mod checkpoint;
@@ -40,23 +47,40 @@ pub mod estimator;
 pub mod fault;
 pub mod ground_motion;
 pub mod healthy;
+pub mod input_window;
+pub mod isolator;
+pub mod monitor;
 pub mod observer;
 pub mod params;
 mod pipeline;
 pub mod plant;
 pub mod rk4;
+pub mod sample;
 pub mod simulate;
 pub mod spline;
+pub mod stages;
+pub mod verdict;
 
+pub use alarm::{AlarmChange, AlarmEvent, AlarmTracker};
 pub use batch::{detect_many, simulate_many, DetectionCase, SimulationCase};
 pub use checkpoint::CHECKPOINT_VERSION;
-pub use detect::{check_step, detect, uniform_step, Detection, TIME_GRID_TOLERANCE};
-pub use detector::{Detector, DEFAULT_LAG, MAX_LAG, MIN_LAG};
+pub use detect::{check_step, detect, detect_with, uniform_step, Detection, TIME_GRID_TOLERANCE};
+pub use detector::{Detector, DetectorOutput, DEFAULT_LAG, MAX_LAG, MIN_LAG};
 pub use error::{Error, Result};
 pub use estimator::{estimate_faults, EstimatorSettings, FaultEstimate, FaultEstimator};
 pub use fault::{Fault, FaultKind, Profile};
 pub use ground_motion::GroundMotion;
-pub use observer::Measurement;
+pub use healthy::BoucWenHealthyModel;
+pub use isolator::BoucWenIsolator;
+pub use monitor::{Monitor, MonitorStep};
+pub use observer::LyapunovObserver;
 pub use params::{DetectorGains, IsolatorParams};
 pub use pipeline::SampleSignals;
+pub use sample::Sample;
 pub use simulate::{simulate, Simulation, DIVERGENCE_FACTOR};
+pub use spline::CubicSplineDifferentiator;
+pub use stages::{
+    Decision, DecisionContext, DecisionInput, DecisionStage, Differentiator, DisturbanceObserver,
+    HealthyModel, IsolatorModel,
+};
+pub use verdict::Verdict;

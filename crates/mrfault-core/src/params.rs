@@ -1,13 +1,15 @@
 //! Model parameters of the base-isolated structure (docs/method.md §1) and the detector's design
 //! gains (§3-5), with their admissible ranges.
 
+use serde::{Deserialize, Serialize};
+
 use crate::error::{check_param, Error, Result};
 
 /// Physical parameters of the base-isolated structure, eqs (1)-(3).
 ///
 /// `m x'' + c x' + Phi = f`, `Phi = alpha0 kappa x + (1 - alpha0) D kappa w`,
 /// `w' = (A v - beta0 |v| |w|^(n-1) w - lam v |w|^n) / D`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct IsolatorParams {
     /// Isolated mass `m` [kg], > 0.
     pub m: f64,
@@ -122,7 +124,7 @@ impl IsolatorParams {
 
 /// Design gains of the detector: observer gains `k1`, `k2` (eqs 9-10) and residual weight
 /// `K` (eq 16).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DetectorGains {
     /// Velocity-error gain `k1` [1/s], > 0.
     pub k1: f64,

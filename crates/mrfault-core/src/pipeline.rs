@@ -1,23 +1,26 @@
-//! The detector's dynamic part: observer (9)-(11) and healthy model (13)-(15) integrated
-//! together from sample to sample, shared by the streaming [`crate::Detector`] and the
-//! offline [`crate::detect`] so that both follow exactly the same arithmetic.
+//! The detector's dynamic part: a [`DisturbanceObserver`] (eqs 9-11) and a
+//! [`HealthyModel`] (eqs 13-15) integrated together from sample to sample, shared by the
+//! streaming [`crate::Detector`] and the offline [`crate::detect`] so that both follow
+//! exactly the same arithmetic.
 //!
-//! The detector sees only sampled measurements `x, v, Phi`, as in a building. Between two
-//! samples its inputs are interpolated linearly, so the RK4 midpoint stage uses the mean of
-//! the two samples; one RK4 step spans one sampling interval.
+//! The detector sees only sampled measurements, as in a building. Between two samples its
+//! inputs are interpolated linearly, so the RK4 midpoint stage uses the mean of the two
+//! samples; one RK4 step spans one sampling interval.
+
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::healthy::HealthyModel;
-use crate::observer::{Measurement, Observer};
-use crate::params::{DetectorGains, IsolatorParams};
 use crate::rk4::{rk4_step, Stage, State, System};
+use crate::sample::Sample;
 use crate::simulate::DIVERGENCE_FACTOR;
+use crate::stages::{DisturbanceObserver, HealthyModel, IsolatorModel};
 
-/// Pipeline state `[y_hat, z, x_h, y_h, w_h]`.
+/// Pipeline state `[observer (2), healthy model (3)]`, `[y_hat, z, x_h, y_h, w_h]` for the
+/// paper's blocks.
 pub(crate) type PipelineState = State<5>;
 
 /// What the pipeline knows at one sample.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct SampleSignals {
     /// Seismic force estimate `f_hat` [N], eq (11).
     pub f_hat: f64,
@@ -37,39 +40,32 @@ pub struct SampleSignals {
     pub w_h_dot: f64,
 }
 
-/// The evolving part of a [`Pipeline`]; the rest follows from parameters, gains and `dt`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The evolving part of a [`Pipeline`]; the rest follows from its stages and `dt`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub(crate) struct PipelineSnapshot {
     pub(crate) state: [f64; 5],
-    pub(crate) previous: Measurement,
-    pub(crate) samples: u64,
     pub(crate) w_limit: f64,
 }
 
-/// Observer and healthy model with their state and the last sample seen.
+/// Observer and healthy model with their state. The samples themselves (the previous one
+/// included) are the caller's, kept in its [`crate::input_window::InputWindow`].
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct Pipeline {
-    params: IsolatorParams,
-    observer: Observer,
-    healthy: HealthyModel,
+pub(crate) struct Pipeline<O, H> {
+    observer: O,
+    healthy: H,
     dt: f64,
     state: PipelineState,
-    previous: Measurement,
-    samples: u64,
     w_limit: f64,
-    /// `alpha0 kappa` and `1 / ((1 - alpha0) D kappa)`, for `w_hat` without a division.
-    elastic: f64,
-    inv_hysteretic: f64,
 }
 
 /// The pipeline over one sampling interval, its inputs at the stage instants.
-struct PipelineStep<'a> {
-    observer: &'a Observer,
-    healthy: &'a HealthyModel,
-    inputs: [Measurement; 3],
+struct PipelineStep<'a, O, H> {
+    observer: &'a O,
+    healthy: &'a H,
+    inputs: [Sample; 3],
 }
 
-impl System<5> for PipelineStep<'_> {
+impl<O: DisturbanceObserver, H: HealthyModel> System<5> for PipelineStep<'_, O, H> {
     #[inline(always)]
     fn derivative(&self, stage: Stage, s: &PipelineState) -> PipelineState {
         let y = match stage {
@@ -77,60 +73,53 @@ impl System<5> for PipelineStep<'_> {
             Stage::Mid => &self.inputs[1],
             Stage::End => &self.inputs[2],
         };
-        let (y_hat, z) = (s[0], s[1]);
-        let f_hat = self.observer.force_estimate(z, y); // (11)
-        let [x_h_dot, y_h_dot, w_h_dot] = self.healthy.derivative(s[2], s[3], s[4], f_hat, y);
-        PipelineState::from([
-            self.observer.y_hat_rate(y_hat, f_hat, y), // (9)
-            self.observer.z_rate(y_hat, z, y),         // (10)
-            x_h_dot,                                   // (13)
-            y_h_dot,                                   // (14)
-            w_h_dot,                                   // (15)
-        ])
+        let observed = [s[0], s[1]];
+        let f_hat = self.observer.force_estimate(&observed, y); // (11)
+        let [y_hat_dot, z_dot] = self.observer.rates(&observed, f_hat, y); // (9), (10)
+        let [x_h_dot, y_h_dot, w_h_dot] = self.healthy.rates(&[s[2], s[3], s[4]], f_hat, y); // (13)-(15)
+        PipelineState::from([y_hat_dot, z_dot, x_h_dot, y_h_dot, w_h_dot])
     }
 }
 
-impl Pipeline {
-    /// A pipeline for validated parameters, gains and sampling step.
-    pub(crate) fn new(params: &IsolatorParams, gains: &DetectorGains, dt: f64) -> Self {
+impl<O: DisturbanceObserver, H: HealthyModel> Pipeline<O, H> {
+    /// A pipeline of validated stages for sampling step `dt`.
+    pub(crate) fn new(observer: O, healthy: H, dt: f64) -> Self {
         Self {
-            params: *params,
-            observer: Observer::new(params, gains),
-            healthy: HealthyModel::new(params),
+            observer,
+            healthy,
             dt,
             state: PipelineState::zeros(),
-            previous: Measurement::default(),
-            samples: 0,
-            w_limit: DIVERGENCE_FACTOR * params.w0().max(1.0),
-            elastic: params.elastic_stiffness(),
-            inv_hysteretic: 1.0 / params.hysteretic_force(),
+            w_limit: DIVERGENCE_FACTOR * healthy.isolator().w_bound().max(1.0),
         }
     }
 
-    /// `w_hat = (Phi - alpha0 kappa x) / ((1 - alpha0) D kappa)`, eq (2) inverted.
+    /// The isolator model of the healthy model.
     #[inline(always)]
-    pub(crate) fn w_hat_of(&self, y: &Measurement) -> f64 {
-        (y.phi - self.elastic * y.x) * self.inv_hysteretic
+    pub(crate) fn isolator(&self) -> &H::Isolator {
+        self.healthy.isolator()
+    }
+
+    /// `w_hat`, eq (2) inverted.
+    #[inline(always)]
+    pub(crate) fn w_hat_of(&self, y: &Sample) -> f64 {
+        self.healthy.isolator().hysteretic_state(y)
     }
 
     /// Forgets every sample seen.
     pub(crate) fn reset(&mut self) {
         self.state = PipelineState::zeros();
-        self.previous = Measurement::default();
-        self.samples = 0;
     }
 
-    /// The last sample taken in (zeros before the first).
-    pub(crate) fn previous(&self) -> Measurement {
-        self.previous
+    /// The sampling step [s].
+    #[inline(always)]
+    pub(crate) fn dt(&self) -> f64 {
+        self.dt
     }
 
     /// Everything that evolves, for a checkpoint.
     pub(crate) fn snapshot(&self) -> PipelineSnapshot {
         PipelineSnapshot {
             state: self.state.into(),
-            previous: self.previous,
-            samples: self.samples,
             w_limit: self.w_limit,
         }
     }
@@ -138,59 +127,62 @@ impl Pipeline {
     /// Puts back what [`Pipeline::snapshot`] took.
     pub(crate) fn restore(&mut self, snapshot: &PipelineSnapshot) {
         self.state = PipelineState::from(snapshot.state);
-        self.previous = snapshot.previous;
-        self.samples = snapshot.samples;
         self.w_limit = snapshot.w_limit;
     }
 
-    /// Takes in the next sample (finite values) and returns the signals at it.
+    /// Takes in sample number `index` (finite values; `previous` is sample `index - 1`,
+    /// ignored for the first) and returns the signals at it.
     ///
-    /// The first sample sets the initial conditions: `y_hat = v`, `f_hat = Phi + c v`
-    /// (the force that holds the structure at zero acceleration, exact for a building at
-    /// rest), and the healthy model starts on the measured state `x_h = x`, `y_h = v`,
-    /// `w_h = w_hat`.
+    /// The first sample sets the initial conditions: the observer's own (for the paper's,
+    /// `y_hat = v` and `f_hat = Phi + c v`, the force that holds the structure at zero
+    /// acceleration, exact for a building at rest), and the healthy model starts on the
+    /// measured state `x_h = x`, `y_h = v`, `w_h = w_hat`.
     #[inline]
-    pub(crate) fn advance(&mut self, y: Measurement) -> Result<SampleSignals> {
+    pub(crate) fn advance(
+        &mut self,
+        index: u64,
+        previous: &Sample,
+        y: Sample,
+    ) -> Result<SampleSignals> {
         let w_hat = self.w_hat_of(&y);
-        if self.samples == 0 {
-            let f0 = y.phi + self.params.c * y.v;
-            self.state =
-                PipelineState::from([y.v, self.observer.z_for_force(f0, &y), y.x, y.v, w_hat]);
+        if index == 0 {
+            let [s0, s1] = self.observer.initial_state(&y);
+            self.state = PipelineState::from([s0, s1, y.x, y.v, w_hat]);
             self.w_limit = self.w_limit.max(DIVERGENCE_FACTOR * w_hat.abs());
         } else {
             let step = PipelineStep {
                 observer: &self.observer,
                 healthy: &self.healthy,
-                inputs: [self.previous, self.previous.midpoint(&y), y],
+                inputs: [*previous, previous.midpoint(&y), y],
             };
             let next = rk4_step(&step, &self.state, self.dt);
-            self.check(&next)?;
+            self.check(index, &next)?;
             self.state = next;
         }
-        self.previous = y;
-        self.samples += 1;
         let s = &self.state;
-        let f_hat = self.observer.force_estimate(s[1], &y);
+        let observed = [s[0], s[1]];
+        let modelled = [s[2], s[3], s[4]];
+        let f_hat = self.observer.force_estimate(&observed, &y);
         Ok(SampleSignals {
             f_hat,
-            y_hat: s[0],
-            y_hat_dot: self.observer.y_hat_rate(s[0], f_hat, &y),
+            y_hat: self.observer.filtered_velocity(&observed),
+            y_hat_dot: self.observer.acceleration_estimate(&observed, f_hat, &y),
             x_h: s[2],
             y_h: s[3],
             w_h: s[4],
             w_hat,
-            w_h_dot: self.healthy.w_rate(s[3], s[4]),
+            w_h_dot: self.healthy.hysteresis_rate(&modelled, &y),
         })
     }
 
     /// `Err(Diverged)` if a state is non-finite or `|w_h|` is far beyond the Bouc-Wen bound:
     /// the gains or the data drove the observer or the healthy model unstable.
-    fn check(&self, next: &PipelineState) -> Result<()> {
+    fn check(&self, index: u64, next: &PipelineState) -> Result<()> {
         if next.iter().all(|s| s.is_finite()) && next[4].abs() <= self.w_limit {
             return Ok(());
         }
         Err(Error::Diverged {
-            time: self.samples as f64 * self.dt,
+            time: index as f64 * self.dt,
             reason: format!(
                 "detector state left its bounds (y_hat = {:e}, z = {:e}, x_h = {:e}, y_h = {:e}, \
                  w_h = {:e}; |w_h| limit {:.3}); check the gains against dt",

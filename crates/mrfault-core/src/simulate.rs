@@ -95,6 +95,7 @@ pub fn simulate(
             force: -params.m * ground.accel_at(time),
             stiffness_delta,
             damping_delta,
+            u: 0.0,
         }
     };
     if let Some(i) = ground
@@ -114,7 +115,7 @@ pub fn simulate(
     let mut start = inputs_at(0.0);
     for k in 0..len {
         let time = k as f64 * dt;
-        let phi = plant.restoring_force(&y);
+        let phi = plant.restoring_force(&y, 0.0);
         if !phi.is_finite() {
             return Err(Error::Diverged {
                 time,

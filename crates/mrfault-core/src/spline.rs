@@ -34,6 +34,11 @@
 //! the offline spline's own end effects decay at the same rate, so the two agree in the
 //! interior to that order.
 
+use crate::detector::{MAX_LAG, MIN_LAG};
+use crate::error::{check_param, Result};
+use crate::params::check_dt;
+use crate::stages::Differentiator;
+
 /// Fewest samples a not-a-knot cubic spline needs.
 pub const MIN_SPLINE_SAMPLES: usize = 4;
 
@@ -84,6 +89,69 @@ pub fn streaming_taps(h: f64, taps: &mut [f64]) {
         power *= -RHO;
     }
     taps[lag - 1] += tail / lag as f64;
+}
+
+/// The paper's differentiator: the not-a-knot interpolating cubic spline offline, its
+/// fixed-lag truncation (see the module docs) when streaming, and the not-a-knot spline
+/// through every sample seen for the first `lag` samples of a stream, exactly as offline.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CubicSplineDifferentiator {
+    h: f64,
+    lag: usize,
+    taps: [f64; MAX_LAG],
+}
+
+impl CubicSplineDifferentiator {
+    /// The differentiator for samples `h` [s] apart and a lag in `MIN_LAG..=MAX_LAG`.
+    pub fn new(h: f64, lag: usize) -> Result<Self> {
+        check_dt(h)?;
+        let range = format!("an integer in [{MIN_LAG}, {MAX_LAG}]");
+        check_param(
+            "lag",
+            lag as f64,
+            |l| (MIN_LAG as f64..=MAX_LAG as f64).contains(&l),
+            &range,
+        )?;
+        let mut taps = [0.0; MAX_LAG];
+        streaming_taps(h, &mut taps[..lag]);
+        Ok(Self { h, lag, taps })
+    }
+}
+
+impl Differentiator for CubicSplineDifferentiator {
+    fn lag(&self) -> usize {
+        self.lag
+    }
+
+    /// `w_hat'(i) = sum_m b_m (w_hat(i+m) - w_hat(i-m))`, two dot products.
+    #[inline]
+    fn slope_in_window(&self, window: &[f64]) -> f64 {
+        let lag = self.lag;
+        let before = &window[..lag]; // w_hat(i - lag) .. w_hat(i - 1)
+        let after = &window[lag + 1..2 * lag + 1]; // w_hat(i + 1) .. w_hat(i + lag)
+        let taps = &self.taps[..lag];
+        let forward: f64 = taps.iter().zip(after).map(|(b, w)| b * w).sum();
+        let backward: f64 = taps
+            .iter()
+            .zip(before.iter().rev())
+            .map(|(b, w)| b * w)
+            .sum();
+        forward - backward
+    }
+
+    /// The not-a-knot spline through `y` (nothing older exists to filter with), on the
+    /// stack.
+    fn slope_near_start(&self, y: &[f64], i: usize) -> f64 {
+        let n = y.len();
+        let mut slopes = [0.0; 2 * MAX_LAG];
+        let mut scratch = [0.0; 2 * MAX_LAG];
+        not_a_knot_slopes(y, self.h, &mut slopes[..n], &mut scratch[..n]);
+        slopes[i]
+    }
+
+    fn slopes(&self, y: &[f64], slopes: &mut [f64], scratch: &mut [f64]) {
+        not_a_knot_slopes(y, self.h, slopes, scratch);
+    }
 }
 
 #[cfg(test)]

@@ -7,7 +7,10 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::synthetic_quake;
-use mrfault_core::{detect, simulate, Detector, DetectorGains, Fault, FaultKind, IsolatorParams};
+use mrfault_core::{
+    detect, simulate, Detector, DetectorGains, EstimatorSettings, Fault, FaultKind, IsolatorParams,
+    Monitor, Sample,
+};
 
 struct Counting;
 
@@ -63,6 +66,29 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
         std::hint::black_box(sum);
     });
     eprintln!("detector: {count} allocations in 1e5 steps");
+    assert_eq!(count, 0);
+
+    // The monitor (detector + fault estimator + alarm events) likewise, through the
+    // fault's alarm events opening and closing.
+    let mut monitor = Monitor::new(&p, &g, 1e-3, 20, &EstimatorSettings::default()).unwrap();
+    let mut alarms = 0;
+    let count = allocations_during(|| {
+        for j in 0..100_000 {
+            let k = j % sim.t.len();
+            if k == 0 {
+                monitor.reset();
+            }
+            let sample = Sample::passive(sim.x[k], sim.v[k], sim.phi[k]);
+            if let Some(step) = monitor.update(sample).unwrap() {
+                alarms += usize::from(step.change.opened);
+            }
+        }
+    });
+    eprintln!("monitor: {count} allocations in 1e5 steps, {alarms} alarm events");
+    assert!(
+        alarms > 0,
+        "the fault must raise alarms, so that events are exercised"
+    );
     assert_eq!(count, 0);
 
     // Batch calls: 100 and 10 000 steps allocate the same number of times (the outputs).

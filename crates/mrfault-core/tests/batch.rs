@@ -59,9 +59,8 @@ fn batches_match_single_runs_in_order_and_keep_errors_in_place() {
         })
         .collect();
     for (case, result) in detection_cases.iter().zip(detect_many(&detection_cases)) {
-        assert_eq!(
-            detect(case.t, case.x, case.v, case.phi, case.params, case.gains),
-            result
-        );
+        // Compared through Debug: undetermined estimates are NaN, which `==` never matches.
+        let single = detect(case.t, case.x, case.v, case.phi, case.params, case.gains);
+        assert_eq!(format!("{single:?}"), format!("{result:?}"));
     }
 }

@@ -4,7 +4,7 @@
 mod common;
 
 use common::synthetic_quake;
-use mrfault_core::estimator::verdict;
+use mrfault_core::Verdict;
 use mrfault_core::{
     detect, estimate_faults, simulate, DetectorGains, EstimatorSettings, Fault, FaultEstimate,
     FaultKind, IsolatorParams,
@@ -39,7 +39,7 @@ fn estimates(kind: FaultKind, delta_a: f64, seed: u64) -> Vec<FaultEstimate> {
 }
 
 /// Fraction of the samples in `[from, to)` s (1 ms apart) whose verdict is `expected`.
-fn share(est: &[FaultEstimate], from: f64, to: f64, expected: i8) -> f64 {
+fn share(est: &[FaultEstimate], from: f64, to: f64, expected: Verdict) -> f64 {
     let range = (from * 1e3) as usize..(to * 1e3) as usize;
     range
         .clone()
@@ -56,8 +56,8 @@ fn kind_and_size_of_the_papers_faults_are_recovered() {
     const SIZE_TOLERANCE: f64 = 0.03;
     for seed in SEEDS {
         for (kind, delta_a, expected) in [
-            (FaultKind::Stiffness, -0.2, verdict::STIFFNESS),
-            (FaultKind::Damping, 0.2, verdict::DAMPING),
+            (FaultKind::Stiffness, -0.2, Verdict::Stiffness),
+            (FaultKind::Damping, 0.2, Verdict::Damping),
         ] {
             let est = estimates(kind, delta_a, seed);
             let late = &est[12_000..20_000];
@@ -81,13 +81,13 @@ fn kind_and_size_of_the_papers_faults_are_recovered() {
             // Verdicts: right during the fault from 2 s in; healthy before it (once the
             // shaking has built up) and from 2 s after it; no false alarm ever.
             let during = share(&est, 12.0, 20.0, expected);
-            let healthy = share(&est, 2.0, 10.0, verdict::HEALTHY).min(share(
+            let healthy = share(&est, 2.0, 10.0, Verdict::Healthy).min(share(
                 &est,
                 22.0,
                 40.0,
-                verdict::HEALTHY,
+                Verdict::Healthy,
             ));
-            let false_alarms = [verdict::STIFFNESS, verdict::DAMPING]
+            let false_alarms = [Verdict::Stiffness, Verdict::Damping]
                 .iter()
                 .map(|&v| share(&est, 0.0, 10.0, v) + share(&est, 22.0, 40.0, v))
                 .sum::<f64>();
@@ -114,7 +114,7 @@ fn no_motion_no_verdict() {
     .unwrap();
     assert!(est
         .iter()
-        .all(|e| e.verdict == verdict::UNDETERMINED && e.stiffness.is_nan()));
+        .all(|e| e.verdict == Verdict::Undetermined && e.stiffness.is_nan()));
     let bad = EstimatorSettings {
         memory: 0.0,
         ..settings

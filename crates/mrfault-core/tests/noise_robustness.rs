@@ -7,7 +7,7 @@
 mod common;
 
 use common::{rms_between, synthetic_quake};
-use mrfault_core::estimator::verdict;
+use mrfault_core::Verdict;
 use mrfault_core::{
     detect, estimate_faults, simulate, DetectorGains, EstimatorSettings, Fault, FaultKind,
     IsolatorParams,
@@ -73,9 +73,9 @@ fn noise_buries_the_residual_but_not_the_estimate() {
     );
     // The same 0.04 as without noise (tests/fault_estimation.rs): noise adds little.
     for time in [15.0, 19.9] {
-        assert!((at(time).stiffness + 0.2).abs() < 0.04 && at(time).verdict == verdict::STIFFNESS);
+        assert!((at(time).stiffness + 0.2).abs() < 0.04 && at(time).verdict == Verdict::Stiffness);
     }
     for time in [8.0, 30.0] {
-        assert!(at(time).stiffness.abs() < 0.04 && at(time).verdict == verdict::HEALTHY);
+        assert!(at(time).stiffness.abs() < 0.04 && at(time).verdict == Verdict::Healthy);
     }
 }

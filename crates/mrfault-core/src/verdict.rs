@@ -1,0 +1,53 @@
+//! What a decision stage concludes about the isolator at one sample.
+
+use serde::{Deserialize, Serialize};
+
+/// The verdict at one sample. The integer codes are those the Python `mf.Verdict` uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[repr(i8)]
+pub enum Verdict {
+    /// Too little motion (or too few samples) to tell.
+    #[default]
+    Undetermined = -1,
+    /// No fault: every estimated size below the threshold.
+    Healthy = 0,
+    /// A stiffness fault, eq (7) (e.g. MR-fluid leakage).
+    Stiffness = 1,
+    /// A damping fault, eq (8).
+    Damping = 2,
+}
+
+impl Verdict {
+    /// Whether the verdict names a fault.
+    #[inline]
+    pub fn is_fault(self) -> bool {
+        matches!(self, Verdict::Stiffness | Verdict::Damping)
+    }
+
+    /// The integer code (`-1, 0, 1, 2`).
+    #[inline]
+    pub fn code(self) -> i8 {
+        self as i8
+    }
+
+    /// The verdict of an integer code, if it is one.
+    pub fn from_code(code: i8) -> Option<Self> {
+        match code {
+            -1 => Some(Verdict::Undetermined),
+            0 => Some(Verdict::Healthy),
+            1 => Some(Verdict::Stiffness),
+            2 => Some(Verdict::Damping),
+            _ => None,
+        }
+    }
+
+    /// Lower-case name (`"stiffness"`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Undetermined => "undetermined",
+            Verdict::Healthy => "healthy",
+            Verdict::Stiffness => "stiffness",
+            Verdict::Damping => "damping",
+        }
+    }
+}
