@@ -16,7 +16,7 @@ use pyo3::types::{PyAny, PyDict};
 
 use crate::arrays::samples;
 use crate::detect::PyDetection;
-use crate::errors::{to_py_err, type_error};
+use crate::errors::{real_arg, to_py_err, type_error, type_name, with_prefix};
 use crate::fault::PyFault;
 use crate::ground_motion::PyGroundMotion;
 use crate::params::{PyDetectorGains, PyIsolatorParams};
@@ -25,6 +25,9 @@ use crate::simulate::PySimulation;
 /// Most threads `threads=` may ask for: far beyond any core count, but a typo such as
 /// `threads=10**6` is refused instead of spawning a million threads.
 const MAX_THREADS: usize = 1024;
+
+real_arg!(dt_arg, "dt");
+real_arg!(duration_arg, "duration", optional);
 
 /// Run many plant simulations, paper eqs (1)-(8), in parallel; one :func:`simulate` each.
 ///
@@ -79,7 +82,7 @@ const MAX_THREADS: usize = 1024;
 /// -----
 /// All scenarios run to the end; if some fail, the exception of the first failing one (by
 /// index) is raised with ``"scenario <i>: "`` prepended to its message, keeping its class
-/// and attributes. All results are held in memory at once: for many long records, call
+/// and attributes, and with ``.scenario = i``. All results are held in memory at once: for many long records, call
 /// this on chunks of scenarios.
 ///
 /// See Also
@@ -106,8 +109,8 @@ pub fn simulate_many<'py>(
     ground_motions: &Bound<'py, PyAny>,
     params: Option<&Bound<'py, PyAny>>,
     faults: Option<&Bound<'py, PyAny>>,
-    dt: f64,
-    duration: Option<f64>,
+    #[pyo3(from_py_with = dt_arg)] dt: f64,
+    #[pyo3(from_py_with = duration_arg)] duration: Option<f64>,
     threads: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Vec<PySimulation>> {
     let threads = thread_count(threads)?;
@@ -221,7 +224,8 @@ pub fn simulate_many<'py>(
 /// The measurements are copied out of NumPy while the GIL is held (as :func:`detect`
 /// does), so that no Python thread can change them while the core reads them. If some
 /// scenarios fail, the exception of the first failing one (by index) is raised with
-/// ``"scenario <i>: "`` prepended to its message, keeping its class and attributes.
+/// ``"scenario <i>: "`` prepended to its message, keeping its class and attributes, and
+/// with ``.scenario = i``.
 ///
 /// See Also
 /// --------
@@ -465,17 +469,33 @@ fn first_error<T>(py: Python<'_>, results: &[mrfault_core::Result<T>]) -> PyResu
         .find_map(|(i, r)| r.as_ref().err().map(|e| (i, e)))
     {
         None => Ok(()),
-        Some((i, err)) => Err(in_scenario(py, i, to_py_err(py, err.clone()))),
+        Some((i, err)) => {
+            let raised = with_prefix(py, err.clone(), &scenario_prefix(i));
+            Err(tag_scenario(py, i, raised))
+        }
     }
 }
 
-/// `err` with `"scenario <index>: "` prepended to its message, of the same class and with
-/// the same attributes (e.g. `SimulationDiverged.time`) and cause; `err` itself should the
-/// class not take a message as its one argument.
+/// What the message of scenario `index`'s exception starts with.
+fn scenario_prefix(index: usize) -> String {
+    format!("scenario {index}: ")
+}
+
+/// `err` with its attribute `scenario` set to `index` (left as it is should the exception
+/// not take attributes).
+fn tag_scenario(py: Python<'_>, index: usize, err: PyErr) -> PyErr {
+    let _ = err.value(py).setattr("scenario", index);
+    err
+}
+
+/// `err` (raised by the bindings while reading scenario `index`'s inputs) with the
+/// scenario's prefix on its message, of the same class and with the same attributes and
+/// cause, and with `.scenario = index`; `err` itself, tagged, should the class not take a
+/// message as its one argument.
 fn in_scenario(py: Python<'_>, index: usize, err: PyErr) -> PyErr {
     let original = err.value(py);
     let rebuilt = || -> PyResult<PyErr> {
-        let message = format!("scenario {index}: {original}");
+        let message = format!("{}{original}", scenario_prefix(index));
         let new = err.get_type(py).call1((message,))?;
         if let (Ok(from), Ok(to)) = (
             original.getattr("__dict__")?.cast_into::<PyDict>(),
@@ -487,12 +507,6 @@ fn in_scenario(py: Python<'_>, index: usize, err: PyErr) -> PyErr {
         new.set_cause(py, err.cause(py));
         Ok(new)
     };
-    rebuilt().unwrap_or(err)
-}
-
-/// `type(obj).__name__`, for error messages.
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type()
-        .name()
-        .map_or_else(|_| "an object".to_owned(), |n| n.to_string())
+    let err = rebuilt().unwrap_or(err);
+    tag_scenario(py, index, err)
 }

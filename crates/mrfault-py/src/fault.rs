@@ -5,8 +5,12 @@ use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyTuple};
 
 use crate::arrays::{samples, to_numpy, ScalarOrArray};
-use crate::errors::{parameter_error, to_py_err, type_error, OrRaise};
+use crate::errors::{parameter_error, real_arg, to_py_err, type_error, type_name, OrRaise};
 use crate::repr;
+
+real_arg!(delta_a_arg, "delta_a", optional);
+real_arg!(start_arg, "start", optional);
+real_arg!(end_arg, "end", optional);
 
 /// A fault of the MR damper: a time profile ``dA(t)`` entering the Bouc-Wen rate, eq (3),
 /// as ``w' = ... + Delta(t)`` with
@@ -85,9 +89,9 @@ impl PyFault {
     #[pyo3(signature = (delta_a=None, start=None, end=None, *, profile=None))]
     fn stiffness(
         py: Python<'_>,
-        delta_a: Option<f64>,
-        start: Option<f64>,
-        end: Option<f64>,
+        #[pyo3(from_py_with = delta_a_arg)] delta_a: Option<f64>,
+        #[pyo3(from_py_with = start_arg)] start: Option<f64>,
+        #[pyo3(from_py_with = end_arg)] end: Option<f64>,
         profile: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         build(py, FaultKind::Stiffness, delta_a, start, end, profile)
@@ -135,9 +139,9 @@ impl PyFault {
     #[pyo3(signature = (delta_a=None, start=None, end=None, *, profile=None))]
     fn damping(
         py: Python<'_>,
-        delta_a: Option<f64>,
-        start: Option<f64>,
-        end: Option<f64>,
+        #[pyo3(from_py_with = delta_a_arg)] delta_a: Option<f64>,
+        #[pyo3(from_py_with = start_arg)] start: Option<f64>,
+        #[pyo3(from_py_with = end_arg)] end: Option<f64>,
         profile: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         build(py, FaultKind::Damping, delta_a, start, end, profile)
@@ -330,12 +334,7 @@ fn build(
 /// The `(t, delta_a)` arrays of a `profile=` argument.
 fn profile_arrays(profile: &Bound<'_, PyAny>) -> PyResult<(Vec<f64>, Vec<f64>)> {
     const EXPECTED: &str = "a pair (t, delta_a) of 1-D arrays";
-    let got = || {
-        profile
-            .get_type()
-            .name()
-            .map_or_else(|_| "an object".to_owned(), |n| n.to_string())
-    };
+    let got = || type_name(profile);
     // Any sequence of length 2: a tuple, a list, or a (2, N) array.
     if profile.len().ok() != Some(2) {
         return Err(type_error("profile", EXPECTED, &got()));

@@ -6,8 +6,16 @@ use pyo3::prelude::*;
 use pyo3::types::PyAny;
 
 use crate::arrays::{samples, to_readonly_numpy};
-use crate::errors::OrRaise;
+use crate::errors::{real_arg, type_error, type_name, OrRaise};
 use crate::repr;
+
+real_arg!(dt_arg, "dt");
+
+/// `name=`: a `str`, or a `TypeError` naming it.
+fn name_arg(obj: &Bound<'_, PyAny>) -> PyResult<String> {
+    obj.extract::<String>()
+        .map_err(|_| type_error("name", "a str", &type_name(obj)))
+}
 
 /// A ground-acceleration record ``a_g`` sampled at a uniform step.
 ///
@@ -69,7 +77,12 @@ pub struct PyGroundMotion {
 impl PyGroundMotion {
     #[new]
     #[pyo3(signature = (accel, dt, name = String::new()), text_signature = "(accel, dt, name='')")]
-    fn new(py: Python<'_>, accel: &Bound<'_, PyAny>, dt: f64, name: String) -> PyResult<Self> {
+    fn new(
+        py: Python<'_>,
+        accel: &Bound<'_, PyAny>,
+        #[pyo3(from_py_with = dt_arg)] dt: f64,
+        #[pyo3(from_py_with = name_arg)] name: String,
+    ) -> PyResult<Self> {
         let inner = GroundMotion::new(samples(accel, "accel")?, dt, name).or_raise(py)?;
         let accel = to_readonly_numpy(py, inner.accel())?;
         Ok(Self { inner, accel })

@@ -5,7 +5,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use crate::arrays::to_numpy;
-use crate::errors::OrRaise;
+use crate::errors::{real_arg, OrRaise};
 use crate::fault::PyFault;
 use crate::ground_motion::PyGroundMotion;
 use crate::params::{params_or_default, PyIsolatorParams};
@@ -100,6 +100,9 @@ impl PySimulation {
     }
 }
 
+real_arg!(dt_arg, "dt");
+real_arg!(duration_arg, "duration", optional);
+
 /// Simulate the base-isolated structure under a ground motion, paper eqs (1)-(8).
 ///
 /// ::
@@ -155,8 +158,8 @@ pub fn simulate(
     ground_motion: &Bound<'_, PyGroundMotion>,
     params: Option<&Bound<'_, PyIsolatorParams>>,
     fault: Option<&Bound<'_, PyFault>>,
-    dt: f64,
-    duration: Option<f64>,
+    #[pyo3(from_py_with = dt_arg)] dt: f64,
+    #[pyo3(from_py_with = duration_arg)] duration: Option<f64>,
 ) -> PyResult<PySimulation> {
     let params = params_or_default(params);
     // Frozen classes: their Rust data is immutable and kept alive by the borrowed
