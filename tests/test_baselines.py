@@ -1,12 +1,12 @@
-"""The benchmark baselines (mrfault.benchmarks) against the independent reference.
+"""The benchmark baselines (``benches/mrbench``) against the independent reference.
 
 ``baseline_numba`` and ``baseline_scipy`` must solve the same problem as
-``tests/reference.py`` (and so as the Rust core), else ``mrfault bench`` would compare
-speeds of different computations. Checked on a 15 s seeded synthetic record with a
+``tests/reference.py`` (and so as the Rust core), else ``python benches/run.py`` would
+compare speeds of different computations. Checked on a 15 s seeded synthetic record with a
 stiffness and a damping fault; skipped without numba or scipy (``mrfault[bench]``).
 
-The baselines are pure Python + numba/scipy: when ``mrfault`` itself cannot be imported
-(compiled module not built yet), the subpackage is loaded from its source folder.
+The baselines are not installed with mrfault: they are imported from the repository's
+``benches/`` folder, put on ``sys.path`` here.
 """
 
 from __future__ import annotations
@@ -20,28 +20,15 @@ import numpy as np
 import pytest
 from reference import PAPER_GAINS, PAPER_PARAMS, detect_ref, simulate_ref
 
-_SRC = Path(__file__).resolve().parents[1] / "python" / "mrfault" / "benchmarks"
+BENCHES = Path(__file__).resolve().parents[1] / "benches"
+if str(BENCHES) not in sys.path:
+    sys.path.insert(0, str(BENCHES))
 
-
-def _benchmarks():
-    """mrfault.benchmarks, or the same files loaded as a stand-alone package."""
-    try:
-        return importlib.import_module("mrfault.benchmarks")
-    except ImportError:
-        name = "_mrfault_benchmarks_src"
-        if name not in sys.modules:
-            spec = importlib.util.spec_from_file_location(
-                name, _SRC / "__init__.py", submodule_search_locations=[str(_SRC)]
-            )
-            module = importlib.util.module_from_spec(spec)
-            sys.modules[name] = module
-            spec.loader.exec_module(module)
-        return sys.modules[name]
-
-
-bench = _benchmarks()
+bench = importlib.import_module("mrbench")
 _pkg = bench.__name__
 runner = importlib.import_module(f"{_pkg}.runner")
+common = importlib.import_module(f"{_pkg}._common")
+
 
 # Record: 15 s at 100 Hz (as El Centro), seeded sum of sinusoids 0.3-5 Hz under a
 # build-up/decay envelope, scaled to a peak of 3 m/s^2 (El Centro's is 2.76 m/s^2).
@@ -63,7 +50,7 @@ FAULTS = {
 NUMBA_STATE_RTOL = 1e-11
 NUMBA_RESIDUAL_RTOL = 1e-8
 #: SciPy vs reference: only to the ODE tolerance, and loosely at the fault's jumps, which
-#: RK4 and RK45 discretise differently (explained in mrfault.benchmarks.runner): beyond
+#: RK4 and RK45 discretise differently (explained in benches/mrbench/runner.py): beyond
 #: EDGE_WINDOW of the jumps, overall, and in RMS.
 SCIPY_RESIDUAL_RTOL = runner.SCIPY_RESIDUAL_RTOL
 SCIPY_RESIDUAL_RTOL_SMOOTH = runner.SCIPY_RESIDUAL_RTOL_SMOOTH
@@ -177,3 +164,18 @@ def test_table_rows():
     table = runner.format_table(rows).splitlines()
     assert table[0].split() == ["figure", "measured", "target", "ratio/pass"]
     assert len(table) == 2 + len(rows)
+
+
+def test_the_baselines_take_the_paper_defaults_from_mrfault():
+    # The benches read the defaults from mrfault (defined once, in the core); the tests'
+    # reference keeps its own copy on purpose, so this checks the two agree.
+    assert common.PAPER_PARAMS == {k: float(v) for k, v in PAPER_PARAMS.items()}
+    assert common.PAPER_GAINS == {k: float(v) for k, v in PAPER_GAINS.items()}
+
+
+def test_the_installed_package_holds_no_benchmarks():
+    import mrfault
+
+    package = Path(mrfault.__file__).resolve().parent
+    assert not (package / "benchmarks").exists()
+    assert importlib.util.find_spec("mrfault.benchmarks") is None

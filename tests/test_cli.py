@@ -386,8 +386,8 @@ def _write(path, text):
         ("", "empty file"),
         ("0.0,1.0,2.0,3.0\n0.001,1.0,2.0,3.0\n", "no header row"),
         ("t,x,v\n0,0,0\n", "missing column(s) phi"),
-        ("t,x,v,phi\n0,0,0,0\n0.001,0,abc,0\n", "line 3"),
-        ("t,x,v,phi\n0,0,0,0\n0.001,0,0\n", "line 3"),
+        ("t,x,v,phi\n0,0,0,0\n0.001,0,abc,0\n", "bad.csv:3:"),
+        ("t,x,v,phi\n0,0,0,0\n0.001,0,0\n", "bad.csv:3:"),
         ("t,x,t,phi,v\n0,0,0,0,0\n", "appears twice"),
         ("t [s],x [m],v [m/s],phi [N]\n", "no data rows"),
     ],
@@ -417,7 +417,7 @@ def test_detect_binary_file(capsys, tmp_path):
 def test_detect_non_finite_value(capsys, tmp_path):
     bad = _write(tmp_path / "bad.csv", "t,x,v,phi\n0,0,0,0\n0.001,0,nan,0\n0.002,0,0,0\n")
     code, _, err = run(capsys, "detect", bad)
-    assert_one_line_error(code, err, "line 3", "'v'")
+    assert_one_line_error(code, err, "bad.csv:3:", "'v'")
 
 
 def test_detect_non_uniform_time_is_rejected_by_the_library(capsys, tmp_path):
@@ -468,13 +468,8 @@ def test_unwritable_output(capsys, tmp_path, record):
     assert_one_line_error(code, err, "No such file")
 
 
-def test_bench_passes_its_options_to_the_runner(monkeypatch):
-    # Leading options such as --quick must reach the runner in order, not be refused as
-    # options of `mrfault` itself (argparse's REMAINDER alone would do that).
-    from mrfault.benchmarks import runner
-
-    seen = []
-    monkeypatch.setattr(runner, "main", lambda argv: seen.append(argv) or 0)
-    assert cli.main(["bench", "--quick", "--repeats", "3"]) == 0
-    assert cli.main(["bench"]) == 0
-    assert seen == [["--quick", "--repeats", "3"], []]
+def test_bench_is_not_a_subcommand(capsys):
+    # The benchmarks moved out of the package (python benches/run.py in the repository).
+    code, _, err = run(capsys, "bench", "--quick")
+    assert code == 2
+    assert "invalid choice: 'bench'" in err

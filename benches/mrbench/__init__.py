@@ -1,4 +1,7 @@
-"""Benchmarks of mrfault against NumPy/SciPy and numba baselines (``mrfault bench``).
+"""Benchmarks of mrfault against NumPy/SciPy and numba baselines (``python benches/run.py``).
+
+Not part of the installed package: this folder lives in the repository's ``benches/``, so
+the wheel ships none of it.
 
 Both baselines solve exactly the problem that ``mrfault.simulate`` + ``mrfault.detect``
 solve (plant, observer, healthy model, spline residual on one record), written as users of
@@ -12,13 +15,13 @@ those tools would write it:
   integer-power fast path for the Bouc-Wen exponent and an O(N) spline solve.
 
 Each exposes ``simulate_and_detect(accel, rec_dt, params, fault, dt=1e-3) -> dict``.
-:mod:`.runner` times them beside mrfault and prints one table; ``mrfault bench`` calls
+:mod:`.runner` times them beside mrfault and prints one table; ``benches/run.py`` calls
 :func:`.runner.main`.
 
 numba and scipy are the optional extra ``bench`` (``pip install "mrfault[bench]"``); they
-are imported only when a baseline runs, so importing this package never needs them. This
-package itself imports nothing from the compiled ``mrfault._core`` either (the runner does,
-lazily), so the baselines can be used and tested on their own.
+are imported only when a baseline runs, so importing this package never needs them. The
+paper's default parameters and gains are read from ``mrfault.IsolatorParams()`` and
+``mrfault.DetectorGains()`` (see :mod:`._common`), so mrfault must be installed.
 """
 
 from __future__ import annotations

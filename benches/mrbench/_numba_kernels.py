@@ -7,8 +7,8 @@ by repeated multiplication when ``n`` is an integer (``n = 3``: one multiply) in
 the Rust core is strict IEEE too, and reassociation would blur the comparison.
 
 Not ``cache=True``: numba's on-disk cache is keyed by file, but pickles the module's name,
-so one file imported under two names (the installed package, and the tests' fallback that
-loads it by path) poisons it. Compiling takes about 3 s per process, outside any timing.
+so one file imported under two names (e.g. as ``mrbench._numba_kernels`` and from another
+checkout) poisons it. Compiling takes about 3 s per process, outside any timing.
 """
 
 from __future__ import annotations

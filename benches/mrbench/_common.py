@@ -18,24 +18,27 @@ import math
 
 import numpy as np
 
-#: The paper's isolator (Section 4), SI units; keys as ``mrfault.IsolatorParams``.
-PAPER_PARAMS = {
-    "m": 156e3,
-    "c": 2e4,
-    "kappa": 6e6,
-    "alpha0": 0.6,
-    "D": 0.6,
-    "A": 1.0,
-    "beta0": 0.1,
-    "lam": 0.5,
-    "n": 3.0,
-}
+#: Keys of the isolator's parameters and of the detector's gains, as the keyword arguments
+#: of ``mrfault.IsolatorParams`` and ``mrfault.DetectorGains``.
+PARAM_KEYS = ("m", "c", "kappa", "alpha0", "D", "A", "beta0", "lam", "n")
+GAIN_KEYS = ("k1", "k2", "K")
 
-#: The paper's detector design values; keys as ``mrfault.DetectorGains``.
-PAPER_GAINS = {"k1": 400.0, "k2": 400.0, "K": 45.0}
 
-PARAM_KEYS = tuple(PAPER_PARAMS)
-GAIN_KEYS = tuple(PAPER_GAINS)
+def _paper_defaults() -> tuple[dict, dict]:
+    """The paper's isolator (Section 4) and gains, read from mrfault, where they are
+    defined once (``IsolatorParams::default()`` and ``DetectorGains::default()`` of the
+    Rust core): the baselines compute the same problem as mrfault by construction."""
+    import mrfault as mf
+
+    params, gains = mf.IsolatorParams(), mf.DetectorGains()
+    return (
+        {k: float(getattr(params, k)) for k in PARAM_KEYS},
+        {k: float(getattr(gains, k)) for k in GAIN_KEYS},
+    )
+
+
+#: The paper's isolator, SI units, and its detector design values (from mrfault).
+PAPER_PARAMS, PAPER_GAINS = _paper_defaults()
 FAULT_KINDS = ("stiffness", "damping")
 
 # Relative slack on duration/dt before flooring, as in the Rust core's simulate().

@@ -1,0 +1,267 @@
+"""The subcommands of ``mrfault``: ``demo``, ``simulate`` and ``detect``.
+
+Each takes the parsed arguments and returns the exit code, or raises (``CliError`` or a
+library error), which :func:`mrfault.cli.main` turns into one ``mrfault: error:`` line.
+Files are read and written by :mod:`mrfault.io`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math as _math
+import os as _os
+from pathlib import Path as _Path
+from typing import Any as _Any
+
+from .common import (
+    DEFAULT_DELTA_A,
+    DEFAULT_DT,
+    DEMO_DPI,
+    DEMO_FIGURES,
+    DETECT_COLUMNS,
+    ESTIMATE_SETTLE,
+    EXIT_OK,
+    FAULT_END,
+    FAULT_START,
+    SIMULATE_COLUMNS,
+    CliError,
+    note,
+)
+from .parser import GAIN_FLAGS, PARAM_FLAGS
+from .report import FigureRow, estimate_summary, print_demo_report, window_stats
+
+__all__ = ["COMMANDS", "demo", "demo_fault_window", "detect", "simulate"]
+
+#: Least time the demo keeps after its fault window [s]: two of the estimator's memories,
+#: so that the "after" row shows the residual falling back. A record too short for the
+#: paper's window [10, 20) s plus this gets the window scaled to its duration.
+DEMO_AFTER = ESTIMATE_SETTLE
+
+#: Shortest duration the demo accepts [s]: the paper's window scaled to half its size
+#: still leaves 3 s (three memories) of settled estimates in it.
+DEMO_MIN_DURATION = 0.5 * (FAULT_END + DEMO_AFTER)
+
+
+def _mf() -> _Any:
+    import mrfault
+
+    return mrfault
+
+
+def _params(args: argparse.Namespace) -> _Any:
+    """IsolatorParams from the library's defaults (the paper's) and the flags given."""
+    kwargs: dict[str, _Any] = {}
+    for name, *_ in PARAM_FLAGS:
+        value = getattr(args, f"param_{name}")
+        if value is not None:
+            # The Bouc-Wen exponent is integral in practice; pass an int when it is one so
+            # the binding accepts it whether it takes an integer or a float.
+            if name == "n" and float(value).is_integer():
+                value = int(value)
+            kwargs[name] = value
+    return _mf().IsolatorParams(**kwargs)
+
+
+def _gains(args: argparse.Namespace) -> _Any:
+    """DetectorGains from the library's defaults (the paper's) and the flags given."""
+    kwargs = {
+        name: getattr(args, f"gain_{name}")
+        for name, *_ in GAIN_FLAGS
+        if getattr(args, f"gain_{name}") is not None
+    }
+    return _mf().DetectorGains(**kwargs)
+
+
+def _make_fault(kind: str, delta_a: float, start: float, end: float) -> _Any:
+    fault = _mf().Fault
+    make = fault.stiffness if kind == "stiffness" else fault.damping
+    return make(delta_a=delta_a, start=start, end=end)
+
+
+def _load_record(spec: str, fmt: str | None = None) -> _Any:
+    """A GroundMotion from a file (AT2/CSV) or a record name of ``mrfault.records``."""
+    from mrfault import records
+
+    path = _Path(spec)
+    if fmt is None:
+        fmt = {".at2": "at2", ".csv": "csv"}.get(path.suffix.lower())
+    if path.is_file():
+        if fmt is None:
+            raise CliError(
+                f"cannot tell the format of {spec!r} from its suffix; use --format at2|csv"
+            )
+        reader = records.read_at2 if fmt == "at2" else records.read_csv
+        return reader(str(path))
+    if path.exists():
+        raise CliError(f"{spec!r} is not a file")
+    if fmt is not None or "/" in spec or _os.sep in spec:
+        raise CliError(f"cannot read record {spec!r}: no such file")
+    try:
+        names = [str(name) for name in records.available()]
+    except ImportError as exc:  # the bundled records need the extra "records"
+        raise CliError(
+            f"{spec!r} is not a file, and no bundled record is installed: {exc}"
+        ) from None
+    try:  # records.load also knows the names of earlier versions
+        return records.load(spec)
+    except (LookupError, ValueError):
+        pass
+    known = ", ".join(names) if names else "none"
+    raise CliError(f"{spec!r} is neither a file nor a known record (known records: {known})")
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def demo_fault_window(duration: float) -> tuple[float, float]:
+    """The demo's fault window ``[start, end)`` [s] for a simulation of ``duration`` s.
+
+    The paper's ``[10, 20)`` when the record lasts at least ``DEMO_AFTER`` beyond it;
+    else that window scaled by ``duration / (20 + DEMO_AFTER)``, so that it keeps its
+    place relative to the record (e.g. ``[9.09, 18.18)`` on a 20 s record). A duration
+    shorter than ``DEMO_MIN_DURATION`` raises :class:`CliError`.
+    """
+    if duration >= FAULT_END + DEMO_AFTER:
+        return FAULT_START, FAULT_END
+    if not duration >= DEMO_MIN_DURATION:
+        raise CliError(
+            f"the demo needs at least {DEMO_MIN_DURATION:g} s of record (the paper's fault "
+            f"window [{FAULT_START:g}, {FAULT_END:g}) s, scaled to fit), got {duration:g} s"
+        )
+    scale = duration / (FAULT_END + DEMO_AFTER)
+    return round(FAULT_START * scale, 2), round(FAULT_END * scale, 2)
+
+
+def demo(args: argparse.Namespace) -> int:
+    """``mrfault demo``: the paper's Figures 3 and 4 as PNGs, and a summary table."""
+    import numpy as np
+
+    from mrfault import plot, records
+
+    mf = _mf()
+    gm = records.el_centro() if args.record is None else _load_record(args.record)
+    plot.require_matplotlib()  # fail before the work if the extra is missing
+    duration = gm.duration if args.duration is None else min(args.duration, gm.duration)
+    start, end = demo_fault_window(duration)
+    scaled = ""
+    if (start, end) != (FAULT_START, FAULT_END):
+        scaled = (
+            f"(the record lasts {duration:g} s: the paper's window [{FAULT_START:g}, "
+            f"{FAULT_END:g}) s is scaled to [{start:g}, {end:g}) s to fit in it)"
+        )
+    out = _Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    params = mf.IsolatorParams()
+    gains = mf.DetectorGains()
+    name = getattr(gm, "name", "") or "record"
+
+    rows = []
+    written = []
+    for filename, label, kind in DEMO_FIGURES:
+        delta_a = DEFAULT_DELTA_A[kind]
+        fault = _make_fault(kind, delta_a, start, end)
+        sim = mf.simulate(gm, params=params, fault=fault, dt=DEFAULT_DT, duration=args.duration)
+        res = mf.detect(sim.t, sim.x, sim.v, sim.phi, params=params, gains=gains)
+        f = np.asarray(sim.f, dtype=float)
+        f_max = float(np.max(np.abs(f)))
+        f_err = float(np.max(np.abs(f - np.asarray(res.f_hat, dtype=float))))
+        force_ratio = f_err / f_max if f_max > 0 else _math.nan
+        rows.append(
+            FigureRow(
+                label,
+                kind,
+                delta_a,
+                window_stats(res.t, res.residual, start, end),
+                force_ratio,
+                estimate_summary(mf, sim, res, start, end),
+            )
+        )
+        title = (
+            f"{label} (reproduced): {kind} fault dA = {delta_a:+g} on "
+            f"[{start:g}, {end:g}) s, {name}"
+        )
+        path = out / filename
+        plot.save_figure(plot.paper_figure(sim, res, title=title), path, dpi=DEMO_DPI)
+        written.append(path)
+
+    print_demo_report(name, DEFAULT_DT, start, end, rows, note=scaled)
+    print()
+    for path in written:
+        print(f"wrote {path}")
+    return EXIT_OK
+
+
+def simulate(args: argparse.Namespace) -> int:
+    """``mrfault simulate``: the plant under a record and a fault, as CSV."""
+    mf = _mf()
+    from mrfault import io
+
+    if args.fault == "none":
+        given = [
+            flag
+            for flag, value in (
+                ("--delta-a", args.delta_a),
+                ("--start", args.start),
+                ("--end", args.end),
+            )
+            if value is not None
+        ]
+        if given:
+            raise CliError(f"{', '.join(given)} given without --fault stiffness|damping")
+        fault = None
+    else:
+        delta_a = DEFAULT_DELTA_A[args.fault] if args.delta_a is None else args.delta_a
+        start = FAULT_START if args.start is None else args.start
+        end = FAULT_END if args.end is None else args.end
+        fault = _make_fault(args.fault, delta_a, start, end)
+    params = _params(args)
+    gm = _load_record(args.record, args.format)
+    try:
+        sim = mf.simulate(gm, params=params, fault=fault, dt=args.dt, duration=args.duration)
+    except mf.SimulationDiverged as exc:
+        hint = ""
+        if args.fault == "damping" and delta_a < 0:
+            hint = (
+                "; a negative damping fault cancels the viscous damping c "
+                "(try a positive --delta-a)"
+            )
+        raise CliError(f"{_one_line(exc)}{hint}") from None
+    rows = io.write_csv(args.output, SIMULATE_COLUMNS, sim)
+    if args.output != "-":
+        note(f"wrote {args.output} ({rows} rows)")
+    return EXIT_OK
+
+
+def detect(args: argparse.Namespace) -> int:
+    """``mrfault detect``: the detector on a measurement CSV, as CSV (and a plot)."""
+    mf = _mf()
+    from mrfault import io
+
+    if args.plot:
+        from mrfault import plot
+
+        plot.require_matplotlib()  # fail before the work if the extra is missing
+    params = _params(args)
+    gains = _gains(args)
+    data = io.read_measurements(args.measured)
+    res = mf.detect(data["t"], data["x"], data["v"], data["phi"], params=params, gains=gains)
+    rows = io.write_csv(args.output, DETECT_COLUMNS, res)
+    if args.output != "-":
+        note(f"wrote {args.output} ({rows} rows)")
+    if args.plot:
+        windows = []
+        if "delta_a" in data:
+            windows = plot.fault_windows(data["t"], data["delta_a"])
+        title = f"mrfault detect: {'<stdin>' if args.measured == '-' else args.measured}"
+        plot.save_figure(plot.residual_figure(res, title=title, windows=windows), args.plot)
+        note(f"wrote {args.plot}")
+    return EXIT_OK
+
+
+#: The function of each subcommand (the parser sets ``command_name``).
+COMMANDS = {"demo": demo, "simulate": simulate, "detect": detect}
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

@@ -1,0 +1,124 @@
+"""What ``mrfault demo`` prints: the residual's statistics per window and the estimates."""
+
+from __future__ import annotations
+
+import math as _math
+from typing import Any as _Any
+from typing import NamedTuple as _NamedTuple
+
+import numpy as _np
+
+from .common import ESTIMATE_SETTLE, PROG
+
+__all__ = ["FigureRow", "estimate_summary", "fmt", "print_demo_report", "window_stats"]
+
+
+class FigureRow(_NamedTuple):
+    """One figure of the demo: its label, fault and the numbers the table prints."""
+
+    label: str
+    kind: str
+    delta_a: float
+    stats: list[tuple[str, str, float, float]]
+    force_ratio: float
+    estimate: tuple[float, float, str]
+
+
+def window_stats(t: _Any, r: _Any, start: float, end: float) -> list[tuple[str, str, float, float]]:
+    """(name, interval, rms, max|r|) of ``r`` before, during and after ``[start, end)``.
+
+    An empty window gives NaN (printed as ``-``).
+    """
+    t = _np.asarray(t, dtype=float)
+    r = _np.asarray(r, dtype=float)
+    t_last = float(t[-1]) if t.size else 0.0
+    masks = (
+        ("before", f"[0, {start:g})", t < start),
+        ("during", f"[{start:g}, {end:g})", (t >= start) & (t < end)),
+        ("after", f"[{end:g}, {t_last:g}]", t >= end),
+    )
+    out = []
+    for name, interval, mask in masks:
+        seg = r[mask]
+        if seg.size:
+            rms = float(_np.sqrt(_np.mean(seg**2)))
+            out.append((name, interval, rms, float(_np.max(_np.abs(seg)))))
+        else:
+            out.append((name, interval, _math.nan, _math.nan))
+    return out
+
+
+def fmt(x: float, spec: str = ".3e") -> str:
+    """``x`` formatted, or ``-`` when it is not finite (an empty window, no estimate)."""
+    return "-" if not _math.isfinite(x) else format(x, spec)
+
+
+def estimate_summary(
+    mf: _Any, sim: _Any, res: _Any, start: float, end: float
+) -> tuple[float, float, str]:
+    """Median estimated stiffness and damping dA, and the most common verdict, over the
+    fault window ``[start, end)`` once the estimator has settled (``ESTIMATE_SETTLE``).
+
+    NaN and ``"-"`` when no sample of that part of the window has an estimate.
+    """
+    est = mf.estimate_faults(res.residual, sim.v, res.y_hat_dot)
+    t = _np.asarray(sim.t)
+    late = (t >= start + ESTIMATE_SETTLE) & (t < end)
+    if not _np.any(late):
+        return _math.nan, _math.nan, "-"
+    codes, counts = _np.unique(est.verdict[late], return_counts=True)
+    verdict = mf.Verdict(int(codes[_np.argmax(counts)])).name.lower()
+    return _median(est.stiffness[late]), _median(est.damping[late]), verdict
+
+
+def _median(values: _Any) -> float:
+    """The median of the finite values; NaN (without numpy's warning) if there are none."""
+    values = _np.asarray(values, dtype=float)
+    finite = values[_np.isfinite(values)]
+    return float(_np.median(finite)) if finite.size else _math.nan
+
+
+def print_demo_report(
+    name: str, dt: float, start: float, end: float, rows: list[FigureRow], note: str = ""
+) -> None:
+    """The demo's table: per figure, the residual before, during and after the fault, the
+    force estimate's error, then the fault estimator's summary."""
+    print(
+        f"{PROG} demo: {name}, paper parameters and gains, dt = {dt:g} s, "
+        f"fault window [{start:g}, {end:g}) s"
+    )
+    if note:
+        print(note)
+    print()
+    head = (
+        f"{'figure / fault':<24} {'window':<18} {'rms r [1/s]':>12} {'max|r| [1/s]':>13} "
+        f"{'rms/before':>11}   max|f-f_hat|/max|f|"
+    )
+    print(head)
+    print("-" * len(head))
+    for row in rows:
+        title = f"{row.label}  {row.kind} {row.delta_a:+g}"
+        rms_before = row.stats[0][2]
+        for k, (window, interval, rms, rmax) in enumerate(row.stats):
+            ratio = rms / rms_before if rms_before > 0 else _math.nan
+            line = (
+                f"{title if k == 0 else '':<24} {window + ' ' + interval:<18} "
+                f"{fmt(rms):>12} {fmt(rmax):>13} {fmt(ratio, '.3g'):>11}   "
+                f"{fmt(row.force_ratio) if k == 0 else ''}"
+            )
+            print(line.rstrip())
+    print()
+    print(
+        "fault estimator (beyond the paper): median estimated dA and the verdict over the "
+        f"last {end - start - ESTIMATE_SETTLE:g} s of the fault"
+    )
+    for row in rows:
+        stiffness, damping, verdict = row.estimate
+        print(
+            f"  {row.label}  {row.kind} {row.delta_a:+g}: stiffness dA {fmt(stiffness, '+.3f')}, "
+            f"damping dA {fmt(damping, '+.3f')}, verdict {verdict}"
+        )
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)
