@@ -19,12 +19,11 @@ Quick start::
     rs = det.update_many(sim.x, sim.v, sim.phi)          # rs[i] = r[i - det.lag]
 
 All arrays are 1-D float64 NumPy arrays in SI units. Errors derive from
-:class:`MrFaultError`.
+:class:`MrFaultError`. Files are read and written by :mod:`mrfault.io`, records by
+:mod:`mrfault.records`.
 """
 
-from __future__ import annotations
-
-from . import records
+from . import io, records
 from ._core import (
     Detection,
     Detector,
@@ -64,7 +63,14 @@ __all__ = [
     "Verdict",
     "detect_many",
     "estimate_faults",
+    "io",
     "records",
     "simulate",
     "simulate_many",
 ]
+
+
+def __dir__() -> list[str]:
+    # Only the public API: not the private modules (_core, _errors, _verdict) nor the
+    # import machinery's names; the dunders of every module stay reachable as attributes.
+    return sorted(__all__)

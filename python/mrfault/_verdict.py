@@ -20,3 +20,8 @@ class Verdict(IntEnum):
     HEALTHY = 0
     STIFFNESS = 1
     DAMPING = 2
+
+    def __str__(self) -> str:
+        # ``Verdict.STIFFNESS`` on every Python version: 3.11 changed ``str()`` of an
+        # IntEnum member to the integer's (``"1"``), which reads as a bare code in logs.
+        return f"{type(self).__name__}.{self.name}"

@@ -39,7 +39,6 @@ import sys as _sys
 from collections.abc import Iterable as _Iterable
 from collections.abc import Sequence as _Sequence
 from typing import Any as _Any
-from typing import NamedTuple as _NamedTuple
 from typing import Union as _Union
 
 import numpy as _np
@@ -52,7 +51,6 @@ __all__ = [
     "MEASURED_COLUMNS",
     "TIME_RTOL",
     "UNITS",
-    "Record",
     "read_measurements",
     "read_record_csv",
     "uniform_grid",
@@ -447,15 +445,6 @@ def write_csv(dest: PathLike, columns: _Sequence[tuple[str, str]], obj: _Any) ->
 # --------------------------------------------------------------------------------------
 
 
-class Record(_NamedTuple):
-    """A ground-acceleration record read from a file: ``accel`` [m/s^2] on the uniform
-    grid of step ``dt`` [s], and its ``name``."""
-
-    accel: _np.ndarray
-    dt: float
-    name: str
-
-
 _SPLIT_RE = _re.compile(r"[,;\t ]+")
 # "acc g": a bare trailing g (but not "a_g", the usual name of the ground acceleration)
 _BARE_G_RE = _re.compile(r"(?:^|\s)g\s*$", _re.IGNORECASE)
@@ -489,8 +478,8 @@ def _accel_unit(column: str) -> str | None:
     return None
 
 
-def read_record_csv(path: PathLike, units: str | None = None) -> Record:
-    """Read a two-column ``time, acceleration`` text file into a :class:`Record`.
+def read_record_csv(path: PathLike, units: str | None = None) -> tuple[_np.ndarray, float, str]:
+    """Read a two-column ``time, acceleration`` text file: ``(accel [m/s^2], dt [s], name)``.
 
     Columns are separated by commas, semicolons, tabs or spaces; an optional header row
     (the first line that is not blank, not a ``#`` comment and not numeric) names them,
@@ -547,7 +536,7 @@ def read_record_csv(path: PathLike, units: str | None = None) -> Record:
         accel_factor = forced
     table = _np.asarray(values, dtype=_np.float64)
     _, dt = uniform_grid(table[:, 0] * time_factor, numbers, label)
-    return Record(table[:, 1] * accel_factor, dt, _stem(path))
+    return table[:, 1] * accel_factor, dt, _stem(path)
 
 
 def _forced_accel_unit(units: str) -> float:

@@ -255,3 +255,7 @@ def save_figure(fig: Any, path: str | os.PathLike, dpi: int = DEFAULT_DPI) -> No
         fig.savefig(path, dpi=dpi, format=fmt)
     finally:
         plt.close(fig)
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

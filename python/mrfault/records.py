@@ -241,7 +241,7 @@ def read_at2(path: PathLike) -> GroundMotion:
 def _parse_csv(path: PathLike, units: str | None = None) -> tuple[_np.ndarray, float, str]:
     """``(accel [m/s^2], dt [s], name)`` of a two-column file, read by
     :func:`mrfault.io.read_record_csv`."""
-    return tuple(_io.read_record_csv(path, units=units))
+    return _io.read_record_csv(path, units=units)
 
 
 def read_csv(path: PathLike, *, units: str | None = None) -> GroundMotion:
