@@ -91,7 +91,7 @@ def print_demo_report(
         print(note)
     print()
     head = (
-        f"{'figure / fault':<24} {'window':<18} {'rms r [1/s]':>12} {'max|r| [1/s]':>13} "
+        f"{'figure / fault':<24} {'window':<22} {'rms r [1/s]':>12} {'max|r| [1/s]':>13} "
         f"{'rms/before':>11}   max|f-f_hat|/max|f|"
     )
     print(head)
@@ -102,7 +102,7 @@ def print_demo_report(
         for k, (window, interval, rms, rmax) in enumerate(row.stats):
             ratio = rms / rms_before if rms_before > 0 else _math.nan
             line = (
-                f"{title if k == 0 else '':<24} {window + ' ' + interval:<18} "
+                f"{title if k == 0 else '':<24} {window + ' ' + interval:<22} "
                 f"{fmt(rms):>12} {fmt(rmax):>13} {fmt(ratio, '.3g'):>11}   "
                 f"{fmt(row.force_ratio) if k == 0 else ''}"
             )
