@@ -39,20 +39,22 @@ __version__: str
 _FloatArray: TypeAlias = npt.NDArray[np.float64]
 _BoolArray: TypeAlias = npt.NDArray[np.bool_]
 
+# The defaults (``...``) are the paper's, defined once in the Rust core
+# (IsolatorParams::default(), DetectorGains::default()).
 @final
 class IsolatorParams:
     def __new__(
         cls,
         *,
-        m: float = 156e3,
-        c: float = 2e4,
-        kappa: float = 6e6,
-        alpha0: float = 0.6,
-        D: float = 0.6,
-        A: float = 1.0,
-        beta0: float = 0.1,
-        lam: float = 0.5,
-        n: float = 3.0,
+        m: float = ...,
+        c: float = ...,
+        kappa: float = ...,
+        alpha0: float = ...,
+        D: float = ...,
+        A: float = ...,
+        beta0: float = ...,
+        lam: float = ...,
+        n: float = ...,
     ) -> IsolatorParams: ...
     @property
     def m(self) -> float: ...
@@ -83,7 +85,7 @@ class IsolatorParams:
 
 @final
 class DetectorGains:
-    def __new__(cls, *, k1: float = 400.0, k2: float = 400.0, K: float = 45.0) -> DetectorGains: ...
+    def __new__(cls, *, k1: float = ..., k2: float = ..., K: float = ...) -> DetectorGains: ...
     @property
     def k1(self) -> float: ...
     @property
