@@ -357,17 +357,17 @@ PARAMETER_ERRORS = [
     ),
     case("detect_many", lambda: mf.detect_many([], threads=2000), mf.ParameterError, "`threads`"),
     # The fault estimator's settings.
-    case("FaultEstimator", lambda: mf.FaultEstimator(dt=0.0), mf.ParameterError, "`dt` = 0"),
-    case("FaultEstimator", lambda: mf.FaultEstimator(memory=0.0), mf.ParameterError, "`memory`"),
+    case("FaultEstimator", lambda: mf.FaultEstimator(dt=1e-3, dt=0.0), mf.ParameterError, "`dt` = 0"),
+    case("FaultEstimator", lambda: mf.FaultEstimator(dt=1e-3, memory=0.0), mf.ParameterError, "`memory`"),
     case(
         "FaultEstimator",
-        lambda: mf.FaultEstimator(min_velocity=-1.0),
+        lambda: mf.FaultEstimator(dt=1e-3, min_velocity=-1.0),
         mf.ParameterError,
         "`min_velocity` = -1 is invalid: must be finite and >= 0",
     ),
     case(
         "estimate_faults",
-        lambda: mf.estimate_faults(ZEROS, ZEROS, ZEROS, threshold=NAN),
+        lambda: mf.estimate_faults(ZEROS, ZEROS, ZEROS, threshold=NAN, dt=1e-3),
         mf.ParameterError,
         "`threshold` = NaN",
     ),
@@ -713,13 +713,13 @@ INPUT_ERRORS = [
     # The fault estimator's inputs.
     case(
         "FaultEstimator.update",
-        lambda: mf.FaultEstimator().update(NAN, 0.0, 0.0),
+        lambda: mf.FaultEstimator(dt=1e-3).update(NAN, 0.0, 0.0),
         mf.InputError,
         "`residual` is invalid: is NaN",
     ),
     case(
         "estimate_faults",
-        lambda: mf.estimate_faults(ZEROS, ZEROS[:4], ZEROS),
+        lambda: mf.estimate_faults(ZEROS, ZEROS[:4], ZEROS, dt=1e-3),
         mf.InputError,
         "`v` is invalid: has length 4, must match residual (10)",
     ),
@@ -884,9 +884,9 @@ TYPE_ERRORS = [
     case("simulate_many", lambda: mf.simulate_many([GM], dt="1e-3"), TypeError, "`dt` must be"),
     case("detect_many", lambda: mf.detect_many(mf.simulate(GM)), TypeError, "one Simulation"),
     case("detect_many", lambda: mf.detect_many([3.0]), TypeError, "simulations_or_tuples[0]"),
-    case("FaultEstimator", lambda: mf.FaultEstimator(memory="1"), TypeError, "'memory'"),
-    case("FaultEstimator.update", lambda: mf.FaultEstimator().update("r", 0, 0), TypeError, "'r'"),
-    case("estimate_faults", lambda: mf.estimate_faults("r", ZEROS, ZEROS), TypeError, "`residual`"),
+    case("FaultEstimator", lambda: mf.FaultEstimator(dt=1e-3, memory="1"), TypeError, "'memory'"),
+    case("FaultEstimator.update", lambda: mf.FaultEstimator(dt=1e-3).update("r", 0, 0), TypeError, "'r'"),
+    case("estimate_faults", lambda: mf.estimate_faults("r", ZEROS, ZEROS, dt=1e-3), TypeError, "`residual`"),
     case(
         "io.write_csv", lambda: mf.io.write_csv("out.csv", [("x", "m")], None), AttributeError, "x"
     ),
@@ -1248,8 +1248,8 @@ SCALAR_ARGUMENTS_TO_DO = [
     (lambda: mf.detect(T, ZEROS, ZEROS, ZEROS, dt="1e-3"), "dt"),
     (lambda: mf.Detector(dt="1e-3"), "dt"),
     (lambda: mf.Detector().update("x", 0.0, 0.0), "x"),
-    (lambda: mf.FaultEstimator(memory="1"), "memory"),
-    (lambda: mf.FaultEstimator().update(0.0, "v", 0.0), "v"),
+    (lambda: mf.FaultEstimator(dt=1e-3, memory="1"), "memory"),
+    (lambda: mf.FaultEstimator(dt=1e-3).update(0.0, "v", 0.0), "v"),
     (lambda: mf.estimate_faults(ZEROS, ZEROS, ZEROS, dt="1e-3"), "dt"),
 ]
 

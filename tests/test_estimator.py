@@ -47,7 +47,7 @@ def record(request: pytest.FixtureRequest) -> mf.GroundMotion:
 def _estimate(gm: mf.GroundMotion, fault: mf.Fault) -> tuple[np.ndarray, mf.FaultEstimates]:
     sim = mf.simulate(gm, fault=fault)
     res = mf.detect(sim.t, sim.x, sim.v, sim.phi)
-    return sim.t, mf.estimate_faults(res.residual, sim.v, res.y_hat_dot)
+    return sim.t, mf.estimate_faults(res.residual, sim.v, res.y_hat_dot, dt=1e-3)
 
 
 @pytest.mark.parametrize(
@@ -74,7 +74,7 @@ def test_streaming_estimator_matches_the_offline_one() -> None:
     gm = el_centro_like(seed=3, duration=12.0)
     sim = mf.simulate(gm, fault=mf.Fault.stiffness(delta_a=-0.2, start=4.0, end=8.0))
     res = mf.detect(sim.t, sim.x, sim.v, sim.phi)
-    offline = mf.estimate_faults(res.residual, sim.v, res.y_hat_dot)
+    offline = mf.estimate_faults(res.residual, sim.v, res.y_hat_dot, dt=1e-3)
     det = mf.Detector(dt=1e-3)
     est = mf.FaultEstimator(dt=1e-3)
     for k in range(len(sim)):
@@ -103,15 +103,15 @@ def test_streaming_estimator_matches_the_offline_one() -> None:
 )
 def test_bad_settings_are_parameter_errors(kwargs, fragment) -> None:
     with pytest.raises(mf.ParameterError, match=fragment):
-        mf.FaultEstimator(**kwargs)
+        mf.FaultEstimator(**{"dt": 1e-3, **kwargs})
     with pytest.raises(mf.ParameterError, match=fragment):
-        mf.estimate_faults([0.0], [0.0], [0.0], **kwargs)
+        mf.estimate_faults([0.0], [0.0], [0.0], **kwargs, dt=1e-3)
 
 
 def test_bad_arrays_are_input_errors() -> None:
     with pytest.raises(mf.InputError, match="`v`.*length"):
-        mf.estimate_faults([0.0, 1.0], [0.0], [0.0, 1.0])
+        mf.estimate_faults([0.0, 1.0], [0.0], [0.0, 1.0], dt=1e-3)
     with pytest.raises(mf.InputError, match="index 1"):
-        mf.estimate_faults([0.0, np.nan], [0.0, 0.0], [0.0, 0.0])
+        mf.estimate_faults([0.0, np.nan], [0.0, 0.0], [0.0, 0.0], dt=1e-3)
     with pytest.raises(mf.InputError, match="`residual`"):
-        mf.FaultEstimator().update(np.inf, 0.0, 0.0)
+        mf.FaultEstimator(dt=1e-3).update(np.inf, 0.0, 0.0)

@@ -25,6 +25,7 @@ All arrays are 1-D float64 NumPy arrays in SI units. Errors derive from
 
 from . import io, records
 from ._core import (
+    Alarm,
     Detection,
     Detector,
     DetectorGains,
@@ -33,7 +34,9 @@ from ._core import (
     FaultEstimator,
     GroundMotion,
     IsolatorParams,
+    Monitor,
     Simulation,
+    Step,
     __version__,
     detect,
     detect_many,
@@ -45,6 +48,7 @@ from ._errors import InputError, MrFaultError, ParameterError, SimulationDiverge
 from ._verdict import Verdict
 
 __all__ = [
+    "Alarm",
     "Detection",
     "Detector",
     "DetectorGains",
@@ -52,10 +56,12 @@ __all__ = [
     "GroundMotion",
     "InputError",
     "IsolatorParams",
+    "Monitor",
     "MrFaultError",
     "ParameterError",
     "Simulation",
     "SimulationDiverged",
+    "Step",
     "__version__",
     "detect",
     "FaultEstimates",

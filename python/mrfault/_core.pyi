@@ -11,6 +11,7 @@ from mrfault._errors import InputError as InputError
 from mrfault._errors import MrFaultError as MrFaultError
 from mrfault._errors import ParameterError as ParameterError
 from mrfault._errors import SimulationDiverged as SimulationDiverged
+from mrfault._verdict import Verdict
 
 __all__ = [
     "Detection",
@@ -187,7 +188,94 @@ class Detection:
     def w_h_dot(self) -> _FloatArray: ...
     @property
     def residual(self) -> _FloatArray: ...
+    @property
+    def valid(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def stiffness(self) -> _FloatArray: ...
+    @property
+    def damping(self) -> _FloatArray: ...
+    @property
+    def verdict(self) -> npt.NDArray[np.int8]: ...
+    @property
+    def alarm(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def events(self) -> list[Alarm]: ...
+    @property
+    def dropped(self) -> int: ...
     def __len__(self) -> int: ...
+
+@final
+class Alarm:
+    @property
+    def kind(self) -> Verdict: ...
+    @property
+    def start(self) -> float: ...
+    @property
+    def end(self) -> float | None: ...
+    @property
+    def delta_a(self) -> float: ...
+    @property
+    def ci(self) -> tuple[float, float]: ...
+
+@final
+class Step:
+    @property
+    def t(self) -> float: ...
+    @property
+    def index(self) -> int: ...
+    @property
+    def residual(self) -> float: ...
+    @property
+    def valid(self) -> bool: ...
+    @property
+    def stiffness(self) -> float: ...
+    @property
+    def damping(self) -> float: ...
+    @property
+    def verdict(self) -> Verdict: ...
+    @property
+    def alarm(self) -> bool: ...
+
+@final
+class Monitor:
+    def __new__(
+        cls,
+        *,
+        params: IsolatorParams | None = None,
+        gains: DetectorGains | None = None,
+        dt: float = 1e-3,
+        lag: int = 20,
+        memory: float = 1.0,
+        threshold: float = 0.1,
+        min_velocity: float = 0.01,
+    ) -> Monitor: ...
+    @property
+    def lag(self) -> int: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def samples_seen(self) -> int: ...
+    @property
+    def dropped_samples(self) -> int: ...
+    @property
+    def params(self) -> IsolatorParams: ...
+    @property
+    def gains(self) -> DetectorGains: ...
+    @property
+    def events(self) -> list[Alarm]: ...
+    def update(self, x: float, v: float, phi: float, u: float = 0.0) -> Step | None: ...
+    def update_many(
+        self,
+        x: npt.ArrayLike,
+        v: npt.ArrayLike,
+        phi: npt.ArrayLike,
+        u: npt.ArrayLike | None = None,
+    ) -> Detection: ...
+    def reset(self) -> None: ...
+    def to_bytes(self) -> bytes: ...
+    @staticmethod
+    def from_bytes(data: bytes) -> Monitor: ...
+    def __reduce__(self) -> tuple[object, tuple[bytes]]: ...
 
 @final
 class Detector:
@@ -268,10 +356,15 @@ def detect(
     x: npt.ArrayLike,
     v: npt.ArrayLike,
     phi: npt.ArrayLike,
+    u: npt.ArrayLike | None = None,
     *,
     params: IsolatorParams | None = None,
     gains: DetectorGains | None = None,
     dt: float | None = None,
+    lag: int = 20,
+    memory: float = 1.0,
+    threshold: float = 0.1,
+    min_velocity: float = 0.01,
 ) -> Detection: ...
 def simulate_many(
     ground_motions: Iterable[GroundMotion],
@@ -299,7 +392,7 @@ class FaultEstimator:
         *,
         params: IsolatorParams | None = None,
         gains: DetectorGains | None = None,
-        dt: float = 1e-3,
+        dt: float,
         memory: float = 1.0,
         threshold: float = 0.1,
         min_velocity: float = 0.01,
@@ -330,7 +423,7 @@ def estimate_faults(
     *,
     params: IsolatorParams | None = None,
     gains: DetectorGains | None = None,
-    dt: float = 1e-3,
+    dt: float,
     memory: float = 1.0,
     threshold: float = 0.1,
     min_velocity: float = 0.01,

@@ -94,3 +94,12 @@ impl AlarmTracker {
         }
     }
 }
+
+/// Adds `event` to a list of events in time order: it replaces the last one if it is the
+/// same event (same kind and onset) seen again later, and is appended otherwise.
+pub fn record_event(events: &mut Vec<AlarmEvent>, event: AlarmEvent) {
+    match events.last_mut() {
+        Some(last) if last.kind == event.kind && last.start == event.start => *last = event,
+        _ => events.push(event),
+    }
+}

@@ -19,7 +19,7 @@ use crate::estimator::{EstimatorSettings, EstimatorSnapshot};
 use crate::input_window::InputWindowSnapshot;
 use crate::monitor::Monitor;
 use crate::params::{DetectorGains, IsolatorParams};
-use crate::pipeline::{PipelineSnapshot, SampleSignals};
+use crate::pipeline::PipelineSnapshot;
 
 const MAGIC: &[u8; 8] = b"MRFAULT\0";
 /// Bumped whenever the payload changes; older versions are refused, not guessed at.
@@ -39,7 +39,6 @@ struct DetectorPayload {
     lag: u64,
     pipeline: PipelineSnapshot,
     window: InputWindowSnapshot,
-    signals: SampleSignals,
     diverged_at: Option<f64>,
 }
 
@@ -148,7 +147,6 @@ impl DetectorPayload {
             lag: detector.lag() as u64,
             pipeline: parts.pipeline.snapshot(),
             window: parts.window.snapshot(),
-            signals: *parts.signals,
             diverged_at: parts.diverged_at,
         }
     }
@@ -158,19 +156,7 @@ impl DetectorPayload {
         let lag = usize::try_from(self.lag).map_err(|_| corrupt("lag out of range"))?;
         let mut detector = Detector::new(&self.params, &self.gains, self.dt, lag)?;
         let p = &self.pipeline;
-        let g = &self.signals;
-        let scalars = [
-            p.w_limit,
-            g.f_hat,
-            g.y_hat,
-            g.y_hat_dot,
-            g.x_h,
-            g.y_h,
-            g.w_h,
-            g.w_hat,
-            g.w_h_dot,
-        ];
-        if p.state.iter().chain(&scalars).any(|v| !v.is_finite()) {
+        if p.state.iter().chain(&[p.w_limit]).any(|v| !v.is_finite()) {
             return Err(corrupt("holds a non-finite state value"));
         }
         if self.diverged_at.is_some_and(|t| !t.is_finite()) {
@@ -179,7 +165,6 @@ impl DetectorPayload {
         let parts = detector.parts_mut();
         parts.window.restore(&self.window).map_err(corrupt)?;
         parts.pipeline.restore(p);
-        *parts.signals = self.signals;
         *parts.diverged = self.diverged_at.map(|time| {
             Box::new(Error::Diverged {
                 time,

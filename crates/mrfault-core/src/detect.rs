@@ -7,11 +7,12 @@
 //! same samples in both, so `f_hat`, the healthy model and the decisions' inputs agree, and
 //! the residuals agree to the streaming differentiator's truncation error.
 
-use crate::alarm::AlarmEvent;
+use crate::alarm::{record_event, AlarmEvent};
 use crate::detector::DEFAULT_LAG;
 use crate::error::{check_finite, Error, Result};
 use crate::estimator::EstimatorSettings;
 use crate::monitor::Monitor;
+use crate::monitor::MonitorStep;
 use crate::params::{DetectorGains, IsolatorParams};
 use crate::sample::Sample;
 use crate::spline::MIN_SPLINE_SAMPLES;
@@ -65,6 +66,82 @@ pub struct Detection {
     pub events: Vec<AlarmEvent>,
     /// Samples that were dropouts.
     pub dropped: u64,
+}
+
+impl Detection {
+    /// Appends one decided sample to every column; its events through
+    /// [`Detection::push_events`].
+    pub(crate) fn push_step(&mut self, step: &MonitorStep) {
+        let o = &step.output;
+        let s = &o.signals;
+        self.t.push(o.time);
+        self.f_hat.push(s.f_hat);
+        self.y_hat.push(s.y_hat);
+        self.y_hat_dot.push(s.y_hat_dot);
+        self.x_h.push(s.x_h);
+        self.y_h.push(s.y_h);
+        self.w_h.push(s.w_h);
+        self.w_hat.push(s.w_hat);
+        self.w_hat_dot.push(o.w_hat_dot);
+        self.w_h_dot.push(s.w_h_dot);
+        self.residual.push(o.residual);
+        self.valid.push(o.valid);
+        self.push_decision(step);
+    }
+
+    fn push_decision(&mut self, step: &MonitorStep) {
+        self.stiffness.push(step.decision.stiffness);
+        self.damping.push(step.decision.damping);
+        self.verdict.push(step.decision.verdict);
+        self.alarm.push(step.decision.alarm());
+    }
+
+    /// Records the events a step closed or opened (`open` is the monitor's open event).
+    pub(crate) fn push_events(&mut self, step: &MonitorStep, open: Option<&AlarmEvent>) {
+        if let Some(closed) = step.change.closed {
+            record_event(&mut self.events, closed);
+        }
+        if step.change.opened {
+            if let Some(open) = open {
+                record_event(&mut self.events, *open);
+            }
+        }
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether it holds no sample.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// Empty columns with room for `n` samples.
+    pub fn with_capacity(n: usize) -> Self {
+        let column = || Vec::with_capacity(n);
+        Self {
+            t: column(),
+            f_hat: column(),
+            y_hat: column(),
+            y_hat_dot: column(),
+            x_h: column(),
+            y_h: column(),
+            w_h: column(),
+            w_hat: column(),
+            w_hat_dot: column(),
+            w_h_dot: column(),
+            residual: column(),
+            valid: Vec::with_capacity(n),
+            stiffness: column(),
+            damping: column(),
+            verdict: Vec::with_capacity(n),
+            alarm: Vec::with_capacity(n),
+            events: Vec::with_capacity(EVENTS_RESERVED),
+            dropped: 0,
+        }
+    }
 }
 
 /// Checks that `t` is a uniform increasing grid (within [`TIME_GRID_TOLERANCE`]) and
@@ -304,19 +381,11 @@ where
         let mut output = output;
         output.signals.y_hat_dot = out.y_hat_dot[i];
         let step = monitor.decide(output);
-        out.stiffness.push(step.decision.stiffness);
-        out.damping.push(step.decision.damping);
-        out.verdict.push(step.decision.verdict);
-        out.alarm.push(step.decision.alarm());
-        if let Some(closed) = step.change.closed {
-            *out.events.last_mut().expect("a closed event was opened") = closed;
-        }
-        if step.change.opened {
-            out.events.push(*monitor.open_event().expect("just opened"));
-        }
+        out.push_decision(&step);
+        out.push_events(&step, monitor.open_event());
     }
     if let Some(open) = monitor.open_event() {
-        *out.events.last_mut().expect("the open event was pushed") = *open;
+        record_event(&mut out.events, *open);
     }
     Ok(out)
 }

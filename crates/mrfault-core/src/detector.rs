@@ -59,7 +59,6 @@ pub struct Detector<O = LyapunovObserver, H = BoucWenHealthyModel, Df = CubicSpl
     pipeline: Pipeline<O, H>,
     differentiator: Df,
     window: InputWindow,
-    signals: SampleSignals,
     /// Boxed: it is rare, and inline it would cost 40 bytes of every detector.
     diverged: Option<Box<Error>>,
 }
@@ -116,7 +115,6 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
             pipeline: Pipeline::new(observer, healthy, dt),
             differentiator,
             window: InputWindow::new(),
-            signals: SampleSignals::default(),
             diverged: None,
         })
     }
@@ -173,9 +171,13 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
     }
 
     /// The observer's and healthy model's signals at the sample of the last residual; all
-    /// zero before it.
-    pub fn last_signals(&self) -> &SampleSignals {
-        &self.signals
+    /// zero before it. Recomputed from the state rather than stored (64 bytes less per
+    /// detector), bit-identical to what the step computed.
+    pub fn last_signals(&self) -> SampleSignals {
+        self.last_index().map_or_else(SampleSignals::default, |i| {
+            let y = self.window.sample(i);
+            self.pipeline.signals_at(&y, self.pipeline.w_hat_of(&y))
+        })
     }
 
     /// The sample of the last residual as the pipeline took it in (after dropout repair).
@@ -196,7 +198,6 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
     pub fn reset(&mut self) {
         self.pipeline.reset();
         self.window.reset();
-        self.signals = SampleSignals::default();
         self.diverged = None;
     }
 
@@ -233,7 +234,7 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
         } else {
             self.window.sample(i - 1)
         };
-        self.signals = match self.pipeline.advance(i as u64, &previous, input) {
+        let signals = match self.pipeline.advance(i as u64, &previous, input) {
             Ok(s) => s,
             Err(e) => {
                 self.diverged = Some(Box::new(e.clone()));
@@ -248,7 +249,7 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
                 .slope_near_start(self.window.head(k + 1), i)
         };
         let valid = self.window.window_is_clean(i, lag);
-        let r = self.gains.k_residual * (w_hat_dot - self.signals.w_h_dot); // (16)
+        let r = self.gains.k_residual * (w_hat_dot - signals.w_h_dot); // (16)
         if !r.is_finite() {
             // Finite inputs so large that f64 arithmetic overflows: as good as divergence.
             let e = Error::Diverged {
@@ -266,7 +267,7 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
             residual: r,
             valid,
             w_hat_dot,
-            signals: self.signals,
+            signals,
             input,
         }))
     }
@@ -322,7 +323,6 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
         DetectorParts {
             pipeline: &self.pipeline,
             window: &self.window,
-            signals: &self.signals,
             diverged_at: self.diverged_at(),
         }
     }
@@ -331,7 +331,6 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
         DetectorPartsMut {
             pipeline: &mut self.pipeline,
             window: &mut self.window,
-            signals: &mut self.signals,
             diverged: &mut self.diverged,
         }
     }
@@ -341,7 +340,6 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
 pub(crate) struct DetectorParts<'a, O, H> {
     pub(crate) pipeline: &'a Pipeline<O, H>,
     pub(crate) window: &'a InputWindow,
-    pub(crate) signals: &'a SampleSignals,
     pub(crate) diverged_at: Option<f64>,
 }
 
@@ -349,6 +347,5 @@ pub(crate) struct DetectorParts<'a, O, H> {
 pub(crate) struct DetectorPartsMut<'a, O, H> {
     pub(crate) pipeline: &'a mut Pipeline<O, H>,
     pub(crate) window: &'a mut InputWindow,
-    pub(crate) signals: &'a mut SampleSignals,
     pub(crate) diverged: &'a mut Option<Box<Error>>,
 }

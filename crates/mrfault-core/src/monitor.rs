@@ -120,6 +120,51 @@ where
         Ok(Some(self.decide(output)))
     }
 
+    /// Feeds a block of samples (`u` zero if `None`), appending what is decided to `out`
+    /// (the samples decided now: `lag` fewer than given on a fresh monitor) and the events
+    /// that changed to `out.events`, the open one as it stands at the block's end. Stops
+    /// at the first error, with `out` holding every sample decided before it.
+    pub fn update_block(
+        &mut self,
+        x: &[f64],
+        v: &[f64],
+        phi: &[f64],
+        u: Option<&[f64]>,
+        out: &mut crate::Detection,
+    ) -> Result<()> {
+        let n = x.len();
+        let u_len = u.map_or(n, <[f64]>::len);
+        for (name, len) in [("v", v.len()), ("phi", phi.len()), ("u", u_len)] {
+            if len != n {
+                return Err(crate::Error::Input {
+                    name,
+                    problem: format!("has length {len}, must match x ({n})"),
+                });
+            }
+        }
+        let dropped_before = self.detector.dropped_samples();
+        let result = (|| {
+            for j in 0..n {
+                let sample = Sample {
+                    x: x[j],
+                    v: v[j],
+                    phi: phi[j],
+                    u: u.map_or(0.0, |u| u[j]),
+                };
+                if let Some(step) = self.update(sample)? {
+                    out.push_step(&step);
+                    out.push_events(&step, self.alarms.open());
+                }
+            }
+            Ok(())
+        })();
+        if let Some(open) = self.alarms.open() {
+            crate::alarm::record_event(&mut out.events, *open);
+        }
+        out.dropped += self.detector.dropped_samples() - dropped_before;
+        result
+    }
+
     /// The decision and alarm change for one detector output.
     #[inline]
     pub(crate) fn decide(&mut self, output: DetectorOutput) -> MonitorStep {

@@ -159,20 +159,27 @@ impl<O: DisturbanceObserver, H: HealthyModel> Pipeline<O, H> {
             self.check(index, &next)?;
             self.state = next;
         }
+        Ok(self.signals_at(&y, w_hat))
+    }
+
+    /// The signals at the current state for the sample `y` it was advanced to, whose
+    /// `w_hat` is given (recomputing them gives the same bits as [`Pipeline::advance`]).
+    #[inline(always)]
+    pub(crate) fn signals_at(&self, y: &Sample, w_hat: f64) -> SampleSignals {
         let s = &self.state;
         let observed = [s[0], s[1]];
         let modelled = [s[2], s[3], s[4]];
-        let f_hat = self.observer.force_estimate(&observed, &y);
-        Ok(SampleSignals {
+        let f_hat = self.observer.force_estimate(&observed, y);
+        SampleSignals {
             f_hat,
             y_hat: self.observer.filtered_velocity(&observed),
-            y_hat_dot: self.observer.acceleration_estimate(&observed, f_hat, &y),
+            y_hat_dot: self.observer.acceleration_estimate(&observed, f_hat, y),
             x_h: s[2],
             y_h: s[3],
             w_h: s[4],
             w_hat,
-            w_h_dot: self.healthy.hysteresis_rate(&modelled, &y),
-        })
+            w_h_dot: self.healthy.hysteresis_rate(&modelled, y),
+        }
     }
 
     /// `Err(Diverged)` if a state is non-finite or `|w_h|` is far beyond the Bouc-Wen bound:

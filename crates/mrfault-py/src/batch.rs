@@ -291,11 +291,11 @@ pub fn detect_many<'py>(
     drop(cases);
     drop(measured); // the copies of the inputs, before the outputs become Python objects
     first_error(py, &results)?;
-    Ok(results
+    results
         .into_iter()
         .flatten()
         .map(|detection| PyDetection::new(py, detection))
-        .collect())
+        .collect()
 }
 
 /// One value for every scenario, or one per scenario.

@@ -1,13 +1,14 @@
 //! `detect`: the offline detector over recorded measurements, and its result `Detection`.
 
-use mrfault_core::{check_step, detect as core_detect, Detection};
+use mrfault_core::{detect_with, uniform_step, Detection, EstimatorSettings, Monitor};
 use numpy::PyArray1;
 use pyo3::prelude::*;
-use pyo3::types::PyAny;
+use pyo3::types::{PyAny, PyList};
 
 use crate::arrays::{samples, to_numpy};
 use crate::errors::OrRaise;
 use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
+use crate::verdict::alarm_list;
 
 /// Every signal of the offline detector at every sample, as returned by :func:`detect`.
 /// All arrays have the length of the input, ``len(res)``.
@@ -33,6 +34,19 @@ use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsol
 ///     Healthy-model rate ``w_h'`` [1/s], eq (15).
 /// residual : numpy.ndarray
 ///     ``r = K (w_hat' - w_h')`` [1/s], eq (16).
+/// valid : numpy.ndarray of bool
+///     Whether the residual's differentiator window was free of dropouts.
+/// stiffness, damping : numpy.ndarray
+///     Estimated fault sizes ``dA`` [-] of the decision stage (NaN while undetermined).
+/// verdict : numpy.ndarray of int8
+///     Verdict codes (``mf.Verdict(res.verdict[i])``): -1 undetermined, 0 healthy,
+///     1 stiffness, 2 damping.
+/// alarm : numpy.ndarray of bool
+///     Whether the verdict names a fault.
+/// events : list of Alarm
+///     The alarm events (the last may still be open, ``end`` None).
+/// dropped : int
+///     Samples that were dropouts (non-finite), bridged as in the streaming Monitor.
 #[pyclass(module = "mrfault._core", name = "Detection", frozen)]
 pub struct PyDetection {
     /// Time [s].
@@ -68,14 +82,44 @@ pub struct PyDetection {
     /// Residual ``r = K (w_hat' - w_h')`` [1/s], eq (16).
     #[pyo3(get)]
     residual: Py<PyArray1<f64>>,
+    /// Whether the residual's differentiator window was free of dropouts.
+    #[pyo3(get)]
+    valid: Py<PyArray1<bool>>,
+    /// Estimated stiffness fault size ``dA`` [-] (NaN while undetermined).
+    #[pyo3(get)]
+    stiffness: Py<PyArray1<f64>>,
+    /// Estimated damping fault size ``dA`` [-] (NaN while undetermined).
+    #[pyo3(get)]
+    damping: Py<PyArray1<f64>>,
+    /// Verdict codes, see :class:`mrfault.Verdict`.
+    #[pyo3(get)]
+    verdict: Py<PyArray1<i8>>,
+    /// Whether the verdict names a fault.
+    #[pyo3(get)]
+    alarm: Py<PyArray1<bool>>,
+    /// The alarm events.
+    #[pyo3(get)]
+    events: Py<PyList>,
+    /// Samples that were dropouts.
+    #[pyo3(get)]
+    dropped: u64,
     len: usize,
 }
 
 impl PyDetection {
     /// The Python object of a core result; the arrays take ownership of its vectors.
-    pub(crate) fn new(py: Python<'_>, d: Detection) -> Self {
-        Self {
+    pub(crate) fn new(py: Python<'_>, d: Detection) -> PyResult<Self> {
+        let events = PyList::new(py, alarm_list(py, &d.events)?)?.unbind();
+        let codes: Vec<i8> = d.verdict.iter().map(|v| v.code()).collect();
+        Ok(Self {
             len: d.t.len(),
+            valid: PyArray1::from_vec(py, d.valid).unbind(),
+            stiffness: to_numpy(py, d.stiffness),
+            damping: to_numpy(py, d.damping),
+            verdict: PyArray1::from_vec(py, codes).unbind(),
+            alarm: PyArray1::from_vec(py, d.alarm).unbind(),
+            events,
+            dropped: d.dropped,
             t: to_numpy(py, d.t),
             f_hat: to_numpy(py, d.f_hat),
             y_hat: to_numpy(py, d.y_hat),
@@ -87,7 +131,7 @@ impl PyDetection {
             w_hat_dot: to_numpy(py, d.w_hat_dot),
             w_h_dot: to_numpy(py, d.w_h_dot),
             residual: to_numpy(py, d.residual),
-        }
+        })
     }
 }
 
@@ -119,15 +163,24 @@ impl PyDetection {
 ///
 /// The observer and healthy model are integrated with one RK4 step per sampling interval,
 /// the measurements interpolated linearly in between; ``w_hat'`` comes from the not-a-knot
-/// cubic spline through all samples. The GIL is released while computing.
+/// cubic spline through all samples. The residual then feeds the same decision stage as
+/// :class:`Monitor` (least-squares fault sizes, verdicts, alarm events), so the offline and
+/// streaming results agree once aligned. A non-finite sample is a dropout, bridged exactly
+/// as in the Monitor (held, then interpolated within ``lag`` samples) and flagged in
+/// ``res.valid``. The GIL is released while computing.
 ///
 /// Parameters
 /// ----------
 /// t : array_like
-///     Sample times [s]: 1-D, finite, uniform and increasing (within 1e-3 of the step).
+///     Sample times [s]: 1-D, finite, uniform and increasing (within 1e-3 of the step);
+///     the detector's step is taken from it.
 /// x, v, phi : array_like
-///     Measured displacement [m], velocity [m/s] and restoring force ``Phi`` [N], 1-D,
-///     finite, of the length of `t` (at least 4 samples, for the spline).
+///     Measured displacement [m], velocity [m/s] and restoring force ``Phi`` [N], 1-D, of
+///     the length of `t` (at least 4 samples, for the spline); non-finite values are
+///     dropouts.
+/// u : array_like, optional
+///     Control input of each sample (a semi-active damper's commanded voltage); zeros if
+///     omitted (a passive isolator, for which it changes nothing).
 /// params : IsolatorParams, optional
 ///     The model of the structure; the paper's values if omitted.
 /// gains : DetectorGains, optional
@@ -135,21 +188,33 @@ impl PyDetection {
 /// dt : float, optional
 ///     The sampling step [s] the data are known to have, > 0. If given, the step of `t`
 ///     must agree with it to within 1e-3 of `dt` (a guard against a mislabelled time
-///     column or a resampled record); if omitted, the step is taken from `t`.
+///     column or a resampled record).
+/// lag : int, default 20
+///     The differentiator's lag [samples], in ``[3, 50]``: how far dropouts are bridged,
+///     as in a :class:`Monitor` of that lag.
+/// memory : float, default 1.0
+///     The fault estimator's forgetting time constant [s].
+/// threshold : float, default 0.1
+///     ``|dA|`` above which the verdict is a fault.
+/// min_velocity : float, default 0.01
+///     Least rms velocity [m/s] over the memory for any verdict.
 ///
 /// Returns
 /// -------
 /// Detection
-///     Every signal of the detector; ``res.residual`` is the residual ``r`` of eq (16).
+///     Every signal of the detector, ``res.residual`` being ``r`` of eq (16), and the
+///     decisions: ``res.stiffness``, ``res.damping``, ``res.verdict``, ``res.alarm``,
+///     ``res.events``.
 ///
 /// Raises
 /// ------
 /// InputError
-///     If an array is not 1-D, holds NaN or infinity, differs in length from `t`, has fewer
-///     than 4 samples, or `t` is not a uniform increasing grid, or its step disagrees
-///     with `dt`.
+///     If an array is not 1-D, differs in length from `t`, has fewer than 4 samples, holds
+///     no valid sample at all, or `t` is not a uniform increasing grid, or its step
+///     disagrees with `dt`.
 /// ParameterError
-///     If `params` or `gains` are out of range, or `dt` is not finite and positive.
+///     If `params`, `gains`, `lag` or the estimator's settings are out of range, or `dt`
+///     is not finite and positive.
 /// SimulationDiverged
 ///     If the observer or healthy model leaves its bounds (gains too large for the step).
 /// TypeError
@@ -157,7 +222,7 @@ impl PyDetection {
 ///
 /// See Also
 /// --------
-/// Detector : the same detector, sample by sample with a fixed lag.
+/// Monitor : the same stages, sample by sample with a fixed lag.
 ///
 /// Examples
 /// --------
@@ -168,17 +233,22 @@ impl PyDetection {
 /// >>> res.residual.shape == sim.t.shape
 /// True
 #[pyfunction]
-#[pyo3(signature = (t, x, v, phi, *, params=None, gains=None, dt=None))]
-#[allow(clippy::too_many_arguments)] // the four signals and three keyword options
+#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=1.0, threshold=0.1, min_velocity=0.01))]
+#[allow(clippy::too_many_arguments)] // the signals and the stages' keyword options
 pub fn detect(
     py: Python<'_>,
     t: &Bound<'_, PyAny>,
     x: &Bound<'_, PyAny>,
     v: &Bound<'_, PyAny>,
     phi: &Bound<'_, PyAny>,
+    u: Option<&Bound<'_, PyAny>>,
     params: Option<&Bound<'_, PyIsolatorParams>>,
     gains: Option<&Bound<'_, PyDetectorGains>>,
     dt: Option<f64>,
+    lag: usize,
+    memory: f64,
+    threshold: f64,
+    min_velocity: f64,
 ) -> PyResult<PyDetection> {
     let params = params_or_default(params);
     let gains = gains_or_default(gains);
@@ -188,14 +258,22 @@ pub fn detect(
         samples(v, "v")?,
         samples(phi, "phi")?,
     );
+    let u = u.map(|u| samples(u, "u")).transpose()?;
+    let settings = EstimatorSettings {
+        memory,
+        threshold,
+        min_velocity,
+    };
     let detection = py
         .detach(|| {
-            if let Some(dt) = dt {
-                // The stated step against t's own, to `TIME_GRID_TOLERANCE` of dt.
-                check_step(&t, dt)?;
-            }
-            core_detect(&t, &x, &v, &phi, &params, &gains)
+            // The step is always t's own; a stated one must agree with it.
+            let step = match dt {
+                Some(dt) => mrfault_core::check_step(&t, dt)?,
+                None => uniform_step(&t)?,
+            };
+            let monitor = Monitor::new(&params, &gains, step, lag, &settings)?;
+            detect_with(&monitor, &t, &x, &v, &phi, u.as_deref())
         })
         .or_raise(py)?;
-    Ok(PyDetection::new(py, detection))
+    PyDetection::new(py, detection)
 }

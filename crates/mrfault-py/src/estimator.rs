@@ -39,8 +39,10 @@ fn settings(memory: f64, threshold: f64, min_velocity: f64) -> EstimatorSettings
 ///     The plant (only ``D`` is used). Default: the paper's.
 /// gains : DetectorGains, optional
 ///     The detector's gains (only ``K`` is used). Default: the paper's.
-/// dt : float, default 1e-3
-///     Sampling step [s].
+/// dt : float
+///     Required: the step [s] of the detector whose residuals are fed (no default, so that
+///     it cannot silently disagree with the data; :class:`Monitor` and :func:`detect` carry
+///     the estimates with the right step built in).
 /// memory : float, default 1.0
 ///     Forgetting time constant [s].
 /// threshold : float, default 0.1
@@ -62,7 +64,7 @@ pub struct PyFaultEstimator {
 #[pymethods]
 impl PyFaultEstimator {
     #[new]
-    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, memory=1.0, threshold=0.1, min_velocity=0.01))]
+    #[pyo3(signature = (*, params=None, gains=None, dt, memory=1.0, threshold=0.1, min_velocity=0.01))]
     fn new(
         py: Python<'_>,
         params: Option<&Bound<'_, PyIsolatorParams>>,
@@ -120,7 +122,7 @@ impl PyFaultEstimator {
     ///     If a value is not finite.
     fn update(&mut self, py: Python<'_>, r: f64, v: f64, accel: f64) -> PyResult<(f64, f64, i8)> {
         let e = self.inner.update(r, v, accel).or_raise(py)?;
-        Ok((e.stiffness, e.damping, e.verdict))
+        Ok((e.stiffness, e.damping, e.verdict.code()))
     }
 
     /// Forget everything taken in.
@@ -197,7 +199,7 @@ impl PyFaultEstimates {
 /// ParameterError
 ///     For a setting out of its range.
 #[pyfunction]
-#[pyo3(signature = (residual, v, accel, *, params=None, gains=None, dt=1e-3, memory=1.0, threshold=0.1, min_velocity=0.01))]
+#[pyo3(signature = (residual, v, accel, *, params=None, gains=None, dt, memory=1.0, threshold=0.1, min_velocity=0.01))]
 #[allow(clippy::too_many_arguments)] // the keyword arguments of a Python function
 pub fn estimate_faults(
     py: Python<'_>,
@@ -228,7 +230,7 @@ pub fn estimate_faults(
         damping: to_numpy(py, column(|e| e.damping)),
         verdict: estimates
             .iter()
-            .map(|e| e.verdict)
+            .map(|e| e.verdict.code())
             .collect::<Vec<i8>>()
             .into_pyarray(py)
             .unbind(),

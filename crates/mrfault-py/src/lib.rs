@@ -6,7 +6,9 @@
 //! * [`fault`] holds `Fault`,
 //! * [`simulate`] holds `simulate` and `Simulation`,
 //! * [`detect`] holds `detect` and `Detection`,
-//! * [`detector`] holds `Detector`,
+//! * [`detector`] holds `Detector` (the residual-only view),
+//! * [`monitor`] holds `Monitor` and `Step` (samples in, decisions out),
+//! * [`verdict`] holds `Alarm` and the cached `Verdict` members,
 //! * [`batch`] holds `simulate_many` and `detect_many` (many scenarios in parallel),
 //! * [`estimator`] holds `FaultEstimator`, `estimate_faults` and `FaultEstimates`,
 //! * [`errors`] maps core errors onto `mrfault._errors`, [`arrays`] converts NumPy in and
@@ -29,9 +31,11 @@ mod errors;
 mod estimator;
 mod fault;
 mod ground_motion;
+mod monitor;
 mod params;
 mod repr;
 mod simulate;
+mod verdict;
 
 /// Compiled core of mrfault: the observer-based fault detector of Vidal, Acho & Pozo
 /// (NOLCOS 2010) for MR dampers in base-isolation systems.
@@ -47,6 +51,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulate::PySimulation>()?;
     m.add_class::<detect::PyDetection>()?;
     m.add_class::<detector::PyDetector>()?;
+    m.add_class::<monitor::PyMonitor>()?;
+    m.add_class::<monitor::PyStep>()?;
+    m.add_class::<verdict::PyAlarm>()?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(detect::detect, m)?)?;
     m.add_function(wrap_pyfunction!(batch::simulate_many, m)?)?;

@@ -61,7 +61,7 @@ def estimate_summary(
 
     NaN and ``"-"`` when no sample of that part of the window has an estimate.
     """
-    est = mf.estimate_faults(res.residual, sim.v, res.y_hat_dot)
+    est = res  # the detection carries the estimates, made with its own dt
     t = _np.asarray(sim.t)
     late = (t >= start + ESTIMATE_SETTLE) & (t < end)
     if not _np.any(late):

@@ -1,0 +1,310 @@
+//! `Monitor`: samples in, decisions out, for data-acquisition loops; and its `Step`.
+
+use mrfault_core::{
+    AlarmEvent, Detection, EstimatorSettings, Monitor, MonitorStep, Sample, DEFAULT_LAG,
+};
+use pyo3::prelude::*;
+use pyo3::types::{PyAny, PyBytes, PyList};
+
+use crate::arrays::samples;
+use crate::detect::PyDetection;
+use crate::errors::OrRaise;
+use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
+use crate::repr;
+use crate::verdict::{alarm_list, verdict_object};
+
+// The signature below spells the default lag out so that it shows in `help()`.
+const _: () = assert!(DEFAULT_LAG == 20);
+
+/// Blocks at least this long run without the GIL (shorter ones are not worth the switch).
+const DETACH_MIN_SAMPLES: usize = 1024;
+
+/// What the :class:`Monitor` decided about one sample (``Monitor.update``).
+///
+/// Attributes
+/// ----------
+/// t : float
+///     Time [s] of the sample described, ``index * dt`` from the first sample.
+/// index : int
+///     Its index (0 for the first sample given to the monitor).
+/// residual : float
+///     ``r = K (w_hat' - w_h')`` [1/s], eq (16).
+/// valid : bool
+///     Whether the residual's differentiator window was free of dropouts.
+/// stiffness, damping : float
+///     Estimated fault sizes ``dA`` [-] (NaN while undetermined).
+/// verdict : Verdict
+///     The verdict.
+/// alarm : bool
+///     Whether the verdict names a fault.
+#[pyclass(module = "mrfault._core", name = "Step", frozen)]
+pub struct PyStep {
+    #[pyo3(get)]
+    t: f64,
+    #[pyo3(get)]
+    index: u64,
+    #[pyo3(get)]
+    residual: f64,
+    #[pyo3(get)]
+    valid: bool,
+    #[pyo3(get)]
+    stiffness: f64,
+    #[pyo3(get)]
+    damping: f64,
+    #[pyo3(get)]
+    verdict: Py<PyAny>,
+    #[pyo3(get)]
+    alarm: bool,
+}
+
+#[pymethods]
+impl PyStep {
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!(
+            "Step(t={}, residual={}, valid={}, stiffness={}, damping={}, verdict={}, alarm={})",
+            repr::float(py, self.t)?,
+            repr::float(py, self.residual)?,
+            if self.valid { "True" } else { "False" },
+            repr::float(py, self.stiffness)?,
+            repr::float(py, self.damping)?,
+            self.verdict.bind(py).str()?,
+            if self.alarm { "True" } else { "False" },
+        ))
+    }
+}
+
+/// The fault monitor for data-acquisition loops: samples in, decisions out.
+///
+/// The paper's detector (observer, healthy model, cubic-spline residual, eqs 9-16) feeds
+/// a least-squares fault estimator built from the detector's own ``dt``, ``K`` and ``D``
+/// (so the two cannot disagree), whose verdicts form alarm events. The decision about
+/// sample ``k`` comes ``lag`` samples later. A non-finite sample is a dropout: held, then
+/// bridged by interpolation, its residuals flagged invalid and left out of the estimate.
+/// Nothing is allocated per sample in the core.
+///
+/// Parameters
+/// ----------
+/// params : IsolatorParams, optional
+///     The model of the structure; the paper's values if omitted.
+/// gains : DetectorGains, optional
+///     ``k1, k2, K``; the paper's values if omitted.
+/// dt : float, default 1e-3
+///     Sampling step [s].
+/// lag : int, default 20
+///     Samples between an input and its decision, in ``[3, 50]``.
+/// memory : float, default 1.0
+///     The estimator's forgetting time constant [s].
+/// threshold : float, default 0.1
+///     ``|dA|`` above which the verdict is a fault.
+/// min_velocity : float, default 0.01
+///     Least rms velocity [m/s] over the memory for any verdict.
+///
+/// Examples
+/// --------
+/// >>> import mrfault as mf
+/// >>> mon = mf.Monitor(dt=1e-3)
+/// >>> mon.update(0.0, 0.0, 0.0) is None   # warming up for `lag` samples
+/// True
+#[pyclass(module = "mrfault._core", name = "Monitor")]
+pub struct PyMonitor {
+    inner: Monitor,
+    /// Every alarm event so far, in time order; the last may be open.
+    events: Vec<AlarmEvent>,
+}
+
+impl PyMonitor {
+    /// Brings the event list up to date after one step.
+    fn record(&mut self, step: &MonitorStep) {
+        if let Some(closed) = step.change.closed {
+            mrfault_core::alarm::record_event(&mut self.events, closed);
+        }
+        if let Some(open) = self.inner.open_event() {
+            mrfault_core::alarm::record_event(&mut self.events, *open);
+        }
+    }
+}
+
+#[pymethods]
+impl PyMonitor {
+    #[new]
+    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=1.0, threshold=0.1, min_velocity=0.01))]
+    #[allow(clippy::too_many_arguments)] // the stages' keyword options
+    fn new(
+        py: Python<'_>,
+        params: Option<&Bound<'_, PyIsolatorParams>>,
+        gains: Option<&Bound<'_, PyDetectorGains>>,
+        dt: f64,
+        lag: usize,
+        memory: f64,
+        threshold: f64,
+        min_velocity: f64,
+    ) -> PyResult<Self> {
+        let settings = EstimatorSettings {
+            memory,
+            threshold,
+            min_velocity,
+        };
+        let inner = Monitor::new(
+            &params_or_default(params),
+            &gains_or_default(gains),
+            dt,
+            lag,
+            &settings,
+        )
+        .or_raise(py)?;
+        Ok(Self {
+            inner,
+            events: Vec::new(),
+        })
+    }
+
+    /// Samples between an input and its decision.
+    #[getter]
+    fn lag(&self) -> usize {
+        self.inner.lag()
+    }
+
+    /// The sampling step [s].
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.inner.dt()
+    }
+
+    /// Samples taken in since construction or the last reset.
+    #[getter]
+    fn samples_seen(&self) -> u64 {
+        self.inner.detector().samples_seen()
+    }
+
+    /// Samples that arrived with a non-finite value (dropouts).
+    #[getter]
+    fn dropped_samples(&self) -> u64 {
+        self.inner.detector().dropped_samples()
+    }
+
+    /// The model of the structure it was built with.
+    #[getter]
+    fn params(&self) -> PyIsolatorParams {
+        PyIsolatorParams {
+            inner: *self.inner.detector().params(),
+        }
+    }
+
+    /// The gains it was built with.
+    #[getter]
+    fn gains(&self) -> PyDetectorGains {
+        PyDetectorGains {
+            inner: *self.inner.detector().gains(),
+        }
+    }
+
+    /// Every alarm event so far (a new list of :class:`Alarm`; the last may be open).
+    #[getter]
+    fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        PyList::new(py, alarm_list(py, &self.events)?)
+    }
+
+    /// Take in one sample: displacement `x` [m], velocity `v` [m/s], restoring force `phi`
+    /// [N] and control input `u` (0 for a passive isolator). Returns the :class:`Step` of
+    /// the sample ``lag`` steps back, or None while warming up.
+    ///
+    /// Raises
+    /// ------
+    /// SimulationDiverged
+    ///     If the detector's states leave their bounds (every later call repeats it until
+    ///     :meth:`reset`).
+    #[pyo3(signature = (x, v, phi, u=0.0))]
+    fn update(
+        &mut self,
+        py: Python<'_>,
+        x: f64,
+        v: f64,
+        phi: f64,
+        u: f64,
+    ) -> PyResult<Option<PyStep>> {
+        let Some(step) = self.inner.update(Sample { x, v, phi, u }).or_raise(py)? else {
+            return Ok(None);
+        };
+        if step.change.closed.is_some() || step.change.opened || step.alarm() {
+            self.record(&step);
+        }
+        let (o, d) = (&step.output, &step.decision);
+        Ok(Some(PyStep {
+            t: o.time,
+            index: o.index,
+            residual: o.residual,
+            valid: o.valid,
+            stiffness: d.stiffness,
+            damping: d.damping,
+            verdict: verdict_object(py, d.verdict)?,
+            alarm: d.alarm(),
+        }))
+    }
+
+    /// Feed a block of samples (`u` zero if omitted). Returns a :class:`Detection` of the
+    /// samples decided now (``lag`` fewer than given on a fresh monitor; ``res.t`` are their
+    /// times from the first sample), with the estimates, verdicts and the events that
+    /// changed in the block.
+    #[pyo3(signature = (x, v, phi, u=None))]
+    fn update_many(
+        &mut self,
+        py: Python<'_>,
+        x: &Bound<'_, PyAny>,
+        v: &Bound<'_, PyAny>,
+        phi: &Bound<'_, PyAny>,
+        u: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PyDetection> {
+        let (x, v, phi) = (samples(x, "x")?, samples(v, "v")?, samples(phi, "phi")?);
+        let u = u.map(|u| samples(u, "u")).transpose()?;
+        let mut out = Detection::with_capacity(x.len());
+        let monitor = &mut self.inner;
+        let mut run = || monitor.update_block(&x, &v, &phi, u.as_deref(), &mut out);
+        let result = if x.len() >= DETACH_MIN_SAMPLES {
+            py.detach(run)
+        } else {
+            run()
+        };
+        for event in &out.events {
+            mrfault_core::alarm::record_event(&mut self.events, *event);
+        }
+        result.or_raise(py)?;
+        PyDetection::new(py, out)
+    }
+
+    /// Back to the freshly constructed state (events forgotten too).
+    fn reset(&mut self) {
+        self.inner.reset();
+        self.events.clear();
+    }
+
+    /// The monitor's complete state as bytes (a versioned, checksummed checkpoint). The
+    /// list of past events is not part of it, only the open one.
+    fn to_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
+        PyBytes::new(py, &self.inner.to_bytes())
+    }
+
+    /// A monitor restored from :meth:`to_bytes`; it continues bit-identically.
+    #[staticmethod]
+    fn from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
+        let inner = Monitor::from_bytes(data).or_raise(py)?;
+        let events = inner.open_event().copied().into_iter().collect();
+        Ok(Self { inner, events })
+    }
+
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
+        let bytes = slf.borrow().to_bytes(slf.py());
+        Ok((slf.get_type().getattr("from_bytes")?, (bytes,)))
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        Ok(format!(
+            "Monitor(dt={}, lag={}, samples_seen={}, events={})",
+            repr::float(py, self.inner.dt())?,
+            self.inner.lag(),
+            self.inner.detector().samples_seen(),
+            self.events.len()
+        ))
+    }
+}
