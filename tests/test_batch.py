@@ -162,10 +162,9 @@ def test_a_diverging_scenario_is_named_by_its_index(record) -> None:
 def test_detect_many_names_the_failing_scenario(record) -> None:
     sims = mf.simulate_many([record] * 3, duration=2.0)
     s = sims[1]
-    x = s.x.copy()
-    x[7] = np.nan
+    x = np.full_like(s.x, np.nan)  # all dropouts: one alone would be bridged
     items = [sims[0], (s.t, x, s.v, s.phi), sims[2]]
-    with pytest.raises(mf.InputError, match=r"^scenario 1: input `x` is invalid: element 7"):
+    with pytest.raises(mf.InputError, match=r"^scenario 1: input `x` is invalid: element 0"):
         mf.detect_many(items)
     with pytest.raises(mf.InputError, match=r"^scenario 2: input `phi` .* length"):
         mf.detect_many([sims[0], sims[1], (s.t, s.x, s.v, s.phi[:-1])])

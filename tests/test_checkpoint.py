@@ -5,9 +5,10 @@ residuals bit-identical to the unsplit stream (also inside the warm-up lag and i
 dropout gap); corrupted, truncated, foreign or other-version bytes raise ``InputError``
 naming ``checkpoint`` and never load.
 
-The byte layout (crates/mrfault-core/src/checkpoint.rs, version 1): magic ``MRFAULT\\0``,
-format version u32, payload length u32, payload, FNV-1a 64-bit checksum u64 of everything
-before it; all little-endian.
+The byte layout (crates/mrfault-core/src/checkpoint.rs, version 2): magic ``MRFAULT\\0``,
+format version u32, kind u32 (1 detector, 2 monitor), payload length u32, payload (bincode
+of the serde state: parameters, gains, dt, lag, the pipeline's states, the input rings,
+the counters), FNV-1a 64-bit checksum u64 of everything before it; all little-endian.
 """
 
 # mypy: disable-error-code="arg-type"
@@ -43,13 +44,23 @@ SHORT_GAP = (1500, 1505)
 #: Checkpoints inside the gaps, at their first sample and at their last.
 GAP_SPLITS = [1000, 1010, 1029, 1502]
 
-# Byte offsets of version 1 (see the module docstring and checkpoint.rs).
+# Byte offsets of version 2 (see the module docstring and checkpoint.rs).
 VERSION_AT = 8
-PAYLOAD_AT = 16
+KIND_AT = 12
+PAYLOAD_AT = 20
 ALPHA0_AT = PAYLOAD_AT + 3 * 8  # params m, c, kappa, alpha0, ...
-STATE_AT = PAYLOAD_AT + 13 * 8  # after 9 params, 3 gains and dt
-COUNTERS_FROM_END = 8 + 7 * 8  # 7 u64 counters, then the checksum
-DROPPED_COUNTER = 4  # lag, consumed, received, last_valid, dropped, ...
+LAG_AT = PAYLOAD_AT + 13 * 8  # after 9 params, 3 gains and dt: lag u64
+STATE_AT = LAG_AT + 8  # the pipeline's 5 states, then w_limit
+#: The input window: raw ring (u64 length, 52 samples of x, v, phi, u), w_hat ring (u64
+#: length, 101 values), then received u64, last_valid Option<u64>, dropped u64, ...
+RAW_RING, W_RING = 52, 101
+RECEIVED_AT = STATE_AT + 6 * 8 + 8 + RAW_RING * 4 * 8 + 8 + W_RING * 8
+
+
+def dropped_offset(data: bytes) -> int:
+    """Offset of the `dropped` counter, behind `last_valid` (1-byte tag, 8 more if Some)."""
+    tag_at = RECEIVED_AT + 8
+    return tag_at + (9 if data[tag_at] == 1 else 1)
 
 #: The resuming process: load the checkpoint (bytes or pickle), stream the rest, save.
 CHILD = textwrap.dedent(
@@ -215,7 +226,8 @@ def test_a_checkpoint_round_trips_to_the_same_bytes(checkpoint: bytes) -> None:
     assert mf.Detector.from_bytes(checkpoint).to_bytes() == checkpoint
     assert resealed(checkpoint) == checkpoint  # the test's FNV-1a is the core's
     assert checkpoint[:8] == b"MRFAULT\0"
-    assert struct.unpack_from("<I", checkpoint, VERSION_AT) == (1,)
+    assert struct.unpack_from("<II", checkpoint, VERSION_AT) == (2, 1)  # version, detector
+    assert struct.unpack_from("<Q", checkpoint, LAG_AT) == (LAG,)
 
 
 #: Evenly spaced byte positions to corrupt, over the header, payload and checksum.
@@ -266,10 +278,11 @@ def test_foreign_bytes_are_refused(checkpoint: bytes) -> None:
     assert_refused(b"MRFAULT\0" + bytes(n - 8))  # zeros: version 0
 
 
-@pytest.mark.parametrize("version", [0, 2, 2**31, 2**32 - 1])
+@pytest.mark.parametrize("version", [0, 1, 3, 2**31, 2**32 - 1])
 def test_other_versions_are_refused(checkpoint: bytes, version: int) -> None:
-    # Resealed, so that the version check itself must object, not the checksum.
-    fragment = f"has format version {version}, this build reads version 1"
+    # Resealed, so that the version check itself must object, not the checksum; version 1
+    # is mrfault 0.1's hand-laid-out format.
+    fragment = f"has format version {version}, this build reads version 2"
     assert_refused(patched(checkpoint, VERSION_AT, "<I", version), fragment)
     unsealed = bytearray(checkpoint)
     struct.pack_into("<I", unsealed, VERSION_AT, version)
@@ -282,10 +295,13 @@ def test_a_well_sealed_checkpoint_is_still_validated(checkpoint: bytes) -> None:
         mf.Detector.from_bytes(patched(checkpoint, ALPHA0_AT, "<d", 1.5))
     assert_refused(patched(checkpoint, STATE_AT, "<d", np.nan), "non-finite state")
     assert_refused(patched(checkpoint, STATE_AT + 8, "<d", -np.inf), "non-finite state")
-    dropped_at = -COUNTERS_FROM_END + DROPPED_COUNTER * 8
+    dropped_at = dropped_offset(checkpoint)
     assert_refused(patched(checkpoint, dropped_at, "<Q", 2**63), "inconsistent counters")
-    lag_at = -COUNTERS_FROM_END
-    assert_refused(patched(checkpoint, lag_at, "<Q", LAG + 1), "inconsistent counters")
+    with pytest.raises(mf.ParameterError, match="`lag` = 2"):
+        mf.Detector.from_bytes(patched(checkpoint, LAG_AT, "<Q", 2))
+    assert_refused(patched(checkpoint, KIND_AT, "<I", 2), "not a detector one")
+    # A bool that is neither 0 nor 1, or an Option tag beyond 1: does not decode.
+    assert_refused(patched(checkpoint, RECEIVED_AT + 8, "<B", 7), "does not decode")
 
 
 @pytest.mark.parametrize(

@@ -97,7 +97,8 @@ PUBLIC_CALLABLES = _public_callables()
 def detect(**overrides: Any) -> Callable[[], object]:
     """A detect call on 10 valid samples with some arguments replaced."""
     args: dict[str, Any] = {"t": T, "x": ZEROS, "v": ZEROS, "phi": ZEROS}
-    kwargs = {k: overrides.pop(k) for k in ("params", "gains", "dt") if k in overrides}
+    keywords = ("params", "gains", "dt", "u", "lag", "memory", "threshold", "min_velocity")
+    kwargs = {k: overrides.pop(k) for k in keywords if k in overrides}
     args.update(overrides)
     return lambda: mf.detect(args["t"], args["x"], args["v"], args["phi"], **kwargs)
 
@@ -357,7 +358,7 @@ PARAMETER_ERRORS = [
     ),
     case("detect_many", lambda: mf.detect_many([], threads=2000), mf.ParameterError, "`threads`"),
     # The fault estimator's settings.
-    case("FaultEstimator", lambda: mf.FaultEstimator(dt=1e-3, dt=0.0), mf.ParameterError, "`dt` = 0"),
+    case("FaultEstimator", lambda: mf.FaultEstimator(dt=0.0), mf.ParameterError, "`dt` = 0"),
     case("FaultEstimator", lambda: mf.FaultEstimator(dt=1e-3, memory=0.0), mf.ParameterError, "`memory`"),
     case(
         "FaultEstimator",
@@ -421,11 +422,10 @@ INPUT_ERRORS = [
     case("detect", detect(v=np.zeros((10, 1))), mf.InputError, "`v` is invalid: must be a 1-D"),
     case("detect", detect(t=T.reshape(2, 5)), mf.InputError, "`t` is invalid: must be a 1-D"),
     case("detect", detect(x=np.zeros((10, 2, 1))), mf.InputError, "got shape (10, 2, 1)"),
-    case("detect", detect(phi=np.r_[ZEROS[:9], NAN]), mf.InputError, "`phi` is invalid: element 9"),
-    case(
-        "detect", detect(x=np.r_[NAN, ZEROS[1:]]), mf.InputError, "`x` is invalid: element 0 is NaN"
-    ),
-    case("detect", detect(v=np.r_[ZEROS[:3], INF, ZEROS[4:]]), mf.InputError, "element 3 is inf"),
+    # A non-finite sample is a dropout (bridged); only a record without any valid one is bad.
+    case("detect", detect(u=np.zeros(9)), mf.InputError, "`u` is invalid: has length 9"),
+    case("detect", detect(x=np.full(10, NAN)), mf.InputError, "`x` is invalid: element 0 is NaN"),
+    case("detect", detect(v=np.full(10, INF)), mf.InputError, "`v` is invalid: element 0 is inf"),
     case("detect", detect(phi=np.full(10, -INF)), mf.InputError, "`phi` is invalid: element 0"),
     case("detect", detect(t=T[::-1]), mf.InputError, "must be increasing"),
     case("detect", detect(t=np.zeros(10)), mf.InputError, "`t` is invalid: must be increasing"),
@@ -448,7 +448,7 @@ INPUT_ERRORS = [
         "detect",
         lambda: mf.detect([0.0], [0.0], [0.0], [0.0]),
         mf.InputError,
-        "`t` is invalid: has 1 samples, the cubic spline needs at least 4",
+        "`t` is invalid: has 1 sample(s), needs at least 2 to define a step",
     ),
     case("detect", lambda: mf.detect([], [], [], []), mf.InputError, "`t`"),
     case(
@@ -557,25 +557,25 @@ INPUT_ERRORS = [
         "Detector.from_bytes",
         lambda: mf.Detector.from_bytes(b""),
         mf.InputError,
-        "`checkpoint` is invalid: is not an mrfault detector checkpoint",
+        "`checkpoint` is invalid: is not an mrfault checkpoint",
     ),
     case(
         "Detector.from_bytes",
         lambda: mf.Detector.from_bytes(CHECKPOINT[:-1]),
         mf.InputError,
-        "`checkpoint` is invalid: is 2383 bytes long",
+        f"`checkpoint` is invalid: is {len(CHECKPOINT) - 1} bytes long",
     ),
     case(
         "Detector.from_bytes",
         lambda: mf.Detector.from_bytes(CHECKPOINT + b"\0"),
         mf.InputError,
-        "(truncated or padded)",
+        "truncated or padded",
     ),
     case(
         "Detector.from_bytes",
-        lambda: mf.Detector.from_bytes(checkpoint_with(8, (2).to_bytes(4, "little"))),
+        lambda: mf.Detector.from_bytes(checkpoint_with(8, (1).to_bytes(4, "little"))),
         mf.InputError,
-        "`checkpoint` is invalid: has format version 2, this build reads version 1",
+        "`checkpoint` is invalid: has format version 1, this build reads version 2",
     ),
     case(
         "Detector.from_bytes",
@@ -929,9 +929,9 @@ DIVERGENCES = [
     ),
     case(
         "detect",
-        detect(x=np.full(10, 1e308)),  # finite, but eq (2) overflows
-        mf.SimulationDiverged,
-        "detector state left its bounds",
+        detect(x=np.full(10, 1e308)),  # finite, but eq (2) overflows at every sample
+        mf.InputError,
+        "no sample is usable",
     ),
     case(
         "simulate_many",
@@ -941,7 +941,51 @@ DIVERGENCES = [
     ),
 ]
 
-TABLE = PARAMETER_ERRORS + INPUT_ERRORS + TYPE_ERRORS + OS_ERRORS + OTHER_ERRORS + DIVERGENCES
+#: The Monitor: its stages' settings, block lengths, mistyped samples, foreign checkpoints.
+MONITOR_ERRORS = [
+    case("Monitor", lambda: mf.Monitor(dt=0.0), mf.ParameterError, "`dt` = 0"),
+    case("Monitor", lambda: mf.Monitor(lag=2), mf.ParameterError, "`lag` = 2"),
+    case("Monitor", lambda: mf.Monitor(threshold=-1.0), mf.ParameterError, "`threshold`"),
+    case("Monitor", lambda: mf.Monitor(memory=NAN), mf.ParameterError, "`memory` = NaN"),
+    case(
+        "Monitor", lambda: mf.Monitor(params=mf.IsolatorParams(m=1.0), gains=3), TypeError, "gains"
+    ),
+    case(
+        "Monitor.update_many",
+        lambda: mf.Monitor().update_many(ZEROS, ZEROS[:4], ZEROS),
+        mf.InputError,
+        "`v` is invalid: has length 4, must match x (10)",
+    ),
+    case(
+        "Monitor.update_many",
+        lambda: mf.Monitor().update_many(ZEROS, ZEROS, ZEROS, u=ZEROS[:3]),
+        mf.InputError,
+        "`u` is invalid: has length 3",
+    ),
+    case("Monitor.update", lambda: mf.Monitor().update("x", 0.0, 0.0), TypeError, "'x'"),
+    case(
+        "Monitor.from_bytes",
+        lambda: mf.Monitor.from_bytes(CHECKPOINT),
+        mf.InputError,
+        "is a detector checkpoint, not a monitor one",
+    ),
+    case(
+        "Monitor.from_bytes",
+        lambda: mf.Detector.from_bytes(mf.Monitor().to_bytes()),
+        mf.InputError,
+        "is a monitor checkpoint, not a detector one",
+    ),
+]
+
+TABLE = (
+    PARAMETER_ERRORS
+    + INPUT_ERRORS
+    + TYPE_ERRORS
+    + OS_ERRORS
+    + OTHER_ERRORS
+    + DIVERGENCES
+    + MONITOR_ERRORS
+)
 
 
 @pytest.mark.parametrize("target, call, error, fragment", TABLE)
@@ -1213,7 +1257,7 @@ def test_batch_errors_carry_the_scenario_index() -> None:
     assert error.time == 0.001  # the core's field survives too
     good = (T, ZEROS, ZEROS, ZEROS)
     with pytest.raises(mf.InputError) as info:
-        mf.detect_many([good, good, good, (T, ZEROS, ZEROS, np.r_[ZEROS[:9], NAN])])
+        mf.detect_many([good, good, good, (T, ZEROS, ZEROS, np.full(10, NAN))])
     assert (info.value.scenario, info.value.name) == (3, "phi")
     with pytest.raises(TypeError) as type_info:  # raised while reading the inputs
         mf.detect_many([good, (T, ZEROS, ["a"] * 10, ZEROS)])

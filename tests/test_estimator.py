@@ -105,7 +105,7 @@ def test_bad_settings_are_parameter_errors(kwargs, fragment) -> None:
     with pytest.raises(mf.ParameterError, match=fragment):
         mf.FaultEstimator(**{"dt": 1e-3, **kwargs})
     with pytest.raises(mf.ParameterError, match=fragment):
-        mf.estimate_faults([0.0], [0.0], [0.0], **kwargs, dt=1e-3)
+        mf.estimate_faults([0.0], [0.0], [0.0], **{"dt": 1e-3, **kwargs})
 
 
 def test_bad_arrays_are_input_errors() -> None:

@@ -14,6 +14,7 @@ from mrfault._errors import SimulationDiverged as SimulationDiverged
 from mrfault._verdict import Verdict
 
 __all__ = [
+    "Alarm",
     "Detection",
     "Detector",
     "DetectorGains",
@@ -23,10 +24,12 @@ __all__ = [
     "GroundMotion",
     "InputError",
     "IsolatorParams",
+    "Monitor",
     "MrFaultError",
     "ParameterError",
     "Simulation",
     "SimulationDiverged",
+    "Step",
     "__version__",
     "detect",
     "detect_many",

@@ -16,7 +16,9 @@ use crate::monitor::MonitorStep;
 use crate::params::{DetectorGains, IsolatorParams};
 use crate::sample::Sample;
 use crate::spline::MIN_SPLINE_SAMPLES;
-use crate::stages::{DecisionStage, Differentiator, DisturbanceObserver, HealthyModel};
+use crate::stages::{
+    DecisionStage, Differentiator, DisturbanceObserver, HealthyModel, IsolatorModel,
+};
 use crate::verdict::Verdict;
 
 /// How far a time stamp may stray from the uniform grid, as a fraction of `dt`. Time
@@ -278,13 +280,25 @@ where
         phi: phi[k],
         u: u.map_or(0.0, |u| u[k]),
     };
-    if !(0..n).any(|k| sample(k).is_finite()) {
+    // A record of dropouts only would be bridged into zeros: refuse it, naming the first
+    // bad value (or, for finite values that overflow eq (2), the first sample).
+    let isolator = *monitor.detector.parts().pipeline.isolator();
+    let usable = |y: &Sample| y.is_finite() && isolator.hysteretic_state(y).is_finite();
+    if !(0..n).any(|k| usable(&sample(k))) {
         check_finite("x", x)?;
         check_finite("v", v)?;
         check_finite("phi", phi)?;
         if let Some(u) = u {
             check_finite("u", u)?;
         }
+        return Err(Error::Input {
+            name: "phi",
+            problem: format!(
+                "no sample is usable: w_hat = (Phi - alpha0 kappa x) / ((1 - alpha0) D kappa) \
+                 overflows at every one (x[0] = {:e}, phi[0] = {:e})",
+                x[0], phi[0]
+            ),
+        });
     }
 
     let column = || Vec::with_capacity(n);
