@@ -9,6 +9,7 @@
 //! * [`detector`] holds `Detector`,
 //! * [`batch`] holds `simulate_many` and `detect_many` (many scenarios in parallel),
 //! * [`estimator`] holds `FaultEstimator`, `estimate_faults` and `FaultEstimates`,
+//! * [`identify`] holds `identify`, `Identification` and `predict_force` (calibration),
 //! * [`errors`] maps core errors onto `mrfault._errors`, [`arrays`] converts NumPy in and
 //!   out, [`repr`] prints floats as Python does.
 
@@ -29,6 +30,7 @@ mod errors;
 mod estimator;
 mod fault;
 mod ground_motion;
+mod identify;
 mod params;
 mod repr;
 mod simulate;
@@ -54,6 +56,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<estimator::PyFaultEstimator>()?;
     m.add_class::<estimator::PyFaultEstimates>()?;
     m.add_function(wrap_pyfunction!(estimator::estimate_faults, m)?)?;
+    m.add_class::<identify::PyIdentification>()?;
+    m.add_function(wrap_pyfunction!(identify::identify, m)?)?;
+    m.add_function(wrap_pyfunction!(identify::predict_force, m)?)?;
     errors::register(m)?;
     Ok(())
 }

@@ -1,10 +1,11 @@
 //! `IsolatorParams` and `DetectorGains`: immutable value classes over the core's structs.
 
-use mrfault_core::{DetectorGains, IsolatorParams};
+use mrfault_core::{DetectorGains, IsolatorParams, Param};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyString, PyTuple, PyType};
 
-use crate::errors::OrRaise;
+use crate::errors::{parameter_error, type_error, OrRaise};
 use crate::repr;
 
 /// Physical parameters of the base-isolated structure, paper eqs (1)-(3).
@@ -69,10 +70,26 @@ pub struct PyIsolatorParams {
 impl PyIsolatorParams {
     // Keyword arguments named as in the paper (`D`, `A`), so more than clippy's seven.
     #[allow(clippy::too_many_arguments, non_snake_case)]
+    // The defaults are the core's `Default` (one definition); the text signature spells
+    // them out for `help()` and `inspect.signature`, and tests/test_identify.py checks that
+    // it shows the values the constructor really uses.
     #[new]
-    #[pyo3(signature = (
-        *, m=156e3, c=2e4, kappa=6e6, alpha0=0.6, D=0.6, A=1.0, beta0=0.1, lam=0.5, n=3.0
-    ))]
+    #[pyo3(
+        signature = (
+            *,
+            m = IsolatorParams::default().m,
+            c = IsolatorParams::default().c,
+            kappa = IsolatorParams::default().kappa,
+            alpha0 = IsolatorParams::default().alpha0,
+            D = IsolatorParams::default().d,
+            A = IsolatorParams::default().a,
+            beta0 = IsolatorParams::default().beta0,
+            lam = IsolatorParams::default().lam,
+            n = IsolatorParams::default().n,
+        ),
+        text_signature = "(*, m=156000.0, c=20000.0, kappa=6000000.0, alpha0=0.6, D=0.6, \
+                          A=1.0, beta0=0.1, lam=0.5, n=3.0)"
+    )]
     fn new(
         py: Python<'_>,
         m: f64,
@@ -168,6 +185,151 @@ impl PyIsolatorParams {
         self.inner.w1()
     }
 
+    /// A copy with some parameters changed, e.g. ``p.replace(kappa=6.5e6)`` (eqs (1)-(3)).
+    ///
+    /// Parameters
+    /// ----------
+    /// **changes : float
+    ///     New values, by the constructor's keyword names (``m, c, kappa, alpha0, D, A,
+    ///     beta0, lam, n``).
+    ///
+    /// Returns
+    /// -------
+    /// IsolatorParams
+    ///     A new instance; this one is unchanged (instances are immutable).
+    ///
+    /// Raises
+    /// ------
+    /// TypeError
+    ///     For a keyword that is not a parameter (naming it) or a value that is not a number.
+    /// ParameterError
+    ///     If a value is out of range, as for the constructor.
+    #[pyo3(signature = (**changes))]
+    fn replace(&self, py: Python<'_>, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut inner = self.inner;
+        if let Some(changes) = changes {
+            apply(changes, |name, value| {
+                let param = Param::from_name(name).ok_or_else(|| {
+                    unexpected_keyword("IsolatorParams", name, &ISOLATOR_NAMES)
+                })?;
+                param.set(&mut inner, number(name, value)?);
+                Ok(())
+            })?;
+        }
+        inner.validate().or_raise(py)?;
+        Ok(Self { inner })
+    }
+
+    /// The parameters as a dict ``{name: value}``, in the constructor's order; the inverse
+    /// of :meth:`from_dict`, and ``IsolatorParams(**p.to_dict()) == p``.
+    ///
+    /// Returns
+    /// -------
+    /// dict[str, float]
+    ///     ``m, c, kappa, alpha0, D, A, beta0, lam, n`` of eqs (1)-(3).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        fields_dict(py, &self.fields())
+    }
+
+    /// Parameters from a mapping ``{name: value}`` such as :meth:`to_dict` returns or a JSON
+    /// object holds (eqs (1)-(3)).
+    ///
+    /// Parameters
+    /// ----------
+    /// d : Mapping[str, float]
+    ///     Values by the constructor's keyword names. A missing name takes its default (the
+    ///     paper's value), exactly as with the constructor, unless `strict`.
+    /// strict : bool, default False
+    ///     Require every parameter to be present.
+    ///
+    /// Returns
+    /// -------
+    /// IsolatorParams
+    ///
+    /// Raises
+    /// ------
+    /// ParameterError
+    ///     For a name that is not a parameter (naming it), a missing name when `strict`, or a
+    ///     value out of range.
+    /// TypeError
+    ///     If `d` is not a mapping or a value is not a number.
+    #[classmethod]
+    #[pyo3(signature = (d, *, strict = false))]
+    fn from_dict(
+        _cls: &Bound<'_, PyType>,
+        py: Python<'_>,
+        d: &Bound<'_, PyAny>,
+        strict: bool,
+    ) -> PyResult<Self> {
+        let mut inner = IsolatorParams::default();
+        let mut seen = Vec::new();
+        apply(&as_dict(d, "d")?, |name, value| {
+            let param = Param::from_name(name)
+                .ok_or_else(|| unknown_key(py, "IsolatorParams", name, &ISOLATOR_NAMES))?;
+            param.set(&mut inner, number(name, value)?);
+            seen.push(param.name());
+            Ok(())
+        })?;
+        if strict {
+            require_all(py, "IsolatorParams", &ISOLATOR_NAMES, &seen)?;
+        }
+        inner.validate().or_raise(py)?;
+        Ok(Self { inner })
+    }
+
+    /// Write the parameters as a JSON object ``{name: value}`` (that of :meth:`to_dict`),
+    /// for :meth:`from_json` and ``mrfault detect --params`` (eqs (1)-(3)).
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike, optional
+    ///     File to write (UTF-8, overwritten). If omitted, the JSON text is returned instead.
+    ///
+    /// Returns
+    /// -------
+    /// str or None
+    ///     The JSON text if `path` is omitted, else None.
+    #[pyo3(signature = (path = None))]
+    fn to_json(&self, py: Python<'_>, path: Option<&Bound<'_, PyAny>>) -> PyResult<Option<String>> {
+        write_json(py, &self.fields(), path)
+    }
+
+    /// Parameters from a JSON file holding one object ``{name: value}``, as written by
+    /// :meth:`to_json` (eqs (1)-(3)); read with :meth:`from_dict` (missing names take
+    /// their defaults unless `strict`).
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike
+    ///     The file (UTF-8).
+    /// strict : bool, default False
+    ///     Require every parameter to be present.
+    ///
+    /// Returns
+    /// -------
+    /// IsolatorParams
+    ///
+    /// Raises
+    /// ------
+    /// OSError
+    ///     If the file cannot be read.
+    /// ValueError
+    ///     If it is not valid JSON (``json.JSONDecodeError``).
+    /// ParameterError
+    ///     If it does not hold an object, names an unknown parameter or a value is out of
+    ///     range; the message names the file.
+    #[classmethod]
+    #[pyo3(signature = (path, *, strict = false))]
+    fn from_json(
+        cls: &Bound<'_, PyType>,
+        py: Python<'_>,
+        path: &Bound<'_, PyAny>,
+        strict: bool,
+    ) -> PyResult<Self> {
+        let (label, object) = read_json(py, path)?;
+        Self::from_dict(cls, py, &object, strict).map_err(|e| in_file(py, &label, e))
+    }
+
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let fields = self.fields();
         Ok(format!("IsolatorParams({})", repr::keywords(py, &fields)?))
@@ -183,11 +345,7 @@ impl PyIsolatorParams {
         &self,
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-        let kwargs = PyDict::new(py);
-        for (name, value) in self.fields() {
-            kwargs.set_item(name, value)?;
-        }
-        Ok((PyTuple::empty(py), kwargs))
+        Ok((PyTuple::empty(py), fields_dict(py, &self.fields())?))
     }
 }
 
@@ -254,7 +412,10 @@ impl PyDetectorGains {
     // `K` is the paper's name of the residual weight.
     #[allow(non_snake_case)]
     #[new]
-    #[pyo3(signature = (*, k1=400.0, k2=400.0, K=45.0))]
+    #[pyo3(
+        signature = (*, k1 = DetectorGains::default().k1, k2 = DetectorGains::default().k2, K = DetectorGains::default().k_residual),
+        text_signature = "(*, k1=400.0, k2=400.0, K=45.0)"
+    )]
     fn new(py: Python<'_>, k1: f64, k2: f64, K: f64) -> PyResult<Self> {
         let inner = DetectorGains {
             k1,
@@ -283,6 +444,141 @@ impl PyDetectorGains {
         self.inner.k_residual
     }
 
+    /// A copy with some gains changed, e.g. ``g.replace(K=10.0)`` (eqs (9), (10), (16)).
+    ///
+    /// Parameters
+    /// ----------
+    /// **changes : float
+    ///     New values of ``k1``, ``k2`` or ``K``.
+    ///
+    /// Returns
+    /// -------
+    /// DetectorGains
+    ///
+    /// Raises
+    /// ------
+    /// TypeError
+    ///     For a keyword that is not a gain (naming it) or a value that is not a number.
+    /// ParameterError
+    ///     If a gain is not finite and positive.
+    #[pyo3(signature = (**changes))]
+    fn replace(&self, py: Python<'_>, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let mut inner = self.inner;
+        if let Some(changes) = changes {
+            apply(changes, |name, value| {
+                let slot = gain_slot(&mut inner, name)
+                    .ok_or_else(|| unexpected_keyword("DetectorGains", name, &GAIN_NAMES))?;
+                *slot = number(name, value)?;
+                Ok(())
+            })?;
+        }
+        inner.validate().or_raise(py)?;
+        Ok(Self { inner })
+    }
+
+    /// The gains as a dict ``{"k1": .., "k2": .., "K": ..}`` (eqs (9), (10), (16)).
+    ///
+    /// Returns
+    /// -------
+    /// dict[str, float]
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        fields_dict(py, &self.fields())
+    }
+
+    /// Gains from a mapping ``{name: value}`` (eqs (9), (10), (16)); a missing name takes
+    /// its default (the paper's value) unless `strict`.
+    ///
+    /// Parameters
+    /// ----------
+    /// d : Mapping[str, float]
+    ///     Values of ``k1``, ``k2``, ``K``.
+    /// strict : bool, default False
+    ///     Require every gain to be present.
+    ///
+    /// Returns
+    /// -------
+    /// DetectorGains
+    ///
+    /// Raises
+    /// ------
+    /// ParameterError
+    ///     For an unknown name (naming it), a missing one when `strict`, or a bad value.
+    /// TypeError
+    ///     If `d` is not a mapping or a value is not a number.
+    #[classmethod]
+    #[pyo3(signature = (d, *, strict = false))]
+    fn from_dict(
+        _cls: &Bound<'_, PyType>,
+        py: Python<'_>,
+        d: &Bound<'_, PyAny>,
+        strict: bool,
+    ) -> PyResult<Self> {
+        let mut inner = DetectorGains::default();
+        let mut seen = Vec::new();
+        apply(&as_dict(d, "d")?, |name, value| {
+            let slot = gain_slot(&mut inner, name)
+                .ok_or_else(|| unknown_key(py, "DetectorGains", name, &GAIN_NAMES))?;
+            *slot = number(name, value)?;
+            seen.push(GAIN_NAMES.into_iter().find(|n| *n == name).unwrap_or("?"));
+            Ok(())
+        })?;
+        if strict {
+            require_all(py, "DetectorGains", &GAIN_NAMES, &seen)?;
+        }
+        inner.validate().or_raise(py)?;
+        Ok(Self { inner })
+    }
+
+    /// Write the gains as a JSON object (that of :meth:`to_dict`; eqs (9), (10), (16)).
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike, optional
+    ///     File to write (UTF-8, overwritten). If omitted, the JSON text is returned.
+    ///
+    /// Returns
+    /// -------
+    /// str or None
+    ///     The JSON text if `path` is omitted, else None.
+    #[pyo3(signature = (path = None))]
+    fn to_json(&self, py: Python<'_>, path: Option<&Bound<'_, PyAny>>) -> PyResult<Option<String>> {
+        write_json(py, &self.fields(), path)
+    }
+
+    /// Gains from a JSON file holding one object, as written by :meth:`to_json`
+    /// (eqs (9), (10), (16)).
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike
+    ///     The file (UTF-8).
+    /// strict : bool, default False
+    ///     Require every gain to be present.
+    ///
+    /// Returns
+    /// -------
+    /// DetectorGains
+    ///
+    /// Raises
+    /// ------
+    /// OSError
+    ///     If the file cannot be read.
+    /// ValueError
+    ///     If it is not valid JSON.
+    /// ParameterError
+    ///     If it does not hold an object, names an unknown gain or a value is out of range.
+    #[classmethod]
+    #[pyo3(signature = (path, *, strict = false))]
+    fn from_json(
+        cls: &Bound<'_, PyType>,
+        py: Python<'_>,
+        path: &Bound<'_, PyAny>,
+        strict: bool,
+    ) -> PyResult<Self> {
+        let (label, object) = read_json(py, path)?;
+        Self::from_dict(cls, py, &object, strict).map_err(|e| in_file(py, &label, e))
+    }
+
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let g = &self.inner;
         let fields = [("k1", g.k1), ("k2", g.k2), ("K", g.k_residual)];
@@ -299,13 +595,176 @@ impl PyDetectorGains {
         &self,
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-        let g = &self.inner;
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("k1", g.k1)?;
-        kwargs.set_item("k2", g.k2)?;
-        kwargs.set_item("K", g.k_residual)?;
-        Ok((PyTuple::empty(py), kwargs))
+        Ok((PyTuple::empty(py), fields_dict(py, &self.fields())?))
     }
+}
+
+impl PyDetectorGains {
+    /// The constructor's keyword arguments and their values, in signature order.
+    fn fields(&self) -> [(&'static str, f64); 3] {
+        let g = &self.inner;
+        [("k1", g.k1), ("k2", g.k2), ("K", g.k_residual)]
+    }
+}
+
+/// The constructor's keyword names of `IsolatorParams`, in signature order.
+const ISOLATOR_NAMES: [&str; 9] = ["m", "c", "kappa", "alpha0", "D", "A", "beta0", "lam", "n"];
+/// The constructor's keyword names of `DetectorGains`.
+const GAIN_NAMES: [&str; 3] = ["k1", "k2", "K"];
+
+/// The field of `gains` called `name` in the Python API.
+fn gain_slot<'a>(gains: &'a mut DetectorGains, name: &str) -> Option<&'a mut f64> {
+    match name {
+        "k1" => Some(&mut gains.k1),
+        "k2" => Some(&mut gains.k2),
+        "K" => Some(&mut gains.k_residual),
+        _ => None,
+    }
+}
+
+/// `{name: value}` of `fields`, in their order.
+fn fields_dict<'py>(py: Python<'py>, fields: &[(&str, f64)]) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    for (name, value) in fields {
+        dict.set_item(name, value)?;
+    }
+    Ok(dict)
+}
+
+/// Calls `set(name, value)` for every item of `dict`, whose keys must be strings.
+fn apply(
+    dict: &Bound<'_, PyDict>,
+    mut set: impl FnMut(&str, &Bound<'_, PyAny>) -> PyResult<()>,
+) -> PyResult<()> {
+    for (key, value) in dict.iter() {
+        if !key.is_instance_of::<PyString>() {
+            return Err(type_error("key", "a str", &type_name(&key)));
+        }
+        let key: String = key.extract()?;
+        set(&key, &value)?;
+    }
+    Ok(())
+}
+
+/// `obj` as a dict: itself, or `dict(obj)` for another mapping.
+fn as_dict<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyDict>> {
+    if let Ok(dict) = obj.cast::<PyDict>() {
+        return Ok(dict.clone());
+    }
+    let is_mapping = obj
+        .py()
+        .import("collections.abc")?
+        .getattr("Mapping")
+        .and_then(|mapping| obj.is_instance(&mapping))?;
+    if !is_mapping {
+        return Err(type_error(name, "a mapping of names to numbers", &type_name(obj)));
+    }
+    let dict = PyDict::new(obj.py());
+    dict.call_method1("update", (obj,))?;
+    Ok(dict)
+}
+
+/// The Python type name of `obj`, for messages.
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map_or_else(|_| "an object".to_owned(), |n| n.to_string())
+}
+
+/// `value` as a float (a bool, int or float), or a `TypeError` naming the parameter.
+fn number(name: &str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
+    value
+        .extract::<f64>()
+        .map_err(|_| type_error(name, "a real number", &type_name(value)))
+}
+
+/// The `TypeError` of `replace` for a keyword that is no field.
+fn unexpected_keyword(class: &str, name: &str, names: &[&str]) -> PyErr {
+    pyo3::exceptions::PyTypeError::new_err(format!(
+        "{class}.replace() got an unexpected keyword argument `{name}`; the fields are {}",
+        names.join(", ")
+    ))
+}
+
+/// The `ParameterError` of `from_dict` for a key that is no field.
+fn unknown_key(py: Python<'_>, class: &str, name: &str, names: &[&str]) -> PyErr {
+    parameter_error(
+        py,
+        format!(
+            "unknown parameter `{name}` for {class}; the fields are {}",
+            names.join(", ")
+        ),
+    )
+}
+
+/// The `ParameterError` of a strict `from_dict` for the first field not in `seen`.
+fn require_all(py: Python<'_>, class: &str, names: &[&str], seen: &[&str]) -> PyResult<()> {
+    match names.iter().find(|n| !seen.contains(n)) {
+        None => Ok(()),
+        Some(missing) => Err(parameter_error(
+            py,
+            format!("parameter `{missing}` of {class} is missing (strict=True)"),
+        )),
+    }
+}
+
+static JSON_DUMPS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static JSON_LOADS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static PATH: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+/// `fields` as indented JSON: returned if `path` is None, else written there.
+fn write_json(
+    py: Python<'_>,
+    fields: &[(&str, f64)],
+    path: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Option<String>> {
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("indent", 2)?;
+    let text: String = JSON_DUMPS
+        .import(py, "json", "dumps")?
+        .call((fields_dict(py, fields)?,), Some(&kwargs))?
+        .extract()?;
+    let Some(path) = path else {
+        return Ok(Some(text));
+    };
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("encoding", "utf-8")?;
+    PATH.import(py, "pathlib", "Path")?
+        .call1((path,))?
+        .call_method("write_text", (text + "\n",), Some(&kwargs))?;
+    Ok(None)
+}
+
+/// The file name of `path` and the object its JSON holds.
+fn read_json<'py>(
+    py: Python<'py>,
+    path: &Bound<'py, PyAny>,
+) -> PyResult<(String, Bound<'py, PyAny>)> {
+    let file = PATH.import(py, "pathlib", "Path")?.call1((path,))?;
+    let label = file.str()?.to_string();
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("encoding", "utf-8")?;
+    let text = file.call_method("read_text", (), Some(&kwargs))?;
+    let object = JSON_LOADS.import(py, "json", "loads")?.call1((text,))?;
+    if !object.is_instance_of::<PyDict>() {
+        return Err(parameter_error(
+            py,
+            format!(
+                "{label}: must hold a JSON object {{name: value}}, not a {}",
+                type_name(&object)
+            ),
+        ));
+    }
+    Ok((label, object))
+}
+
+/// `err` with the file name in front of its message (same class).
+fn in_file(py: Python<'_>, label: &str, err: PyErr) -> PyErr {
+    let message = err.value(py).str().map_or_else(|_| String::new(), |s| s.to_string());
+    let class = err.get_type(py);
+    let with_label = PyErr::from_type(class, (format!("{label}: {message}"),));
+    with_label.set_cause(py, Some(err));
+    with_label
 }
 
 /// The core parameters of an optional `params=` argument (the paper's when omitted).

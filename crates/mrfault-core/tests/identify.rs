@@ -1,0 +1,405 @@
+//! Commissioning calibration (`identify`): exact sensitivities, recovery of mismatched
+//! plants from one seeded synthetic quake checked on another, the normalisation of the
+//! Bouc-Wen redundancy, the poor-excitation warning and input validation. The real-record
+//! targets are in tests/test_identify.py.
+
+mod common;
+
+use common::synthetic_quake;
+use mrfault_core::identify::{force_sensitivities, w_from_force, MIN_EXCITATION};
+use mrfault_core::{
+    identify, predict_force, simulate, Error, GroundMotion, IdentifySettings, IsolatorParams,
+    Param, Simulation,
+};
+
+const DT: f64 = 1e-3;
+/// Peak ground acceleration of the synthetic quakes [m/s^2]: El Centro's order (3.4 m/s^2),
+/// enough to drive `w` past a third of its bound with the paper's isolator.
+const PGA: f64 = 4.0;
+
+fn quake(seed: u64) -> GroundMotion {
+    synthetic_quake(seed, 30.0, 0.01, PGA)
+}
+
+fn run(gm: &GroundMotion, params: &IsolatorParams) -> Simulation {
+    simulate(gm, params, None, DT, None).unwrap()
+}
+
+fn rms(a: &[f64], b: &[f64]) -> f64 {
+    let sum: f64 = a.iter().zip(b).map(|(p, q)| (p - q).powi(2)).sum();
+    (sum / a.len() as f64).sqrt()
+}
+
+fn peak(a: &[f64]) -> f64 {
+    a.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+}
+
+/// rms of the force that `params` predict on `sim`, driven by its `x` and `v`, relative to
+/// max |Phi|.
+fn relative_miss(sim: &Simulation, params: &IsolatorParams) -> f64 {
+    let w0 = w_from_force(params, sim.x[0], sim.phi[0]);
+    let predicted = predict_force(&sim.t, &sim.x, &sim.v, params, w0).unwrap();
+    rms(&predicted, &sim.phi) / peak(&sim.phi)
+}
+
+/// The plant `p` expressed in the default normalisation (`A` and `D` at the design values):
+/// the scaling `w -> w / s` with `s = A / A_design` maps it onto the member of its
+/// equivalence class with `A = A_design` (module docs of `identify`).
+fn normalised(p: &IsolatorParams, design: &IsolatorParams) -> IsolatorParams {
+    let s = p.a / design.a;
+    let k_e = p.alpha0 * p.kappa;
+    let k_h = (1.0 - p.alpha0) * p.kappa * s;
+    IsolatorParams {
+        kappa: k_e + k_h,
+        alpha0: k_e / (k_e + k_h),
+        a: design.a,
+        beta0: p.beta0 * s.powf(p.n - 1.0),
+        lam: p.lam * s.powf(p.n - 1.0),
+        ..*p
+    }
+}
+
+#[test]
+fn sensitivities_match_central_differences() {
+    // Exact derivatives of the discrete RK4 map (the sensitivity equations are integrated
+    // by the same RK4 step as eq 3), so central differences agree to their own error: with
+    // a relative step of 1e-6 the truncation is ~1e-12 and the rounding ~1e-16 / 1e-6 of
+    // the force, far below the tolerance.
+    const TOLERANCE: f64 = 1e-6; // of max |dPhi/dtheta| over the record
+    let nominal = IsolatorParams::default();
+    let sim = run(&quake(7), &nominal);
+    // Away from the nominal point, with every parameter of eqs (2)-(3) free.
+    let at = IsolatorParams {
+        kappa: 6.3e6,
+        alpha0: 0.55,
+        d: 0.62,
+        a: 1.1,
+        beta0: 0.12,
+        lam: 0.45,
+        n: 2.7,
+        ..nominal
+    };
+    let free = [
+        Param::Kappa,
+        Param::Alpha0,
+        Param::D,
+        Param::A,
+        Param::Beta0,
+        Param::Lam,
+        Param::N,
+    ];
+    for w_init in [None, Some(0.05)] {
+        let (_, jac) =
+            force_sensitivities(&sim.t, &sim.x, &sim.v, &sim.phi, &at, &free, w_init).unwrap();
+        for (j, q) in free.iter().enumerate() {
+            let h = 1e-6 * q.get(&at).abs();
+            let force_at = |value: f64| {
+                let mut p = at;
+                q.set(&mut p, value);
+                force_sensitivities(&sim.t, &sim.x, &sim.v, &sim.phi, &p, &[], w_init)
+                    .unwrap()
+                    .0
+            };
+            let (up, down) = (force_at(q.get(&at) + h), force_at(q.get(&at) - h));
+            let exact: Vec<f64> = jac.iter().map(|row| row[j]).collect();
+            let scale = peak(&exact);
+            assert!(scale > 0.0, "{} has no effect", q.name());
+            let worst = exact
+                .iter()
+                .zip(up.iter().zip(&down))
+                .map(|(e, (u, d))| (e - (u - d) / (2.0 * h)).abs())
+                .fold(0.0_f64, f64::max);
+            assert!(
+                worst <= TOLERANCE * scale,
+                "{} (w_init {w_init:?}): worst {worst:e} vs scale {scale:e}",
+                q.name()
+            );
+        }
+    }
+}
+
+/// Plants up to 15 % off nominal: the mismatch cases of the tests (also in test_identify.py).
+fn mismatched() -> Vec<(&'static str, IsolatorParams)> {
+    let n = IsolatorParams::default();
+    vec![
+        (
+            "kappa +8 %",
+            IsolatorParams {
+                kappa: 1.08 * n.kappa,
+                ..n
+            },
+        ),
+        (
+            "alpha0 -10 %",
+            IsolatorParams {
+                alpha0: 0.9 * n.alpha0,
+                ..n
+            },
+        ),
+        ("A +15 %", IsolatorParams { a: 1.15 * n.a, ..n }),
+        (
+            "beta0 +15 %, lam -15 %",
+            IsolatorParams {
+                beta0: 1.15 * n.beta0,
+                lam: 0.85 * n.lam,
+                ..n
+            },
+        ),
+        (
+            "kappa -6 %, alpha0 +8 %, lam +12 %",
+            IsolatorParams {
+                kappa: 0.94 * n.kappa,
+                alpha0: 1.08 * n.alpha0,
+                lam: 1.12 * n.lam,
+                ..n
+            },
+        ),
+    ]
+}
+
+#[test]
+fn mismatched_plants_are_recovered_and_reproduce_another_record() {
+    // Targets of the issue: the calibrated model reproduces Phi on a different record to
+    // 0.2 % of max |Phi| rms (noise-free); the nominal model misses kappa +8 % by > 1 %.
+    const CROSS_RECORD_TARGET: f64 = 2e-3;
+    const NOMINAL_MISS: f64 = 1e-2;
+    // Noise-free, the fit is limited by the difference between the plant's RK4 (x, v, w
+    // together, a_g interpolated) and eq (3) driven by sampled v (linear in between): about
+    // 1e-7 of max |Phi| rms. The near-redundancy of alpha0 with beta0 and lam on a record
+    // that drives w to ~0.4 of its bound amplifies that into parameter errors of up to
+    // 3e-4 (measured, alpha0 kappa / beta0 / lam of the combined case); 1e-3 leaves margin.
+    const PARAMETER_TOLERANCE: f64 = 1e-3;
+    let nominal = IsolatorParams::default();
+    let (fit_record, check_record) = (quake(1), quake(2));
+    for (label, truth) in mismatched() {
+        let fit = run(&fit_record, &truth);
+        let check = run(&check_record, &truth);
+        let ident = identify(
+            &fit.t,
+            &fit.x,
+            &fit.v,
+            &fit.phi,
+            &nominal,
+            &IdentifySettings::default(),
+        )
+        .unwrap();
+        assert!(ident.converged, "{label}: {:?}", ident.warnings);
+        assert!(ident.warnings.is_empty(), "{label}: {:?}", ident.warnings);
+        let expected = normalised(&truth, &nominal);
+        let mut errors = Vec::new();
+        for q in &ident.free {
+            let (got, want) = (q.get(&ident.params), q.get(&expected));
+            let error = (got - want) / want;
+            errors.push(format!("{} {error:+.2e}", q.name()));
+            assert!(
+                error.abs() <= PARAMETER_TOLERANCE,
+                "{label}: {} = {got} against {want}",
+                q.name()
+            );
+        }
+        let calibrated = relative_miss(&check, &ident.params);
+        let uncalibrated = relative_miss(&check, &nominal);
+        println!(
+            "{label}: {} iterations, cond {:.2e}, fit rms {:.2e} of max|Phi|, cross-record \
+             {calibrated:.2e}, nominal {uncalibrated:.2e}; errors {}",
+            ident.iterations,
+            ident.condition_number,
+            ident.relative_force_error,
+            errors.join(", ")
+        );
+        assert!(calibrated <= CROSS_RECORD_TARGET, "{label}: {calibrated}");
+        if label == "kappa +8 %" {
+            assert!(uncalibrated > NOMINAL_MISS, "{label}: {uncalibrated}");
+        }
+    }
+}
+
+#[test]
+fn a_redundant_fit_is_refused_and_another_normalisation_gives_the_same_force() {
+    let nominal = IsolatorParams::default();
+    let truth = IsolatorParams {
+        a: 1.15,
+        kappa: 6.3e6,
+        ..nominal
+    };
+    let fit = run(&quake(3), &truth);
+    let brief = IdentifySettings {
+        fixed: vec![Param::M, Param::C, Param::D],
+        ..IdentifySettings::default()
+    };
+    let err = identify(&fit.t, &fit.x, &fit.v, &fit.phi, &nominal, &brief).unwrap_err();
+    assert!(
+        matches!(err, Error::Input { name: "fixed", .. }),
+        "{err}"
+    );
+    // Pinning D and kappa instead frees A: the fit lands on another member of the class,
+    // with the same force.
+    let other = IdentifySettings {
+        fixed: vec![Param::M, Param::C, Param::D, Param::Kappa, Param::N],
+        ..IdentifySettings::default()
+    };
+    let a = identify(&fit.t, &fit.x, &fit.v, &fit.phi, &nominal, &other).unwrap();
+    let b = identify(
+        &fit.t,
+        &fit.x,
+        &fit.v,
+        &fit.phi,
+        &nominal,
+        &IdentifySettings::default(),
+    )
+    .unwrap();
+    assert!(a.relative_force_error < 1e-5 && b.relative_force_error < 1e-5);
+    assert_eq!(a.params.kappa, nominal.kappa);
+    assert_eq!(b.params.a, nominal.a);
+    // Both are the truth up to scaling: alpha0 kappa agrees, and so do the invariants
+    // F_h A / D (initial hysteretic stiffness) and beta0 / lam: with each other to the
+    // convergence tolerance, with the truth to the discretisation-limited 1e-3 of the test
+    // above.
+    for (name, f) in [
+        ("alpha0 kappa", (|p: &IsolatorParams| p.alpha0 * p.kappa) as fn(&_) -> f64),
+        ("F_h A / D", |p| (1.0 - p.alpha0) * p.kappa * p.a),
+        ("beta0 / lam", |p| p.beta0 / p.lam),
+    ] {
+        let (x, y, z) = (f(&a.params), f(&b.params), f(&truth));
+        assert!(
+            ((x - z) / z).abs() < 1e-3 && ((x - y) / z).abs() < 1e-7,
+            "{name}: {x} {y} {z}"
+        );
+        println!("{name}: {:+.2e} off the truth, {:+.2e} apart", (x - z) / z, (x - y) / z);
+    }
+}
+
+#[test]
+fn a_weak_record_is_flagged() {
+    let nominal = IsolatorParams::default();
+    let truth = IsolatorParams {
+        kappa: 1.08 * nominal.kappa,
+        ..nominal
+    };
+    let strong = quake(1);
+    let weak = GroundMotion::new(
+        strong.accel().iter().map(|a| 0.01 * a).collect(),
+        strong.dt(),
+        "weak",
+    )
+    .unwrap();
+    let sim = run(&weak, &truth);
+    let ident = identify(
+        &sim.t,
+        &sim.x,
+        &sim.v,
+        &sim.phi,
+        &nominal,
+        &IdentifySettings::default(),
+    )
+    .unwrap();
+    assert!(ident.excitation < MIN_EXCITATION, "{}", ident.excitation);
+    assert!(
+        ident.warnings.iter().any(|w| w.contains("barely excites")),
+        "{:?}",
+        ident.warnings
+    );
+    let strong_sim = run(&strong, &truth);
+    let good = identify(
+        &strong_sim.t,
+        &strong_sim.x,
+        &strong_sim.v,
+        &strong_sim.phi,
+        &nominal,
+        &IdentifySettings::default(),
+    )
+    .unwrap();
+    assert!(good.excitation >= MIN_EXCITATION, "{}", good.excitation);
+    println!(
+        "excitation: weak {:.2e}, strong {:.3}; weak warnings {:?}",
+        ident.excitation, good.excitation, ident.warnings
+    );
+}
+
+#[test]
+fn invalid_inputs_are_named() {
+    let p = IsolatorParams::default();
+    let sim = run(&quake(1), &p);
+    let s = IdentifySettings::default();
+    let short = &sim.t[..sim.t.len() - 1];
+    let cases: Vec<(&str, Error)> = vec![
+        (
+            "`x`",
+            identify(&sim.t, short, &sim.v, &sim.phi, &p, &s).unwrap_err(),
+        ),
+        (
+            "`phi`",
+            identify(&sim.t, &sim.x, &sim.v, &vec![0.0; sim.t.len()], &p, &s).unwrap_err(),
+        ),
+        (
+            "`t`",
+            identify(&sim.t[..3], &sim.x[..3], &sim.v[..3], &sim.phi[..3], &p, &s).unwrap_err(),
+        ),
+        ("`v`", {
+            let mut v = sim.v.clone();
+            v[100] = f64::NAN;
+            identify(&sim.t, &sim.x, &v, &sim.phi, &p, &s).unwrap_err()
+        }),
+        (
+            "`alpha0`",
+            identify(
+                &sim.t,
+                &sim.x,
+                &sim.v,
+                &sim.phi,
+                &IsolatorParams { alpha0: 1.5, ..p },
+                &s,
+            )
+            .unwrap_err(),
+        ),
+        (
+            "`max_iterations`",
+            identify(
+                &sim.t,
+                &sim.x,
+                &sim.v,
+                &sim.phi,
+                &p,
+                &IdentifySettings {
+                    max_iterations: 0,
+                    ..s.clone()
+                },
+            )
+            .unwrap_err(),
+        ),
+        (
+            "`fixed`",
+            identify(
+                &sim.t,
+                &sim.x,
+                &sim.v,
+                &sim.phi,
+                &p,
+                &IdentifySettings {
+                    fixed: vec![Param::C, Param::D, Param::A],
+                    ..s.clone()
+                },
+            )
+            .unwrap_err(),
+        ),
+    ];
+    for (name, err) in cases {
+        assert!(err.to_string().contains(name), "{err} should name {name}");
+    }
+}
+
+#[test]
+fn debug_weak() {
+    let nominal = IsolatorParams::default();
+    let truth = IsolatorParams { kappa: 1.08 * nominal.kappa, ..nominal };
+    let sim = run(&quake(1), &truth);
+    let n = sim.t.len();
+    // reduce amplitude a bit
+    let gm = quake(1);
+    let weak = GroundMotion::new(gm.accel().iter().map(|a| 0.5 * a).collect(), gm.dt(), "w").unwrap();
+    let sim2 = run(&weak, &truth);
+    let _ = n;
+    let ident = identify(&sim2.t, &sim2.x, &sim2.v, &sim2.phi, &nominal, &IdentifySettings { max_iterations: 8, ..Default::default() }).unwrap();
+    println!("{:?}", ident.params);
+    let _ = sim;
+}
