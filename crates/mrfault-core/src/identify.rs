@@ -148,6 +148,11 @@ pub const MAX_RELATIVE_STDERR: f64 = 0.1;
 /// iterations to come back (or lands on the bound `beta0 + lam > 0`).
 pub const INITIAL_DAMPING: f64 = 1e-9;
 
+/// Eigenvalues of the correlation form of `J^T J` below this fraction of the largest are
+/// treated as zero in a step (their directions left unchanged): the accumulation over the
+/// record rounds the matrix to about 1e-14 of its largest eigenvalue.
+pub const EIGEN_CUTOFF: f64 = 1e-12;
+
 /// Fewest samples a fit accepts.
 pub const MIN_SAMPLES: usize = 16;
 
@@ -202,8 +207,8 @@ pub struct Identification {
     pub converged: bool,
     /// Condition number of `J^T J` in correlation form at the optimum.
     pub condition_number: f64,
-    /// `max |w| / w0` over the record for the identified parameters: how far the
-    /// hysteresis was driven towards its bound (1 = fully yielded).
+    /// `max |w| / w0` over the record for the initial (design) parameters: how far the
+    /// record drives the hysteresis towards its bound (1 = fully yielded).
     pub excitation: f64,
     /// Problems found (poor excitation, ill-conditioning, poorly determined parameters,
     /// no convergence); empty when the fit is trustworthy.
@@ -384,98 +389,42 @@ pub fn identify(
     let p = free.len();
     let n = t.len();
 
-    // Scaled unknowns u_j = theta_j / scale_j, so that the step tolerance is relative.
-    let scale: Vec<f64> = free
-        .iter()
-        .map(|q| {
-            let v = q.get(initial).abs();
-            if v > 0.0 {
-                v
-            } else {
-                1.0
-            }
-        })
-        .collect();
-    let params_at = |u: &DVector<f64>| {
-        let mut params = *initial;
-        for (j, q) in free.iter().enumerate() {
-            q.set(&mut params, u[j] * scale[j]);
+    let record = Record {
+        x,
+        v,
+        phi,
+        dt,
+        w_init: settings.w_init,
+    };
+    // How far the record drives the design model's hysteresis: judged at the initial
+    // parameters, because along a poorly determined valley the fitted w0 can move a lot.
+    let excitation = match record.evaluate(initial, &free) {
+        Some(normal) => normal.max_abs_w / initial.w0(),
+        None => {
+            return Err(Error::Diverged {
+                time: t[0],
+                reason: "eq (3) overflowed at the initial parameters".into(),
+            })
         }
-        params
     };
-    let evaluate = |params: &IsolatorParams| -> Option<Normal> {
-        let mut normal = Normal::new(p, &scale);
-        let pass = Pass::new(params, &free, dt);
-        let (w0, s0) = pass.initial_state(x[0], phi[0], settings.w_init);
-        pass.run(x, v, w0, &s0, |k, f, grad, w| normal.add(f - phi[k], grad, w))?;
-        normal.finish()
-    };
-
-    let mut u = DVector::from_iterator(p, (0..p).map(|j| free[j].get(initial) / scale[j]));
-    let mut params = *initial;
-    let mut current = evaluate(&params).ok_or_else(|| Error::Diverged {
-        time: t[0],
-        reason: "eq (3) overflowed at the initial parameters".into(),
-    })?;
-
-    // Levenberg-Marquardt with Marquardt's diagonal scaling and Nielsen's damping update.
-    let mut mu = INITIAL_DAMPING;
-    let mut nu = 2.0;
+    // Stage 1: kappa alone. Phi is linear in kappa (for w(0) = 0), so this is one
+    // Gauss-Newton step; it removes the dominant part of the force error before the shape
+    // parameters move, which would otherwise absorb what the damping leaves of it.
     let mut iterations = 0;
-    let mut converged = p == 0 || current.cost == 0.0;
-    while !converged && iterations < settings.max_iterations {
-        iterations += 1;
-        let Some(step) = current.damped_step(mu) else {
-            if std::env::var("MRFAULT_DEBUG").is_ok() {
-                eprintln!("it {iterations} mu {mu:e} no step; jtj {:?}", current.jtj.as_slice());
-            }
-            mu *= nu;
-            nu *= 2.0;
-            continue;
-        };
-        let diag = current.floored_diagonal();
-        if std::env::var("MRFAULT_DEBUG").is_ok() {
-            eprintln!("it {iterations} mu {mu:e} cost {:e} step {:?} diag {:?}", current.cost, step.as_slice(), diag);
-        }
-        if step.norm() <= settings.tolerance * (u.norm() + settings.tolerance) {
-            converged = true;
-            break;
-        }
-        let trial_u = &u + &step;
-        let trial_params = params_at(&trial_u);
-        let trial = trial_params
-            .validate()
-            .ok()
-            .and_then(|()| evaluate(&trial_params));
-        // Decrease the linearised model predicts: L(0) - L(step) for cost 0.5 |r|^2.
-        let predicted: f64 = (0..p)
-            .map(|j| 0.5 * step[j] * (mu * diag[j] * step[j] - current.jtr[j]))
-            .sum();
-        match trial {
-            Some(trial) if trial.cost < current.cost && predicted > 0.0 => {
-                let rho = (current.cost - trial.cost) / predicted;
-                mu *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
-                nu = 2.0;
-                let relative_decrease = (current.cost - trial.cost) / current.cost;
-                u = trial_u;
-                params = trial_params;
-                current = trial;
-                if relative_decrease < 1e-14 || current.cost == 0.0 {
-                    converged = true;
-                }
-            }
-            _ => {
-                mu *= nu;
-                nu *= 2.0;
-                if !(mu < 1e30) {
-                    break; // no step decreases the cost: we are at the optimum to rounding
-                }
-            }
-        }
+    let mut start = *initial;
+    if free.contains(&Param::Kappa) && p > 1 {
+        let stage = levenberg_marquardt(&record, &start, &[Param::Kappa], settings, 10);
+        iterations += stage.iterations;
+        start = stage.params;
     }
-    if !converged && mu >= 1e30 {
-        converged = true;
-    }
+    // Stage 2: every free parameter.
+    let budget = settings.max_iterations.saturating_sub(iterations).max(1);
+    let fit = levenberg_marquardt(&record, &start, &free, settings, budget);
+    iterations += fit.iterations;
+    let converged = fit.converged;
+    let params = fit.params;
+    let current = fit.normal;
+    let scale = fit.scale;
 
     // Statistics at the optimum.
     let dof = n.saturating_sub(p).max(1) as f64;
@@ -488,7 +437,6 @@ pub fn identify(
     let condition_number = correlation_condition(&current.jtj);
     let rms_force_error = (2.0 * current.cost / n as f64).sqrt();
     let relative_force_error = rms_force_error / peak;
-    let excitation = current.max_abs_w / params.w0();
 
     let mut warnings = Vec::new();
     if !converged {
@@ -498,7 +446,7 @@ pub fn identify(
         ));
     }
     if excitation < MIN_EXCITATION {
-        let yield_x = params.d * params.w0() / params.a;
+        let yield_x = initial.d * initial.w0() / initial.a;
         let max_x = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         warnings.push(format!(
             "the record barely excites the hysteresis: max |w| reaches {excitation:.3} of the \
@@ -506,7 +454,7 @@ pub fn identify(
              displacement D w0 / A = {yield_x:.4} m); below {MIN_EXCITATION} the shape \
              parameters and the split of kappa into alpha0 kappa and (1 - alpha0) kappa are \
              poorly determined: calibrate on a stronger record, or fix more parameters",
-            params.w0()
+            initial.w0()
         ));
     }
     if condition_number > MAX_CONDITION {
@@ -542,6 +490,151 @@ pub fn identify(
         excitation,
         warnings,
     })
+}
+
+/// The measured record a fit runs on.
+struct Record<'a> {
+    x: &'a [f64],
+    v: &'a [f64],
+    phi: &'a [f64],
+    dt: f64,
+    w_init: Option<f64>,
+}
+
+impl Record<'_> {
+    /// The normal equations at `params` for the parameters `free`, in units of `scale`
+    /// (`None` if eq (3) overflows).
+    fn evaluate_scaled(
+        &self,
+        params: &IsolatorParams,
+        free: &[Param],
+        scale: &[f64],
+    ) -> Option<Normal> {
+        let mut normal = Normal::new(free.len(), scale);
+        let pass = Pass::new(params, free, self.dt);
+        let (w0, s0) = pass.initial_state(self.x[0], self.phi[0], self.w_init);
+        let phi = self.phi;
+        pass.run(self.x, self.v, w0, &s0, |k, f, grad, w| {
+            normal.add(f - phi[k], grad, w)
+        })?;
+        normal.finish()
+    }
+
+    fn evaluate(&self, params: &IsolatorParams, free: &[Param]) -> Option<Normal> {
+        self.evaluate_scaled(params, free, &scales(params, free))
+    }
+}
+
+/// `|theta_j|` (1 where zero): the unit of each unknown, so that steps are relative.
+fn scales(params: &IsolatorParams, free: &[Param]) -> Vec<f64> {
+    free.iter()
+        .map(|q| {
+            let v = q.get(params).abs();
+            if v > 0.0 {
+                v
+            } else {
+                1.0
+            }
+        })
+        .collect()
+}
+
+/// The outcome of one Levenberg-Marquardt run.
+struct Fit {
+    params: IsolatorParams,
+    normal: Normal,
+    scale: Vec<f64>,
+    iterations: usize,
+    converged: bool,
+}
+
+/// Largest number of halvings of a step that leaves the admissible parameter region
+/// (`alpha0` in (0, 1), `beta0 + lam > 0`, ...), which is convex in each bound, before the
+/// step is given up and the damping raised.
+const MAX_BACKTRACKS: usize = 30;
+
+/// Levenberg-Marquardt on the parameters `free` from `start`, with Marquardt's diagonal
+/// scaling, Nielsen's damping update, and steps pulled back into the admissible region.
+fn levenberg_marquardt(
+    record: &Record<'_>,
+    start: &IsolatorParams,
+    free: &[Param],
+    settings: &IdentifySettings,
+    max_iterations: usize,
+) -> Fit {
+    let p = free.len();
+    let scale = scales(start, free);
+    let params_at = |u: &DVector<f64>| {
+        let mut params = *start;
+        for (j, q) in free.iter().enumerate() {
+            q.set(&mut params, u[j] * scale[j]);
+        }
+        params
+    };
+    let mut u = DVector::from_iterator(p, (0..p).map(|j| free[j].get(start) / scale[j]));
+    let mut params = *start;
+    let mut current = record
+        .evaluate_scaled(&params, free, &scale)
+        .expect("the caller evaluated the start");
+    let mut mu = INITIAL_DAMPING;
+    let mut nu = 2.0;
+    let mut iterations = 0;
+    let mut converged = p == 0 || current.cost == 0.0;
+    while !converged && iterations < max_iterations {
+        iterations += 1;
+        let Some(mut step) = current.damped_step(mu) else {
+            mu *= nu;
+            nu *= 2.0;
+            continue;
+        };
+        if step.norm() <= settings.tolerance * (u.norm() + settings.tolerance) {
+            converged = true;
+            break;
+        }
+        let mut trial_params = params_at(&(&u + &step));
+        for _ in 0..MAX_BACKTRACKS {
+            if trial_params.validate().is_ok() {
+                break;
+            }
+            step *= 0.5;
+            trial_params = params_at(&(&u + &step));
+        }
+        let trial = trial_params
+            .validate()
+            .ok()
+            .and_then(|()| record.evaluate_scaled(&trial_params, free, &scale));
+        // Decrease the linear model predicts: -g.h - h.(J^T J).h / 2 for cost |r|^2 / 2.
+        let predicted = -current.jtr.dot(&step) - 0.5 * step.dot(&(&current.jtj * &step));
+        match trial {
+            Some(trial) if trial.cost < current.cost && predicted > 0.0 => {
+                let rho = (current.cost - trial.cost) / predicted;
+                mu *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
+                nu = 2.0;
+                let relative_decrease = (current.cost - trial.cost) / current.cost;
+                u += step;
+                params = trial_params;
+                current = trial;
+                if relative_decrease < 1e-14 || current.cost == 0.0 {
+                    converged = true;
+                }
+            }
+            _ => {
+                mu *= nu;
+                nu *= 2.0;
+                if !(mu < 1e30) {
+                    // No step decreases the cost: at the optimum to rounding.
+                    converged = true;
+                }
+            }
+        }
+    }
+    Fit {
+        params,
+        normal: current,
+        scale,
+        iterations,
+        converged,
+    }
 }
 
 /// The step of `t` after checking that the signals are finite, of one length and at least
@@ -838,12 +931,20 @@ impl Normal {
     fn damped_step(&self, mu: f64) -> Option<DVector<f64>> {
         let d: Vec<f64> = self.floored_diagonal().iter().map(|v| v.sqrt()).collect();
         let p = self.p;
-        let mut lhs = DMatrix::from_fn(p, p, |i, j| self.jtj[(i, j)] / (d[i] * d[j]));
-        for j in 0..p {
-            lhs[(j, j)] += mu;
-        }
+        let corr = DMatrix::from_fn(p, p, |i, j| self.jtj[(i, j)] / (d[i] * d[j]));
         let rhs = DVector::from_fn(p, |j, _| -self.jtr[j] / d[j]);
-        let y = lhs.cholesky()?.solve(&rhs);
+        // In the eigenbasis of the correlations, dropping directions below the rounding
+        // of their accumulation (the pseudo-inverse there): such a direction's step would
+        // be rounding error amplified by 1 / lambda.
+        let eig = SymmetricEigen::new(corr);
+        let max = eig.eigenvalues.iter().fold(0.0_f64, |m, &e| m.max(e));
+        let mut y = DVector::zeros(p);
+        for (i, &lambda) in eig.eigenvalues.iter().enumerate() {
+            if lambda > EIGEN_CUTOFF * max {
+                let v = eig.eigenvectors.column(i);
+                y += v * (v.dot(&rhs) / (lambda + mu));
+            }
+        }
         let step = DVector::from_fn(p, |j, _| y[j] / d[j]);
         step.iter().all(|s| s.is_finite()).then_some(step)
     }

@@ -388,18 +388,3 @@ fn invalid_inputs_are_named() {
     }
 }
 
-#[test]
-fn debug_weak() {
-    let nominal = IsolatorParams::default();
-    let truth = IsolatorParams { kappa: 1.08 * nominal.kappa, ..nominal };
-    let sim = run(&quake(1), &truth);
-    let n = sim.t.len();
-    // reduce amplitude a bit
-    let gm = quake(1);
-    let weak = GroundMotion::new(gm.accel().iter().map(|a| 0.5 * a).collect(), gm.dt(), "w").unwrap();
-    let sim2 = run(&weak, &truth);
-    let _ = n;
-    let ident = identify(&sim2.t, &sim2.x, &sim2.v, &sim2.phi, &nominal, &IdentifySettings { max_iterations: 8, ..Default::default() }).unwrap();
-    println!("{:?}", ident.params);
-    let _ = sim;
-}
