@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import inspect
 import json
-import math
 import warnings
 from pathlib import Path
 
@@ -142,9 +141,7 @@ def test_el_centro_is_flagged_as_marginal(fit_record: mf.GroundMotion) -> None:
 
 
 def _longest_alarm(est: mf.FaultEstimates, dt: float) -> float:
-    alarm = (est.verdict != int(mf.Verdict.HEALTHY)) & (
-        est.verdict != int(mf.Verdict.UNDETERMINED)
-    )
+    alarm = (est.verdict != int(mf.Verdict.HEALTHY)) & (est.verdict != int(mf.Verdict.UNDETERMINED))
     longest = run = 0
     for a in alarm:
         run = run + 1 if a else 0
@@ -223,8 +220,9 @@ def test_result_fields(small: mf.Simulation) -> None:
 
 def test_fixed_parameters_stay(small: mf.Simulation) -> None:
     start = NOMINAL.replace(lam=0.45)
-    ident = _identify(small.t, small.x, small.v, small.phi, initial=start,
-                      fixed=["m", "c", "D", "A", "n", "lam"])
+    ident = _identify(
+        small.t, small.x, small.v, small.phi, initial=start, fixed=["m", "c", "D", "A", "n", "lam"]
+    )
     assert ident.params.lam == 0.45 and ident.params.D == NOMINAL.D
     assert "lam" not in ident.stderr
 

@@ -902,11 +902,12 @@ impl Normal {
     fn add(&mut self, r: f64, grad: &[f64; MAX_FREE], w: f64) {
         self.cost += 0.5 * r * r;
         self.max_abs_w = self.max_abs_w.max(w.abs());
-        for i in 0..self.p {
-            let gi = grad[i] * self.scale[i];
-            self.acc_r[i] += gi * r;
-            for j in i..self.p {
-                self.acc[i][j] += gi * grad[j] * self.scale[j];
+        let p = self.p;
+        let g: [f64; MAX_FREE] = std::array::from_fn(|j| grad[j] * self.scale[j]);
+        for (i, row) in self.acc.iter_mut().enumerate().take(p) {
+            self.acc_r[i] += g[i] * r;
+            for (slot, gj) in row.iter_mut().zip(&g).take(p).skip(i) {
+                *slot += g[i] * gj;
             }
         }
     }
@@ -997,7 +998,9 @@ fn correlation_condition(jtj: &DMatrix<f64>) -> f64 {
     let (min, max) = eig
         .eigenvalues
         .iter()
-        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &e| (lo.min(e), hi.max(e)));
+        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &e| {
+            (lo.min(e), hi.max(e))
+        });
     if min > 0.0 {
         max / min
     } else {
@@ -1026,9 +1029,17 @@ mod tests {
         use Param::*;
         assert!(check_normalisation(&DEFAULT_FIXED, &p).is_ok());
         // D alone leaves the w-scaling free; A alone the D-scaling.
-        for fixed in [&[M, C, D][..], &[M, C, A], &[M, C, D, N], &[M, C, Kappa, Alpha0]] {
+        for fixed in [
+            &[M, C, D][..],
+            &[M, C, A],
+            &[M, C, D, N],
+            &[M, C, Kappa, Alpha0],
+        ] {
             let msg = check_normalisation(fixed, &p).unwrap_err().to_string();
-            assert!(msg.contains("`fixed`") && msg.contains("redundancy"), "{msg}");
+            assert!(
+                msg.contains("`fixed`") && msg.contains("redundancy"),
+                "{msg}"
+            );
         }
         // Any two independent rows pin it.
         for fixed in [&[M, C, D, Kappa][..], &[M, C, A, Beta0], &[M, C, D, Lam]] {

@@ -57,7 +57,7 @@ pub use error::{Error, Result};
 pub use estimator::{estimate_faults, EstimatorSettings, FaultEstimate, FaultEstimator};
 pub use fault::{Fault, FaultKind, Profile};
 pub use ground_motion::GroundMotion;
-pub use identify::{identify, predict_force, IdentifySettings, Identification, Param};
+pub use identify::{identify, predict_force, Identification, IdentifySettings, Param};
 pub use observer::Measurement;
 pub use params::{DetectorGains, IsolatorParams};
 pub use pipeline::SampleSignals;

@@ -228,10 +228,7 @@ fn a_redundant_fit_is_refused_and_another_normalisation_gives_the_same_force() {
         ..IdentifySettings::default()
     };
     let err = identify(&fit.t, &fit.x, &fit.v, &fit.phi, &nominal, &brief).unwrap_err();
-    assert!(
-        matches!(err, Error::Input { name: "fixed", .. }),
-        "{err}"
-    );
+    assert!(matches!(err, Error::Input { name: "fixed", .. }), "{err}");
     // Pinning D and kappa instead frees A: the fit lands on another member of the class,
     // with the same force.
     let other = IdentifySettings {
@@ -256,7 +253,10 @@ fn a_redundant_fit_is_refused_and_another_normalisation_gives_the_same_force() {
     // convergence tolerance, with the truth to the discretisation-limited 1e-3 of the test
     // above.
     for (name, f) in [
-        ("alpha0 kappa", (|p: &IsolatorParams| p.alpha0 * p.kappa) as fn(&_) -> f64),
+        (
+            "alpha0 kappa",
+            (|p: &IsolatorParams| p.alpha0 * p.kappa) as fn(&_) -> f64,
+        ),
         ("F_h A / D", |p| (1.0 - p.alpha0) * p.kappa * p.a),
         ("beta0 / lam", |p| p.beta0 / p.lam),
     ] {
@@ -265,7 +265,11 @@ fn a_redundant_fit_is_refused_and_another_normalisation_gives_the_same_force() {
             ((x - z) / z).abs() < 1e-3 && ((x - y) / z).abs() < 1e-7,
             "{name}: {x} {y} {z}"
         );
-        println!("{name}: {:+.2e} off the truth, {:+.2e} apart", (x - z) / z, (x - y) / z);
+        println!(
+            "{name}: {:+.2e} off the truth, {:+.2e} apart",
+            (x - z) / z,
+            (x - y) / z
+        );
     }
 }
 
@@ -387,4 +391,3 @@ fn invalid_inputs_are_named() {
         assert!(err.to_string().contains(name), "{err} should name {name}");
     }
 }
-

@@ -5,7 +5,7 @@ use std::ffi::CString;
 
 use mrfault_core::identify::{w_from_force, DEFAULT_FIXED};
 use mrfault_core::{identify as core_identify, predict_force as core_predict, Error};
-use mrfault_core::{IdentifySettings, Identification, Param};
+use mrfault_core::{Identification, IdentifySettings, Param};
 use numpy::PyArray1;
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
@@ -251,7 +251,11 @@ pub fn identify(
 fn parse_fixed(py: Python<'_>, names: &Bound<'_, PyAny>) -> PyResult<Vec<Param>> {
     let expected = "a sequence of parameter names";
     if names.is_instance_of::<PyString>() {
-        return Err(type_error("fixed", expected, "a str (wrap one name in a tuple)"));
+        return Err(type_error(
+            "fixed",
+            expected,
+            "a str (wrap one name in a tuple)",
+        ));
     }
     let iter = names.try_iter().map_err(|_| {
         let got = names

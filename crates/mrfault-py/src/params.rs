@@ -209,9 +209,8 @@ impl PyIsolatorParams {
         let mut inner = self.inner;
         if let Some(changes) = changes {
             apply(changes, |name, value| {
-                let param = Param::from_name(name).ok_or_else(|| {
-                    unexpected_keyword("IsolatorParams", name, &ISOLATOR_NAMES)
-                })?;
+                let param = Param::from_name(name)
+                    .ok_or_else(|| unexpected_keyword("IsolatorParams", name, &ISOLATOR_NAMES))?;
                 param.set(&mut inner, number(name, value)?);
                 Ok(())
             })?;
@@ -227,6 +226,8 @@ impl PyIsolatorParams {
     /// -------
     /// dict[str, float]
     ///     ``m, c, kappa, alpha0, D, A, beta0, lam, n`` of eqs (1)-(3).
+    // Python's names; a #[pymethods] receiver is `&self` even for a Copy type.
+    #[allow(clippy::wrong_self_convention)]
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         fields_dict(py, &self.fields())
     }
@@ -289,6 +290,8 @@ impl PyIsolatorParams {
     /// -------
     /// str or None
     ///     The JSON text if `path` is omitted, else None.
+    // Python's names; a #[pymethods] receiver is `&self` even for a Copy type.
+    #[allow(clippy::wrong_self_convention)]
     #[pyo3(signature = (path = None))]
     fn to_json(&self, py: Python<'_>, path: Option<&Bound<'_, PyAny>>) -> PyResult<Option<String>> {
         write_json(py, &self.fields(), path)
@@ -481,6 +484,8 @@ impl PyDetectorGains {
     /// Returns
     /// -------
     /// dict[str, float]
+    // Python's names; a #[pymethods] receiver is `&self` even for a Copy type.
+    #[allow(clippy::wrong_self_convention)]
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         fields_dict(py, &self.fields())
     }
@@ -540,6 +545,8 @@ impl PyDetectorGains {
     /// -------
     /// str or None
     ///     The JSON text if `path` is omitted, else None.
+    // Python's names; a #[pymethods] receiver is `&self` even for a Copy type.
+    #[allow(clippy::wrong_self_convention)]
     #[pyo3(signature = (path = None))]
     fn to_json(&self, py: Python<'_>, path: Option<&Bound<'_, PyAny>>) -> PyResult<Option<String>> {
         write_json(py, &self.fields(), path)
@@ -657,7 +664,11 @@ fn as_dict<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyDi
         .getattr("Mapping")
         .and_then(|mapping| obj.is_instance(&mapping))?;
     if !is_mapping {
-        return Err(type_error(name, "a mapping of names to numbers", &type_name(obj)));
+        return Err(type_error(
+            name,
+            "a mapping of names to numbers",
+            &type_name(obj),
+        ));
     }
     let dict = PyDict::new(obj.py());
     dict.call_method1("update", (obj,))?;
@@ -760,7 +771,10 @@ fn read_json<'py>(
 
 /// `err` with the file name in front of its message (same class).
 fn in_file(py: Python<'_>, label: &str, err: PyErr) -> PyErr {
-    let message = err.value(py).str().map_or_else(|_| String::new(), |s| s.to_string());
+    let message = err
+        .value(py)
+        .str()
+        .map_or_else(|_| String::new(), |s| s.to_string());
     let class = err.get_type(py);
     let with_label = PyErr::from_type(class, (format!("{label}: {message}"),));
     with_label.set_cause(py, Some(err));
