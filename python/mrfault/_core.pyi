@@ -389,6 +389,7 @@ def identify(
     *,
     initial: IsolatorParams | None = None,
     fixed: Sequence[str] = ("m", "c", "D", "A", "n"),
+    prior: float | None = 0.2,
     max_iterations: int = 100,
     tolerance: float = 1e-10,
 ) -> Identification: ...

@@ -34,6 +34,7 @@ def calibrate(
     *,
     initial: Optional[IsolatorParams] = None,
     fixed: Sequence[str] = DEFAULT_FIXED,
+    prior: Optional[float] = 0.2,
 ) -> Identification:
     """Identify the isolator from measured columns and optionally write the parameters.
 
@@ -48,6 +49,8 @@ def calibrate(
         Design values: the starting point and the values of the fixed parameters.
     fixed : sequence of str
         Parameters kept at their design values (see :func:`mrfault.identify`).
+    prior : float or None
+        Relative width of the prior around the design values (see :func:`mrfault.identify`).
 
     Returns
     -------
@@ -58,7 +61,7 @@ def calibrate(
     if missing:
         raise KeyError(f"missing column(s) {', '.join(missing)}; need {', '.join(COLUMNS)}")
     t, x, v, phi = (np.asarray(columns[name], dtype=float) for name in COLUMNS)
-    ident = identify(t, x, v, phi, initial=initial, fixed=fixed)
+    ident = identify(t, x, v, phi, initial=initial, fixed=fixed, prior=prior)
     if output is not None:
         ident.params.to_json(output)
     return ident
@@ -70,6 +73,7 @@ def calibrate_csv(
     *,
     initial: Optional[IsolatorParams] = None,
     fixed: Sequence[str] = DEFAULT_FIXED,
+    prior: Optional[float] = 0.2,
     read: Optional[Callable[[str], Mapping[str, Any]]] = None,
 ) -> Identification:
     """Read a healthy measurement CSV, identify the isolator and write its parameters.
@@ -80,7 +84,7 @@ def calibrate_csv(
         The CSV file (``'-'``: standard input) with a header naming ``t, x, v, phi``.
     output : str or os.PathLike, optional
         JSON file for the identified parameters.
-    initial, fixed
+    initial, fixed, prior
         As for :func:`calibrate`.
     read : callable, optional
         The reader, ``read(source) -> {name: array}``; by default the command line's reader
@@ -95,7 +99,7 @@ def calibrate_csv(
         from .cli import read_measured
 
         read = read_measured
-    return calibrate(read(source), output, initial=initial, fixed=fixed)
+    return calibrate(read(source), output, initial=initial, fixed=fixed, prior=prior)
 
 
 def summary(ident: Identification) -> str:

@@ -171,7 +171,19 @@ pub struct IdentifySettings {
     /// `w(0) = (Phi(0) - alpha0 kappa x(0)) / ((1 - alpha0) D kappa)`, for the parameters
     /// being tried.
     pub w_init: Option<f64>,
+    /// Relative width of a Gaussian prior centred on the initial (design) values, or
+    /// `None` for plain least squares. A final stage minimises
+    /// `|Phi_pred - Phi|^2 / sigma^2 + sum_j ((theta_j - theta0_j) / (prior theta0_j))^2`,
+    /// `sigma^2` the residual variance of the plain fit: directions the record determines
+    /// follow the data, the poorly determined ones (on a weak record, the trade of
+    /// `alpha0` against `beta0 + lam`) stay near the design instead of wandering along a
+    /// valley of equal force error. Noise-free, `sigma` vanishes and so does the prior.
+    pub prior: Option<f64>,
 }
+
+/// Default relative width of the prior: manufacturing spreads of isolators are quoted at
+/// +-10 to 15 %, so 0.2 (one sigma) constrains only what the record leaves undetermined.
+pub const DEFAULT_PRIOR: f64 = 0.2;
 
 impl Default for IdentifySettings {
     fn default() -> Self {
@@ -180,6 +192,7 @@ impl Default for IdentifySettings {
             max_iterations: 100,
             tolerance: 1e-10,
             w_init: None,
+            prior: Some(DEFAULT_PRIOR),
         }
     }
 }
@@ -373,6 +386,9 @@ pub fn identify(
     if let Some(w) = settings.w_init {
         check_param("w_init", w, |_| true, "a real number")?;
     }
+    if let Some(width) = settings.prior {
+        check_param("prior", width, |v| v > 0.0, "> 0 (or None for no prior)")?;
+    }
     let dt = check_signals(t, x, v, Some(phi), MIN_SAMPLES)?;
     let peak = phi.iter().fold(0.0_f64, |m, f| m.max(f.abs()));
     if !(peak > 0.0) {
@@ -413,29 +429,45 @@ pub fn identify(
     let mut iterations = 0;
     let mut start = *initial;
     if free.contains(&Param::Kappa) && p > 1 {
-        let stage = levenberg_marquardt(&record, &start, &[Param::Kappa], settings, 10);
+        let stage = levenberg_marquardt(&record, &start, &[Param::Kappa], settings, 10, None);
         iterations += stage.iterations;
         start = stage.params;
     }
-    // Stage 2: every free parameter.
+    // Stage 2: every free parameter, plain least squares.
     let budget = settings.max_iterations.saturating_sub(iterations).max(1);
-    let fit = levenberg_marquardt(&record, &start, &free, settings, budget);
+    let mut fit = levenberg_marquardt(&record, &start, &free, settings, budget, None);
     iterations += fit.iterations;
+    // Stage 3: with the prior around the design values, weighted by the noise variance
+    // the plain fit leaves, from the kappa-only point (the plain fit may have wandered).
+    let dof = n.saturating_sub(p).max(1) as f64;
+    if let Some(width) = settings.prior {
+        let sigma2 = 2.0 * fit.normal.data_cost / dof;
+        let prior = Prior {
+            centre: initial,
+            width,
+            weight: sigma2,
+        };
+        let budget = settings.max_iterations.saturating_sub(iterations).max(1);
+        let regularised =
+            levenberg_marquardt(&record, &start, &free, settings, budget, Some(&prior));
+        iterations += regularised.iterations;
+        fit = regularised;
+    }
     let converged = fit.converged;
     let params = fit.params;
     let current = fit.normal;
     let scale = fit.scale;
 
-    // Statistics at the optimum.
-    let dof = n.saturating_sub(p).max(1) as f64;
-    let sigma2 = 2.0 * current.cost / dof;
+    // Statistics at the optimum: covariance sigma^2 (J^T J + prior precision)^-1.
+    let sigma2 = 2.0 * current.data_cost / dof;
     let stderr = covariance_diagonal(&current.jtj)
         .iter()
         .zip(&scale)
         .map(|(c, s)| (sigma2 * c).sqrt() * s)
         .collect::<Vec<_>>();
-    let condition_number = correlation_condition(&current.jtj);
-    let rms_force_error = (2.0 * current.cost / n as f64).sqrt();
+    // Conditioning of what the data alone determine.
+    let condition_number = correlation_condition(&current.data_jtj);
+    let rms_force_error = (2.0 * current.data_cost / n as f64).sqrt();
     let relative_force_error = rms_force_error / peak;
 
     let mut warnings = Vec::new();
@@ -539,6 +571,30 @@ fn scales(params: &IsolatorParams, free: &[Param]) -> Vec<f64> {
         .collect()
 }
 
+/// A Gaussian prior on the free parameters around `centre`, of relative `width`, in units
+/// of the force error's variance `weight` [N^2].
+struct Prior<'a> {
+    centre: &'a IsolatorParams,
+    width: f64,
+    weight: f64,
+}
+
+impl Prior<'_> {
+    /// Adds `weight ((theta_j - theta0_j) / (width |theta0_j|))^2 / 2` to the cost and its
+    /// derivatives (in units of `scale`) to the normal equations.
+    fn add_to(&self, normal: &mut Normal, params: &IsolatorParams, free: &[Param], scale: &[f64]) {
+        for (j, q) in free.iter().enumerate() {
+            let centre = q.get(self.centre);
+            let unit = self.width * if centre != 0.0 { centre.abs() } else { 1.0 };
+            let residual = (q.get(params) - centre) / unit;
+            let slope = scale[j] / unit; // d residual / d u_j
+            normal.cost += 0.5 * self.weight * residual * residual;
+            normal.jtj[(j, j)] += self.weight * slope * slope;
+            normal.jtr[j] += self.weight * slope * residual;
+        }
+    }
+}
+
 /// The outcome of one Levenberg-Marquardt run.
 struct Fit {
     params: IsolatorParams,
@@ -561,9 +617,17 @@ fn levenberg_marquardt(
     free: &[Param],
     settings: &IdentifySettings,
     max_iterations: usize,
+    prior: Option<&Prior<'_>>,
 ) -> Fit {
     let p = free.len();
     let scale = scales(start, free);
+    let evaluate = |params: &IsolatorParams| {
+        let mut normal = record.evaluate_scaled(params, free, &scale)?;
+        if let Some(prior) = prior {
+            prior.add_to(&mut normal, params, free, &scale);
+        }
+        Some(normal)
+    };
     let params_at = |u: &DVector<f64>| {
         let mut params = *start;
         for (j, q) in free.iter().enumerate() {
@@ -573,9 +637,7 @@ fn levenberg_marquardt(
     };
     let mut u = DVector::from_iterator(p, (0..p).map(|j| free[j].get(start) / scale[j]));
     let mut params = *start;
-    let mut current = record
-        .evaluate_scaled(&params, free, &scale)
-        .expect("the caller evaluated the start");
+    let mut current = evaluate(&params).expect("the caller evaluated the start");
     let mut mu = INITIAL_DAMPING;
     let mut nu = 2.0;
     let mut iterations = 0;
@@ -602,7 +664,7 @@ fn levenberg_marquardt(
         let trial = trial_params
             .validate()
             .ok()
-            .and_then(|()| record.evaluate_scaled(&trial_params, free, &scale));
+            .and_then(|()| evaluate(&trial_params));
         // Decrease the linear model predicts: -g.h - h.(J^T J).h / 2 for cost |r|^2 / 2.
         let predicted = -current.jtr.dot(&step) - 0.5 * step.dot(&(&current.jtj * &step));
         match trial {
@@ -872,7 +934,12 @@ fn coefficient_partials(p: &IsolatorParams, param: Param) -> (f64, f64) {
 struct Normal {
     p: usize,
     scale: [f64; MAX_FREE],
+    /// The cost minimised: half the squared force error, plus the prior's term if any.
     cost: f64,
+    /// Half the squared force error alone [N^2].
+    data_cost: f64,
+    /// `J^T J` of the force error alone.
+    data_jtj: DMatrix<f64>,
     jtj: DMatrix<f64>,
     jtr: DVector<f64>,
     max_abs_w: f64,
@@ -890,6 +957,8 @@ impl Normal {
             p,
             scale: s,
             cost: 0.0,
+            data_cost: 0.0,
+            data_jtj: DMatrix::zeros(p, p),
             jtj: DMatrix::zeros(p, p),
             jtr: DVector::zeros(p),
             max_abs_w: 0.0,
@@ -923,6 +992,8 @@ impl Normal {
                 self.jtj[(j, i)] = self.acc[i][j];
             }
         }
+        self.data_cost = self.cost;
+        self.data_jtj = self.jtj.clone();
         Some(self)
     }
 

@@ -3,7 +3,7 @@
 
 use std::ffi::CString;
 
-use mrfault_core::identify::{w_from_force, DEFAULT_FIXED};
+use mrfault_core::identify::{w_from_force, DEFAULT_FIXED, DEFAULT_PRIOR};
 use mrfault_core::{identify as core_identify, predict_force as core_predict, Error};
 use mrfault_core::{Identification, IdentifySettings, Param};
 use numpy::PyArray1;
@@ -120,9 +120,10 @@ impl PyIdentification {
 ///
 /// ``w`` follows from eq (3) driven by the measured ``v`` (linear between samples, one RK4
 /// step per sample) from ``w(0)`` given by eq (2) inverted at the first sample; the
-/// predicted ``Phi`` from eq (2). The free parameters minimise the squared force error by
-/// Levenberg-Marquardt, with the exact Jacobian from the sensitivities ``dw/dtheta``
-/// integrated alongside ``w``. The GIL is released while fitting.
+/// predicted ``Phi`` from eq (2). The free parameters minimise the squared force error (with
+/// a weak prior, see `prior`) by Levenberg-Marquardt, with the exact Jacobian from the
+/// sensitivities ``dw/dtheta`` integrated alongside ``w``. The GIL is released while
+/// fitting.
 ///
 /// Parameters
 /// ----------
@@ -141,8 +142,15 @@ impl PyIdentification {
 ///     trades with ``A``, ``beta0``, ``lam`` and ``kappa``, so two of them must be fixed
 ///     (``D`` and ``A`` by default); ``n`` is fixed by default because a record rarely
 ///     determines it. A set that leaves the redundancy free is refused.
+/// prior : float or None, default 0.2
+///     Relative width (one sigma) of a Gaussian prior centred on `initial`, weighted by
+///     the residual variance of a plain fit: what the record determines follows the data,
+///     what it leaves undetermined (on a weak record, ``alpha0`` against ``beta0 + lam``)
+///     stays near the design instead of drifting along a valley of equal force error.
+///     Noise-free data make the prior vanish. None: plain least squares.
 /// max_iterations : int, default 100
-///     Most Levenberg-Marquardt iterations, >= 1.
+///     Most Levenberg-Marquardt iterations in all (a kappa-only stage, the plain fit and
+///     the fit with the prior), >= 1.
 /// tolerance : float, default 1e-10
 ///     Convergence on the step relative to the parameters' magnitudes, in (0, 1).
 ///
@@ -160,7 +168,7 @@ impl PyIdentification {
 ///     short, `t` is not uniform, `phi` is zero throughout, or `fixed` names an unknown
 ///     parameter, frees ``m`` or ``c`` or leaves the Bouc-Wen redundancy free.
 /// ParameterError
-///     If `initial`, `max_iterations` or `tolerance` are out of range.
+///     If `initial`, `prior`, `max_iterations` or `tolerance` are out of range.
 /// SimulationDiverged
 ///     If eq (3) overflows at the initial parameters.
 /// TypeError
@@ -188,11 +196,14 @@ impl PyIdentification {
 /// 1.0
 #[pyfunction]
 #[pyo3(
-    signature = (t, x, v, phi, *, initial=None, fixed=None, max_iterations=100, tolerance=1e-10),
+    signature = (
+        t, x, v, phi, *, initial=None, fixed=None, prior=Some(DEFAULT_PRIOR),
+        max_iterations=100, tolerance=1e-10
+    ),
     text_signature = "(t, x, v, phi, *, initial=None, fixed=('m', 'c', 'D', 'A', 'n'), \
-                      max_iterations=100, tolerance=1e-10)"
+                      prior=0.2, max_iterations=100, tolerance=1e-10)"
 )]
-#[allow(clippy::too_many_arguments)] // the four signals and four keyword options
+#[allow(clippy::too_many_arguments)] // the four signals and five keyword options
 pub fn identify(
     py: Python<'_>,
     t: &Bound<'_, PyAny>,
@@ -201,6 +212,7 @@ pub fn identify(
     phi: &Bound<'_, PyAny>,
     initial: Option<&Bound<'_, PyIsolatorParams>>,
     fixed: Option<&Bound<'_, PyAny>>,
+    prior: Option<f64>,
     max_iterations: usize,
     tolerance: f64,
 ) -> PyResult<PyIdentification> {
@@ -214,6 +226,7 @@ pub fn identify(
         max_iterations,
         tolerance,
         w_init: None,
+        prior,
     };
     let (t, x, v, phi) = (
         samples(t, "t")?,
