@@ -189,6 +189,30 @@ def test_calibrated_detector_sizes_a_stiffness_fault(
     assert abs(nominal - DELTA_A) > SIZE_TOLERANCE  # measured +0.09: the wrong sign
 
 
+KAPPA_ONLY = ("m", "c", "D", "A", "n", "alpha0", "beta0", "lam")
+
+
+@pytest.mark.parametrize("case", ["kappa+8%", "kappa-6%,alpha0+8%,lam+12%"])
+def test_on_a_marginal_noisy_record_fitting_kappa_alone_sizes_the_fault(
+    case: str, fit_record: mf.GroundMotion, check_record: mf.GroundMotion
+) -> None:
+    # Noisy El Centro cannot split the hysteresis into alpha0 and beta0 + lam (the
+    # excitation warning says so): the default fit's fault estimate drifts (measured
+    # -0.068 and -0.059), while fitting kappa alone, as the warning advises, keeps it
+    # within the tolerance (measured -0.100 and -0.088).
+    truth = CASES[case]
+    fit = mf.simulate(fit_record, params=truth)
+    with pytest.warns(UserWarning, match="fit kappa alone"):
+        ident = mf.identify(fit.t, *_noisy(fit, seed=2010), fixed=KAPPA_ONLY)
+    assert ident.free == ("kappa",)
+    fault = mf.Fault.stiffness(delta_a=DELTA_A, start=10.0, end=20.0)
+    sim = mf.simulate(check_record, params=truth, fault=fault)
+    last = (sim.t >= 15.0) & (sim.t < 20.0)
+    median = float(np.median(_estimates(sim, ident.params).stiffness[last]))
+    print(f"{case}: kappa-only calibration, fault estimate {median:+.4f}")
+    assert abs(median - DELTA_A) <= SIZE_TOLERANCE
+
+
 # --------------------------------------------------------------------------------------
 # Arguments of identify
 # --------------------------------------------------------------------------------------

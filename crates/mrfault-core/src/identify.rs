@@ -485,7 +485,8 @@ pub fn identify(
              Bouc-Wen bound w0 = {:.4} (max |x| = {max_x:.4} m against the yield \
              displacement D w0 / A = {yield_x:.4} m); below {MIN_EXCITATION} the shape \
              parameters and the split of kappa into alpha0 kappa and (1 - alpha0) kappa are \
-             poorly determined: calibrate on a stronger record, or fix more parameters",
+             poorly determined, above all under sensor noise: calibrate on a stronger \
+             record, or fit kappa alone (add alpha0, beta0 and lam to `fixed`)",
             initial.w0()
         ));
     }
