@@ -391,3 +391,75 @@ fn invalid_inputs_are_named() {
         assert!(err.to_string().contains(name), "{err} should name {name}");
     }
 }
+
+#[test]
+fn the_prior_holds_what_a_weak_noisy_record_leaves_undetermined() {
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+    use rand_distr_free::gaussian;
+    let nominal = IsolatorParams::default();
+    let truth = IsolatorParams {
+        kappa: 1.08 * nominal.kappa,
+        ..nominal
+    };
+    // A quarter of the usual shaking: w reaches about a tenth of its bound.
+    let sim = run(&synthetic_quake(11, 30.0, 0.01, PGA / 4.0), &truth);
+    let mut rng = ChaCha8Rng::seed_from_u64(2010);
+    // The sensors: 0.1 mm, 1 mm/s, 1 kN.
+    let noisy = |values: &[f64], sigma: f64, rng: &mut ChaCha8Rng| -> Vec<f64> {
+        values.iter().map(|v| v + sigma * gaussian(rng)).collect()
+    };
+    let x = noisy(&sim.x, 1e-4, &mut rng);
+    let v = noisy(&sim.v, 1e-3, &mut rng);
+    let phi = noisy(&sim.phi, 1e3, &mut rng);
+    let fit = |prior| {
+        identify(
+            &sim.t,
+            &x,
+            &v,
+            &phi,
+            &nominal,
+            &IdentifySettings {
+                prior,
+                ..IdentifySettings::default()
+            },
+        )
+        .unwrap()
+    };
+    let with = fit(Some(0.2));
+    let without = fit(None);
+    println!(
+        "with prior: {:?}\nwithout: {:?}\nexcitation {:.3}",
+        with.params, without.params, with.excitation
+    );
+    assert!(with.excitation < MIN_EXCITATION);
+    // kappa is determined by the data either way (to its noise-limited 1e-3).
+    for ident in [&with, &without] {
+        assert!((ident.params.kappa / truth.kappa - 1.0).abs() < 1e-3);
+    }
+    // With the prior (width 0.2), the shape parameters, which this record cannot
+    // determine, stay within 2.5 widths of the design (measured +13 %, -1 %); without it
+    // they wander off (measured beta0 x46, lam -2.0). alpha0 is not held: noise on x makes
+    // the fit trade the noisy regressor alpha0 kappa x for the smooth (1 - alpha0) D kappa w,
+    // a bias the data "determine" (measured 0.19 with the prior, 0.16 without; see
+    // docs/identification.md).
+    for q in [Param::Beta0, Param::Lam] {
+        let relative = q.get(&with.params) / q.get(&nominal) - 1.0;
+        assert!(relative.abs() < 0.5, "{}: {relative:+.3}", q.name());
+    }
+    let wandered = [Param::Beta0, Param::Lam]
+        .iter()
+        .map(|q| (q.get(&without.params) / q.get(&nominal) - 1.0).abs())
+        .fold(0.0_f64, f64::max);
+    assert!(wandered > 1.0, "{wandered}");
+}
+
+/// Standard normal deviates by Box-Muller (rand 0.9 without rand_distr).
+mod rand_distr_free {
+    use rand::Rng;
+    pub fn gaussian(rng: &mut impl Rng) -> f64 {
+        let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
+        let u2: f64 = rng.random();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+}
