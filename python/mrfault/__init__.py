@@ -33,6 +33,7 @@ from ._core import (
     FaultEstimates,
     FaultEstimator,
     GroundMotion,
+    Identification,
     IsolatorParams,
     Monitor,
     Simulation,
@@ -41,6 +42,8 @@ from ._core import (
     detect,
     detect_many,
     estimate_faults,
+    identify,
+    predict_force,
     simulate,
     simulate_many,
 )
@@ -71,6 +74,9 @@ __all__ = [
     "estimate_faults",
     "io",
     "records",
+    "Identification",
+    "identify",
+    "predict_force",
     "simulate",
     "simulate_many",
 ]

@@ -47,6 +47,7 @@ pub mod estimator;
 pub mod fault;
 pub mod ground_motion;
 pub mod healthy;
+pub mod identify;
 pub mod input_window;
 pub mod isolator;
 pub mod monitor;
@@ -71,6 +72,7 @@ pub use estimator::{estimate_faults, EstimatorSettings, FaultEstimate, FaultEsti
 pub use fault::{Fault, FaultKind, Profile};
 pub use ground_motion::GroundMotion;
 pub use healthy::BoucWenHealthyModel;
+pub use identify::{identify, predict_force, Identification, IdentifySettings, Param};
 pub use isolator::BoucWenIsolator;
 pub use monitor::{Monitor, MonitorStep};
 pub use observer::LyapunovObserver;
