@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use criterion::{criterion_group, Criterion, Throughput};
 use mrfault_core::{
-    detect, simulate, Detector, DetectorGains, Fault, FaultKind, GroundMotion, IsolatorParams,
-    Simulation,
+    detect, simulate, Detector, DetectorGains, EstimatorSettings, Fault, FaultKind, GroundMotion,
+    IsolatorParams, Monitor, Sample, Simulation,
 };
 
 const BUDGET_NS: f64 = 1e6; // one sample at 1 kHz
@@ -84,6 +84,7 @@ fn budget_summary() {
     let g = DetectorGains::default();
     let n = sim.t.len();
     let mut det = Detector::new(&p, &g, 1e-3, 20).unwrap();
+    let mut monitor = Monitor::new(&p, &g, 1e-3, 20, &EstimatorSettings::default()).unwrap();
     let runs = 31;
     let rows = [
         (
@@ -92,6 +93,16 @@ fn budget_summary() {
                 det.reset();
                 for k in 0..n {
                     black_box(det.step(sim.x[k], sim.v[k], sim.phi[k]).unwrap());
+                }
+            }),
+        ),
+        (
+            "Monitor::update",
+            median_ns(runs, n, || {
+                monitor.reset();
+                for k in 0..n {
+                    let sample = Sample::passive(sim.x[k], sim.v[k], sim.phi[k]);
+                    black_box(monitor.update(sample).unwrap());
                 }
             }),
         ),
@@ -125,7 +136,11 @@ fn budget_summary() {
 criterion_group!(step_benches, benches);
 
 fn main() {
-    step_benches();
-    Criterion::default().configure_from_args().final_summary();
+    // MRFAULT_BUDGET_ONLY=1 prints the budget table alone, for before/after runs
+    // alternated with another build (criterion's groups take minutes).
+    if std::env::var_os("MRFAULT_BUDGET_ONLY").is_none() {
+        step_benches();
+        Criterion::default().configure_from_args().final_summary();
+    }
     budget_summary();
 }

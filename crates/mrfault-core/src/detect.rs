@@ -227,7 +227,14 @@ pub fn detect(
         DEFAULT_LAG,
         &EstimatorSettings::default(),
     )?;
-    detect_with(&monitor, t, x, v, phi, None)
+    run_offline(&monitor, t, x, v, phi, None, GridChecked::Yes)
+}
+
+/// Whether the caller has already checked `t` against the monitor's `dt`.
+#[derive(PartialEq)]
+enum GridChecked {
+    Yes,
+    No,
 }
 
 /// The offline detector over the stages of `monitor` (a fresh one: its state is not
@@ -243,6 +250,25 @@ pub fn detect_with<O, H, Df, Dc>(
     v: &[f64],
     phi: &[f64],
     u: Option<&[f64]>,
+) -> Result<Detection>
+where
+    O: DisturbanceObserver,
+    H: HealthyModel,
+    Df: Differentiator,
+    Dc: DecisionStage,
+{
+    run_offline(monitor, t, x, v, phi, u, GridChecked::No)
+}
+
+/// [`detect_with`], the time grid checked unless the caller did.
+fn run_offline<O, H, Df, Dc>(
+    monitor: &Monitor<O, H, Df, Dc>,
+    t: &[f64],
+    x: &[f64],
+    v: &[f64],
+    phi: &[f64],
+    u: Option<&[f64]>,
+    grid: GridChecked,
 ) -> Result<Detection>
 where
     O: DisturbanceObserver,
@@ -273,7 +299,9 @@ where
             ),
         });
     }
-    check_step(t, monitor.dt())?;
+    if grid == GridChecked::No {
+        check_step(t, monitor.dt())?;
+    }
     let sample = |k: usize| Sample {
         x: x[k],
         v: v[k],
@@ -320,36 +348,17 @@ where
         events: Vec::with_capacity(EVENTS_RESERVED),
         ..Detection::default()
     };
-    let mut inputs = Vec::with_capacity(n);
     let mut monitor = monitor.clone();
     monitor.reset();
     let detector = &mut monitor.detector;
     let lag = detector.lag();
-    // The same ring and repair as streaming: sample k arrives, sample k - lag is taken in;
-    // after the last arrival the waiting samples are taken in as they are.
-    for k in 0..n + lag {
-        let parts = detector.parts_mut();
-        if k < n {
-            parts.window.push(sample(k), parts.pipeline.isolator(), lag);
+    let diverged_at = |i: usize| {
+        move |e| match e {
+            Error::Diverged { reason, .. } => Error::Diverged { time: t[i], reason },
+            other => other,
         }
-        let Some(i) = k.checked_sub(lag) else {
-            continue;
-        };
-        let input = parts.window.sample(i);
-        let previous = if i == 0 {
-            Sample::default()
-        } else {
-            parts.window.sample(i - 1)
-        };
-        let s = parts
-            .pipeline
-            .advance(i as u64, &previous, input)
-            .map_err(|e| match e {
-                Error::Diverged { reason, .. } => Error::Diverged { time: t[i], reason },
-                other => other,
-            })?;
-        out.valid.push(parts.window.window_is_clean(i, lag));
-        inputs.push(input);
+    };
+    let push = |out: &mut Detection, s: crate::SampleSignals| {
         out.f_hat.push(s.f_hat);
         out.y_hat.push(s.y_hat);
         out.y_hat_dot.push(s.y_hat_dot);
@@ -358,7 +367,51 @@ where
         out.w_h.push(s.w_h);
         out.w_hat.push(s.w_hat);
         out.w_h_dot.push(s.w_h_dot);
-    }
+    };
+    // The velocity each decision sees: the measured one, or its repair.
+    let v_used: std::borrow::Cow<'_, [f64]> = if (0..n).all(|k| usable(&sample(k))) {
+        // No dropout: the ring would hand every sample over unchanged, so the pipeline
+        // reads the arrays directly (the same arithmetic, bit for bit, without the copies).
+        let pipeline = detector.parts_mut().pipeline;
+        let mut previous = Sample::default();
+        for i in 0..n {
+            let input = sample(i);
+            let s = pipeline
+                .advance(i as u64, &previous, input)
+                .map_err(diverged_at(i))?;
+            push(&mut out, s);
+            previous = input;
+        }
+        out.valid.resize(n, true);
+        std::borrow::Cow::Borrowed(v)
+    } else {
+        // The same ring and repair as streaming: sample k arrives, sample k - lag is taken
+        // in; after the last arrival the waiting samples are taken in as they are.
+        let mut repaired = Vec::with_capacity(n);
+        for k in 0..n + lag {
+            let parts = detector.parts_mut();
+            if k < n {
+                parts.window.push(sample(k), parts.pipeline.isolator(), lag);
+            }
+            let Some(i) = k.checked_sub(lag) else {
+                continue;
+            };
+            let input = parts.window.sample(i);
+            let previous = if i == 0 {
+                Sample::default()
+            } else {
+                parts.window.sample(i - 1)
+            };
+            let s = parts
+                .pipeline
+                .advance(i as u64, &previous, input)
+                .map_err(diverged_at(i))?;
+            out.valid.push(parts.window.window_is_clean(i, lag));
+            repaired.push(input.v);
+            push(&mut out, s);
+        }
+        std::borrow::Cow::Owned(repaired)
+    };
     out.dropped = detector.dropped_samples();
     let k_residual = detector.gains().k_residual;
     // The residual column doubles as the differentiator's scratch before it is filled.
@@ -390,7 +443,10 @@ where
             valid: out.valid[i],
             w_hat_dot: out.w_hat_dot[i],
             signals: Default::default(),
-            input: inputs[i],
+            input: Sample {
+                v: v_used[i],
+                ..Sample::default()
+            },
         };
         let mut output = output;
         output.signals.y_hat_dot = out.y_hat_dot[i];
