@@ -19,3 +19,4 @@ mkdir -p "$out"
 rm -f "$out"/mrfault-*.whl
 python -m maturin build --release --zig --compatibility manylinux2014 --out "$out"
 python scripts/check_wheel.py "$out"/mrfault-*.whl
+python -m twine check --strict "$out"/mrfault-*.whl
