@@ -94,6 +94,17 @@ def main() -> None:
     err = float(np.max(np.abs(got - want)))
     check(err <= 1e-8 * max(1.0, float(np.max(np.abs(want)))), f"streaming = offline ({err:.1e})")
 
+    mon = mf.Monitor(dt=DT)
+    steps = [mon.update(x, v, p) for x, v, p in zip(sim.x[head], sim.v[head], sim.phi[head])]
+    check(
+        all(s is None for s in steps[: mon.lag])
+        and all(s is not None and math.isfinite(s.residual) for s in steps[mon.lag :]),
+        "Monitor.update returns a step record per sample after its warm-up",
+    )
+    late = (t >= FAULT[0] + 1.5) & (t < FAULT[1])
+    kinds = {mf.Verdict(int(k)).name for k in np.asarray(res.verdict)[late]}
+    check("STIFFNESS" in kinds, f"detect's verdict names the stiffness fault ({sorted(kinds)})")
+
     clone = mf.Detector.from_bytes(det.to_bytes())
     a = residual_of(det.update(sim.x[0], sim.v[0], sim.phi[0]))
     b = residual_of(clone.update(sim.x[0], sim.v[0], sim.phi[0]))
