@@ -67,6 +67,8 @@ TARGET_UPDATE_MANY_NS = 60.0  # ns per sample, update_many on BLOCK-sample block
 TARGET_BATCH_SPEEDUP = 1.8  # batch over single-thread
 TARGET_BATCH_WALL_S = 1.5  # s for BATCH_SCENARIOS El Centro scenarios
 TARGET_DETECTOR_BYTES = 4096  # a streaming Detector holds at most 4 KiB
+TARGET_MONITOR_UPDATE_NS = 500.0  # ns per sample, Monitor.update in a Python loop
+TARGET_MONITOR_UPDATE_MANY_NS = 100.0  # ns per sample, Monitor.update_many (+ decisions)
 #: Python-side allocations (tracemalloc) of one chunk's simulate_many + detect_many: the
 #: result lists, Simulation/Detection objects and NumPy array headers (measured ~170 KiB
 #: for 50 scenarios, ~70 KiB for 20); the samples (7.4 MiB per scenario) are Rust-owned
@@ -381,6 +383,44 @@ def time_update_many(pb: Problem, sim, repeats: int, block: int = BLOCK) -> Samp
 
     loop()
     return interleaved({"update_many": loop}, {"update_many": repeats})["update_many"]
+
+
+def time_monitor(pb: Problem, sim, repeats: int, block: int = BLOCK) -> dict[str, Samples]:
+    """``Monitor.update`` per sample from a Python loop (residual, estimates, verdict and
+    events: what a DAQ loop needs) and ``Monitor.update_many`` on ``block``-sample slices,
+    interleaved with ``Detector.update`` so that the three share the machine's state."""
+    mon_one, mon_many = pb.mf.Monitor(dt=pb.dt), pb.mf.Monitor(dt=pb.dt)
+    det = pb.mf.Detector(dt=pb.dt)
+    xs, vs, ps = sim.x.tolist(), sim.v.tolist(), sim.phi.tolist()
+    x, v, p = (np.ascontiguousarray(a) for a in (sim.x, sim.v, sim.phi))
+    starts = range(0, x.size, block)
+
+    def monitor_update():
+        mon_one.reset()
+        update = mon_one.update
+        for a, b, c in zip(xs, vs, ps):
+            update(a, b, c)
+
+    def monitor_update_many():
+        mon_many.reset()
+        update_many = mon_many.update_many
+        for i in starts:
+            update_many(x[i : i + block], v[i : i + block], p[i : i + block])
+
+    def detector_update():
+        det.reset()
+        update = det.update
+        for a, b, c in zip(xs, vs, ps):
+            update(a, b, c)
+
+    fns = {
+        "Monitor.update": monitor_update,
+        "Monitor.update_many": monitor_update_many,
+        "Detector.update": detector_update,
+    }
+    for fn in fns.values():
+        fn()  # warm-up
+    return interleaved(fns, {name: max(3, repeats // 2) for name in fns})
 
 
 # --------------------------------------------------------------------------------------
@@ -711,7 +751,28 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
     )
 
-    # The whole Python object: the Rust detector (3848 B by size_of, asserted by the core's
+    mon = time_monitor(pb, sim_mf, repeats)
+    per_sample = {name: m.median / pb.samples * 1e9 for name, m in mon.items()}
+    rows.append(
+        at_most_row(
+            "Monitor.update, Python loop",
+            per_sample["Monitor.update"],
+            TARGET_MONITOR_UPDATE_NS,
+            "ns/sample",
+            f" ({_fmt(per_sample['Monitor.update'] / per_sample['Detector.update'])}x "
+            f"Detector.update's {_fmt(per_sample['Detector.update'])} in the same run)",
+        )
+    )
+    rows.append(
+        at_most_row(
+            f"Monitor.update_many, {BLOCK}-sample blocks",
+            per_sample["Monitor.update_many"],
+            TARGET_MONITOR_UPDATE_MANY_NS,
+            "ns/sample",
+        )
+    )
+
+    # The whole Python object: the Rust detector (4096 B by size_of, asserted by the core's
     # tests) plus the object header and PyO3's borrow flag; README quotes this figure.
     size = pb.mf.Detector(dt=pb.dt).__sizeof__()
     rows.append(at_most_row("Detector size, object (__sizeof__)", size, TARGET_DETECTOR_BYTES, "B"))
