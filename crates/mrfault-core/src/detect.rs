@@ -73,6 +73,7 @@ pub struct Detection {
 impl Detection {
     /// Appends one decided sample to every column; its events through
     /// [`Detection::push_events`].
+    #[inline(always)]
     pub(crate) fn push_step(&mut self, step: &MonitorStep) {
         let o = &step.output;
         let s = &o.signals;
@@ -91,6 +92,7 @@ impl Detection {
         self.push_decision(step);
     }
 
+    #[inline(always)]
     fn push_decision(&mut self, step: &MonitorStep) {
         self.stiffness.push(step.decision.stiffness);
         self.damping.push(step.decision.damping);
@@ -99,6 +101,7 @@ impl Detection {
     }
 
     /// Records the events a step closed or opened (`open` is the monitor's open event).
+    #[inline(always)]
     pub(crate) fn push_events(&mut self, step: &MonitorStep, open: Option<&AlarmEvent>) {
         if let Some(closed) = step.change.closed {
             record_event(&mut self.events, closed);

@@ -216,7 +216,7 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
 
     /// Takes in one sample `(x, v, Phi, u)`; returns everything known about the sample
     /// `lag` steps back, or `None` while warming up. Errors as [`Detector::step`].
-    #[inline]
+    #[inline(always)]
     pub fn advance(&mut self, sample: Sample) -> Result<Option<DetectorOutput>> {
         if let Some(e) = &self.diverged {
             return Err(e.as_ref().clone());

@@ -175,6 +175,7 @@ impl FaultEstimator {
 
     /// Takes in the residual `r` [1/s] of a sample with velocity `v` [m/s] and acceleration
     /// estimate `accel` [m/s^2]; returns the estimate over the memory up to it.
+    #[inline]
     pub fn update(&mut self, r: f64, v: f64, accel: f64) -> Result<FaultEstimate> {
         for (name, value) in [("residual", r), ("v", v), ("accel", accel)] {
             if !value.is_finite() {

@@ -112,7 +112,7 @@ where
 
     /// Takes in one sample; returns what is decided about the sample `lag` steps back, or
     /// `None` while warming up. Errors as [`Detector::step`].
-    #[inline]
+    #[inline(always)]
     pub fn update(&mut self, sample: Sample) -> Result<Option<MonitorStep>> {
         let Some(output) = self.detector.advance(sample)? else {
             return Ok(None);
@@ -166,7 +166,7 @@ where
     }
 
     /// The decision and alarm change for one detector output.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn decide(&mut self, output: DetectorOutput) -> MonitorStep {
         let decision = self.decision.decide(&DecisionInput {
             residual: output.residual,
