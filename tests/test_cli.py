@@ -21,8 +21,13 @@ SIM_HEADER = "t [s],x [m],v [m/s],w [-],phi [N],f [N],delta_a [-]"
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 DETECT_HEADER = (
     "t [s],residual [1/s],f_hat [N],y_hat [m/s],y_hat_dot [m/s^2],x_h [m],y_h [m/s],"
-    "w_h [-],w_hat [-],w_hat_dot [1/s],w_h_dot [1/s]"
+    "w_h [-],w_hat [-],w_hat_dot [1/s],w_h_dot [1/s],"
+    "stiffness [-],damping [-],verdict [-],alarm [-],valid [-]"
 )
+#: The paper's signals among the columns of ``mrfault detect`` (finite everywhere); the
+#: decision stage's follow (its estimates are NaN while undetermined).
+SIGNAL_COLUMNS = 11
+EVENTS_HEADER = "kind,start [s],end [s],delta_a [-],ci_low [-],ci_high [-]"
 
 #: Synthetic record: duration [s], sampling step [s], peak ground acceleration [g].
 RECORD_DURATION = 25.0
@@ -146,7 +151,7 @@ def test_help_in_subprocess_and_import_is_cheap():
     )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith("usage: mrfault")
-    for command in ("demo", "simulate", "detect"):
+    for command in ("demo", "simulate", "identify", "detect"):
         assert command in proc.stdout
     # plotting is an optional extra: the CLI must not import matplotlib until it draws
     proc = subprocess.run(
@@ -160,7 +165,7 @@ def test_help_in_subprocess_and_import_is_cheap():
     assert proc.stdout.strip() == "False"
 
 
-@pytest.mark.parametrize("command", ["demo", "simulate", "detect"])
+@pytest.mark.parametrize("command", ["demo", "simulate", "identify", "detect"])
 def test_help_of_each_command(capsys, command):
     code, out, _ = run(capsys, command, "--help")
     assert code == 0
@@ -248,9 +253,9 @@ def test_detect_on_simulate_output_detects_the_fault(stiffness_csv, tmp_path):
     header, res = read_csv(out)
     _, sim = read_csv(stiffness_csv)
     assert header == DETECT_HEADER
-    assert res.shape == (sim.shape[0], 11)
+    assert res.shape == (sim.shape[0], 16)
     np.testing.assert_array_equal(res[:, 0], sim[:, 0])
-    assert np.all(np.isfinite(res))
+    assert np.all(np.isfinite(res[:, :SIGNAL_COLUMNS]))
 
     t, r = res[:, 0], res[:, 1]
     healthy = (t >= HEALTHY_FROM) & (t < FAULT_START)
@@ -259,10 +264,22 @@ def test_detect_on_simulate_output_detects_the_fault(stiffness_csv, tmp_path):
     rms_faulty = np.sqrt(np.mean(r[faulty] ** 2))
     assert rms_faulty > DETECTION_RATIO * rms_healthy, (rms_faulty, rms_healthy)
 
-    # same numbers as the Python API on the same measurements
+    # same numbers as the Python API on the same measurements (NaN where it has NaN), the
+    # decision stage's columns included
     det = mf.detect(sim[:, 0], sim[:, 1], sim[:, 2], sim[:, 4])
     for k, name in enumerate(h.split(" ")[0] for h in DETECT_HEADER.split(",")):
         np.testing.assert_array_equal(res[:, k], np.asarray(getattr(det, name)), err_msg=name)
+    # the fault is called: the verdict is "stiffness" (code 1) and the alarm on for most of
+    # the fault's last 8 s (the estimator's 1 s memory settled: ESTIMATE_SETTLE)
+    late = (t >= FAULT_START + 2.0) & (t < FAULT_END)
+    verdict, alarm, valid = res[:, 13], res[:, 14], res[:, 15]
+    assert set(np.unique(verdict)) <= {-1.0, 0.0, 1.0, 2.0}
+    assert np.mean(verdict[late] == float(mf.Verdict.STIFFNESS)) > 0.9
+    assert np.mean(alarm[late]) > 0.9
+    assert np.all(valid == 1.0)  # a simulated record has no dropouts
+    with open(out) as fh:  # integer columns are written as integers
+        fh.readline()
+        assert fh.readline().rstrip("\n").split(",")[-3:] in (["-1", "0", "1"], ["0", "0", "1"])
 
 
 def test_detect_reads_any_column_order_units_and_comments(capsys, stiffness_csv, tmp_path):
@@ -301,6 +318,220 @@ def test_detect_plot(stiffness_csv, tmp_path):
     out = tmp_path / "res.csv"
     assert cli.main(["detect", str(stiffness_csv), "-o", str(out), "--plot", str(png)]) == 0
     assert png.read_bytes()[:8] == PNG_MAGIC
+
+
+def read_events(path):
+    """(header, rows) of an events CSV of ``mrfault detect --events``."""
+    import csv
+
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    return ",".join(rows[0]), rows[1:]
+
+
+def test_detect_writes_the_alarm_events_of_a_faulted_record(capsys, stiffness_csv, tmp_path):
+    out, events = tmp_path / "res.csv", tmp_path / "events.csv"
+    code, _, err = run(capsys, "detect", stiffness_csv, "-o", out, "--events", events)
+    assert code == 0, err
+    header, rows = read_events(events)
+    assert header == EVENTS_HEADER
+    # the same events as the Python API, field by field (numbers round-trip)
+    _, sim = read_csv(stiffness_csv)
+    api = mf.detect(sim[:, 0], sim[:, 1], sim[:, 2], sim[:, 4]).events
+    assert len(rows) == len(api) >= 1
+    for row, alarm in zip(rows, api):
+        assert row[0] == alarm.kind.name.lower()
+        assert float(row[1]) == alarm.start
+        assert (row[2] == "") == (alarm.end is None)
+        assert row[2] == "" or float(row[2]) == alarm.end
+        assert (float(row[3]), (float(row[4]), float(row[5]))) == (alarm.delta_a, alarm.ci)
+    # a stiffness alarm raised inside the fault window, sized beyond the verdict's
+    # threshold (|dA| > 0.1, the library's default) with the fault's sign
+    stiff = [r for r in rows if r[0] == "stiffness" and FAULT_START <= float(r[1]) < FAULT_END]
+    assert stiff, rows
+    assert float(stiff[0][3]) < -0.1
+    # and listed on stderr
+    assert "alarm event(s)" in err and "stiffness" in err
+
+
+def test_detect_events_to_stdout_needs_an_output_file(capsys, stiffness_csv, tmp_path):
+    code, _, err = run(capsys, "detect", stiffness_csv, "--events", "-")
+    assert_one_line_error(code, err, "--events - needs -o FILE")
+    code, out, err = run(capsys, "detect", stiffness_csv, "-o", tmp_path / "r.csv", "--events", "-")
+    assert code == 0, err
+    assert out.splitlines()[0] == EVENTS_HEADER
+
+
+#: The plant of the identify round trip: kappa 8 % above the paper's 6e6 N/m (the
+#: mismatch of tests/test_identify.py's "kappa+8%" case).
+KAPPA_PLANT = 6.48e6
+#: How close ``mrfault identify`` must recover kappa on a noise-free record: the bound
+#: tests/test_identify.py holds for the library call on El Centro (1e-5; measured 1.4e-6
+#: there). The CLI adds only the CSV, whose numbers round-trip exactly, and a unit
+#: conversion (x in mm, phi in kN), which costs rounding of order 1e-16.
+KAPPA_RTOL = 1e-5
+
+
+@pytest.fixture(scope="module")
+def healthy_plant(record, tmp_path_factory):
+    """A healthy record of a plant with kappa +8 %, as a CSV in mm and kN."""
+    gm = mf.records.read_at2(str(record))
+    sim = mf.simulate(gm, params=mf.IsolatorParams().replace(kappa=KAPPA_PLANT))
+    path = tmp_path_factory.mktemp("plant") / "healthy.csv"
+    rows = [
+        f"{t!r},{1e3 * x!r},{v!r},{1e-3 * phi!r}"
+        for t, x, v, phi in zip(sim.t.tolist(), sim.x.tolist(), sim.v.tolist(), sim.phi.tolist())
+    ]
+    path.write_text("t [s],x [mm],v [m/s],phi [kN]\n" + "\n".join(rows) + "\n")
+    return path, sim
+
+
+def test_identify_round_trip_recovers_the_plant(capsys, healthy_plant, tmp_path):
+    path, _ = healthy_plant
+    params_file = tmp_path / "isolator.json"
+    code, out, err = run(capsys, "identify", path, "-o", params_file)
+    assert code == 0, err
+    fitted = mf.IsolatorParams.from_json(params_file, strict=True)  # every parameter written
+    assert fitted.kappa == pytest.approx(KAPPA_PLANT, rel=KAPPA_RTOL)
+    nominal = mf.IsolatorParams()
+    assert abs(nominal.kappa / KAPPA_PLANT - 1.0) > 100 * KAPPA_RTOL  # the test can fail
+    # the fixed parameters keep the design values
+    assert (fitted.m, fitted.c, fitted.D, fitted.A, fitted.n) == (
+        nominal.m,
+        nominal.c,
+        nominal.D,
+        nominal.A,
+        nominal.n,
+    )
+    # the summary: every fitted parameter, the force error (also relative), the warnings
+    assert "identified kappa, alpha0, beta0, lam" in out
+    assert "% of max|Phi|" in out and "rms force error" in out
+    assert "warning(s); parameters written to" in out
+    assert f"kappa   = {fitted.kappa:.6g} +- " in out
+
+
+def test_identify_to_stdout_and_the_design_values(capsys, healthy_plant, tmp_path):
+    import json
+
+    path, _ = healthy_plant
+    design = tmp_path / "design.json"
+    mf.IsolatorParams().replace(D=0.5).to_json(design)
+    code, out, err = run(capsys, "identify", path, "--initial", design, "--n", 2, "--no-prior")
+    assert code == 0, err
+    fitted = mf.IsolatorParams.from_dict(json.loads(out), strict=True)
+    assert (fitted.D, fitted.n) == (0.5, 2.0)  # from the file, then the flag on top
+    assert "rms force error" in err  # the summary goes to stderr when stdout holds the JSON
+
+
+def test_identify_strict_fails_on_warnings(capsys, tmp_path):
+    # A record that barely moves the isolator (max|w| far below a quarter of w0) warns
+    # "poor excitation" (mrfault.identify); --strict turns that into exit status 2.
+    gm = mf.GroundMotion(0.05 * np.sin(np.linspace(0.0, 60.0, 2001)), dt=0.01)
+    sim = mf.simulate(gm)
+    path = tmp_path / "weak.csv"
+    mf.io.write_csv(path, (("t", "s"), ("x", "m"), ("v", "m/s"), ("phi", "N")), sim)
+    out = tmp_path / "weak.json"
+    code, stdout, err = run(capsys, "identify", path, "-o", out)
+    assert code == 0, err
+    assert "warning: " in stdout
+    code, _, err = run(capsys, "identify", path, "-o", out, "--strict")
+    assert code == 2
+    assert "(--strict)" in err
+    assert out.exists()  # still written
+
+
+def test_detect_with_identified_params(capsys, healthy_plant, tmp_path):
+    path, sim = healthy_plant
+    params_file = tmp_path / "isolator.json"
+    assert run(capsys, "identify", path, "-o", params_file)[0] == 0
+    out, events = tmp_path / "res.csv", tmp_path / "events.csv"
+    code, _, err = run(
+        capsys, "detect", path, "--params", params_file, "-o", out, "--events", events
+    )
+    assert code == 0, err
+    _, res = read_csv(out)
+    data = mf.io.read_measurements(path)
+    params = mf.IsolatorParams.from_json(params_file)
+    api = mf.detect(data["t"], data["x"], data["v"], data["phi"], params=params)
+    np.testing.assert_array_equal(res[:, 1], api.residual)
+    nominal = mf.detect(data["t"], data["x"], data["v"], data["phi"])
+    assert not np.array_equal(res[:, 1], nominal.residual)  # --params was used
+    # the calibrated detector on the healthy record: its residual is smaller than that of
+    # the paper's parameters, which miss the plant's kappa by 8 %
+    settled = data["t"] >= HEALTHY_FROM
+    rms = lambda r: float(np.sqrt(np.mean(np.asarray(r)[settled] ** 2)))  # noqa: E731
+    assert rms(api.residual) < rms(nominal.residual)
+    _, rows = read_events(events)
+    assert len(rows) == len(api.events)
+    # a flag on top of the file wins
+    code, stdout, err = run(capsys, "detect", path, "--params", params_file, "--kappa", 6e6)
+    assert code == 0, err
+    r = np.loadtxt(stdout.splitlines()[1:], delimiter=",")[:, 1]
+    again = mf.detect(
+        data["t"], data["x"], data["v"], data["phi"], params=params.replace(kappa=6e6)
+    )
+    np.testing.assert_array_equal(r, again.residual)
+
+
+def test_detect_decision_settings(capsys, stiffness_csv, tmp_path):
+    _, sim = read_csv(stiffness_csv)
+    short = tmp_path / "short.csv"
+    rows = [",".join(map(repr, row)) for row in sim[:12000, [0, 1, 2, 4]].tolist()]
+    short.write_text("t,x,v,phi\n" + "\n".join(rows) + "\n")
+    code, out, err = run(capsys, "detect", short, "--threshold", 0.5, "--memory", 2, "--lag", 30)
+    assert code == 0, err
+    res = np.loadtxt(out.splitlines()[1:], delimiter=",")
+    api = mf.detect(
+        sim[:12000, 0],
+        sim[:12000, 1],
+        sim[:12000, 2],
+        sim[:12000, 4],
+        threshold=0.5,
+        memory=2.0,
+        lag=30,
+    )
+    np.testing.assert_array_equal(res[:, 11], api.stiffness)
+    np.testing.assert_array_equal(res[:, 13], api.verdict)
+
+
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["detect", "{csv}", "--params", "{tmp}/missing.json"], "--params: cannot read"),
+        (["detect", "{csv}", "--params", "{partial}"], "`c` of IsolatorParams is missing"),
+        (["detect", "{csv}", "--params", "{broken}"], "not valid JSON"),
+        (["detect", "{csv}", "--gains", "{partial}"], "--gains:"),
+        (["detect", "{csv}", "--threshold", "-1"], "`threshold`"),
+        (["identify", "{tmp}/missing.csv"], "No such file"),
+        (["identify", "{csv}", "--fixed", "m,c,D"], "`fixed`"),
+        (["identify", "{csv}", "--fixed", "m,c,D,A,mass"], "unknown parameter `mass`"),
+        (["identify", "{csv}", "--prior", "0"], "`prior` = 0"),
+        (["identify", "{csv}", "--initial", "{broken}"], "--initial:"),
+    ],
+    ids=[
+        "params-missing",
+        "params-partial",
+        "params-broken",
+        "gains-unknown",
+        "bad-threshold",
+        "identify-missing",
+        "identify-redundant",
+        "identify-unknown",
+        "identify-prior",
+        "identify-initial",
+    ],
+)
+def test_identify_and_detect_errors_are_one_line(capsys, tmp_path, healthy_plant, argv, fragment):
+    (tmp_path / "partial.json").write_text('{"kappa": 6.5e6, "m": 156000.0}')
+    (tmp_path / "broken.json").write_text('{"kappa": 6.5e6,')
+    names = {
+        "csv": healthy_plant[0],
+        "tmp": tmp_path,
+        "partial": tmp_path / "partial.json",
+        "broken": tmp_path / "broken.json",
+    }
+    code, _, err = run(capsys, *[a.format(**names) for a in argv])
+    assert_one_line_error(code, err, fragment)
 
 
 # ----------------------------------------------------------------------------- demo

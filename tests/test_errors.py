@@ -26,6 +26,7 @@ import sys
 import tempfile
 import textwrap
 import types
+import warnings
 from pathlib import Path
 from typing import Any, Callable
 
@@ -359,7 +360,12 @@ PARAMETER_ERRORS = [
     case("detect_many", lambda: mf.detect_many([], threads=2000), mf.ParameterError, "`threads`"),
     # The fault estimator's settings.
     case("FaultEstimator", lambda: mf.FaultEstimator(dt=0.0), mf.ParameterError, "`dt` = 0"),
-    case("FaultEstimator", lambda: mf.FaultEstimator(dt=1e-3, memory=0.0), mf.ParameterError, "`memory`"),
+    case(
+        "FaultEstimator",
+        lambda: mf.FaultEstimator(dt=1e-3, memory=0.0),
+        mf.ParameterError,
+        "`memory`",
+    ),
     case(
         "FaultEstimator",
         lambda: mf.FaultEstimator(dt=1e-3, min_velocity=-1.0),
@@ -885,8 +891,18 @@ TYPE_ERRORS = [
     case("detect_many", lambda: mf.detect_many(mf.simulate(GM)), TypeError, "one Simulation"),
     case("detect_many", lambda: mf.detect_many([3.0]), TypeError, "simulations_or_tuples[0]"),
     case("FaultEstimator", lambda: mf.FaultEstimator(dt=1e-3, memory="1"), TypeError, "'memory'"),
-    case("FaultEstimator.update", lambda: mf.FaultEstimator(dt=1e-3).update("r", 0, 0), TypeError, "'r'"),
-    case("estimate_faults", lambda: mf.estimate_faults("r", ZEROS, ZEROS, dt=1e-3), TypeError, "`residual`"),
+    case(
+        "FaultEstimator.update",
+        lambda: mf.FaultEstimator(dt=1e-3).update("r", 0, 0),
+        TypeError,
+        "'r'",
+    ),
+    case(
+        "estimate_faults",
+        lambda: mf.estimate_faults("r", ZEROS, ZEROS, dt=1e-3),
+        TypeError,
+        "`residual`",
+    ),
     case(
         "io.write_csv", lambda: mf.io.write_csv("out.csv", [("x", "m")], None), AttributeError, "x"
     ),
@@ -977,6 +993,482 @@ MONITOR_ERRORS = [
     ),
 ]
 
+def json_file(reader: Callable[..., object], text: str | bytes, **kwargs: Any):
+    """A call of `reader` on a fresh ``p.json`` holding `text`."""
+    return on_file(reader, "p.json", text, **kwargs)
+
+
+#: Parameters as data: dicts, JSON files and replace (IsolatorParams and DetectorGains).
+PARAMS_AS_DATA_ERRORS = [
+    # from_dict: bad values, unknown keys, missing keys when strict, wrong types.
+    case(
+        "IsolatorParams.from_dict",
+        lambda: mf.IsolatorParams.from_dict({"kappa": NAN}),
+        mf.ParameterError,
+        "`kappa` = NaN is invalid: must be finite and > 0",
+    ),
+    case(
+        "IsolatorParams.from_dict",
+        lambda: mf.IsolatorParams.from_dict({"alpha0": 1.5}),
+        mf.ParameterError,
+        "`alpha0` = 1.5",
+    ),
+    case(
+        "IsolatorParams.from_dict",
+        lambda: mf.IsolatorParams.from_dict({"lambda": 0.5}),
+        mf.ParameterError,
+        "unknown parameter `lambda` for IsolatorParams; the fields are m, c, kappa",
+    ),
+    case(
+        "IsolatorParams.from_dict",
+        lambda: mf.IsolatorParams.from_dict({"kappa": 7e6}, strict=True),
+        mf.ParameterError,
+        "parameter `m` of IsolatorParams is missing (strict=True)",
+    ),
+    case(
+        "IsolatorParams.from_dict",
+        lambda: mf.IsolatorParams.from_dict({"kappa": "7e6"}),
+        TypeError,
+        "`kappa` must be a real number, got str",
+    ),
+    case(
+        "IsolatorParams.from_dict",
+        lambda: mf.IsolatorParams.from_dict({"n": None}),
+        TypeError,
+        "`n` must be a real number, got NoneType",
+    ),
+    case(
+        "IsolatorParams.from_dict",
+        lambda: mf.IsolatorParams.from_dict([("kappa", 7e6)]),
+        TypeError,
+        "`d` must be a mapping of names to numbers, got list",
+    ),
+    case(
+        "IsolatorParams.from_dict",
+        lambda: mf.IsolatorParams.from_dict({1: 2.0}),
+        TypeError,
+        "`key` must be a str, got int",
+    ),
+    case(
+        "IsolatorParams.from_dict",
+        lambda: mf.IsolatorParams.from_dict({}, strict="yes"),
+        TypeError,
+        "'strict'",
+    ),
+    case(
+        "DetectorGains.from_dict",
+        lambda: mf.DetectorGains.from_dict({"k1": NAN}),
+        mf.ParameterError,
+        "`k1` = NaN",
+    ),
+    case(
+        "DetectorGains.from_dict",
+        lambda: mf.DetectorGains.from_dict({"k2": -400.0}),
+        mf.ParameterError,
+        "`k2` = -400 is invalid: must be finite and > 0",
+    ),
+    case(
+        "DetectorGains.from_dict",
+        lambda: mf.DetectorGains.from_dict({"k3": 1.0}),
+        mf.ParameterError,
+        "unknown parameter `k3` for DetectorGains; the fields are k1, k2, K",
+    ),
+    case(
+        "DetectorGains.from_dict",
+        lambda: mf.DetectorGains.from_dict({"k1": 400.0}, strict=True),
+        mf.ParameterError,
+        "parameter `k2` of DetectorGains is missing (strict=True)",
+    ),
+    case(
+        "DetectorGains.from_dict",
+        lambda: mf.DetectorGains.from_dict({"K": "45"}),
+        TypeError,
+        "`K` must be a real number, got str",
+    ),
+    case(
+        "DetectorGains.from_dict",
+        lambda: mf.DetectorGains.from_dict(45.0),
+        TypeError,
+        "`d` must be a mapping",
+    ),
+    # from_json: the file's name in every message; missing files, bad JSON, bad values.
+    case(
+        "IsolatorParams.from_json",
+        lambda: mf.IsolatorParams.from_json("/no/such/dir/isolator.json"),
+        FileNotFoundError,
+        "isolator.json",
+    ),
+    case(
+        "IsolatorParams.from_json",
+        lambda: mf.IsolatorParams.from_json(tempfile.gettempdir()),
+        IsADirectoryError,
+        "Is a directory",
+    ),
+    case(
+        "IsolatorParams.from_json",
+        json_file(mf.IsolatorParams.from_json, '{"kappa": 6e6,'),
+        ValueError,
+        "p.json: not valid JSON: Expecting property name",
+    ),
+    case(
+        "IsolatorParams.from_json",
+        json_file(mf.IsolatorParams.from_json, ""),
+        ValueError,
+        "p.json: not valid JSON: Expecting value: line 1 column 1",
+    ),
+    case(
+        "IsolatorParams.from_json",
+        json_file(mf.IsolatorParams.from_json, b"\xff\xfe{}"),
+        ValueError,
+        "p.json is not UTF-8 text",
+    ),
+    case(
+        "IsolatorParams.from_json",
+        json_file(mf.IsolatorParams.from_json, "[1, 2]"),
+        mf.ParameterError,
+        "p.json: must hold a JSON object {name: value}, not a list",
+    ),
+    case(
+        "IsolatorParams.from_json",
+        json_file(mf.IsolatorParams.from_json, '{"kappa": 6e6, "mass": 1}'),
+        mf.ParameterError,
+        "p.json: unknown parameter `mass`",
+    ),
+    case(
+        "IsolatorParams.from_json",
+        json_file(mf.IsolatorParams.from_json, '{"kappa": NaN}'),  # Python's json reads NaN
+        mf.ParameterError,
+        "p.json: parameter `kappa` = NaN is invalid",
+    ),
+    case(
+        "IsolatorParams.from_json",
+        json_file(mf.IsolatorParams.from_json, '{"m": -Infinity}'),
+        mf.ParameterError,
+        "`m` = -inf",
+    ),
+    case(
+        "IsolatorParams.from_json",
+        json_file(mf.IsolatorParams.from_json, '{"D": "0.6"}'),
+        TypeError,
+        "p.json: `D` must be a real number, got str",
+    ),
+    case(
+        "IsolatorParams.from_json",
+        json_file(mf.IsolatorParams.from_json, '{"m": 1e5}', strict=True),
+        mf.ParameterError,
+        "p.json: parameter `c` of IsolatorParams is missing (strict=True)",
+    ),
+    case(
+        "IsolatorParams.from_json",
+        lambda: mf.IsolatorParams.from_json(None),
+        TypeError,
+        "`path` must be a str or os.PathLike, got NoneType",
+    ),
+    case(
+        "IsolatorParams.from_json",
+        lambda: mf.IsolatorParams.from_json(b"isolator.json"),
+        TypeError,
+        "`path` must be a str or os.PathLike, got bytes",
+    ),
+    case(
+        "DetectorGains.from_json",
+        lambda: mf.DetectorGains.from_json("/no/such/dir/gains.json"),
+        FileNotFoundError,
+        "gains.json",
+    ),
+    case(
+        "DetectorGains.from_json",
+        json_file(mf.DetectorGains.from_json, "{"),
+        ValueError,
+        "p.json: not valid JSON",
+    ),
+    case(
+        "DetectorGains.from_json",
+        json_file(mf.DetectorGains.from_json, "45"),
+        mf.ParameterError,
+        "p.json: must hold a JSON object {name: value}, not a int",
+    ),
+    case(
+        "DetectorGains.from_json",
+        json_file(mf.DetectorGains.from_json, '{"k2": -1}'),
+        mf.ParameterError,
+        "p.json: parameter `k2` = -1 is invalid: must be finite and > 0",
+    ),
+    case(
+        "DetectorGains.from_json",
+        json_file(mf.DetectorGains.from_json, '{"K": 45}', strict=True),
+        mf.ParameterError,
+        "parameter `k1` of DetectorGains is missing",
+    ),
+    case("DetectorGains.from_json", lambda: mf.DetectorGains.from_json(3), TypeError, "`path`"),
+    # to_json: where it cannot write.
+    case(
+        "IsolatorParams.to_json",
+        lambda: mf.IsolatorParams().to_json("/no/such/dir/isolator.json"),
+        FileNotFoundError,
+        "isolator.json",
+    ),
+    case(
+        "IsolatorParams.to_json",
+        lambda: mf.IsolatorParams().to_json(tempfile.gettempdir()),
+        IsADirectoryError,
+        "Is a directory",
+    ),
+    case(
+        "IsolatorParams.to_json",
+        lambda: mf.IsolatorParams().to_json(3),
+        TypeError,
+        "`path` must be a str or os.PathLike, got int",
+    ),
+    case(
+        "DetectorGains.to_json",
+        lambda: mf.DetectorGains().to_json("/no/such/dir/gains.json"),
+        FileNotFoundError,
+        "gains.json",
+    ),
+    case(
+        "DetectorGains.to_json",
+        lambda: mf.DetectorGains().to_json({"path": "g.json"}),
+        TypeError,
+        "`path` must be a str or os.PathLike, got dict",
+    ),
+    # replace: unknown keywords, bad values, wrong types.
+    case(
+        "IsolatorParams.replace",
+        lambda: mf.IsolatorParams().replace(mass=1.0),
+        TypeError,
+        "IsolatorParams.replace() got an unexpected keyword argument `mass`",
+    ),
+    case(
+        "IsolatorParams.replace",
+        lambda: mf.IsolatorParams().replace(m=NAN),
+        mf.ParameterError,
+        "`m` = NaN",
+    ),
+    case(
+        "IsolatorParams.replace",
+        lambda: mf.IsolatorParams().replace(beta0=-0.5),
+        mf.ParameterError,
+        "`beta0 + lam` = 0 is invalid: must be > 0",
+    ),
+    case(
+        "IsolatorParams.replace",
+        lambda: mf.IsolatorParams().replace(kappa="stiff"),
+        TypeError,
+        "`kappa` must be a real number, got str",
+    ),
+    case(
+        "IsolatorParams.replace",
+        lambda: mf.IsolatorParams().replace(6.5e6),
+        TypeError,
+        "positional",
+    ),
+    case(
+        "DetectorGains.replace",
+        lambda: mf.DetectorGains().replace(k3=1.0),
+        TypeError,
+        "DetectorGains.replace() got an unexpected keyword argument `k3`; the fields are",
+    ),
+    case(
+        "DetectorGains.replace",
+        lambda: mf.DetectorGains().replace(K=0.0),
+        mf.ParameterError,
+        "`K` = 0 is invalid: must be finite and > 0",
+    ),
+    case(
+        "DetectorGains.replace",
+        lambda: mf.DetectorGains().replace(k1=None),
+        TypeError,
+        "`k1` must be a real number, got NoneType",
+    ),
+]
+
+#: identify and predict_force: a short excitation that reaches every check of the inputs.
+T20 = np.arange(20) * 1e-3
+X20 = 1e-2 * np.sin(100.0 * T20)
+V20 = np.cos(100.0 * T20)
+PHI20 = 6e6 * X20 + 1.0
+
+
+def identify(**overrides: Any) -> Callable[[], object]:
+    """An identify call on 20 valid samples with some arguments replaced."""
+    args: dict[str, Any] = {"t": T20, "x": X20, "v": V20, "phi": PHI20}
+    kwargs = {k: overrides.pop(k) for k in list(overrides) if k not in args}
+    args.update(overrides)
+
+    def call() -> object:
+        with warnings.catch_warnings():  # a fit on 20 samples warns; the errors are checked
+            warnings.simplefilter("ignore", UserWarning)
+            return mf.identify(args["t"], args["x"], args["v"], args["phi"], **kwargs)
+
+    return call
+
+
+def predict(**overrides: Any) -> Callable[[], object]:
+    """A predict_force call on 10 valid samples with some arguments replaced."""
+    args: dict[str, Any] = {"t": T, "x": ZEROS, "v": ZEROS}
+    kwargs = {k: overrides.pop(k) for k in list(overrides) if k not in args}
+    args.update(overrides)
+    return lambda: mf.predict_force(args["t"], args["x"], args["v"], **kwargs)
+
+
+IDENTIFY_ERRORS = [
+    # The signals: lengths, too short, non-finite, the time grid, shapes, no force at all.
+    case(
+        "identify",
+        identify(x=X20[:-1]),
+        mf.InputError,
+        "`x` is invalid: has length 19, must match t (20)",
+    ),
+    case("identify", identify(phi=PHI20[:5]), mf.InputError, "`phi` is invalid: has length 5"),
+    case(
+        "identify",
+        lambda: mf.identify(T, ZEROS, ZEROS, ZEROS + 1.0),
+        mf.InputError,
+        "`t` is invalid: has 10 samples, needs at least 16",
+    ),
+    case("identify", lambda: mf.identify([], [], [], []), mf.InputError, "has 0 samples"),
+    case(
+        "identify",
+        identify(v=np.r_[V20[:-1], NAN]),
+        mf.InputError,
+        "`v` is invalid: element 19 is NaN, must be finite",
+    ),
+    case("identify", identify(x=np.r_[INF, X20[1:]]), mf.InputError, "`x` is invalid: element 0"),
+    case(
+        "identify",
+        identify(t=np.r_[T20[:10], T20[10:] + 5e-4]),
+        mf.InputError,
+        "`t` is invalid: must be uniformly spaced",
+    ),
+    case("identify", identify(t=T20[::-1]), mf.InputError, "`t` is invalid: must be increasing"),
+    case(
+        "identify",
+        identify(t=T20.reshape(4, 5)),
+        mf.InputError,
+        "`t` is invalid: must be a 1-D array, got shape (4, 5)",
+    ),
+    case(
+        "identify",
+        identify(phi=np.zeros(20)),
+        mf.InputError,
+        "`phi` is invalid: is zero at every sample",
+    ),
+    # The fixed set.
+    case(
+        "identify",
+        identify(fixed=("m", "c", "D", "A", "mass")),
+        mf.InputError,
+        "`fixed` is invalid: unknown parameter `mass`",
+    ),
+    case("identify", identify(fixed=("m", "c", "D")), mf.InputError, "scaling redundancy"),
+    case("identify", identify(fixed=("c", "D", "A")), mf.InputError, "must contain `m`"),
+    case(
+        "identify",
+        identify(fixed=("m", "c", "kappa", "alpha0", "D", "A", "beta0", "lam", "n")),
+        mf.InputError,
+        "`fixed` is invalid: fixes every parameter: nothing is left to fit",
+    ),
+    case("identify", identify(fixed="m"), TypeError, "`fixed` must be a sequence"),
+    case("identify", identify(fixed=3), TypeError, "`fixed` must be a sequence"),
+    case("identify", identify(fixed=[1]), TypeError, "got a non-str item"),
+    # The settings.
+    case(
+        "identify",
+        identify(prior=0.0),
+        mf.ParameterError,
+        "`prior` = 0 is invalid: must be finite and > 0 (or None for no prior)",
+    ),
+    case("identify", identify(prior=NAN), mf.ParameterError, "`prior` = NaN"),
+    case("identify", identify(prior=INF), mf.ParameterError, "`prior` = inf"),
+    case("identify", identify(prior="0.2"), TypeError, "`prior` must be a real number"),
+    case(
+        "identify",
+        identify(max_iterations=0),
+        mf.ParameterError,
+        "`max_iterations` = 0 is invalid: must be >= 1",
+    ),
+    case("identify", identify(max_iterations=-1), mf.ParameterError, "`max_iterations` = -1"),
+    case(
+        "identify",
+        identify(max_iterations=2.5),
+        TypeError,
+        "`max_iterations` must be an int, got float",
+    ),
+    case(
+        "identify",
+        identify(tolerance=0.0),
+        mf.ParameterError,
+        "`tolerance` = 0 is invalid: must be finite and in (0, 1)",
+    ),
+    case("identify", identify(tolerance=1.0), mf.ParameterError, "`tolerance` = 1"),
+    case("identify", identify(tolerance=NAN), mf.ParameterError, "`tolerance` = NaN"),
+    case("identify", identify(tolerance="1e-9"), TypeError, "`tolerance` must be a real number"),
+    case(
+        "identify",
+        identify(v=None),
+        TypeError,
+        "`v` must be a 1-D array of real numbers",
+    ),
+    case("identify", identify(initial=mf.DetectorGains()), TypeError, "'initial'"),
+    case("identify", identify(phi=["a"] * 20), TypeError, "`phi` must be a 1-D array"),
+    # A record whose eq (3) overflows at once is a divergence, not a NaN fit.
+    case(
+        "identify",
+        identify(v=np.full(20, 1e308)),
+        mf.SimulationDiverged,
+        "eq (3) overflowed at the initial parameters",
+    ),
+    # predict_force.
+    case(
+        "predict_force",
+        predict(x=ZEROS[:9]),
+        mf.InputError,
+        "`x` is invalid: has length 9, must match t (10)",
+    ),
+    case(
+        "predict_force",
+        lambda: mf.predict_force([0.0], [0.0], [0.0]),
+        mf.InputError,
+        "`t` is invalid: has 1 samples, needs at least 2",
+    ),
+    case("predict_force", predict(v=np.r_[ZEROS[:9], NAN]), mf.InputError, "`v` is invalid"),
+    case(
+        "predict_force",
+        predict(t=np.r_[T[:5], T[5:] + 1e-4]),
+        mf.InputError,
+        "`t` is invalid: must be uniformly spaced",
+    ),
+    case(
+        "predict_force",
+        predict(x=ZEROS.reshape(2, 5)),
+        mf.InputError,
+        "`x` is invalid: must be a 1-D array, got shape (2, 5)",
+    ),
+    case(
+        "predict_force",
+        predict(phi0=NAN),
+        mf.ParameterError,
+        "`phi0` = NaN is invalid: must be finite",
+    ),
+    case("predict_force", predict(phi0=-INF), mf.ParameterError, "`phi0` = -inf"),
+    case(
+        "predict_force",
+        predict(x=np.full(10, 1e308), phi0=0.0),  # eq (2) inverted overflows at x[0]
+        mf.InputError,
+        "`phi0` is invalid: = 0e0 N with x[0] = 1e308 m gives w(0) = -inf",
+    ),
+    case(
+        "predict_force",
+        predict(v=np.full(10, 1e308)),
+        mf.SimulationDiverged,
+        "the Bouc-Wen variable w of eq (3) overflowed",
+    ),
+    case("predict_force", predict(phi0="1"), TypeError, "`phi0` must be a real number"),
+    case("predict_force", predict(params=mf.DetectorGains()), TypeError, "'params'"),
+    case("predict_force", predict(v="v"), TypeError, "`v` must be a 1-D array"),
+]
+
 TABLE = (
     PARAMETER_ERRORS
     + INPUT_ERRORS
@@ -985,6 +1477,8 @@ TABLE = (
     + OTHER_ERRORS
     + DIVERGENCES
     + MONITOR_ERRORS
+    + PARAMS_AS_DATA_ERRORS
+    + IDENTIFY_ERRORS
 )
 
 
@@ -1279,6 +1773,10 @@ SCALAR_ARGUMENTS = [
     (lambda: mf.Fault.damping(delta_a=0.1, start=0.0, end=[1.0]), "end"),
     (lambda: mf.simulate_many([GM], dt="0.01"), "dt"),
     (lambda: mf.simulate_many([GM], duration=b"1"), "duration"),
+    (identify(prior="0.2"), "prior"),
+    (identify(tolerance="1e-9"), "tolerance"),
+    (identify(max_iterations=2.5), "max_iterations"),
+    (predict(phi0="1"), "phi0"),
 ]
 
 #: The same for the arguments of the bindings' files owned elsewhere (params.rs,

@@ -68,37 +68,37 @@ def calibrate(
 
 
 def calibrate_csv(
-    source: str,
+    source: PathLike,
     output: Optional[PathLike] = None,
     *,
     initial: Optional[IsolatorParams] = None,
     fixed: Sequence[str] = DEFAULT_FIXED,
     prior: Optional[float] = 0.2,
-    read: Optional[Callable[[str], Mapping[str, Any]]] = None,
+    read: Optional[Callable[[PathLike], Mapping[str, Any]]] = None,
 ) -> Identification:
     """Read a healthy measurement CSV, identify the isolator and write its parameters.
 
     Parameters
     ----------
-    source : str
+    source : str or os.PathLike
         The CSV file (``'-'``: standard input) with a header naming ``t, x, v, phi``.
     output : str or os.PathLike, optional
         JSON file for the identified parameters.
     initial, fixed, prior
         As for :func:`calibrate`.
     read : callable, optional
-        The reader, ``read(source) -> {name: array}``; by default the command line's reader
-        of measurement files (``mrfault.cli.read_measured``). Pass the new I/O module's
-        reader here once it exists.
+        The reader, ``read(source) -> {name: array}``; by default
+        :func:`mrfault.io.read_measurements`, which converts the units given in the header
+        (``x [mm]``, ``phi [kN]``, ...) to SI and checks that the time is uniform.
 
     Returns
     -------
     Identification
     """
     if read is None:
-        from .cli import read_measured
+        from .io import read_measurements
 
-        read = read_measured
+        read = read_measurements
     return calibrate(read(source), output, initial=initial, fixed=fixed, prior=prior)
 
 

@@ -423,21 +423,33 @@ def write_csv(dest: PathLike, columns: _Sequence[tuple[str, str]], obj: _Any) ->
     """Write ``obj``'s attributes ``columns`` (``(name, unit)`` pairs) as CSV to ``dest``.
 
     ``dest`` is a path or ``"-"`` for standard output. The header is ``name [unit],...``;
-    numbers use ``repr`` (Python's shortest round-trip form), so reading the file back
-    gives the same float64 bits. Returns the number of data rows.
+    floating-point numbers use ``repr`` (Python's shortest round-trip form), so reading the
+    file back gives the same float64 bits; integer and boolean columns (verdict codes,
+    flags) are written as integers (``-1``, ``0``, ``1``). Returns the number of data rows.
     """
     header = ",".join(f"{name} [{unit}]" for name, unit in columns)
-    table = _np.column_stack(
-        [_np.asarray(getattr(obj, name), dtype=_np.float64) for name, _ in columns]
-    ).tolist()
-    text = "\n".join([header] + [",".join(map(repr, row)) for row in table]) + "\n"
+    cells = [_column_text(_np.asarray(getattr(obj, name))) for name, _ in columns]
+    lengths = {len(column) for column in cells}
+    if len(lengths) > 1:
+        raise ValueError(f"columns of unequal length: {sorted(lengths)}")
+    rows = [",".join(row) for row in zip(*cells)]
+    text = "\n".join([header, *rows]) + "\n"
     if dest == "-":
         _sys.stdout.write(text)
         _sys.stdout.flush()
     else:
         with open(dest, "w", encoding="utf-8", newline="") as handle:
             handle.write(text)
-    return len(table)
+    return len(rows)
+
+
+def _column_text(values: _np.ndarray) -> list[str]:
+    """The cells of one column: integers for bool and integer dtypes, else ``repr`` of the
+    float64 value."""
+    values = _np.ravel(values) if values.ndim != 1 else values
+    if values.dtype.kind in "biu":
+        return [str(v) for v in values.astype(_np.int64).tolist()]
+    return [repr(v) for v in values.astype(_np.float64).tolist()]
 
 
 # --------------------------------------------------------------------------------------

@@ -360,7 +360,8 @@ pub fn force_sensitivities(
 /// Errors: `Parameter` for invalid `initial` or settings; `Input` for arrays of unequal
 /// length, non-finite values, fewer than [`MIN_SAMPLES`] samples, a non-uniform `t`, a
 /// `Phi` that is zero throughout, or a `fixed` set that leaves the fit unidentifiable
-/// ([`check_normalisation`]); `Diverged` if eq (3) overflows at the initial parameters.
+/// ([`check_normalisation`]) or fixes every parameter; `Diverged` if eq (3) overflows at
+/// the initial parameters.
 pub fn identify(
     t: &[f64],
     x: &[f64],
@@ -402,6 +403,14 @@ pub fn identify(
         .into_iter()
         .filter(|p| !settings.fixed.contains(p))
         .collect();
+    if free.is_empty() {
+        return Err(Error::Input {
+            name: "fixed",
+            problem: "fixes every parameter: nothing is left to fit (free at least one of \
+                      kappa, alpha0, beta0, lam, n)"
+                .into(),
+        });
+    }
     let p = free.len();
     let n = t.len();
 
@@ -1123,6 +1132,28 @@ mod tests {
         // m and c are never free.
         let msg = check_normalisation(&[C, D, A], &p).unwrap_err().to_string();
         assert!(msg.contains("`m`"), "{msg}");
+    }
+
+    #[test]
+    fn fixing_every_parameter_is_an_input_error_not_a_panic() {
+        // Nothing free used to reach the eigen-decomposition of an empty J^T J (a panic).
+        let n = 32;
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * 1e-2).collect();
+        let x: Vec<f64> = t.iter().map(|t| 0.01 * (3.0 * t).sin()).collect();
+        let v: Vec<f64> = t.iter().map(|t| 0.03 * (3.0 * t).cos()).collect();
+        let phi: Vec<f64> = x.iter().map(|x| 6e6 * x + 1.0).collect();
+        let settings = IdentifySettings {
+            fixed: Param::ALL.to_vec(),
+            ..IdentifySettings::default()
+        };
+        let err = identify(&t, &x, &v, &phi, &IsolatorParams::default(), &settings).unwrap_err();
+        match err {
+            Error::Input { name, ref problem } => {
+                assert_eq!(name, "fixed");
+                assert!(problem.contains("nothing is left to fit"), "{problem}");
+            }
+            other => panic!("expected an input error, got {other:?}"),
+        }
     }
 
     #[test]

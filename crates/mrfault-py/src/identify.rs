@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyDict, PyString, PyTuple};
 
 use crate::arrays::{samples, to_numpy};
-use crate::errors::{to_py_err, type_error, OrRaise};
+use crate::errors::{real_arg, to_py_err, type_error, type_name, OrRaise};
 use crate::params::{params_or_default, PyIsolatorParams};
 
 /// The result of :func:`identify`: the isolator's parameters fitted to a healthy record,
@@ -110,6 +110,35 @@ impl PyIdentification {
     }
 }
 
+real_arg!(prior_arg, "prior", optional);
+real_arg!(tolerance_arg, "tolerance");
+real_arg!(phi0_arg, "phi0", optional);
+
+/// `max_iterations` as a count: a negative int is a `ParameterError` naming it (not
+/// PyO3's bare `OverflowError`), one beyond `usize` is as good as unlimited, and anything
+/// but an int (a float, a str) a `TypeError` naming it.
+fn max_iterations_arg(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
+    if let Ok(count) = obj.extract::<usize>() {
+        return Ok(count);
+    }
+    let is_int = obj.is_instance_of::<pyo3::types::PyInt>();
+    if !is_int {
+        return Err(type_error("max_iterations", "an int", &type_name(obj)));
+    }
+    if obj.lt(0)? {
+        let value: f64 = obj.extract().unwrap_or(f64::NEG_INFINITY);
+        return Err(to_py_err(
+            obj.py(),
+            Error::Parameter {
+                name: "max_iterations",
+                value,
+                bound: ">= 1".into(),
+            },
+        ));
+    }
+    Ok(usize::MAX)
+}
+
 /// Fit the isolator's Bouc-Wen parameters to a healthy record of measured ``x, v, Phi``
 /// (commissioning calibration).
 ///
@@ -166,13 +195,15 @@ impl PyIdentification {
 /// InputError
 ///     If an array is not 1-D, holds NaN or infinity, differs in length from `t`, is too
 ///     short, `t` is not uniform, `phi` is zero throughout, or `fixed` names an unknown
-///     parameter, frees ``m`` or ``c`` or leaves the Bouc-Wen redundancy free.
+///     parameter, frees ``m`` or ``c``, leaves the Bouc-Wen redundancy free or fixes every
+///     parameter.
 /// ParameterError
 ///     If `initial`, `prior`, `max_iterations` or `tolerance` are out of range.
 /// SimulationDiverged
 ///     If eq (3) overflows at the initial parameters.
 /// TypeError
-///     If an array is not numeric or `fixed` is not a sequence of names.
+///     If an array is not numeric, `fixed` is not a sequence of names, or `prior`,
+///     `max_iterations` or `tolerance` is not a number (the message names it).
 ///
 /// Warns
 /// -----
@@ -212,9 +243,9 @@ pub fn identify(
     phi: &Bound<'_, PyAny>,
     initial: Option<&Bound<'_, PyIsolatorParams>>,
     fixed: Option<&Bound<'_, PyAny>>,
-    prior: Option<f64>,
-    max_iterations: usize,
-    tolerance: f64,
+    #[pyo3(from_py_with = prior_arg)] prior: Option<f64>,
+    #[pyo3(from_py_with = max_iterations_arg)] max_iterations: usize,
+    #[pyo3(from_py_with = tolerance_arg)] tolerance: f64,
 ) -> PyResult<PyIdentification> {
     let initial = params_or_default(initial);
     let fixed = match fixed {
@@ -335,13 +366,14 @@ fn parse_fixed(py: Python<'_>, names: &Bound<'_, PyAny>) -> PyResult<Vec<Param>>
 /// ------
 /// InputError
 ///     If an array is not 1-D, holds NaN or infinity, differs in length from `t`, or `t`
-///     is not uniform.
+///     is not uniform, or `phi0` and ``x[0]`` give a non-finite ``w(0)`` (eq (2)
+///     inverted overflows).
 /// ParameterError
 ///     If `params` are out of range or `phi0` is not finite.
 /// SimulationDiverged
 ///     If ``w`` overflows.
 /// TypeError
-///     If an array is not numeric.
+///     If an array is not numeric or `phi0` is not a number.
 #[pyfunction]
 #[pyo3(signature = (t, x, v, *, params=None, phi0=None))]
 pub fn predict_force(
@@ -350,7 +382,7 @@ pub fn predict_force(
     x: &Bound<'_, PyAny>,
     v: &Bound<'_, PyAny>,
     params: Option<&Bound<'_, PyIsolatorParams>>,
-    phi0: Option<f64>,
+    #[pyo3(from_py_with = phi0_arg)] phi0: Option<f64>,
 ) -> PyResult<Py<PyArray1<f64>>> {
     let params = params_or_default(params);
     let (t, x, v) = (samples(t, "t")?, samples(x, "x")?, samples(v, "v")?);
@@ -367,7 +399,20 @@ pub fn predict_force(
                             bound: "finite".into(),
                         });
                     }
-                    w_from_force(&params, x.first().copied().unwrap_or(0.0), phi0)
+                    let x0 = x.first().copied().unwrap_or(0.0);
+                    let w = w_from_force(&params, x0, phi0);
+                    if !w.is_finite() {
+                        // Eq (2) inverted overflows (a huge phi0 or x[0]): name the
+                        // argument, not the core's internal `w_init`.
+                        return Err(Error::Input {
+                            name: "phi0",
+                            problem: format!(
+                                "= {phi0:e} N with x[0] = {x0:e} m gives w(0) = {w} by eq (2) \
+                                 inverted, must be finite"
+                            ),
+                        });
+                    }
+                    w
                 }
             };
             core_predict(&t, &x, &v, &params, w_init)

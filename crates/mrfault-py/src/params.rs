@@ -317,7 +317,10 @@ impl PyIsolatorParams {
     /// OSError
     ///     If the file cannot be read.
     /// ValueError
-    ///     If it is not valid JSON (``json.JSONDecodeError``).
+    ///     If it is not valid JSON (``json.JSONDecodeError``) or not UTF-8
+    ///     (``UnicodeDecodeError``); the message names the file.
+    /// TypeError
+    ///     If `path` is not a str or os.PathLike, or a value is not a number.
     /// ParameterError
     ///     If it does not hold an object, names an unknown parameter or a value is out of
     ///     range; the message names the file.
@@ -571,7 +574,9 @@ impl PyDetectorGains {
     /// OSError
     ///     If the file cannot be read.
     /// ValueError
-    ///     If it is not valid JSON.
+    ///     If it is not valid JSON or not UTF-8; the message names the file.
+    /// TypeError
+    ///     If `path` is not a str or os.PathLike, or a value is not a number.
     /// ParameterError
     ///     If it does not hold an object, names an unknown gain or a value is out of range.
     #[classmethod]
@@ -721,7 +726,59 @@ fn require_all(py: Python<'_>, class: &str, names: &[&str], seen: &[&str]) -> Py
 
 static JSON_DUMPS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static JSON_LOADS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static JSON_DECODE_ERROR: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
 static PATH: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+static FSPATH: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+/// `pathlib.Path(path)`, or a `TypeError` naming the argument `path` for anything that is
+/// not a str or an `os.PathLike` (bytes included: JSON files are named by text).
+fn as_path<'py>(py: Python<'py>, path: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let is_text = FSPATH
+        .import(py, "os", "fspath")?
+        .call1((path,))
+        .is_ok_and(|p| p.is_instance_of::<PyString>());
+    if !is_text {
+        return Err(type_error("path", "a str or os.PathLike", &type_name(path)));
+    }
+    PATH.import(py, "pathlib", "Path")?.call1((path,))
+}
+
+/// `err` with `label` in its message if it is a `json.JSONDecodeError` (same class, line
+/// and column) or a `UnicodeDecodeError`; other errors unchanged.
+fn decode_error_in_file(py: Python<'_>, label: &str, err: PyErr) -> PyErr {
+    let value = err.value(py);
+    let relabelled = (|| -> PyResult<Option<PyErr>> {
+        let json_error = JSON_DECODE_ERROR.import(py, "json", "JSONDecodeError")?;
+        if value.is_instance(json_error)? {
+            let msg: String = value.getattr("msg")?.extract()?;
+            let new = json_error.call1((
+                format!("{label}: not valid JSON: {msg}"),
+                value.getattr("doc")?,
+                value.getattr("pos")?,
+            ))?;
+            return Ok(Some(PyErr::from_value(new)));
+        }
+        if value.is_instance_of::<pyo3::exceptions::PyUnicodeDecodeError>() {
+            let reason: String = value.getattr("reason")?.extract()?;
+            let new = value.get_type().call1((
+                value.getattr("encoding")?,
+                value.getattr("object")?,
+                value.getattr("start")?,
+                value.getattr("end")?,
+                format!("{reason} ({label} is not UTF-8 text)"),
+            ))?;
+            return Ok(Some(PyErr::from_value(new)));
+        }
+        Ok(None)
+    })();
+    match relabelled {
+        Ok(Some(new)) => {
+            new.set_cause(py, Some(err));
+            new
+        }
+        _ => err,
+    }
+}
 
 /// `fields` as indented JSON: returned if `path` is None, else written there.
 fn write_json(
@@ -738,11 +795,10 @@ fn write_json(
     let Some(path) = path else {
         return Ok(Some(text));
     };
+    let file = as_path(py, path)?;
     let kwargs = PyDict::new(py);
     kwargs.set_item("encoding", "utf-8")?;
-    PATH.import(py, "pathlib", "Path")?
-        .call1((path,))?
-        .call_method("write_text", (text + "\n",), Some(&kwargs))?;
+    file.call_method("write_text", (text + "\n",), Some(&kwargs))?;
     Ok(None)
 }
 
@@ -751,12 +807,17 @@ fn read_json<'py>(
     py: Python<'py>,
     path: &Bound<'py, PyAny>,
 ) -> PyResult<(String, Bound<'py, PyAny>)> {
-    let file = PATH.import(py, "pathlib", "Path")?.call1((path,))?;
+    let file = as_path(py, path)?;
     let label = file.str()?.to_string();
     let kwargs = PyDict::new(py);
     kwargs.set_item("encoding", "utf-8")?;
-    let text = file.call_method("read_text", (), Some(&kwargs))?;
-    let object = JSON_LOADS.import(py, "json", "loads")?.call1((text,))?;
+    let text = file
+        .call_method("read_text", (), Some(&kwargs))
+        .map_err(|e| decode_error_in_file(py, &label, e))?;
+    let object = JSON_LOADS
+        .import(py, "json", "loads")?
+        .call1((text,))
+        .map_err(|e| decode_error_in_file(py, &label, e))?;
     if !object.is_instance_of::<PyDict>() {
         return Err(parameter_error(
             py,
@@ -769,14 +830,22 @@ fn read_json<'py>(
     Ok((label, object))
 }
 
-/// `err` with the file name in front of its message (same class).
+/// `err` with the file name in front of its message (same class, and the same `name`,
+/// `value`, `bound` attributes of a `ParameterError`).
 fn in_file(py: Python<'_>, label: &str, err: PyErr) -> PyErr {
-    let message = err
-        .value(py)
+    let value = err.value(py);
+    let message = value
         .str()
         .map_or_else(|_| String::new(), |s| s.to_string());
     let class = err.get_type(py);
     let with_label = PyErr::from_type(class, (format!("{label}: {message}"),));
+    let new = with_label.value(py);
+    for attr in ["name", "value", "bound", "problem"] {
+        if let Ok(field) = value.getattr(attr) {
+            // Best effort: a class without the attribute simply keeps none.
+            let _ = new.setattr(attr, field);
+        }
+    }
     with_label.set_cause(py, Some(err));
     with_label
 }

@@ -1,8 +1,9 @@
-"""The ``mrfault`` command line: ``demo``, ``simulate`` and ``detect``.
+"""The ``mrfault`` command line: ``demo``, ``simulate``, ``identify`` and ``detect``.
 
 Entry point ``mrfault = "mrfault.cli:main"``; also runnable as ``python -m mrfault.cli``.
 One concern per module: :mod:`.parser` (the arguments), :mod:`.commands` (what each
-subcommand does), :mod:`.report` (the demo's table), :mod:`.common` (shared names);
+subcommand does), :mod:`.report` (the demo's table, identify's summary, the alarm events),
+:mod:`.common` (shared names);
 files are read and written by :mod:`mrfault.io`.
 
 CSV files written here are comma-separated with one header row ``name [unit]`` and numbers
@@ -14,10 +15,22 @@ bits. Units are SI; ``[-]`` marks a dimensionless quantity. ``simulate`` writes
 and ``detect`` writes
 
     t [s],residual [1/s],f_hat [N],y_hat [m/s],y_hat_dot [m/s^2],x_h [m],y_h [m/s],
-    w_h [-],w_hat [-],w_hat_dot [1/s],w_h_dot [1/s]
+    w_h [-],w_hat [-],w_hat_dot [1/s],w_h_dot [1/s],
+    stiffness [-],damping [-],verdict [-],alarm [-],valid [-]
 
 (one line in the file). The residual ``r = K (d/dt w_hat - w_h')`` is in 1/s because ``w`` is
-dimensionless and the paper's gain ``K`` is a pure number.
+dimensionless and the paper's gain ``K`` is a pure number. The last five columns are the
+decision stage's (``mrfault.Detection``): the estimated fault sizes dA (``nan`` while
+undetermined), the verdict code of :class:`mrfault.Verdict` and the alarm and dropout-free
+flags, written as integers. ``detect --events FILE`` writes the alarm events as
+
+    kind,start [s],end [s],delta_a [-],ci_low [-],ci_high [-]
+
+(``end`` empty while an alarm is still open) and lists them on stderr in any case.
+
+``identify`` fits the isolator to a healthy measurement file (:mod:`mrfault.calibration`,
+:func:`mrfault.identify`) and writes the parameters as JSON (``IsolatorParams.to_json``);
+``detect --params FILE`` reads such a file strictly (every parameter must be in it).
 
 ``detect`` reads any comma-separated file whose header names the columns ``t``, ``x``, ``v``
 and ``phi`` (in any order, among others), as :func:`mrfault.io.read_measurements` does: a

@@ -1,4 +1,4 @@
-"""The subcommands of ``mrfault``: ``demo``, ``simulate`` and ``detect``.
+"""The subcommands of ``mrfault``: ``demo``, ``simulate``, ``identify`` and ``detect``.
 
 Each takes the parsed arguments and returns the exit code, or raises (``CliError`` or a
 library error), which :func:`mrfault.cli.main` turns into one ``mrfault: error:`` line.
@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import math as _math
 import os as _os
+import sys as _sys
 from pathlib import Path as _Path
 from typing import Any as _Any
 
@@ -20,6 +21,7 @@ from .common import (
     DEMO_FIGURES,
     DETECT_COLUMNS,
     ESTIMATE_SETTLE,
+    EXIT_ERROR,
     EXIT_OK,
     FAULT_END,
     FAULT_START,
@@ -27,10 +29,18 @@ from .common import (
     CliError,
     note,
 )
-from .parser import GAIN_FLAGS, PARAM_FLAGS
-from .report import FigureRow, estimate_summary, print_demo_report, window_stats
+from .parser import DECISION_FLAGS, GAIN_FLAGS, PARAM_FLAGS
+from .report import (
+    FigureRow,
+    estimate_summary,
+    event_lines,
+    identify_summary,
+    print_demo_report,
+    window_stats,
+    write_events,
+)
 
-__all__ = ["COMMANDS", "demo", "demo_fault_window", "detect", "simulate"]
+__all__ = ["COMMANDS", "demo", "demo_fault_window", "detect", "identify", "simulate"]
 
 #: Least time the demo keeps after its fault window [s]: two of the estimator's memories,
 #: so that the "after" row shows the residual falling back. A record too short for the
@@ -48,8 +58,9 @@ def _mf() -> _Any:
     return mrfault
 
 
-def _params(args: argparse.Namespace) -> _Any:
-    """IsolatorParams from the library's defaults (the paper's) and the flags given."""
+def _params(args: argparse.Namespace, base: _Any = None) -> _Any:
+    """IsolatorParams from ``base`` (default: the library's, the paper's) and the flags
+    given."""
     kwargs: dict[str, _Any] = {}
     for name, *_ in PARAM_FLAGS:
         value = getattr(args, f"param_{name}")
@@ -59,17 +70,35 @@ def _params(args: argparse.Namespace) -> _Any:
             if name == "n" and float(value).is_integer():
                 value = int(value)
             kwargs[name] = value
-    return _mf().IsolatorParams(**kwargs)
+    if base is None:
+        return _mf().IsolatorParams(**kwargs)
+    return base.replace(**kwargs)
 
 
-def _gains(args: argparse.Namespace) -> _Any:
-    """DetectorGains from the library's defaults (the paper's) and the flags given."""
+def _gains(args: argparse.Namespace, base: _Any = None) -> _Any:
+    """DetectorGains from ``base`` (default: the library's, the paper's) and the flags
+    given."""
     kwargs = {
         name: getattr(args, f"gain_{name}")
         for name, *_ in GAIN_FLAGS
         if getattr(args, f"gain_{name}") is not None
     }
-    return _mf().DetectorGains(**kwargs)
+    if base is None:
+        return _mf().DetectorGains(**kwargs)
+    return base.replace(**kwargs)
+
+
+def _from_json(cls: _Any, path: str, flag: str, *, strict: bool) -> _Any:
+    """``cls.from_json(path)``, a missing or unreadable file reported with its flag."""
+    try:
+        return cls.from_json(path, strict=strict)
+    except OSError as exc:
+        reason = exc.strerror or _one_line(exc)
+        raise CliError(f"{flag}: cannot read {path!r}: {reason}") from None
+    except ValueError as exc:  # json.JSONDecodeError; ParameterError names the file itself
+        if isinstance(exc, _mf().MrFaultError):
+            raise CliError(f"{flag}: {_one_line(exc)}") from None
+        raise CliError(f"{flag}: {path}: not valid JSON ({_one_line(exc)})") from None
 
 
 def _make_fault(kind: str, delta_a: float, start: float, end: float) -> _Any:
@@ -233,22 +262,77 @@ def simulate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def identify(args: argparse.Namespace) -> int:
+    """``mrfault identify``: calibrate the isolator on a healthy CSV, write its JSON."""
+    import warnings
+
+    mf = _mf()
+    from mrfault import calibration
+
+    base = None
+    if args.initial is not None:
+        base = _from_json(mf.IsolatorParams, args.initial, "--initial", strict=False)
+    initial = _params(args, base)
+    fixed = tuple(name.strip() for name in args.fixed.split(",") if name.strip())
+    prior = None if args.no_prior else args.prior
+    with warnings.catch_warnings():
+        # The fit's warnings are also in ident.warnings, which the summary prints.
+        warnings.simplefilter("ignore", UserWarning)
+        ident = calibration.calibrate_csv(
+            args.measured, None, initial=initial, fixed=fixed, prior=prior
+        )
+    if args.output == "-":
+        print(ident.params.to_json())
+        summary_out = _sys.stderr
+    else:
+        ident.params.to_json(args.output)
+        summary_out = _sys.stdout
+    label = "<stdin>" if args.measured == "-" else args.measured
+    print(identify_summary(ident, label, args.output), file=summary_out)
+    if args.strict and ident.warnings:
+        note(f"error: the fit has {len(ident.warnings)} warning(s) (--strict)")
+        return EXIT_ERROR
+    return EXIT_OK
+
+
 def detect(args: argparse.Namespace) -> int:
-    """``mrfault detect``: the detector on a measurement CSV, as CSV (and a plot)."""
+    """``mrfault detect``: the detector on a measurement CSV, as CSV (events, a plot)."""
     mf = _mf()
     from mrfault import io
 
+    if args.events == "-" and args.output == "-":
+        raise CliError("--events - needs -o FILE: standard output already holds the signals")
     if args.plot:
         from mrfault import plot
 
         plot.require_matplotlib()  # fail before the work if the extra is missing
-    params = _params(args)
-    gains = _gains(args)
+    base_params = base_gains = None
+    if args.params is not None:
+        # strict: a calibration file must say every parameter, none silently the paper's
+        base_params = _from_json(mf.IsolatorParams, args.params, "--params", strict=True)
+    if args.gains is not None:
+        base_gains = _from_json(mf.DetectorGains, args.gains, "--gains", strict=True)
+    params = _params(args, base_params)
+    gains = _gains(args, base_gains)
+    settings = {
+        name: getattr(args, f"decision_{name}")
+        for name, *_ in DECISION_FLAGS
+        if getattr(args, f"decision_{name}") is not None
+    }
     data = io.read_measurements(args.measured)
-    res = mf.detect(data["t"], data["x"], data["v"], data["phi"], params=params, gains=gains)
+    res = mf.detect(
+        data["t"], data["x"], data["v"], data["phi"], params=params, gains=gains, **settings
+    )
     rows = io.write_csv(args.output, DETECT_COLUMNS, res)
     if args.output != "-":
         note(f"wrote {args.output} ({rows} rows)")
+    events = list(res.events)
+    for line in event_lines(events):
+        note(line)
+    if args.events is not None:
+        count = write_events(args.events, events)
+        if args.events != "-":
+            note(f"wrote {args.events} ({count} events)")
     if args.plot:
         windows = []
         if "delta_a" in data:
@@ -260,7 +344,7 @@ def detect(args: argparse.Namespace) -> int:
 
 
 #: The function of each subcommand (the parser sets ``command_name``).
-COMMANDS = {"demo": demo, "simulate": simulate, "detect": detect}
+COMMANDS = {"demo": demo, "simulate": simulate, "identify": identify, "detect": detect}
 
 
 def __dir__() -> list[str]:

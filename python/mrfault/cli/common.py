@@ -11,6 +11,7 @@ __all__ = [
     "DEMO_FIGURES",
     "DETECT_COLUMNS",
     "ESTIMATE_SETTLE",
+    "EVENT_COLUMNS",
     "EXIT_ERROR",
     "EXIT_OK",
     "FAULT_END",
@@ -38,7 +39,10 @@ SIMULATE_COLUMNS: tuple[tuple[str, str], ...] = (
     ("delta_a", "-"),
 )
 
-#: Columns written by ``mrfault detect``: (attribute of Detection, unit).
+#: Columns written by ``mrfault detect``: (attribute of Detection, unit). The first eleven
+#: are the paper's signals; the last five the decision stage's: the estimated fault sizes
+#: dA (NaN while undetermined), the verdict code (mrfault.Verdict: -1 undetermined,
+#: 0 healthy, 1 stiffness, 2 damping), the alarm flag and the dropout-free flag (0/1).
 DETECT_COLUMNS: tuple[tuple[str, str], ...] = (
     ("t", "s"),
     ("residual", "1/s"),
@@ -51,6 +55,24 @@ DETECT_COLUMNS: tuple[tuple[str, str], ...] = (
     ("w_hat", "-"),
     ("w_hat_dot", "1/s"),
     ("w_h_dot", "1/s"),
+    ("stiffness", "-"),
+    ("damping", "-"),
+    ("verdict", "-"),
+    ("alarm", "-"),
+    ("valid", "-"),
+)
+
+#: Columns of the alarm-event file of ``mrfault detect --events``: (name, unit). ``kind`` is
+#: the fault's kind (stiffness or damping), ``end`` is empty while the alarm is still open
+#: at the end of the record, ``delta_a`` the estimated size and ``ci_low``, ``ci_high`` its
+#: confidence interval (mrfault.Alarm).
+EVENT_COLUMNS: tuple[tuple[str, str], ...] = (
+    ("kind", ""),
+    ("start", "s"),
+    ("end", "s"),
+    ("delta_a", "-"),
+    ("ci_low", "-"),
+    ("ci_high", "-"),
 )
 
 #: Columns ``mrfault detect`` needs in its input.

@@ -1,4 +1,5 @@
-"""The argument parser of ``mrfault``: the subcommands ``demo``, ``simulate``, ``detect``.
+"""The argument parser of ``mrfault``: the subcommands ``demo``, ``simulate``, ``identify``
+and ``detect``.
 
 The help strings quote the paper's parameters and gains as the library defines them
 (``mrfault.IsolatorParams()``, ``mrfault.DetectorGains()``), not as numbers of their own.
@@ -11,9 +12,17 @@ from collections.abc import Iterable
 from typing import Any
 
 from ..io import TIME_RTOL
-from .common import DEFAULT_DT, DETECT_COLUMNS, FAULT_END, FAULT_START, PROG, SIMULATE_COLUMNS
+from .common import (
+    DEFAULT_DT,
+    DETECT_COLUMNS,
+    EVENT_COLUMNS,
+    FAULT_END,
+    FAULT_START,
+    PROG,
+    SIMULATE_COLUMNS,
+)
 
-__all__ = ["GAIN_FLAGS", "PARAM_FLAGS", "build_parser"]
+__all__ = ["DECISION_FLAGS", "GAIN_FLAGS", "IDENTIFY_FIXED", "PARAM_FLAGS", "build_parser"]
 
 #: Isolator parameters: (name, extra flag names, unit, meaning); ``--NAME`` sets
 #: ``IsolatorParams(NAME=...)``.
@@ -35,6 +44,20 @@ GAIN_FLAGS = (
     ("k2", "1/s", "observer gain of the force estimate (Theorem 1)"),
     ("K", "-", "residual gain (eq. 16)"),
 )
+
+
+#: Settings of the decision stage of ``mrfault detect``: (keyword of mrfault.detect, flag,
+#: type, unit, meaning); the defaults are the library's (read from its signature).
+DECISION_FLAGS = (
+    ("lag", "--lag", int, "samples", "differentiator lag, how far dropouts are bridged"),
+    ("memory", "--memory", float, "s", "fault estimator's forgetting time constant"),
+    ("threshold", "--threshold", float, "-", "|dA| above which the verdict is a fault"),
+    ("min_velocity", "--min-velocity", float, "m/s", "least rms velocity for any verdict"),
+)
+
+#: The parameters ``mrfault identify`` keeps at their design values by default (those of
+#: mrfault.identify).
+IDENTIFY_FIXED = "m,c,D,A,n"
 
 
 def _mf() -> Any:
@@ -59,10 +82,12 @@ def _version() -> str:
         return "unknown"
 
 
-def _add_param_flags(parser: argparse.ArgumentParser) -> None:
-    group = parser.add_argument_group(
-        "isolator parameters", "override the paper's values (Section 4); SI units"
-    )
+def _add_param_flags(
+    parser: argparse.ArgumentParser,
+    title: str = "isolator parameters",
+    description: str = "override the paper's values (Section 4); SI units",
+) -> None:
+    group = parser.add_argument_group(title, description)
     paper = _paper_values(_mf().IsolatorParams(), (name for name, *_ in PARAM_FLAGS))
     for name, extra, unit, meaning in PARAM_FLAGS:
         group.add_argument(
@@ -88,6 +113,24 @@ def _add_gain_flags(parser: argparse.ArgumentParser) -> None:
         )
 
 
+def _add_decision_flags(parser: argparse.ArgumentParser) -> None:
+    import inspect
+
+    group = parser.add_argument_group(
+        "decision stage", "fault sizes, verdicts and alarms (beyond the paper)"
+    )
+    defaults = inspect.signature(_mf().detect).parameters
+    for name, flag, kind, unit, meaning in DECISION_FLAGS:
+        default = defaults[name].default
+        group.add_argument(
+            flag,
+            dest=f"decision_{name}",
+            type=kind,
+            metavar="N" if kind is int else "X",
+            help=f"{meaning} [{unit}] (default: {default:g})",
+        )
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``mrfault`` (exposed for documentation and tests)."""
     raw = argparse.RawDescriptionHelpFormatter
@@ -102,6 +145,8 @@ def build_parser() -> argparse.ArgumentParser:
             "  mrfault demo --out figs\n"
             "  mrfault simulate el_centro_1940_180 --fault stiffness -o sim.csv\n"
             "  mrfault detect sim.csv -o residual.csv --plot residual.png\n"
+            "  mrfault identify healthy.csv -o isolator.json\n"
+            "  mrfault detect data.csv --params isolator.json -o out.csv --events alarms.csv\n"
             "  mrfault simulate RSN6_IMPVALL.I_I-ELC180-hor1.AT2 --duration 30 \\\n"
             "      | mrfault detect -\n\n"
             "Errors print one line 'mrfault: error: ...' and exit with status 2\n"
@@ -223,6 +268,79 @@ def build_parser() -> argparse.ArgumentParser:
     _add_param_flags(sim)
     sim.set_defaults(command_name="simulate")
 
+    # ---- identify
+    ident = sub.add_parser(
+        "identify",
+        help="calibrate the isolator on a healthy measurement CSV -> parameters JSON",
+        description=(
+            "Commissioning calibration (mrfault.identify): fit the Bouc-Wen parameters of\n"
+            "eqs (2)-(3) to a record of the healthy isolator, by Levenberg-Marquardt on the\n"
+            "force error, and write them as a JSON object {name: value} holding every\n"
+            "parameter (IsolatorParams.to_json), for 'mrfault detect --params'.\n\n"
+            "HEALTHY.csv: as for 'mrfault detect' (columns t, x, v, phi; units in the\n"
+            "header converted to SI; uniform time; at least 16 samples). The design\n"
+            "values are the starting point and the values of the fixed parameters: the\n"
+            "paper's, or --initial FILE, then any parameter flag on top of them.\n\n"
+            "Prints the fitted parameters with their standard errors, the rms force\n"
+            "error (also relative to max|Phi|) and every warning of the fit (weak\n"
+            "excitation, ill-conditioning, poorly determined parameters, no convergence)\n"
+            "on standard output, or on standard error when the JSON goes to standard\n"
+            "output. A fit with warnings still writes its parameters and exits with 0;\n"
+            "with --strict it exits with 2 after writing them."
+        ),
+        formatter_class=raw,
+        allow_abbrev=False,
+    )
+    ident.add_argument(
+        "measured",
+        metavar="HEALTHY.csv",
+        help="CSV with columns t, x, v, phi of the healthy isolator ('-' for standard input)",
+    )
+    ident.add_argument(
+        "-o",
+        "--output",
+        metavar="OUT.json",
+        default="-",
+        help="output JSON file of the identified parameters (default: standard output)",
+    )
+    ident.add_argument(
+        "--initial",
+        metavar="DESIGN.json",
+        help="design values as a parameters JSON file (default: the paper's); missing "
+        "names take the paper's values",
+    )
+    ident.add_argument(
+        "--fixed",
+        metavar="NAMES",
+        default=IDENTIFY_FIXED,
+        help="comma-separated parameters kept at their design values; m and c must be "
+        "among them, and two of D, A, beta0, lam, kappa/alpha0 (the Bouc-Wen scaling) "
+        "(default: %(default)s)",
+    )
+    ident.add_argument(
+        "--prior",
+        metavar="X",
+        type=float,
+        default=0.2,
+        help="relative width of the prior around the design values (default: %(default)g)",
+    )
+    ident.add_argument(
+        "--no-prior",
+        action="store_true",
+        help="plain least squares, without the prior",
+    )
+    ident.add_argument(
+        "--strict",
+        action="store_true",
+        help="exit with status 2 if the fit has warnings (the JSON is still written)",
+    )
+    _add_param_flags(
+        ident,
+        "design values",
+        "override the design values (starting point and fixed parameters); SI units",
+    )
+    ident.set_defaults(command_name="identify")
+
     # ---- detect
     det = sub.add_parser(
         "detect",
@@ -231,8 +349,22 @@ def build_parser() -> argparse.ArgumentParser:
             "Run the paper's detector offline (observer, healthy model, residual; eqs 9-16)\n"
             "on measurements and write, as CSV with the header (one line)\n"
             "  " + ",".join(f"{n} [{u}]" for n, u in DETECT_COLUMNS[:7]) + ",\n"
-            "  " + ",".join(f"{n} [{u}]" for n, u in DETECT_COLUMNS[7:]) + "\n"
-            "the residual r = K (d/dt w_hat - w_h') and the detector's estimates.\n\n"
+            "  " + ",".join(f"{n} [{u}]" for n, u in DETECT_COLUMNS[7:11]) + ",\n"
+            "  " + ",".join(f"{n} [{u}]" for n, u in DETECT_COLUMNS[11:]) + "\n"
+            "the residual r = K (d/dt w_hat - w_h'), the detector's estimates and the\n"
+            "decision stage: the estimated stiffness and damping fault sizes dA (nan while\n"
+            "undetermined), the verdict code (-1 undetermined, 0 healthy, 1 stiffness,\n"
+            "2 damping; mrfault.Verdict), alarm (1 while the verdict names a fault) and\n"
+            "valid (0 where the residual's window touched a dropout).\n\n"
+            "Alarm events (onset to clearing) are listed on standard error, and with\n"
+            "--events written as CSV with the header\n"
+            "  " + ",".join(f"{n} [{u}]" if u else n for n, u in EVENT_COLUMNS) + "\n"
+            "one row per event: kind (stiffness or damping), start and end [s] (end empty\n"
+            "while the alarm is open at the end of the record), the estimated dA and its\n"
+            "95 % interval.\n\n"
+            "The model: the paper's parameters, or --params FILE (a JSON object holding\n"
+            "every parameter, as 'mrfault identify' writes), then any parameter flag on\n"
+            "top; the gains likewise (--gains FILE, then gain flags).\n\n"
             "MEASURED.csv: comma-separated, with a header row naming the columns t [s],\n"
             "x [m], v [m/s] and phi [N] (restoring force), in any order, among others; a\n"
             "header cell is matched by its leading name; a unit in brackets is converted\n"
@@ -259,12 +391,30 @@ def build_parser() -> argparse.ArgumentParser:
         help="output CSV file (default: standard output)",
     )
     det.add_argument(
+        "--events",
+        metavar="EVENTS.csv",
+        help="also write the alarm events as CSV ('-' for standard output, if -o is a file)",
+    )
+    det.add_argument(
         "--plot",
         metavar="PNG",
         help='also save a figure of r, w_hat and w_h (needs "mrfault[plot]")',
     )
-    _add_param_flags(det)
+    det.add_argument(
+        "--params",
+        metavar="ISOLATOR.json",
+        help="isolator parameters from a JSON file holding all of them, as written by "
+        "'mrfault identify' (default: the paper's)",
+    )
+    det.add_argument(
+        "--gains",
+        metavar="GAINS.json",
+        help="detector gains from a JSON file holding k1, k2 and K "
+        "(DetectorGains.to_json; default: the paper's)",
+    )
+    _add_param_flags(det, description="override the paper's values or those of --params; SI units")
     _add_gain_flags(det)
+    _add_decision_flags(det)
     det.set_defaults(command_name="detect")
 
     return parser

@@ -1,4 +1,6 @@
-"""What ``mrfault demo`` prints: the residual's statistics per window and the estimates."""
+"""What the commands print and write besides their signals: the demo's table (the
+residual's statistics per window and the estimates), the summary of ``mrfault identify``,
+and the alarm events of ``mrfault detect``."""
 
 from __future__ import annotations
 
@@ -8,9 +10,19 @@ from typing import NamedTuple as _NamedTuple
 
 import numpy as _np
 
-from .common import ESTIMATE_SETTLE, PROG
+from .common import ESTIMATE_SETTLE, EVENT_COLUMNS, PROG
 
-__all__ = ["FigureRow", "estimate_summary", "fmt", "print_demo_report", "window_stats"]
+__all__ = [
+    "FigureRow",
+    "estimate_summary",
+    "event_lines",
+    "event_rows",
+    "fmt",
+    "identify_summary",
+    "print_demo_report",
+    "window_stats",
+    "write_events",
+]
 
 
 class FigureRow(_NamedTuple):
@@ -118,6 +130,82 @@ def print_demo_report(
             f"  {row.label}  {row.kind} {row.delta_a:+g}: stiffness dA {fmt(stiffness, '+.3f')}, "
             f"damping dA {fmt(damping, '+.3f')}, verdict {verdict}"
         )
+
+
+def identify_summary(ident: _Any, source: str, output: str) -> str:
+    """What ``mrfault identify`` prints: the fit (:func:`mrfault.calibration.summary`:
+    parameters, standard errors, rms and relative force error, warnings), whether it
+    converged, how far the record excited the hysteresis, and where the JSON went."""
+    from mrfault import calibration
+
+    where = "standard output" if output == "-" else output
+    status = "converged" if ident.converged else "did NOT converge"
+    lines = [
+        f"{PROG} identify: {source}",
+        calibration.summary(ident),
+        f"fit {status}; excitation max|w|/w0 = {ident.excitation:.3g}, "
+        f"condition number {ident.condition_number:.3g}",
+        f"{len(ident.warnings)} warning(s); parameters written to {where}",
+    ]
+    return "\n".join(lines)
+
+
+def _kind(alarm: _Any) -> str:
+    kind = alarm.kind
+    return kind.name.lower() if hasattr(kind, "name") else str(kind)
+
+
+def event_rows(events: _Any) -> list[list[str]]:
+    """The cells of each alarm event, in the order of ``EVENT_COLUMNS``; an open alarm's
+    end is empty. Numbers in ``repr`` form (round-trip)."""
+    rows = []
+    for alarm in events:
+        low, high = alarm.ci
+        end = "" if alarm.end is None else repr(float(alarm.end))
+        rows.append(
+            [
+                _kind(alarm),
+                repr(float(alarm.start)),
+                end,
+                repr(float(alarm.delta_a)),
+                repr(float(low)),
+                repr(float(high)),
+            ]
+        )
+    return rows
+
+
+def write_events(dest: str, events: _Any) -> int:
+    """Write the alarm events as CSV (header from ``EVENT_COLUMNS``) to ``dest`` (a path, or
+    ``"-"`` for standard output); returns the number of events."""
+    import sys
+
+    header = ",".join(f"{n} [{u}]" if u else n for n, u in EVENT_COLUMNS)
+    rows = event_rows(events)
+    text = "\n".join([header, *(",".join(row) for row in rows)]) + "\n"
+    if dest == "-":
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    else:
+        with open(dest, "w", encoding="utf-8", newline="") as handle:
+            handle.write(text)
+    return len(rows)
+
+
+def event_lines(events: _Any) -> list[str]:
+    """A short table of the alarm events for the terminal (``no alarm`` if there is none)."""
+    events = list(events)
+    if not events:
+        return ["no alarm"]
+    lines = [f"{len(events)} alarm event(s):"]
+    for alarm in events:
+        low, high = alarm.ci
+        end = "open" if alarm.end is None else f"{alarm.end:.3f} s"
+        lines.append(
+            f"  {_kind(alarm):<9} from {alarm.start:.3f} s to {end}: dA {alarm.delta_a:+.3f} "
+            f"(95 % interval {low:+.3f} .. {high:+.3f})"
+        )
+    return lines
 
 
 def __dir__() -> list[str]:
