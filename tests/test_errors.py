@@ -1716,6 +1716,16 @@ def test_parameter_error_carries_name_value_and_bound() -> None:
     )
 
 
+def test_a_parameter_file_error_keeps_the_fields_and_names_the_file(tmp_path: Path) -> None:
+    path = tmp_path / "isolator.json"
+    path.write_text('{"alpha0": 1.5}')
+    with pytest.raises(mf.ParameterError) as info:
+        mf.IsolatorParams.from_json(path)
+    error = info.value
+    assert str(error).startswith(f"{path}: parameter `alpha0` = 1.5")
+    assert (error.name, error.value, error.bound) == ("alpha0", 1.5, "finite and in (0, 1)")
+
+
 def test_input_error_carries_name_and_problem() -> None:
     with pytest.raises(mf.InputError) as info:
         mf.detect(T, ZEROS[:9], ZEROS, ZEROS)
