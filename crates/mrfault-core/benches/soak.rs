@@ -74,7 +74,7 @@ fn main() {
     let mut non_finite = 0u64;
     let start = Instant::now();
     for k in 0..steps {
-        let phi = plant.restoring_force(&y);
+        let phi = plant.restoring_force(&y, 0.0);
         if let Some(r) = det.step(y[0], y[1], phi).expect("detector diverged") {
             if !r.is_finite() {
                 non_finite += 1;

@@ -116,10 +116,9 @@ fn streaming_matches_offline<O, H, Df, Dc>(
     let mut streaming = monitor.clone();
     let lag = monitor.lag();
     let (mut compared, mut verdicts_apart, mut invalid) = (0, 0, 0);
-    for k in 0..sim.t.len() {
-        let step = streaming
-            .update(Sample::passive(x[k], sim.v[k], sim.phi[k]))
-            .unwrap();
+    let samples = x.iter().zip(&sim.v).zip(&sim.phi);
+    for (k, ((&xk, &vk), &phik)) in samples.enumerate() {
+        let step = streaming.update(Sample::passive(xk, vk, phik)).unwrap();
         let Some(step) = step else {
             assert!(k < lag, "no output at sample {k}");
             continue;
