@@ -56,6 +56,20 @@ impl BoucWen {
         }
     }
 
+    /// `w0 = (A / (beta0 + lam))^(1/n)`, the bound `|w|` approaches (from the stored
+    /// ratios, so equal to [`IsolatorParams::w0`] up to rounding).
+    pub fn w0(&self) -> f64 {
+        let n = 1.0
+            + match self.exponent_minus_one {
+                Exponent::Zero => 0.0,
+                Exponent::One => 1.0,
+                Exponent::Two => 2.0,
+                Exponent::Integer(k) => f64::from(k),
+                Exponent::Real(e) => e,
+            };
+        (self.a_over_d / (self.beta0_over_d + self.lam_over_d)).powf(1.0 / n)
+    }
+
     /// `w'` for velocity `v` and internal variable `w`, eq (3) with `Delta = 0`.
     #[inline(always)]
     pub fn rate(&self, v: f64, w: f64) -> f64 {

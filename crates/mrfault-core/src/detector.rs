@@ -101,6 +101,7 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
         params.validate()?;
         gains.validate()?;
         check_dt(dt)?;
+        Pipeline::<O, H>::substeps_for(observer.fastest_rate(), dt)?;
         let lag = differentiator.lag();
         if !(1..=MAX_LAG).contains(&lag) {
             return Err(Error::Parameter {
@@ -117,6 +118,12 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
             window: InputWindow::new(),
             diverged: None,
         })
+    }
+
+    /// RK4 steps the observer and healthy model take per sampling interval (1 for the
+    /// paper's gains at 1 kHz; see [`crate::pipeline`]).
+    pub fn substeps(&self) -> u32 {
+        self.pipeline.substeps()
     }
 
     /// The differentiator.

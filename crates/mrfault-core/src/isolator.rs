@@ -16,7 +16,6 @@ pub struct BoucWenIsolator {
     hysteretic: f64,
     /// `1 / ((1 - alpha0) D kappa)`, for `w_hat` without a division.
     inv_hysteretic: f64,
-    w0: f64,
 }
 
 impl BoucWenIsolator {
@@ -28,7 +27,6 @@ impl BoucWenIsolator {
             elastic: params.elastic_stiffness(),
             hysteretic,
             inv_hysteretic: 1.0 / hysteretic,
-            w0: params.w0(),
         }
     }
 }
@@ -55,7 +53,8 @@ impl IsolatorModel for BoucWenIsolator {
         (y.phi - self.elastic * y.x) * self.inv_hysteretic
     }
 
+    /// Computed when asked (it is needed once, for the divergence bound), not stored.
     fn w_bound(&self) -> f64 {
-        self.w0
+        self.law.w0()
     }
 }

@@ -72,6 +72,12 @@ impl DisturbanceObserver for LyapunovObserver {
         s[0]
     }
 
+    /// `max(k1, k2)`: `y_hat` relaxes at `k1` (eq 9) and `z` at `k2` (eq 10); the coupling
+    /// through `1/m` is negligible beside them.
+    fn fastest_rate(&self) -> f64 {
+        self.k1.max(self.k2)
+    }
+
     /// `y_hat' = k1 (v - y_hat) + (f_hat - Phi - c v) / m`, eq (9).
     #[inline(always)]
     fn acceleration_estimate(&self, s: &[f64; 2], f_hat: f64, y: &Sample) -> f64 {

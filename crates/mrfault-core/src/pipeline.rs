@@ -5,7 +5,20 @@
 //!
 //! The detector sees only sampled measurements, as in a building. Between two samples its
 //! inputs are interpolated linearly, so the RK4 midpoint stage uses the mean of the two
-//! samples; one RK4 step spans one sampling interval.
+//! samples.
+//!
+//! **Sub-steps.** The observer's error decays at `lambda = max(k1, k2)` (eqs 9-10), far
+//! faster than the structure moves. RK4 on `y' = -lambda y` multiplies by
+//! `R(z) = 1 - z + z^2/2 - z^3/6 + z^4/24`, `z = lambda h`, which is stable only for
+//! `z < 2.785` and matches `exp(-z)` to `z^5/120` for small `z`. The paper's design
+//! (`k = 400` at 1 kHz) runs at `z = 0.4`; at 100 Hz one step per sample would be `z = 4`,
+//! outside the stability region, and the detector diverges within 0.1 s. So each sampling
+//! interval is split into `n = ceil(lambda dt / Z_MAX)` RK4 steps, `Z_MAX = 0.5`: every
+//! rate runs at least as accurately as in the paper's own configuration (local error
+//! `exp(-z) - R(z)` at most 2.8e-4 of the error, against 6.7e-5 at `z = 0.4`), and the
+//! paper's 1 kHz configuration keeps one step per sample, bit for bit. 200 Hz takes 4
+//! sub-steps, 100 Hz 8, 50 Hz 16. Inputs inside the interval are the same linear
+//! interpolation of the two samples.
 
 use serde::{Deserialize, Serialize};
 
@@ -14,6 +27,13 @@ use crate::rk4::{rk4_step, Stage, State, System};
 use crate::sample::Sample;
 use crate::simulate::DIVERGENCE_FACTOR;
 use crate::stages::{DisturbanceObserver, HealthyModel, IsolatorModel};
+
+/// Largest `lambda h` per RK4 sub-step (see the module docs).
+pub const Z_MAX: f64 = 0.5;
+/// Most sub-steps per sampling interval: beyond it the sampling is too coarse for the
+/// gains (the seismic force itself is then aliased long before the observer's stability
+/// matters), and the configuration is refused.
+pub const MAX_SUBSTEPS: u32 = 64;
 
 /// Pipeline state `[observer (2), healthy model (3)]`, `[y_hat, z, x_h, y_h, w_h]` for the
 /// paper's blocks.
@@ -54,6 +74,9 @@ pub(crate) struct Pipeline<O, H> {
     observer: O,
     healthy: H,
     dt: f64,
+    /// RK4 steps per sampling interval, and their length `dt / substeps`.
+    substeps: u32,
+    h: f64,
     state: PipelineState,
     w_limit: f64,
 }
@@ -82,12 +105,34 @@ impl<O: DisturbanceObserver, H: HealthyModel> System<5> for PipelineStep<'_, O, 
 }
 
 impl<O: DisturbanceObserver, H: HealthyModel> Pipeline<O, H> {
-    /// A pipeline of validated stages for sampling step `dt`.
+    /// The RK4 steps per sampling interval `dt` for an observer relaxing at `rate`, or
+    /// `Err(Parameter)` naming `dt` and what would work.
+    pub(crate) fn substeps_for(rate: f64, dt: f64) -> Result<u32> {
+        let n = (rate * dt / Z_MAX).ceil().max(1.0);
+        if !(n <= f64::from(MAX_SUBSTEPS)) {
+            return Err(Error::Parameter {
+                name: "dt",
+                value: dt,
+                bound: format!(
+                    "at most {:e} s for observer gains up to {rate} 1/s ({MAX_SUBSTEPS} RK4 \
+                     sub-steps of rate x step <= {Z_MAX}); sample faster or lower k1, k2",
+                    f64::from(MAX_SUBSTEPS) * Z_MAX / rate
+                ),
+            });
+        }
+        Ok(n as u32)
+    }
+
+    /// A pipeline of validated stages for sampling step `dt` (checked with
+    /// [`Pipeline::substeps_for`] by the caller).
     pub(crate) fn new(observer: O, healthy: H, dt: f64) -> Self {
+        let substeps = Self::substeps_for(observer.fastest_rate(), dt).unwrap_or(MAX_SUBSTEPS);
         Self {
             observer,
             healthy,
             dt,
+            substeps,
+            h: dt / f64::from(substeps),
             state: PipelineState::zeros(),
             w_limit: DIVERGENCE_FACTOR * healthy.isolator().w_bound().max(1.0),
         }
@@ -114,6 +159,11 @@ impl<O: DisturbanceObserver, H: HealthyModel> Pipeline<O, H> {
     #[inline(always)]
     pub(crate) fn dt(&self) -> f64 {
         self.dt
+    }
+
+    /// RK4 steps per sampling interval.
+    pub(crate) fn substeps(&self) -> u32 {
+        self.substeps
     }
 
     /// Everything that evolves, for a checkpoint.
@@ -149,13 +199,33 @@ impl<O: DisturbanceObserver, H: HealthyModel> Pipeline<O, H> {
             let [s0, s1] = self.observer.initial_state(&y);
             self.state = PipelineState::from([s0, s1, y.x, y.v, w_hat]);
             self.w_limit = self.w_limit.max(DIVERGENCE_FACTOR * w_hat.abs());
-        } else {
+        } else if self.substeps == 1 {
             let step = PipelineStep {
                 observer: &self.observer,
                 healthy: &self.healthy,
                 inputs: [*previous, previous.midpoint(&y), y],
             };
             let next = rk4_step(&step, &self.state, self.dt);
+            self.check(index, &next)?;
+            self.state = next;
+        } else {
+            let n = f64::from(self.substeps);
+            let mut next = self.state;
+            let mut start = *previous;
+            for j in 1..=self.substeps {
+                let end = if j == self.substeps {
+                    y
+                } else {
+                    previous.lerp(&y, f64::from(j) / n)
+                };
+                let step = PipelineStep {
+                    observer: &self.observer,
+                    healthy: &self.healthy,
+                    inputs: [start, previous.lerp(&y, (f64::from(j) - 0.5) / n), end],
+                };
+                next = rk4_step(&step, &next, self.h);
+                start = end;
+            }
             self.check(index, &next)?;
             self.state = next;
         }

@@ -42,6 +42,9 @@ pub trait DisturbanceObserver: Copy + std::fmt::Debug {
     fn filtered_velocity(&self, s: &[f64; 2]) -> f64;
     /// The acceleration estimate `y_hat'` [m/s^2] at state `s`, eq (9).
     fn acceleration_estimate(&self, s: &[f64; 2], f_hat: f64, y: &Sample) -> f64;
+    /// The fastest decay rate of its error dynamics [1/s]: the integration's sub-steps are
+    /// sized from it ([`crate::pipeline`]).
+    fn fastest_rate(&self) -> f64;
 }
 
 /// The healthy model: the structure without a fault, driven by `f_hat`, three states
