@@ -170,10 +170,12 @@ def test_detect_many_names_the_failing_scenario(record) -> None:
         mf.detect_many([sims[0], sims[1], (s.t, s.x, s.v, s.phi[:-1])])
     with pytest.raises(TypeError, match=r"^scenario 0: `v` must be a 1-D array"):
         mf.detect_many([(s.t, s.x, ["a"] * len(s), s.phi)])
-    # Gains far beyond RK4's stability limit: the observer diverges in scenario 2 only.
-    wild = mf.DetectorGains(k1=5e3, k2=5e3)
+    # A glitch of 10^6 m in scenario 2 only drives its healthy model past the bound.
+    glitched = s.x.copy()
+    glitched[500] = 1e6
+    items = [sims[0], sims[1], (s.t, glitched, s.v, s.phi)]
     with pytest.raises(mf.SimulationDiverged, match=r"^scenario 2: ") as err:
-        mf.detect_many(sims, gains=[mf.DetectorGains(), mf.DetectorGains(), wild])
+        mf.detect_many(items)
     assert np.isfinite(err.value.time)
 
 

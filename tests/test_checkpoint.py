@@ -325,9 +325,11 @@ def test_from_bytes_wants_bytes(data: object) -> None:
 
 
 def test_a_diverged_detectors_checkpoint_stays_diverged(stream: dict[str, np.ndarray]) -> None:
-    det = mf.Detector(gains=mf.DetectorGains(k1=1e4))  # k1 dt = 10: RK4 diverges
+    det = mf.Detector()
+    glitched = stream["x"].copy()
+    glitched[500] = 1e6  # a glitch of 10^6 m: the healthy model runs off its bound
     with pytest.raises(mf.SimulationDiverged) as info:
-        det.update_many(stream["x"], stream["v"], stream["phi"])
+        det.update_many(glitched, stream["v"], stream["phi"])
     restored = mf.Detector.from_bytes(det.to_bytes())
     with pytest.raises(mf.SimulationDiverged) as again:
         restored.update(0.0, 0.0, 0.0)

@@ -170,12 +170,9 @@ fn corrupted_truncated_or_foreign_checkpoints_are_refused() {
 
 #[test]
 fn a_diverged_detectors_checkpoint_restores_as_diverged() {
-    let p = IsolatorParams::default();
-    let g = DetectorGains {
-        k1: 1e4,
-        ..DetectorGains::default()
-    };
-    let sim = stream();
+    let (p, g) = (IsolatorParams::default(), DetectorGains::default());
+    let mut sim = stream();
+    sim.x[500] = 1e6; // a glitch of 10^6 m: w_h runs far beyond its bound
     let mut det = Detector::new(&p, &g, 1e-3, LAG).unwrap();
     let k = (0..sim.t.len())
         .find(|&k| det.step(sim.x[k], sim.v[k], sim.phi[k]).is_err())

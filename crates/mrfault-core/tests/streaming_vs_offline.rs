@@ -83,14 +83,12 @@ fn reset_and_blocks_reproduce_a_fresh_stream() {
 }
 
 #[test]
-fn absurd_gains_are_reported_as_divergence() {
-    let p = IsolatorParams::default();
-    // k1 dt = 10 is far outside RK4's stability interval (|lambda h| < 2.78).
-    let g = DetectorGains {
-        k1: 1e4,
-        ..DetectorGains::default()
-    };
-    let sim = simulate(&synthetic_quake(5, 5.0, 0.01, 2.0), &p, None, 1e-3, None).unwrap();
+fn a_sensor_glitch_is_reported_as_divergence() {
+    let (p, g) = (IsolatorParams::default(), DetectorGains::default());
+    let mut sim = simulate(&synthetic_quake(5, 5.0, 0.01, 2.0), &p, None, 1e-3, None).unwrap();
+    // A finite but absurd displacement (10^6 m, a glitching transducer) drives the healthy
+    // model's w_h far beyond the Bouc-Wen bound.
+    sim.x[1000] = 1e6;
     let mut det = Detector::new(&p, &g, 1e-3, 20).unwrap();
     let error = (0..sim.t.len()).find_map(|k| det.step(sim.x[k], sim.v[k], sim.phi[k]).err());
     match error {

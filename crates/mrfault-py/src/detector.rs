@@ -160,6 +160,13 @@ impl PyDetector {
     }
 
     /// Samples taken in since construction or the last :meth:`reset`.
+    /// RK4 steps the observer and healthy model take per sampling interval:
+    /// ``ceil(max(k1, k2) dt / 0.5)``, 1 for the paper's gains at 1 kHz, 8 at 100 Hz.
+    #[getter]
+    fn substeps(&self) -> u32 {
+        self.inner.substeps()
+    }
+
     #[getter]
     fn samples_seen(&self) -> u64 {
         self.inner.samples_seen()

@@ -170,6 +170,13 @@ impl PyMonitor {
         self.inner.dt()
     }
 
+    /// RK4 steps the observer and healthy model take per sampling interval:
+    /// ``ceil(max(k1, k2) dt / 0.5)``, 1 for the paper's gains at 1 kHz, 8 at 100 Hz.
+    #[getter]
+    fn substeps(&self) -> u32 {
+        self.inner.detector().substeps()
+    }
+
     /// Samples taken in since construction or the last reset.
     #[getter]
     fn samples_seen(&self) -> u64 {
