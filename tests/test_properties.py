@@ -179,7 +179,8 @@ lags = st.one_of(
 @given(dt=st.one_of(st.floats(-1e-3, 0.1), any_float), lag=lags)
 def test_a_detector_is_built_exactly_when_dt_and_lag_are_in_range(dt: Any, lag: Any) -> None:
     bad = set()
-    if not (is_real(dt) and dt > 0):
+    # dt > 0, and at most 64 RK4 sub-steps of k h <= 0.5 for the paper's gains (k = 400).
+    if not (is_real(dt) and 0 < dt <= 64 * 0.5 / 400.0):
         bad.add("`dt`")
     if not mf.Detector.MIN_LAG <= int(lag) <= mf.Detector.MAX_LAG:
         bad.add("`lag`")

@@ -127,7 +127,8 @@ proptest! {
     fn streaming_survives_bursts_of_garbage(
         stream in prop::collection::vec((wild(), wild(), wild()), 0..400),
         lag in 3usize..=50,
-        k1 in prop_oneof![3 => Just(400.0), 1 => 1.0..1e5f64],
+        // Up to the sub-step budget at 1 kHz (64 steps of k1 h <= 0.5): 3.2e4 1/s.
+        k1 in prop_oneof![3 => Just(400.0), 1 => 1.0..3.2e4f64],
     ) {
         let gains = DetectorGains { k1, ..DetectorGains::default() };
         let mut det = Detector::new(&IsolatorParams::default(), &gains, 1e-3, lag).unwrap();
