@@ -439,20 +439,22 @@ where
     out.verdict.reserve_exact(n);
     out.alarm.reserve_exact(n);
     for i in 0..n {
+        // Only what the decision stage reads: residual, validity, v and y_hat'.
         let output = crate::detector::DetectorOutput {
             index: i as u64,
             time: t[i],
             residual: out.residual[i],
             valid: out.valid[i],
             w_hat_dot: out.w_hat_dot[i],
-            signals: Default::default(),
+            signals: crate::SampleSignals {
+                y_hat_dot: out.y_hat_dot[i],
+                ..Default::default()
+            },
             input: Sample {
                 v: v_used[i],
                 ..Sample::default()
             },
         };
-        let mut output = output;
-        output.signals.y_hat_dot = out.y_hat_dot[i];
         let step = monitor.decide(output);
         out.push_decision(&step);
         out.push_events(&step, monitor.open_event());
