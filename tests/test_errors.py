@@ -91,6 +91,14 @@ def _public_callables() -> set[str]:
     return found
 
 
+#: A calibration result to call methods on (built directly: its statistics are made up).
+CALIBRATION = mf.thresholds.ThresholdCalibration(
+    {"stiffness": 0.02, "damping": 0.02},
+    0.1,
+    {kind: mf.thresholds.KindStatistics(0.0, 0.005, 1.0) for kind in ("stiffness", "damping")},
+    60.0,
+)
+
 #: Every public callable that takes arguments; each must have rows in the table.
 PUBLIC_CALLABLES = _public_callables()
 
@@ -581,7 +589,7 @@ INPUT_ERRORS = [
         "Detector.from_bytes",
         lambda: mf.Detector.from_bytes(checkpoint_with(8, (1).to_bytes(4, "little"))),
         mf.InputError,
-        "`checkpoint` is invalid: has format version 1, this build reads version 2",
+        "`checkpoint` is invalid: has format version 1, this build reads version 3",
     ),
     case(
         "Detector.from_bytes",
@@ -730,6 +738,36 @@ INPUT_ERRORS = [
         "`v` is invalid: has length 4, must match residual (10)",
     ),
     # mrfault.io: measurement and record files, units, the time grid.
+    case(
+        "thresholds.calibrate",
+        lambda: mf.thresholds.calibrate(T, ZEROS, ZEROS, ZEROS, false_alarms_per_hour=0.0),
+        mf.ParameterError,
+        "`false_alarms_per_hour` = 0.0 is out of range: must be > 0",
+    ),
+    case(
+        "thresholds.calibrate",
+        lambda: mf.thresholds.calibrate(T, ZEROS, ZEROS, ZEROS),
+        mf.InputError,
+        "calibration needs at least 10 s",
+    ),
+    case(
+        "thresholds.ThresholdCalibration",
+        lambda: mf.thresholds.ThresholdCalibration({"stiffness": 0.02}, 0.1, {}, 60.0),
+        mf.ParameterError,
+        "`thresholds['damping']` = None is out of range: must be > 0",
+    ),
+    case(
+        "thresholds.ThresholdCalibration.predicted_rate",
+        lambda: CALIBRATION.predicted_rate("leak", 0.02),
+        mf.ParameterError,
+        "`kind` = 'leak' is not one of 'stiffness', 'damping'",
+    ),
+    case(
+        "thresholds.ThresholdCalibration.predicted_rate",
+        lambda: CALIBRATION.predicted_rate("stiffness", -1.0),
+        mf.ParameterError,
+        "`threshold` = -1.0 is out of range: must be >= 0",
+    ),
     case(
         "io.read_measurements",
         on_file(mf.io.read_measurements, "m.csv", "t,x,v\n0,0,0\n"),

@@ -127,17 +127,19 @@ def test_a_checkpointed_monitor_resumes_bit_identically(sim: mf.Simulation, spli
 
 
 def test_the_estimator_takes_its_dt_from_the_detector(sim: mf.Simulation) -> None:
-    # The same record decimated to 200 Hz: detect's estimates are exactly the stand-alone
-    # estimator's with dt = 5 ms (not 1 ms, which would shorten its memory five-fold), and
-    # the monitor's agree with them.
+    # The same record decimated to 200 Hz: detect's estimates are the independent
+    # reference's of tests/test_sequential.py built for dt = 5 ms (its filter and
+    # forgetting factor); built for 1 ms (a five-fold shorter memory, a filter tuned to
+    # another rate) it differs. The monitor's agree with detect's.
+    from test_sequential import reference_estimates
+
     every = 5
     t, x, v, phi = (a[::every] for a in (sim.t, sim.x, sim.v, sim.phi))
     res = mf.detect(t, x, v, phi)
-    alone = mf.estimate_faults(res.residual, v, res.y_hat_dot, dt=5e-3)
-    np.testing.assert_array_equal(res.stiffness, alone.stiffness)
-    np.testing.assert_array_equal(res.verdict, alone.verdict)
-    wrong = mf.estimate_faults(res.residual, v, res.y_hat_dot, dt=1e-3)
-    assert not np.array_equal(res.stiffness, wrong.stiffness, equal_nan=True)
+    right = reference_estimates(res, v, dt=5e-3)
+    np.testing.assert_allclose(res.stiffness, right[0], rtol=0, atol=1e-9, equal_nan=True)
+    wrong = reference_estimates(res, v, dt=1e-3)
+    assert np.nanmax(np.abs(res.stiffness - wrong[0])) > 1e-3
     block = mf.Monitor(dt=5e-3).update_many(x, v, phi)
     n = len(block)
     np.testing.assert_allclose(block.stiffness, res.stiffness[:n], atol=1e-9, equal_nan=True)

@@ -23,7 +23,7 @@ All arrays are 1-D float64 NumPy arrays in SI units. Errors derive from
 :mod:`mrfault.records`.
 """
 
-from . import io, records
+from . import io, records, thresholds
 from ._core import (
     Alarm,
     Detection,
@@ -74,6 +74,7 @@ __all__ = [
     "estimate_faults",
     "io",
     "records",
+    "thresholds",
     "Identification",
     "identify",
     "predict_force",

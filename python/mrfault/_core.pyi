@@ -46,6 +46,8 @@ __version__: str
 
 _FloatArray: TypeAlias = npt.NDArray[np.float64]
 _BoolArray: TypeAlias = npt.NDArray[np.bool_]
+#: A decision threshold on |dA|: both kinds, (stiffness, damping), or a mapping of the two.
+_Threshold: TypeAlias = float | tuple[float, float] | Mapping[str, float]
 
 # The defaults (``...``) are the paper's, defined once in the Rust core
 # (IsolatorParams::default(), DetectorGains::default()).
@@ -272,9 +274,13 @@ class Monitor:
         gains: DetectorGains | None = None,
         dt: float = 1e-3,
         lag: int = 20,
-        memory: float = 1.0,
-        threshold: float = 0.1,
+        memory: float = 0.3,
+        threshold: _Threshold | None = None,
         min_velocity: float = 0.01,
+        smoothing: float = 3.0,
+        warmup: float = 0.5,
+        confirm: float = 0.1,
+        regression: Literal["equation-error", "paper"] | None = None,
     ) -> Monitor: ...
     @property
     def lag(self) -> int: ...
@@ -393,9 +399,13 @@ def detect(
     gains: DetectorGains | None = None,
     dt: float | None = None,
     lag: int = 20,
-    memory: float = 1.0,
-    threshold: float = 0.1,
+    memory: float = 0.3,
+    threshold: _Threshold | None = None,
     min_velocity: float = 0.01,
+    smoothing: float = 3.0,
+    warmup: float = 0.5,
+    confirm: float = 0.1,
+    regression: Literal["equation-error", "paper"] | None = None,
 ) -> Detection: ...
 def simulate_many(
     ground_motions: Iterable[GroundMotion],

@@ -1,4 +1,5 @@
-"""The verdicts of the fault estimator, :class:`mrfault.FaultEstimator`."""
+"""The verdicts of the decision stages (:class:`mrfault.Monitor`, :func:`mrfault.detect`,
+:class:`mrfault.FaultEstimator`)."""
 
 from __future__ import annotations
 
@@ -8,12 +9,14 @@ __all__ = ["Verdict"]
 
 
 class Verdict(IntEnum):
-    """What the fault estimator concludes at a sample (the codes of ``FaultEstimates.verdict``).
+    """What a decision stage concludes at a sample (the codes of ``Detection.verdict``).
 
-    ``UNDETERMINED`` while less than one memory of samples has been seen or the building
-    barely moves; ``HEALTHY`` while both estimated fault sizes stay within the threshold;
-    ``STIFFNESS`` or ``DAMPING`` for the kind whose estimated ``|dA|`` exceeds it (the
-    larger one if both do).
+    ``UNDETERMINED`` while the building barely moves or, for the monitor's sequential
+    test, during its warm-up; ``HEALTHY`` while no alarm is raised; ``STIFFNESS`` or
+    ``DAMPING`` while the alarm of that kind is raised (for the monitor: its sequential
+    test has confirmed the estimated ``|dA|`` above the kind's threshold and not yet seen
+    it fall back; for :class:`mrfault.FaultEstimator`: the kind whose ``|dA|`` exceeds the
+    threshold, the larger one if both do).
     """
 
     UNDETERMINED = -1

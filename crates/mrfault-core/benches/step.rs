@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use criterion::{criterion_group, Criterion, Throughput};
 use mrfault_core::{
-    detect, simulate, Detector, DetectorGains, EstimatorSettings, Fault, FaultKind, GroundMotion,
-    IsolatorParams, Monitor, Sample, Simulation,
+    detect, simulate, Detector, DetectorGains, Fault, FaultKind, GroundMotion, IsolatorParams,
+    Monitor, Sample, SequentialSettings, Simulation,
 };
 
 const BUDGET_NS: f64 = 1e6; // one sample at 1 kHz
@@ -84,7 +84,7 @@ fn budget_summary() {
     let g = DetectorGains::default();
     let n = sim.t.len();
     let mut det = Detector::new(&p, &g, 1e-3, 20).unwrap();
-    let mut monitor = Monitor::new(&p, &g, 1e-3, 20, &EstimatorSettings::default()).unwrap();
+    let mut monitor = Monitor::new(&p, &g, 1e-3, 20, &SequentialSettings::default()).unwrap();
     let runs = 31;
     let rows = [
         (

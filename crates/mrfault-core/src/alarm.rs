@@ -1,6 +1,8 @@
 //! Alarm events: the runs of samples whose verdict names a fault, with their kind, onset,
 //! clearing time and estimated size. The rule is the decision stage's verdict as it is
-//! (no debounce of its own); an event of one kind ends where the verdict stops naming it.
+//! (no debounce of its own); an event ends where the verdict stops naming a fault or names
+//! another kind with another onset. A kind revised while the alarm is open (same onset)
+//! stays one event, of the latest kind.
 
 use serde::{Deserialize, Serialize};
 
@@ -15,13 +17,16 @@ const Z_95: f64 = 1.959_963_984_540_054;
 pub struct AlarmEvent {
     /// The fault's kind ([`Verdict::Stiffness`] or [`Verdict::Damping`]).
     pub kind: Verdict,
-    /// Time [s] of the first sample with this verdict.
+    /// Onset [s]: the first sample with this verdict, less the decision stage's
+    /// [`Decision::since`] (when its evidence began to accumulate).
     pub start: f64,
     /// Time [s] of the first sample without it; `None` while the alarm is open.
     pub end: Option<f64>,
-    /// The estimated size `dA` of this kind at the event's last alarm sample.
+    /// The estimated size `dA` of this kind at the event's last alarm sample: the decision
+    /// stage's estimate over the event ([`Decision::event_size`]) where it has one, else
+    /// the kind's estimate at that sample.
     pub delta_a: f64,
-    /// `delta_a -+ 1.96` standard errors (the estimator's, white-misfit assumption).
+    /// `delta_a -+ 1.96` standard errors.
     pub ci: (f64, f64),
 }
 
@@ -61,6 +66,12 @@ impl AlarmTracker {
                 self.open = Some(Self::sized(*event, decision));
                 return change;
             }
+            // The same alarm with its kind revised (a sequential test names the kind from
+            // the evidence since the onset, which grows): one event, of the new kind.
+            if kind.is_fault() && same_onset(time - decision.since, event.start) {
+                self.open = Some(Self::sized(AlarmEvent { kind, ..*event }, decision));
+                return change;
+            }
             change.closed = Some(AlarmEvent {
                 end: Some(time),
                 ..*event
@@ -68,9 +79,16 @@ impl AlarmTracker {
             self.open = None;
         }
         if kind.is_fault() {
+            // The decision stage's onset estimate, when it has one (a sequential test's
+            // evidence starts accumulating before its alarm).
+            let since = if decision.since.is_finite() {
+                decision.since.max(0.0)
+            } else {
+                0.0
+            };
             let event = AlarmEvent {
                 kind,
-                start: time,
+                start: time - since,
                 end: None,
                 delta_a: f64::NAN,
                 ci: (f64::NAN, f64::NAN),
@@ -83,9 +101,13 @@ impl AlarmTracker {
 
     /// The event with the size of its kind from `decision`.
     fn sized(event: AlarmEvent, decision: &Decision) -> AlarmEvent {
-        let (delta_a, stderr) = match event.kind {
-            Verdict::Damping => (decision.damping, decision.stderr[1]),
-            _ => (decision.stiffness, decision.stderr[0]),
+        let (delta_a, stderr) = if decision.event_size[0].is_finite() {
+            (decision.event_size[0], decision.event_size[1])
+        } else {
+            match event.kind {
+                Verdict::Damping => (decision.damping, decision.stderr[1]),
+                _ => (decision.stiffness, decision.stderr[0]),
+            }
         };
         AlarmEvent {
             delta_a,
@@ -95,11 +117,20 @@ impl AlarmTracker {
     }
 }
 
+/// Onsets this close [s] are one alarm's: far below any sampling step, far above the
+/// rounding of a time accumulated step by step.
+const ONSET_TOLERANCE: f64 = 1e-6;
+
+fn same_onset(a: f64, b: f64) -> bool {
+    (a - b).abs() <= ONSET_TOLERANCE
+}
+
 /// Adds `event` to a list of events in time order: it replaces the last one if it is the
-/// same event (same kind and onset) seen again later, and is appended otherwise.
+/// same event (same onset: seen again later, or with its kind revised), and is appended
+/// otherwise.
 pub fn record_event(events: &mut Vec<AlarmEvent>, event: AlarmEvent) {
     match events.last_mut() {
-        Some(last) if last.kind == event.kind && last.start == event.start => *last = event,
+        Some(last) if same_onset(last.start, event.start) => *last = event,
         _ => events.push(event),
     }
 }

@@ -15,16 +15,16 @@ use serde::{Deserialize, Serialize};
 use crate::alarm::AlarmTracker;
 use crate::detector::Detector;
 use crate::error::{Error, Result};
-use crate::estimator::{EstimatorSettings, EstimatorSnapshot};
 use crate::input_window::InputWindowSnapshot;
 use crate::monitor::Monitor;
 use crate::params::{DetectorGains, IsolatorParams};
 use crate::pipeline::PipelineSnapshot;
+use crate::sequential::{SequentialSettings, SequentialSnapshot};
 
 const MAGIC: &[u8; 8] = b"MRFAULT\0";
 /// Bumped whenever the payload changes; older versions are refused, not guessed at.
 /// Version 1 (mrfault 0.1.0) was a hand-laid-out detector state.
-pub const CHECKPOINT_VERSION: u32 = 2;
+pub const CHECKPOINT_VERSION: u32 = 3;
 const HEADER_LEN: usize = 8 + 4 + 4 + 4;
 const CHECKSUM_LEN: usize = 8;
 const DETECTOR_KIND: u32 = 1;
@@ -46,8 +46,8 @@ struct DetectorPayload {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct MonitorPayload {
     detector: DetectorPayload,
-    settings: EstimatorSettings,
-    estimator: EstimatorSnapshot,
+    settings: SequentialSettings,
+    decision: SequentialSnapshot,
     alarms: AlarmTracker,
 }
 
@@ -196,7 +196,7 @@ impl Monitor {
         let payload = MonitorPayload {
             detector: DetectorPayload::of(&self.detector),
             settings: *self.decision.settings(),
-            estimator: self.decision.snapshot(),
+            decision: self.decision.snapshot(),
             alarms: self.alarms,
         };
         seal(MONITOR_KIND, &payload)
@@ -209,17 +209,10 @@ impl Monitor {
         let payload: MonitorPayload = open(bytes, MONITOR_KIND)?;
         let detector = payload.detector.restore()?;
         let mut monitor: Monitor = Monitor::with_stages(detector, &payload.settings)?;
-        let e = &payload.estimator;
-        let scalars = [e.weight, e.v2, e.rr];
-        if e.p
-            .iter()
-            .chain(&e.q)
-            .chain(&scalars)
-            .any(|v| !v.is_finite())
-        {
+        if !payload.decision.is_finite() {
             return Err(corrupt("holds a non-finite state value"));
         }
-        monitor.decision.restore(e);
+        monitor.decision.restore(&payload.decision);
         monitor.alarms = payload.alarms;
         Ok(monitor)
     }

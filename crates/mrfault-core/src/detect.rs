@@ -10,11 +10,11 @@
 use crate::alarm::{record_event, AlarmEvent};
 use crate::detector::DEFAULT_LAG;
 use crate::error::{check_finite, Error, Result};
-use crate::estimator::EstimatorSettings;
 use crate::monitor::Monitor;
 use crate::monitor::MonitorStep;
 use crate::params::{DetectorGains, IsolatorParams};
 use crate::sample::Sample;
+use crate::sequential::SequentialSettings;
 use crate::spline::MIN_SPLINE_SAMPLES;
 use crate::stages::{
     DecisionStage, Differentiator, DisturbanceObserver, HealthyModel, IsolatorModel,
@@ -207,7 +207,7 @@ pub fn check_step(t: &[f64], dt: f64) -> Result<f64> {
     Ok(step)
 }
 
-/// Runs the paper's detector (default lag) and fault estimator (default settings) on
+/// Runs the paper's detector (default lag) and sequential decision stage (default settings) on
 /// measured `x [m], v [m/s], Phi [N]` of a passive isolator sampled at times `t` [s]
 /// (uniform): observer (9)-(11), healthy model (13)-(15), `w_hat` from eq (2), its
 /// derivative from the not-a-knot cubic spline through all samples, the residual (16) and
@@ -228,7 +228,7 @@ pub fn detect(
         gains,
         dt,
         DEFAULT_LAG,
-        &EstimatorSettings::default(),
+        &SequentialSettings::default(),
     )?;
     run_offline(&monitor, t, x, v, phi, None, GridChecked::Yes)
 }
@@ -439,7 +439,7 @@ where
     out.verdict.reserve_exact(n);
     out.alarm.reserve_exact(n);
     for i in 0..n {
-        // Only what the decision stage reads: residual, validity, v and y_hat'.
+        // Only what the decision stage reads: residual, validity, v, y_hat', w_hat, w_hat'.
         let output = crate::detector::DetectorOutput {
             index: i as u64,
             time: t[i],
@@ -448,6 +448,7 @@ where
             w_hat_dot: out.w_hat_dot[i],
             signals: crate::SampleSignals {
                 y_hat_dot: out.y_hat_dot[i],
+                w_hat: out.w_hat[i],
                 ..Default::default()
             },
             input: Sample {

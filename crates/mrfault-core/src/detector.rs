@@ -323,6 +323,7 @@ impl<O: DisturbanceObserver, H: HealthyModel, Df: Differentiator> Detector<O, H,
             dt: self.dt(),
             k_residual: self.gains.k_residual,
             d: self.params.d,
+            params: self.params,
         }
     }
 

@@ -119,6 +119,18 @@ pub(crate) struct EstimatorSnapshot {
     pub(crate) rr: f64,
 }
 
+impl EstimatorSnapshot {
+    /// Whether every stored number is finite (a corrupted checkpoint is refused).
+    pub(crate) fn is_finite(&self) -> bool {
+        let scalars = [self.weight, self.v2, self.rr];
+        self.p
+            .iter()
+            .chain(&self.q)
+            .chain(&scalars)
+            .all(|v| v.is_finite())
+    }
+}
+
 impl FaultEstimator {
     /// An estimator for residuals weighted by `k_residual` (the `K` of eq 16), yield
     /// displacement `d` [m] and samples `dt` [s] apart.
@@ -146,6 +158,17 @@ impl FaultEstimator {
         self.weight = 0.0;
         self.v2 = 0.0;
         self.rr = 0.0;
+    }
+
+    /// `K / D`, the scale of the regressors `K v / D`, `K v' / D`.
+    pub(crate) fn k_over_d(&self) -> f64 {
+        self.k_over_d
+    }
+
+    /// The weight the last sample was taken in with (see the module docs).
+    pub(crate) fn last_weight(&self) -> f64 {
+        let floor = self.settings.min_velocity * self.settings.min_velocity;
+        1.0 / (self.v2 / self.weight + floor).max(f64::MIN_POSITIVE)
     }
 
     /// Its settings.
@@ -276,6 +299,8 @@ impl DecisionStage for FaultEstimator {
             damping: estimate.damping,
             stderr: estimate.stderr,
             verdict: estimate.verdict,
+            since: 0.0,
+            event_size: [f64::NAN; 2],
         }
     }
 

@@ -6,11 +6,11 @@
 use crate::alarm::{AlarmChange, AlarmEvent, AlarmTracker};
 use crate::detector::{Detector, DetectorOutput};
 use crate::error::Result;
-use crate::estimator::{EstimatorSettings, FaultEstimator};
 use crate::healthy::BoucWenHealthyModel;
 use crate::observer::LyapunovObserver;
 use crate::params::{DetectorGains, IsolatorParams};
 use crate::sample::Sample;
+use crate::sequential::{SequentialSettings, SequentialTest};
 use crate::spline::CubicSplineDifferentiator;
 use crate::stages::{
     Decision, DecisionInput, DecisionStage, Differentiator, DisturbanceObserver, HealthyModel,
@@ -40,7 +40,7 @@ pub struct Monitor<
     O = LyapunovObserver,
     H = BoucWenHealthyModel,
     Df = CubicSplineDifferentiator,
-    Dc = FaultEstimator,
+    Dc = SequentialTest,
 > {
     pub(crate) detector: Detector<O, H, Df>,
     pub(crate) decision: Dc,
@@ -48,13 +48,13 @@ pub struct Monitor<
 }
 
 impl Monitor {
-    /// The paper's detector with the least-squares fault estimator.
+    /// The paper's detector with the sequential decision stage for noisy sensors.
     pub fn new(
         params: &IsolatorParams,
         gains: &DetectorGains,
         dt: f64,
         lag: usize,
-        settings: &EstimatorSettings,
+        settings: &SequentialSettings,
     ) -> Result<Self> {
         Monitor::with_stages(Detector::new(params, gains, dt, lag)?, settings)
     }
@@ -173,6 +173,8 @@ where
             valid: output.valid,
             v: output.input.v,
             accel: output.signals.y_hat_dot,
+            w_hat: output.signals.w_hat,
+            w_hat_dot: output.w_hat_dot,
         });
         let change = self.alarms.update(output.time, &decision);
         MonitorStep {

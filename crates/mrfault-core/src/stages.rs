@@ -88,6 +88,10 @@ pub struct DecisionInput {
     pub v: f64,
     /// The observer's acceleration estimate `y_hat'` [m/s^2], eq (9).
     pub accel: f64,
+    /// Bouc-Wen variable recovered from the measurements, `w_hat` [-] (eq 16).
+    pub w_hat: f64,
+    /// Its slope from the differentiator, `w_hat'` [1/s].
+    pub w_hat_dot: f64,
 }
 
 /// What the decision stage concludes at one sample.
@@ -101,6 +105,13 @@ pub struct Decision {
     pub stderr: [f64; 2],
     /// The verdict.
     pub verdict: crate::Verdict,
+    /// How long [s] the evidence for the verdict's fault has been accumulating: the alarm's
+    /// onset is this long before the sample (0 for a stage without an onset estimate).
+    pub since: f64,
+    /// The size `dA` of the verdict's kind over its alarm event and its standard error,
+    /// for stages that estimate it from the event's own samples (NaN otherwise: the
+    /// event then takes the kind's column estimate and `stderr`).
+    pub event_size: [f64; 2],
 }
 
 impl Decision {
@@ -110,6 +121,8 @@ impl Decision {
         damping: f64::NAN,
         stderr: [f64::NAN; 2],
         verdict: crate::Verdict::Undetermined,
+        since: 0.0,
+        event_size: [f64::NAN; 2],
     };
 
     /// Whether the verdict is a fault.
@@ -128,6 +141,9 @@ pub struct DecisionContext {
     pub k_residual: f64,
     /// Yield displacement `D` [m].
     pub d: f64,
+    /// The isolator parameters the detector was built with (the hysteresis law a decision
+    /// stage may evaluate on the measured `w_hat`).
+    pub params: crate::IsolatorParams,
 }
 
 /// From residuals to decisions, sample by sample.

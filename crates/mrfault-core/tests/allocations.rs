@@ -8,8 +8,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::synthetic_quake;
 use mrfault_core::{
-    detect, simulate, Detector, DetectorGains, EstimatorSettings, Fault, FaultKind, IsolatorParams,
-    Monitor, Sample,
+    detect, simulate, Detector, DetectorGains, Fault, FaultKind, IsolatorParams, Monitor, Sample,
+    SequentialSettings,
 };
 
 struct Counting;
@@ -70,7 +70,7 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
 
     // The monitor (detector + fault estimator + alarm events) likewise, through the
     // fault's alarm events opening and closing.
-    let mut monitor = Monitor::new(&p, &g, 1e-3, 20, &EstimatorSettings::default()).unwrap();
+    let mut monitor = Monitor::new(&p, &g, 1e-3, 20, &SequentialSettings::default()).unwrap();
     let mut alarms = 0;
     let count = allocations_during(|| {
         for j in 0..100_000 {

@@ -10,7 +10,8 @@ use mrfault_core::{
     detect_with, simulate, BoucWenHealthyModel, CubicSplineDifferentiator, Decision,
     DecisionContext, DecisionInput, DecisionStage, Detection, Detector, DetectorGains,
     Differentiator, DisturbanceObserver, EstimatorSettings, Fault, FaultEstimator, FaultKind,
-    HealthyModel, IsolatorParams, LyapunovObserver, Monitor, Sample, Simulation, Verdict,
+    HealthyModel, IsolatorParams, LyapunovObserver, Monitor, Sample, SequentialSettings,
+    SequentialTest, Simulation, Verdict,
 };
 
 /// Central differences: `(y[i+1] - y[i-1]) / 2h` with a lag of one sample; one-sided at
@@ -99,8 +100,10 @@ fn with_dropouts(x: &[f64]) -> Vec<f64> {
 /// Streams the record through `monitor` and compares every decided sample with the
 /// offline detection over the same stages: the pipeline's signals bit for bit, the
 /// residual to `residual_tolerance` (the streaming differentiator's truncation), the
-/// validity flags and the verdicts exactly (a residual that differs in its last bits could
-/// in principle cross a threshold a sample apart; on this record none does).
+/// validity flags exactly, and the verdicts exactly when the residuals are bit-identical;
+/// otherwise a verdict edge may move by one sample (a statistic that differs in its last
+/// bits reaches a latch level a sample earlier or later), so at most one sample per edge
+/// of the offline verdicts may differ.
 fn streaming_matches_offline<O, H, Df, Dc>(
     monitor: &Monitor<O, H, Df, Dc>,
     sim: &Simulation,
@@ -149,7 +152,12 @@ fn streaming_matches_offline<O, H, Df, Dc>(
         has_gaps,
         "dropouts must flag residuals, and only they"
     );
-    assert_eq!(verdicts_apart, 0, "verdicts differ");
+    let edges = offline.verdict.windows(2).filter(|w| w[0] != w[1]).count();
+    let slack = if residual_tolerance > 0.0 { edges } else { 0 };
+    assert!(
+        verdicts_apart <= slack,
+        "verdicts differ at {verdicts_apart} samples (allowed {slack})"
+    );
 }
 
 fn paper_monitor<Df: Differentiator, Dc: DecisionStage>(
@@ -189,6 +197,20 @@ fn every_differentiator_and_decision_agrees_streaming_and_offline() {
         );
         streaming_matches_offline(
             &paper_monitor::<_, FaultEstimator>(central, &estimator),
+            &sim,
+            x,
+            central_tolerance,
+        );
+        // The default stage (smoothed equation error, sequential test): likewise.
+        let sequential = SequentialSettings::default();
+        streaming_matches_offline(
+            &paper_monitor::<_, SequentialTest>(spline, &sequential),
+            &sim,
+            x,
+            spline_tolerance,
+        );
+        streaming_matches_offline(
+            &paper_monitor::<_, SequentialTest>(central, &sequential),
             &sim,
             x,
             central_tolerance,
@@ -261,7 +283,7 @@ fn a_zero_control_input_changes_nothing() {
         &DetectorGains::default(),
         1e-3,
         20,
-        &EstimatorSettings::default(),
+        &SequentialSettings::default(),
     )
     .unwrap();
     let zeros = vec![0.0; sim.t.len()];

@@ -1,6 +1,8 @@
 //! `detect`: the offline detector over recorded measurements, and its result `Detection`.
 
-use mrfault_core::{detect_with, uniform_step, Detection, EstimatorSettings, Monitor};
+use mrfault_core::{detect_with, uniform_step, Detection, Monitor};
+
+use crate::decision_options::DecisionOptions;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyList};
@@ -192,12 +194,25 @@ impl PyDetection {
 /// lag : int, default 20
 ///     The differentiator's lag [samples], in ``[3, 50]``: how far dropouts are bridged,
 ///     as in a :class:`Monitor` of that lag.
-/// memory : float, default 1.0
-///     The fault estimator's forgetting time constant [s].
-/// threshold : float, default 0.1
-///     ``|dA|`` above which the verdict is a fault.
+/// memory : float, default 0.3
+///     Forgetting time constant [s] of the fault-size least squares.
+/// threshold : float or (float, float) or mapping, default 0.025
+///     Alarm threshold on ``|dA|``: one number for both kinds, a pair
+///     ``(stiffness, damping)``, or a mapping with those keys (``calibrate``'s
+///     ``thresholds``).
 /// min_velocity : float, default 0.01
-///     Least rms velocity [m/s] over the memory for any verdict.
+///     Least rms velocity [m/s] over the memory for any estimate.
+/// smoothing : float, default 3.0
+///     Cut-off [Hz] of the low-pass applied alike to the regressed signal and its
+///     regressors (below the Nyquist rate ``1/(2 dt)``).
+/// warmup : float, default 0.5
+///     Seconds of determined estimates before the first verdict.
+/// confirm : float, default 0.1
+///     The sequential test's ceiling in seconds at the threshold: a fault twice the
+///     threshold alarms about this long after its estimate crosses it, and clears as fast.
+/// regression : {"equation-error", "paper"}, default "equation-error"
+///     What the sizes are regressed from: the hysteresis law on the measured ``w_hat``,
+///     or the paper's residual (eq 16).
 ///
 /// Returns
 /// -------
@@ -233,7 +248,7 @@ impl PyDetection {
 /// >>> res.residual.shape == sim.t.shape
 /// True
 #[pyfunction]
-#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=1.0, threshold=0.1, min_velocity=0.01))]
+#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.1, regression=None))]
 #[allow(clippy::too_many_arguments)] // the signals and the stages' keyword options
 pub fn detect(
     py: Python<'_>,
@@ -247,8 +262,12 @@ pub fn detect(
     dt: Option<f64>,
     lag: usize,
     memory: f64,
-    threshold: f64,
+    threshold: Option<Bound<'_, PyAny>>,
     min_velocity: f64,
+    smoothing: f64,
+    warmup: f64,
+    confirm: f64,
+    regression: Option<String>,
 ) -> PyResult<PyDetection> {
     let params = params_or_default(params);
     let gains = gains_or_default(gains);
@@ -259,11 +278,16 @@ pub fn detect(
         samples(phi, "phi")?,
     );
     let u = u.map(|u| samples(u, "u")).transpose()?;
-    let settings = EstimatorSettings {
+    let settings = DecisionOptions {
         memory,
         threshold,
         min_velocity,
-    };
+        smoothing,
+        warmup,
+        confirm,
+        regression,
+    }
+    .settings(py)?;
     let detection = py
         .detach(|| {
             // The step is always t's own; a stated one must agree with it.

@@ -26,6 +26,7 @@ static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 mod arrays;
 mod batch;
+mod decision_options;
 mod detect;
 mod detector;
 mod errors;

@@ -1,9 +1,9 @@
 //! `Monitor`: samples in, decisions out, for data-acquisition loops; and its `Step`.
 
-use mrfault_core::{
-    AlarmEvent, Detection, EstimatorSettings, Monitor, MonitorStep, Sample, DEFAULT_LAG,
-};
+use mrfault_core::{AlarmEvent, Detection, Monitor, MonitorStep, Sample, DEFAULT_LAG};
 use pyo3::prelude::*;
+
+use crate::decision_options::DecisionOptions;
 use pyo3::types::{PyAny, PyBytes, PyList};
 
 use crate::arrays::samples;
@@ -92,12 +92,25 @@ impl PyStep {
 ///     Sampling step [s].
 /// lag : int, default 20
 ///     Samples between an input and its decision, in ``[3, 50]``.
-/// memory : float, default 1.0
-///     The estimator's forgetting time constant [s].
-/// threshold : float, default 0.1
-///     ``|dA|`` above which the verdict is a fault.
+/// memory : float, default 0.3
+///     Forgetting time constant [s] of the fault-size least squares.
+/// threshold : float or (float, float) or mapping, default 0.025
+///     Alarm threshold on ``|dA|``: one number for both kinds, a pair
+///     ``(stiffness, damping)``, or a mapping with those keys (``calibrate``'s
+///     ``thresholds``).
 /// min_velocity : float, default 0.01
-///     Least rms velocity [m/s] over the memory for any verdict.
+///     Least rms velocity [m/s] over the memory for any estimate.
+/// smoothing : float, default 3.0
+///     Cut-off [Hz] of the low-pass applied alike to the regressed signal and its
+///     regressors (below the Nyquist rate ``1/(2 dt)``).
+/// warmup : float, default 0.5
+///     Seconds of determined estimates before the first verdict.
+/// confirm : float, default 0.1
+///     The sequential test's ceiling in seconds at the threshold: a fault twice the
+///     threshold alarms about this long after its estimate crosses it, and clears as fast.
+/// regression : {"equation-error", "paper"}, default "equation-error"
+///     What the sizes are regressed from: the hysteresis law on the measured ``w_hat``,
+///     or the paper's residual (eq 16).
 ///
 /// Examples
 /// --------
@@ -127,23 +140,32 @@ impl PyMonitor {
 #[pymethods]
 impl PyMonitor {
     #[new]
-    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=1.0, threshold=0.1, min_velocity=0.01))]
+    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.1, regression=None))]
     #[allow(clippy::too_many_arguments)] // the stages' keyword options
-    fn new(
-        py: Python<'_>,
-        params: Option<&Bound<'_, PyIsolatorParams>>,
-        gains: Option<&Bound<'_, PyDetectorGains>>,
+    fn new<'py>(
+        py: Python<'py>,
+        params: Option<&Bound<'py, PyIsolatorParams>>,
+        gains: Option<&Bound<'py, PyDetectorGains>>,
         dt: f64,
         lag: usize,
         memory: f64,
-        threshold: f64,
+        threshold: Option<Bound<'py, PyAny>>,
         min_velocity: f64,
+        smoothing: f64,
+        warmup: f64,
+        confirm: f64,
+        regression: Option<String>,
     ) -> PyResult<Self> {
-        let settings = EstimatorSettings {
+        let settings = DecisionOptions {
             memory,
             threshold,
             min_velocity,
-        };
+            smoothing,
+            warmup,
+            confirm,
+            regression,
+        }
+        .settings(py)?;
         let inner = Monitor::new(
             &params_or_default(params),
             &gains_or_default(gains),

@@ -50,10 +50,16 @@ GAIN_FLAGS = (
 #: type, unit, meaning); the defaults are the library's (read from its signature).
 DECISION_FLAGS = (
     ("lag", "--lag", int, "samples", "differentiator lag, how far dropouts are bridged"),
-    ("memory", "--memory", float, "s", "fault estimator's forgetting time constant"),
-    ("threshold", "--threshold", float, "-", "|dA| above which the verdict is a fault"),
-    ("min_velocity", "--min-velocity", float, "m/s", "least rms velocity for any verdict"),
+    ("memory", "--memory", float, "s", "fault-size least squares' forgetting time constant"),
+    ("threshold", "--threshold", float, "-", "alarm threshold on |dA|, both kinds"),
+    ("min_velocity", "--min-velocity", float, "m/s", "least rms velocity for any estimate"),
+    ("smoothing", "--smoothing", float, "Hz", "low-pass cut-off of the regression"),
+    ("warmup", "--warmup", float, "s", "determined estimates before the first verdict"),
+    ("confirm", "--confirm", float, "s", "sequential test's ceiling (alarm/clear time)"),
 )
+
+#: Defaults that the signature of mrfault.detect leaves as None, as the help shows them.
+DEFAULT_TEXT = {"threshold": "0.025"}
 
 #: The parameters ``mrfault identify`` keeps at their design values by default (those of
 #: mrfault.identify).
@@ -122,12 +128,13 @@ def _add_decision_flags(parser: argparse.ArgumentParser) -> None:
     defaults = inspect.signature(_mf().detect).parameters
     for name, flag, kind, unit, meaning in DECISION_FLAGS:
         default = defaults[name].default
+        shown = DEFAULT_TEXT[name] if default is None else f"{default:g}"
         group.add_argument(
             flag,
             dest=f"decision_{name}",
             type=kind,
             metavar="N" if kind is int else "X",
-            help=f"{meaning} [{unit}] (default: {default:g})",
+            help=f"{meaning} [{unit}] (default: {shown})",
         )
 
 

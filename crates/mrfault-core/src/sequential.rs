@@ -1,0 +1,480 @@
+//! The monitor's decision stage for real sensors: a smoothed equation-error regression for
+//! the fault sizes, then a sequential test per fault kind that raises and clears alarms.
+//! See docs/method.md, "Noisy sensors and alarms", for the derivation and the figures.
+//!
+//! **Equation error.** The fault enters the Bouc-Wen law additively (eqs 7-8): with the
+//! measured `w_hat` (eq 16),
+//!
+//! ```text
+//! w_hat' = h(v, w_hat) / D + dA_s v / D + dA_d v' / D,   h the healthy law of eq (3),
+//! e = K (w_hat' - h(v, w_hat) / D) = theta_s K v / D + theta_d K v' / D.
+//! ```
+//!
+//! The paper's residual `r = K (w_hat' - w_h')` compares against the healthy model's own
+//! `w_h` instead, which drifts away from the plant's `w` while a fault lasts (the
+//! hysteresis remembers it); that drift leaks into the other kind's estimate and biases
+//! both. `e` has no memory: it is the paper's residual with the healthy model's hysteresis
+//! term re-evaluated on the measured state. [`Regression::Paper`] keeps the paper's `r`.
+//!
+//! **Smoothing.** `e` and the two regressors pass through the same second-order
+//! Butterworth low-pass ([`crate::lowpass`]): the regression survives any linear filter,
+//! the noise that differentiation amplified does not. The cut-off (default 3 Hz) sits
+//! well above an isolated building's 0.3-0.5 Hz and far below the Nyquist rate of a
+//! 200 Hz accelerograph, where the spline derivative of the force noise lives. A higher
+//! cut-off smears a fault's onset less (its transient lasts about `1 / cut-off`) but lets
+//! more noise through, and more so at low rates: with 1 kN force noise at 200 Hz, 3 Hz
+//! gave no false alarm in 18 healthy runs, 6 Hz four, 10 Hz nine (benches/eval_noise.py).
+//! Filtering the acceleration regressor too is
+//! what keeps a damping fault's size: the observer's `y_hat'` carries the velocity noise
+//! amplified by `k1` (0.7 m/s^2 rms for 1 mm/s), which, unfiltered, halves the estimate
+//! (errors in variables).
+//!
+//! **Sizes.** The weighted least squares with exponential forgetting of
+//! [`crate::FaultEstimator`] on the smoothed signals (memory default 0.3 s).
+//!
+//! **Sequential test.** One CUSUM on the larger size in units of its kind's threshold,
+//! `m = max(|theta_s| / h_s, |theta_d| / h_d)`, bounded above (Page's test with a
+//! ceiling, so that it forgets a long fault as fast as it noticed it):
+//!
+//! ```text
+//! g <- min(confirm, max(0, g + (m - 1) dt))
+//! ```
+//!
+//! When `g` leaves zero (a candidate onset `t0`), a second least squares starts from
+//! nothing and takes in only the samples since `t0`; the alarm rises when `g` reaches its
+//! ceiling *and* this onset-anchored estimate `theta*` also exceeds a threshold, and
+//! clears when `g` returns to zero: a hysteresis of `confirm` seconds at the threshold.
+//! The kind is the larger of `|theta*_k| / h_k`. Why a second estimate: the forgetting
+//! estimate mixes samples from before and after the onset, and a least squares fitted to
+//! a step of one kind leaks into the other kind's size for about one memory (a damping
+//! fault's stiffness estimate swings to 1.5 times the damping size in the first 0.2 s);
+//! `theta*` sees after-onset samples only. The onset reported is `t0`. An alarm also needs
+//! `theta*` of its kind to exceed three of its standard errors: when the shaking fades,
+//! the estimates' noise outgrows a fixed threshold.
+//!
+//! **Warm-up.** No verdict until the estimate has been determined (the building moving,
+//! see [`crate::EstimatorSettings::min_velocity`]) for `warmup` seconds: the first fraction
+//! of a second of shaking carries too little excitation to weigh the noise against.
+
+use serde::{Deserialize, Serialize};
+
+use crate::bouc_wen::BoucWen;
+use crate::error::{check_param, Result};
+use crate::estimator::{EstimatorSettings, EstimatorSnapshot, FaultEstimator};
+use crate::lowpass::{ButterworthLowPass, FilterStates, NOISE_BANDWIDTH_PER_CUTOFF};
+use crate::stages::{Decision, DecisionContext, DecisionInput, DecisionStage};
+use crate::verdict::Verdict;
+
+/// How many times the other kind's size (in threshold units) the named kind's must be,
+/// in the onset-anchored estimate, to raise or re-name an alarm. 2: measured on the
+/// bundled records, a damping fault's anchored stiffness size stays below half its
+/// damping size from about 0.2 s after the onset on.
+const KIND_DOMINANCE: f64 = 2.0;
+
+/// Standard errors an estimate must exceed, besides its threshold, to count against the
+/// test: 3, a two-sided 0.3 % chance per independent stretch for a Gaussian estimate.
+const SIGNIFICANCE: f64 = 3.0;
+
+/// Memories after an alarm's onset from which the forgetting estimate counts as settled
+/// (within `e^-2`, 14 %, of a step's size).
+const SETTLE_MEMORIES: f64 = 2.0;
+
+/// A settled forgetting estimate counts towards the event's size while within this
+/// fraction of the anchored estimate: on the plateau of the fault, not in the decay after
+/// it ends (which leaves the band within about 0.3 memories).
+const PLATEAU_BAND: f64 = 0.25;
+
+/// What the fault sizes are regressed from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Regression {
+    /// `e = K (w_hat' - h(v, w_hat) / D)`, the hysteresis law on the measured state (the
+    /// default; see the module docs).
+    EquationError,
+    /// The paper's residual `r = K (w_hat' - w_h')`, eq (16).
+    Paper,
+}
+
+/// Settings of the [`SequentialTest`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SequentialSettings {
+    /// Forgetting time constant of the least squares [s], > 0.
+    pub memory: f64,
+    /// Alarm thresholds `h` on `|dA|`, `[stiffness, damping]`, each > 0.
+    pub thresholds: [f64; 2],
+    /// Least rms velocity [m/s] over the memory for any estimate, >= 0.
+    pub min_velocity: f64,
+    /// Low-pass cut-off [Hz] of the smoothing, > 0 and below the Nyquist rate.
+    pub smoothing: f64,
+    /// Seconds of determined estimates before the first verdict, >= 0.
+    pub warmup: f64,
+    /// The CUSUM's ceiling [s]: how long a size at twice its threshold takes to raise an
+    /// alarm, and to clear it once the size is back to zero. > 0.
+    pub confirm: f64,
+    /// What the sizes are regressed from.
+    pub regression: Regression,
+}
+
+impl Default for SequentialSettings {
+    /// Memory 0.3 s, thresholds 0.025 (half the smallest fault the field cares about,
+    /// `|dA| = 0.05`; healthy noisy runs on real records stay below about 0.01 after the
+    /// warm-up), min velocity 0.01 m/s, smoothing 3 Hz, warm-up 0.5 s, confirm 0.1 s,
+    /// equation-error regression. Measured in docs/method.md.
+    fn default() -> Self {
+        Self {
+            memory: 0.3,
+            thresholds: [0.025, 0.025],
+            min_velocity: 0.01,
+            smoothing: 3.0,
+            warmup: 0.5,
+            confirm: 0.1,
+            regression: Regression::EquationError,
+        }
+    }
+}
+
+impl SequentialSettings {
+    /// Checks the settings that do not depend on the sampling step.
+    pub fn validate(&self) -> Result<()> {
+        self.estimator_settings().validate()?;
+        check_param(
+            "threshold (damping)",
+            self.thresholds[1],
+            |v| v > 0.0,
+            "> 0",
+        )?;
+        check_param("warmup", self.warmup, |v| v >= 0.0, ">= 0 [s]")?;
+        check_param("confirm", self.confirm, |v| v > 0.0, "> 0 [s]")?;
+        Ok(())
+    }
+
+    fn estimator_settings(&self) -> EstimatorSettings {
+        EstimatorSettings {
+            memory: self.memory,
+            threshold: self.thresholds[0],
+            min_velocity: self.min_velocity,
+        }
+    }
+}
+
+/// Smoothed regression + per-kind bounded CUSUM (see the module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SequentialTest {
+    settings: SequentialSettings,
+    dt: f64,
+    k_residual: f64,
+    law: BoucWen,
+    /// `sqrt` of the smoothed misfit's integral time scale in samples: the least squares'
+    /// white-misfit standard errors times this.
+    stderr_scale: f64,
+    /// Filters of the regressed signal, `v` and `y_hat'`.
+    filters: [ButterworthLowPass; 3],
+    estimator: FaultEstimator,
+    state: SequentialState,
+}
+
+/// The evolving part of a [`SequentialTest`] besides its filters and estimator.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub(crate) struct SequentialState {
+    /// The CUSUM statistic `g` [s].
+    cusum: f64,
+    /// Seconds since `g` last left zero.
+    rising: f64,
+    /// The onset-anchored least squares since then: `[P_ss, P_sd, P_dd]`, `[q_s, q_d]`,
+    /// the weighted sum of squares of the regressed signal and the sample count.
+    anchored_p: [f64; 3],
+    anchored_q: [f64; 2],
+    anchored_rr: f64,
+    anchored_n: f64,
+    /// Its estimate `theta*` and standard errors (NaN until determined).
+    anchored: [f64; 2],
+    anchored_stderr: [f64; 2],
+    /// Sum and count of the forgetting estimates over the raised alarm's settled,
+    /// in-fault samples (see [`SequentialTest::event_size`]).
+    settled_sum: [f64; 2],
+    settled_n: f64,
+    /// The raised alarm's kind: 0 none, 1 stiffness, 2 damping.
+    alarm: u8,
+    /// Seconds of determined estimates in a row.
+    determined_for: f64,
+}
+
+/// Everything a checkpoint keeps of a [`SequentialTest`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(crate) struct SequentialSnapshot {
+    pub(crate) filters: FilterStates,
+    pub(crate) estimator: EstimatorSnapshot,
+    pub(crate) state: SequentialState,
+}
+
+impl SequentialSnapshot {
+    /// Whether every stored number is finite (a corrupted checkpoint is refused).
+    pub(crate) fn is_finite(&self) -> bool {
+        let s = &self.state;
+        self.filters.0.iter().flatten().all(|v| v.is_finite())
+            && self.estimator.is_finite()
+            && [
+                s.cusum,
+                s.rising,
+                s.determined_for,
+                s.anchored_rr,
+                s.anchored_n,
+            ]
+            .iter()
+            .chain(&s.anchored_p)
+            .chain(&s.anchored_q)
+            .all(|v| v.is_finite())
+            && s.alarm <= 2
+    }
+}
+
+impl SequentialTest {
+    /// The stage for samples `context.dt` apart from a detector with `K`, `D` and the
+    /// isolator parameters of `context`.
+    pub fn new(settings: &SequentialSettings, context: &DecisionContext) -> Result<Self> {
+        settings.validate()?;
+        let dt = context.dt;
+        let filter = ButterworthLowPass::new("smoothing", settings.smoothing, dt)?;
+        let correlated_samples = 1.0 / (2.0 * NOISE_BANDWIDTH_PER_CUTOFF * settings.smoothing * dt);
+        Ok(Self {
+            settings: *settings,
+            dt,
+            k_residual: context.k_residual,
+            law: BoucWen::new(&context.params),
+            stderr_scale: correlated_samples.max(1.0).sqrt(),
+            filters: [filter; 3],
+            estimator: FaultEstimator::new(
+                &settings.estimator_settings(),
+                context.k_residual,
+                context.d,
+                dt,
+            )?,
+            state: SequentialState::default(),
+        })
+    }
+
+    /// Its settings.
+    pub fn settings(&self) -> &SequentialSettings {
+        &self.settings
+    }
+
+    pub(crate) fn snapshot(&self) -> SequentialSnapshot {
+        SequentialSnapshot {
+            filters: FilterStates([
+                self.filters[0].state(),
+                self.filters[1].state(),
+                self.filters[2].state(),
+            ]),
+            estimator: self.estimator.snapshot(),
+            state: self.state,
+        }
+    }
+
+    pub(crate) fn restore(&mut self, snapshot: &SequentialSnapshot) {
+        for (filter, state) in self.filters.iter_mut().zip(snapshot.filters.0) {
+            filter.set_state(state);
+        }
+        self.estimator.restore(&snapshot.estimator);
+        self.state = snapshot.state;
+    }
+
+    /// The signal regressed on `K v / D` and `K v' / D` for one sample.
+    #[inline(always)]
+    fn regressed(&self, input: &DecisionInput) -> f64 {
+        match self.settings.regression {
+            Regression::EquationError => {
+                self.k_residual * (input.w_hat_dot - self.law.rate(input.v, input.w_hat))
+            }
+            Regression::Paper => input.residual,
+        }
+    }
+
+    /// One step of the test for the sizes `theta` and the sample's weighted regressors
+    /// and regressed signal (as the forgetting least squares took them in).
+    #[inline(always)]
+    fn test(&mut self, theta: [f64; 2], phi: [f64; 2], e: f64, weight: f64) {
+        let h = self.settings.thresholds;
+        let ceiling = self.settings.confirm;
+        let m = (theta[0].abs() / h[0]).max(theta[1].abs() / h[1]);
+        let s = &mut self.state;
+        if s.cusum <= 0.0 {
+            s.rising = 0.0;
+            s.anchored_p = [0.0; 3];
+            s.anchored_q = [0.0; 2];
+            s.anchored_rr = 0.0;
+            s.anchored_n = 0.0;
+            s.anchored = [f64::NAN; 2];
+            s.anchored_stderr = [f64::NAN; 2];
+            s.settled_sum = [0.0; 2];
+            s.settled_n = 0.0;
+        } else {
+            s.rising += self.dt;
+        }
+        s.cusum = (s.cusum + (m - 1.0) * self.dt).clamp(0.0, ceiling);
+        if s.cusum <= 0.0 {
+            s.alarm = 0;
+            return;
+        }
+        s.anchored_p[0] += weight * phi[0] * phi[0];
+        s.anchored_p[1] += weight * phi[0] * phi[1];
+        s.anchored_p[2] += weight * phi[1] * phi[1];
+        s.anchored_q[0] += weight * phi[0] * e;
+        s.anchored_q[1] += weight * phi[1] * e;
+        s.anchored_rr += weight * e * e;
+        s.anchored_n += 1.0;
+        let (p, q) = (s.anchored_p, s.anchored_q);
+        let det = p[0] * p[2] - p[1] * p[1];
+        // Too few samples since the candidate onset to tell the kinds apart: no new alarm
+        // (a raised one keeps its kind). Same collinearity floor as the estimator's.
+        if !(det > 1e-9 * p[0] * p[2]) {
+            return;
+        }
+        let anchored = [
+            (p[2] * q[0] - p[1] * q[1]) / det,
+            (p[0] * q[1] - p[1] * q[0]) / det,
+        ];
+        // Standard errors as the estimator's: weighted misfit per degree of freedom times
+        // P^-1, times the smoothed misfit's correlation length in samples.
+        let misfit = (s.anchored_rr - anchored[0] * q[0] - anchored[1] * q[1]).max(0.0);
+        let sigma2 = misfit / (s.anchored_n - 2.0).max(1.0);
+        s.anchored = anchored;
+        s.anchored_stderr = [
+            (sigma2 * p[2] / det).sqrt() * self.stderr_scale,
+            (sigma2 * p[0] / det).sqrt() * self.stderr_scale,
+        ];
+        let ratio = [anchored[0].abs() / h[0], anchored[1].abs() / h[1]];
+        let (larger, smaller) = (ratio[0].max(ratio[1]), ratio[0].min(ratio[1]));
+        let named = usize::from(ratio[1] > ratio[0]);
+        // The kind only once one clearly dominates: raising an alarm of the wrong kind
+        // and revising it later is worse for an operator than raising it a little later.
+        // And only for a significant size: when the shaking fades the estimate's noise
+        // outgrows any fixed threshold, and a size within its noise is no evidence.
+        let clear = larger >= 1.0
+            && larger >= KIND_DOMINANCE * smaller
+            && anchored[named].abs() >= SIGNIFICANCE * s.anchored_stderr[named];
+        if clear && (s.alarm != 0 || s.cusum >= ceiling) {
+            // A raised alarm follows the anchored estimate's kind as evidence accrues.
+            s.alarm = if named == 1 { 2 } else { 1 };
+        }
+        if s.alarm != 0 && s.rising >= SETTLE_MEMORIES * self.settings.memory {
+            let k = usize::from(s.alarm - 1);
+            if (theta[k] - s.anchored[k]).abs() <= PLATEAU_BAND * s.anchored[k].abs() {
+                s.settled_sum[0] += theta[0];
+                s.settled_sum[1] += theta[1];
+                s.settled_n += 1.0;
+            }
+        }
+    }
+}
+
+impl DecisionStage for SequentialTest {
+    type Settings = SequentialSettings;
+
+    fn build(settings: &SequentialSettings, context: &DecisionContext) -> Result<Self> {
+        Self::new(settings, context)
+    }
+
+    /// A sample flagged invalid (its differentiator window touched a dropout) is not taken
+    /// in: the filters, the estimate and the test hold.
+    #[inline]
+    fn decide(&mut self, input: &DecisionInput) -> Decision {
+        if !input.valid {
+            return self.held();
+        }
+        let e = self.filters[0].apply(self.regressed(input));
+        let v = self.filters[1].apply(input.v);
+        let accel = self.filters[2].apply(input.accel);
+        // The detector hands over finite values only; should one slip through, the sample
+        // is skipped like an invalid one.
+        let Ok(estimate) = self.estimator.update(e, v, accel) else {
+            return self.held();
+        };
+        if estimate.verdict == Verdict::Undetermined {
+            self.state = SequentialState::default();
+            return Decision::UNDETERMINED;
+        }
+        self.state.determined_for += self.dt;
+        let stderr = estimate.stderr.map(|s| s * self.stderr_scale);
+        let mut decision = Decision {
+            stiffness: estimate.stiffness,
+            damping: estimate.damping,
+            stderr,
+            verdict: Verdict::Undetermined,
+            since: 0.0,
+            event_size: [f64::NAN; 2],
+        };
+        if self.state.determined_for < self.settings.warmup {
+            return decision;
+        }
+        let phi = [
+            self.estimator.k_over_d() * v,
+            self.estimator.k_over_d() * accel,
+        ];
+        let weight = self.estimator.last_weight();
+        self.test([estimate.stiffness, estimate.damping], phi, e, weight);
+        self.decide_kind(&mut decision);
+        decision
+    }
+
+    fn reset(&mut self) {
+        for filter in &mut self.filters {
+            filter.reset();
+        }
+        self.estimator.reset();
+        self.state = SequentialState::default();
+    }
+}
+
+impl SequentialTest {
+    /// The verdict from the raised alarm, with its onset.
+    #[inline(always)]
+    fn decide_kind(&self, decision: &mut Decision) {
+        let s = &self.state;
+        decision.verdict = match s.alarm {
+            1 => Verdict::Stiffness,
+            2 => Verdict::Damping,
+            _ => Verdict::Healthy,
+        };
+        if s.alarm != 0 {
+            decision.since = s.rising;
+            decision.event_size = self.event_size(usize::from(s.alarm - 1));
+        }
+    }
+
+    /// The raised alarm's size of kind `k` and its standard error: the mean of the
+    /// forgetting estimate over the alarm's samples from two memories after its onset on
+    /// (settled) while it stays within 25 % of the onset-anchored estimate (the fault's
+    /// plateau), or, before there is any, the onset-anchored estimate. Why not the anchored estimate
+    /// throughout: once the fault ends, the alarm holds for a memory or so while the
+    /// forgetting estimate decays, and those fault-free samples would dilute it (a -0.1
+    /// fault of 10 s was sized -0.094, its interval missing the truth). The standard error
+    /// is the anchored one, the spread of a least-squares fit over the whole event.
+    fn event_size(&self, k: usize) -> [f64; 2] {
+        let s = &self.state;
+        let size = if s.settled_n > 0.0 {
+            s.settled_sum[k] / s.settled_n
+        } else {
+            s.anchored[k]
+        };
+        [size, s.anchored_stderr[k]]
+    }
+
+    /// The decision as it stands, nothing new taken in.
+    fn held(&self) -> Decision {
+        let estimate = self.estimator.estimate();
+        if estimate.verdict == Verdict::Undetermined {
+            return Decision::UNDETERMINED;
+        }
+        let mut decision = Decision {
+            stiffness: estimate.stiffness,
+            damping: estimate.damping,
+            stderr: estimate.stderr.map(|s| s * self.stderr_scale),
+            verdict: Verdict::Undetermined,
+            since: 0.0,
+            event_size: [f64::NAN; 2],
+        };
+        if self.state.determined_for >= self.settings.warmup {
+            self.decide_kind(&mut decision);
+        }
+        decision
+    }
+}
