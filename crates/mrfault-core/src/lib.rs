@@ -33,6 +33,8 @@
 //!   [`Differentiator`] ([`CubicSplineDifferentiator`]) and [`DecisionStage`]
 //!   ([`FaultEstimator`], beyond the paper: least squares on the regressors `K v / D` and
 //!   `K v' / D`).
+//! * [`SensorNoise`] measures a simulation as real sensors would (white noise, bias,
+//!   quantisation, decimation), from a seed, bit-identically on every platform ([`rng`]).
 //!
 //! All integration is fixed-step RK4 ([`rk4`]) over stack-allocated nalgebra vectors.
 
@@ -56,7 +58,9 @@ pub mod params;
 pub mod pipeline;
 pub mod plant;
 pub mod rk4;
+pub mod rng;
 pub mod sample;
+pub mod sensor_noise;
 pub mod simulate;
 pub mod spline;
 pub mod stages;
@@ -79,6 +83,7 @@ pub use observer::LyapunovObserver;
 pub use params::{DetectorGains, IsolatorParams};
 pub use pipeline::{SampleSignals, MAX_SUBSTEPS, Z_MAX};
 pub use sample::Sample;
+pub use sensor_noise::{ChannelNoise, Measurement, SensorNoise, SensorNoiseSettings};
 pub use simulate::{simulate, Simulation, DIVERGENCE_FACTOR};
 pub use spline::CubicSplineDifferentiator;
 pub use stages::{

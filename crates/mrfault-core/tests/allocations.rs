@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use common::synthetic_quake;
 use mrfault_core::{
     detect, simulate, Detector, DetectorGains, EstimatorSettings, Fault, FaultKind, IsolatorParams,
-    Monitor, Sample,
+    Monitor, Sample, SensorNoise, SensorNoiseSettings,
 };
 
 struct Counting;
@@ -89,6 +89,27 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
         alarms > 0,
         "the fault must raise alarms, so that events are exercised"
     );
+    assert_eq!(count, 0);
+
+    // The sensor model, streaming: 10^5 samples with noise, bias and quantisation on
+    // every channel, through resets.
+    let mut settings = SensorNoiseSettings::white(1e-4, 1e-3, 1e3, 42);
+    settings.x.bias = 1e-3;
+    settings.phi.step = 100.0;
+    let mut sensors = SensorNoise::new(&settings).unwrap();
+    let count = allocations_during(|| {
+        let mut sum = 0.0;
+        for j in 0..100_000 {
+            let k = j % sim.t.len();
+            if k == 0 {
+                sensors.reset();
+            }
+            let (x, v, phi) = sensors.sample(sim.x[k], sim.v[k], sim.phi[k]);
+            sum += x + v + phi;
+        }
+        std::hint::black_box(sum);
+    });
+    eprintln!("sensor noise: {count} allocations in 1e5 samples");
     assert_eq!(count, 0);
 
     // Batch calls: 100 and 10 000 steps allocate the same number of times (the outputs).
