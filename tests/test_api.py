@@ -543,7 +543,17 @@ MATHS = [
     mf.simulate,
     mf.detect,
 ]
-PUBLIC = [*MATHS, mf.Detector.reset, mf.Detector.to_bytes, mf.Detector.from_bytes]
+PUBLIC = [
+    *MATHS,
+    mf.Detector.reset,
+    mf.Detector.to_bytes,
+    mf.Detector.from_bytes,
+    mf.SensorNoise,
+    mf.SensorNoise.apply,
+    mf.SensorNoise.apply_arrays,
+    mf.SensorNoise.measure,
+    mf.SensorNoise.from_dict,
+]
 
 
 def test_public_names() -> None:

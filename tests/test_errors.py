@@ -1469,6 +1469,138 @@ IDENTIFY_ERRORS = [
     case("predict_force", predict(v="v"), TypeError, "`v` must be a 1-D array"),
 ]
 
+#: The sensor model: every setting's bound, the seed's range, lengths, types, dicts.
+NOISE = mf.SensorNoise(x=1e-4, v=1e-3, phi=1e3)
+NOISE_SIM = mf.simulate(GM, duration=0.01)
+
+SENSOR_NOISE_ERRORS = [
+    case("SensorNoise", lambda: mf.SensorNoise(x=-1e-4), mf.ParameterError, "`x` = -0.0001"),
+    case("SensorNoise", lambda: mf.SensorNoise(v=NAN), mf.ParameterError, "`v` = NaN"),
+    case(
+        "SensorNoise",
+        lambda: mf.SensorNoise(phi=INF),
+        mf.ParameterError,
+        "`phi` = inf is invalid: must be finite and >= 0 (a standard deviation)",
+    ),
+    case("SensorNoise", lambda: mf.SensorNoise(x_bias=NAN), mf.ParameterError, "`x_bias` = NaN"),
+    case("SensorNoise", lambda: mf.SensorNoise(v_bias=-INF), mf.ParameterError, "`v_bias`"),
+    case("SensorNoise", lambda: mf.SensorNoise(phi_bias=INF), mf.ParameterError, "`phi_bias`"),
+    case(
+        "SensorNoise",
+        lambda: mf.SensorNoise(x_step=-1e-5),
+        mf.ParameterError,
+        "`x_step` = -0.00001 is invalid: must be finite and >= 0 (0: no quantisation)",
+    ),
+    case("SensorNoise", lambda: mf.SensorNoise(v_step=INF), mf.ParameterError, "`v_step` = inf"),
+    case("SensorNoise", lambda: mf.SensorNoise(phi_step=NAN), mf.ParameterError, "`phi_step`"),
+    case(
+        "SensorNoise",
+        lambda: mf.SensorNoise(seed=-1),
+        mf.ParameterError,
+        "`seed` = -1 is invalid: must be an integer in [0, 2**64 - 1]",
+    ),
+    case(
+        "SensorNoise",
+        lambda: mf.SensorNoise(seed=2**64),
+        mf.ParameterError,
+        "`seed` = 18446744073709551616 is invalid",
+    ),
+    case("SensorNoise", lambda: mf.SensorNoise(seed=-(10**400)), mf.ParameterError, "`seed`"),
+    case("SensorNoise", lambda: mf.SensorNoise(seed=0.5), TypeError, "`seed` must be an int"),
+    case("SensorNoise", lambda: mf.SensorNoise(seed="0"), TypeError, "`seed`"),
+    case("SensorNoise", lambda: mf.SensorNoise(x="1e-4"), TypeError, "`x` must be a real number"),
+    case("SensorNoise", lambda: mf.SensorNoise(1e-4), TypeError, "positional"),
+    case("SensorNoise", lambda: mf.SensorNoise(sigma=1.0), TypeError, "'sigma'"),
+    case("SensorNoise.apply", lambda: NOISE.apply(ZEROS), TypeError, "'sim'"),
+    case("SensorNoise.apply", lambda: NOISE.apply((T, ZEROS, ZEROS, ZEROS)), TypeError, "'sim'"),
+    case(
+        "SensorNoise.apply_arrays",
+        lambda: NOISE.apply_arrays(ZEROS, ZEROS[:9], ZEROS),
+        mf.InputError,
+        "`v` is invalid: has length 9, must match x (10)",
+    ),
+    case(
+        "SensorNoise.apply_arrays",
+        lambda: NOISE.apply_arrays(ZEROS, ZEROS, np.zeros(11)),
+        mf.InputError,
+        "`phi` is invalid: has length 11, must match x (10)",
+    ),
+    case(
+        "SensorNoise.apply_arrays",
+        lambda: NOISE.apply_arrays(np.zeros((2, 5)), ZEROS, ZEROS),
+        mf.InputError,
+        "`x` is invalid: must be a 1-D array, got shape (2, 5)",
+    ),
+    case(
+        "SensorNoise.apply_arrays",
+        lambda: NOISE.apply_arrays(ZEROS, ["a"] * 10, ZEROS),
+        TypeError,
+        "`v` must be a 1-D array of real numbers",
+    ),
+    case(
+        "SensorNoise.measure",
+        lambda: NOISE.measure(NOISE_SIM, every=0),
+        mf.ParameterError,
+        "`every` = 0 is invalid: must be an integer >= 1",
+    ),
+    case(
+        "SensorNoise.measure",
+        lambda: NOISE.measure(NOISE_SIM, every=-5),
+        mf.ParameterError,
+        "`every` = -5",
+    ),
+    case(
+        "SensorNoise.measure",
+        lambda: NOISE.measure(NOISE_SIM, every=2.0),
+        TypeError,
+        "`every` must be an int",
+    ),
+    case("SensorNoise.measure", lambda: NOISE.measure(NOISE_SIM, 5), TypeError, "positional"),
+    case("SensorNoise.measure", lambda: NOISE.measure(GM), TypeError, "'sim'"),
+    case(
+        "SensorNoise.from_dict",
+        lambda: mf.SensorNoise.from_dict({"sigma_x": 1e-4}),
+        mf.ParameterError,
+        "unknown parameter `sigma_x` for SensorNoise; the fields are x, v, phi, seed",
+    ),
+    case(
+        "SensorNoise.from_dict",
+        lambda: mf.SensorNoise.from_dict({"x": 1e-4}, strict=True),
+        mf.ParameterError,
+        "parameter `v` of SensorNoise is missing (strict=True)",
+    ),
+    case(
+        "SensorNoise.from_dict",
+        lambda: mf.SensorNoise.from_dict({"phi_step": -1.0}),
+        mf.ParameterError,
+        "`phi_step` = -1 is invalid",
+    ),
+    case(
+        "SensorNoise.from_dict",
+        lambda: mf.SensorNoise.from_dict({"seed": -3}),
+        mf.ParameterError,
+        "`seed` = -3",
+    ),
+    case(
+        "SensorNoise.from_dict",
+        lambda: mf.SensorNoise.from_dict({"seed": 1.0}),
+        TypeError,
+        "`seed` must be an int, got float",
+    ),
+    case(
+        "SensorNoise.from_dict",
+        lambda: mf.SensorNoise.from_dict({"v": "1e-3"}),
+        TypeError,
+        "`v` must be a real number, got str",
+    ),
+    case(
+        "SensorNoise.from_dict",
+        lambda: mf.SensorNoise.from_dict([("x", 1e-4)]),
+        TypeError,
+        "`d` must be a mapping",
+    ),
+]
+
 TABLE = (
     PARAMETER_ERRORS
     + INPUT_ERRORS
@@ -1479,6 +1611,7 @@ TABLE = (
     + MONITOR_ERRORS
     + PARAMS_AS_DATA_ERRORS
     + IDENTIFY_ERRORS
+    + SENSOR_NOISE_ERRORS
 )
 
 
@@ -1787,6 +1920,16 @@ SCALAR_ARGUMENTS = [
     (identify(tolerance="1e-9"), "tolerance"),
     (identify(max_iterations=2.5), "max_iterations"),
     (predict(phi0="1"), "phi0"),
+    (lambda: mf.SensorNoise(v=[1e-3]), "v"),
+    (lambda: mf.SensorNoise(phi=None), "phi"),
+    (lambda: mf.SensorNoise(x_bias="0"), "x_bias"),
+    (lambda: mf.SensorNoise(v_bias=b"0"), "v_bias"),
+    (lambda: mf.SensorNoise(phi_bias={}), "phi_bias"),
+    (lambda: mf.SensorNoise(x_step="1"), "x_step"),
+    (lambda: mf.SensorNoise(v_step=1j), "v_step"),
+    (lambda: mf.SensorNoise(phi_step="100"), "phi_step"),
+    (lambda: mf.SensorNoise(seed=1.5), "seed"),
+    (lambda: mf.SensorNoise(x=1e-4).measure(NOISE_SIM, every="5"), "every"),
 ]
 
 #: The same for the arguments of the bindings' files owned elsewhere (params.rs,

@@ -18,6 +18,9 @@ Quick start::
     det = mf.Detector(dt=1e-3)                           # streaming, fixed lag
     rs = det.update_many(sim.x, sim.v, sim.phi)          # rs[i] = r[i - det.lag]
 
+    noise = mf.SensorNoise(x=1e-4, v=1e-3, phi=1e3, seed=0)
+    x, v, phi = noise.apply(sim)                         # measured: noise, bias, ADC
+
 All arrays are 1-D float64 NumPy arrays in SI units. Errors derive from
 :class:`MrFaultError`. Files are read and written by :mod:`mrfault.io`, records by
 :mod:`mrfault.records`.
@@ -36,6 +39,7 @@ from ._core import (
     Identification,
     IsolatorParams,
     Monitor,
+    SensorNoise,
     Simulation,
     Step,
     __version__,
@@ -62,6 +66,7 @@ __all__ = [
     "Monitor",
     "MrFaultError",
     "ParameterError",
+    "SensorNoise",
     "Simulation",
     "SimulationDiverged",
     "Step",

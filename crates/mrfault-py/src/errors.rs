@@ -70,6 +70,23 @@ pub(crate) fn parameter_error(py: Python<'_>, message: String) -> PyErr {
         .unwrap_or_else(|import_failure| import_failure)
 }
 
+/// A `ParameterError` with the core's message and fields, but the value written as the
+/// caller gives it: for integers beyond f64's exact range (a seed near `2**64`), whose
+/// float `value` attribute would print rounded.
+pub(crate) fn parameter_error_exact(
+    py: Python<'_>,
+    name: &'static str,
+    written: &str,
+    value: f64,
+    bound: &str,
+) -> PyErr {
+    let message = format!("parameter `{name}` = {written} is invalid: must be {bound}");
+    PARAMETER_ERROR
+        .import(py, ERRORS_MODULE, "ParameterError")
+        .map(|class| PyErr::from_type(class.clone(), (message, name, value, bound.to_owned())))
+        .unwrap_or_else(|import_failure| import_failure)
+}
+
 /// A `TypeError` for an argument of the wrong kind, naming it.
 pub(crate) fn type_error(name: &str, expected: &str, got: &str) -> PyErr {
     PyTypeError::new_err(format!("`{name}` must be {expected}, got {got}"))

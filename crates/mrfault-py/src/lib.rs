@@ -5,6 +5,7 @@
 //! * [`ground_motion`] holds `GroundMotion`,
 //! * [`fault`] holds `Fault`,
 //! * [`simulate`] holds `simulate` and `Simulation`,
+//! * [`sensor_noise`] holds `SensorNoise` (the sensors between a simulation and the detector),
 //! * [`detect`] holds `detect` and `Detection`,
 //! * [`detector`] holds `Detector` (the residual-only view),
 //! * [`monitor`] holds `Monitor` and `Step` (samples in, decisions out),
@@ -36,6 +37,7 @@ mod identify;
 mod monitor;
 mod params;
 mod repr;
+mod sensor_noise;
 mod simulate;
 mod verdict;
 
@@ -51,6 +53,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ground_motion::PyGroundMotion>()?;
     m.add_class::<fault::PyFault>()?;
     m.add_class::<simulate::PySimulation>()?;
+    m.add_class::<sensor_noise::PySensorNoise>()?;
     m.add_class::<detect::PyDetection>()?;
     m.add_class::<detector::PyDetector>()?;
     m.add_class::<monitor::PyMonitor>()?;

@@ -635,7 +635,10 @@ fn gain_slot<'a>(gains: &'a mut DetectorGains, name: &str) -> Option<&'a mut f64
 }
 
 /// `{name: value}` of `fields`, in their order.
-fn fields_dict<'py>(py: Python<'py>, fields: &[(&str, f64)]) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn fields_dict<'py>(
+    py: Python<'py>,
+    fields: &[(&str, f64)],
+) -> PyResult<Bound<'py, PyDict>> {
     let dict = PyDict::new(py);
     for (name, value) in fields {
         dict.set_item(name, value)?;
@@ -644,7 +647,7 @@ fn fields_dict<'py>(py: Python<'py>, fields: &[(&str, f64)]) -> PyResult<Bound<'
 }
 
 /// Calls `set(name, value)` for every item of `dict`, whose keys must be strings.
-fn apply(
+pub(crate) fn apply(
     dict: &Bound<'_, PyDict>,
     mut set: impl FnMut(&str, &Bound<'_, PyAny>) -> PyResult<()>,
 ) -> PyResult<()> {
@@ -659,7 +662,7 @@ fn apply(
 }
 
 /// `obj` as a dict: itself, or `dict(obj)` for another mapping.
-fn as_dict<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyDict>> {
+pub(crate) fn as_dict<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyDict>> {
     if let Ok(dict) = obj.cast::<PyDict>() {
         return Ok(dict.clone());
     }
@@ -688,7 +691,7 @@ fn type_name(obj: &Bound<'_, PyAny>) -> String {
 }
 
 /// `value` as a float (a bool, int or float), or a `TypeError` naming the parameter.
-fn number(name: &str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
+pub(crate) fn number(name: &str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
     value
         .extract::<f64>()
         .map_err(|_| type_error(name, "a real number", &type_name(value)))
@@ -703,7 +706,7 @@ fn unexpected_keyword(class: &str, name: &str, names: &[&str]) -> PyErr {
 }
 
 /// The `ParameterError` of `from_dict` for a key that is no field.
-fn unknown_key(py: Python<'_>, class: &str, name: &str, names: &[&str]) -> PyErr {
+pub(crate) fn unknown_key(py: Python<'_>, class: &str, name: &str, names: &[&str]) -> PyErr {
     parameter_error(
         py,
         format!(
@@ -714,7 +717,12 @@ fn unknown_key(py: Python<'_>, class: &str, name: &str, names: &[&str]) -> PyErr
 }
 
 /// The `ParameterError` of a strict `from_dict` for the first field not in `seen`.
-fn require_all(py: Python<'_>, class: &str, names: &[&str], seen: &[&str]) -> PyResult<()> {
+pub(crate) fn require_all(
+    py: Python<'_>,
+    class: &str,
+    names: &[&str],
+    seen: &[&str],
+) -> PyResult<()> {
     match names.iter().find(|n| !seen.contains(n)) {
         None => Ok(()),
         Some(missing) => Err(parameter_error(
