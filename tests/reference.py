@@ -60,14 +60,18 @@ def _grid_steps(duration: float, dt: float) -> int:
     return nearest if abs(ratio - nearest) < _GRID_SNAP else math.floor(ratio)
 
 
-def fault_profile(fault: dict | None, t: np.ndarray) -> np.ndarray:
-    """dA(t): ``fault["delta_a"]`` on ``[start, end)``, zero elsewhere (and with no fault)."""
+def fault_profile(fault: dict | None, t: np.ndarray, from_left: bool = False) -> np.ndarray:
+    """dA(t): ``fault["delta_a"]`` on ``[start, end)``, zero elsewhere (and with no fault);
+    with ``from_left``, the limit from the left, ``delta_a`` on ``(start, end]``."""
     t = np.asarray(t, dtype=float)
     if fault is None:
         return np.zeros_like(t)
     if fault["kind"] not in FAULT_KINDS:
         raise ValueError(f"fault kind must be one of {FAULT_KINDS}, got {fault['kind']!r}")
-    active = (t >= fault["start"]) & (t < fault["end"])
+    if from_left:
+        active = (t > fault["start"]) & (t <= fault["end"])
+    else:
+        active = (t >= fault["start"]) & (t < fault["end"])
     return np.where(active, float(fault["delta_a"]), 0.0)
 
 
@@ -101,7 +105,9 @@ def simulate_ref(
         ``{"kind": "stiffness"|"damping", "delta_a": float, "start": s, "end": e}``;
         dA(t) = delta_a on [start, end).
     dt : float
-        Integration step [s]; grid t_k = k dt, k = 0 .. floor(duration/dt).
+        Integration step [s]; grid t_k = k dt, k = 0 .. floor(duration/dt). One RK4 step
+        per dt: this is mrfault's scheme wherever it takes one sub-step, i.e. for dt up
+        to the record's step (mrfault sub-steps coarser grids, docs/method.md section 1).
     duration : float, optional
         Default: the record's length, (len(accel) - 1) * rec_dt.
 
@@ -141,8 +147,11 @@ def simulate_ref(
     f_mid = -m * ground(t_mid)
     da_grid = fault_profile(fault, t)
     da_mid = fault_profile(fault, t_mid)
+    # The end stage of step i sees dA's limit from the left at t[i + 1] (docs/method.md
+    # section 1): a step fault switching on a grid time then acts on the steps it covers only.
+    da_end = fault_profile(fault, t[1:], from_left=True)
     f_grid_l, f_mid_l = f_grid.tolist(), f_mid.tolist()
-    da_grid_l, da_mid_l = da_grid.tolist(), da_mid.tolist()
+    da_grid_l, da_mid_l, da_end_l = da_grid.tolist(), da_mid.tolist(), da_end.tolist()
 
     k_lin = alpha0 * kappa  # alpha0 kappa
     k_hys = (1.0 - alpha0) * D * kappa  # (1 - alpha0) D kappa
@@ -166,7 +175,7 @@ def simulate_ref(
     try:
         for i in range(steps):
             f0, fm, f1 = f_grid_l[i], f_mid_l[i], f_grid_l[i + 1]
-            d0, dm, d1 = da_grid_l[i], da_mid_l[i], da_grid_l[i + 1]
+            d0, dm, d1 = da_grid_l[i], da_mid_l[i], da_end_l[i]
             # Classical RK4; stage inputs at t, t + h/2, t + h/2, t + h.
             k1x, k1v, k1w = rhs(x, v, w, f0, d0)
             k2x, k2v, k2w = rhs(x + 0.5 * h * k1x, v + 0.5 * h * k1v, w + 0.5 * h * k1w, fm, dm)

@@ -56,10 +56,11 @@ def _accel_at(accel, rec_dt, t):
 
 @numba.njit(**_JIT)
 def fill_inputs(
-    accel, rec_dt, m, fault_da, fault_start, fault_end, dt, f_node, f_mid, da_node, da_mid
+    accel, rec_dt, m, fault_da, fault_start, fault_end, dt, f_node, f_mid, da_node, da_mid, da_end
 ):
     """Pre-interpolate the force f = -m a_g and the fault dA at the RK4 stage times:
-    ``*_node[k]`` at k dt, ``*_mid[k]`` at (k + 1/2) dt."""
+    ``*_node[k]`` at k dt, ``*_mid[k]`` at (k + 1/2) dt, and ``da_end[k]``, the fault's
+    limit from the left at (k + 1) dt, for the end stage of step k (as the Rust core)."""
     f_node[0] = -m * _accel_at(accel, rec_dt, 0.0)
     da_node[0] = fault_da if (fault_start <= 0.0 < fault_end) else 0.0
     for k in range(f_mid.size):
@@ -69,6 +70,7 @@ def fill_inputs(
         da_mid[k] = fault_da if (tm >= fault_start and tm < fault_end) else 0.0
         f_node[k + 1] = -m * _accel_at(accel, rec_dt, te)
         da_node[k + 1] = fault_da if (te >= fault_start and te < fault_end) else 0.0
+        da_end[k] = fault_da if (te > fault_start and te <= fault_end) else 0.0
 
 
 @numba.njit(inline="always", **_JIT)
@@ -88,6 +90,7 @@ def simulate(
     f_mid,
     da_node,
     da_mid,
+    da_end,
     dt,
     m,
     c,
@@ -120,7 +123,7 @@ def simulate(
     x_out[0], v_out[0], w_out[0], phi_out[0] = 0.0, 0.0, 0.0, 0.0
     for k in range(steps):
         f0, fm, f1 = f_node[k], f_mid[k], f_node[k + 1]
-        d0, dm, d1 = da_node[k], da_mid[k], da_node[k + 1]
+        d0, dm, d1 = da_node[k], da_mid[k], da_end[k]
         ax, av, aw = _plant_rhs(x, v, w, f0, d0, consts)
         bx, bv, bw = _plant_rhs(x + h2 * ax, v + h2 * av, w + h2 * aw, fm, dm, consts)
         cx, cv, cw = _plant_rhs(x + h2 * bx, v + h2 * bv, w + h2 * bw, fm, dm, consts)

@@ -60,13 +60,13 @@ def simulate(
     steps = grid_steps(record_duration(accel, rec_dt), dt)
     size = steps + 1
     f_node, f_mid = np.empty(size), np.empty(steps)
-    da_node, da_mid = np.empty(size), np.empty(steps)
+    da_node, da_mid, da_end = np.empty(size), np.empty(steps), np.empty(steps)
     if fault is None:
         fd, fs, fe = 0.0, 0.0, -1.0
     else:
         fd, fs, fe = fault["delta_a"], fault["start"], fault["end"]
     k.fill_inputs(
-        accel, float(rec_dt), p["m"], fd, fs, fe, float(dt), f_node, f_mid, da_node, da_mid
+        accel, float(rec_dt), p["m"], fd, fs, fe, float(dt), f_node, f_mid, da_node, da_mid, da_end
     )
     on_v, on_acc = fault_coefficients(fault)
     x, v, w, phi = (np.empty(size) for _ in range(4))
@@ -75,6 +75,7 @@ def simulate(
         f_mid,
         da_node,
         da_mid,
+        da_end,
         float(dt),
         p["m"],
         p["c"],

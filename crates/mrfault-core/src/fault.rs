@@ -69,6 +69,33 @@ impl Profile {
         }
     }
 
+    /// `dA` just before `time`, the limit from the left: the value an RK4 step that ends
+    /// at `time` must see at its end stage. It differs from [`Profile::at`] only at a
+    /// step's `start` (zero here) and `end` (`delta_a` here); a piecewise-linear profile is
+    /// continuous, and both agree.
+    #[inline]
+    pub fn before(&self, time: f64) -> f64 {
+        match self {
+            Profile::Step {
+                delta_a,
+                start,
+                end,
+            } => {
+                if time > *start && time <= *end {
+                    *delta_a
+                } else {
+                    0.0
+                }
+            }
+            Profile::PiecewiseLinear { .. } => self.at(time),
+        }
+    }
+
+    /// Largest `|dA|` the profile reaches.
+    pub fn max_abs(&self) -> f64 {
+        self.max().abs().max(self.min().abs())
+    }
+
     /// Largest `dA` the profile reaches.
     pub fn max(&self) -> f64 {
         match self {
@@ -162,7 +189,17 @@ impl Fault {
     /// so the plant's right-hand side needs no branch on the kind.
     #[inline]
     pub(crate) fn split_at(&self, time: f64) -> (f64, f64) {
-        let da = self.profile.at(time);
+        self.split(self.profile.at(time))
+    }
+
+    /// [`Fault::split_at`] with the limit from the left, [`Profile::before`].
+    #[inline]
+    pub(crate) fn split_before(&self, time: f64) -> (f64, f64) {
+        self.split(self.profile.before(time))
+    }
+
+    #[inline]
+    fn split(&self, da: f64) -> (f64, f64) {
         match self.kind {
             FaultKind::Stiffness => (da, 0.0),
             FaultKind::Damping => (0.0, da),
@@ -181,6 +218,12 @@ mod tests {
         assert_eq!(f.profile.at(10.0), -0.2);
         assert_eq!(f.profile.at(19.999), -0.2);
         assert_eq!(f.profile.at(20.0), 0.0);
+        // The limit from the left, for a step ending at that time.
+        assert_eq!(f.profile.before(10.0), 0.0);
+        assert_eq!(f.profile.before(10.001), -0.2);
+        assert_eq!(f.profile.before(20.0), -0.2);
+        assert_eq!(f.profile.before(20.001), 0.0);
+        assert_eq!(f.profile.max_abs(), 0.2);
     }
 
     #[test]

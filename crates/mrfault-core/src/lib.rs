@@ -79,7 +79,7 @@ pub use observer::LyapunovObserver;
 pub use params::{DetectorGains, IsolatorParams};
 pub use pipeline::{SampleSignals, MAX_SUBSTEPS, Z_MAX};
 pub use sample::Sample;
-pub use simulate::{simulate, Simulation, DIVERGENCE_FACTOR};
+pub use simulate::{plant_fastest_rate, plant_substeps, simulate, Simulation, DIVERGENCE_FACTOR};
 pub use spline::CubicSplineDifferentiator;
 pub use stages::{
     Decision, DecisionContext, DecisionInput, DecisionStage, Differentiator, DisturbanceObserver,

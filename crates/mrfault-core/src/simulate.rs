@@ -5,6 +5,7 @@ use crate::error::{check_param, Error, Result};
 use crate::fault::{Fault, FaultKind};
 use crate::ground_motion::GroundMotion;
 use crate::params::{check_dt, IsolatorParams};
+use crate::pipeline::Z_MAX;
 use crate::plant::{Plant, PlantInputs, PlantStep};
 use crate::rk4::{rk4_step, State};
 
@@ -37,9 +38,80 @@ pub const DIVERGENCE_FACTOR: f64 = 10.0;
 /// bound that keeps `duration / dt` from overflowing the index type.
 pub const MAX_SAMPLES: u64 = 1 << 32;
 
-/// Runs the plant, eqs (1)-(8), from rest with fixed-step RK4 on `t[k] = k dt` up to
-/// `duration` (default: the record's duration). `a_g` is interpolated linearly from the
-/// record at every RK4 stage time and is zero after the record ends.
+/// Relative slack on `dt / record dt` before rounding up, so that a step that is a whole
+/// multiple of the record's (0.05 s over 0.01 s, 5.000000000000001 in floating point) takes
+/// that many sub-steps and not one more.
+const RATIO_SLACK: f64 = 1e-9;
+
+/// The plant's fastest linear rate [1/s], an upper bound on `|lambda|` of its Jacobian at
+/// rest for every fault size the profile reaches: `sqrt(k / m) + c_eff / m`, with the
+/// initial stiffness `k = kappa (alpha0 + (1 - alpha0) (A + max dA))` (stiffness fault) and
+/// `c_eff = c + (1 - alpha0) kappa max |dA|` (a damping fault is this viscous term, docs/
+/// method.md §2). The roots of `lambda^2 + (c/m) lambda + k/m` have modulus at most
+/// `max(c/m, sqrt(k/m))`; the third eigenvalue is 0 (hysteretic memory). With the paper's
+/// values 6.33 1/s (6.20 exactly), 9.41 with a damping fault of 0.2.
+pub fn plant_fastest_rate(params: &IsolatorParams, fault: Option<&Fault>) -> f64 {
+    let (mut a_max, mut c_eff) = (params.a, params.c);
+    match fault {
+        Some(Fault {
+            kind: FaultKind::Stiffness,
+            profile,
+        }) => a_max += profile.max().max(0.0),
+        Some(Fault {
+            kind: FaultKind::Damping,
+            profile,
+        }) => c_eff += (1.0 - params.alpha0) * params.kappa * profile.max_abs(),
+        None => {}
+    }
+    let k = params.kappa * (params.alpha0 + (1.0 - params.alpha0) * a_max);
+    (k / params.m).sqrt() + c_eff / params.m
+}
+
+/// RK4 sub-steps per output step `dt` of the plant:
+/// `n = max(ceil(dt / record dt), ceil(rate dt / Z_MAX))`.
+///
+/// - **The record's resolution.** `a_g` is linear between the record's samples; RK4 sees it
+///   only at its stage times, so a step longer than the record's interval skips samples
+///   (at 0.05 s on a 100 Hz record it never sees four of every five) and integrates a
+///   different, aliased earthquake: 3 % of the peak displacement off on San Fernando 1971
+///   (measured, `tests/test_native_rates.py`). Sub-steps no longer than the record's
+///   interval see every sample.
+/// - **Stability**, as in the detector ([`crate::pipeline`]): every sub-step keeps
+///   `rate h <= Z_MAX` with [`plant_fastest_rate`], well inside RK4's stability region
+///   (`|z| < 2.8` on both axes). With the paper's isolator that binds only above
+///   `dt = 0.079 s`; without it one step diverges from `dt = 0.5 s` (`omega h = 3.1`).
+///   The hysteretic contraction `n |w|^(n-1) (beta0 |v| + lam v sgn w) / D` is state
+///   dependent and not in the bound: 6 1/s at `w0` and 1.5 m/s, within `Z_MAX`'s
+///   margin.
+///
+/// At `dt` up to the record's interval (and up to 0.079 s for the paper's isolator) this is
+/// 1: one RK4 step per output sample, as before sub-steps existed.
+pub fn plant_substeps(
+    ground: &GroundMotion,
+    params: &IsolatorParams,
+    fault: Option<&Fault>,
+    dt: f64,
+) -> u64 {
+    let resolution = (dt / ground.dt() * (1.0 - RATIO_SLACK)).ceil();
+    let stability = (plant_fastest_rate(params, fault) * dt / Z_MAX).ceil();
+    let n = resolution.max(stability).max(1.0);
+    // Saturates for absurd ratios; the caller refuses the grid then.
+    if n < u64::MAX as f64 {
+        n as u64
+    } else {
+        u64::MAX
+    }
+}
+
+/// Runs the plant, eqs (1)-(8), from rest with fixed-step RK4 up to `duration` (default:
+/// the record's duration), returning it on `t[k] = k dt`. Each output step takes
+/// [`plant_substeps`] RK4 steps (one unless `dt` is coarser than the record or than the
+/// plant's stability allows). `a_g` is interpolated linearly from the record at every
+/// RK4 stage time and is zero after the record ends. A step's end stage sees the fault's
+/// limit from the left ([`Profile::before`](crate::Profile::before)), so that a step fault
+/// starting or ending on a step boundary keeps RK4's fourth order instead of leaking
+/// `h/6` of the fault into the step before it (an O(dt) error: 5e-4 of the peak
+/// displacement at dt = 1 ms with a damping fault of 0.2, 3e-10 with the limit).
 ///
 /// Errors: `Parameter` for invalid `params`, `dt`, `duration` or a stiffness fault that
 /// makes `A + dA <= 0`; `Diverged` (with the time) when a state becomes non-finite or `|w|`
@@ -68,6 +140,18 @@ pub fn simulate(
         });
     }
     let steps = steps_f as usize;
+    let substeps = plant_substeps(ground, params, fault, dt);
+    if !(steps_f * (substeps as f64) < MAX_SAMPLES as f64) {
+        return Err(Error::Parameter {
+            name: "duration",
+            value: duration,
+            bound: format!(
+                "at most {MAX_SAMPLES} RK4 steps, not {steps_f:e} steps of dt = {dt} s with \
+                 {substeps} sub-steps each (dt / record dt = {:e})",
+                dt / ground.dt()
+            ),
+        });
+    }
     let len = steps + 1;
     let mut out = Simulation::default();
     for column in [
@@ -89,15 +173,15 @@ pub fn simulate(
     }
 
     let plant = Plant::new(params);
-    let inputs_at = |time: f64| {
-        let (stiffness_delta, damping_delta) = fault.map_or((0.0, 0.0), |f| f.split_at(time));
-        PlantInputs {
-            force: -params.m * ground.accel_at(time),
-            stiffness_delta,
-            damping_delta,
-            u: 0.0,
-        }
+    let inputs = |force: f64, (stiffness_delta, damping_delta): (f64, f64)| PlantInputs {
+        force,
+        stiffness_delta,
+        damping_delta,
+        u: 0.0,
     };
+    let force_at = |time: f64| -params.m * ground.accel_at(time);
+    let split_at = |time: f64| fault.map_or((0.0, 0.0), |f| f.split_at(time));
+    let inputs_at = |time: f64| inputs(force_at(time), split_at(time));
     if let Some(i) = ground
         .accel()
         .iter()
@@ -138,16 +222,31 @@ pub fn simulate(
         }
         // Stage times as multiples of dt, so that the end of step k is exactly the grid
         // time t[k + 1] (`k dt + dt` can differ from `(k + 1) dt` by an ulp, enough to move
-        // a fault's onset by a stage).
-        let end_time = (k + 1) as f64 * dt;
-        let end = inputs_at(end_time);
-        let step = PlantStep {
-            plant: &plant,
-            inputs: [start, inputs_at((k as f64 + 0.5) * dt), end],
-        };
-        y = rk4_step(&step, &y, dt);
-        check_state(&y, w_limit, end_time)?;
-        start = end;
+        // a fault's onset by a stage); with one sub-step, (k + 1/2) dt as always.
+        for j in 0..substeps {
+            let at = |fraction: f64| (k as f64 + fraction) * dt;
+            let n = substeps as f64;
+            let end_time = if j + 1 == substeps {
+                (k + 1) as f64 * dt
+            } else {
+                at((j + 1) as f64 / n)
+            };
+            let end_force = force_at(end_time);
+            // The end stage sees the fault's limit from the left, the next step's start
+            // its value at that time (they differ only at a step fault's onset or end).
+            let before = fault.map_or((0.0, 0.0), |f| f.split_before(end_time));
+            let step = PlantStep {
+                plant: &plant,
+                inputs: [
+                    start,
+                    inputs_at(at((j as f64 + 0.5) / n)),
+                    inputs(end_force, before),
+                ],
+            };
+            y = rk4_step(&step, &y, dt / n);
+            check_state(&y, w_limit, end_time)?;
+            start = inputs(end_force, split_at(end_time));
+        }
     }
     Ok(out)
 }
