@@ -1,8 +1,9 @@
 //! Commissioning calibration: the isolator's Bouc-Wen parameters fitted to a healthy record
 //! of measured `t, x, v, Phi` (docs/identification.md).
 //!
-//! Given the measured displacement and velocity, eq (3) driven by the measured `v` (linear
-//! between samples, one RK4 step per sample) yields the Bouc-Wen variable `w`, and eq (2)
+//! Given the measured displacement and velocity, eq (3) driven by the measured `v` (the
+//! cubic spline through its samples, one RK4 step per sample: see [`velocity_midpoints`])
+//! yields the Bouc-Wen variable `w`, and eq (2)
 //! the predicted restoring force. The free parameters minimise the squared force error by
 //! Levenberg-Marquardt; the Jacobian comes from the forward sensitivities `dw/dtheta`,
 //! integrated alongside `w` in the same RK4 step, so that one pass over the record costs
@@ -29,6 +30,7 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use crate::detect::uniform_step;
 use crate::error::{check_finite, check_param, Error, Result};
 use crate::params::IsolatorParams;
+use crate::spline::{not_a_knot_slopes, MIN_SPLINE_SAMPLES};
 
 /// One parameter of [`IsolatorParams`], by its public name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -302,9 +304,33 @@ pub fn w_from_force(params: &IsolatorParams, x: f64, phi: f64) -> f64 {
     (phi - params.elastic_stiffness() * x) / params.hysteretic_force()
 }
 
+/// The velocity at the midpoints of the sampling intervals, where RK4's middle stages
+/// evaluate eq (3): the not-a-knot cubic spline through `v` (step `h`) there,
+/// `(v_k + v_{k+1}) / 2 + h (s_k - s_{k+1}) / 8` with the spline's slopes `s`, and the
+/// mean of the two samples for fewer than [`MIN_SPLINE_SAMPLES`] samples.
+///
+/// The mean alone, i.e. `v` linear between samples, is off by `h^2 v'' / 8`: nothing at
+/// 1 kHz, but at an accelerograph's 100-200 Hz that error, which follows the acceleration,
+/// is fitted by the poorly determined shape parameters. Noise-free, a kappa +8 % plant
+/// sampled at 200 Hz on Loma Prieta (Corralitos 090) gave `alpha0` +26 %, `beta0` +67 %,
+/// `lam` +65 % and a stiffness fault of -0.1 sized -0.164 with the mean; +0.5 % and -0.087
+/// (as with the true parameters) with the spline, whose midpoint error is O(h^4)
+/// (`tests/test_native_rates.py`).
+pub fn velocity_midpoints(v: &[f64], h: f64) -> Vec<f64> {
+    let n = v.len();
+    if n < MIN_SPLINE_SAMPLES {
+        return v.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+    }
+    let (mut slopes, mut scratch) = (vec![0.0; n], vec![0.0; n]);
+    not_a_knot_slopes(v, h, &mut slopes, &mut scratch);
+    (0..n - 1)
+        .map(|k| 0.5 * (v[k] + v[k + 1]) + 0.125 * h * (slopes[k] - slopes[k + 1]))
+        .collect()
+}
+
 /// The restoring force eq (2) predicts for measured `x, v` sampled at `t` (uniform), with
-/// `w` from eq (3) driven by `v` (linear between samples, one RK4 step per sample) from
-/// `w(0) = w_init`.
+/// `w` from eq (3) driven by `v` (the cubic spline through its samples,
+/// [`velocity_midpoints`]; one RK4 step per sample) from `w(0) = w_init`.
 ///
 /// Errors: `Parameter` for invalid `params` or `w_init`; `Input` for arrays of unequal
 /// length, non-finite, too short (< 2) or a non-uniform `t`; `Diverged` if `w` overflows.
@@ -320,8 +346,11 @@ pub fn predict_force(
     let dt = check_signals(t, x, v, None, 2)?;
     let mut out = Vec::with_capacity(t.len());
     let pass = Pass::new(params, &[], dt);
-    pass.run(x, v, w_init, &[0.0; MAX_FREE], |_, phi, _, _| out.push(phi))
-        .ok_or_else(|| diverged(t, &out))?;
+    let v_mid = velocity_midpoints(v, dt);
+    pass.run(x, v, &v_mid, w_init, &[0.0; MAX_FREE], |_, phi, _, _| {
+        out.push(phi)
+    })
+    .ok_or_else(|| diverged(t, &out))?;
     Ok(out)
 }
 
@@ -345,7 +374,8 @@ pub fn force_sensitivities(
     let (w0, s0) = pass.initial_state(x[0], phi[0], w_init);
     let mut force = Vec::with_capacity(t.len());
     let mut jacobian = Vec::with_capacity(t.len());
-    pass.run(x, v, w0, &s0, |_, f, grad, _| {
+    let v_mid = velocity_midpoints(v, dt);
+    pass.run(x, v, &v_mid, w0, &s0, |_, f, grad, _| {
         force.push(f);
         jacobian.push(grad[..free.len()].to_vec());
     })
@@ -417,6 +447,7 @@ pub fn identify(
     let record = Record {
         x,
         v,
+        v_mid: velocity_midpoints(v, dt),
         phi,
         dt,
         w_init: settings.w_init,
@@ -538,6 +569,8 @@ pub fn identify(
 struct Record<'a> {
     x: &'a [f64],
     v: &'a [f64],
+    /// `v` at the intervals' midpoints, [`velocity_midpoints`].
+    v_mid: Vec<f64>,
     phi: &'a [f64],
     dt: f64,
     w_init: Option<f64>,
@@ -556,7 +589,7 @@ impl Record<'_> {
         let pass = Pass::new(params, free, self.dt);
         let (w0, s0) = pass.initial_state(self.x[0], self.phi[0], self.w_init);
         let phi = self.phi;
-        pass.run(self.x, self.v, w0, &s0, |k, f, grad, w| {
+        pass.run(self.x, self.v, &self.v_mid, w0, &s0, |k, f, grad, w| {
             normal.add(f - phi[k], grad, w)
         })?;
         normal.finish()
@@ -866,11 +899,13 @@ impl<'a> Pass<'a> {
     }
 
     /// Integrates from `(w0, s0)`, calling `sink(k, Phi_k, dPhi_k/dtheta, w_k)` at every
-    /// sample. `None` if `w` stops being finite.
+    /// sample, with `v_mid[k]` the velocity at the middle of interval `k`
+    /// ([`velocity_midpoints`]). `None` if `w` stops being finite.
     fn run(
         &self,
         x: &[f64],
         v: &[f64],
+        v_mid: &[f64],
         w0: f64,
         s0: &[f64; MAX_FREE],
         mut sink: impl FnMut(usize, f64, &[f64; MAX_FREE], f64),
@@ -901,8 +936,7 @@ impl<'a> Pass<'a> {
             if k + 1 == n {
                 break;
             }
-            let (v0, v1) = (v[k], v[k + 1]);
-            let vm = 0.5 * (v0 + v1);
+            let (v0, vm, v1) = (v[k], v_mid[k], v[k + 1]);
             let k1 = self.rates(v0, &y);
             let k2 = self.rates(vm, &axpy(&y, 0.5 * h, &k1, p_free));
             let k3 = self.rates(vm, &axpy(&y, 0.5 * h, &k2, p_free));
@@ -1102,6 +1136,26 @@ mod tests {
             assert_eq!(p.get(&params), 0.123);
         }
         assert_eq!(Param::from_name("lambda"), None);
+    }
+
+    #[test]
+    fn velocity_midpoints_are_the_splines() {
+        // The not-a-knot spline reproduces a cubic exactly: its midpoints are the cubic's,
+        // where the mean of the two samples is off by h^2 v'' / 8.
+        let h = 0.01;
+        let cubic = |t: f64| 0.3 + 2.0 * t - 5.0 * t * t + 7.0 * t * t * t;
+        let v: Vec<f64> = (0..40).map(|k| cubic(k as f64 * h)).collect();
+        let mid = velocity_midpoints(&v, h);
+        assert_eq!(mid.len(), v.len() - 1);
+        let mut mean_error = 0.0_f64;
+        for (k, m) in mid.iter().enumerate() {
+            let exact = cubic((k as f64 + 0.5) * h);
+            assert!((m - exact).abs() < 1e-12, "{k}: {m} vs {exact}");
+            mean_error = mean_error.max((0.5 * (v[k] + v[k + 1]) - exact).abs());
+        }
+        assert!(mean_error > 1e-4); // h^2 max|v''| / 8 = 1.25e-4 here
+                                    // Too short for a spline: the mean.
+        assert_eq!(velocity_midpoints(&[1.0, 3.0, 5.0], h), vec![2.0, 4.0]);
     }
 
     #[test]
