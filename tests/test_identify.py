@@ -95,11 +95,11 @@ def test_calibration_reproduces_another_record(
     nominal = _miss(check.t, check.x, check.v, check.phi, NOMINAL)
     print(f"{case}: cross-record {calibrated:.2e}, nominal {nominal:.2e}, {ident.iterations} it")
     assert calibrated <= CROSS_RECORD_NOISE_FREE
-    # Measured 1e-7: the calibration recovers the device, not only a nearby fit.
+    # Measured 4e-11 to 6e-11: the calibration recovers the device, not only a nearby fit.
     assert calibrated < 1e-2 * nominal or nominal < 1e-3
     if case == "kappa+8%":
         assert nominal > NOMINAL_MISS
-        # kappa is what this record determines best: recovered to 1e-5 (measured 1.4e-6).
+        # kappa is what this record determines best: recovered to 1e-5 (measured 5e-12).
         assert ident.params.kappa == pytest.approx(truth.kappa, rel=1e-5)
 
 
@@ -187,6 +187,92 @@ def test_calibrated_detector_sizes_a_stiffness_fault(
     assert abs(median - DELTA_A) <= SIZE_TOLERANCE
     nominal = float(np.median(_estimates(sim, NOMINAL).stiffness[last]))
     assert abs(nominal - DELTA_A) > SIZE_TOLERANCE  # measured +0.09: the wrong sign
+
+
+# --------------------------------------------------------------------------------------
+# Calibration at accelerograph rates
+# --------------------------------------------------------------------------------------
+
+#: The healthy commissioning record and the faulted check, each sampled at its native
+#: rate from the 1 kHz plant: Loma Prieta 1989 (Corralitos 090) at 200 Hz, which drives the
+#: hysteresis to 0.25 of its bound (El Centro 270 reaches 0.15 and is flagged as weak: the
+#: four-parameter fit on it sizes the fault -0.14, while kappa alone would do, see
+#: test_on_a_marginal_noisy_record_fitting_kappa_alone_sizes_the_fault), and El Centro 1940
+#: (270) at 100 Hz.
+NATIVE_FIT, NATIVE_FIT_EVERY = "loma_prieta_1989_corralitos_090", 5
+NATIVE_CHECK, NATIVE_CHECK_EVERY = "el_centro_1940_270", 10
+#: Mismatched healthy plants: kappa 8 % high (as above) and A 5 % low.
+NATIVE_CASES = {"kappa+8%": CASES["kappa+8%"], "A-5%": NOMINAL.replace(A=0.95 * NOMINAL.A)}
+#: The fault's median estimate over [12, 20) s with the calibrated parameters against the
+#: one with the plant's true parameters (kappa +8 % only: with A -5 % the calibrated model
+#: is the w-scaled image of the plant, whose fault reads dA / 0.95, docs/identification.md).
+#: Measured 1.3e-3 (-0.0870 against -0.0857) since identify drives eq (3) by the spline
+#: through v; with v linear between samples the 200 Hz fit moved alpha0, beta0, lam by
+#: +26, +67, +65 % and the estimate to -0.164. 0.005 leaves a factor of 4.
+CALIBRATED_VS_TRUE = 0.005
+
+
+def _at(sim: mf.Simulation, every: int) -> tuple[np.ndarray, ...]:
+    return tuple(a[::every] for a in (sim.t, sim.x, sim.v, sim.phi))
+
+
+def _sustained_events(res: mf.Detection, before: float = np.inf) -> list[mf.Alarm]:
+    """Alarm events of at least SUSTAINED s (an open one lasts to the record's end) that
+    start before `before`."""
+    last = float(res.t[-1])
+    return [
+        e
+        for e in res.events
+        if e.start < before and (last if e.end is None else e.end) - e.start >= SUSTAINED
+    ]
+
+
+@pytest.mark.parametrize("case", NATIVE_CASES)
+def test_calibration_at_accelerograph_rates(case: str) -> None:
+    """Calibrate at 200 Hz on one record, detect at 100 Hz on another (issue 9).
+
+    Measured (``mf.detect(...).events``, sustained >= 0.5 s): kappa +8 %, nominal
+    parameters: 1 sustained false alarm on the healthy commissioning record (38.2 s long,
+    alarms on 96 % of it) and 1 on the healthy check record; calibrated: 0 and 0, kappa
+    recovered to 2.5e-8, alpha0 -3.3 %, beta0 -4.7 %, lam -4.8 %. A -5 %, nominal: no
+    sustained false alarm at all (the mismatch reads as a stiffness fault of -0.049, under
+    the threshold), but a fault of -0.1 is sized -0.145; calibrated: -0.099. Median
+    estimate of dA = -0.1 on [10, 20) s of the check record over [12, 20) s: kappa +8 %
+    -0.087 calibrated (-0.086 with the plant's true parameters, so the 0.013 left is the
+    detector's, not the calibration's), +0.097 (the wrong sign) nominal.
+    """
+    truth = NATIVE_CASES[case]
+    healthy = _at(mf.simulate(records.load(NATIVE_FIT), params=truth), NATIVE_FIT_EVERY)
+    nominal_alarms = _sustained_events(mf.detect(*healthy))
+    ident = _identify(*healthy)
+    calibrated_alarms = _sustained_events(mf.detect(*healthy, params=ident.params))
+
+    check_record = records.load(NATIVE_CHECK)
+    fault = mf.Fault.stiffness(delta_a=DELTA_A, start=10.0, end=20.0)
+    faulty = _at(mf.simulate(check_record, params=truth, fault=fault), NATIVE_CHECK_EVERY)
+    res = mf.detect(*faulty, params=ident.params)
+    nominal = mf.detect(*faulty)
+    late = (res.t >= 12.0) & (res.t < 20.0)
+    size = float(np.median(res.stiffness[late]))
+    nominal_size = float(np.median(nominal.stiffness[late]))
+    check_healthy = _at(mf.simulate(check_record, params=truth), NATIVE_CHECK_EVERY)
+    check_alarms = _sustained_events(mf.detect(*check_healthy, params=ident.params))
+    print(
+        f"{case}: sustained false alarms nominal {len(nominal_alarms)}, calibrated "
+        f"{len(calibrated_alarms)} (check record {len(check_alarms)}); fault sized "
+        f"{size:+.4f} calibrated, {nominal_size:+.4f} nominal"
+    )
+    assert not calibrated_alarms and not check_alarms
+    assert not _sustained_events(res, before=10.0)
+    assert abs(size - DELTA_A) <= SIZE_TOLERANCE
+    # Without calibration the fault is missized (both cases) and, with kappa +8 %, the
+    # healthy building raises a permanent alarm.
+    assert abs(nominal_size - DELTA_A) > SIZE_TOLERANCE
+    if case == "kappa+8%":
+        assert nominal_alarms and _sustained_events(nominal, before=10.0)
+        assert ident.params.kappa == pytest.approx(truth.kappa, rel=1e-5)
+        exact = mf.detect(*faulty, params=truth)
+        assert abs(size - float(np.median(exact.stiffness[late]))) <= CALIBRATED_VS_TRUE
 
 
 KAPPA_ONLY = ("m", "c", "D", "A", "n", "alpha0", "beta0", "lam")

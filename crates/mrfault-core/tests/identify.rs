@@ -164,11 +164,12 @@ fn mismatched_plants_are_recovered_and_reproduce_another_record() {
     const CROSS_RECORD_TARGET: f64 = 2e-3;
     const NOMINAL_MISS: f64 = 1e-2;
     // Noise-free, the fit is limited by the difference between the plant's RK4 (x, v, w
-    // together, a_g interpolated) and eq (3) driven by sampled v (linear in between): about
-    // 1e-7 of max |Phi| rms. The near-redundancy of alpha0 with beta0 and lam on a record
-    // that drives w to ~0.4 of its bound amplifies that into parameter errors of up to
-    // 3e-4 (measured, alpha0 kappa / beta0 / lam of the combined case); 1e-3 leaves margin.
-    const PARAMETER_TOLERANCE: f64 = 1e-3;
+    // together, a_g interpolated) and eq (3) driven by the spline through the sampled v:
+    // about 3e-11 of max |Phi| rms. The near-redundancy of alpha0 with beta0 and lam on a
+    // record that drives w to ~0.4 of its bound amplifies that into parameter errors of up
+    // to 4e-8 (measured, A +15 %); 1e-6 leaves a factor of 25. (With v linear between
+    // samples the fit was limited at 1e-7 of the force and the errors reached 3e-4.)
+    const PARAMETER_TOLERANCE: f64 = 1e-6;
     let nominal = IsolatorParams::default();
     let (fit_record, check_record) = (quake(1), quake(2));
     for (label, truth) in mismatched() {
