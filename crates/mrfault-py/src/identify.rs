@@ -147,8 +147,8 @@ fn max_iterations_arg(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
 ///     (2)  Phi = alpha0 kappa x + (1 - alpha0) D kappa w
 ///     (3)  w'  = (A v - beta0 |v| |w|^(n-1) w - lam v |w|^n) / D
 ///
-/// ``w`` follows from eq (3) driven by the measured ``v`` (linear between samples, one RK4
-/// step per sample) from ``w(0)`` given by eq (2) inverted at the first sample; the
+/// ``w`` follows from eq (3) driven by the measured ``v`` (the cubic spline through its
+/// samples, one RK4 step per sample) from ``w(0)`` given by eq (2) inverted at the first sample; the
 /// predicted ``Phi`` from eq (2). The free parameters minimise the squared force error (with
 /// a weak prior, see `prior`) by Levenberg-Marquardt, with the exact Jacobian from the
 /// sensitivities ``dw/dtheta`` integrated alongside ``w``. The GIL is released while
@@ -342,8 +342,8 @@ fn parse_fixed(py: Python<'_>, names: &Bound<'_, PyAny>) -> PyResult<Vec<Param>>
 ///     (2)  Phi = alpha0 kappa x + (1 - alpha0) D kappa w
 ///     (3)  w'  = (A v - beta0 |v| |w|^(n-1) w - lam v |w|^n) / D
 ///
-/// ``w`` follows from eq (3) driven by `v` (linear between samples, one RK4 step per
-/// sample). The GIL is released while computing.
+/// ``w`` follows from eq (3) driven by `v` (the cubic spline through its samples, one RK4
+/// step per sample). The GIL is released while computing.
 ///
 /// Parameters
 /// ----------
