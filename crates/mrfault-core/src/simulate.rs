@@ -5,7 +5,7 @@ use crate::error::{check_param, Error, Result};
 use crate::fault::{Fault, FaultKind};
 use crate::ground_motion::GroundMotion;
 use crate::params::{check_dt, IsolatorParams};
-use crate::pipeline::Z_MAX;
+use crate::pipeline::{MAX_SUBSTEPS, Z_MAX};
 use crate::plant::{Plant, PlantInputs, PlantStep};
 use crate::rk4::{rk4_step, State};
 
@@ -44,12 +44,15 @@ pub const MAX_SAMPLES: u64 = 1 << 32;
 const RATIO_SLACK: f64 = 1e-9;
 
 /// The plant's fastest linear rate [1/s], an upper bound on `|lambda|` of its Jacobian at
-/// rest for every fault size the profile reaches: `sqrt(k / m) + c_eff / m`, with the
-/// initial stiffness `k = kappa (alpha0 + (1 - alpha0) (A + max dA))` (stiffness fault) and
-/// `c_eff = c + (1 - alpha0) kappa max |dA|` (a damping fault is this viscous term, docs/
-/// method.md §2). The roots of `lambda^2 + (c/m) lambda + k/m` have modulus at most
-/// `max(c/m, sqrt(k/m))`; the third eigenvalue is 0 (hysteretic memory). With the paper's
-/// values 6.33 1/s (6.20 exactly), 9.41 with a damping fault of 0.2.
+/// rest for every fault size the profile reaches, as long as the plant is stable:
+/// `sqrt(k / m) + c_eff / m`, with the initial stiffness `k = kappa (alpha0 + (1 - alpha0)
+/// (A + max dA))` (stiffness fault) and `c_eff = c + (1 - alpha0) kappa max(dA, 0)` (a
+/// damping fault is this viscous term, docs/method.md §2). The roots of
+/// `lambda^2 + (c/m) lambda + k/m` have modulus at most `max(c/m, sqrt(k/m))`; the third
+/// eigenvalue is 0 (hysteretic memory). A negative damping fault removes damping: beyond
+/// `-c / ((1 - alpha0) kappa)` (-0.0083 with the paper's values) the plant itself is
+/// unstable and its run ends in `Diverged`, as it physically must, so it adds nothing here.
+/// With the paper's values 6.33 1/s (`|lambda|` = 6.20), 9.41 with a damping fault of 0.2.
 pub fn plant_fastest_rate(params: &IsolatorParams, fault: Option<&Fault>) -> f64 {
     let (mut a_max, mut c_eff) = (params.a, params.c);
     match fault {
@@ -60,7 +63,7 @@ pub fn plant_fastest_rate(params: &IsolatorParams, fault: Option<&Fault>) -> f64
         Some(Fault {
             kind: FaultKind::Damping,
             profile,
-        }) => c_eff += (1.0 - params.alpha0) * params.kappa * profile.max_abs(),
+        }) => c_eff += (1.0 - params.alpha0) * params.kappa * profile.max().max(0.0),
         None => {}
     }
     let k = params.kappa * (params.alpha0 + (1.0 - params.alpha0) * a_max);
@@ -73,34 +76,52 @@ pub fn plant_fastest_rate(params: &IsolatorParams, fault: Option<&Fault>) -> f64
 /// - **The record's resolution.** `a_g` is linear between the record's samples; RK4 sees it
 ///   only at its stage times, so a step longer than the record's interval skips samples
 ///   (at 0.05 s on a 100 Hz record it never sees four of every five) and integrates a
-///   different, aliased earthquake: 3 % of the peak displacement off on San Fernando 1971
-///   (measured, `tests/test_native_rates.py`). Sub-steps no longer than the record's
-///   interval see every sample.
+///   different, aliased earthquake: 0.25 mm of El Centro 270's 91 mm peak and 2.9 mm of
+///   Loma Prieta 090's 160 mm off at 50 ms (measured, `tests/test_native_rates.py`).
+///   Sub-steps no longer than the record's interval see every sample; their cost is that
+///   of simulating at the record's own rate.
 /// - **Stability**, as in the detector ([`crate::pipeline`]): every sub-step keeps
 ///   `rate h <= Z_MAX` with [`plant_fastest_rate`], well inside RK4's stability region
 ///   (`|z| < 2.8` on both axes). With the paper's isolator that binds only above
 ///   `dt = 0.079 s`; without it one step diverges from `dt = 0.5 s` (`omega h = 3.1`).
 ///   The hysteretic contraction `n |w|^(n-1) (beta0 |v| + lam v sgn w) / D` is state
 ///   dependent and not in the bound: 6 1/s at `w0` and 1.5 m/s, within `Z_MAX`'s
-///   margin.
+///   margin. More than [`MAX_SUBSTEPS`] for stability (a plant far stiffer or more
+///   damped than any isolator, or a step far too coarse for it) is refused with the step
+///   that would work, as the detector refuses its gains.
 ///
 /// At `dt` up to the record's interval (and up to 0.079 s for the paper's isolator) this is
 /// 1: one RK4 step per output sample, as before sub-steps existed.
+///
+/// Errors: `Parameter` naming `dt` when stability needs more than [`MAX_SUBSTEPS`].
 pub fn plant_substeps(
     ground: &GroundMotion,
     params: &IsolatorParams,
     fault: Option<&Fault>,
     dt: f64,
-) -> u64 {
+) -> Result<u64> {
+    let rate = plant_fastest_rate(params, fault);
+    let stability = (rate * dt / Z_MAX).ceil();
+    if !(stability <= f64::from(MAX_SUBSTEPS)) {
+        return Err(Error::Parameter {
+            name: "dt",
+            value: dt,
+            bound: format!(
+                "at most {:e} s for this plant, whose fastest rate is {rate:.4e} 1/s \
+                 (sqrt(kappa (alpha0 + (1 - alpha0) A) / m) + c / m, with the fault's \
+                 largest dA; {MAX_SUBSTEPS} RK4 sub-steps of rate x step <= {Z_MAX})",
+                f64::from(MAX_SUBSTEPS) * Z_MAX / rate
+            ),
+        });
+    }
     let resolution = (dt / ground.dt() * (1.0 - RATIO_SLACK)).ceil();
-    let stability = (plant_fastest_rate(params, fault) * dt / Z_MAX).ceil();
     let n = resolution.max(stability).max(1.0);
     // Saturates for absurd ratios; the caller refuses the grid then.
-    if n < u64::MAX as f64 {
+    Ok(if n < u64::MAX as f64 {
         n as u64
     } else {
         u64::MAX
-    }
+    })
 }
 
 /// Runs the plant, eqs (1)-(8), from rest with fixed-step RK4 up to `duration` (default:
@@ -140,7 +161,7 @@ pub fn simulate(
         });
     }
     let steps = steps_f as usize;
-    let substeps = plant_substeps(ground, params, fault, dt);
+    let substeps = plant_substeps(ground, params, fault, dt)?;
     if !(steps_f * (substeps as f64) < MAX_SAMPLES as f64) {
         return Err(Error::Parameter {
             name: "duration",

@@ -6,8 +6,8 @@ mod common;
 
 use common::synthetic_quake;
 use mrfault_core::{
-    plant_fastest_rate, plant_substeps, simulate, Fault, FaultKind, GroundMotion, IsolatorParams,
-    Z_MAX,
+    plant_fastest_rate, plant_substeps, simulate, Error, Fault, FaultKind, GroundMotion,
+    IsolatorParams, MAX_SUBSTEPS, Z_MAX,
 };
 
 /// Halving the step (10 ms to 5 ms) must cut the error at least this much: fourth order
@@ -70,6 +70,9 @@ fn sub_steps_follow_the_rule() {
     let damping = Fault::step(FaultKind::Damping, 0.2, 1.0, 2.0).unwrap();
     let with_fault = plant_fastest_rate(&p, Some(&damping));
     assert!((with_fault - rate - 0.4 * 6e6 * 0.2 / 156e3).abs() < 1e-12);
+    // A negative damping fault adds nothing: beyond -0.0083 the plant itself diverges.
+    let negative = Fault::step(FaultKind::Damping, -0.2, 1.0, 2.0).unwrap();
+    assert_eq!(plant_fastest_rate(&p, Some(&negative)), rate);
     // A 100 Hz record: one step up to its interval, then one sub-step per record sample.
     let gm = synthetic_quake(1, 2.0, 0.01, 1.0);
     for (dt, n) in [
@@ -80,13 +83,32 @@ fn sub_steps_follow_the_rule() {
         (0.02, 2),
         (0.05, 5),
     ] {
-        assert_eq!(plant_substeps(&gm, &p, None, dt), n, "dt {dt}");
+        assert_eq!(plant_substeps(&gm, &p, None, dt).unwrap(), n, "dt {dt}");
     }
     // A coarse record: stability binds, rate h <= Z_MAX.
     let coarse = GroundMotion::new(vec![0.0; 10], 0.5, "coarse").unwrap();
-    let n = plant_substeps(&coarse, &p, None, 0.5);
+    let n = plant_substeps(&coarse, &p, None, 0.5).unwrap();
     assert_eq!(n, (rate * 0.5 / Z_MAX).ceil() as u64);
     assert!(rate * 0.5 / n as f64 <= Z_MAX);
+    // A plant beyond MAX_SUBSTEPS for stability is refused, saying what would work: a
+    // damping fault of +1e4 (rate 1.5e5 1/s, 308 sub-steps) at 1 ms.
+    let absurd = Fault::step(FaultKind::Damping, 1e4, 1.0, 2.0).unwrap();
+    let fastest = plant_fastest_rate(&p, Some(&absurd));
+    let limit = f64::from(MAX_SUBSTEPS) * Z_MAX / fastest;
+    for e in [
+        plant_substeps(&gm, &p, Some(&absurd), 1e-3).unwrap_err(),
+        simulate(&gm, &p, Some(&absurd), 1e-3, None).unwrap_err(),
+    ] {
+        match e {
+            Error::Parameter { name, bound, .. } => {
+                assert_eq!(name, "dt");
+                assert!(bound.contains(&format!("at most {limit:e} s")), "{bound}");
+            }
+            other => panic!("expected a dt ParameterError, got {other:?}"),
+        }
+    }
+    let sim = simulate(&gm, &p, Some(&absurd), 0.9 * limit, None).unwrap();
+    assert!(sim.x.iter().all(|x| x.is_finite()));
 }
 
 #[test]
@@ -110,7 +132,7 @@ fn a_coarse_step_sees_every_sample_of_the_record() {
     let t: Vec<f64> = (0..121).map(|k| 3.0 * (0.6 * k as f64).sin()).collect();
     let slow = GroundMotion::new(t, 0.5, "slow").unwrap();
     let sim = simulate(&slow, &p, None, 0.5, None).unwrap();
-    let n = plant_substeps(&slow, &p, None, 0.5) as usize;
+    let n = plant_substeps(&slow, &p, None, 0.5).unwrap() as usize;
     let fine = simulate(&slow, &p, None, 0.5 / n as f64, None).unwrap();
     let reference: Vec<f64> = fine.x.iter().step_by(n).copied().collect();
     assert!(max_abs_diff(&sim.x, &reference) <= SAME_GRID_RTOL * peak(&reference));
