@@ -41,7 +41,7 @@ FAULT_SECONDS = 10.0
 WINDOW_AFTER_ONSET = 3.0
 SUSTAINED = 0.5
 PROMPT = 0.5
-OPTIONS: dict = {}
+OPTIONS: dict = {}  # decision options of mf.detect for every run (the defaults)
 
 
 def onset(gm: mf.GroundMotion) -> float:

@@ -64,15 +64,18 @@ def reference_estimates(
     smoothing: float = 3.0,
     min_velocity: float = 0.01,
     regression: str = "equation-error",
+    acceleration: str = "velocity",
     params: mf.IsolatorParams | None = None,
     gains: mf.DetectorGains | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The stage's fault sizes recomputed from a detection's signals, independently.
 
     Regressed signal ``e = K (w_hat' - h(v, w_hat)/D)`` (or the residual), regressors
-    ``K v / D`` and ``K y_hat' / D``, all through scipy's second-order Butterworth
-    (bilinear, pre-warped); then exponentially forgotten least squares weighted by
-    ``1 / (mean v_f^2 + min_velocity^2)`` (v_f the smoothed velocity).
+    ``K v / D`` and ``K v' / D``, all through scipy's second-order Butterworth (bilinear,
+    pre-warped), ``v'`` being the derivative of the smoothed ``v`` (the bilinear image of
+    ``s H(s)``: numerator ``(2 b0 / dt)(1, 0, -1)``) or the smoothed ``y_hat'``; then
+    exponentially forgotten least squares weighted by ``1 / (mean v_f^2 +
+    min_velocity^2)`` (v_f the smoothed velocity).
     """
     p = params or mf.IsolatorParams()
     k = (gains or mf.DetectorGains()).K
@@ -81,7 +84,11 @@ def reference_estimates(
     else:
         e = np.asarray(res.residual)
     b, a = signal.butter(2, smoothing, fs=1.0 / dt)
-    e, vf, af = (signal.lfilter(b, a, s) for s in (e, v, np.asarray(res.y_hat_dot)))
+    e, vf = (signal.lfilter(b, a, s) for s in (e, v))
+    if acceleration == "velocity":
+        af = signal.lfilter(2.0 * b[0] / dt * np.array([1.0, 0.0, -1.0]), a, v)
+    else:
+        af = signal.lfilter(b, a, np.asarray(res.y_hat_dot))
     phi_s, phi_d = k * vf / p.D, k * af / p.D
     lam = math.exp(-dt / memory)
 
@@ -113,14 +120,21 @@ def loma_prieta() -> mf.GroundMotion:
 
 
 @pytest.mark.parametrize("every", [1, 5])
-@pytest.mark.parametrize("regression", ["equation-error", "paper"])
-def test_estimates_match_an_independent_reference(el_centro, every, regression) -> None:
+@pytest.mark.parametrize(
+    ("regression", "acceleration"),
+    [("equation-error", "velocity"), ("equation-error", "observer"), ("paper", "velocity")],
+)
+def test_estimates_match_an_independent_reference(
+    el_centro, every, regression, acceleration
+) -> None:
     t0 = onset_of(el_centro)
     fault = mf.Fault.damping(delta_a=0.1, start=t0, end=t0 + FAULT_SECONDS)
     sim = mf.simulate(el_centro, fault=fault)
     t, x, v, phi = measured(sim, every, seed=7)
-    res = mf.detect(t, x, v, phi, regression=regression)
-    stiffness, damping = reference_estimates(res, v, dt=every * 1e-3, regression=regression)
+    res = mf.detect(t, x, v, phi, regression=regression, acceleration=acceleration)
+    stiffness, damping = reference_estimates(
+        res, v, dt=every * 1e-3, regression=regression, acceleration=acceleration
+    )
     np.testing.assert_array_equal(np.isnan(res.stiffness), np.isnan(stiffness))
     np.testing.assert_allclose(res.stiffness, stiffness, rtol=0, atol=REFERENCE_TOLERANCE)
     np.testing.assert_allclose(res.damping, damping, rtol=0, atol=REFERENCE_TOLERANCE)
@@ -215,6 +229,8 @@ def test_threshold_forms_and_bad_options(el_centro) -> None:
         mf.detect(t, x, v, phi, threshold=(0.03, -1.0))
     with pytest.raises(mf.ParameterError, match="regression"):
         mf.detect(t, x, v, phi, regression="kalman")
+    with pytest.raises(mf.ParameterError, match="acceleration"):
+        mf.detect(t, x, v, phi, acceleration="accelerometer")
     # 100 Hz is the Nyquist rate of 200 Hz samples: the smoothing must stay below it
     with pytest.raises(mf.ParameterError, match="smoothing.*Nyquist"):
         mf.Monitor(dt=5e-3, smoothing=100.0)

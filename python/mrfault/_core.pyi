@@ -333,6 +333,7 @@ class Monitor:
         warmup: float = 0.5,
         confirm: float = 0.1,
         regression: Literal["equation-error", "paper"] | None = None,
+        acceleration: Literal["velocity", "observer"] | None = None,
     ) -> Monitor: ...
     @property
     def lag(self) -> int: ...
@@ -458,6 +459,7 @@ def detect(
     warmup: float = 0.5,
     confirm: float = 0.1,
     regression: Literal["equation-error", "paper"] | None = None,
+    acceleration: Literal["velocity", "observer"] | None = None,
 ) -> Detection: ...
 def simulate_many(
     ground_motions: Iterable[GroundMotion],

@@ -86,8 +86,8 @@ pub use params::{DetectorGains, IsolatorParams};
 pub use pipeline::{SampleSignals, MAX_SUBSTEPS, Z_MAX};
 pub use sample::Sample;
 pub use sensor_noise::{ChannelNoise, Measurement, SensorNoise, SensorNoiseSettings};
-pub use sequential::{Regression, SequentialSettings, SequentialTest};
-pub use simulate::{simulate, Simulation, DIVERGENCE_FACTOR};
+pub use sequential::{Acceleration, Regression, SequentialSettings, SequentialTest};
+pub use simulate::{plant_fastest_rate, plant_substeps, simulate, Simulation, DIVERGENCE_FACTOR};
 pub use spline::CubicSplineDifferentiator;
 pub use stages::{
     Decision, DecisionContext, DecisionInput, DecisionStage, Differentiator, DisturbanceObserver,

@@ -29,8 +29,7 @@ pub const NOISE_BANDWIDTH_PER_CUTOFF: f64 = 1.110_720_734_539_591_5;
 /// Coefficients and state of one filter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ButterworthLowPass {
-    b0: f64,
-    b1: f64,
+    b: [f64; 3],
     a1: f64,
     a2: f64,
     state: [f64; 2],
@@ -52,20 +51,35 @@ impl ButterworthLowPass {
         let s = 1.0 + sqrt2 * c + c * c;
         let b0 = c * c / s;
         Ok(Self {
-            b0,
-            b1: 2.0 * b0,
+            b: [b0, 2.0 * b0, b0],
             a1: 2.0 * (c * c - 1.0) / s,
             a2: (1.0 - sqrt2 * c + c * c) / s,
             state: [0.0; 2],
         })
     }
 
+    /// The time derivative of this low-pass's output, as one filter: the bilinear image of
+    /// `s H(s)`, i.e. `H(z)` times the bilinear differentiator `(2/dt)(1 - z^-1)/(1 + z^-1)`.
+    /// `H` has a double zero at `z = -1`, which cancels that differentiator's pole, leaving
+    /// a stable biquad with numerator `(2 b0 / dt)(1 - z^-2)`. Its phase is exactly 90 degrees
+    /// ahead of the low-pass's at every frequency and its gain `(2/dt) tan(w dt / 2)`, within
+    /// `(w dt)^2 / 12` of `w` (8e-5 for 0.5 Hz at 100 Hz): the derivative of the smoothed
+    /// signal, aligned with the smoothed signals sample for sample.
+    pub fn derivative(name: &'static str, cutoff: f64, dt: f64) -> Result<Self> {
+        let low_pass = Self::new(name, cutoff, dt)?;
+        let gain = 2.0 * low_pass.b[0] / dt;
+        Ok(Self {
+            b: [gain, 0.0, -gain],
+            ..low_pass
+        })
+    }
+
     /// Filters one sample.
     #[inline(always)]
     pub fn apply(&mut self, x: f64) -> f64 {
-        let y = self.b0 * x + self.state[0];
-        self.state[0] = self.b1 * x - self.a1 * y + self.state[1];
-        self.state[1] = self.b0 * x - self.a2 * y;
+        let y = self.b[0] * x + self.state[0];
+        self.state[0] = self.b[1] * x - self.a1 * y + self.state[1];
+        self.state[1] = self.b[2] * x - self.a2 * y;
         y
     }
 
@@ -123,6 +137,27 @@ mod tests {
                     "dt {dt} f {freq}: {got} vs {expected}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn the_derivative_filter_differentiates_the_smoothed_signal() {
+        // On a slow sinusoid (0.5 Hz, inside the pass band) the derivative filter's output
+        // at sample k equals the central difference of the low-pass's output around k, to
+        // the central difference's own error (w dt)^2 / 6 of the amplitude, plus the
+        // warping (w dt)^2 / 12: 1e-3 of w |H| covers both at 100 Hz with a margin of 5.
+        for dt in [1e-3, 1e-2] {
+            let mut smooth = ButterworthLowPass::new("smoothing", 3.0, dt).unwrap();
+            let mut slope = ButterworthLowPass::derivative("smoothing", 3.0, dt).unwrap();
+            let w = 2.0 * std::f64::consts::PI * 0.5;
+            let n = (20.0 / dt) as usize;
+            let x = |k: usize| (w * k as f64 * dt).sin();
+            let y: Vec<f64> = (0..n).map(|k| smooth.apply(x(k))).collect();
+            let dy: Vec<f64> = (0..n).map(|k| slope.apply(x(k))).collect();
+            let worst = (n / 2..n - 1)
+                .map(|k| (dy[k] - (y[k + 1] - y[k - 1]) / (2.0 * dt)).abs())
+                .fold(0.0, f64::max);
+            assert!(worst <= 1e-3 * w, "dt {dt}: {worst}");
         }
     }
 

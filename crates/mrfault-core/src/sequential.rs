@@ -1,6 +1,6 @@
 //! The monitor's decision stage for real sensors: a smoothed equation-error regression for
-//! the fault sizes, then a sequential test per fault kind that raises and clears alarms.
-//! See docs/method.md, "Noisy sensors and alarms", for the derivation and the figures.
+//! the fault sizes, then a sequential test that raises, names and clears alarms.
+//! See docs/method.md, section 7, for the derivation and the figures.
 //!
 //! **Equation error.** The fault enters the Bouc-Wen law additively (eqs 7-8): with the
 //! measured `w_hat` (eq 16),
@@ -9,6 +9,12 @@
 //! w_hat' = h(v, w_hat) / D + dA_s v / D + dA_d v' / D,   h the healthy law of eq (3),
 //! e = K (w_hat' - h(v, w_hat) / D) = theta_s K v / D + theta_d K v' / D.
 //! ```
+//!
+//! `v'` is the derivative of the smoothed measured velocity (the low-pass's derivative
+//! filter, [`Acceleration::Velocity`]), or the observer's `y_hat'` (eq 9,
+//! [`Acceleration::Observer`]), which at 100 Hz is 8 % off the plant's acceleration
+//! (driven by inputs linear between samples) and then lets a damping fault leak into the
+//! stiffness estimate (-0.074 against -0.002 at 1 kHz on El Centro 270).
 //!
 //! The paper's residual `r = K (w_hat' - w_h')` compares against the healthy model's own
 //! `w_h` instead, which drifts away from the plant's `w` while a fault lasts (the
@@ -24,10 +30,9 @@
 //! cut-off smears a fault's onset less (its transient lasts about `1 / cut-off`) but lets
 //! more noise through, and more so at low rates: with 1 kN force noise at 200 Hz, 3 Hz
 //! gave no false alarm in 18 healthy runs, 6 Hz four, 10 Hz nine (benches/eval_noise.py).
-//! Filtering the acceleration regressor too is
-//! what keeps a damping fault's size: the observer's `y_hat'` carries the velocity noise
-//! amplified by `k1` (0.7 m/s^2 rms for 1 mm/s), which, unfiltered, halves the estimate
-//! (errors in variables).
+//! Smoothing the acceleration regressor too is what keeps a damping fault's size: a raw
+//! acceleration (the observer's `y_hat'` carries the velocity noise amplified by `k1`,
+//! 0.7 m/s^2 rms for 1 mm/s) halves the estimate (errors in variables).
 //!
 //! **Sizes.** The weighted least squares with exponential forgetting of
 //! [`crate::FaultEstimator`] on the smoothed signals (memory default 0.3 s).
@@ -94,6 +99,18 @@ pub enum Regression {
     Paper,
 }
 
+/// Where the damping regressor's acceleration `v'` comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Acceleration {
+    /// The derivative of the smoothed measured velocity (the low-pass's derivative
+    /// filter, [`ButterworthLowPass::derivative`]): exact to the filter's band at any
+    /// rate (the default).
+    Velocity,
+    /// The observer's `y_hat'` (eq 9), smoothed: driven by inputs linear between samples,
+    /// it is 8 % rms off the plant's acceleration at 100 Hz (0.2 % at 1 kHz).
+    Observer,
+}
+
 /// Settings of the [`SequentialTest`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SequentialSettings {
@@ -112,6 +129,8 @@ pub struct SequentialSettings {
     pub confirm: f64,
     /// What the sizes are regressed from.
     pub regression: Regression,
+    /// Where the acceleration regressor comes from.
+    pub acceleration: Acceleration,
 }
 
 impl Default for SequentialSettings {
@@ -128,6 +147,7 @@ impl Default for SequentialSettings {
             warmup: 0.5,
             confirm: 0.1,
             regression: Regression::EquationError,
+            acceleration: Acceleration::Velocity,
         }
     }
 }
@@ -166,7 +186,8 @@ pub struct SequentialTest {
     /// `sqrt` of the smoothed misfit's integral time scale in samples: the least squares'
     /// white-misfit standard errors times this.
     stderr_scale: f64,
-    /// Filters of the regressed signal, `v` and `y_hat'`.
+    /// Filters of the regressed signal, `v` and the acceleration (the derivative filter of
+    /// `v`, or the low-pass of `y_hat'`).
     filters: [ButterworthLowPass; 3],
     estimator: FaultEstimator,
     state: SequentialState,
@@ -234,6 +255,12 @@ impl SequentialTest {
         settings.validate()?;
         let dt = context.dt;
         let filter = ButterworthLowPass::new("smoothing", settings.smoothing, dt)?;
+        let accel_filter = match settings.acceleration {
+            Acceleration::Velocity => {
+                ButterworthLowPass::derivative("smoothing", settings.smoothing, dt)?
+            }
+            Acceleration::Observer => filter,
+        };
         let correlated_samples = 1.0 / (2.0 * NOISE_BANDWIDTH_PER_CUTOFF * settings.smoothing * dt);
         Ok(Self {
             settings: *settings,
@@ -241,7 +268,7 @@ impl SequentialTest {
             k_residual: context.k_residual,
             law: BoucWen::new(&context.params),
             stderr_scale: correlated_samples.max(1.0).sqrt(),
-            filters: [filter; 3],
+            filters: [filter, filter, accel_filter],
             estimator: FaultEstimator::new(
                 &settings.estimator_settings(),
                 context.k_residual,
@@ -382,7 +409,10 @@ impl DecisionStage for SequentialTest {
         }
         let e = self.filters[0].apply(self.regressed(input));
         let v = self.filters[1].apply(input.v);
-        let accel = self.filters[2].apply(input.accel);
+        let accel = self.filters[2].apply(match self.settings.acceleration {
+            Acceleration::Velocity => input.v,
+            Acceleration::Observer => input.accel,
+        });
         // The detector hands over finite values only; should one slip through, the sample
         // is skipped like an invalid one.
         let Ok(estimate) = self.estimator.update(e, v, accel) else {

@@ -1,6 +1,6 @@
 //! The keyword options of the sequential decision stage, shared by `Monitor` and `detect`.
 
-use mrfault_core::{Regression, SequentialSettings};
+use mrfault_core::{Acceleration, Regression, SequentialSettings};
 use pyo3::prelude::*;
 use pyo3::types::{PyMapping, PyString};
 
@@ -17,6 +17,8 @@ pub(crate) struct DecisionOptions<'py> {
     pub confirm: f64,
     /// `None` for the default, `"equation-error"`.
     pub regression: Option<String>,
+    /// `None` for the default, `"velocity"`.
+    pub acceleration: Option<String>,
 }
 
 impl DecisionOptions<'_> {
@@ -33,6 +35,7 @@ impl DecisionOptions<'_> {
             warmup: self.warmup,
             confirm: self.confirm,
             regression: regression(py, self.regression.as_deref().unwrap_or("equation-error"))?,
+            acceleration: acceleration(py, self.acceleration.as_deref().unwrap_or("velocity"))?,
         })
     }
 }
@@ -71,6 +74,18 @@ fn regression(py: Python<'_>, name: &str) -> PyResult<Regression> {
         other => Err(parameter_error(
             py,
             format!("`regression` = {other:?} is not one of 'equation-error', 'paper'"),
+        )),
+    }
+}
+
+/// `acceleration`: `"velocity"` (default) or `"observer"`.
+fn acceleration(py: Python<'_>, name: &str) -> PyResult<Acceleration> {
+    match name {
+        "velocity" => Ok(Acceleration::Velocity),
+        "observer" => Ok(Acceleration::Observer),
+        other => Err(parameter_error(
+            py,
+            format!("`acceleration` = {other:?} is not one of 'velocity', 'observer'"),
         )),
     }
 }

@@ -213,6 +213,9 @@ impl PyDetection {
 /// regression : {"equation-error", "paper"}, default "equation-error"
 ///     What the sizes are regressed from: the hysteresis law on the measured ``w_hat``,
 ///     or the paper's residual (eq 16).
+/// acceleration : {"velocity", "observer"}, default "velocity"
+///     The damping regressor's ``v'``: the derivative of the smoothed measured velocity,
+///     or the observer's ``y_hat'`` (eq 9), smoothed.
 ///
 /// Returns
 /// -------
@@ -248,7 +251,7 @@ impl PyDetection {
 /// >>> res.residual.shape == sim.t.shape
 /// True
 #[pyfunction]
-#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.1, regression=None))]
+#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.1, regression=None, acceleration=None))]
 #[allow(clippy::too_many_arguments)] // the signals and the stages' keyword options
 pub fn detect(
     py: Python<'_>,
@@ -268,6 +271,7 @@ pub fn detect(
     warmup: f64,
     confirm: f64,
     regression: Option<String>,
+    acceleration: Option<String>,
 ) -> PyResult<PyDetection> {
     let params = params_or_default(params);
     let gains = gains_or_default(gains);
@@ -286,6 +290,7 @@ pub fn detect(
         warmup,
         confirm,
         regression,
+        acceleration,
     }
     .settings(py)?;
     let detection = py

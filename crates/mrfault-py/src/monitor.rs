@@ -111,6 +111,9 @@ impl PyStep {
 /// regression : {"equation-error", "paper"}, default "equation-error"
 ///     What the sizes are regressed from: the hysteresis law on the measured ``w_hat``,
 ///     or the paper's residual (eq 16).
+/// acceleration : {"velocity", "observer"}, default "velocity"
+///     The damping regressor's ``v'``: the derivative of the smoothed measured velocity,
+///     or the observer's ``y_hat'`` (eq 9), smoothed.
 ///
 /// Examples
 /// --------
@@ -140,7 +143,7 @@ impl PyMonitor {
 #[pymethods]
 impl PyMonitor {
     #[new]
-    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.1, regression=None))]
+    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.1, regression=None, acceleration=None))]
     #[allow(clippy::too_many_arguments)] // the stages' keyword options
     fn new<'py>(
         py: Python<'py>,
@@ -155,6 +158,7 @@ impl PyMonitor {
         warmup: f64,
         confirm: f64,
         regression: Option<String>,
+        acceleration: Option<String>,
     ) -> PyResult<Self> {
         let settings = DecisionOptions {
             memory,
@@ -164,6 +168,7 @@ impl PyMonitor {
             warmup,
             confirm,
             regression,
+            acceleration,
         }
         .settings(py)?;
         let inner = Monitor::new(
