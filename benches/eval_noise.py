@@ -12,7 +12,9 @@ Per run, from ``mf.detect`` with its default decision stage:
 - delay: from the onset to the first sample of that alarm (when the operator sees it;
   the event's own onset estimate is earlier);
 - within 0.5 s: detected with a delay of at most 0.5 s;
-- kind right: the first alarm raised after the onset names the fault's kind;
+- kind right: the first alarm raised after the onset names the fault's kind (at its
+  first sample); event kind right: the first alarm event after the onset has the fault's
+  kind (a kind revised within one alarm keeps one event, of the final kind);
 - false alarms: events raised before the onset, and every event of a healthy run;
 - size error: median estimate of the fault's kind over its last 8 s, minus dA.
 
@@ -73,6 +75,8 @@ def score(res: mf.Detection, t0: float, kind: str | None, delta_a: float) -> dic
     alarmed = after & (verdict >= 1)
     first_any = np.argmax(alarmed) if alarmed.any() else None
     out["kind_right"] = first_any is not None and verdict[first_any] == code
+    later = [e for e in res.events if t0 <= e.start <= t0 + WINDOW_AFTER_ONSET]
+    out["event_kind_right"] = bool(later) and int(later[0].kind) == code
     right = after & (verdict == code)
     detected, delay = False, np.nan
     if right.any():
@@ -118,8 +122,9 @@ def main() -> None:
     for rate in (1000, 200):
         print(f"## {rate} Hz")
         print("| case | detected clean / noisy | within 0.5 s clean / noisy "
-              "| median delay noisy [s] | kind right clean / noisy | median size error noisy |")
-        print("|---|---|---|---|---|---|")
+              "| median delay noisy [s] | kind right clean / noisy | event kind right noisy "
+              "| median size error noisy |")
+        print("|---|---|---|---|---|---|---|")
         for kind, sizes in SIZES.items():
             for delta_a in sizes:
                 sel = [r for r in rows if r["kind"] == kind and r["delta_a"] == delta_a
@@ -139,6 +144,7 @@ def main() -> None:
                     f"{frac(noisy, 'detected'):.2f} | {prompt(clean):.2f} / {prompt(noisy):.2f} "
                     f"| {np.median(delays) if delays else np.nan:.2f} "
                     f"| {frac(clean, 'kind_right'):.2f} / {frac(noisy, 'kind_right'):.2f} "
+                    f"| {frac(noisy, 'event_kind_right'):.2f} "
                     f"| {np.median([r['error'] for r in noisy]):+.4f} |"
                 )
         for noisy in (False, True):

@@ -22,7 +22,7 @@ PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 DETECT_HEADER = (
     "t [s],residual [1/s],f_hat [N],y_hat [m/s],y_hat_dot [m/s^2],x_h [m],y_h [m/s],"
     "w_h [-],w_hat [-],w_hat_dot [1/s],w_h_dot [1/s],"
-    "stiffness [-],damping [-],verdict [-],alarm [-],valid [-]"
+    "smoothed_residual [1/s],stiffness [-],damping [-],verdict [-],alarm [-],valid [-]"
 )
 #: The paper's signals among the columns of ``mrfault detect`` (finite everywhere); the
 #: decision stage's follow (its estimates are NaN while undetermined).
@@ -253,7 +253,7 @@ def test_detect_on_simulate_output_detects_the_fault(stiffness_csv, tmp_path):
     header, res = read_csv(out)
     _, sim = read_csv(stiffness_csv)
     assert header == DETECT_HEADER
-    assert res.shape == (sim.shape[0], 16)
+    assert res.shape == (sim.shape[0], len(DETECT_HEADER.split(",")))
     np.testing.assert_array_equal(res[:, 0], sim[:, 0])
     assert np.all(np.isfinite(res[:, :SIGNAL_COLUMNS]))
 
@@ -270,9 +270,9 @@ def test_detect_on_simulate_output_detects_the_fault(stiffness_csv, tmp_path):
     for k, name in enumerate(h.split(" ")[0] for h in DETECT_HEADER.split(",")):
         np.testing.assert_array_equal(res[:, k], np.asarray(getattr(det, name)), err_msg=name)
     # the fault is called: the verdict is "stiffness" (code 1) and the alarm on for most of
-    # the fault's last 8 s (the estimator's 1 s memory settled: ESTIMATE_SETTLE)
+    # the fault's last 8 s (the estimator's memory settled: ESTIMATE_SETTLE)
     late = (t >= FAULT_START + 2.0) & (t < FAULT_END)
-    verdict, alarm, valid = res[:, 13], res[:, 14], res[:, 15]
+    verdict, alarm, valid = res[:, 14], res[:, 15], res[:, 16]
     assert set(np.unique(verdict)) <= {-1.0, 0.0, 1.0, 2.0}
     assert np.mean(verdict[late] == float(mf.Verdict.STIFFNESS)) > 0.9
     assert np.mean(alarm[late]) > 0.9
@@ -478,7 +478,9 @@ def test_detect_decision_settings(capsys, stiffness_csv, tmp_path):
     short = tmp_path / "short.csv"
     rows = [",".join(map(repr, row)) for row in sim[:12000, [0, 1, 2, 4]].tolist()]
     short.write_text("t,x,v,phi\n" + "\n".join(rows) + "\n")
-    code, out, err = run(capsys, "detect", short, "--threshold", 0.5, "--memory", 2, "--lag", 30)
+    settings = ("--threshold", 0.05, "--memory", 2, "--lag", 30)
+    settings += ("--smoothing", 5, "--warmup", 1, "--confirm", 0.2, "--min-velocity", 0.02)
+    code, out, err = run(capsys, "detect", short, *settings)
     assert code == 0, err
     res = np.loadtxt(out.splitlines()[1:], delimiter=",")
     api = mf.detect(
@@ -486,12 +488,20 @@ def test_detect_decision_settings(capsys, stiffness_csv, tmp_path):
         sim[:12000, 1],
         sim[:12000, 2],
         sim[:12000, 4],
-        threshold=0.5,
+        threshold=0.05,
         memory=2.0,
         lag=30,
+        smoothing=5.0,
+        warmup=1.0,
+        confirm=0.2,
+        min_velocity=0.02,
     )
-    np.testing.assert_array_equal(res[:, 11], api.stiffness)
-    np.testing.assert_array_equal(res[:, 13], api.verdict)
+    np.testing.assert_array_equal(res[:, 11], api.smoothed_residual)
+    np.testing.assert_array_equal(res[:, 12], api.stiffness)
+    np.testing.assert_array_equal(res[:, 14], api.verdict)
+    # and the settings took effect: the defaults decide otherwise
+    default = mf.detect(sim[:12000, 0], sim[:12000, 1], sim[:12000, 2], sim[:12000, 4], lag=30)
+    assert not np.array_equal(default.stiffness, api.stiffness, equal_nan=True)
 
 
 @pytest.mark.parametrize(
@@ -545,7 +555,7 @@ def _has_bundled_records():
     return True
 
 
-def _check_demo_output(out_dir, out):
+def _check_demo_output(out_dir, out, residual_stands_out=True):
     for name in ("figure3_stiffness_fault.png", "figure4_damping_fault.png"):
         png = out_dir / name
         data = png.read_bytes()
@@ -573,8 +583,9 @@ def _check_demo_output(out_dir, out):
         for window in ("before", "during"):
             if window in fields and figure is not None:
                 rms[figure, window] = float(fields[fields.index(window) + 3])
-    for figure in ("3", "4"):
-        assert rms[figure, "during"] > rms[figure, "before"]
+    if residual_stands_out:  # noise-free only: with noise the raw r is nearly buried
+        for figure in ("3", "4"):
+            assert rms[figure, "during"] > rms[figure, "before"]
 
 
 def test_demo_writes_figures_and_prints_table(capsys, tmp_path, record):
@@ -594,6 +605,22 @@ def test_demo_default_record_is_el_centro(capsys, tmp_path):
     assert code == 0, err
     assert "El Centro" in out
     _check_demo_output(out_dir, out)
+
+
+def test_demo_with_noise_draws_the_alarms(capsys, tmp_path, record):
+    pytest.importorskip("matplotlib")
+    out_dir = tmp_path / "demo"
+    code, out, err = run(capsys, "demo", "--out", out_dir, "--record", record, "--noise")
+    assert code == 0, err
+    _check_demo_output(out_dir, out, residual_stands_out=False)
+    assert "sensor noise (rms, SI): x 0.0001, v 0.001, phi 1000" in out
+    # the raw residual is nearly buried by the noise; the decision stage still names both
+    assert "stiffness -0.2: stiffness dA" in out and "verdict stiffness" in out
+    assert "damping +0.2: stiffness dA" in out and "verdict damping" in out
+    for name in ("alarms_stiffness_fault.png", "alarms_damping_fault.png"):
+        data = (out_dir / name).read_bytes()
+        assert data[:8] == PNG_MAGIC and len(data) > 10_000
+        assert str(out_dir / name) in out
 
 
 def test_demo_without_matplotlib(capsys, tmp_path, record, monkeypatch):

@@ -138,3 +138,25 @@ def test_missing_matplotlib_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib -> ImportError
     with pytest.raises(ImportError, match=r'pip install "mrfault\[plot\]"'):
         plot.require_matplotlib()
+
+
+def test_alarm_figure_shades_the_alarms_by_kind(run):
+    sim, res = run
+    fig = plot.alarm_figure(res, threshold=(0.025, 0.03), sim=sim, title="alarms")
+    ax_r, ax_a = fig.get_axes()
+    assert "[1/s]" in ax_r.get_ylabel() and "dA" in ax_a.get_ylabel()
+    assert ax_a.get_xlabel() == "time [s]"
+    # the smoothed residual; stiffness, damping, true dA, and 4 threshold lines
+    assert len(ax_r.get_lines()) == 1
+    assert len(ax_a.get_lines()) == 3 + 4
+    dotted = [line for line in ax_a.get_lines() if line.get_linestyle() == ":"]
+    assert len(dotted) == 4
+    levels = sorted({round(abs(line.get_ydata()[0]), 6) for line in dotted})
+    assert levels == [0.025, 0.03]
+    # one shaded run per alarm run of the verdicts, each inside the record
+    alarmed = np.asarray(res.verdict) >= 1
+    runs = int(np.count_nonzero(np.diff(np.concatenate(([0], alarmed.astype(int)))) == 1))
+    assert runs >= 1  # the fault of the fixture raises one
+    for ax in (ax_r, ax_a):
+        assert len(_spans(ax)) == runs
+    assert "stiffness alarm" in [t.get_text() for t in ax_a.get_legend().get_texts()]

@@ -11,6 +11,10 @@ paper_figure(sim, res, title=None)
 residual_figure(res, title=None, windows=())
     Residual and ``w_hat`` against ``w_h`` for measured data, where no plant truth exists
     (``mrfault detect --plot``).
+alarm_figure(res, threshold=0.025, sim=None, title=None)
+    The decision stage at work, readable with noisy sensors: the smoothed residual with the
+    alarms shaded, and the fault-size estimates against their thresholds and the true size
+    (``mrfault demo --noise``).
 save_figure(fig, path, dpi=120)
     Write a figure to a file and release it.
 
@@ -29,6 +33,7 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "alarm_figure",
     "fault_windows",
     "paper_figure",
     "require_matplotlib",
@@ -237,6 +242,89 @@ def residual_figure(
 
     _shade((ax_r, ax_w), list(windows), labelled=(ax_r,))
     for ax in (ax_r, ax_w):
+        ax.grid(True, lw=0.3, alpha=0.5)
+        ax.legend(loc="upper right", fontsize="small")
+        ax.margins(x=0)
+    if title:
+        fig.suptitle(title)
+    return fig
+
+
+#: Shading colours of the alarm kinds (verdict codes 1 and 2).
+_KIND_COLOUR = {1: "tab:red", 2: "tab:purple"}
+_KIND_NAME = {1: "stiffness alarm", 2: "damping alarm"}
+
+
+def _alarm_runs(t: np.ndarray, verdict: np.ndarray) -> list[tuple[int, float, float]]:
+    """Runs of samples with one alarm kind: ``(code, start, end)``."""
+    runs = []
+    code = np.where(np.asarray(verdict) >= 1, np.asarray(verdict), 0)
+    change = np.flatnonzero(np.diff(np.concatenate(([0], code, [0]))) != 0)
+    for i0, i1 in zip(change[:-1], change[1:]):
+        if code[i0] != 0:
+            runs.append((int(code[i0]), float(t[i0]), float(t[min(i1, t.size - 1)])))
+    return runs
+
+
+def alarm_figure(
+    res: Any,
+    threshold: float | tuple[float, float] = 0.025,
+    sim: Any = None,
+    title: str | None = None,
+) -> Any:
+    """The decision stage at work on one record, readable with noisy sensors.
+
+    Parameters
+    ----------
+    res : Detection
+        Output of :func:`mrfault.detect` (uses ``t, smoothed_residual, stiffness,
+        damping, verdict``).
+    threshold : float or (float, float), default 0.025
+        The alarm thresholds on ``|dA|`` the detection used: both kinds, or
+        ``(stiffness, damping)``.
+    sim : Simulation, optional
+        The plant run, for the true fault size ``sim.delta_a`` (and its window, shaded).
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two rows sharing the time axis [s]: the decision stage's smoothed residual
+        [1/s], alarms shaded by kind; the estimated
+        stiffness and damping sizes ``dA`` with ``+-threshold`` and the true ``dA``.
+    """
+    plt = require_matplotlib()
+    t = _arr(res, "t")
+    h_s, h_d = (threshold, threshold) if np.isscalar(threshold) else threshold
+    fig, (ax_r, ax_a) = plt.subplots(
+        2, 1, sharex=True, figsize=(11.0, 6.0), constrained_layout=True
+    )
+    # The smoothed residual only: with noisy sensors the raw r (eq 16, in the paper's
+    # figure) is noise a hundred times larger, which would bury it.
+    ax_r.plot(t, _arr(res, "smoothed_residual"), color="black", lw=_LW, label="smoothed residual")
+    ax_r.set_ylabel("residual [1/s]")
+    ax_r.set_title("the decision stage's smoothed residual, alarms shaded")
+
+    ax_a.plot(t, _arr(res, "stiffness"), color=_KIND_COLOUR[1], lw=_LW, label="stiffness dA")
+    ax_a.plot(t, _arr(res, "damping"), color=_KIND_COLOUR[2], lw=_LW, label="damping dA")
+    for h, colour in ((h_s, _KIND_COLOUR[1]), (h_d, _KIND_COLOUR[2])):
+        for sign in (1.0, -1.0):
+            ax_a.axhline(sign * h, color=colour, lw=0.6, ls=":")
+    if sim is not None:
+        truth = _on_grid(t, _arr(sim, "t"), _arr(sim, "delta_a"))
+        ax_a.plot(t, truth, color="black", lw=1.2, ls="--", label="true dA")
+    ax_a.set_ylabel("fault size dA [-]")
+    ax_a.set_xlabel("time [s]")
+    ax_a.set_title("fault-size estimates, thresholds (dotted) and alarms (shaded)")
+
+    seen: set[int] = set()
+    for code, t0, t1 in _alarm_runs(t, _arr(res, "verdict")):
+        for ax in (ax_r, ax_a):
+            label = _KIND_NAME[code] if ax is ax_a and code not in seen else None
+            ax.axvspan(t0, t1, color=_KIND_COLOUR[code], alpha=0.15, lw=0, label=label)
+        seen.add(code)
+    for ax in (ax_r, ax_a):
         ax.grid(True, lw=0.3, alpha=0.5)
         ax.legend(loc="upper right", fontsize="small")
         ax.margins(x=0)

@@ -54,6 +54,9 @@ pub struct Detection {
     pub w_h_dot: Vec<f64>,
     /// Residual `r = K (w_hat' - w_h')` [1/s], eq (16).
     pub residual: Vec<f64>,
+    /// The decision stage's smoothed regressed signal [1/s] (the readable residual; NaN
+    /// for a stage without one).
+    pub smoothed_residual: Vec<f64>,
     /// Whether the residual's differentiator window was free of dropouts.
     pub valid: Vec<bool>,
     /// Estimated stiffness fault size `dA` [-] (NaN while undetermined).
@@ -94,6 +97,7 @@ impl Detection {
 
     #[inline(always)]
     fn push_decision(&mut self, step: &MonitorStep) {
+        self.smoothed_residual.push(step.decision.smoothed);
         self.stiffness.push(step.decision.stiffness);
         self.damping.push(step.decision.damping);
         self.verdict.push(step.decision.verdict);
@@ -138,6 +142,7 @@ impl Detection {
             w_hat_dot: column(),
             w_h_dot: column(),
             residual: column(),
+            smoothed_residual: column(),
             valid: Vec::with_capacity(n),
             stiffness: column(),
             damping: column(),
@@ -434,6 +439,7 @@ where
     }
 
     // Decisions in sample order, as the monitor makes them.
+    out.smoothed_residual.reserve_exact(n);
     out.stiffness.reserve_exact(n);
     out.damping.reserve_exact(n);
     out.verdict.reserve_exact(n);

@@ -301,6 +301,7 @@ impl DecisionStage for FaultEstimator {
             verdict: estimate.verdict,
             since: 0.0,
             event_size: [f64::NAN; 2],
+            smoothed: f64::NAN,
         }
     }
 

@@ -420,7 +420,10 @@ impl DecisionStage for SequentialTest {
         };
         if estimate.verdict == Verdict::Undetermined {
             self.state = SequentialState::default();
-            return Decision::UNDETERMINED;
+            return Decision {
+                smoothed: e,
+                ..Decision::UNDETERMINED
+            };
         }
         self.state.determined_for += self.dt;
         let stderr = estimate.stderr.map(|s| s * self.stderr_scale);
@@ -431,6 +434,7 @@ impl DecisionStage for SequentialTest {
             verdict: Verdict::Undetermined,
             since: 0.0,
             event_size: [f64::NAN; 2],
+            smoothed: e,
         };
         if self.state.determined_for < self.settings.warmup {
             return decision;
@@ -501,6 +505,7 @@ impl SequentialTest {
             verdict: Verdict::Undetermined,
             since: 0.0,
             event_size: [f64::NAN; 2],
+            smoothed: f64::NAN,
         };
         if self.state.determined_for >= self.settings.warmup {
             self.decide_kind(&mut decision);

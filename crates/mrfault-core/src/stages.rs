@@ -112,6 +112,9 @@ pub struct Decision {
     /// for stages that estimate it from the event's own samples (NaN otherwise: the
     /// event then takes the kind's column estimate and `stderr`).
     pub event_size: [f64; 2],
+    /// The signal the sizes are regressed from, as the stage smoothed it [1/s]: a
+    /// readable residual (NaN for a stage that does not smooth one).
+    pub smoothed: f64,
 }
 
 impl Decision {
@@ -123,6 +126,7 @@ impl Decision {
         verdict: crate::Verdict::Undetermined,
         since: 0.0,
         event_size: [f64::NAN; 2],
+        smoothed: f64::NAN,
     };
 
     /// Whether the verdict is a fault.

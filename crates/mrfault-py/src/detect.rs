@@ -36,6 +36,10 @@ use crate::verdict::alarm_list;
 ///     Healthy-model rate ``w_h'`` [1/s], eq (15).
 /// residual : numpy.ndarray
 ///     ``r = K (w_hat' - w_h')`` [1/s], eq (16).
+/// smoothed_residual : numpy.ndarray
+///     The decision stage's regressed signal after its smoothing [1/s]: the equation
+///     error ``K (w_hat' - h(v, w_hat)/D)`` (or ``r``) through the low-pass, near zero when
+///     healthy and readable with noisy sensors (NaN where a dropout was bridged).
 /// valid : numpy.ndarray of bool
 ///     Whether the residual's differentiator window was free of dropouts.
 /// stiffness, damping : numpy.ndarray
@@ -84,6 +88,9 @@ pub struct PyDetection {
     /// Residual ``r = K (w_hat' - w_h')`` [1/s], eq (16).
     #[pyo3(get)]
     residual: Py<PyArray1<f64>>,
+    /// The decision stage's smoothed regressed signal [1/s] (NaN where not taken in).
+    #[pyo3(get)]
+    smoothed_residual: Py<PyArray1<f64>>,
     /// Whether the residual's differentiator window was free of dropouts.
     #[pyo3(get)]
     valid: Py<PyArray1<bool>>,
@@ -133,6 +140,7 @@ impl PyDetection {
             w_hat_dot: to_numpy(py, d.w_hat_dot),
             w_h_dot: to_numpy(py, d.w_h_dot),
             residual: to_numpy(py, d.residual),
+            smoothed_residual: to_numpy(py, d.smoothed_residual),
         })
     }
 }

@@ -162,6 +162,10 @@ def demo_fault_window(duration: float) -> tuple[float, float]:
     return round(FAULT_START * scale, 2), round(FAULT_END * scale, 2)
 
 
+#: The demo's sensors with ``--noise`` (rms, SI): LVDT 0.1 mm, velocity 1 mm/s, load cell 1 kN.
+DEMO_NOISE = {"x": 1e-4, "v": 1e-3, "phi": 1e3}
+
+
 def demo(args: argparse.Namespace) -> int:
     """``mrfault demo``: the paper's Figures 3 and 4 as PNGs, and a summary table."""
     import numpy as np
@@ -187,11 +191,14 @@ def demo(args: argparse.Namespace) -> int:
 
     rows = []
     written = []
+    # Realistic sensors (an LVDT, a velocity transducer, a load cell), when asked for.
+    noise = mf.SensorNoise(**DEMO_NOISE, seed=0) if args.noise else None
     for filename, label, kind in DEMO_FIGURES:
         delta_a = DEFAULT_DELTA_A[kind]
         fault = _make_fault(kind, delta_a, start, end)
         sim = mf.simulate(gm, params=params, fault=fault, dt=DEFAULT_DT, duration=args.duration)
-        res = mf.detect(sim.t, sim.x, sim.v, sim.phi, params=params, gains=gains)
+        x, v, phi = (sim.x, sim.v, sim.phi) if noise is None else noise.apply(sim)
+        res = mf.detect(sim.t, x, v, phi, params=params, gains=gains)
         f = np.asarray(sim.f, dtype=float)
         f_max = float(np.max(np.abs(f)))
         f_err = float(np.max(np.abs(f - np.asarray(res.f_hat, dtype=float))))
@@ -210,10 +217,20 @@ def demo(args: argparse.Namespace) -> int:
             f"{label} (reproduced): {kind} fault dA = {delta_a:+g} on "
             f"[{start:g}, {end:g}) s, {name}"
         )
+        if noise is not None:
+            title += " - noisy sensors"
         path = out / filename
         plot.save_figure(plot.paper_figure(sim, res, title=title), path, dpi=DEMO_DPI)
         written.append(path)
+        if noise is not None:
+            path = out / f"alarms_{kind}_fault.png"
+            figure = plot.alarm_figure(res, sim=sim, title=title)
+            plot.save_figure(figure, path, dpi=DEMO_DPI)
+            written.append(path)
 
+    if noise is not None:
+        sensors = ", ".join(f"{k} {v:g}" for k, v in DEMO_NOISE.items())
+        scaled = (scaled + "\n" if scaled else "") + f"sensor noise (rms, SI): {sensors}"
     print_demo_report(name, DEFAULT_DT, start, end, rows, note=scaled)
     print()
     for path in written:

@@ -40,7 +40,8 @@ SIMULATE_COLUMNS: tuple[tuple[str, str], ...] = (
 )
 
 #: Columns written by ``mrfault detect``: (attribute of Detection, unit). The first eleven
-#: are the paper's signals; the last five the decision stage's: the estimated fault sizes
+#: are the paper's signals; the last six the decision stage's: its smoothed residual, the
+#: estimated fault sizes
 #: dA (NaN while undetermined), the verdict code (mrfault.Verdict: -1 undetermined,
 #: 0 healthy, 1 stiffness, 2 damping), the alarm flag and the dropout-free flag (0/1).
 DETECT_COLUMNS: tuple[tuple[str, str], ...] = (
@@ -55,6 +56,7 @@ DETECT_COLUMNS: tuple[tuple[str, str], ...] = (
     ("w_hat", "-"),
     ("w_hat_dot", "1/s"),
     ("w_h_dot", "1/s"),
+    ("smoothed_residual", "1/s"),
     ("stiffness", "-"),
     ("damping", "-"),
     ("verdict", "-"),

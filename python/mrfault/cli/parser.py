@@ -179,7 +179,8 @@ def build_parser() -> argparse.ArgumentParser:
             "    negative dA of 0.2 makes the plant diverge.)\n"
             "Writes figure3_stiffness_fault.png and figure4_damping_fault.png into DIR\n"
             "and prints, per figure, the residual's rms and max|r| before, during and\n"
-            "after the fault window, and max|f - f_hat| / max|f|. Needs matplotlib\n"
+            "after the fault window, and max|f - f_hat| / max|f|. With --noise the\n"
+            "detector sees noisy measurements and the alarms are drawn too. Needs matplotlib\n"
             '(pip install "mrfault[plot]").'
         ),
         formatter_class=raw,
@@ -203,6 +204,12 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="T",
         type=float,
         help="simulate only the first T seconds [s] (default: whole record)",
+    )
+    demo.add_argument(
+        "--noise",
+        action="store_true",
+        help="measure with realistic sensors (white noise of 0.1 mm, 1 mm/s, 1 kN rms, "
+        "seed 0) and write the decision stage's figures alarms_<kind>_fault.png too",
     )
     demo.set_defaults(command_name="demo")
 
