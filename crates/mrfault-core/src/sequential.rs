@@ -47,7 +47,8 @@
 //!
 //! When `g` leaves zero (a candidate onset `t0`), a second least squares starts from
 //! nothing and takes in only the samples since `t0`; the alarm rises when `g` reaches its
-//! ceiling *and* this onset-anchored estimate `theta*` also exceeds a threshold, and
+//! ceiling *and* this onset-anchored estimate `theta*` (over at least half a period of the
+//! smoothing cut-off, past the filter's onset smear) also exceeds a threshold, and
 //! clears when `g` returns to zero: a hysteresis of `confirm` seconds at the threshold.
 //! The kind is the larger of `|theta*_k| / h_k`. Why a second estimate: the forgetting
 //! estimate mixes samples from before and after the onset, and a least squares fitted to
@@ -79,6 +80,12 @@ const KIND_DOMINANCE: f64 = 2.0;
 /// Standard errors an estimate must exceed, besides its threshold, to count against the
 /// test: 3, a two-sided 0.3 % chance per independent stretch for a Gaussian estimate.
 const SIGNIFICANCE: f64 = 3.0;
+
+/// Periods of the smoothing cut-off the onset-anchored fit must span before it may raise
+/// an alarm (0.5: 0.17 s at 3 Hz). Measured on benches/eval_noise.py: without the wait a
+/// damping fault of 0.1-0.2 was first named stiffness in half the runs; with it, in none,
+/// for 0.03 s more delay.
+const ANCHOR_PERIODS: f64 = 0.5;
 
 /// Memories after an alarm's onset from which the forgetting estimate counts as settled
 /// (within `e^-2`, 14 %, of a step's size).
@@ -378,7 +385,11 @@ impl SequentialTest {
         let clear = larger >= 1.0
             && larger >= KIND_DOMINANCE * smaller
             && anchored[named].abs() >= SIGNIFICANCE * s.anchored_stderr[named];
-        if clear && (s.alarm != 0 || s.cusum >= ceiling) {
+        // A new alarm also waits until the anchored fit has seen more than the low-pass's
+        // onset smear (half a period of the cut-off): before that, its samples still carry
+        // the smoothed pre-onset signal, which made a damping fault look like stiffness.
+        let anchored_long_enough = s.rising >= ANCHOR_PERIODS / self.settings.smoothing;
+        if clear && (s.alarm != 0 || (s.cusum >= ceiling && anchored_long_enough)) {
             // A raised alarm follows the anchored estimate's kind as evidence accrues.
             s.alarm = if named == 1 { 2 } else { 1 };
         }
