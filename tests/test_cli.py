@@ -151,7 +151,7 @@ def test_help_in_subprocess_and_import_is_cheap():
     )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith("usage: mrfault")
-    for command in ("demo", "simulate", "identify", "detect"):
+    for command in ("demo", "simulate", "identify", "detect", "evaluate"):
         assert command in proc.stdout
     # plotting is an optional extra: the CLI must not import matplotlib until it draws
     proc = subprocess.run(
@@ -165,7 +165,7 @@ def test_help_in_subprocess_and_import_is_cheap():
     assert proc.stdout.strip() == "False"
 
 
-@pytest.mark.parametrize("command", ["demo", "simulate", "identify", "detect"])
+@pytest.mark.parametrize("command", ["demo", "simulate", "identify", "detect", "evaluate"])
 def test_help_of_each_command(capsys, command):
     code, out, _ = run(capsys, command, "--help")
     assert code == 0
@@ -794,3 +794,37 @@ def test_bench_is_not_a_subcommand(capsys):
     code, _, err = run(capsys, "bench", "--quick")
     assert code == 2
     assert "invalid choice: 'bench'" in err
+
+
+def test_evaluate_quick_writes_the_report_the_rows_and_the_curve(tmp_path, capsys):
+    pytest.importorskip("pandas", reason="mrfault evaluate needs the extra mrfault[evaluate]")
+    files = []
+    for offset in (0, 1):
+        path = tmp_path / f"quake{offset}.AT2"
+        write_at2(path, synthetic_accel(RECORD_DURATION, RECORD_DT, RECORD_PGA_G, SEED + offset),
+                  RECORD_DT)
+        files.append(path)
+    out = tmp_path / "report"
+    code, stdout, err = run(capsys, "evaluate", "--quick", "--records", *files, "--out", out)
+    assert code == 0, err
+    # 2 records x (healthy + 3 stiffness + 3 damping sizes) x 1 seed x 1 kHz
+    rows = (out / "scenarios.csv").read_text().strip().splitlines()
+    assert len(rows) == 1 + 2 * 7
+    assert rows[0].startswith("record,kind,delta_a,onset,seed")
+    report = (out / "report.md").read_text()
+    assert report.startswith("# mrfault evaluate --quick")
+    assert "### Detection per kind and size" in report
+    assert "false_alarms_per_hour" in report
+    assert "### Detection per kind and size" in stdout
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        assert not (out / "detection_curve.png").exists()
+    else:
+        assert (out / "detection_curve.png").read_bytes().startswith(PNG_MAGIC)
+    assert "wrote" in err and "report.md" in err
+
+
+def test_evaluate_refuses_a_bad_process_count(tmp_path, capsys):
+    code, _, err = run(capsys, "evaluate", "--processes", "0", "--out", tmp_path)
+    assert_one_line_error(code, err, "--processes must be >= 1")

@@ -17,7 +17,14 @@ import pytest
 mf = pytest.importorskip("mrfault")
 
 #: The public modules: the package and the modules a user imports from it.
-MODULES = ["mrfault", "mrfault.records", "mrfault.io", "mrfault.plot", "mrfault.cli"]
+MODULES = [
+    "mrfault",
+    "mrfault.records",
+    "mrfault.io",
+    "mrfault.plot",
+    "mrfault.cli",
+    "mrfault.evaluation",
+]
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -53,6 +53,7 @@ from ._core import (
 )
 from ._errors import InputError, MrFaultError, ParameterError, SimulationDiverged
 from ._verdict import Verdict
+from .evaluation import evaluate, evaluate_summary
 
 __all__ = [
     "Alarm",
@@ -77,6 +78,8 @@ __all__ = [
     "Verdict",
     "detect_many",
     "estimate_faults",
+    "evaluate",
+    "evaluate_summary",
     "io",
     "records",
     "thresholds",

@@ -1,4 +1,4 @@
-"""The ``mrfault`` command line: ``demo``, ``simulate``, ``identify`` and ``detect``.
+"""The ``mrfault`` command line: ``demo``, ``simulate``, ``identify``, ``detect``, ``evaluate``.
 
 Entry point ``mrfault = "mrfault.cli:main"``; also runnable as ``python -m mrfault.cli``.
 One concern per module: :mod:`.parser` (the arguments), :mod:`.commands` (what each
@@ -38,6 +38,10 @@ header cell is matched by its leading name, case insensitively, and a unit in br
 converted to SI (``x [mm]``, ``phi [kN]``, ``t [ms]``; no unit means SI, an unknown unit
 is refused). Lines starting with ``#`` are skipped. The output of ``simulate`` is such a
 file.
+
+``evaluate`` runs :func:`mrfault.evaluate` on a grid of bundled records (``--quick``: 3
+records, 1 seed, 3 sizes per kind) and writes ``DIR/report.md``, ``DIR/scenarios.csv`` and,
+with matplotlib, ``DIR/detection_curve.png``.
 
 Every failure (a missing or malformed file, a parameter the library rejects, a diverging
 simulation, ...) prints one line ``mrfault: error: ...`` on stderr and returns exit code 2.

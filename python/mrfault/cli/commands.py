@@ -1,4 +1,4 @@
-"""The subcommands of ``mrfault``: ``demo``, ``simulate``, ``identify`` and ``detect``.
+"""The subcommands of ``mrfault``: ``demo``, ``simulate``, ``identify``, ``detect``, ``evaluate``.
 
 Each takes the parsed arguments and returns the exit code, or raises (``CliError`` or a
 library error), which :func:`mrfault.cli.main` turns into one ``mrfault: error:`` line.
@@ -40,7 +40,15 @@ from .report import (
     write_events,
 )
 
-__all__ = ["COMMANDS", "demo", "demo_fault_window", "detect", "identify", "simulate"]
+__all__ = [
+    "COMMANDS",
+    "demo",
+    "demo_fault_window",
+    "detect",
+    "evaluate",
+    "identify",
+    "simulate",
+]
 
 #: Least time the demo keeps after its fault window [s]: two of the estimator's memories,
 #: so that the "after" row shows the residual falling back. A record too short for the
@@ -360,8 +368,115 @@ def detect(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+#: The records of ``mrfault evaluate`` (those of benches/eval_noise.py); --quick: the first 3.
+EVALUATE_RECORDS = (
+    "el_centro_1940_180",
+    "el_centro_1940_270",
+    "loma_prieta_1989_corralitos_000",
+    "loma_prieta_1989_corralitos_090",
+    "san_fernando_1971_pacoima_dam_164",
+    "san_fernando_1971_pacoima_dam_254",
+)
+
+#: Fault sizes of the full grid and of --quick.
+EVALUATE_SIZES = {"stiffness": (-0.02, -0.05, -0.1, -0.2), "damping": (0.02, 0.05, 0.1, 0.2)}
+EVALUATE_QUICK_SIZES = {"stiffness": (-0.02, -0.05, -0.1), "damping": (0.02, 0.05, 0.1)}
+
+
+def _detection_curve(summary: _Any, path: _Path) -> bool:
+    """Detection probability against |dA| per kind as a PNG; False without matplotlib."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return False
+    fig, ax = plt.subplots(figsize=(6, 4))
+    table = summary.detection
+    for key, group in table.groupby(["kind", "rate", "noise", "mismatch"], sort=True):
+        kind, rate, noise, mismatch = key
+        group = group.assign(size=group["delta_a"].abs()).sort_values("size")
+        label = f"{kind} ({rate} Hz, noise {noise}, mismatch {mismatch})"
+        ax.plot(group["size"], group["detection_probability"], marker="o", label=label)
+    ax.set_xlabel("|dA| [-]")
+    ax.set_ylabel("detection probability")
+    ax.set_ylim(-0.05, 1.05)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DEMO_DPI)
+    plt.close(fig)
+    return True
+
+
+def evaluate(args: argparse.Namespace) -> int:
+    """``mrfault evaluate``: a scenario grid, its summary as markdown, the rows as CSV."""
+    import time
+
+    mf = _mf()
+    if args.processes < 1:
+        raise CliError(f"--processes must be >= 1, got {args.processes}")
+    specs = list(args.records) if args.records else list(EVALUATE_RECORDS)
+    if args.quick and not args.records:
+        specs = specs[:3]
+    records = [
+        spec if not _Path(spec).exists() and "/" not in spec else (spec, _load_record(spec))
+        for spec in specs
+    ]
+    sizes = EVALUATE_QUICK_SIZES if args.quick else EVALUATE_SIZES
+    faults = [(kind, d) for kind, values in sizes.items() for d in values]
+    settings = {
+        name: getattr(args, f"decision_{name}")
+        for name, *_ in DECISION_FLAGS
+        if getattr(args, f"decision_{name}") is not None
+    }
+    out = _Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    seeds = 1 if args.quick else 3
+    started = time.perf_counter()
+    if args.processes > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(args.processes) as pool:
+            frame = mf.evaluate(records, faults=faults, seeds=seeds, executor=pool, **settings)
+    else:
+        frame = mf.evaluate(records, faults=faults, seeds=seeds, **settings)
+    seconds = time.perf_counter() - started
+    summary = mf.evaluate_summary(frame)
+    frame.to_csv(out / "scenarios.csv", index=False)
+    note(f"wrote {out / 'scenarios.csv'} ({len(frame)} scenarios in {seconds:.1f} s)")
+    figure = out / "detection_curve.png"
+    drew = _detection_curve(summary, figure)
+    lines = [
+        "# mrfault evaluate" + (" --quick" if args.quick else ""),
+        "",
+        f"{len(frame)} scenarios: {len(specs)} records ({', '.join(specs)}), "
+        f"faults {', '.join(f'{k} {d:+g}' for k, d in faults)} for 10 s from a quarter "
+        f"of the Arias intensity, healthy runs, sensor noise 0.1 mm, 1 mm/s, 1 kN rms, "
+        f"{seeds} seed(s), 1 kHz; decision options {settings or 'the defaults'}; "
+        f"{seconds:.1f} s on {args.processes} process(es).",
+        "",
+        summary.to_markdown(),
+    ]
+    if drew:
+        lines += ["![detection probability against |dA|](detection_curve.png)", ""]
+    (out / "report.md").write_text("\n".join(lines), encoding="utf-8")
+    note(f"wrote {out / 'report.md'}")
+    if drew:
+        note(f"wrote {figure}")
+    print(summary.to_markdown())
+    return EXIT_OK
+
+
 #: The function of each subcommand (the parser sets ``command_name``).
-COMMANDS = {"demo": demo, "simulate": simulate, "identify": identify, "detect": detect}
+COMMANDS = {
+    "demo": demo,
+    "simulate": simulate,
+    "identify": identify,
+    "detect": detect,
+    "evaluate": evaluate,
+}
 
 
 def __dir__() -> list[str]:

@@ -431,6 +431,44 @@ def build_parser() -> argparse.ArgumentParser:
     _add_decision_flags(det)
     det.set_defaults(command_name="detect")
 
+    # ---- evaluate
+    ev = sub.add_parser(
+        "evaluate",
+        help="run a grid of simulated faults and healthy runs; write a report",
+        description=(
+            "Run mrfault.evaluate on the bundled PEER records (needs mrfault[records] and\n"
+            "mrfault[evaluate]): stiffness faults -0.02 to -0.2 and damping faults +0.02 to\n"
+            "+0.2 for 10 s from a quarter of the Arias intensity, healthy runs, sensor noise\n"
+            "of 0.1 mm, 1 mm/s, 1 kN (3 seeds), 1 kHz. --quick: 3 records, 1 seed, 2 sizes\n"
+            "per kind. Writes DIR/report.md (the summary tables), DIR/scenarios.csv (one\n"
+            "row per scenario) and, with matplotlib, DIR/detection_curve.png."
+        ),
+        formatter_class=raw,
+        allow_abbrev=False,
+    )
+    ev.add_argument("--quick", action="store_true", help="the small grid (about a minute)")
+    ev.add_argument(
+        "--out",
+        metavar="DIR",
+        default="mrfault-evaluate",
+        help="directory for the report, created if missing (default: %(default)s)",
+    )
+    ev.add_argument(
+        "--records",
+        metavar="NAME",
+        nargs="+",
+        help="bundled record names or .AT2/.csv files instead of the default set",
+    )
+    ev.add_argument(
+        "--processes",
+        metavar="N",
+        type=int,
+        default=1,
+        help="worker processes (a ProcessPoolExecutor; default: %(default)s, in this process)",
+    )
+    _add_decision_flags(ev)
+    ev.set_defaults(command_name="evaluate")
+
     return parser
 
 
