@@ -181,3 +181,21 @@ def test_bad_arguments_are_named(kwargs: dict, error: type, name: str) -> None:
         mf.evaluate(**arguments)
     assert caught.value.name == name
     assert f"`{name.split('[')[0]}" in str(caught.value)
+
+
+def test_a_progress_bar_does_not_change_the_rows(local: pd.DataFrame) -> None:
+    pd.testing.assert_frame_equal(mf.evaluate(NAMED, progress=True, **GRID), local)
+
+
+def test_without_pandas_the_error_says_which_extra(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(__import__("sys").modules, "pandas", None)  # import pandas fails
+    with pytest.raises(ImportError, match=r"mrfault\[evaluate\]"):
+        mf.evaluate(NAMED[:1], **GRID)
+
+
+def test_a_diverging_scenario_in_a_worker_raises_its_own_error() -> None:
+    # dA = -0.2 of damping cancels the viscous damping and the plant diverges
+    # (tests/test_errors.py, test_a_negative_damping_fault_diverges).
+    strong = mf.GroundMotion(3.0 * np.asarray(NAMED[0].accel), NAMED[0].dt, "strong")
+    with ProcessPoolExecutor(1) as pool, pytest.raises(mf.SimulationDiverged):
+        mf.evaluate([strong], **{**GRID, "faults": [("damping", -0.2)]}, executor=pool)

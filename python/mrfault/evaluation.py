@@ -518,6 +518,9 @@ def evaluate(
     InputError
         A malformed list (``records``, ``faults``, ``noise``, ``seeds``, ``mismatch``,
         ``onset``), besides what simulate and detect raise.
+    SimulationDiverged
+        A scenario's plant diverged (e.g. a damping fault that cancels the viscous
+        damping): the whole call stops, from a worker as from this process.
     ImportError
         pandas is missing (``pip install "mrfault[evaluate]"``).
     """
