@@ -21,6 +21,9 @@ Quick start::
     noise = mf.SensorNoise(x=1e-4, v=1e-3, phi=1e3, seed=0)
     x, v, phi = noise.apply(sim)                         # measured: noise, bias, ADC
 
+    df = mf.evaluate(["el_centro_1940_180"], seeds=3)    # a scenario grid (pandas)
+    mf.evaluate_summary(df).detection                    # detection probability, delay
+
 All arrays are 1-D float64 NumPy arrays in SI units. Errors derive from
 :class:`MrFaultError`. Files are read and written by :mod:`mrfault.io`, records by
 :mod:`mrfault.records`.

@@ -34,6 +34,7 @@ included, and gives the rows of the local run bit for bit.
 
 from __future__ import annotations
 
+import inspect
 import math
 import numbers
 from collections.abc import Iterable, Mapping, Sequence
@@ -92,6 +93,9 @@ COLUMNS = (
 )
 
 _VERDICT_CODE = {"stiffness": 1, "damping": 2}  # mf.Verdict.STIFFNESS, DAMPING
+
+#: detect's warm-up [s] when not given: the residual rms "before" starts after it.
+_DEFAULT_WARMUP = float(inspect.signature(detect).parameters["warmup"].default)
 
 
 def _require_pandas() -> Any:
@@ -377,11 +381,11 @@ def _rms(values: np.ndarray) -> float:
 
 
 def _run_chunk(job: dict[str, Any]) -> list[dict[str, Any]]:
-    """Every scenario of one record and one plant: ``job`` is plain data (picklable)."""
+    """The scenarios of a few simulations of one record: ``job`` is plain data (picklable)."""
     gm = GroundMotion(job["accel"], job["dt"], job["name"])
     model = IsolatorParams.from_dict(job["params"]) if job["params"] is not None else None
     options = job["options"]
-    warmup = float(options.get("warmup", 0.5))
+    warmup = float(options.get("warmup", _DEFAULT_WARMUP))
     rows = []
     for unit in job["units"]:
         plant = (
