@@ -28,6 +28,7 @@ import time
 
 import mrfault as mf
 import numpy as np
+from mrfault.evaluation import arias_quarter
 
 RECORDS = [
     "el_centro_1940_180",
@@ -47,8 +48,8 @@ OPTIONS: dict = {}  # decision options of mf.detect for every run (the defaults)
 
 
 def onset(gm: mf.GroundMotion) -> float:
-    arias = np.cumsum(np.asarray(gm.accel) ** 2)
-    return float(np.asarray(gm.t)[np.searchsorted(arias, 0.25 * arias[-1])])
+    """When a quarter of the record's Arias intensity has arrived (mf.evaluate's rule)."""
+    return arias_quarter(np.asarray(gm.accel), gm.dt)
 
 
 def measured(sim: mf.Simulation, every: int, seed: int | None):
