@@ -183,7 +183,8 @@ impl SequentialSettings {
     }
 }
 
-/// Smoothed regression + per-kind bounded CUSUM (see the module docs).
+/// Smoothed equation-error regression + a bounded CUSUM with an onset-anchored fit (see the
+/// module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SequentialTest {
     settings: SequentialSettings,
@@ -246,10 +247,12 @@ impl SequentialSnapshot {
                 s.determined_for,
                 s.anchored_rr,
                 s.anchored_n,
+                s.settled_n,
             ]
             .iter()
             .chain(&s.anchored_p)
             .chain(&s.anchored_q)
+            .chain(&s.settled_sum)
             .all(|v| v.is_finite())
             && s.alarm <= 2
     }
