@@ -28,17 +28,12 @@ import time
 
 import mrfault as mf
 import numpy as np
+from mrfault.cli.commands import EVALUATE_RECORDS, EVALUATE_SIZES
 from mrfault.evaluation import arias_quarter
 
-RECORDS = [
-    "el_centro_1940_180",
-    "el_centro_1940_270",
-    "loma_prieta_1989_corralitos_000",
-    "loma_prieta_1989_corralitos_090",
-    "san_fernando_1971_pacoima_dam_164",
-    "san_fernando_1971_pacoima_dam_254",
-]
-SIZES = {"stiffness": (-0.02, -0.05, -0.1, -0.2), "damping": (0.02, 0.05, 0.1, 0.2)}
+# The records and sizes of ``mrfault evaluate``, defined once there.
+RECORDS = list(EVALUATE_RECORDS)
+SIZES = EVALUATE_SIZES
 NOISE = (1e-4, 1e-3, 1e3)  # x [m], v [m/s], phi [N]
 FAULT_SECONDS = 10.0
 WINDOW_AFTER_ONSET = 3.0

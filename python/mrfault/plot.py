@@ -203,6 +203,18 @@ def paper_figure(sim: Any, res: Any, title: str | None = None) -> Any:
     return fig
 
 
+def _finish(fig: Any, axes: Sequence[Any], title: str | None) -> Any:
+    """Grid, legend and tight x-limits on every axes, and the title: the stacked figures'
+    common last touch."""
+    for ax in axes:
+        ax.grid(True, lw=0.3, alpha=0.5)
+        ax.legend(loc="upper right", fontsize="small")
+        ax.margins(x=0)
+    if title:
+        fig.suptitle(title)
+    return fig
+
+
 def residual_figure(
     res: Any,
     title: str | None = None,
@@ -241,13 +253,7 @@ def residual_figure(
     ax_w.set_title(r"$\hat w$ and healthy model $w_h$")
 
     _shade((ax_r, ax_w), list(windows), labelled=(ax_r,))
-    for ax in (ax_r, ax_w):
-        ax.grid(True, lw=0.3, alpha=0.5)
-        ax.legend(loc="upper right", fontsize="small")
-        ax.margins(x=0)
-    if title:
-        fig.suptitle(title)
-    return fig
+    return _finish(fig, (ax_r, ax_w), title)
 
 
 #: Shading colours of the alarm kinds (verdict codes 1 and 2).
@@ -324,13 +330,7 @@ def alarm_figure(
             label = _KIND_NAME[code] if ax is ax_a and code not in seen else None
             ax.axvspan(t0, t1, color=_KIND_COLOUR[code], alpha=0.15, lw=0, label=label)
         seen.add(code)
-    for ax in (ax_r, ax_a):
-        ax.grid(True, lw=0.3, alpha=0.5)
-        ax.legend(loc="upper right", fontsize="small")
-        ax.margins(x=0)
-    if title:
-        fig.suptitle(title)
-    return fig
+    return _finish(fig, (ax_r, ax_a), title)
 
 
 def save_figure(fig: Any, path: str | os.PathLike, dpi: int = DEFAULT_DPI) -> None:

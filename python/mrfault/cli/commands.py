@@ -368,7 +368,8 @@ def detect(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-#: The records of ``mrfault evaluate`` (those of benches/eval_noise.py); --quick: the first 3.
+#: The records of ``mrfault evaluate`` (benches/eval_noise.py uses them too); --quick: the
+#: first 3.
 EVALUATE_RECORDS = (
     "el_centro_1940_180",
     "el_centro_1940_270",
