@@ -196,6 +196,50 @@ def test_faults_are_detected_named_and_sized_under_noise(runs, kind) -> None:
         assert abs(np.median(column) - delta_a) <= SIZE_TOLERANCE, label
 
 
+#: Prompt detection: the first alarm sample of the right kind at most 0.5 s after the
+#: onset (the issue's target for |dA| >= 0.05), checked where the design before the
+#: half-way CUSUM reference and the smear-free anchored fit took longer: stiffness -0.05
+#: on Loma Prieta 000 (0.78 s), damping +0.2 starting at a velocity reversal on Loma
+#: Prieta 090 (1.04 s), damping +0.05 on Loma Prieta 000 (0.51 s).
+PROMPT = 0.5
+
+
+@pytest.mark.parametrize("every", [1, 5])
+@pytest.mark.parametrize(
+    ("name", "kind", "delta_a"),
+    [
+        ("el_centro_1940_180", "stiffness", -0.05),
+        ("loma_prieta_1989_corralitos_000", "stiffness", -0.05),
+        ("el_centro_1940_180", "damping", 0.05),
+        ("loma_prieta_1989_corralitos_000", "damping", 0.05),
+        ("loma_prieta_1989_corralitos_090", "damping", 0.2),
+    ],
+)
+def test_the_smallest_faults_alarm_within_half_a_second(name, kind, delta_a, every) -> None:
+    gm = mf.records.load(name)
+    t0 = onset_of(gm)
+    fault = getattr(mf.Fault, kind)(delta_a=delta_a, start=t0, end=t0 + FAULT_SECONDS)
+    res = mf.detect(*measured(mf.simulate(gm, fault=fault), every, seed=13))
+    t, verdict = np.asarray(res.t), np.asarray(res.verdict)
+    expected = mf.Verdict.STIFFNESS if kind == "stiffness" else mf.Verdict.DAMPING
+    alarmed = np.flatnonzero(res.alarm)
+    assert alarmed.size and t[alarmed[0]] >= t0, "an alarm before the onset"
+    first = alarmed[0]
+    assert verdict[first] == expected, (verdict[first], t[first] - t0)
+    assert t[first] - t0 <= PROMPT, t[first] - t0
+
+
+@pytest.mark.parametrize("seed", [2, 3])
+def test_weak_vertical_shaking_raises_nothing_at_200_hz(seed) -> None:
+    # The vertical El Centro component moves the isolator at a few cm/s for most of its
+    # 53 s; without the alarm's excitation floor a short anchored fit over a velocity
+    # reversal there raised a false stiffness alarm (seed 2, t = 33.2 s, 0.022 m/s rms).
+    gm = mf.records.load("el_centro_1940_up")
+    res = mf.detect(*measured(mf.simulate(gm), 5, seed))
+    assert res.events == []
+    assert not res.alarm.any()
+
+
 def test_the_warm_up_holds_the_verdict_back(el_centro) -> None:
     sim = mf.simulate(el_centro)
     res = mf.detect(*measured(sim, 1, seed=3), warmup=1.5)

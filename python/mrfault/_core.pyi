@@ -333,7 +333,7 @@ class Monitor:
         min_velocity: float = 0.01,
         smoothing: float = 3.0,
         warmup: float = 0.5,
-        confirm: float = 0.1,
+        confirm: float = 0.05,
         regression: Literal["equation-error", "paper"] | None = None,
         acceleration: Literal["velocity", "observer"] | None = None,
     ) -> Monitor: ...
@@ -459,7 +459,7 @@ def detect(
     min_velocity: float = 0.01,
     smoothing: float = 3.0,
     warmup: float = 0.5,
-    confirm: float = 0.1,
+    confirm: float = 0.05,
     regression: Literal["equation-error", "paper"] | None = None,
     acceleration: Literal["velocity", "observer"] | None = None,
 ) -> Detection: ...

@@ -11,9 +11,10 @@ deviation ``s`` and mean-crossing rate ``nu0``, Rice's formula gives the rate at
     nu(h) = nu0 [exp(-(h - mu)^2 / (2 s^2)) + exp(-(h + mu)^2 / (2 s^2))]
 
 :func:`calibrate` measures ``mu``, ``s`` and ``nu0`` of each kind's estimate on a healthy
-(commissioning) record and solves ``nu(h) = false_alarms_per_hour / 3600``. Every
-crossing would have to last ``confirm`` seconds to become an alarm, so the rate of
-alarms is lower still: the threshold errs on the quiet side. Tails heavier than Gaussian
+(commissioning) record and solves ``nu(h) = false_alarms_per_hour / 3600``. An alarm
+needs more than a crossing (the sequential test's confirmation, and an onset-anchored fit
+above the threshold by three of its standard errors), so the rate of alarms is lower
+still: the threshold errs on the quiet side. Tails heavier than Gaussian
 (a record with one odd stretch) break that promise; the calibration record should be
 long and representative, and ``min_threshold`` keeps a noise-free record from giving a
 threshold below what model error on other records reaches.

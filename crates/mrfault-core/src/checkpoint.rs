@@ -23,8 +23,9 @@ use crate::sequential::{SequentialSettings, SequentialSnapshot};
 
 const MAGIC: &[u8; 8] = b"MRFAULT\0";
 /// Bumped whenever the payload changes; older versions are refused, not guessed at.
-/// Version 1 (mrfault 0.1.0) was a hand-laid-out detector state.
-pub const CHECKPOINT_VERSION: u32 = 3;
+/// Version 1 (mrfault 0.1.0) was a hand-laid-out detector state; 4 added the anchored
+/// fit's velocity sum to the sequential test.
+pub const CHECKPOINT_VERSION: u32 = 4;
 const HEADER_LEN: usize = 8 + 4 + 4 + 4;
 const CHECKSUM_LEN: usize = 8;
 const DETECTOR_KIND: u32 = 1;

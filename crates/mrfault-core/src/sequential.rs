@@ -39,24 +39,32 @@
 //!
 //! **Sequential test.** One CUSUM on the larger size in units of its kind's threshold,
 //! `m = max(|theta_s| / h_s, |theta_d| / h_d)`, bounded above (Page's test with a
-//! ceiling, so that it forgets a long fault as fast as it noticed it):
+//! ceiling, so that it forgets a long fault as fast as it noticed it), with Page's
+//! reference half-way between no fault (`m = 0`) and the threshold (`m = 1`):
 //!
 //! ```text
-//! g <- min(confirm, max(0, g + (m - 1) dt))
+//! g <- min(confirm, max(0, g + (m - 1/2) dt))
 //! ```
 //!
 //! When `g` leaves zero (a candidate onset `t0`), a second least squares starts from
-//! nothing and takes in only the samples since `t0`; the alarm rises when `g` reaches its
-//! ceiling *and* this onset-anchored estimate `theta*` (over at least half a period of the
-//! smoothing cut-off, past the filter's onset smear) also exceeds a threshold, and
-//! clears when `g` returns to zero: a hysteresis of `confirm` seconds at the threshold.
+//! nothing and takes in only the samples from `t0 + 0.3 / cut-off` on (past the
+//! low-pass's onset smear, see [`SMEAR_PERIODS`]); the alarm rises when `g` reaches its
+//! ceiling *and* this onset-anchored estimate `theta*` (over at least a quarter period of
+//! the cut-off) exceeds its threshold, and clears when `g` returns to zero.
+//! Why the half-way reference: the forgetting estimate of a fault at twice the threshold
+//! takes `ln 2` memories to reach the threshold, and with `m - 1` the CUSUM only starts
+//! then (0.6 s for `dA = -0.05`, measured); with `m - 1/2` it starts at a quarter of the
+//! fault's size, and the anchored fit, which sees the whole size at once, decides.
 //! The kind is the larger of `|theta*_k| / h_k`. Why a second estimate: the forgetting
 //! estimate mixes samples from before and after the onset, and a least squares fitted to
 //! a step of one kind leaks into the other kind's size for about one memory (a damping
 //! fault's stiffness estimate swings to 1.5 times the damping size in the first 0.2 s);
 //! `theta*` sees after-onset samples only. The onset reported is `t0`. An alarm also needs
 //! `theta*` of its kind to exceed three of its standard errors: when the shaking fades,
-//! the estimates' noise outgrows a fixed threshold.
+//! the estimates' noise outgrows a fixed threshold. And a new alarm needs the building to
+//! move: an rms smoothed velocity over the anchored fit of at least
+//! [`ALARM_EXCITATION`] times `min_velocity`; below it, over a velocity reversal, the
+//! short fit's misfit understates its own noise.
 //!
 //! **Warm-up.** No verdict until the estimate has been determined (the building moving,
 //! see [`crate::EstimatorSettings::min_velocity`]) for `warmup` seconds: the first fraction
@@ -81,11 +89,29 @@ const KIND_DOMINANCE: f64 = 2.0;
 /// test: 3, a two-sided 0.3 % chance per independent stretch for a Gaussian estimate.
 const SIGNIFICANCE: f64 = 3.0;
 
-/// Periods of the smoothing cut-off the onset-anchored fit must span before it may raise
-/// an alarm (0.5: 0.17 s at 3 Hz). Measured on benches/eval_noise.py: without the wait a
-/// damping fault of 0.1-0.2 was first named stiffness in half the runs; with it, in none,
-/// for 0.03 s more delay.
-const ANCHOR_PERIODS: f64 = 0.5;
+/// Page's reference for the CUSUM, in threshold units: half-way between no fault and a
+/// fault at the threshold (see the module docs).
+const CUSUM_REFERENCE: f64 = 0.5;
+
+/// Periods of the smoothing cut-off after the candidate onset whose samples the
+/// onset-anchored fit leaves out (0.3: 0.1 s at 3 Hz, about the low-pass's rise time).
+/// In them the smoothed signal still mixes in the pre-onset samples while the regressors
+/// have none of the fault's gating: a damping fault starting at a velocity reversal
+/// showed an anchored stiffness size of +0.8 there (Loma Prieta 000), holding the alarm
+/// back for 1.5 s until the fit outgrew it.
+pub const SMEAR_PERIODS: f64 = 0.3;
+
+/// Periods of the smoothing cut-off the onset-anchored fit must span, after the smear,
+/// before it may raise an alarm (0.25: 0.083 s at 3 Hz). Measured on benches/eval_noise.py
+/// (6 records, 3 seeds, 1 kHz and 200 Hz): 0.2 to 0.3 and a smear of 0.08-0.12 s all
+/// name every first alarm right; shorter anchored fits name damping faults stiffness.
+const ANCHOR_PERIODS: f64 = 0.25;
+
+/// rms smoothed velocity over the anchored fit, in units of `min_velocity`, below which
+/// no new alarm is raised (5: 0.05 m/s with the defaults). Measured: the false alarms of
+/// 1 h of healthy noisy runs per rate (the bundled records, vertical ones too) all came
+/// from fits over 0.015-0.035 m/s rms; real faults were first raised at 0.15-1.35 m/s.
+pub const ALARM_EXCITATION: f64 = 5.0;
 
 /// Memories after an alarm's onset from which the forgetting estimate counts as settled
 /// (within `e^-2`, 14 %, of a step's size).
@@ -131,8 +157,8 @@ pub struct SequentialSettings {
     pub smoothing: f64,
     /// Seconds of determined estimates before the first verdict, >= 0.
     pub warmup: f64,
-    /// The CUSUM's ceiling [s]: how long a size at twice its threshold takes to raise an
-    /// alarm, and to clear it once the size is back to zero. > 0.
+    /// The CUSUM's ceiling [s]: how long a size at 1.5 times its threshold takes to raise
+    /// an alarm, and a size back at zero to clear it (twice as long). > 0.
     pub confirm: f64,
     /// What the sizes are regressed from.
     pub regression: Regression,
@@ -143,7 +169,7 @@ pub struct SequentialSettings {
 impl Default for SequentialSettings {
     /// Memory 0.3 s, thresholds 0.025 (half the smallest fault the field cares about,
     /// `|dA| = 0.05`; healthy noisy runs on real records stay below about 0.01 after the
-    /// warm-up), min velocity 0.01 m/s, smoothing 3 Hz, warm-up 0.5 s, confirm 0.1 s,
+    /// warm-up), min velocity 0.01 m/s, smoothing 3 Hz, warm-up 0.5 s, confirm 0.05 s,
     /// equation-error regression. Measured in docs/method.md.
     fn default() -> Self {
         Self {
@@ -152,7 +178,7 @@ impl Default for SequentialSettings {
             min_velocity: 0.01,
             smoothing: 3.0,
             warmup: 0.5,
-            confirm: 0.1,
+            confirm: 0.05,
             regression: Regression::EquationError,
             acceleration: Acceleration::Velocity,
         }
@@ -214,6 +240,8 @@ pub(crate) struct SequentialState {
     anchored_q: [f64; 2],
     anchored_rr: f64,
     anchored_n: f64,
+    /// Sum of the squared smoothed velocity over the anchored fit [m^2/s^2].
+    anchored_v2: f64,
     /// Its estimate `theta*` and standard errors (NaN until determined).
     anchored: [f64; 2],
     anchored_stderr: [f64; 2],
@@ -247,6 +275,7 @@ impl SequentialSnapshot {
                 s.determined_for,
                 s.anchored_rr,
                 s.anchored_n,
+                s.anchored_v2,
                 s.settled_n,
             ]
             .iter()
@@ -328,7 +357,7 @@ impl SequentialTest {
     /// One step of the test for the sizes `theta` and the sample's weighted regressors
     /// and regressed signal (as the forgetting least squares took them in).
     #[inline(always)]
-    fn test(&mut self, theta: [f64; 2], phi: [f64; 2], e: f64, weight: f64) {
+    fn test(&mut self, theta: [f64; 2], phi: [f64; 2], e: f64, weight: f64, v: f64) {
         let h = self.settings.thresholds;
         let ceiling = self.settings.confirm;
         let m = (theta[0].abs() / h[0]).max(theta[1].abs() / h[1]);
@@ -339,6 +368,7 @@ impl SequentialTest {
             s.anchored_q = [0.0; 2];
             s.anchored_rr = 0.0;
             s.anchored_n = 0.0;
+            s.anchored_v2 = 0.0;
             s.anchored = [f64::NAN; 2];
             s.anchored_stderr = [f64::NAN; 2];
             s.settled_sum = [0.0; 2];
@@ -346,22 +376,27 @@ impl SequentialTest {
         } else {
             s.rising += self.dt;
         }
-        s.cusum = (s.cusum + (m - 1.0) * self.dt).clamp(0.0, ceiling);
+        s.cusum = (s.cusum + (m - CUSUM_REFERENCE) * self.dt).clamp(0.0, ceiling);
         if s.cusum <= 0.0 {
             s.alarm = 0;
             return;
         }
-        s.anchored_p[0] += weight * phi[0] * phi[0];
-        s.anchored_p[1] += weight * phi[0] * phi[1];
-        s.anchored_p[2] += weight * phi[1] * phi[1];
-        s.anchored_q[0] += weight * phi[0] * e;
-        s.anchored_q[1] += weight * phi[1] * e;
-        s.anchored_rr += weight * e * e;
-        s.anchored_n += 1.0;
+        let smear = SMEAR_PERIODS / self.settings.smoothing;
+        if s.rising >= smear {
+            s.anchored_p[0] += weight * phi[0] * phi[0];
+            s.anchored_p[1] += weight * phi[0] * phi[1];
+            s.anchored_p[2] += weight * phi[1] * phi[1];
+            s.anchored_q[0] += weight * phi[0] * e;
+            s.anchored_q[1] += weight * phi[1] * e;
+            s.anchored_rr += weight * e * e;
+            s.anchored_n += 1.0;
+            s.anchored_v2 += v * v;
+        }
         let (p, q) = (s.anchored_p, s.anchored_q);
         let det = p[0] * p[2] - p[1] * p[1];
-        // Too few samples since the candidate onset to tell the kinds apart: no new alarm
-        // (a raised one keeps its kind). Same collinearity floor as the estimator's.
+        // Too few samples since the smear to tell the kinds apart (none at all before
+        // it): no new alarm (a raised one keeps its kind). Same collinearity floor as the
+        // estimator's.
         if !(det > 1e-9 * p[0] * p[2]) {
             return;
         }
@@ -385,13 +420,14 @@ impl SequentialTest {
         // and revising it later is worse for an operator than raising it a little later.
         // And only for a significant size: when the shaking fades the estimate's noise
         // outgrows any fixed threshold, and a size within its noise is no evidence.
-        let clear = larger >= 1.0
+        let excitation = ALARM_EXCITATION * self.settings.min_velocity;
+        let clear = s.anchored_v2 >= excitation * excitation * s.anchored_n
+            && larger >= 1.0
             && larger >= KIND_DOMINANCE * smaller
             && anchored[named].abs() >= SIGNIFICANCE * s.anchored_stderr[named];
-        // A new alarm also waits until the anchored fit has seen more than the low-pass's
-        // onset smear (half a period of the cut-off): before that, its samples still carry
-        // the smoothed pre-onset signal, which made a damping fault look like stiffness.
-        let anchored_long_enough = s.rising >= ANCHOR_PERIODS / self.settings.smoothing;
+        // A new alarm also waits until the anchored fit spans a quarter period of the
+        // cut-off past the smear: shorter fits named damping faults stiffness.
+        let anchored_long_enough = s.rising - smear >= ANCHOR_PERIODS / self.settings.smoothing;
         if clear && (s.alarm != 0 || (s.cusum >= ceiling && anchored_long_enough)) {
             // A raised alarm follows the anchored estimate's kind as evidence accrues.
             s.alarm = if named == 1 { 2 } else { 1 };
@@ -458,7 +494,7 @@ impl DecisionStage for SequentialTest {
             self.estimator.k_over_d() * accel,
         ];
         let weight = self.estimator.last_weight();
-        self.test([estimate.stiffness, estimate.damping], phi, e, weight);
+        self.test([estimate.stiffness, estimate.damping], phi, e, weight, v);
         self.decide_kind(&mut decision);
         decision
     }

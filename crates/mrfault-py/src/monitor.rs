@@ -105,9 +105,9 @@ impl PyStep {
 ///     regressors (below the Nyquist rate ``1/(2 dt)``).
 /// warmup : float, default 0.5
 ///     Seconds of determined estimates before the first verdict.
-/// confirm : float, default 0.1
-///     The sequential test's ceiling in seconds at the threshold: a fault twice the
-///     threshold alarms about this long after its estimate crosses it, and clears as fast.
+/// confirm : float, default 0.05
+///     The sequential test's ceiling in seconds: a size at 1.5 times the threshold
+///     fills it in this long, a size back at zero empties it in twice as long.
 /// regression : {"equation-error", "paper"}, default "equation-error"
 ///     What the sizes are regressed from: the hysteresis law on the measured ``w_hat``,
 ///     or the paper's residual (eq 16).
@@ -143,7 +143,7 @@ impl PyMonitor {
 #[pymethods]
 impl PyMonitor {
     #[new]
-    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.1, regression=None, acceleration=None))]
+    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None))]
     #[allow(clippy::too_many_arguments)] // the stages' keyword options
     fn new<'py>(
         py: Python<'py>,
