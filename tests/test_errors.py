@@ -804,6 +804,18 @@ INPUT_ERRORS = [
         "calibration needs at least 10 s",
     ),
     case(
+        "thresholds.default_min_threshold",
+        lambda: mf.thresholds.default_min_threshold(0.0),
+        mf.ParameterError,
+        "`dt` = 0.0 is out of range: must be finite and > 0 [s]",
+    ),
+    case(
+        "thresholds.default_min_threshold",
+        lambda: mf.thresholds.default_min_threshold(float("nan")),
+        mf.ParameterError,
+        "`dt` = nan is out of range",
+    ),
+    case(
         "thresholds.ThresholdCalibration",
         lambda: mf.thresholds.ThresholdCalibration({"stiffness": 0.02}, 0.1, {}, 60.0),
         mf.ParameterError,

@@ -287,12 +287,13 @@ def test_calibrated_thresholds_meet_their_rate_on_other_records(el_centro, loma_
     baseline = measured(mf.simulate(el_centro), 1, seed=21)
     strict = mf.thresholds.calibrate(*baseline, false_alarms_per_hour=0.01)
     lenient = mf.thresholds.calibrate(*baseline, false_alarms_per_hour=100.0)
+    floor = mf.thresholds.default_min_threshold(1e-3)
     for kind in ("stiffness", "damping"):
         h = strict.thresholds[kind]
-        assert h >= mf.thresholds.DEFAULT_MIN_THRESHOLD
+        assert h >= floor
         assert lenient.thresholds[kind] <= h
         # Rice's rate at the solved threshold is the target (unless the floor lifted it)
-        if h > mf.thresholds.DEFAULT_MIN_THRESHOLD:
+        if h > floor:
             assert strict.predicted_rate(kind, h) == pytest.approx(0.01, rel=1e-6)
     # healthy records the calibration never saw, with other noise: no alarm
     for gm in (el_centro, loma_prieta):
@@ -305,3 +306,18 @@ def test_calibrated_thresholds_meet_their_rate_on_other_records(el_centro, loma_
     short = tuple(a[:3000] for a in baseline)  # 3 s
     with pytest.raises(mf.InputError, match="at least 10 s"):
         mf.thresholds.calibrate(*short)
+
+
+def test_the_default_floor_grows_with_the_sampling_step() -> None:
+    # 0.01 at 1 kHz and above, times sqrt(dt / 1 ms) below: the estimate's noise per
+    # memory grows as sqrt(dt) (fewer samples per memory)
+    floor = mf.thresholds.default_min_threshold
+    assert floor(1e-4) == floor(1e-3) == mf.thresholds.DEFAULT_MIN_THRESHOLD
+    assert floor(5e-3) == pytest.approx(0.01 * math.sqrt(5.0), rel=1e-12)
+    assert floor(1e-2) == pytest.approx(0.01 * math.sqrt(10.0), rel=1e-12)
+    # and calibrate applies it to the record's own step when not told otherwise
+    baseline = measured(mf.simulate(mf.records.load("loma_prieta_1989_corralitos_000")), 5, 21)
+    cal = mf.thresholds.calibrate(*baseline, false_alarms_per_hour=100.0)
+    assert min(cal.thresholds.values()) >= floor(5e-3)
+    unfloored = mf.thresholds.calibrate(*baseline, false_alarms_per_hour=100.0, min_threshold=0.0)
+    assert min(unfloored.thresholds.values()) < floor(5e-3)  # the floor did the lifting

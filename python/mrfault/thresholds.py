@@ -32,15 +32,43 @@ import numpy as np
 from ._core import Detection, detect
 from ._errors import InputError, ParameterError
 
-__all__ = ["ThresholdCalibration", "calibrate"]
+__all__ = ["ThresholdCalibration", "calibrate", "default_min_threshold"]
 
 #: Seconds of determined healthy estimates below which no rate can be calibrated: the
 #: estimate's memory (0.3 s) times ~30 independent stretches.
 MIN_CALIBRATION_SECONDS = 10.0
 
-#: Default floor of a calibrated threshold: healthy, noise-free runs of the default stage
-#: on the bundled PEER records reach |dA| of about 0.005 (docs/method.md); twice that.
+#: Default floor of a calibrated threshold at 1 kHz and above: healthy, noise-free runs of
+#: the default stage on the bundled PEER records reach |dA| of about 0.005
+#: (docs/method.md); twice that. With noisy sensors it held at 1 kHz too: no false alarm
+#: in 1 h of healthy noisy runs at 0.01 (benches/eval_calibration.py).
 DEFAULT_MIN_THRESHOLD = 0.01
+
+
+def default_min_threshold(dt: float) -> float:
+    """The floor :func:`calibrate` uses for samples ``dt`` seconds apart when not told:
+    ``0.01 * max(1, sqrt(dt / 1 ms))`` (0.022 at 200 Hz, 0.032 at 100 Hz).
+
+    Why it grows: an estimate's noise is the smoothed equation error's over the samples
+    of one memory, and fewer samples per memory leave it larger as ``sqrt(dt)``. Rice's
+    formula on one healthy record misses this where the record is strongly shaken (its
+    estimates are quieter than a weaker record's): measured at 200 Hz on 1 h of healthy
+    noisy runs, thresholds of 0.01, 0.015 and 0.02 gave 7, 2 and 0 false alarms, and
+    thresholds calibrated for 1 per hour with the 1 kHz floor gave 3.6 per hour.
+
+    Raises
+    ------
+    ParameterError
+        If ``dt`` is not a finite number > 0.
+    """
+    if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
+        raise ParameterError(
+            f"`dt` = {dt!r} is out of range: must be finite and > 0 [s]",
+            "dt",
+            _as_value(dt),
+            "finite and > 0 [s]",
+        )
+    return DEFAULT_MIN_THRESHOLD * max(1.0, math.sqrt(dt / 1e-3))
 
 KINDS = ("stiffness", "damping")
 
@@ -162,7 +190,7 @@ def calibrate(
     u: Any = None,
     *,
     false_alarms_per_hour: float = 0.1,
-    min_threshold: float = DEFAULT_MIN_THRESHOLD,
+    min_threshold: float | None = None,
     **options: Any,
 ) -> ThresholdCalibration:
     """Thresholds for ``false_alarms_per_hour`` from a healthy record ``t, x, v, phi``.
@@ -174,8 +202,9 @@ def calibrate(
         a stretch of monitoring data known to be healthy).
     false_alarms_per_hour : float, default 0.1
         The rate of false alarms to design for, > 0.
-    min_threshold : float, default 0.01
-        The least threshold returned, >= 0.
+    min_threshold : float, optional
+        The least threshold returned, >= 0; by default :func:`default_min_threshold` of
+        the record's sampling step (0.01 at 1 kHz, 0.022 at 200 Hz).
     **options
         Decision options of :func:`mrfault.detect` (``params``, ``gains``, ``memory``,
         ``smoothing``, ...; not ``threshold``), kept in the result's ``options``.
@@ -202,7 +231,9 @@ def calibrate(
             _as_value(false_alarms_per_hour),
             "> 0",
         )
-    if not (isinstance(min_threshold, (int, float)) and min_threshold >= 0):
+    if min_threshold is not None and not (
+        isinstance(min_threshold, (int, float)) and min_threshold >= 0
+    ):
         raise ParameterError(
             f"`min_threshold` = {min_threshold!r} is out of range: must be >= 0",
             "min_threshold",
@@ -229,6 +260,7 @@ def calibrate(
             "t",
             "too short to calibrate on",
         )
+    floor = default_min_threshold(dt) if min_threshold is None else float(min_threshold)
     statistics = {}
     thresholds = {}
     rate = false_alarms_per_hour / 3600.0
@@ -236,7 +268,7 @@ def calibrate(
         theta = np.asarray(getattr(res, kind))[decided]
         stats = _statistics(theta, dt)
         statistics[kind] = stats
-        thresholds[kind] = max(float(min_threshold), _solve(stats, rate))
+        thresholds[kind] = max(floor, _solve(stats, rate))
     return ThresholdCalibration(
         thresholds=thresholds,
         false_alarms_per_hour=float(false_alarms_per_hour),
