@@ -74,6 +74,10 @@ def test_update_update_many_and_detect_agree(sim: mf.Simulation, dropouts: bool)
     assert [s.index for s in decided] == list(range(len(decided)))
     np.testing.assert_array_equal([s.residual for s in decided], block.residual)
     np.testing.assert_array_equal([s.valid for s in decided], block.valid)
+    np.testing.assert_array_equal(
+        [s.smoothed_residual for s in decided], block.smoothed_residual
+    )
+    assert np.isfinite(block.smoothed_residual).any()
     np.testing.assert_array_equal([int(s.verdict) for s in decided], block.verdict)
     assert all(isinstance(s.verdict, mf.Verdict) for s in decided)
     # Events: the same list from both monitors and the offline run (onsets match; the

@@ -29,6 +29,9 @@ const DETACH_MIN_SAMPLES: usize = 1024;
 ///     Its index (0 for the first sample given to the monitor).
 /// residual : float
 ///     ``r = K (w_hat' - w_h')`` [1/s], eq (16).
+/// smoothed_residual : float
+///     The decision stage's regressed signal after its low-pass [1/s], as
+///     ``Detection.smoothed_residual`` (NaN where the sample was not taken in).
 /// valid : bool
 ///     Whether the residual's differentiator window was free of dropouts.
 /// stiffness, damping : float
@@ -45,6 +48,8 @@ pub struct PyStep {
     index: u64,
     #[pyo3(get)]
     residual: f64,
+    #[pyo3(get)]
+    smoothed_residual: f64,
     #[pyo3(get)]
     valid: bool,
     #[pyo3(get)]
@@ -272,6 +277,7 @@ impl PyMonitor {
             damping: d.damping,
             verdict: verdict_object(py, d.verdict)?,
             alarm: d.alarm(),
+            smoothed_residual: d.smoothed,
         }))
     }
 
