@@ -199,8 +199,18 @@ def paper_figure(sim: Any, res: Any, title: str | None = None) -> Any:
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
     if title:
-        fig.suptitle(title)
+        fig.suptitle(_wrapped(title, fig))
     return fig
+
+
+def _wrapped(title: str, fig: Any) -> str:
+    """``title`` broken into lines that fit the figure's width (a long record name ran off
+    both edges of a 13-inch figure)."""
+    import textwrap
+
+    characters_per_inch = 9  # the default 12 pt title font
+    width = max(40, int(fig.get_figwidth() * characters_per_inch))
+    return "\n".join(textwrap.wrap(title, width)) if len(title) > width else title
 
 
 def _finish(fig: Any, axes: Sequence[Any], title: str | None) -> Any:
@@ -211,7 +221,7 @@ def _finish(fig: Any, axes: Sequence[Any], title: str | None) -> Any:
         ax.legend(loc="upper right", fontsize="small")
         ax.margins(x=0)
     if title:
-        fig.suptitle(title)
+        fig.suptitle(_wrapped(title, fig))
     return fig
 
 
