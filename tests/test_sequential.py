@@ -204,7 +204,7 @@ def test_faults_are_detected_named_and_sized_under_noise(runs, kind) -> None:
 PROMPT = 0.5
 
 
-@pytest.mark.parametrize("every", [1, 5])
+@pytest.mark.parametrize("every", [1, 5, 10])
 @pytest.mark.parametrize(
     ("name", "kind", "delta_a"),
     [
@@ -229,13 +229,22 @@ def test_the_smallest_faults_alarm_within_half_a_second(name, kind, delta_a, eve
     assert t[first] - t0 <= PROMPT, t[first] - t0
 
 
-@pytest.mark.parametrize("seed", [2, 3])
-def test_weak_vertical_shaking_raises_nothing_at_200_hz(seed) -> None:
-    # The vertical El Centro component moves the isolator at a few cm/s for most of its
-    # 53 s; without the alarm's excitation floor a short anchored fit over a velocity
-    # reversal there raised a false stiffness alarm (seed 2, t = 33.2 s, 0.022 m/s rms).
-    gm = mf.records.load("el_centro_1940_up")
-    res = mf.detect(*measured(mf.simulate(gm), 5, seed))
+@pytest.mark.parametrize(
+    ("name", "every", "seed"),
+    [
+        ("el_centro_1940_up", 5, 2),
+        ("el_centro_1940_up", 5, 3),
+        ("el_centro_1940_270", 10, 6),
+        ("el_centro_1940_270", 10, 12),
+    ],
+)
+def test_weak_shaking_raises_nothing_at_accelerograph_rates(name, every, seed) -> None:
+    # Weak stretches move the isolator at a few cm/s. Without the alarm's excitation floor
+    # a short anchored fit over a velocity reversal of the vertical El Centro component
+    # raised a false stiffness alarm at 200 Hz (seed 2, t = 33.2 s, 0.022 m/s rms); with
+    # the floor fixed at 0.05 m/s, El Centro 270 at 100 Hz did twice (seed 6 at 4.5 s,
+    # seed 12 at 50.0 s): the floor grows as sqrt(dt) above 5 ms.
+    res = mf.detect(*measured(mf.simulate(mf.records.load(name)), every, seed))
     assert res.events == []
     assert not res.alarm.any()
 

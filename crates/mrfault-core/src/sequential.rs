@@ -63,8 +63,9 @@
 //! `theta*` of its kind to exceed three of its standard errors: when the shaking fades,
 //! the estimates' noise outgrows a fixed threshold. And a new alarm needs the building to
 //! move: an rms smoothed velocity over the anchored fit of at least
-//! [`ALARM_EXCITATION`] times `min_velocity`; below it, over a velocity reversal, the
-//! short fit's misfit understates its own noise.
+//! [`ALARM_EXCITATION`] times `min_velocity` (more at sampling steps above
+//! [`EXCITATION_REFERENCE_DT`]); below it, over a velocity reversal, the short fit's
+//! misfit understates its own noise.
 //!
 //! **Warm-up.** No verdict until the estimate has been determined (the building moving,
 //! see [`crate::EstimatorSettings::min_velocity`]) for `warmup` seconds: the first fraction
@@ -108,10 +109,18 @@ pub const SMEAR_PERIODS: f64 = 0.3;
 const ANCHOR_PERIODS: f64 = 0.25;
 
 /// rms smoothed velocity over the anchored fit, in units of `min_velocity`, below which
-/// no new alarm is raised (5: 0.05 m/s with the defaults). Measured: the false alarms of
-/// 1 h of healthy noisy runs per rate (the bundled records, vertical ones too) all came
-/// from fits over 0.015-0.035 m/s rms; real faults were first raised at 0.15-1.35 m/s.
+/// no new alarm is raised (5: 0.05 m/s with the defaults), at sampling steps up to
+/// [`EXCITATION_REFERENCE_DT`]. Measured: the false alarms of 1 h of healthy noisy runs
+/// per rate (the bundled records, vertical ones too) all came from fits over 0.015-0.035
+/// m/s rms; real faults were first raised at 0.15-1.35 m/s.
 pub const ALARM_EXCITATION: f64 = 5.0;
+
+/// The sampling step [s] above which the excitation floor grows as `sqrt(dt)`: a size
+/// estimate's noise is about `f_c sqrt(dt) sigma / v_rms` (fewer samples per memory), so
+/// equal noise needs `v_rms` in proportion to `sqrt(dt)`. 5 ms (200 Hz), the coarsest step
+/// the floor of 5 `min_velocity` was measured clean at; at 100 Hz it gives 0.071 m/s,
+/// which took the 4 false alarms of 1 h of healthy noisy runs at 0.05 m/s to none.
+pub const EXCITATION_REFERENCE_DT: f64 = 5e-3;
 
 /// Memories after an alarm's onset from which the forgetting estimate counts as settled
 /// (within `e^-2`, 14 %, of a step's size).
@@ -220,6 +229,8 @@ pub struct SequentialTest {
     /// `sqrt` of the smoothed misfit's integral time scale in samples: the least squares'
     /// white-misfit standard errors times this.
     stderr_scale: f64,
+    /// The least rms smoothed velocity [m/s] over the anchored fit for a new alarm.
+    alarm_velocity: f64,
     /// Filters of the regressed signal, `v` and the acceleration (the derivative filter of
     /// `v`, or the low-pass of `y_hat'`).
     filters: [ButterworthLowPass; 3],
@@ -307,6 +318,9 @@ impl SequentialTest {
             k_residual: context.k_residual,
             law: BoucWen::new(&context.params),
             stderr_scale: correlated_samples.max(1.0).sqrt(),
+            alarm_velocity: ALARM_EXCITATION
+                * settings.min_velocity
+                * (dt / EXCITATION_REFERENCE_DT).sqrt().max(1.0),
             filters: [filter, filter, accel_filter],
             estimator: FaultEstimator::new(
                 &settings.estimator_settings(),
@@ -420,7 +434,7 @@ impl SequentialTest {
         // and revising it later is worse for an operator than raising it a little later.
         // And only for a significant size: when the shaking fades the estimate's noise
         // outgrows any fixed threshold, and a size within its noise is no evidence.
-        let excitation = ALARM_EXCITATION * self.settings.min_velocity;
+        let excitation = self.alarm_velocity;
         let clear = s.anchored_v2 >= excitation * excitation * s.anchored_n
             && larger >= 1.0
             && larger >= KIND_DOMINANCE * smaller
