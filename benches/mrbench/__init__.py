@@ -16,7 +16,9 @@ those tools would write it:
 
 Each exposes ``simulate_and_detect(accel, rec_dt, params, fault, dt=1e-3) -> dict``.
 :mod:`.runner` times them beside mrfault and prints one table; ``benches/run.py`` calls
-:func:`.runner.main`.
+:func:`.runner.main`. :mod:`.ukf_peer` holds two peer *detectors* (filterpy UKFs that track
+the Bouc-Wen A), run beside mrfault on the evaluation's scenarios by
+``benches/eval_peers.py``.
 
 numba and scipy are the optional extra ``bench`` (``pip install "mrfault[bench]"``); they
 are imported only when a baseline runs, so importing this package never needs them. The
