@@ -16,13 +16,17 @@ class Verdict(IntEnum):
     ``DAMPING`` while the alarm of that kind is raised (for the monitor: its sequential
     test has confirmed the estimated ``|dA|`` above the kind's threshold and not yet seen
     it fall back; for :class:`mrfault.FaultEstimator`: the kind whose ``|dA|`` exceeds the
-    threshold, the larger one if both do).
+    threshold, the larger one if both do). ``COIL`` and ``STUCK_VOLTAGE`` are the MR
+    damper's voltage faults, named by :func:`mrfault.detect` given a ``damper``: no
+    effective voltage whatever is commanded, or one stuck at another level.
     """
 
     UNDETERMINED = -1
     HEALTHY = 0
     STIFFNESS = 1
     DAMPING = 2
+    COIL = 3
+    STUCK_VOLTAGE = 4
 
     def __str__(self) -> str:
         # ``Verdict.STIFFNESS`` on every Python version: 3.11 changed ``str()`` of an

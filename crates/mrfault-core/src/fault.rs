@@ -10,6 +10,12 @@ pub enum FaultKind {
     Stiffness,
     /// `Delta = dA v' / D`, eq (8): adds a viscous term `(1 - alpha0) kappa dA v` to `Phi`.
     Damping,
+    /// The MR damper's coil or current driver fails: the driver's input is 0 V whatever
+    /// is commanded (the profile's size is 0). Acts only on a plant with a damper.
+    Coil,
+    /// The driver's input is stuck at a level [V] (the profile's size), whatever is
+    /// commanded. Acts only on a plant with a damper.
+    StuckVoltage,
 }
 
 /// The fault size `dA(t)` over time.
@@ -203,6 +209,34 @@ impl Fault {
         match self.kind {
             FaultKind::Stiffness => (da, 0.0),
             FaultKind::Damping => (0.0, da),
+            FaultKind::Coil | FaultKind::StuckVoltage => (0.0, 0.0),
+        }
+    }
+
+    /// A coil or stuck-voltage fault [`FaultKind::Coil`], [`FaultKind::StuckVoltage`] on
+    /// `[start, end)`: the driver's input replaced by `level` [V] (0 for a coil).
+    pub fn voltage(kind: FaultKind, level: f64, start: f64, end: f64) -> Result<Self> {
+        debug_assert!(matches!(kind, FaultKind::Coil | FaultKind::StuckVoltage));
+        check_param("level", level, |v| v >= 0.0, ">= 0 [V]")?;
+        Self::step(kind, level, start, end)
+    }
+
+    /// Whether it acts on the damper's voltage rather than on the Bouc-Wen rate.
+    pub fn is_voltage_fault(&self) -> bool {
+        matches!(self.kind, FaultKind::Coil | FaultKind::StuckVoltage)
+    }
+
+    /// The driver input that a voltage fault imposes at `time`, if it is one and acts.
+    #[inline]
+    pub fn voltage_override_at(&self, time: f64) -> Option<f64> {
+        if !self.is_voltage_fault() {
+            return None;
+        }
+        match &self.profile {
+            Profile::Step { delta_a, start, end } => {
+                (time >= *start && time < *end).then_some(*delta_a)
+            }
+            Profile::PiecewiseLinear { .. } => Some(self.profile.at(time)),
         }
     }
 }

@@ -42,6 +42,8 @@ pub mod alarm;
 pub mod batch;
 pub mod bouc_wen;
 pub mod checkpoint;
+pub mod control;
+pub mod controlled;
 pub mod detect;
 pub mod detector;
 pub mod error;
@@ -54,6 +56,7 @@ pub mod input_window;
 pub mod isolator;
 pub mod lowpass;
 pub mod monitor;
+pub mod mr_damper;
 pub mod observer;
 pub mod params;
 pub mod pipeline;
@@ -67,10 +70,13 @@ pub mod simulate;
 pub mod spline;
 pub mod stages;
 pub mod verdict;
+pub mod voltage_test;
 
 pub use alarm::{AlarmChange, AlarmEvent, AlarmTracker};
 pub use batch::{detect_many, simulate_many, DetectionCase, SimulationCase};
 pub use checkpoint::CHECKPOINT_VERSION;
+pub use control::ControlLaw;
+pub use controlled::{simulate_controlled, ControlledSimulation};
 pub use detect::{check_step, detect, detect_with, uniform_step, Detection, TIME_GRID_TOLERANCE};
 pub use detector::{Detector, DetectorOutput, DEFAULT_LAG, MAX_LAG, MIN_LAG};
 pub use error::{Error, Result};
@@ -81,6 +87,7 @@ pub use healthy::BoucWenHealthyModel;
 pub use identify::{identify, predict_force, Identification, IdentifySettings, Param};
 pub use isolator::BoucWenIsolator;
 pub use monitor::{Monitor, MonitorStep};
+pub use mr_damper::{MrDamper, MrIsolator};
 pub use observer::LyapunovObserver;
 pub use params::{DetectorGains, IsolatorParams};
 pub use pipeline::{SampleSignals, MAX_SUBSTEPS, Z_MAX};
@@ -94,3 +101,6 @@ pub use stages::{
     HealthyModel, IsolatorModel,
 };
 pub use verdict::Verdict;
+pub use voltage_test::{
+    detect_controlled, VoltageDecision, VoltageTest, VoltageTestSettings, VoltageTrace,
+};

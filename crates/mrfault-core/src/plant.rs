@@ -47,6 +47,11 @@ impl<M: IsolatorModel> Plant<M> {
         }
     }
 
+    /// Its isolator model.
+    pub fn isolator(&self) -> &M {
+        &self.isolator
+    }
+
     /// The parameters it was built from.
     pub fn params(&self) -> &IsolatorParams {
         &self.params
@@ -55,16 +60,15 @@ impl<M: IsolatorModel> Plant<M> {
     /// Restoring force of a state under control `u`, eq (2).
     #[inline]
     pub fn restoring_force(&self, y: &State<3>, u: f64) -> f64 {
-        self.isolator.elastic_stiffness(u) * y[0] + self.isolator.hysteretic_force(u) * y[2]
+        self.isolator.restoring_force(y[0], y[1], y[2], u)
     }
 
     /// `[x', v', w']` at state `y = [x, v, w]`, eqs (4)-(6) with the fault of eqs (7)-(8).
     #[inline(always)]
     pub fn derivative(&self, y: &State<3>, input: &PlantInputs) -> State<3> {
         let (x, v, w) = (y[0], y[1], y[2]);
-        let phi = self.isolator.elastic_stiffness(input.u) * x
-            + self.isolator.hysteretic_force(input.u) * w; // eq (2)
-                                                           // eq (5)
+        let phi = self.isolator.restoring_force(x, v, w, input.u); // eq (2)
+                                                                   // eq (5)
         let accel = (input.force - self.params.c * v - phi) * self.inv_m;
         // eq (6) + Delta: stiffness dA v / D (7) or damping dA v' / D (8).
         let fault = (input.stiffness_delta * v + input.damping_delta * accel) * self.inv_d;

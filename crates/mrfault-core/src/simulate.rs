@@ -64,7 +64,7 @@ pub fn plant_fastest_rate(params: &IsolatorParams, fault: Option<&Fault>) -> f64
             kind: FaultKind::Damping,
             profile,
         }) => c_eff += (1.0 - params.alpha0) * params.kappa * profile.max().max(0.0),
-        None => {}
+        Some(_) | None => {}
     }
     let k = params.kappa * (params.alpha0 + (1.0 - params.alpha0) * a_max);
     (k / params.m).sqrt() + c_eff / params.m
@@ -274,7 +274,7 @@ pub fn simulate(
 
 /// The largest `|w|` the Bouc-Wen model guarantees for this plant and fault:
 /// `w0 = (A_max / (beta0 + lam))^(1/n)`, with `A_max = A + max dA` for a stiffness fault.
-fn bouc_wen_bound(params: &IsolatorParams, fault: Option<&Fault>) -> Result<f64> {
+pub(crate) fn bouc_wen_bound(params: &IsolatorParams, fault: Option<&Fault>) -> Result<f64> {
     let mut a_max = params.a;
     if let Some(Fault {
         kind: FaultKind::Stiffness,
@@ -304,7 +304,7 @@ fn bouc_wen_bound(params: &IsolatorParams, fault: Option<&Fault>) -> Result<f64>
 
 /// `Err(Diverged)` if the state is non-finite or `|w|` is beyond `w_limit`.
 #[inline]
-fn check_state(y: &State<3>, w_limit: f64, time: f64) -> Result<()> {
+pub(crate) fn check_state(y: &State<3>, w_limit: f64, time: f64) -> Result<()> {
     if !(y[2].abs() <= w_limit) || !y[0].is_finite() || !y[1].is_finite() {
         let reason = if y.iter().all(|s| s.is_finite()) {
             format!(

@@ -24,6 +24,14 @@ pub trait IsolatorModel: Copy + std::fmt::Debug {
     fn elastic_stiffness(&self, u: f64) -> f64;
     /// Coefficient of `w` in `Phi`, `(1 - alpha0) D kappa` [N] for eq (2).
     fn hysteretic_force(&self, u: f64) -> f64;
+    /// The restoring force `Phi` at `x`, `v`, `w` under control `u`, eq (2): by default
+    /// `elastic_stiffness(u) x + hysteretic_force(u) w`; a device with a viscous part
+    /// (the MR damper's `c0(u) v`) adds it.
+    #[inline(always)]
+    fn restoring_force(&self, x: f64, v: f64, w: f64, u: f64) -> f64 {
+        let _ = v;
+        self.elastic_stiffness(u) * x + self.hysteretic_force(u) * w
+    }
     /// `w` recovered from a measured `x`, `Phi` and `u`: eq (2) inverted.
     fn hysteretic_state(&self, y: &Sample) -> f64;
     /// The bound `|w|` approaches at large amplitude (`w0` for Bouc-Wen).

@@ -15,16 +15,24 @@ pub enum Verdict {
     Stiffness = 1,
     /// A damping fault, eq (8).
     Damping = 2,
+    /// The MR damper's coil or current driver: its effective voltage is 0 whatever is
+    /// commanded.
+    Coil = 3,
+    /// The MR damper's voltage stuck at a level other than the commanded one.
+    StuckVoltage = 4,
 }
 
 impl Verdict {
     /// Whether the verdict names a fault.
     #[inline]
     pub fn is_fault(self) -> bool {
-        matches!(self, Verdict::Stiffness | Verdict::Damping)
+        matches!(
+            self,
+            Verdict::Stiffness | Verdict::Damping | Verdict::Coil | Verdict::StuckVoltage
+        )
     }
 
-    /// The integer code (`-1, 0, 1, 2`).
+    /// The integer code (`-1` to `4`).
     #[inline]
     pub fn code(self) -> i8 {
         self as i8
@@ -37,6 +45,8 @@ impl Verdict {
             0 => Some(Verdict::Healthy),
             1 => Some(Verdict::Stiffness),
             2 => Some(Verdict::Damping),
+            3 => Some(Verdict::Coil),
+            4 => Some(Verdict::StuckVoltage),
             _ => None,
         }
     }
@@ -48,6 +58,8 @@ impl Verdict {
             Verdict::Healthy => "healthy",
             Verdict::Stiffness => "stiffness",
             Verdict::Damping => "damping",
+            Verdict::Coil => "coil",
+            Verdict::StuckVoltage => "stuck_voltage",
         }
     }
 }

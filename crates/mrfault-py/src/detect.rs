@@ -1,6 +1,8 @@
 //! `detect`: the offline detector over recorded measurements, and its result `Detection`.
 
-use mrfault_core::{detect_with, uniform_step, Detection, Monitor};
+use mrfault_core::{
+    detect_controlled, detect_with, uniform_step, Detection, Monitor, VoltageTestSettings,
+};
 
 use crate::decision_options::DecisionOptions;
 use numpy::PyArray1;
@@ -8,7 +10,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyList};
 
 use crate::arrays::{samples, to_numpy};
-use crate::errors::OrRaise;
+use crate::damper::PyMRDamper;
+use crate::errors::{parameter_error, OrRaise};
 use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
 use crate::verdict::alarm_list;
 
@@ -46,7 +49,7 @@ use crate::verdict::alarm_list;
 ///     Estimated fault sizes ``dA`` [-] of the decision stage (NaN while undetermined).
 /// verdict : numpy.ndarray of int8
 ///     Verdict codes (``mf.Verdict(res.verdict[i])``): -1 undetermined, 0 healthy,
-///     1 stiffness, 2 damping.
+///     1 stiffness, 2 damping (with a damper also 3 coil, 4 stuck voltage).
 /// alarm : numpy.ndarray of bool
 ///     Whether the verdict names a fault.
 /// events : list of Alarm
@@ -224,6 +227,12 @@ impl PyDetection {
 /// acceleration : {"velocity", "observer"}, default "velocity"
 ///     The damping regressor's ``v'``: the derivative of the smoothed measured velocity,
 ///     or the observer's ``y_hat'`` (eq 9), smoothed.
+/// damper : MRDamper, optional
+///     The isolator's semi-active damper: `u` is then the commanded voltage [V] (required,
+///     e.g. ``sim.voltage``); the detector rebuilds the effective voltage through the
+///     driver's lag, runs on the equivalent passive force, and its voltage test names
+///     coil (``Verdict.COIL``) and stuck-voltage (``Verdict.STUCK_VOLTAGE``) faults
+///     (docs/mr_damper.md). Its `params` must be the detector's.
 ///
 /// Returns
 /// -------
@@ -259,7 +268,7 @@ impl PyDetection {
 /// >>> res.residual.shape == sim.t.shape
 /// True
 #[pyfunction]
-#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.1, regression=None, acceleration=None))]
+#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.1, regression=None, acceleration=None, damper=None))]
 #[allow(clippy::too_many_arguments)] // the signals and the stages' keyword options
 pub fn detect(
     py: Python<'_>,
@@ -280,8 +289,24 @@ pub fn detect(
     confirm: f64,
     regression: Option<String>,
     acceleration: Option<String>,
+    damper: Option<&Bound<'_, PyMRDamper>>,
 ) -> PyResult<PyDetection> {
     let params = params_or_default(params);
+    let damper = damper.map(|d| *d.get());
+    if let Some(d) = &damper {
+        if d.params != params {
+            return Err(parameter_error(
+                py,
+                "`damper`: its params differ from the detector's `params`".into(),
+            ));
+        }
+        if u.is_none() {
+            return Err(parameter_error(
+                py,
+                "`u`: with a `damper`, give the commanded voltage (e.g. sim.voltage)".into(),
+            ));
+        }
+    }
     let gains = gains_or_default(gains);
     let (t, x, v, phi) = (
         samples(t, "t")?,
@@ -309,7 +334,21 @@ pub fn detect(
                 None => uniform_step(&t)?,
             };
             let monitor = Monitor::new(&params, &gains, step, lag, &settings)?;
-            detect_with(&monitor, &t, &x, &v, &phi, u.as_deref())
+            match (&damper, &u) {
+                (Some(d), Some(u)) => detect_controlled(
+                    &monitor,
+                    &params,
+                    &d.inner,
+                    &VoltageTestSettings::default(),
+                    &t,
+                    &x,
+                    &v,
+                    &phi,
+                    u,
+                )
+                .map(|(det, _)| det),
+                _ => detect_with(&monitor, &t, &x, &v, &phi, u.as_deref()),
+            }
         })
         .or_raise(py)?;
     PyDetection::new(py, detection)

@@ -11,6 +11,7 @@ use crate::repr;
 real_arg!(delta_a_arg, "delta_a", optional);
 real_arg!(start_arg, "start", optional);
 real_arg!(end_arg, "end", optional);
+real_arg!(level_arg, "level");
 
 /// A fault of the MR damper: a time profile ``dA(t)`` entering the Bouc-Wen rate, eq (3),
 /// as ``w' = ... + Delta(t)`` with
@@ -147,7 +148,81 @@ impl PyFault {
         build(py, FaultKind::Damping, delta_a, start, end, profile)
     }
 
-    /// Which term of eq (3) the fault perturbs: ``"stiffness"`` (7) or ``"damping"`` (8).
+    /// A coil or current-driver failure of the MR damper: from `start` the damper's
+    /// effective voltage decays to 0 V (through the driver's lag) whatever is commanded.
+    /// Acts only on a plant with a damper (``simulate(..., damper=...)``).
+    ///
+    /// Parameters
+    /// ----------
+    /// start : float
+    ///     Onset [s].
+    /// end : float, optional
+    ///     End [s], exclusive, > `start`; omitted or None: to the end of the record.
+    ///
+    /// Returns
+    /// -------
+    /// Fault
+    ///
+    /// Raises
+    /// ------
+    /// ParameterError
+    ///     If `start` is missing or not finite, or ``end <= start``.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import mrfault as mf
+    /// >>> mf.Fault.coil(start=10.0).kind
+    /// 'coil'
+    #[staticmethod]
+    #[pyo3(signature = (start=None, end=None))]
+    fn coil(
+        py: Python<'_>,
+        #[pyo3(from_py_with = start_arg)] start: Option<f64>,
+        #[pyo3(from_py_with = end_arg)] end: Option<f64>,
+    ) -> PyResult<Self> {
+        voltage_fault(py, FaultKind::Coil, 0.0, start, end)
+    }
+
+    /// The MR damper's driver input stuck at `level` [V] from `start`, whatever is
+    /// commanded (saturated to ``[0, V_max]``). Acts only on a plant with a damper.
+    ///
+    /// Parameters
+    /// ----------
+    /// level : float
+    ///     The stuck voltage [V], >= 0.
+    /// start : float
+    ///     Onset [s].
+    /// end : float, optional
+    ///     End [s], exclusive, > `start`; omitted or None: to the end of the record.
+    ///
+    /// Returns
+    /// -------
+    /// Fault
+    ///
+    /// Raises
+    /// ------
+    /// ParameterError
+    ///     If `level` is negative or not finite, `start` is missing or not finite, or
+    ///     ``end <= start``.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import mrfault as mf
+    /// >>> mf.Fault.stuck_voltage(1.5, start=10.0).delta_a_at(12.0)
+    /// 1.5
+    #[staticmethod]
+    #[pyo3(signature = (level, start=None, end=None))]
+    fn stuck_voltage(
+        py: Python<'_>,
+        #[pyo3(from_py_with = level_arg)] level: f64,
+        #[pyo3(from_py_with = start_arg)] start: Option<f64>,
+        #[pyo3(from_py_with = end_arg)] end: Option<f64>,
+    ) -> PyResult<Self> {
+        voltage_fault(py, FaultKind::StuckVoltage, level, start, end)
+    }
+
+    /// Which term the fault perturbs: ``"stiffness"`` (7), ``"damping"`` (8), or the
+    /// damper's voltage, ``"coil"`` or ``"stuck_voltage"``.
     #[getter]
     fn kind(&self) -> &'static str {
         kind_name(self.inner.kind)
@@ -255,6 +330,14 @@ impl PyFault {
         let kind = match kind {
             "stiffness" => FaultKind::Stiffness,
             "damping" => FaultKind::Damping,
+            "coil" | "stuck_voltage" => {
+                let kind = if kind == "coil" {
+                    FaultKind::Coil
+                } else {
+                    FaultKind::StuckVoltage
+                };
+                return voltage_fault(py, kind, delta_a.unwrap_or(0.0), start, end);
+            }
             other => return Err(parameter_error(py, format!("unknown fault kind {other:?}"))),
         };
         build(py, kind, delta_a, start, end, profile)
@@ -280,7 +363,28 @@ fn kind_name(kind: FaultKind) -> &'static str {
     match kind {
         FaultKind::Stiffness => "stiffness",
         FaultKind::Damping => "damping",
+        FaultKind::Coil => "coil",
+        FaultKind::StuckVoltage => "stuck_voltage",
     }
+}
+
+/// A coil or stuck-voltage fault on `[start, end)`.
+fn voltage_fault(
+    py: Python<'_>,
+    kind: FaultKind,
+    level: f64,
+    start: Option<f64>,
+    end: Option<f64>,
+) -> PyResult<PyFault> {
+    let Some(start) = start else {
+        return Err(parameter_error(
+            py,
+            format!("Fault.{}: `start` is missing", kind_name(kind)),
+        ));
+    };
+    Ok(PyFault {
+        inner: Fault::voltage(kind, level, start, end.unwrap_or(f64::INFINITY)).or_raise(py)?,
+    })
 }
 
 /// A fault from one of the two call forms, with a clear error for any other combination.

@@ -4,6 +4,7 @@
 //! * [`params`] holds `IsolatorParams` and `DetectorGains`,
 //! * [`ground_motion`] holds `GroundMotion`,
 //! * [`fault`] holds `Fault`,
+//! * [`damper`] holds `MRDamper` (the semi-active damper),
 //! * [`simulate`] holds `simulate` and `Simulation`,
 //! * [`sensor_noise`] holds `SensorNoise` (the sensors between a simulation and the detector),
 //! * [`detect`] holds `detect` and `Detection`,
@@ -27,6 +28,7 @@ static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 mod arrays;
 mod batch;
+mod damper;
 mod decision_options;
 mod detect;
 mod detector;
@@ -53,6 +55,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<params::PyDetectorGains>()?;
     m.add_class::<ground_motion::PyGroundMotion>()?;
     m.add_class::<fault::PyFault>()?;
+    m.add_class::<damper::PyMRDamper>()?;
     m.add_class::<simulate::PySimulation>()?;
     m.add_class::<sensor_noise::PySensorNoise>()?;
     m.add_class::<detect::PyDetection>()?;

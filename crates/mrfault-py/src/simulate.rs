@@ -1,11 +1,16 @@
 //! `simulate`: the plant (1)-(8) under a ground motion, and its result `Simulation`.
 
-use mrfault_core::{simulate as core_simulate, Simulation};
+use mrfault_core::{
+    simulate as core_simulate, simulate_controlled, ControlLaw, ControlledSimulation, Error,
+    Simulation,
+};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use crate::arrays::to_numpy;
-use crate::errors::{real_arg, OrRaise};
+use crate::arrays::samples;
+use crate::damper::PyMRDamper;
+use crate::errors::{parameter_error, real_arg, to_py_err, OrRaise};
 use crate::fault::PyFault;
 use crate::ground_motion::PyGroundMotion;
 use crate::params::{params_or_default, PyIsolatorParams};
@@ -30,6 +35,9 @@ use crate::repr;
 ///     Seismic force ``f = -m a_g`` [N], eq (1).
 /// delta_a : numpy.ndarray
 ///     Fault size ``dA(t)`` [-], eqs (7)-(8); zero without a fault.
+/// voltage, u, damper_force : numpy.ndarray or None
+///     With a damper: the commanded voltage [V], the effective voltage at the damper [V]
+///     and its controllable force [N]; None otherwise.
 #[pyclass(module = "mrfault._core", name = "Simulation", frozen)]
 pub struct PySimulation {
     /// Time [s].
@@ -53,6 +61,16 @@ pub struct PySimulation {
     /// Fault size ``dA(t)`` [-], eqs (7)-(8).
     #[pyo3(get)]
     delta_a: Py<PyArray1<f64>>,
+    /// Commanded voltage ``V`` [V] (after saturation); None without a damper.
+    #[pyo3(get)]
+    voltage: Option<Py<PyArray1<f64>>>,
+    /// Effective voltage ``u`` at the damper [V]; None without a damper.
+    #[pyo3(get)]
+    u: Option<Py<PyArray1<f64>>>,
+    /// The damper's controllable force ``u (alpha_b w + c0_b v)`` [N]; None without a
+    /// damper.
+    #[pyo3(get)]
+    damper_force: Option<Py<PyArray1<f64>>>,
     len: usize,
     span: (f64, f64),
 }
@@ -73,8 +91,21 @@ impl PySimulation {
             phi: to_numpy(py, sim.phi),
             f: to_numpy(py, sim.f),
             delta_a: to_numpy(py, sim.delta_a),
+            voltage: None,
+            u: None,
+            damper_force: None,
             len,
             span,
+        }
+    }
+
+    /// The Python object of a controlled run.
+    pub(crate) fn controlled(py: Python<'_>, run: ControlledSimulation) -> Self {
+        Self {
+            voltage: Some(to_numpy(py, run.voltage)),
+            u: Some(to_numpy(py, run.u)),
+            damper_force: Some(to_numpy(py, run.damper_force)),
+            ..Self::new(py, run.sim)
         }
     }
 
@@ -130,6 +161,13 @@ real_arg!(duration_arg, "duration", optional);
 /// duration : float, optional
 ///     Simulated time [s], >= 0; the record's duration if omitted. Beyond the record the
 ///     ground is at rest.
+/// damper : MRDamper, optional
+///     A semi-active MR damper in the isolator, (D1)-(D4) of docs/mr_damper.md; its
+///     voltage follows `control`.
+/// control : str or array_like, optional
+///     With a damper: ``"passive-off"`` (0 V, the default), ``"passive-on"`` (``v_max``),
+///     ``"semiactive"`` (Lyapunov control, Jansen & Dyke 2000), or one commanded voltage
+///     per output sample [V]; each saturated to ``[0, v_max]``.
 ///
 /// Returns
 /// -------
@@ -152,7 +190,8 @@ real_arg!(duration_arg, "duration", optional);
 /// >>> len(sim), float(sim.t[-1])
 /// (5001, 5.0)
 #[pyfunction]
-#[pyo3(signature = (ground_motion, *, params=None, fault=None, dt=1e-3, duration=None))]
+#[pyo3(signature = (ground_motion, *, params=None, fault=None, dt=1e-3, duration=None, damper=None, control=None))]
+#[allow(clippy::too_many_arguments)] // the plant's keyword options
 pub fn simulate(
     py: Python<'_>,
     ground_motion: &Bound<'_, PyGroundMotion>,
@@ -160,14 +199,61 @@ pub fn simulate(
     fault: Option<&Bound<'_, PyFault>>,
     #[pyo3(from_py_with = dt_arg)] dt: f64,
     #[pyo3(from_py_with = duration_arg)] duration: Option<f64>,
+    damper: Option<&Bound<'_, PyMRDamper>>,
+    control: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PySimulation> {
     let params = params_or_default(params);
     // Frozen classes: their Rust data is immutable and kept alive by the borrowed
     // references, so the core may read it while detached.
     let ground = &ground_motion.get().inner;
     let fault = fault.map(|f| &f.get().inner);
-    let sim = py
-        .detach(|| core_simulate(ground, &params, fault, dt, duration))
+    let Some(damper) = damper else {
+        if control.is_some() {
+            return Err(parameter_error(
+                py,
+                "`control` needs a `damper` (an MRDamper) to act on".into(),
+            ));
+        }
+        if fault.is_some_and(|f| f.is_voltage_fault()) {
+            return Err(parameter_error(
+                py,
+                "`fault`: a coil or stuck-voltage fault needs a `damper`".into(),
+            ));
+        }
+        let sim = py
+            .detach(|| core_simulate(ground, &params, fault, dt, duration))
+            .or_raise(py)?;
+        return Ok(PySimulation::new(py, sim));
+    };
+    let law = control_law(control)?;
+    let damper = damper.get().inner;
+    let run = py
+        .detach(|| simulate_controlled(ground, &params, &damper, &law, fault, dt, duration))
         .or_raise(py)?;
-    Ok(PySimulation::new(py, sim))
+    Ok(PySimulation::controlled(py, run))
+}
+
+/// The control law of a `control=` argument.
+fn control_law(control: Option<&Bound<'_, PyAny>>) -> PyResult<ControlLaw> {
+    let Some(control) = control else {
+        return Ok(ControlLaw::PassiveOff);
+    };
+    if let Ok(name) = control.extract::<String>() {
+        return match name.as_str() {
+            "passive-off" => Ok(ControlLaw::PassiveOff),
+            "passive-on" => Ok(ControlLaw::PassiveOn),
+            "semiactive" => Ok(ControlLaw::Lyapunov),
+            other => Err(to_py_err(
+                control.py(),
+                Error::Input {
+                    name: "control",
+                    problem: format!(
+                        "is {other:?}, must be \"passive-off\", \"passive-on\", \"semiactive\" \
+                         or an array of commanded voltages"
+                    ),
+                },
+            )),
+        };
+    }
+    Ok(ControlLaw::Record(samples(control, "control")?))
 }

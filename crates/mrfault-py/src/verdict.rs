@@ -7,16 +7,23 @@ use pyo3::sync::PyOnceLock;
 /// The Python module that defines the `Verdict` enum.
 const VERDICT_MODULE: &str = "mrfault._verdict";
 
-/// The four members of `mf.Verdict`, in code order `-1, 0, 1, 2`, looked up once: a
-/// DAQ loop gets its verdict without an enum lookup per sample.
-static MEMBERS: PyOnceLock<[Py<PyAny>; 4]> = PyOnceLock::new();
+/// The six members of `mf.Verdict`, in code order `-1` to `4`, looked up once: a DAQ
+/// loop gets its verdict without an enum lookup per sample.
+static MEMBERS: PyOnceLock<[Py<PyAny>; 6]> = PyOnceLock::new();
 
 /// The `mf.Verdict` member of a core verdict.
 pub(crate) fn verdict_object(py: Python<'_>, verdict: Verdict) -> PyResult<Py<PyAny>> {
-    let members = MEMBERS.get_or_try_init(py, || -> PyResult<[Py<PyAny>; 4]> {
+    let members = MEMBERS.get_or_try_init(py, || -> PyResult<[Py<PyAny>; 6]> {
         let class = py.import(VERDICT_MODULE)?.getattr("Verdict")?;
         let member = |code: i8| class.call1((code,)).map(Bound::unbind);
-        Ok([member(-1)?, member(0)?, member(1)?, member(2)?])
+        Ok([
+            member(-1)?,
+            member(0)?,
+            member(1)?,
+            member(2)?,
+            member(3)?,
+            member(4)?,
+        ])
     })?;
     Ok(members[(verdict.code() + 1) as usize].clone_ref(py))
 }
@@ -26,7 +33,8 @@ pub(crate) fn verdict_object(py: Python<'_>, verdict: Verdict) -> PyResult<Py<Py
 /// Attributes
 /// ----------
 /// kind : Verdict
-///     ``Verdict.STIFFNESS`` or ``Verdict.DAMPING``.
+///     ``Verdict.STIFFNESS``, ``Verdict.DAMPING``, ``Verdict.COIL`` or
+///     ``Verdict.STUCK_VOLTAGE``.
 /// start : float
 ///     Time [s] of the first sample with this verdict.
 /// end : float or None
