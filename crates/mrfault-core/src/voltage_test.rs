@@ -23,9 +23,11 @@
 //! Least squares with exponential forgetting (memory `tau`) gives the voltage the damper
 //! acts with, `u_hat = sum(psi rho) / sum(psi^2)`, and the same weights give the voltage
 //! it should act with, `u_bar = sum(psi^2 u) / sum(psi^2)`. A fault is confirmed once
-//! `|u_hat - u_bar| > h` (default a quarter of `V_max`) has held for `confirm`; it is a
-//! coil/driver fault if `|u_hat| < h` (no voltage whatever is commanded) and a stuck
-//! voltage at `u_hat` otherwise. A voltage stuck at 0 V is a coil fault by this
+//! `|u_hat - u_bar| > h` (default a tenth of `V_max`) has held for `confirm`; it is a
+//! coil/driver fault if the voltage estimated from the samples since the exceedance
+//! began (least squares anchored there, so that the voltage from before the fault does
+//! not blend in) is below `h` (no voltage whatever is commanded) and a stuck voltage at
+//! that level otherwise. A voltage stuck at 0 V is a coil fault by this
 //! definition, and one stuck at the level that is being commanded cannot be seen.
 
 use crate::mr_damper::{MrDamper, MrIsolator};
@@ -39,7 +41,7 @@ use crate::verdict::Verdict;
 pub struct VoltageTestSettings {
     /// Memory `tau` of the forgetting least squares [s].
     pub memory: f64,
-    /// Threshold `h` on `|u_hat - u_bar|` [V]; NaN: a quarter of `V_max`.
+    /// Threshold `h` on `|u_hat - u_bar|` [V]; NaN: a tenth of `V_max`.
     pub threshold: f64,
     /// How long the threshold must be exceeded before the alarm [s].
     pub confirm: f64,
@@ -59,6 +61,9 @@ impl Default for VoltageTestSettings {
     }
 }
 
+/// The share of the unexplained force's variance a voltage fault must leave at most.
+const EXPLAINED: f64 = 0.5;
+
 /// What the voltage test concludes at one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VoltageDecision {
@@ -75,6 +80,36 @@ pub struct VoltageDecision {
     pub verdict: Verdict,
     /// How long the threshold has been exceeded [s].
     pub since: f64,
+}
+
+/// Forgetting sums of one regressor `g` against the unexplained force `rho'`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Regressor {
+    s: f64,
+    ss: f64,
+    sr: f64,
+}
+
+impl Regressor {
+    #[inline(always)]
+    fn add(&mut self, l: f64, g: f64, r: f64) {
+        self.s = l * self.s + g;
+        self.ss = l * self.ss + g * g;
+        self.sr = l * self.sr + g * r;
+    }
+
+    /// Slope and residual sum of squares of `rho' = a g + e` given the shared sums
+    /// `n`, `sum rho'`, `sum rho'^2`.
+    #[inline(always)]
+    fn fit(&self, n: f64, sr: f64, srr: f64) -> (f64, f64) {
+        let sgg = self.ss - self.s * self.s / n;
+        let sgr = self.sr - self.s * sr / n;
+        let centred = srr - sr * sr / n;
+        if !(sgg > 0.0) {
+            return (0.0, centred);
+        }
+        (sgr / sgg, centred - sgr * sgr / sgg)
+    }
 }
 
 /// The front end and voltage test, sample by sample, without allocating.
@@ -99,7 +134,16 @@ pub struct VoltageTest {
     s_pr: f64,
     s_pu: f64,
     s_n: f64,
+    /// The unexplained force `rho' = rho - u psi`: its sums, and against `psi`, `x`, `v`.
+    s_r: f64,
+    s_rr: f64,
+    on_psi: Regressor,
+    on_x: Regressor,
+    on_v: Regressor,
     exceeded: f64,
+    /// Least-squares sums anchored at the exceedance's start: `sum psi^2`, `sum psi rho`.
+    a_pp: f64,
+    a_pr: f64,
     alarm: Verdict,
 }
 
@@ -112,7 +156,7 @@ impl VoltageTest {
         settings: &VoltageTestSettings,
     ) -> Self {
         let threshold = if settings.threshold.is_nan() {
-            0.25 * damper.v_max
+            0.1 * damper.v_max
         } else {
             settings.threshold
         };
@@ -140,7 +184,14 @@ impl VoltageTest {
             s_pr: 0.0,
             s_pu: 0.0,
             s_n: 0.0,
+            s_r: 0.0,
+            s_rr: 0.0,
+            on_psi: Regressor::default(),
+            on_x: Regressor::default(),
+            on_v: Regressor::default(),
             exceeded: 0.0,
+            a_pp: 0.0,
+            a_pr: 0.0,
             alarm: Verdict::Undetermined,
         }
     }
@@ -157,7 +208,14 @@ impl VoltageTest {
             s_pr: 0.0,
             s_pu: 0.0,
             s_n: 0.0,
+            s_r: 0.0,
+            s_rr: 0.0,
+            on_psi: Regressor::default(),
+            on_x: Regressor::default(),
+            on_v: Regressor::default(),
             exceeded: 0.0,
+            a_pp: 0.0,
+            a_pr: 0.0,
             alarm: Verdict::Undetermined,
             ..*self
         };
@@ -193,29 +251,63 @@ impl VoltageTest {
         self.s_pr = l * self.s_pr + psi * rho;
         self.s_pu = l * self.s_pu + psi * psi * self.u;
         self.s_n = l * self.s_n + 1.0;
+        // (V2): which single change explains the force the voltage does not, one
+        // proportional to psi (a voltage fault), to x (the stiffness drift of w) or to v
+        // (extra damping)? In the near-linear range psi ~ (alpha_b / D) x + c0_b v, so
+        // it is the mix, not psi alone, that names a voltage fault.
+        let r = rho - self.u * psi;
+        self.s_r = l * self.s_r + r;
+        self.s_rr = l * self.s_rr + r * r;
+        self.on_psi.add(l, psi, r);
+        self.on_x.add(l, x, r);
+        self.on_v.add(l, v, r);
         let determined = self.s_pp > self.min_psi2 * self.s_n;
+        let (deviation, best) = {
+            let (n, sr, srr) = (self.s_n, self.s_r, self.s_rr);
+            let (d, rss_psi) = self.on_psi.fit(n, sr, srr);
+            let (_, rss_x) = self.on_x.fit(n, sr, srr);
+            let (_, rss_v) = self.on_v.fit(n, sr, srr);
+            let centred = srr - sr * sr / n;
+            (
+                d,
+                rss_psi < rss_x && rss_psi < rss_v && rss_psi < EXPLAINED * centred,
+            )
+        };
         let (u_hat, u_bar) = if determined {
-            (self.s_pr / self.s_pp, self.s_pu / self.s_pp)
+            let u_bar = self.s_pu / self.s_pp;
+            (u_bar + deviation, u_bar)
         } else {
             (f64::NAN, f64::NAN)
         };
+        let deviation = (u_hat - u_bar).abs();
         let verdict = if !determined {
-            self.exceeded = 0.0;
             if self.alarm.is_fault() {
                 self.alarm
             } else {
                 Verdict::Undetermined
             }
-        } else if (u_hat - u_bar).abs() > self.threshold {
-            self.exceeded += self.dt;
-            if self.exceeded >= self.confirm {
-                self.alarm = if u_hat.abs() < self.threshold {
-                    Verdict::Coil
-                } else {
-                    Verdict::StuckVoltage
-                };
+        } else if self.alarm.is_fault() {
+            // An alarm holds until the voltage agrees again (half the threshold), whichever
+            // single change explains the rest best meanwhile.
+            if deviation < 0.5 * self.threshold {
+                self.exceeded = 0.0;
+                self.alarm = Verdict::Healthy;
+            } else {
+                self.exceeded += self.dt;
+                self.a_pp += psi * psi;
+                self.a_pr += psi * rho;
+                self.alarm = self.kind();
             }
-            if self.alarm.is_fault() {
+            self.alarm
+        } else if best && deviation > self.threshold {
+            if self.exceeded == 0.0 {
+                (self.a_pp, self.a_pr) = (0.0, 0.0);
+            }
+            self.exceeded += self.dt;
+            self.a_pp += psi * psi;
+            self.a_pr += psi * rho;
+            if self.exceeded >= self.confirm {
+                self.alarm = self.kind();
                 self.alarm
             } else {
                 Verdict::Healthy
@@ -232,6 +324,18 @@ impl VoltageTest {
             u_bar,
             verdict,
             since: self.exceeded,
+        }
+    }
+
+    /// Coil or stuck voltage, from the voltage the damper acted with since the
+    /// exceedance began (least squares anchored there: the forgetting estimate still
+    /// mixes in the voltage from before the fault).
+    #[inline(always)]
+    fn kind(&self) -> Verdict {
+        if (self.a_pr / self.a_pp).abs() < self.threshold {
+            Verdict::Coil
+        } else {
+            Verdict::StuckVoltage
         }
     }
 
@@ -255,6 +359,8 @@ pub struct VoltageTrace {
     pub u: Vec<f64>,
     /// Voltage the damper acted with, estimated (NaN while undetermined) [V].
     pub u_hat: Vec<f64>,
+    /// The voltage it should have acted with, under the same weights [V].
+    pub u_bar: Vec<f64>,
     /// The voltage test's own verdict.
     pub verdict: Vec<Verdict>,
 }
@@ -302,6 +408,7 @@ where
     let mut trace = VoltageTrace {
         u: Vec::with_capacity(n),
         u_hat: Vec::with_capacity(n),
+        u_bar: Vec::with_capacity(n),
         verdict: Vec::with_capacity(n),
     };
     for i in 0..n {
@@ -309,6 +416,7 @@ where
         phi_p.push(d.passive.phi);
         trace.u.push(d.u);
         trace.u_hat.push(d.u_hat);
+        trace.u_bar.push(d.u_bar);
         trace.verdict.push(d.verdict);
     }
     let mut det = crate::detect_with(monitor, t, x, v, &phi_p, None)?;

@@ -2,6 +2,7 @@
 
 use mrfault_core::{
     detect_controlled, detect_with, uniform_step, Detection, Monitor, VoltageTestSettings,
+    VoltageTrace,
 };
 
 use crate::decision_options::DecisionOptions;
@@ -39,6 +40,10 @@ use crate::verdict::alarm_list;
 ///     Healthy-model rate ``w_h'`` [1/s], eq (15).
 /// residual : numpy.ndarray
 ///     ``r = K (w_hat' - w_h')`` [1/s], eq (16).
+/// u, u_hat, u_expected : numpy.ndarray or None
+///     With a damper: the effective voltage the detector assumed, the voltage the damper
+///     acted with as its voltage test estimates it, and the one it should have acted
+///     with under the same weights [V]; None otherwise.
 /// smoothed_residual : numpy.ndarray
 ///     The decision stage's regressed signal after its smoothing [1/s]: the equation
 ///     error ``K (w_hat' - h(v, w_hat)/D)`` (or ``r``) through the low-pass, near zero when
@@ -115,6 +120,17 @@ pub struct PyDetection {
     /// Samples that were dropouts.
     #[pyo3(get)]
     dropped: u64,
+    /// With a damper: the effective voltage the detector assumed [V]; None otherwise.
+    #[pyo3(get)]
+    u: Option<Py<PyArray1<f64>>>,
+    /// With a damper: the voltage test's estimate of the voltage the damper acted with
+    /// [V] (NaN while undetermined); None otherwise.
+    #[pyo3(get)]
+    u_hat: Option<Py<PyArray1<f64>>>,
+    /// With a damper: the voltage it should have acted with, under the voltage test's
+    /// weights [V]; None otherwise.
+    #[pyo3(get)]
+    u_expected: Option<Py<PyArray1<f64>>>,
     len: usize,
 }
 
@@ -144,6 +160,19 @@ impl PyDetection {
             w_h_dot: to_numpy(py, d.w_h_dot),
             residual: to_numpy(py, d.residual),
             smoothed_residual: to_numpy(py, d.smoothed_residual),
+            u: None,
+            u_hat: None,
+            u_expected: None,
+        })
+    }
+
+    /// The Python object of a detection under control, with its voltages.
+    fn controlled(py: Python<'_>, d: Detection, trace: VoltageTrace) -> PyResult<Self> {
+        Ok(Self {
+            u: Some(to_numpy(py, trace.u)),
+            u_hat: Some(to_numpy(py, trace.u_hat)),
+            u_expected: Some(to_numpy(py, trace.u_bar)),
+            ..Self::new(py, d)?
         })
     }
 }
@@ -346,10 +375,13 @@ pub fn detect(
                     &phi,
                     u,
                 )
-                .map(|(det, _)| det),
-                _ => detect_with(&monitor, &t, &x, &v, &phi, u.as_deref()),
+                .map(|(det, trace)| (det, Some(trace))),
+                _ => detect_with(&monitor, &t, &x, &v, &phi, u.as_deref()).map(|d| (d, None)),
             }
         })
         .or_raise(py)?;
-    PyDetection::new(py, detection)
+    match detection {
+        (d, Some(trace)) => PyDetection::controlled(py, d, trace),
+        (d, None) => PyDetection::new(py, d),
+    }
 }
