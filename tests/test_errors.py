@@ -391,6 +391,53 @@ PARAMETER_ERRORS = [
         "`threshold` = NaN",
     ),
     case("Detector", lambda: mf.Detector(lag=True), mf.ParameterError, "`lag` = 1"),
+    # The semi-active MR damper, its control and its faults.
+    case("MRDamper", lambda: mf.MRDamper(alpha_b=-1.0), mf.ParameterError, "`alpha_b` = -1"),
+    case("MRDamper", lambda: mf.MRDamper(c0_b=NAN), mf.ParameterError, "`c0_b` = NaN"),
+    case("MRDamper", lambda: mf.MRDamper(eta=0.0), mf.ParameterError, "`eta` = 0"),
+    case("MRDamper", lambda: mf.MRDamper(v_max=-2.0), mf.ParameterError, "`v_max` = -2"),
+    case("MRDamper", lambda: mf.MRDamper(v_max=INF), mf.ParameterError, "`v_max` = inf"),
+    case(
+        "Fault.stuck_voltage",
+        lambda: mf.Fault.stuck_voltage(-1.0, start=1.0),
+        mf.ParameterError,
+        "`level` = -1",
+    ),
+    case(
+        "Fault.stuck_voltage",
+        lambda: mf.Fault.stuck_voltage(1.0),
+        mf.ParameterError,
+        "`start` is missing",
+    ),
+    case("Fault.coil", lambda: mf.Fault.coil(), mf.ParameterError, "`start` is missing"),
+    case("Fault.coil", lambda: mf.Fault.coil(start=2.0, end=1.0), mf.ParameterError, "`end`"),
+    case("Fault.coil", lambda: mf.Fault.coil(start=NAN), mf.ParameterError, "`start` = NaN"),
+    case(
+        "simulate",
+        lambda: mf.simulate(GM, control="semiactive"),
+        mf.ParameterError,
+        "`control` needs a `damper`",
+    ),
+    case(
+        "simulate",
+        lambda: mf.simulate(GM, fault=mf.Fault.coil(start=0.0)),
+        mf.ParameterError,
+        "needs a `damper`",
+    ),
+    case(
+        "detect",
+        lambda: mf.detect(T, ZEROS, ZEROS, ZEROS, damper=mf.MRDamper()),
+        mf.ParameterError,
+        "`u`",
+    ),
+    case(
+        "detect",
+        lambda: mf.detect(
+            T, ZEROS, ZEROS, ZEROS, u=ZEROS, damper=mf.MRDamper(params=mf.IsolatorParams(c=0.0))
+        ),
+        mf.ParameterError,
+        "`damper`",
+    ),
 ]
 
 INPUT_ERRORS = [
@@ -442,6 +489,36 @@ INPUT_ERRORS = [
     case("detect", detect(x=np.zeros((10, 2, 1))), mf.InputError, "got shape (10, 2, 1)"),
     # A non-finite sample is a dropout (bridged); only a record without any valid one is bad.
     case("detect", detect(u=np.zeros(9)), mf.InputError, "`u` is invalid: has length 9"),
+    case(
+        "simulate",
+        lambda: mf.simulate(GM, damper=mf.MRDamper(), control="clipped"),
+        mf.InputError,
+        "`control`",
+    ),
+    case(
+        "simulate",
+        lambda: mf.simulate(GM, damper=mf.MRDamper(), control=np.zeros(3)),
+        mf.InputError,
+        "one per sample",
+    ),
+    case(
+        "simulate",
+        lambda: mf.simulate(GM, damper=mf.MRDamper(), control=[NAN] * 31),
+        mf.InputError,
+        "`control`",
+    ),
+    case(
+        "MRDamper.respond",
+        lambda: mf.MRDamper().respond(T, ZEROS, ZEROS, np.zeros(9)),
+        mf.InputError,
+        "`voltage`",
+    ),
+    case(
+        "MRDamper.respond",
+        lambda: mf.MRDamper().respond(T, np.full(10, NAN), ZEROS, ZEROS),
+        mf.InputError,
+        "`x`",
+    ),
     case("detect", detect(x=np.full(10, NAN)), mf.InputError, "`x` is invalid: element 0 is NaN"),
     case("detect", detect(v=np.full(10, INF)), mf.InputError, "`v` is invalid: element 0 is inf"),
     case("detect", detect(phi=np.full(10, -INF)), mf.InputError, "`phi` is invalid: element 0"),

@@ -170,10 +170,11 @@ impl MrIsolator {
     /// `alpha0 kappa x + alpha_a w_hat`, `w_hat` from (D1) inverted. The passive
     /// detector fed this force sees the controllable force `u (alpha_b w + c0_b v)` as
     /// part of the external excitation, which its observer estimates (docs/mr_damper.md).
-    /// At `u = 0` it is `Phi` itself, bit for bit.
+    /// At `u = 0`, or with both voltage coefficients zero, it is `Phi` itself, bit for
+    /// bit.
     #[inline(always)]
     pub fn equivalent_passive_force(&self, y: &Sample) -> f64 {
-        if y.u == 0.0 {
+        if y.u == 0.0 || (self.damper.alpha_b == 0.0 && self.damper.c0_b == 0.0) {
             return y.phi;
         }
         self.elastic * y.x + self.alpha_a * self.hysteretic_state(y)

@@ -139,7 +139,7 @@ impl PyMRDamper {
     /// Raises
     /// ------
     /// InputError
-    ///     If the arrays differ in length, hold NaN, or `t` is not uniform.
+    ///     If the arrays differ in length, hold NaN or infinity, or `t` is not uniform.
     #[allow(clippy::type_complexity)]
     fn respond(
         &self,
@@ -155,6 +155,17 @@ impl PyMRDamper {
             samples(v, "v")?,
             samples(voltage, "voltage")?,
         );
+        for (name, values) in [("x", &x), ("v", &v), ("voltage", &volts)] {
+            if let Some(i) = values.iter().position(|a| !a.is_finite()) {
+                return Err(to_py_err(
+                    py,
+                    Error::Input {
+                        name,
+                        problem: format!("element {i} = {} is not finite", values[i]),
+                    },
+                ));
+            }
+        }
         for (name, len) in [("x", x.len()), ("v", v.len()), ("voltage", volts.len())] {
             if len != t.len() {
                 return Err(to_py_err(
