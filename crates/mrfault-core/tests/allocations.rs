@@ -8,8 +8,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::synthetic_quake;
 use mrfault_core::{
-    detect, simulate, Detector, DetectorGains, Fault, FaultKind, IsolatorParams, Monitor, Sample,
-    SensorNoise, SensorNoiseSettings, SequentialSettings,
+    detect, simulate, simulate_controlled, ControlLaw, Detector, DetectorGains, Fault, FaultKind,
+    IsolatorParams, Monitor, MrDamper, Sample, SensorNoise, SensorNoiseSettings,
+    SequentialSettings, VoltageTest, VoltageTestSettings,
 };
 
 struct Counting;
@@ -111,6 +112,58 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
     });
     eprintln!("sensor noise: {count} allocations in 1e5 samples");
     assert_eq!(count, 0);
+
+    // Detection under control: the MR damper's front end and voltage test in front of the
+    // monitor, through a coil fault's alarm.
+    let damper = MrDamper::scaled_to(&p);
+    let coil = Fault::voltage(FaultKind::Coil, 0.0, 6.0, f64::INFINITY).unwrap();
+    let controlled = simulate_controlled(
+        &gm,
+        &p,
+        &damper,
+        &ControlLaw::Lyapunov,
+        Some(&coil),
+        1e-3,
+        None,
+    )
+    .unwrap();
+    let mut test = VoltageTest::new(&p, &damper, 1e-3, &VoltageTestSettings::default());
+    let mut voltage_alarms = 0;
+    let count = allocations_during(|| {
+        for j in 0..100_000 {
+            let k = j % controlled.sim.t.len();
+            if k == 0 {
+                test.reset();
+                monitor.reset();
+            }
+            let s = &controlled.sim;
+            let d = test.update(s.x[k], s.v[k], s.phi[k], controlled.voltage[k]);
+            voltage_alarms += usize::from(d.verdict.is_fault());
+            std::hint::black_box(monitor.update(d.passive).unwrap());
+        }
+    });
+    eprintln!("controlled monitor: {count} allocations in 1e5 steps, {voltage_alarms} alarm samples");
+    assert!(voltage_alarms > 0, "the coil fault must be named");
+    assert_eq!(count, 0);
+    let controlled_allocs = |duration: f64| {
+        allocations_during(|| {
+            std::hint::black_box(
+                simulate_controlled(
+                    &gm,
+                    &p,
+                    &damper,
+                    &ControlLaw::Lyapunov,
+                    Some(&coil),
+                    1e-3,
+                    Some(duration),
+                )
+                .unwrap(),
+            );
+        })
+    };
+    let (short, long) = (controlled_allocs(0.099), controlled_allocs(9.999));
+    eprintln!("simulate_controlled: {short} allocations for 100 steps, {long} for 10 000");
+    assert_eq!(short, long);
 
     // Batch calls: 100 and 10 000 steps allocate the same number of times (the outputs).
     let simulate_allocs = |duration: f64| {

@@ -1,0 +1,85 @@
+//! The detector's step under semi-active control against the passive one, measured side by
+//! side in one run: `cargo bench -p mrfault-core --bench controlled_step` prints the
+//! medians and their ratio (issue #12's target: at most 1.3).
+//!
+//! Passive: `Monitor::update` on the paper's isolator. Controlled: the MR damper's front end
+//! and voltage test (`VoltageTest::update`: the driver's lag, the equivalent passive force,
+//! the voltage regression) and then the same `Monitor::update`, on a run under the
+//! Lyapunov law.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use mrfault_core::{
+    simulate, simulate_controlled, ControlLaw, DetectorGains, GroundMotion, IsolatorParams,
+    Monitor, MrDamper, Sample, SequentialSettings, VoltageTest, VoltageTestSettings,
+};
+
+/// The chirp record of `benches/step.rs`: 30 s at 0.01 s, realistic amplitudes.
+fn record() -> GroundMotion {
+    let accel = (0..3001)
+        .map(|k| {
+            let t = k as f64 * 0.01;
+            3.0 * (t / 3.0).min(1.0)
+                * (-(t - 10.0).max(0.0) / 8.0).exp()
+                * (2.0 * (1.0 + 0.1 * t) * t).sin()
+        })
+        .collect();
+    GroundMotion::new(accel, 0.01, "chirp").unwrap()
+}
+
+/// Median over `runs` of the time per element of `f`, which processes `elements` items.
+fn median_ns(runs: usize, elements: usize, mut f: impl FnMut()) -> f64 {
+    let mut samples: Vec<f64> = (0..runs)
+        .map(|_| {
+            let start = Instant::now();
+            f();
+            start.elapsed().as_nanos() as f64 / elements as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    samples[runs / 2]
+}
+
+fn main() {
+    let gm = record();
+    let p = IsolatorParams::default();
+    let g = DetectorGains::default();
+    let damper = MrDamper::scaled_to(&p);
+    let passive = simulate(&gm, &p, None, 1e-3, None).unwrap();
+    let run =
+        simulate_controlled(&gm, &p, &damper, &ControlLaw::Lyapunov, None, 1e-3, None).unwrap();
+    let n = passive.t.len();
+    let settings = SequentialSettings::default();
+    let mut monitor = Monitor::new(&p, &g, 1e-3, 20, &settings).unwrap();
+    let mut controlled = Monitor::new(&p, &g, 1e-3, 20, &settings).unwrap();
+    let mut test = VoltageTest::new(&p, &damper, 1e-3, &VoltageTestSettings::default());
+    let runs = 31;
+    // Alternate the two within each repetition so that both see the same machine load.
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    for _ in 0..runs {
+        a.push(median_ns(1, n, || {
+            monitor.reset();
+            for k in 0..n {
+                let sample = Sample::passive(passive.x[k], passive.v[k], passive.phi[k]);
+                black_box(monitor.update(sample).unwrap());
+            }
+        }));
+        b.push(median_ns(1, n, || {
+            controlled.reset();
+            test.reset();
+            let s = &run.sim;
+            for k in 0..n {
+                let d = test.update(s.x[k], s.v[k], s.phi[k], run.voltage[k]);
+                black_box(controlled.update(d.passive).unwrap());
+            }
+        }));
+    }
+    a.sort_by(f64::total_cmp);
+    b.sort_by(f64::total_cmp);
+    let (passive_ns, controlled_ns) = (a[runs / 2], b[runs / 2]);
+    println!("Detector step under control, medians of {runs} alternated runs of {n} samples:");
+    println!("  passive    Monitor::update                      {passive_ns:8.1} ns/step");
+    println!("  controlled VoltageTest::update + Monitor::update {controlled_ns:8.1} ns/step");
+    println!("  ratio controlled / passive: {:.3}", controlled_ns / passive_ns);
+}
