@@ -46,10 +46,14 @@ def _spencer_reference(t: np.ndarray, volts: float) -> np.ndarray:
     def rates(time: float, y: np.ndarray) -> list[float]:
         w, u = y
         v = AMP * w_ang * np.cos(w_ang * time)
-        w_dot = (P.A * v - P.beta0 * abs(v) * abs(w) ** (P.n - 1) * w - P.lam * v * abs(w) ** P.n) / P.D
+        w_dot = (
+            P.A * v - P.beta0 * abs(v) * abs(w) ** (P.n - 1) * w - P.lam * v * abs(w) ** P.n
+        ) / P.D
         return [w_dot, -DAMPER.eta * (u - volts)]
 
-    sol = solve_ivp(rates, (0.0, t[-1]), [0.0, 0.0], t_eval=t, rtol=1e-10, atol=1e-13, method="DOP853")
+    sol = solve_ivp(
+        rates, (0.0, t[-1]), [0.0, 0.0], t_eval=t, rtol=1e-10, atol=1e-13, method="DOP853"
+    )
     w, u = sol.y
     x = AMP * np.sin(w_ang * t)
     v = AMP * w_ang * np.cos(w_ang * t)

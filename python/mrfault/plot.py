@@ -135,7 +135,9 @@ def paper_figure(sim: Any, res: Any, title: str | None = None) -> Any:
     Parameters
     ----------
     sim : Simulation
-        Output of :func:`mrfault.simulate` (uses ``t, w, f, delta_a``).
+        Output of :func:`mrfault.simulate` (uses ``t, w, f, delta_a``; with a damper
+        also ``damper_force`` and ``u``: the force panel then shows ``f - F_d``, the
+        excitation the observer estimates, and a voltage fault's panel the voltages).
     res : Detection
         Output of :func:`mrfault.detect` on ``sim.t, sim.x, sim.v, sim.phi`` (uses
         ``t, f_hat, w_h, residual``). It is expected on the same grid as ``sim``; another
@@ -156,6 +158,11 @@ def paper_figure(sim: Any, res: Any, title: str | None = None) -> Any:
     t = _arr(sim, "t")
     rt = _arr(res, "t")
     f_kn = _arr(sim, "f") / 1e3
+    # Under control the observer estimates the excitation net of the damper's
+    # controllable force (docs/mr_damper.md): that is what f_hat is compared with.
+    controlled = getattr(sim, "damper_force", None) is not None
+    if controlled:
+        f_kn = f_kn - _arr(sim, "damper_force") / 1e3
     f_hat_kn = _on_grid(t, rt, _arr(res, "f_hat")) / 1e3
     w = _arr(sim, "w")
     w_h = _on_grid(t, rt, _arr(res, "w_h"))
@@ -165,7 +172,8 @@ def paper_figure(sim: Any, res: Any, title: str | None = None) -> Any:
     fig, axes = plt.subplots(3, 2, sharex=True, figsize=(12.0, 8.5), constrained_layout=True)
     (ax_f, ax_fe), (ax_w, ax_we), (ax_r, ax_d) = axes
 
-    ax_f.plot(t, f_kn, color=_TRUE, lw=_LW, label="f (plant)")
+    f_label = r"$f - F_d$ (plant, net of the damper)" if controlled else "f (plant)"
+    ax_f.plot(t, f_kn, color=_TRUE, lw=_LW, label=f_label)
     ax_f.plot(t, f_hat_kn, color=_EST, lw=_LW, ls="--", label=r"$\hat f$ (observer)")
     ax_f.set_ylabel("seismic force [kN]")
     ax_f.set_title(r"seismic force $f$ and its estimate $\hat f$")
@@ -187,9 +195,24 @@ def paper_figure(sim: Any, res: Any, title: str | None = None) -> Any:
     ax_r.set_ylabel("residual r [1/s]")
     ax_r.set_title(r"residual $r = K\,(\dot{\hat w} - \dot w_h)$")
 
-    ax_d.plot(t, d_a, color=_TRUE, lw=1.2, drawstyle="steps-post", label=r"$\Delta A$")
-    ax_d.set_ylabel(r"fault $\Delta A(t)$ [-]")
-    ax_d.set_title("fault profile")
+    u_hat = getattr(res, "u_hat", None)
+    if controlled and u_hat is not None and not np.any(d_a):
+        # A voltage fault has no dA: the damper's voltages instead.
+        ax_d.plot(t, _arr(sim, "u"), color=_TRUE, lw=_LW, label="u (damper)")
+        ax_d.plot(
+            t,
+            _on_grid(t, rt, np.asarray(u_hat)),
+            color=_EST,
+            lw=_LW,
+            ls="--",
+            label=r"$\hat u$ (voltage test)",
+        )
+        ax_d.set_ylabel("voltage [V]")
+        ax_d.set_title("effective voltage and its estimate")
+    else:
+        ax_d.plot(t, d_a, color=_TRUE, lw=1.2, drawstyle="steps-post", label=r"$\Delta A$")
+        ax_d.set_ylabel(r"fault $\Delta A(t)$ [-]")
+        ax_d.set_title("fault profile")
 
     _shade(axes.ravel(), fault_windows(t, d_a), labelled=(ax_f, ax_d))
     for ax in axes.ravel():

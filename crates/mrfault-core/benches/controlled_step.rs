@@ -81,5 +81,8 @@ fn main() {
     println!("Detector step under control, medians of {runs} alternated runs of {n} samples:");
     println!("  passive    Monitor::update                      {passive_ns:8.1} ns/step");
     println!("  controlled VoltageTest::update + Monitor::update {controlled_ns:8.1} ns/step");
-    println!("  ratio controlled / passive: {:.3}", controlled_ns / passive_ns);
+    println!(
+        "  ratio controlled / passive: {:.3}",
+        controlled_ns / passive_ns
+    );
 }

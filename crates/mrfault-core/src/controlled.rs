@@ -15,8 +15,8 @@ use crate::mr_damper::{MrDamper, MrIsolator};
 use crate::params::{check_dt, IsolatorParams};
 use crate::plant::{Plant, PlantInputs, PlantStep};
 use crate::rk4::{rk4_step, State};
-use crate::simulate::{bouc_wen_bound, check_state, plant_substeps, Simulation, MAX_SAMPLES};
 use crate::simulate::DIVERGENCE_FACTOR;
+use crate::simulate::{bouc_wen_bound, check_state, plant_substeps, Simulation, MAX_SAMPLES};
 
 /// A controlled run: the plant's signals and the damper's.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -118,7 +118,10 @@ pub fn simulate_controlled(
         if !phi.is_finite() {
             return Err(Error::Diverged {
                 time,
-                reason: format!("the restoring force overflowed (x = {:e}, w = {:e})", y[0], y[2]),
+                reason: format!(
+                    "the restoring force overflowed (x = {:e}, w = {:e})",
+                    y[0], y[2]
+                ),
             });
         }
         let per_volt = isolator.force_per_volt(y[1], y[2]);

@@ -233,9 +233,11 @@ impl Fault {
             return None;
         }
         match &self.profile {
-            Profile::Step { delta_a, start, end } => {
-                (time >= *start && time < *end).then_some(*delta_a)
-            }
+            Profile::Step {
+                delta_a,
+                start,
+                end,
+            } => (time >= *start && time < *end).then_some(*delta_a),
             Profile::PiecewiseLinear { .. } => Some(self.profile.at(time)),
         }
     }

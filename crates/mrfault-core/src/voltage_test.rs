@@ -394,7 +394,12 @@ where
     use crate::stages::Decision;
     damper.validate()?;
     let n = t.len();
-    for (name, len) in [("x", x.len()), ("v", v.len()), ("phi", phi.len()), ("u", commanded.len())] {
+    for (name, len) in [
+        ("x", x.len()),
+        ("v", v.len()),
+        ("phi", phi.len()),
+        ("u", commanded.len()),
+    ] {
         if len != n {
             return Err(Error::Input {
                 name,
@@ -428,8 +433,16 @@ where
         let verdict = trace.verdict[i];
         since = if verdict.is_fault() { since + dt } else { 0.0 };
         let decision = Decision {
-            verdict: if verdict.is_fault() { verdict } else { Verdict::Healthy },
-            since: if verdict.is_fault() { since + settings.confirm - dt } else { 0.0 },
+            verdict: if verdict.is_fault() {
+                verdict
+            } else {
+                Verdict::Healthy
+            },
+            since: if verdict.is_fault() {
+                since + settings.confirm - dt
+            } else {
+                0.0
+            },
             event_size: [trace.u_hat[i], f64::NAN],
             ..Decision::UNDETERMINED
         };
@@ -455,8 +468,11 @@ where
         };
         det.events.retain(|e| !overlaps(e));
         det.events.extend(events);
-        det.events
-            .sort_by(|a, b| a.start.partial_cmp(&b.start).unwrap_or(std::cmp::Ordering::Equal));
+        det.events.sort_by(|a, b| {
+            a.start
+                .partial_cmp(&b.start)
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
         // A bearing verdict inside a voltage event's span is the wrong voltage's echo.
         for i in 0..n {
             if matches!(det.verdict[i], Verdict::Stiffness | Verdict::Damping)

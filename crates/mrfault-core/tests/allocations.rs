@@ -142,7 +142,9 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
             std::hint::black_box(monitor.update(d.passive).unwrap());
         }
     });
-    eprintln!("controlled monitor: {count} allocations in 1e5 steps, {voltage_alarms} alarm samples");
+    eprintln!(
+        "controlled monitor: {count} allocations in 1e5 steps, {voltage_alarms} alarm samples"
+    );
     assert!(voltage_alarms > 0, "the coil fault must be named");
     assert_eq!(count, 0);
     let controlled_allocs = |duration: f64| {

@@ -7,8 +7,8 @@ use mrfault_core::{
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
-use crate::arrays::to_numpy;
 use crate::arrays::samples;
+use crate::arrays::to_numpy;
 use crate::damper::PyMRDamper;
 use crate::errors::{parameter_error, real_arg, to_py_err, OrRaise};
 use crate::fault::PyFault;

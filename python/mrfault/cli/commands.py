@@ -111,6 +111,8 @@ def _from_json(cls: _Any, path: str, flag: str, *, strict: bool) -> _Any:
 
 def _make_fault(kind: str, delta_a: float, start: float, end: float) -> _Any:
     fault = _mf().Fault
+    if kind == "coil":
+        return fault.coil(start=start, end=end)
     make = fault.stiffness if kind == "stiffness" else fault.damping
     return make(delta_a=delta_a, start=start, end=end)
 
@@ -201,13 +203,25 @@ def demo(args: argparse.Namespace) -> int:
     written = []
     # Realistic sensors (an LVDT, a velocity transducer, a load cell), when asked for.
     noise = mf.SensorNoise(**DEMO_NOISE, seed=0) if args.noise else None
-    for filename, label, kind in DEMO_FIGURES:
-        delta_a = DEFAULT_DELTA_A[kind]
+    control = getattr(args, "control", None)
+    damper = mf.MRDamper(params=params) if control else None
+    figures = list(DEMO_FIGURES)
+    if control:
+        figures = [(f"{control}_{f}", label, kind) for f, label, kind in figures]
+        figures.append((f"{control}_coil_fault.png", "Coil failure", "coil"))
+    for filename, label, kind in figures:
+        delta_a = DEFAULT_DELTA_A.get(kind, 0.0)
         fault = _make_fault(kind, delta_a, start, end)
-        sim = mf.simulate(gm, params=params, fault=fault, dt=DEFAULT_DT, duration=args.duration)
+        plant = {"damper": damper, "control": control} if control else {}
+        sim = mf.simulate(
+            gm, params=params, fault=fault, dt=DEFAULT_DT, duration=args.duration, **plant
+        )
         x, v, phi = (sim.x, sim.v, sim.phi) if noise is None else noise.apply(sim)
-        res = mf.detect(sim.t, x, v, phi, params=params, gains=gains)
+        voltage = {"u": sim.voltage, "damper": damper} if control else {}
+        res = mf.detect(sim.t, x, v, phi, params=params, gains=gains, **voltage)
         f = np.asarray(sim.f, dtype=float)
+        if control:  # the observer estimates the excitation net of the damper's force
+            f = f - np.asarray(sim.damper_force, dtype=float)
         f_max = float(np.max(np.abs(f)))
         f_err = float(np.max(np.abs(f - np.asarray(res.f_hat, dtype=float))))
         force_ratio = f_err / f_max if f_max > 0 else _math.nan
@@ -225,6 +239,10 @@ def demo(args: argparse.Namespace) -> int:
             f"{label} (reproduced): {kind} fault dA = {delta_a:+g} on "
             f"[{start:g}, {end:g}) s, {name}"
         )
+        if kind == "coil":
+            title = f"{label} at {start:g} s, {name}"
+        if control:
+            title += f" - MR damper, {control} control"
         if noise is not None:
             title += " - noisy sensors"
         path = out / filename

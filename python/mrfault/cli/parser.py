@@ -211,6 +211,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="measure with realistic sensors (white noise of 0.1 mm, 1 mm/s, 1 kN rms, "
         "seed 0) and write the decision stage's figures alarms_<kind>_fault.png too",
     )
+    demo.add_argument(
+        "--control",
+        choices=("passive-off", "passive-on", "semiactive"),
+        help="put the semi-active MR damper (mrfault.MRDamper()) in the isolator under "
+        "this control law; the figures get the law's name as a prefix, and a third one "
+        "shows a coil failure at the fault's onset",
+    )
     demo.set_defaults(command_name="demo")
 
     # ---- simulate
