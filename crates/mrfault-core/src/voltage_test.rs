@@ -429,8 +429,14 @@ where
     let mut tracker = AlarmTracker::default();
     let mut events = Vec::new();
     let mut since = 0.0;
+    // A voltage event's size is the voltage the damper acts with: its last estimate while
+    // the test could tell (the record's quiet end leaves it undetermined).
+    let mut level = f64::NAN;
     for i in 0..n {
         let verdict = trace.verdict[i];
+        if trace.u_hat[i].is_finite() {
+            level = trace.u_hat[i];
+        }
         since = if verdict.is_fault() { since + dt } else { 0.0 };
         let decision = Decision {
             verdict: if verdict.is_fault() {
@@ -443,7 +449,7 @@ where
             } else {
                 0.0
             },
-            event_size: [trace.u_hat[i], f64::NAN],
+            event_size: [level, f64::NAN],
             ..Decision::UNDETERMINED
         };
         let change = tracker.update(t[i], &decision);
