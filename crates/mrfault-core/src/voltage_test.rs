@@ -432,7 +432,7 @@ where
     // A voltage event's size is the voltage the damper acts with: its last estimate while
     // the test could tell (the record's quiet end leaves it undetermined).
     let mut level = f64::NAN;
-    for i in 0..n {
+    for (i, &time) in t.iter().enumerate() {
         let verdict = trace.verdict[i];
         if trace.u_hat[i].is_finite() {
             level = trace.u_hat[i];
@@ -452,7 +452,7 @@ where
             event_size: [level, f64::NAN],
             ..Decision::UNDETERMINED
         };
-        let change = tracker.update(t[i], &decision);
+        let change = tracker.update(time, &decision);
         if let Some(closed) = change.closed {
             record_event(&mut events, closed);
         }
@@ -480,12 +480,12 @@ where
                 .unwrap_or(std::cmp::Ordering::Equal)
         });
         // A bearing verdict inside a voltage event's span is the wrong voltage's echo.
-        for i in 0..n {
+        for (i, &time) in t.iter().enumerate() {
             if matches!(det.verdict[i], Verdict::Stiffness | Verdict::Damping)
                 && det.events.iter().any(|e| {
                     matches!(e.kind, Verdict::Coil | Verdict::StuckVoltage)
-                        && t[i] >= e.start - 1.0
-                        && e.end.is_none_or(|end| t[i] < end)
+                        && time >= e.start - 1.0
+                        && e.end.is_none_or(|end| time < end)
                 })
             {
                 det.verdict[i] = Verdict::Healthy;
