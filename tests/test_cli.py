@@ -623,6 +623,19 @@ def test_demo_with_noise_draws_the_alarms(capsys, tmp_path, record):
         assert str(out_dir / name) in out
 
 
+def test_demo_under_semiactive_control_names_the_coil_failure(capsys, tmp_path, record):
+    pytest.importorskip("matplotlib")
+    out_dir = tmp_path / "demo"
+    argv = ("demo", "--out", out_dir, "--record", record, "--control", "semiactive")
+    code, out, err = run(capsys, *argv)
+    assert code == 0, err
+    assert "verdict stiffness" in out and "verdict damping" in out and "verdict coil" in out
+    for name in ("figure3_stiffness_fault", "figure4_damping_fault", "coil_fault"):
+        path = out_dir / f"semiactive_{name}.png"
+        assert path.read_bytes()[:8] == PNG_MAGIC
+        assert str(path) in out
+
+
 def test_demo_without_matplotlib(capsys, tmp_path, record, monkeypatch):
     monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib -> ImportError
     argv = ("demo", "--out", tmp_path / "demo", "--record", record, "--duration", 1)
