@@ -1,7 +1,8 @@
 """Peak responses of the isolated building with the semi-active MR damper, issue #12.
 
-For each record: passive-off (0 V), passive-on (V_max) and semi-active (the Lyapunov law
-of Jansen & Dyke 2000) with ``mf.MRDamper()``; peak base displacement, peak absolute
+For each record: passive-off (0 V), passive-on (V_max), semi-active (the Lyapunov law
+of Jansen & Dyke 2000) and clipped (Dyke et al. 1996's clipping of a desired viscous force)
+with ``mf.MRDamper()``; peak base displacement, peak absolute
 acceleration ``|x'' + a_g| = |c v + Phi| / m`` and peak damper force (the controllable
 part ``u (alpha_b w + c0_b v)``, and the whole isolator force ``Phi``), each also as a
 ratio to passive-off. Prints a Markdown table (README "Semi-active MR damper").
@@ -19,7 +20,7 @@ RECORDS = [
     "loma_prieta_1989_corralitos_000",
     "san_fernando_1971_pacoima_dam_164",
 ]
-CONTROLS = ["passive-off", "passive-on", "semiactive"]
+CONTROLS = ["passive-off", "passive-on", "semiactive", "clipped"]
 
 
 def peaks(gm: mf.GroundMotion, control: str, damper: mf.MRDamper) -> dict[str, float]:

@@ -491,7 +491,7 @@ INPUT_ERRORS = [
     case("detect", detect(u=np.zeros(9)), mf.InputError, "`u` is invalid: has length 9"),
     case(
         "simulate",
-        lambda: mf.simulate(GM, damper=mf.MRDamper(), control="clipped"),
+        lambda: mf.simulate(GM, damper=mf.MRDamper(), control="skyhook"),
         mf.InputError,
         "`control`",
     ),

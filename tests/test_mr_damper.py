@@ -156,6 +156,18 @@ def test_semiactive_control_reduces_the_peak_base_displacement(el_centro) -> Non
     assert np.max(np.abs(semi.x)) <= SEMIACTIVE_DRIFT_RATIO * np.max(np.abs(off.x))
 
 
+def test_clipped_control_follows_the_published_trend_on_el_centro(el_centro) -> None:
+    """Ramallo et al. (2002): semi-active control keeps the drift near passive-on's with a
+    lower peak absolute acceleration than passive-on."""
+    peak = {}
+    for control in ["passive-off", "passive-on", "clipped"]:
+        sim = mf.simulate(el_centro, damper=DAMPER, control=control)
+        accel = np.max(np.abs(P.c * sim.v + sim.phi)) / P.m
+        peak[control] = (np.max(np.abs(sim.x)), accel)
+    assert peak["clipped"][0] <= SEMIACTIVE_DRIFT_RATIO * peak["passive-off"][0]
+    assert peak["clipped"][1] < peak["passive-on"][1]
+
+
 def test_healthy_under_control_residual_is_near_the_passive_one(el_centro) -> None:
     passive = mf.simulate(el_centro)
     r0 = mf.detect(passive.t, passive.x, passive.v, passive.phi)

@@ -490,7 +490,9 @@ def simulate(
     dt: float = 1e-3,
     duration: float | None = None,
     damper: MRDamper | None = None,
-    control: Literal["passive-off", "passive-on", "semiactive"] | npt.ArrayLike | None = None,
+    control: Literal["passive-off", "passive-on", "semiactive", "clipped"]
+    | npt.ArrayLike
+    | None = None,
 ) -> Simulation: ...
 def detect(
     t: npt.ArrayLike,

@@ -18,6 +18,15 @@ pub enum ControlLaw {
     /// voltage whenever the controllable force removes energy, none otherwise. `w` is what
     /// the damper's force measurement gives ((D1) inverted).
     Lyapunov,
+    /// Clipped control (Dyke, Spencer, Sain & Carlson 1996): the damper is switched to
+    /// follow a desired force, `V = V_max H((f_c - f) f)` with `f = u (alpha_b w + c0_b v)`
+    /// the controllable force now (its sign, at `u = 0`, that of `alpha_b w + c0_b v`).
+    /// The desired force here is a viscous one, `f_c = c_d v` [N s/m]: the optimal
+    /// (LQR) force of a single degree of freedom weighted on its velocity.
+    Clipped {
+        /// `c_d` [N s/m] of the desired force.
+        c_desired: f64,
+    },
     /// A given command `V[k]` at each sample `k` [V] (saturated).
     Record(Vec<f64>),
 }
@@ -29,6 +38,7 @@ impl ControlLaw {
             ControlLaw::PassiveOff => "passive-off",
             ControlLaw::PassiveOn => "passive-on",
             ControlLaw::Lyapunov => "semiactive",
+            ControlLaw::Clipped { .. } => "clipped",
             ControlLaw::Record(_) => "record",
         }
     }
@@ -55,15 +65,23 @@ impl ControlLaw {
         Ok(())
     }
 
-    /// The command at sample `k` (before saturation), from the measured velocity `v` and
-    /// the controllable force per volt `per_volt = alpha_b w + c0_b v` [N/V].
+    /// The command at sample `k` (before saturation), from the measured velocity `v`, the
+    /// controllable force per volt `per_volt = alpha_b w + c0_b v` [N/V] and the effective
+    /// voltage `u` [V].
     #[inline(always)]
-    pub fn command(&self, k: usize, v_max: f64, v: f64, per_volt: f64) -> f64 {
+    pub fn command(&self, k: usize, v_max: f64, v: f64, per_volt: f64, u: f64) -> f64 {
         match self {
             ControlLaw::PassiveOff => 0.0,
             ControlLaw::PassiveOn => v_max,
             ControlLaw::Lyapunov => {
                 if v * per_volt > 0.0 {
+                    v_max
+                } else {
+                    0.0
+                }
+            }
+            ControlLaw::Clipped { c_desired } => {
+                if (c_desired * v - u * per_volt) * per_volt > 0.0 {
                     v_max
                 } else {
                     0.0

@@ -125,7 +125,7 @@ pub fn simulate_controlled(
             });
         }
         let per_volt = isolator.force_per_volt(y[1], y[2]);
-        let commanded = damper.saturate(control.command(k, damper.v_max, y[1], per_volt));
+        let commanded = damper.saturate(control.command(k, damper.v_max, y[1], per_volt, u));
         let split = split_at(time);
         sim.t.push(time);
         sim.x.push(y[0]);

@@ -138,6 +138,8 @@ pub struct MrIsolator {
     elastic: f64,
     /// `alpha_a = (1 - alpha0) D kappa` [N].
     alpha_a: f64,
+    /// `1 / alpha_a`: at 0 V, `w_hat` with the passive isolator's own arithmetic.
+    inv_alpha_a: f64,
     w0: f64,
 }
 
@@ -149,6 +151,7 @@ impl MrIsolator {
             damper: *damper,
             elastic: params.elastic_stiffness(),
             alpha_a: params.hysteretic_force(),
+            inv_alpha_a: 1.0 / params.hysteretic_force(),
             w0: params.w0(),
         }
     }
@@ -204,9 +207,13 @@ impl IsolatorModel for MrIsolator {
         self.elastic * x + self.hysteretic_force(u) * w + self.damper.c0_b * u * v
     }
 
-    /// `w_hat = (Phi - alpha0 kappa x - c0_b u v) / (alpha_a + alpha_b u)`, (D1) inverted.
+    /// `w_hat = (Phi - alpha0 kappa x - c0_b u v) / (alpha_a + alpha_b u)`, (D1) inverted
+    /// (at 0 V exactly as [`crate::BoucWenIsolator`] computes it).
     #[inline(always)]
     fn hysteretic_state(&self, y: &Sample) -> f64 {
+        if y.u == 0.0 {
+            return (y.phi - self.elastic * y.x) * self.inv_alpha_a;
+        }
         (y.phi - self.elastic * y.x - self.damper.c0_b * y.u * y.v) / self.hysteretic_force(y.u)
     }
 

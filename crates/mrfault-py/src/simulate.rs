@@ -166,8 +166,9 @@ real_arg!(duration_arg, "duration", optional);
 ///     voltage follows `control`.
 /// control : str or array_like, optional
 ///     With a damper: ``"passive-off"`` (0 V, the default), ``"passive-on"`` (``v_max``),
-///     ``"semiactive"`` (Lyapunov control, Jansen & Dyke 2000), or one commanded voltage
-///     per output sample [V]; each saturated to ``[0, v_max]``.
+///     ``"semiactive"`` (Lyapunov control, Jansen & Dyke 2000), ``"clipped"`` (Dyke et al.
+///     1996's clipping of a desired viscous force of damping ratio 0.3), or one commanded
+///     voltage per output sample [V]; each saturated to ``[0, v_max]``.
 ///
 /// Returns
 /// -------
@@ -225,7 +226,7 @@ pub fn simulate(
             .or_raise(py)?;
         return Ok(PySimulation::new(py, sim));
     };
-    let law = control_law(control)?;
+    let law = control_law(control, &params)?;
     let damper = damper.get().inner;
     let run = py
         .detach(|| simulate_controlled(ground, &params, &damper, &law, fault, dt, duration))
@@ -233,8 +234,15 @@ pub fn simulate(
     Ok(PySimulation::controlled(py, run))
 }
 
+/// The damping ratio of the clipped law's desired viscous force, on the isolator's
+/// small-amplitude stiffness.
+const CLIPPED_DAMPING_RATIO: f64 = 0.3;
+
 /// The control law of a `control=` argument.
-fn control_law(control: Option<&Bound<'_, PyAny>>) -> PyResult<ControlLaw> {
+fn control_law(
+    control: Option<&Bound<'_, PyAny>>,
+    params: &mrfault_core::IsolatorParams,
+) -> PyResult<ControlLaw> {
     let Some(control) = control else {
         return Ok(ControlLaw::PassiveOff);
     };
@@ -243,13 +251,18 @@ fn control_law(control: Option<&Bound<'_, PyAny>>) -> PyResult<ControlLaw> {
             "passive-off" => Ok(ControlLaw::PassiveOff),
             "passive-on" => Ok(ControlLaw::PassiveOn),
             "semiactive" => Ok(ControlLaw::Lyapunov),
+            "clipped" => Ok(ControlLaw::Clipped {
+                c_desired: CLIPPED_DAMPING_RATIO
+                    * 2.0
+                    * (params.small_amplitude_stiffness() * params.m).sqrt(),
+            }),
             other => Err(to_py_err(
                 control.py(),
                 Error::Input {
                     name: "control",
                     problem: format!(
-                        "is {other:?}, must be \"passive-off\", \"passive-on\", \"semiactive\" \
-                         or an array of commanded voltages"
+                        "is {other:?}, must be \"passive-off\", \"passive-on\", \"semiactive\", \
+                         \"clipped\" or an array of commanded voltages"
                     ),
                 },
             )),
