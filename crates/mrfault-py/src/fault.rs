@@ -271,7 +271,11 @@ impl PyFault {
                 start,
                 end,
             } => {
-                let mut fields = vec![("delta_a", *delta_a), ("start", *start)];
+                let mut fields = match self.inner.kind {
+                    FaultKind::Coil => vec![("start", *start)],
+                    FaultKind::StuckVoltage => vec![("level", *delta_a), ("start", *start)],
+                    _ => vec![("delta_a", *delta_a), ("start", *start)],
+                };
                 if end.is_finite() {
                     fields.push(("end", *end));
                 }
