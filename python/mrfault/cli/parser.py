@@ -213,7 +213,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     demo.add_argument(
         "--control",
-        choices=("passive-off", "passive-on", "semiactive"),
+        choices=("passive-off", "passive-on", "semiactive", "clipped"),
         help="put the semi-active MR damper (mrfault.MRDamper()) in the isolator under "
         "this control law; the figures get the law's name as a prefix, and a third one "
         "shows a coil failure at the fault's onset",
