@@ -27,6 +27,7 @@ __all__ = [
     "InputError",
     "IsolatorParams",
     "Monitor",
+    "MRDamper",
     "MrFaultError",
     "ParameterError",
     "SensorNoise",
@@ -165,8 +166,14 @@ class Fault:
         *,
         profile: Sequence[npt.ArrayLike] | None = None,
     ) -> Fault: ...
+    @staticmethod
+    def coil(start: float | None = None, end: float | None = None) -> Fault: ...
+    @staticmethod
+    def stuck_voltage(
+        level: float, start: float | None = None, end: float | None = None
+    ) -> Fault: ...
     @property
-    def kind(self) -> Literal["stiffness", "damping"]: ...
+    def kind(self) -> Literal["stiffness", "damping", "coil", "stuck_voltage"]: ...
     @overload
     def delta_a_at(self, t: float) -> float: ...
     @overload
@@ -192,7 +199,41 @@ class Simulation:
     def f(self) -> _FloatArray: ...
     @property
     def delta_a(self) -> _FloatArray: ...
+    @property
+    def voltage(self) -> _FloatArray | None: ...
+    @property
+    def u(self) -> _FloatArray | None: ...
+    @property
+    def damper_force(self) -> _FloatArray | None: ...
     def __len__(self) -> int: ...
+
+@final
+class MRDamper:
+    def __new__(
+        cls,
+        *,
+        params: IsolatorParams | None = None,
+        alpha_b: float | None = None,
+        c0_b: float | None = None,
+        eta: float = 190.0,
+        v_max: float = 2.25,
+    ) -> MRDamper: ...
+    @property
+    def alpha_b(self) -> float: ...
+    @property
+    def c0_b(self) -> float: ...
+    @property
+    def eta(self) -> float: ...
+    @property
+    def v_max(self) -> float: ...
+    @property
+    def params(self) -> IsolatorParams: ...
+    def respond(
+        self, t: npt.ArrayLike, x: npt.ArrayLike, v: npt.ArrayLike, voltage: npt.ArrayLike
+    ) -> tuple[_FloatArray, _FloatArray, _FloatArray]: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __ne__(self, value: object, /) -> bool: ...
+    __hash__: None  # type: ignore[assignment]
 
 @final
 class SensorNoise:
@@ -285,6 +326,12 @@ class Detection:
     def events(self) -> list[Alarm]: ...
     @property
     def dropped(self) -> int: ...
+    @property
+    def u(self) -> _FloatArray | None: ...
+    @property
+    def u_hat(self) -> _FloatArray | None: ...
+    @property
+    def u_expected(self) -> _FloatArray | None: ...
     def __len__(self) -> int: ...
 
 @final
@@ -444,6 +491,10 @@ def simulate(
     fault: Fault | None = None,
     dt: float = 1e-3,
     duration: float | None = None,
+    damper: MRDamper | None = None,
+    control: Literal["passive-off", "passive-on", "semiactive", "clipped"]
+    | npt.ArrayLike
+    | None = None,
 ) -> Simulation: ...
 def detect(
     t: npt.ArrayLike,
@@ -464,6 +515,7 @@ def detect(
     confirm: float = 0.05,
     regression: Literal["equation-error", "paper"] | None = None,
     acceleration: Literal["velocity", "observer"] | None = None,
+    damper: MRDamper | None = None,
 ) -> Detection: ...
 def simulate_many(
     ground_motions: Iterable[GroundMotion],

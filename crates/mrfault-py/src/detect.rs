@@ -1,6 +1,9 @@
 //! `detect`: the offline detector over recorded measurements, and its result `Detection`.
 
-use mrfault_core::{detect_with, uniform_step, Detection, Monitor};
+use mrfault_core::{
+    detect_controlled, detect_with, uniform_step, Detection, Monitor, VoltageTestSettings,
+    VoltageTrace,
+};
 
 use crate::decision_options::DecisionOptions;
 use numpy::PyArray1;
@@ -8,7 +11,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyList};
 
 use crate::arrays::{samples, to_numpy};
-use crate::errors::OrRaise;
+use crate::damper::PyMRDamper;
+use crate::errors::{parameter_error, OrRaise};
 use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
 use crate::verdict::alarm_list;
 
@@ -36,6 +40,10 @@ use crate::verdict::alarm_list;
 ///     Healthy-model rate ``w_h'`` [1/s], eq (15).
 /// residual : numpy.ndarray
 ///     ``r = K (w_hat' - w_h')`` [1/s], eq (16).
+/// u, u_hat, u_expected : numpy.ndarray or None
+///     With a damper: the effective voltage the detector assumed, the voltage the damper
+///     acted with as its voltage test estimates it, and the one it should have acted
+///     with under the same weights [V]; None otherwise.
 /// smoothed_residual : numpy.ndarray
 ///     The decision stage's regressed signal after its smoothing [1/s]: the equation
 ///     error ``K (w_hat' - h(v, w_hat)/D)`` (or ``r``) through the low-pass, near zero when
@@ -46,7 +54,7 @@ use crate::verdict::alarm_list;
 ///     Estimated fault sizes ``dA`` [-] of the decision stage (NaN while undetermined).
 /// verdict : numpy.ndarray of int8
 ///     Verdict codes (``mf.Verdict(res.verdict[i])``): -1 undetermined, 0 healthy,
-///     1 stiffness, 2 damping.
+///     1 stiffness, 2 damping (with a damper also 3 coil, 4 stuck voltage).
 /// alarm : numpy.ndarray of bool
 ///     Whether the verdict names a fault.
 /// events : list of Alarm
@@ -112,6 +120,17 @@ pub struct PyDetection {
     /// Samples that were dropouts.
     #[pyo3(get)]
     dropped: u64,
+    /// With a damper: the effective voltage the detector assumed [V]; None otherwise.
+    #[pyo3(get)]
+    u: Option<Py<PyArray1<f64>>>,
+    /// With a damper: the voltage test's estimate of the voltage the damper acted with
+    /// [V] (NaN while undetermined); None otherwise.
+    #[pyo3(get)]
+    u_hat: Option<Py<PyArray1<f64>>>,
+    /// With a damper: the voltage it should have acted with, under the voltage test's
+    /// weights [V]; None otherwise.
+    #[pyo3(get)]
+    u_expected: Option<Py<PyArray1<f64>>>,
     len: usize,
 }
 
@@ -141,6 +160,19 @@ impl PyDetection {
             w_h_dot: to_numpy(py, d.w_h_dot),
             residual: to_numpy(py, d.residual),
             smoothed_residual: to_numpy(py, d.smoothed_residual),
+            u: None,
+            u_hat: None,
+            u_expected: None,
+        })
+    }
+
+    /// The Python object of a detection under control, with its voltages.
+    fn controlled(py: Python<'_>, d: Detection, trace: VoltageTrace) -> PyResult<Self> {
+        Ok(Self {
+            u: Some(to_numpy(py, trace.u)),
+            u_hat: Some(to_numpy(py, trace.u_hat)),
+            u_expected: Some(to_numpy(py, trace.u_bar)),
+            ..Self::new(py, d)?
         })
     }
 }
@@ -224,6 +256,12 @@ impl PyDetection {
 /// acceleration : {"velocity", "observer"}, default "velocity"
 ///     The damping regressor's ``v'``: the derivative of the smoothed measured velocity,
 ///     or the observer's ``y_hat'`` (eq 9), smoothed.
+/// damper : MRDamper, optional
+///     The isolator's semi-active damper: `u` is then the commanded voltage [V] (required,
+///     e.g. ``sim.voltage``); the detector rebuilds the effective voltage through the
+///     driver's lag, runs on the equivalent passive force, and its voltage test names
+///     coil (``Verdict.COIL``) and stuck-voltage (``Verdict.STUCK_VOLTAGE``) faults
+///     (docs/mr_damper.md). Its `params` must be the detector's.
 ///
 /// Returns
 /// -------
@@ -259,7 +297,7 @@ impl PyDetection {
 /// >>> res.residual.shape == sim.t.shape
 /// True
 #[pyfunction]
-#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None))]
+#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, damper=None))]
 #[allow(clippy::too_many_arguments)] // the signals and the stages' keyword options
 pub fn detect(
     py: Python<'_>,
@@ -280,8 +318,24 @@ pub fn detect(
     confirm: f64,
     regression: Option<String>,
     acceleration: Option<String>,
+    damper: Option<&Bound<'_, PyMRDamper>>,
 ) -> PyResult<PyDetection> {
     let params = params_or_default(params);
+    let damper = damper.map(|d| *d.get());
+    if let Some(d) = &damper {
+        if d.params != params {
+            return Err(parameter_error(
+                py,
+                "`damper`: its params differ from the detector's `params`".into(),
+            ));
+        }
+        if u.is_none() {
+            return Err(parameter_error(
+                py,
+                "`u`: with a `damper`, give the commanded voltage (e.g. sim.voltage)".into(),
+            ));
+        }
+    }
     let gains = gains_or_default(gains);
     let (t, x, v, phi) = (
         samples(t, "t")?,
@@ -309,8 +363,25 @@ pub fn detect(
                 None => uniform_step(&t)?,
             };
             let monitor = Monitor::new(&params, &gains, step, lag, &settings)?;
-            detect_with(&monitor, &t, &x, &v, &phi, u.as_deref())
+            match (&damper, &u) {
+                (Some(d), Some(u)) => detect_controlled(
+                    &monitor,
+                    &params,
+                    &d.inner,
+                    &VoltageTestSettings::default(),
+                    &t,
+                    &x,
+                    &v,
+                    &phi,
+                    u,
+                )
+                .map(|(det, trace)| (det, Some(trace))),
+                _ => detect_with(&monitor, &t, &x, &v, &phi, u.as_deref()).map(|d| (d, None)),
+            }
         })
         .or_raise(py)?;
-    PyDetection::new(py, detection)
+    match detection {
+        (d, Some(trace)) => PyDetection::controlled(py, d, trace),
+        (d, None) => PyDetection::new(py, d),
+    }
 }
