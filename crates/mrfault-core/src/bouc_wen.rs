@@ -7,7 +7,7 @@ use crate::params::IsolatorParams;
 /// and `powi` (which, with an exponent unknown at compile time, is a library call); the
 /// branch on the variant is perfectly predictable.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Exponent {
+pub(crate) enum Exponent {
     /// `n = 1`: `|w|^0 = 1`.
     Zero,
     /// `n = 2`.
@@ -35,6 +35,16 @@ pub struct BoucWen {
 const MAX_INTEGER_EXPONENT: f64 = 64.0;
 
 impl BoucWen {
+    /// `(A/D, beta0/D, lam/D)` and the exponent `n - 1`, for the lane kernel
+    /// ([`crate::lanes`]), which evaluates [`BoucWen::rate`] term by term.
+    #[inline]
+    pub(crate) fn terms(&self) -> ([f64; 3], Exponent) {
+        (
+            [self.a_over_d, self.beta0_over_d, self.lam_over_d],
+            self.exponent_minus_one,
+        )
+    }
+
     /// The law for validated `params`.
     pub fn new(params: &IsolatorParams) -> Self {
         let nm1 = params.n - 1.0;

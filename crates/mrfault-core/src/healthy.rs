@@ -32,6 +32,12 @@ impl<M: IsolatorModel> BoucWenHealthyModel<M> {
         }
     }
 
+    /// `(1/m, c)`, for the lane kernel ([`crate::lanes`]).
+    #[inline]
+    pub(crate) fn constants(&self) -> [f64; 2] {
+        [self.inv_m, self.c]
+    }
+
     /// Control law, eq after (15): `u = -(Phi - alpha0 kappa x)/m + ((1-alpha0) D kappa/m) w_h`,
     /// i.e. `-((1-alpha0) D kappa/m) (w - w_h)` written with measured quantities.
     #[inline(always)]

@@ -29,6 +29,16 @@ impl BoucWenIsolator {
             inv_hysteretic: 1.0 / hysteretic,
         }
     }
+
+    /// The law and `(alpha0 kappa, (1 - alpha0) D kappa, 1 / that)`, for the lane kernel
+    /// ([`crate::lanes`]), which repeats eqs (2)-(3) lane by lane.
+    #[inline]
+    pub(crate) fn parts(&self) -> (&BoucWen, [f64; 3]) {
+        (
+            &self.law,
+            [self.elastic, self.hysteretic, self.inv_hysteretic],
+        )
+    }
 }
 
 impl IsolatorModel for BoucWenIsolator {

@@ -52,6 +52,7 @@ pub mod healthy;
 pub mod identify;
 pub mod input_window;
 pub mod isolator;
+pub mod lanes;
 pub mod lowpass;
 pub mod monitor;
 pub mod observer;
@@ -61,11 +62,13 @@ pub mod plant;
 pub mod rk4;
 pub mod rng;
 pub mod sample;
+pub mod scenario_metrics;
 pub mod sensor_noise;
 pub mod sequential;
 pub mod simulate;
 pub mod spline;
 pub mod stages;
+pub mod sweep;
 pub mod verdict;
 
 pub use alarm::{AlarmChange, AlarmEvent, AlarmTracker};
@@ -85,6 +88,7 @@ pub use observer::LyapunovObserver;
 pub use params::{DetectorGains, IsolatorParams};
 pub use pipeline::{SampleSignals, MAX_SUBSTEPS, Z_MAX};
 pub use sample::Sample;
+pub use scenario_metrics::{MetricsAccumulator, ScenarioMetrics, Scoring};
 pub use sensor_noise::{ChannelNoise, Measurement, SensorNoise, SensorNoiseSettings};
 pub use sequential::{Acceleration, Regression, SequentialSettings, SequentialTest};
 pub use simulate::{plant_fastest_rate, plant_substeps, simulate, Simulation, DIVERGENCE_FACTOR};
@@ -93,4 +97,5 @@ pub use stages::{
     Decision, DecisionContext, DecisionInput, DecisionStage, Differentiator, DisturbanceObserver,
     HealthyModel, IsolatorModel,
 };
+pub use sweep::{score_scalar, sweep, sweep_with, Dispatch, SweepScenario, SweepSetup};
 pub use verdict::Verdict;

@@ -36,6 +36,12 @@ impl LyapunovObserver {
         }
     }
 
+    /// `(k1, k2, c, 1/m, k2 c - k2^2 m, k2 m)`, for the lane kernel ([`crate::lanes`]).
+    #[inline]
+    pub(crate) fn constants(&self) -> [f64; 6] {
+        [self.k1, self.k2, self.c, self.inv_m, self.v_gain, self.k2_m]
+    }
+
     /// Mass `m` [kg].
     pub fn mass(&self) -> f64 {
         self.m

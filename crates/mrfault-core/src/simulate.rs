@@ -274,7 +274,7 @@ pub fn simulate(
 
 /// The largest `|w|` the Bouc-Wen model guarantees for this plant and fault:
 /// `w0 = (A_max / (beta0 + lam))^(1/n)`, with `A_max = A + max dA` for a stiffness fault.
-fn bouc_wen_bound(params: &IsolatorParams, fault: Option<&Fault>) -> Result<f64> {
+pub(crate) fn bouc_wen_bound(params: &IsolatorParams, fault: Option<&Fault>) -> Result<f64> {
     let mut a_max = params.a;
     if let Some(Fault {
         kind: FaultKind::Stiffness,

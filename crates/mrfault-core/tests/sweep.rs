@@ -1,0 +1,163 @@
+//! The fused sweep kernel against the scalar path: every scenario's metrics, at every
+//! dispatch level this processor has, equal those of `simulate` -> `SensorNoise::measure`
+//! -> `detect_with` reduced the same way, bit for bit; diverging lanes and scenarios that
+//! do not fit the lanes take the scalar path and say so.
+
+mod common;
+
+use mrfault_core::{
+    score_scalar, sweep_with, DetectorGains, Dispatch, Error, Fault, FaultKind, IsolatorParams,
+    ScenarioMetrics, Scoring, SensorNoiseSettings, SequentialSettings, SweepScenario, SweepSetup,
+};
+
+/// A grid of 21 scenarios (three lane groups, the last one partial): healthy and faulty,
+/// both kinds, several sizes, seeds and one plant mismatch.
+fn scenarios(onset: f64, duration: f64) -> Vec<SweepScenario> {
+    let mut out = Vec::new();
+    let mismatch = IsolatorParams {
+        c: IsolatorParams::default().c * 1.1,
+        ..IsolatorParams::default()
+    };
+    let faults = [
+        None,
+        Some((FaultKind::Stiffness, -0.2)),
+        Some((FaultKind::Stiffness, -0.05)),
+        Some((FaultKind::Damping, 0.2)),
+        Some((FaultKind::Damping, 0.05)),
+        Some((FaultKind::Damping, 0.1)),
+        Some((FaultKind::Stiffness, -0.1)),
+    ];
+    for (i, fault) in faults.iter().enumerate() {
+        for seed in 0..3u64 {
+            let plant = if seed == 2 {
+                mismatch
+            } else {
+                IsolatorParams::default()
+            };
+            out.push(SweepScenario {
+                plant,
+                fault: fault
+                    .map(|(kind, d)| Fault::step(kind, d, onset, onset + duration).unwrap()),
+                noise: SensorNoiseSettings::white(1e-4, 1e-3, 1e3, 17 * i as u64 + seed),
+                scoring: Scoring {
+                    onset,
+                    duration,
+                    window: 3.0,
+                    sustained: 0.5,
+                    warmup: 0.5,
+                    kind: fault.map(|f| f.0),
+                    delta_a: fault.map_or(0.0, |f| f.1),
+                },
+            });
+        }
+    }
+    out
+}
+
+/// Everything but the path taken.
+fn same(a: &ScenarioMetrics, b: &ScenarioMetrics) -> bool {
+    let bits = |x: f64| x.to_bits();
+    a.detected == b.detected
+        && bits(a.delay) == bits(b.delay)
+        && a.kind_right == b.kind_right
+        && a.event_kind_right == b.event_kind_right
+        && a.false_alarm_events == b.false_alarm_events
+        && a.false_alarm_samples == b.false_alarm_samples
+        && bits(a.delta_a_error) == bits(b.delta_a_error)
+        && bits(a.residual_rms_ratio) == bits(b.residual_rms_ratio)
+        && bits(a.seconds) == bits(b.seconds)
+}
+
+#[test]
+fn every_dispatch_level_equals_the_scalar_path() {
+    let ground = common::synthetic_quake(3, 16.0, 0.01, 3.0);
+    let setup = SweepSetup {
+        ground: &ground,
+        model: IsolatorParams::default(),
+        gains: DetectorGains::default(),
+        lag: 20,
+        settings: SequentialSettings::default(),
+        dt: 1e-3,
+    };
+    let cases = scenarios(4.0, 10.0);
+    let reference: Vec<ScenarioMetrics> = cases
+        .iter()
+        .map(|s| score_scalar(&setup, s).unwrap())
+        .collect();
+    // The grid must exercise the metrics, not only agree on zeros.
+    assert!(reference.iter().any(|m| m.detected), "{reference:?}");
+    assert!(reference.iter().any(|m| m.delta_a_error.is_finite()));
+    let levels = Dispatch::available();
+    println!("dispatch levels on this machine: {levels:?}");
+    for level in levels {
+        for threads in [1, 2] {
+            let got = sweep_with(&setup, &cases, Some(threads), level).unwrap();
+            assert_eq!(got.len(), cases.len());
+            for (i, (g, r)) in got.iter().zip(&reference).enumerate() {
+                let g = g.as_ref().unwrap();
+                assert!(
+                    !g.scalar,
+                    "{level:?}: scenario {i} fell back to the scalar path"
+                );
+                assert!(same(g, r), "{level:?}, scenario {i}:\n{g:?}\n{r:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_diverging_lane_is_rerun_on_the_scalar_path_and_reports_its_error() {
+    let ground = common::synthetic_quake(5, 12.0, 0.01, 3.0);
+    let setup = SweepSetup {
+        ground: &ground,
+        model: IsolatorParams::default(),
+        gains: DetectorGains::default(),
+        lag: 20,
+        settings: SequentialSettings::default(),
+        dt: 1e-3,
+    };
+    let mut cases = scenarios(3.0, 6.0);
+    cases.truncate(8);
+    // A damping fault far below -c / ((1 - alpha0) kappa) makes the plant unstable.
+    cases[3].fault = Some(Fault::step(FaultKind::Damping, -5.0, 3.0, 9.0).unwrap());
+    // A piecewise-linear fault does not fit the lanes: scalar path, same metrics.
+    cases[5].fault = Some(
+        Fault::piecewise_linear(FaultKind::Stiffness, vec![3.0, 4.0], vec![0.0, -0.2]).unwrap(),
+    );
+    let got = sweep_with(&setup, &cases, Some(1), Dispatch::best()).unwrap();
+    for (i, g) in got.iter().enumerate() {
+        let expected = score_scalar(&setup, &cases[i]);
+        match (g, &expected) {
+            (Err(Error::Diverged { time, .. }), Err(Error::Diverged { time: t2, .. })) => {
+                assert_eq!(i, 3);
+                assert_eq!(time, t2);
+            }
+            (Ok(g), Ok(e)) => {
+                assert!(same(g, e), "scenario {i}");
+                assert_eq!(g.scalar, i == 5, "scenario {i}");
+            }
+            other => panic!("scenario {i}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_level_the_processor_lacks_and_zero_threads_are_refused() {
+    let ground = common::synthetic_quake(5, 2.0, 0.01, 3.0);
+    let setup = SweepSetup {
+        ground: &ground,
+        model: IsolatorParams::default(),
+        gains: DetectorGains::default(),
+        lag: 20,
+        settings: SequentialSettings::default(),
+        dt: 1e-3,
+    };
+    let e = sweep_with(&setup, &[], Some(0), Dispatch::Baseline).unwrap_err();
+    assert!(e.to_string().contains("threads"), "{e}");
+    for level in [Dispatch::Avx2, Dispatch::Avx512] {
+        if !Dispatch::available().contains(&level) {
+            let e = sweep_with(&setup, &[], None, level).unwrap_err();
+            assert!(e.to_string().contains("dispatch"), "{e}");
+        }
+    }
+}
