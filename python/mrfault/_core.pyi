@@ -34,6 +34,8 @@ __all__ = [
     "SimulationDiverged",
     "Step",
     "__version__",
+    "_sweep",
+    "_sweep_levels",
     "detect",
     "detect_many",
     "estimate_faults",
@@ -472,6 +474,30 @@ def simulate_many(
     duration: float | None = None,
     threads: int | None = None,
 ) -> list[Simulation]: ...
+def _sweep(
+    ground_motion: GroundMotion,
+    scenarios: Sequence[
+        tuple[IsolatorParams | None, Fault | None, SensorNoise, float, float, float, float]
+    ],
+    *,
+    params: IsolatorParams | None = None,
+    gains: DetectorGains | None = None,
+    dt: float = 1e-3,
+    lag: int = 20,
+    memory: float = 0.3,
+    threshold: _Threshold | None = None,
+    min_velocity: float = 0.01,
+    smoothing: float = 3.0,
+    warmup: float = 0.5,
+    confirm: float = 0.1,
+    regression: Literal["equation-error", "paper"] | None = None,
+    acceleration: Literal["velocity", "observer"] | None = None,
+    threads: int | None = None,
+    dispatch: Literal["baseline", "avx2", "avx512"] | None = None,
+) -> list[
+    tuple[float, bool, float, bool | None, bool | None, int, int, float, float, bool]
+]: ...
+def _sweep_levels() -> list[str]: ...
 def detect_many(
     simulations_or_tuples: Iterable[
         Simulation | tuple[npt.ArrayLike, npt.ArrayLike, npt.ArrayLike, npt.ArrayLike]

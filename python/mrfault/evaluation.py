@@ -43,7 +43,7 @@ from typing import Any
 
 import numpy as np
 
-from ._core import Fault, GroundMotion, IsolatorParams, SensorNoise, detect, simulate
+from ._core import Fault, GroundMotion, IsolatorParams, SensorNoise, _sweep, detect, simulate
 from ._errors import InputError, ParameterError
 
 __all__ = ["EvaluationSummary", "evaluate", "evaluate_summary"]
@@ -381,12 +381,22 @@ def _rms(values: np.ndarray) -> float:
 
 
 def _run_chunk(job: dict[str, Any]) -> list[dict[str, Any]]:
-    """The scenarios of a few simulations of one record: ``job`` is plain data (picklable)."""
+    """The scenarios of a few simulations of one record: ``job`` is plain data (picklable).
+
+    Scenarios sampled at the simulation's rate run through the core's fused sweep kernel
+    (``_core._sweep``: plant, sensors, detector and decisions per step, eight scenarios
+    in SIMD lanes, reduced to these metrics without storing a trajectory); its rows equal
+    those of :func:`mrfault.simulate` -> ``SensorNoise.measure`` -> :func:`mrfault.detect`
+    -> ``_score`` bit for bit (``tests/test_evaluation_kernel.py``). Other rates take that
+    path.
+    """
     gm = GroundMotion(job["accel"], job["dt"], job["name"])
     model = IsolatorParams.from_dict(job["params"]) if job["params"] is not None else None
     options = job["options"]
     warmup = float(options.get("warmup", _DEFAULT_WARMUP))
+    kernel = _USE_KERNEL
     rows = []
+    fused: list[tuple[dict[str, Any], tuple[Any, ...]]] = []
     for unit in job["units"]:
         plant = (
             IsolatorParams.from_dict(unit["plant"]) if unit["plant"] is not None else model
@@ -396,12 +406,10 @@ def _run_chunk(job: dict[str, Any]) -> list[dict[str, Any]]:
         if kind is not None:
             make = getattr(Fault, kind)
             fault = make(delta_a=delta_a, start=t0, end=t0 + job["duration"])
-        sim = simulate(gm, params=plant, fault=fault, dt=1.0 / SIMULATION_RATE)
+        sim = None
         for run in unit["runs"]:
             settings = dict(run["noise"] or {})
             sensors = SensorNoise(seed=run["noise_seed"], **settings)
-            t, x, v, phi = sensors.measure(sim, every=SIMULATION_RATE // run["rate"])
-            res = detect(t, x, v, phi, params=model, **options)
             row = {
                 "record": job["label"],
                 "kind": "healthy" if kind is None else kind,
@@ -412,15 +420,55 @@ def _run_chunk(job: dict[str, Any]) -> list[dict[str, Any]]:
                 "noise_seed": run["noise_seed"],
                 "rate": run["rate"],
                 "mismatch": unit["mismatch"],
-                "seconds": float(t[-1] - t[0]),
             }
+            if kernel and run["rate"] == SIMULATION_RATE:
+                scenario = (plant, fault, sensors, t0, job["duration"], job["window"],
+                            job["sustained"])
+                row["order"] = run["order"]
+                fused.append((row, scenario))
+                continue
+            if sim is None:
+                sim = simulate(gm, params=plant, fault=fault, dt=1.0 / SIMULATION_RATE)
+            t, x, v, phi = sensors.measure(sim, every=SIMULATION_RATE // run["rate"])
+            res = detect(t, x, v, phi, params=model, **options)
+            row["seconds"] = float(t[-1] - t[0])
             row.update(
                 _score(res, t0, job["duration"], kind, delta_a, job["window"],
                        job["sustained"], warmup)
             )
             row["order"] = run["order"]
             rows.append(row)
+    if fused:
+        metrics = _sweep(gm, [scenario for _, scenario in fused], params=model,
+                         dt=1.0 / SIMULATION_RATE, **options)
+        for (row, _), values in zip(fused, metrics):
+            row.update(zip(_KERNEL_COLUMNS, values[:-1]))
+            rows.append(row)
     return rows
+
+
+#: Whether scenarios at the simulation's rate take the fused kernel (the tests switch it
+#: off to score the same scenarios on the scalar path).
+_USE_KERNEL = True
+
+#: The kernel's metrics in the order ``_core._sweep`` returns them (then its path flag).
+_KERNEL_COLUMNS = (
+    "seconds", "detected", "delay", "kind_right", "event_kind_right", "false_alarm_events",
+    "false_alarm_samples", "delta_a_error", "residual_rms_ratio",
+)
+
+
+def _merge_by_record(jobs: list[dict[str, Any]]) -> list[tuple[dict[str, Any], int]]:
+    """Consecutive chunks of one record as one job (and how many they were), so that the
+    kernel fills its lanes with all of a record's scenarios in one call."""
+    merged: list[tuple[dict[str, Any], int]] = []
+    for job in jobs:
+        if merged and merged[-1][0]["label"] == job["label"]:
+            last, count = merged[-1]
+            merged[-1] = (dict(last, units=last["units"] + job["units"]), count + 1)
+        else:
+            merged.append((job, 1))
+    return merged
 
 
 # ---- the public functions -----------------------------------------------------------------
@@ -618,10 +666,10 @@ def evaluate(
     bar = _progress(len(jobs)) if progress else None
     rows: list[dict[str, Any]] = []
     if executor is None:
-        for job in jobs:
+        for job, count in _merge_by_record(jobs):
             rows += _run_chunk(job)
             if bar is not None:
-                bar.update(1)
+                bar.update(count)
     else:
         futures = [executor.submit(_run_chunk, job) for job in jobs]
         for future in futures:

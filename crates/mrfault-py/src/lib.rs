@@ -11,6 +11,7 @@
 //! * [`monitor`] holds `Monitor` and `Step` (samples in, decisions out),
 //! * [`verdict`] holds `Alarm` and the cached `Verdict` members,
 //! * [`batch`] holds `simulate_many` and `detect_many` (many scenarios in parallel),
+//! * [`sweep`] holds `_sweep` (the fused kernel behind `mrfault.evaluate`),
 //! * [`estimator`] holds `FaultEstimator`, `estimate_faults` and `FaultEstimates`,
 //! * [`identify`] holds `identify`, `Identification` and `predict_force` (calibration),
 //! * [`errors`] maps core errors onto `mrfault._errors`, [`arrays`] converts NumPy in and
@@ -40,6 +41,7 @@ mod params;
 mod repr;
 mod sensor_noise;
 mod simulate;
+mod sweep;
 mod verdict;
 
 /// Compiled core of mrfault: the observer-based fault detector of Vidal, Acho & Pozo
@@ -64,6 +66,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(detect::detect, m)?)?;
     m.add_function(wrap_pyfunction!(batch::simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(batch::detect_many, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_levels, m)?)?;
     m.add_class::<estimator::PyFaultEstimator>()?;
     m.add_class::<estimator::PyFaultEstimates>()?;
     m.add_function(wrap_pyfunction!(estimator::estimate_faults, m)?)?;

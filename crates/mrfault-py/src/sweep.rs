@@ -1,0 +1,161 @@
+//! `_sweep`: the core's fused sweep kernel for `mrfault.evaluate` (internal: the public
+//! entry is `mf.evaluate`).
+
+use mrfault_core::{
+    sweep_with, Dispatch, Error, ScenarioMetrics, Scoring, SweepScenario, SweepSetup,
+};
+use pyo3::prelude::*;
+
+use crate::decision_options::DecisionOptions;
+use crate::errors::{to_py_err, type_error, OrRaise};
+use crate::fault::PyFault;
+use crate::ground_motion::PyGroundMotion;
+use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
+use crate::sensor_noise::PySensorNoise;
+
+/// One scenario as `mrfault.evaluation` writes it: `(plant, fault, noise, onset,
+/// duration, window, sustained)`, the plant None for the model, the fault None for a
+/// healthy run.
+type ScenarioTuple<'py> = (
+    Option<Bound<'py, PyIsolatorParams>>,
+    Option<Bound<'py, PyFault>>,
+    Bound<'py, PySensorNoise>,
+    f64,
+    f64,
+    f64,
+    f64,
+);
+
+/// A scenario's metrics: `(seconds, detected, delay, kind_right, event_kind_right,
+/// false_alarm_events, false_alarm_samples, delta_a_error, residual_rms_ratio, scalar)`.
+type MetricsTuple = (
+    f64,
+    bool,
+    f64,
+    Option<bool>,
+    Option<bool>,
+    u64,
+    u64,
+    f64,
+    f64,
+    bool,
+);
+
+/// Runs scenarios of one record through the fused kernel (simulation at ``dt``, sensors
+/// on every sample, ``detect``'s stages and options) and returns each one's metrics as
+/// ``mrfault.evaluation`` scores them. Raises the first failing scenario's error, as the
+/// scalar path would.
+#[pyfunction]
+#[pyo3(name = "_sweep", signature = (ground_motion, scenarios, *, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.1, regression=None, acceleration=None, threads=None, dispatch=None))]
+#[allow(clippy::too_many_arguments)] // detect's keyword options
+pub fn sweep<'py>(
+    py: Python<'py>,
+    ground_motion: &Bound<'py, PyGroundMotion>,
+    scenarios: Vec<ScenarioTuple<'py>>,
+    params: Option<&Bound<'py, PyIsolatorParams>>,
+    gains: Option<&Bound<'py, PyDetectorGains>>,
+    dt: f64,
+    lag: usize,
+    memory: f64,
+    threshold: Option<Bound<'py, PyAny>>,
+    min_velocity: f64,
+    smoothing: f64,
+    warmup: f64,
+    confirm: f64,
+    regression: Option<String>,
+    acceleration: Option<String>,
+    threads: Option<usize>,
+    dispatch: Option<String>,
+) -> PyResult<Vec<MetricsTuple>> {
+    let settings = DecisionOptions {
+        memory,
+        threshold,
+        min_velocity,
+        smoothing,
+        warmup,
+        confirm,
+        regression,
+        acceleration,
+    }
+    .settings(py)?;
+    let dispatch = match dispatch.as_deref() {
+        None => Dispatch::best(),
+        Some("baseline") => Dispatch::Baseline,
+        Some("avx2") => Dispatch::Avx2,
+        Some("avx512") => Dispatch::Avx512,
+        Some(other) => {
+            return Err(type_error(
+                "dispatch",
+                "'baseline', 'avx2', 'avx512' or None",
+                &format!("{other:?}"),
+            ))
+        }
+    };
+    let model = params_or_default(params);
+    let cases: Vec<SweepScenario> = scenarios
+        .iter()
+        .map(
+            |(plant, fault, noise, onset, duration, window, sustained)| {
+                let fault = fault.as_ref().map(|f| f.borrow().inner.clone());
+                SweepScenario {
+                    plant: plant.as_ref().map_or(model, |p| p.borrow().inner),
+                    scoring: Scoring {
+                        onset: *onset,
+                        duration: *duration,
+                        window: *window,
+                        sustained: *sustained,
+                        warmup,
+                        kind: fault.as_ref().map(|f| f.kind),
+                        delta_a: fault.as_ref().map_or(0.0, |f| match &f.profile {
+                            mrfault_core::Profile::Step { delta_a, .. } => *delta_a,
+                            other => other.max_abs(),
+                        }),
+                    },
+                    fault,
+                    noise: noise.borrow().inner,
+                }
+            },
+        )
+        .collect();
+    let ground = &ground_motion.borrow().inner;
+    let setup = SweepSetup {
+        ground,
+        model,
+        gains: gains_or_default(gains),
+        lag,
+        settings,
+        dt,
+    };
+    let results = py
+        .detach(|| sweep_with(&setup, &cases, threads, dispatch))
+        .or_raise(py)?;
+    results
+        .into_iter()
+        .map(|r| r.map(tuple).map_err(|e: Error| to_py_err(py, e)))
+        .collect()
+}
+
+fn tuple(m: ScenarioMetrics) -> MetricsTuple {
+    (
+        m.seconds,
+        m.detected,
+        m.delay,
+        m.kind_right,
+        m.event_kind_right,
+        m.false_alarm_events,
+        m.false_alarm_samples,
+        m.delta_a_error,
+        m.residual_rms_ratio,
+        m.scalar,
+    )
+}
+
+/// The kernel's dispatch levels this processor has, baseline first.
+#[pyfunction]
+#[pyo3(name = "_sweep_levels")]
+pub fn sweep_levels() -> Vec<&'static str> {
+    Dispatch::available()
+        .into_iter()
+        .map(Dispatch::name)
+        .collect()
+}
