@@ -22,14 +22,16 @@ pub const LANES: usize = 8;
 /// One signal of the eight scenarios.
 pub type Lanes = [f64; LANES];
 
-/// `f(l)` for every lane.
-#[inline(always)]
-fn each(f: impl Fn(usize) -> f64) -> Lanes {
-    let mut out = [0.0; LANES];
-    for (l, o) in out.iter_mut().enumerate() {
-        *o = f(l);
-    }
-    out
+/// `[f(0), .., f(7)]` for an expression `f(l)` of the lane index, as a plain loop (no
+/// closure: inside a `target_feature` function a closure may stay an out-of-line call).
+macro_rules! each {
+    (|$l:ident| $body:expr) => {{
+        let mut out = [0.0; LANES];
+        for $l in 0..LANES {
+            out[$l] = $body;
+        }
+        out
+    }};
 }
 
 /// The Bouc-Wen law (3) of eight isolators that share the exponent `n`.
@@ -49,9 +51,9 @@ impl LawLanes {
             return None;
         }
         Some(Self {
-            a_over_d: each(|l| laws[l].terms().0[0]),
-            beta0_over_d: each(|l| laws[l].terms().0[1]),
-            lam_over_d: each(|l| laws[l].terms().0[2]),
+            a_over_d: each!(|l| laws[l].terms().0[0]),
+            beta0_over_d: each!(|l| laws[l].terms().0[1]),
+            lam_over_d: each!(|l| laws[l].terms().0[2]),
             exponent,
         })
     }
@@ -71,7 +73,7 @@ impl LawLanes {
 
     #[inline(always)]
     fn rate_with(&self, v: &Lanes, w: &Lanes, power: impl Fn(f64) -> f64) -> Lanes {
-        each(|l| {
+        each!(|l| {
             let abs_w = w[l].abs();
             let abs_w_nm1 = power(abs_w);
             self.a_over_d[l] * v[l]
@@ -109,11 +111,11 @@ impl PlantLanes {
         let isolators = params.map(|p| BoucWenIsolator::new(&p));
         let law = LawLanes::new(&std::array::from_fn(|l| isolators[l].parts().0))?;
         Some(Self {
-            elastic: each(|l| isolators[l].parts().1[0]),
-            hysteretic: each(|l| isolators[l].parts().1[1]),
-            c: each(|l| params[l].c),
-            inv_m: each(|l| 1.0 / params[l].m),
-            inv_d: each(|l| 1.0 / params[l].d),
+            elastic: each!(|l| isolators[l].parts().1[0]),
+            hysteretic: each!(|l| isolators[l].parts().1[1]),
+            c: each!(|l| params[l].c),
+            inv_m: each!(|l| 1.0 / params[l].m),
+            inv_d: each!(|l| 1.0 / params[l].d),
             law,
         })
     }
@@ -121,19 +123,19 @@ impl PlantLanes {
     /// The restoring force (2) of every lane.
     #[inline(always)]
     pub(crate) fn restoring_force(&self, y: &PlantStateLanes) -> Lanes {
-        each(|l| self.elastic[l] * y[0][l] + self.hysteretic[l] * y[2][l])
+        each!(|l| self.elastic[l] * y[0][l] + self.hysteretic[l] * y[2][l])
     }
 
     /// [`crate::plant::Plant::derivative`] in every lane, eqs (4)-(8).
     #[inline(always)]
     fn derivative(&self, y: &PlantStateLanes, input: &PlantInputLanes) -> PlantStateLanes {
         let [x, v, w] = y;
-        let accel = each(|l| {
+        let accel = each!(|l| {
             let phi = self.elastic[l] * x[l] + self.hysteretic[l] * w[l]; // (2)
             (input.force[l] - self.c[l] * v[l] - phi) * self.inv_m[l] // (5)
         });
         let rate = self.law.rate(v, w);
-        let w_dot = each(|l| {
+        let w_dot = each!(|l| {
             // (6) + Delta, (7) or (8)
             let fault = (input.stiffness_delta[l] * v[l] + input.damping_delta[l] * accel[l])
                 * self.inv_d[l];
@@ -150,9 +152,11 @@ impl PlantLanes {
         inputs: &[PlantInputLanes; 3],
         h: f64,
     ) -> PlantStateLanes {
-        rk4_lanes(y, h, |stage, s| {
-            self.derivative(s, &inputs[stage_index(stage)])
-        })
+        let system = PlantStepLanes {
+            plant: self,
+            inputs,
+        };
+        rk4_lanes(&system, y, h)
     }
 }
 
@@ -166,24 +170,63 @@ fn stage_index(stage: Stage) -> usize {
     }
 }
 
+/// A right-hand side of `N` components in every lane, its inputs fixed for a step's
+/// three stage instants (as [`crate::rk4::System`]).
+trait LaneSystem<const N: usize> {
+    fn derivative(&self, stage: Stage, y: &[Lanes; N]) -> [Lanes; N];
+}
+
+/// `y + k s` in every component and lane.
+#[inline(always)]
+fn shifted<const N: usize>(y: &[Lanes; N], k: &[Lanes; N], s: f64) -> [Lanes; N] {
+    let mut out = [[0.0; LANES]; N];
+    for i in 0..N {
+        out[i] = each!(|l| y[i][l] + k[i][l] * s);
+    }
+    out
+}
+
 /// [`crate::rk4::rk4_step`] in every lane, component by component in the same order:
 /// `y + (k1 + (k2 + k3) 2 + k4) (h/6)` with the stages at `y + k (h/2)` and `y + k3 h`.
 #[inline(always)]
-fn rk4_lanes<const N: usize>(
-    y: &[Lanes; N],
-    h: f64,
-    f: impl Fn(Stage, &[Lanes; N]) -> [Lanes; N],
-) -> [Lanes; N] {
-    let shifted = |k: &[Lanes; N], s: f64| -> [Lanes; N] {
-        std::array::from_fn(|i| each(|l| y[i][l] + k[i][l] * s))
-    };
-    let k1 = f(Stage::Start, y);
-    let k2 = f(Stage::Mid, &shifted(&k1, 0.5 * h));
-    let k3 = f(Stage::Mid, &shifted(&k2, 0.5 * h));
-    let k4 = f(Stage::End, &shifted(&k3, h));
-    std::array::from_fn(|i| {
-        each(|l| y[i][l] + (k1[i][l] + (k2[i][l] + k3[i][l]) * 2.0 + k4[i][l]) * (h / 6.0))
-    })
+fn rk4_lanes<S: LaneSystem<N>, const N: usize>(system: &S, y: &[Lanes; N], h: f64) -> [Lanes; N] {
+    let k1 = system.derivative(Stage::Start, y);
+    let k2 = system.derivative(Stage::Mid, &shifted(y, &k1, 0.5 * h));
+    let k3 = system.derivative(Stage::Mid, &shifted(y, &k2, 0.5 * h));
+    let k4 = system.derivative(Stage::End, &shifted(y, &k3, h));
+    let mut out = [[0.0; LANES]; N];
+    for i in 0..N {
+        out[i] =
+            each!(|l| y[i][l] + (k1[i][l] + (k2[i][l] + k3[i][l]) * 2.0 + k4[i][l]) * (h / 6.0));
+    }
+    out
+}
+
+/// The plant over one step, its inputs at the start, midpoint and end.
+struct PlantStepLanes<'a> {
+    plant: &'a PlantLanes,
+    inputs: &'a [PlantInputLanes; 3],
+}
+
+impl LaneSystem<3> for PlantStepLanes<'_> {
+    #[inline(always)]
+    fn derivative(&self, stage: Stage, y: &[Lanes; 3]) -> [Lanes; 3] {
+        self.plant.derivative(y, &self.inputs[stage_index(stage)])
+    }
+}
+
+/// The observer and healthy model over one sampling interval.
+struct PipelineStepLanes<'a> {
+    pipeline: &'a PipelineLanes,
+    inputs: [SampleLanes; 3],
+}
+
+impl LaneSystem<5> for PipelineStepLanes<'_> {
+    #[inline(always)]
+    fn derivative(&self, stage: Stage, s: &[Lanes; 5]) -> [Lanes; 5] {
+        self.pipeline
+            .derivative(s, &self.inputs[stage_index(stage)])
+    }
 }
 
 /// One measured sample `(x, v, Phi)` of eight scenarios (passive: no control input).
@@ -199,9 +242,9 @@ impl SampleLanes {
     #[inline(always)]
     fn midpoint(&self, other: &Self) -> Self {
         Self {
-            x: each(|l| 0.5 * (self.x[l] + other.x[l])),
-            v: each(|l| 0.5 * (self.v[l] + other.v[l])),
-            phi: each(|l| 0.5 * (self.phi[l] + other.phi[l])),
+            x: each!(|l| 0.5 * (self.x[l] + other.x[l])),
+            v: each!(|l| 0.5 * (self.v[l] + other.v[l])),
+            phi: each!(|l| 0.5 * (self.phi[l] + other.phi[l])),
         }
     }
 }
@@ -247,7 +290,7 @@ impl PipelineLanes {
     #[inline(always)]
     pub(crate) fn w_hat(&self, y: &SampleLanes) -> Lanes {
         let [elastic, _, inv_hysteretic] = self.isolator;
-        each(|l| (y.phi[l] - elastic * y.x[l]) * inv_hysteretic)
+        each!(|l| (y.phi[l] - elastic * y.x[l]) * inv_hysteretic)
     }
 
     /// The state at the first sample: the observer's initial state and the healthy model
@@ -255,7 +298,7 @@ impl PipelineLanes {
     #[inline(always)]
     pub(crate) fn initial(&self, y: &SampleLanes, w_hat: &Lanes) -> PipelineStateLanes {
         let [_, _, c, _, _, k2_m] = self.observer;
-        let s1 = each(|l| {
+        let s1 = each!(|l| {
             let f0 = y.phi[l] + c * y.v[l];
             f0 - y.x[l] - k2_m * y.v[l]
         });
@@ -266,14 +309,14 @@ impl PipelineLanes {
     #[inline(always)]
     fn force_estimate(&self, s: &PipelineStateLanes, y: &SampleLanes) -> Lanes {
         let k2_m = self.observer[5];
-        each(|l| s[1][l] + y.x[l] + k2_m * y.v[l])
+        each!(|l| s[1][l] + y.x[l] + k2_m * y.v[l])
     }
 
     /// `y_hat'`, eq (9).
     #[inline(always)]
     fn acceleration(&self, s: &PipelineStateLanes, f_hat: &Lanes, y: &SampleLanes) -> Lanes {
         let [k1, _, c, inv_m, _, _] = self.observer;
-        each(|l| k1 * (y.v[l] - s[0][l]) + (f_hat[l] - y.phi[l] - c * y.v[l]) * inv_m)
+        each!(|l| k1 * (y.v[l] - s[0][l]) + (f_hat[l] - y.phi[l] - c * y.v[l]) * inv_m)
     }
 
     /// The pipeline's right-hand side, eqs (9)-(11) and (13)-(15).
@@ -284,11 +327,11 @@ impl PipelineLanes {
         let [elastic, hysteretic, _] = self.isolator;
         let f_hat = self.force_estimate(s, y);
         let y_hat_dot = self.acceleration(s, &f_hat, y);
-        let z_dot = each(|l| {
+        let z_dot = each!(|l| {
             -k2 * s[1][l] - s[0][l] + v_gain * y.v[l] - k2 * y.x[l] + k2 * y.phi[l]
             // (10)
         });
-        let y_h_dot = each(|l| {
+        let y_h_dot = each!(|l| {
             let (x_h, y_h, w_h) = (s[2][l], s[3][l], s[4][l]);
             let u = (-(y.phi[l] - elastic * y.x[l]) + hysteretic * w_h) * inv_m;
             (f_hat[l] - c * y_h - elastic * x_h - hysteretic * w_h) * inv_m + u // (14)
@@ -307,10 +350,11 @@ impl PipelineLanes {
         y: &SampleLanes,
         h: f64,
     ) -> PipelineStateLanes {
-        let inputs = [*previous, previous.midpoint(y), *y];
-        rk4_lanes(s, h, |stage, state| {
-            self.derivative(state, &inputs[stage_index(stage)])
-        })
+        let system = PipelineStepLanes {
+            pipeline: self,
+            inputs: [*previous, previous.midpoint(y), *y],
+        };
+        rk4_lanes(&system, s, h)
     }
 
     /// What the decision stage reads at the sample `y` once the state has reached it.

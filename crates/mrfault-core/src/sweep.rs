@@ -537,7 +537,10 @@ fn fused_pass_generic(
             let next = g.pipeline.step(&state, &previous, &measured, grid.step);
             for l in 0..LANES {
                 let bounded = next[4][l].abs() <= w_limit[l];
-                let finite = next.iter().all(|s| s[l].is_finite());
+                let mut finite = true;
+                for signal in &next {
+                    finite &= signal[l].is_finite();
+                }
                 flagged[l] |= !(finite && bounded);
             }
             state = next;
