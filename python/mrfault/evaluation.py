@@ -26,6 +26,10 @@ Scoring (the rules of ``benches/eval_noise.py``):
 - residual_rms_ratio: rms of the smoothed residual during the fault window over its rms
   from the end of the warm-up to the onset (for a healthy run, the same windows).
 
+Scenarios at the simulation's rate run through the core's fused sweep kernel (one call per
+record and chunk: eight scenarios in SIMD lanes, scored in Rust by the same rules, the same
+bits); other rates through the functions named above.
+
 Scenarios are shipped to an executor in chunks of plain data (a record's samples, the
 parameters, numbers and dicts) to top-level functions, so any
 :class:`concurrent.futures.Executor` works, process pools and ``dask.distributed``

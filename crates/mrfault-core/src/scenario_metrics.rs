@@ -103,6 +103,14 @@ impl MetricsAccumulator {
         self.tail.clear();
     }
 
+    /// Room for `samples` in each window's buffer, so that a scenario that long never
+    /// grows them sample by sample.
+    pub fn reserve(&mut self, samples: usize) {
+        for buffer in [&mut self.during, &mut self.quiet, &mut self.tail] {
+            buffer.reserve(samples.saturating_sub(buffer.len()));
+        }
+    }
+
     /// Takes in the decision at one sample, in time order.
     #[inline]
     pub fn push(&mut self, time: f64, verdict: Verdict, estimates: [f64; 2], smoothed: f64) {

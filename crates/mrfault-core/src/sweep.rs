@@ -318,6 +318,9 @@ struct Buffers {
     metrics: MetricsAccumulator,
 }
 
+/// Alarm events reserved per lane up front (as `detect` reserves them).
+const EVENTS_RESERVED: usize = 16;
+
 thread_local! {
     static BUFFERS: RefCell<Buffers> = RefCell::new(Buffers::default());
 }
@@ -611,7 +614,9 @@ fn decide_lane(
         .slopes(&b.w_hat, &mut b.slopes, &mut b.scratch);
     let k_residual = setup.gains.k_residual;
     b.events.clear();
+    b.events.reserve(EVENTS_RESERVED);
     b.metrics.start(scoring);
+    b.metrics.reserve(len);
     for i in 0..len {
         let s = &b.signals[i];
         let w_hat_dot = b.slopes[i];

@@ -8,8 +8,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::synthetic_quake;
 use mrfault_core::{
-    detect, simulate, Detector, DetectorGains, Fault, FaultKind, IsolatorParams, Monitor, Sample,
-    SensorNoise, SensorNoiseSettings, SequentialSettings,
+    detect, simulate, sweep, Detector, DetectorGains, Fault, FaultKind, IsolatorParams, Monitor,
+    Sample, Scoring, SensorNoise, SensorNoiseSettings, SequentialSettings, SweepScenario,
+    SweepSetup,
 };
 
 struct Counting;
@@ -130,5 +131,46 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
     };
     let (short, long) = (detect_allocs(100), detect_allocs(10_000));
     eprintln!("detect: {short} allocations for 100 samples, {long} for 10 000");
+    assert_eq!(short, long);
+
+    // The sweep kernel: its buffers are sized once per call, not per step, so a record four
+    // times longer allocates as often.
+    let scenario = SweepScenario {
+        plant: p,
+        fault: Some(fault.clone()),
+        noise: SensorNoiseSettings::white(1e-4, 1e-3, 1e3, 1),
+        scoring: Scoring {
+            onset: 2.0,
+            duration: 6.0,
+            window: 3.0,
+            sustained: 0.5,
+            warmup: 0.5,
+            kind: Some(FaultKind::Stiffness),
+            delta_a: -0.2,
+        },
+    };
+    let sweep_allocs = |seconds: f64, warm: bool| {
+        let ground = synthetic_quake(1, seconds, 0.01, 3.0);
+        let setup = SweepSetup {
+            ground: &ground,
+            model: p,
+            gains: g,
+            lag: 20,
+            settings: SequentialSettings::default(),
+            dt: 1e-3,
+        };
+        let cases = vec![scenario.clone(); if warm { 64 } else { 8 }];
+        allocations_during(|| {
+            std::hint::black_box(sweep(&setup, &cases, None).unwrap());
+        })
+    };
+    // Every thread of the global pool gets buffers for the longer record first.
+    for _ in 0..3 {
+        sweep_allocs(12.0, true);
+    }
+    // The fewest of a few calls: rayon's queues allocate now and then whatever the work.
+    let fewest = |seconds: f64| (0..5).map(|_| sweep_allocs(seconds, false)).min().unwrap();
+    let (short, long) = (fewest(3.0), fewest(12.0));
+    eprintln!("sweep: {short} allocations for 3 s of 8 scenarios, {long} for 12 s");
     assert_eq!(short, long);
 }
