@@ -9,6 +9,9 @@
 //! its own, so a lane gives the scalar path's bits whatever the vector width: the
 //! baseline, AVX2 and AVX-512 builds of one function agree bit for bit.
 
+// Lane code indexes several arrays by one lane index, as the scalar code names fields.
+#![allow(clippy::needless_range_loop)]
+
 use crate::bouc_wen::{BoucWen, Exponent};
 use crate::healthy::BoucWenHealthyModel;
 use crate::isolator::BoucWenIsolator;

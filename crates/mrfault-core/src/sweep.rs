@@ -30,6 +30,9 @@
 //!
 //! Lane groups run in parallel on rayon.
 
+// Lane code indexes several arrays by one lane index, as the scalar code names fields.
+#![allow(clippy::needless_range_loop)]
+
 use std::cell::RefCell;
 
 use rayon::prelude::*;
