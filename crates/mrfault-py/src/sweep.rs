@@ -2,7 +2,8 @@
 //! entry is `mf.evaluate`).
 
 use mrfault_core::{
-    sweep_with, Dispatch, Error, ScenarioMetrics, Scoring, SweepScenario, SweepSetup,
+    sweep_with, Dispatch, Error, ScenarioMetrics, Scoring, SequentialSettings, SweepScenario,
+    SweepSetup,
 };
 use pyo3::prelude::*;
 
@@ -42,11 +43,12 @@ type MetricsTuple = (
 );
 
 /// Runs scenarios of one record through the fused kernel (simulation at ``dt``, sensors
-/// on every sample, ``detect``'s stages and options) and returns each one's metrics as
+/// on every sample, ``detect``'s stages and options; an option left None takes the
+/// core's default, as ``detect``'s) and returns each one's metrics as
 /// ``mrfault.evaluation`` scores them. Raises the first failing scenario's error, as the
 /// scalar path would.
 #[pyfunction]
-#[pyo3(name = "_sweep", signature = (ground_motion, scenarios, *, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.1, regression=None, acceleration=None, threads=None, dispatch=None))]
+#[pyo3(name = "_sweep", signature = (ground_motion, scenarios, *, params=None, gains=None, dt=1e-3, lag=20, memory=None, threshold=None, min_velocity=None, smoothing=None, warmup=None, confirm=None, regression=None, acceleration=None, threads=None, dispatch=None))]
 #[allow(clippy::too_many_arguments)] // detect's keyword options
 pub fn sweep<'py>(
     py: Python<'py>,
@@ -56,24 +58,27 @@ pub fn sweep<'py>(
     gains: Option<&Bound<'py, PyDetectorGains>>,
     dt: f64,
     lag: usize,
-    memory: f64,
+    memory: Option<f64>,
     threshold: Option<Bound<'py, PyAny>>,
-    min_velocity: f64,
-    smoothing: f64,
-    warmup: f64,
-    confirm: f64,
+    min_velocity: Option<f64>,
+    smoothing: Option<f64>,
+    warmup: Option<f64>,
+    confirm: Option<f64>,
     regression: Option<String>,
     acceleration: Option<String>,
     threads: Option<usize>,
     dispatch: Option<String>,
 ) -> PyResult<Vec<MetricsTuple>> {
+    // Unset options take the core's defaults, which `detect`'s keywords repeat: the kernel
+    // cannot drift from `detect` when a default changes.
+    let defaults = SequentialSettings::default();
     let settings = DecisionOptions {
-        memory,
+        memory: memory.unwrap_or(defaults.memory),
         threshold,
-        min_velocity,
-        smoothing,
-        warmup,
-        confirm,
+        min_velocity: min_velocity.unwrap_or(defaults.min_velocity),
+        smoothing: smoothing.unwrap_or(defaults.smoothing),
+        warmup: warmup.unwrap_or(defaults.warmup),
+        confirm: confirm.unwrap_or(defaults.confirm),
         regression,
         acceleration,
     }
@@ -104,7 +109,7 @@ pub fn sweep<'py>(
                         duration: *duration,
                         window: *window,
                         sustained: *sustained,
-                        warmup,
+                        warmup: settings.warmup,
                         kind: fault.as_ref().map(|f| f.kind),
                         delta_a: fault.as_ref().map_or(0.0, |f| match &f.profile {
                             mrfault_core::Profile::Step { delta_a, .. } => *delta_a,
