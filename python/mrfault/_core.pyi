@@ -35,6 +35,8 @@ __all__ = [
     "SimulationDiverged",
     "Step",
     "__version__",
+    "_sweep",
+    "_sweep_levels",
     "detect",
     "detect_many",
     "estimate_faults",
@@ -526,6 +528,30 @@ def simulate_many(
     duration: float | None = None,
     threads: int | None = None,
 ) -> list[Simulation]: ...
+def _sweep(
+    ground_motion: GroundMotion,
+    scenarios: Sequence[
+        tuple[IsolatorParams | None, Fault | None, SensorNoise, float, float, float, float]
+    ],
+    *,
+    params: IsolatorParams | None = None,
+    gains: DetectorGains | None = None,
+    dt: float = 1e-3,
+    lag: int = 20,
+    memory: float | None = None,
+    threshold: _Threshold | None = None,
+    min_velocity: float | None = None,
+    smoothing: float | None = None,
+    warmup: float | None = None,
+    confirm: float | None = None,
+    regression: Literal["equation-error", "paper"] | None = None,
+    acceleration: Literal["velocity", "observer"] | None = None,
+    threads: int | None = None,
+    dispatch: Literal["baseline", "avx2", "avx512"] | None = None,
+) -> list[
+    tuple[float, bool, float, bool | None, bool | None, int, int, float, float, bool]
+]: ...
+def _sweep_levels() -> list[str]: ...
 def detect_many(
     simulations_or_tuples: Iterable[
         Simulation | tuple[npt.ArrayLike, npt.ArrayLike, npt.ArrayLike, npt.ArrayLike]
