@@ -117,6 +117,44 @@ impl Detection {
         }
     }
 
+    /// Empty columns for the offline detector's pipeline pass over `n` samples: `w_hat'`
+    /// already at its length (the spline writes it in place), the decisions' columns
+    /// reserved by [`finish_offline`].
+    pub(crate) fn for_offline(n: usize) -> Self {
+        let column = || Vec::with_capacity(n);
+        Self {
+            t: column(),
+            f_hat: column(),
+            y_hat: column(),
+            y_hat_dot: column(),
+            x_h: column(),
+            y_h: column(),
+            w_h: column(),
+            w_hat: column(),
+            w_hat_dot: vec![0.0; n],
+            w_h_dot: column(),
+            residual: column(),
+            valid: Vec::with_capacity(n),
+            // Room for the events of a typical record up front, so that a record with a
+            // few events allocates no more often than one without.
+            events: Vec::with_capacity(EVENTS_RESERVED),
+            ..Detection::default()
+        }
+    }
+
+    /// Appends the pipeline's signals at one sample.
+    #[inline(always)]
+    pub(crate) fn push_signals(&mut self, s: &crate::SampleSignals) {
+        self.f_hat.push(s.f_hat);
+        self.y_hat.push(s.y_hat);
+        self.y_hat_dot.push(s.y_hat_dot);
+        self.x_h.push(s.x_h);
+        self.y_h.push(s.y_h);
+        self.w_h.push(s.w_h);
+        self.w_hat.push(s.w_hat);
+        self.w_h_dot.push(s.w_h_dot);
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.t.len()
@@ -240,7 +278,7 @@ pub fn detect(
 
 /// Whether the caller has already checked `t` against the monitor's `dt`.
 #[derive(PartialEq)]
-enum GridChecked {
+pub(crate) enum GridChecked {
     Yes,
     No,
 }
@@ -269,7 +307,7 @@ where
 }
 
 /// [`detect_with`], the time grid checked unless the caller did.
-fn run_offline<O, H, Df, Dc>(
+pub(crate) fn run_offline<O, H, Df, Dc>(
     monitor: &Monitor<O, H, Df, Dc>,
     t: &[f64],
     x: &[f64],
@@ -337,25 +375,8 @@ where
         });
     }
 
-    let column = || Vec::with_capacity(n);
-    let mut out = Detection {
-        t: t.to_vec(),
-        f_hat: column(),
-        y_hat: column(),
-        y_hat_dot: column(),
-        x_h: column(),
-        y_h: column(),
-        w_h: column(),
-        w_hat: column(),
-        w_hat_dot: vec![0.0; n],
-        w_h_dot: column(),
-        residual: column(),
-        valid: Vec::with_capacity(n),
-        // Room for the events of a typical record up front, so that a record with a few
-        // events allocates no more often than one without.
-        events: Vec::with_capacity(EVENTS_RESERVED),
-        ..Detection::default()
-    };
+    let mut out = Detection::for_offline(n);
+    out.t.extend_from_slice(t);
     let mut monitor = monitor.clone();
     monitor.reset();
     let detector = &mut monitor.detector;
@@ -365,16 +386,6 @@ where
             Error::Diverged { reason, .. } => Error::Diverged { time: t[i], reason },
             other => other,
         }
-    };
-    let push = |out: &mut Detection, s: crate::SampleSignals| {
-        out.f_hat.push(s.f_hat);
-        out.y_hat.push(s.y_hat);
-        out.y_hat_dot.push(s.y_hat_dot);
-        out.x_h.push(s.x_h);
-        out.y_h.push(s.y_h);
-        out.w_h.push(s.w_h);
-        out.w_hat.push(s.w_hat);
-        out.w_h_dot.push(s.w_h_dot);
     };
     // The velocity each decision sees: the measured one, or its repair.
     let v_used: std::borrow::Cow<'_, [f64]> = if (0..n).all(|k| usable(&sample(k))) {
@@ -387,7 +398,7 @@ where
             let s = pipeline
                 .advance(i as u64, &previous, input)
                 .map_err(diverged_at(i))?;
-            push(&mut out, s);
+            out.push_signals(&s);
             previous = input;
         }
         out.valid.resize(n, true);
@@ -416,15 +427,35 @@ where
                 .map_err(diverged_at(i))?;
             out.valid.push(parts.window.window_is_clean(i, lag));
             repaired.push(input.v);
-            push(&mut out, s);
+            out.push_signals(&s);
         }
         std::borrow::Cow::Owned(repaired)
     };
-    out.dropped = detector.dropped_samples();
-    let k_residual = detector.gains().k_residual;
+    finish_offline(&mut monitor, &v_used, &mut out)?;
+    Ok(out)
+}
+
+/// The offline stages after the pipeline pass: `out` holds the pipeline's signals and
+/// validity at every sample (`out.t` the times), `v_used` the velocity each decision sees.
+/// Fills in the spline's `w_hat'`, the residual (16), the decisions and the events.
+pub(crate) fn finish_offline<O, H, Df, Dc>(
+    monitor: &mut Monitor<O, H, Df, Dc>,
+    v_used: &[f64],
+    out: &mut Detection,
+) -> Result<()>
+where
+    O: DisturbanceObserver,
+    H: HealthyModel,
+    Df: Differentiator,
+    Dc: DecisionStage,
+{
+    out.dropped = monitor.detector.dropped_samples();
+    let n = out.t.len();
+    let k_residual = monitor.detector.gains().k_residual;
     // The residual column doubles as the differentiator's scratch before it is filled.
     out.residual.resize(n, 0.0);
-    detector
+    monitor
+        .detector
         .differentiator()
         .slopes(&out.w_hat, &mut out.w_hat_dot, &mut out.residual);
     for k in 0..n {
@@ -433,7 +464,7 @@ where
     if let Some(k) = out.residual.iter().position(|r| !r.is_finite()) {
         // Finite inputs so large that f64 arithmetic overflows: as good as divergence.
         return Err(Error::Diverged {
-            time: t[k],
+            time: out.t[k],
             reason: format!("the residual overflowed: inputs near sample {k} are too large"),
         });
     }
@@ -448,7 +479,7 @@ where
         // Only what the decision stage reads: residual, validity, v, y_hat', w_hat, w_hat'.
         let output = crate::detector::DetectorOutput {
             index: i as u64,
-            time: t[i],
+            time: out.t[i],
             residual: out.residual[i],
             valid: out.valid[i],
             w_hat_dot: out.w_hat_dot[i],
@@ -469,5 +500,5 @@ where
     if let Some(open) = monitor.open_event() {
         record_event(&mut out.events, *open);
     }
-    Ok(out)
+    Ok(())
 }

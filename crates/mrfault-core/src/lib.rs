@@ -26,7 +26,8 @@
 //! * [`Monitor`] runs the detector sample by sample with a fixed lag and no allocation per
 //!   step, and turns residuals into fault sizes, verdicts and alarm events; [`Detector`]
 //!   is its residual-only part.
-//! * [`detect`] / [`detect_with`] run the same stages offline over a whole record.
+//! * [`detect`] / [`detect_with`] run the same stages offline over a whole record;
+//!   [`simulate_detect`] simulates and detects one trajectory in a single pass.
 //! * Each block is a trait in [`stages`] with the paper's block as the default:
 //!   [`IsolatorModel`] ([`BoucWenIsolator`]), [`DisturbanceObserver`]
 //!   ([`LyapunovObserver`]), [`HealthyModel`] ([`BoucWenHealthyModel`]),
@@ -69,6 +70,7 @@ pub mod scenario_metrics;
 pub mod sensor_noise;
 pub mod sequential;
 pub mod simulate;
+pub mod simulate_detect;
 pub mod spline;
 pub mod stages;
 pub mod sweep;
@@ -99,6 +101,7 @@ pub use scenario_metrics::{MetricsAccumulator, ScenarioMetrics, Scoring};
 pub use sensor_noise::{ChannelNoise, Measurement, SensorNoise, SensorNoiseSettings};
 pub use sequential::{Acceleration, Regression, SequentialSettings, SequentialTest};
 pub use simulate::{plant_fastest_rate, plant_substeps, simulate, Simulation, DIVERGENCE_FACTOR};
+pub use simulate_detect::{simulate_detect, simulate_detect_with};
 pub use spline::CubicSplineDifferentiator;
 pub use stages::{
     Decision, DecisionContext, DecisionInput, DecisionStage, Differentiator, DisturbanceObserver,

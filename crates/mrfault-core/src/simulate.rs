@@ -8,6 +8,7 @@ use crate::params::{check_dt, IsolatorParams};
 use crate::pipeline::{MAX_SUBSTEPS, Z_MAX};
 use crate::plant::{Plant, PlantInputs, PlantStep};
 use crate::rk4::{rk4_step, State};
+use crate::sample::Sample;
 
 /// The plant's signals on the integration grid `t[k] = k dt`, all of one length.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -144,132 +145,205 @@ pub fn simulate(
     dt: f64,
     duration: Option<f64>,
 ) -> Result<Simulation> {
-    params.validate()?;
-    check_dt(dt)?;
-    let duration = duration.unwrap_or_else(|| ground.duration());
-    check_param("duration", duration, |v| v >= 0.0, ">= 0")?;
-    let w_limit = DIVERGENCE_FACTOR * bouc_wen_bound(params, fault)?;
+    PlantRun::new(ground, params, fault, dt, duration)?.run(|_, _| {})
+}
 
-    // Grid t[k] = k dt; the small allowance keeps a duration that is a multiple of dt
-    // (54.0 / 1e-3) from losing its last sample to rounding.
-    let steps_f = (duration / dt * (1.0 + 1e-12)).floor();
-    if !(steps_f < MAX_SAMPLES as f64) {
-        return Err(Error::Parameter {
-            name: "duration",
-            value: duration,
-            bound: format!("at most {MAX_SAMPLES} steps of dt = {dt} s, not {steps_f:e}"),
-        });
-    }
-    let steps = steps_f as usize;
-    let substeps = plant_substeps(ground, params, fault, dt)?;
-    if !(steps_f * (substeps as f64) < MAX_SAMPLES as f64) {
-        return Err(Error::Parameter {
-            name: "duration",
-            value: duration,
-            bound: format!(
-                "at most {MAX_SAMPLES} RK4 steps, not {steps_f:e} steps of dt = {dt} s with \
-                 {substeps} sub-steps each (dt / record dt = {:e})",
-                dt / ground.dt()
-            ),
-        });
-    }
-    let len = steps + 1;
-    let mut out = Simulation::default();
-    for column in [
-        &mut out.t,
-        &mut out.x,
-        &mut out.v,
-        &mut out.w,
-        &mut out.phi,
-        &mut out.f,
-        &mut out.delta_a,
-    ] {
-        column
-            .try_reserve_exact(len)
-            .map_err(|_| Error::Parameter {
+/// A plant run whose arguments [`simulate`] has checked, before its first step: the
+/// shared front of [`simulate`] and [`crate::simulate_detect`], so that both refuse the
+/// same arguments with the same errors and step the plant with the same arithmetic.
+pub(crate) struct PlantRun<'a> {
+    ground: &'a GroundMotion,
+    params: &'a IsolatorParams,
+    fault: Option<&'a Fault>,
+    dt: f64,
+    duration: f64,
+    steps: usize,
+    substeps: u64,
+    w_limit: f64,
+}
+
+impl<'a> PlantRun<'a> {
+    /// Every check [`simulate`] makes before it allocates, in its order.
+    pub(crate) fn new(
+        ground: &'a GroundMotion,
+        params: &'a IsolatorParams,
+        fault: Option<&'a Fault>,
+        dt: f64,
+        duration: Option<f64>,
+    ) -> Result<Self> {
+        params.validate()?;
+        check_dt(dt)?;
+        let duration = duration.unwrap_or_else(|| ground.duration());
+        check_param("duration", duration, |v| v >= 0.0, ">= 0")?;
+        let w_limit = DIVERGENCE_FACTOR * bouc_wen_bound(params, fault)?;
+
+        // Grid t[k] = k dt; the small allowance keeps a duration that is a multiple of dt
+        // (54.0 / 1e-3) from losing its last sample to rounding.
+        let steps_f = (duration / dt * (1.0 + 1e-12)).floor();
+        if !(steps_f < MAX_SAMPLES as f64) {
+            return Err(Error::Parameter {
                 name: "duration",
                 value: duration,
-                bound: format!("small enough for {len} samples of 7 signals to fit in memory"),
-            })?;
-    }
-
-    let plant = Plant::new(params);
-    let inputs = |force: f64, (stiffness_delta, damping_delta): (f64, f64)| PlantInputs {
-        force,
-        stiffness_delta,
-        damping_delta,
-        u: 0.0,
-    };
-    let force_at = |time: f64| -params.m * ground.accel_at(time);
-    let split_at = |time: f64| fault.map_or((0.0, 0.0), |f| f.split_at(time));
-    let inputs_at = |time: f64| inputs(force_at(time), split_at(time));
-    if let Some(i) = ground
-        .accel()
-        .iter()
-        .position(|a| !(params.m * a).is_finite())
-    {
-        return Err(Error::Input {
-            name: "accel",
-            problem: format!(
-                "m a_g overflows f64 at sample {i} (a_g = {:e})",
-                ground.accel()[i]
-            ),
-        });
-    }
-    let mut y = State::<3>::zeros();
-    let mut start = inputs_at(0.0);
-    for k in 0..len {
-        let time = k as f64 * dt;
-        let phi = plant.restoring_force(&y, 0.0);
-        if !phi.is_finite() {
-            return Err(Error::Diverged {
-                time,
-                reason: format!(
-                    "the restoring force overflowed (x = {:e}, w = {:e})",
-                    y[0], y[2]
+                bound: format!("at most {MAX_SAMPLES} steps of dt = {dt} s, not {steps_f:e}"),
+            });
+        }
+        let steps = steps_f as usize;
+        let substeps = plant_substeps(ground, params, fault, dt)?;
+        if !(steps_f * (substeps as f64) < MAX_SAMPLES as f64) {
+            return Err(Error::Parameter {
+                name: "duration",
+                value: duration,
+                bound: format!(
+                    "at most {MAX_SAMPLES} RK4 steps, not {steps_f:e} steps of dt = {dt} s with \
+                     {substeps} sub-steps each (dt / record dt = {:e})",
+                    dt / ground.dt()
                 ),
             });
         }
-        out.t.push(time);
-        out.x.push(y[0]);
-        out.v.push(y[1]);
-        out.w.push(y[2]);
-        out.phi.push(phi);
-        out.f.push(start.force);
-        out.delta_a
-            .push(start.stiffness_delta + start.damping_delta);
-        if k == steps {
-            break;
-        }
-        // Stage times as multiples of dt, so that the end of step k is exactly the grid
-        // time t[k + 1] (`k dt + dt` can differ from `(k + 1) dt` by an ulp, enough to move
-        // a fault's onset by a stage); with one sub-step, (k + 1/2) dt as always.
-        for j in 0..substeps {
-            let at = |fraction: f64| (k as f64 + fraction) * dt;
-            let n = substeps as f64;
-            let end_time = if j + 1 == substeps {
-                (k + 1) as f64 * dt
-            } else {
-                at((j + 1) as f64 / n)
-            };
-            let end_force = force_at(end_time);
-            // The end stage sees the fault's limit from the left, the next step's start
-            // its value at that time (they differ only at a step fault's onset or end).
-            let before = fault.map_or((0.0, 0.0), |f| f.split_before(end_time));
-            let step = PlantStep {
-                plant: &plant,
-                inputs: [
-                    start,
-                    inputs_at(at((j as f64 + 0.5) / n)),
-                    inputs(end_force, before),
-                ],
-            };
-            y = rk4_step(&step, &y, dt / n);
-            check_state(&y, w_limit, end_time)?;
-            start = inputs(end_force, split_at(end_time));
-        }
+        Ok(Self {
+            ground,
+            params,
+            fault,
+            dt,
+            duration,
+            steps,
+            substeps,
+            w_limit,
+        })
     }
-    Ok(out)
+
+    /// Output samples of the run, `steps + 1`.
+    pub(crate) fn len(&self) -> usize {
+        self.steps + 1
+    }
+
+    /// The output step.
+    pub(crate) fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Integrates the plant, handing every output sample `k` (its `x, v, Phi`, `u = 0`)
+    /// to `each` as soon as it is on the grid, before the step that leaves it: a consumer
+    /// sees the samples in order while they are still in registers and cache.
+    #[inline(always)]
+    pub(crate) fn run(&self, mut each: impl FnMut(usize, &Sample)) -> Result<Simulation> {
+        let Self {
+            ground,
+            params,
+            fault,
+            dt,
+            duration,
+            steps,
+            substeps,
+            w_limit,
+        } = *self;
+        let len = steps + 1;
+        let mut out = Simulation::default();
+        for column in [
+            &mut out.t,
+            &mut out.x,
+            &mut out.v,
+            &mut out.w,
+            &mut out.phi,
+            &mut out.f,
+            &mut out.delta_a,
+        ] {
+            column
+                .try_reserve_exact(len)
+                .map_err(|_| Error::Parameter {
+                    name: "duration",
+                    value: duration,
+                    bound: format!("small enough for {len} samples of 7 signals to fit in memory"),
+                })?;
+        }
+
+        let plant = Plant::new(params);
+        let inputs = |force: f64, (stiffness_delta, damping_delta): (f64, f64)| PlantInputs {
+            force,
+            stiffness_delta,
+            damping_delta,
+            u: 0.0,
+        };
+        let force_at = |time: f64| -params.m * ground.accel_at(time);
+        let split_at = |time: f64| fault.map_or((0.0, 0.0), |f| f.split_at(time));
+        let inputs_at = |time: f64| inputs(force_at(time), split_at(time));
+        if let Some(i) = ground
+            .accel()
+            .iter()
+            .position(|a| !(params.m * a).is_finite())
+        {
+            return Err(Error::Input {
+                name: "accel",
+                problem: format!(
+                    "m a_g overflows f64 at sample {i} (a_g = {:e})",
+                    ground.accel()[i]
+                ),
+            });
+        }
+        let mut y = State::<3>::zeros();
+        let mut start = inputs_at(0.0);
+        for k in 0..len {
+            let time = k as f64 * dt;
+            let phi = plant.restoring_force(&y, 0.0);
+            if !phi.is_finite() {
+                return Err(Error::Diverged {
+                    time,
+                    reason: format!(
+                        "the restoring force overflowed (x = {:e}, w = {:e})",
+                        y[0], y[2]
+                    ),
+                });
+            }
+            out.t.push(time);
+            out.x.push(y[0]);
+            out.v.push(y[1]);
+            out.w.push(y[2]);
+            out.phi.push(phi);
+            out.f.push(start.force);
+            out.delta_a
+                .push(start.stiffness_delta + start.damping_delta);
+            each(
+                k,
+                &Sample {
+                    x: y[0],
+                    v: y[1],
+                    phi,
+                    u: 0.0,
+                },
+            );
+            if k == steps {
+                break;
+            }
+            // Stage times as multiples of dt, so that the end of step k is exactly the grid
+            // time t[k + 1] (`k dt + dt` can differ from `(k + 1) dt` by an ulp, enough to
+            // move a fault's onset by a stage); with one sub-step, (k + 1/2) dt as always.
+            for j in 0..substeps {
+                let at = |fraction: f64| (k as f64 + fraction) * dt;
+                let n = substeps as f64;
+                let end_time = if j + 1 == substeps {
+                    (k + 1) as f64 * dt
+                } else {
+                    at((j + 1) as f64 / n)
+                };
+                let end_force = force_at(end_time);
+                // The end stage sees the fault's limit from the left, the next step's start
+                // its value at that time (they differ only at a step fault's onset or end).
+                let before = fault.map_or((0.0, 0.0), |f| f.split_before(end_time));
+                let step = PlantStep {
+                    plant: &plant,
+                    inputs: [
+                        start,
+                        inputs_at(at((j as f64 + 0.5) / n)),
+                        inputs(end_force, before),
+                    ],
+                };
+                y = rk4_step(&step, &y, dt / n);
+                check_state(&y, w_limit, end_time)?;
+                start = inputs(end_force, split_at(end_time));
+            }
+        }
+        Ok(out)
+    }
 }
 
 /// The largest `|w|` the Bouc-Wen model guarantees for this plant and fault:
