@@ -438,6 +438,71 @@ PARAMETER_ERRORS = [
         mf.ParameterError,
         "`damper`",
     ),
+    # simulate_detect: simulate's and detect's refusals, unchanged by the fusion.
+    case("simulate_detect", lambda: mf.simulate_detect(GM, dt=0.0), mf.ParameterError, "`dt` = 0"),
+    case("simulate_detect", lambda: mf.simulate_detect(GM, dt=NAN), mf.ParameterError, "`dt`"),
+    case(
+        "simulate_detect",
+        lambda: mf.simulate_detect(GM, duration=-1.0),
+        mf.ParameterError,
+        "`duration`",
+    ),
+    case(
+        "simulate_detect",
+        lambda: mf.simulate_detect(GM, fault=mf.Fault.stiffness(delta_a=-1.0, start=0.0)),
+        mf.ParameterError,
+        "`delta_a`",
+    ),
+    case(
+        "simulate_detect",
+        lambda: mf.simulate_detect(GM, fault=mf.Fault.coil(start=0.0)),
+        mf.ParameterError,
+        "needs a `damper`",
+    ),
+    case("simulate_detect", lambda: mf.simulate_detect(GM, lag=2), mf.ParameterError, "`lag` = 2"),
+    case(
+        "simulate_detect",
+        lambda: mf.simulate_detect(GM, memory=NAN),
+        mf.ParameterError,
+        "`memory` = NaN",
+    ),
+    case(
+        "simulate_detect",
+        lambda: mf.simulate_detect(GM, threshold=-1.0),
+        mf.ParameterError,
+        "`threshold`",
+    ),
+    case(
+        "simulate_detect",
+        lambda: mf.simulate_detect(GM, regression="least-squares"),
+        mf.ParameterError,
+        "`regression`",
+    ),
+    case(
+        "simulate_detect",
+        lambda: mf.simulate_detect(GM, duration=2e-3),  # 3 samples
+        mf.InputError,
+        "the cubic spline needs at least 4",
+    ),
+    case(
+        "simulate_detect",
+        lambda: mf.simulate_detect(GM, fault=mf.Fault.damping(delta_a=-1e6, start=0.0)),
+        mf.SimulationDiverged,
+        "simulation diverged at t = 0.001 s: |w|",
+    ),
+    case("simulate_detect", lambda: mf.simulate_detect(GM, dt="1e-3"), TypeError, "'dt'"),
+    case(
+        "simulate_detect",
+        lambda: mf.simulate_detect(GM, gains=mf.IsolatorParams()),
+        TypeError,
+        "'gains'",
+    ),
+    case(
+        "simulate_detect",
+        lambda: mf.simulate_detect(GM, damper=mf.MRDamper()),
+        TypeError,
+        "damper",
+    ),
 ]
 
 INPUT_ERRORS = [

@@ -14,6 +14,7 @@ Quick start::
     fault = mf.Fault.stiffness(delta_a=-0.2, start=10.0, end=20.0)
     sim = mf.simulate(gm, fault=fault)                   # the plant, eqs (1)-(8)
     res = mf.detect(sim.t, sim.x, sim.v, sim.phi)        # offline, eqs (9)-(16)
+    sim, res = mf.simulate_detect(gm, fault=fault)       # the same, in one pass
 
     det = mf.Detector(dt=1e-3)                           # streaming, fixed lag
     rs = det.update_many(sim.x, sim.v, sim.phi)          # rs[i] = r[i - det.lag]
@@ -53,6 +54,7 @@ from ._core import (
     identify,
     predict_force,
     simulate,
+    simulate_detect,
     simulate_many,
 )
 from ._errors import InputError, MrFaultError, ParameterError, SimulationDiverged
@@ -92,6 +94,7 @@ __all__ = [
     "identify",
     "predict_force",
     "simulate",
+    "simulate_detect",
     "simulate_many",
 ]
 

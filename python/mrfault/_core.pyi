@@ -43,6 +43,7 @@ __all__ = [
     "identify",
     "predict_force",
     "simulate",
+    "simulate_detect",
     "simulate_many",
 ]
 
@@ -519,6 +520,24 @@ def detect(
     acceleration: Literal["velocity", "observer"] | None = None,
     damper: MRDamper | None = None,
 ) -> Detection: ...
+def simulate_detect(
+    ground_motion: GroundMotion,
+    *,
+    params: IsolatorParams | None = None,
+    gains: DetectorGains | None = None,
+    fault: Fault | None = None,
+    dt: float = 1e-3,
+    duration: float | None = None,
+    lag: int = 20,
+    memory: float = 0.3,
+    threshold: _Threshold | None = None,
+    min_velocity: float = 0.01,
+    smoothing: float = 3.0,
+    warmup: float = 0.5,
+    confirm: float = 0.05,
+    regression: Literal["equation-error", "paper"] | None = None,
+    acceleration: Literal["velocity", "observer"] | None = None,
+) -> tuple[Simulation, Detection]: ...
 def simulate_many(
     ground_motions: Iterable[GroundMotion],
     *,

@@ -5,7 +5,7 @@
 //! * [`ground_motion`] holds `GroundMotion`,
 //! * [`fault`] holds `Fault`,
 //! * [`damper`] holds `MRDamper` (the semi-active damper),
-//! * [`simulate`] holds `simulate` and `Simulation`,
+//! * [`simulate`] holds `simulate`, `Simulation` and `simulate_detect` (fused with `detect`),
 //! * [`sensor_noise`] holds `SensorNoise` (the sensors between a simulation and the detector),
 //! * [`detect`] holds `detect` and `Detection`,
 //! * [`detector`] holds `Detector` (the residual-only view),
@@ -67,6 +67,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<verdict::PyAlarm>()?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(detect::detect, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::simulate_detect, m)?)?;
     m.add_function(wrap_pyfunction!(batch::simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(batch::detect_many, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;

@@ -1,8 +1,9 @@
-//! `simulate`: the plant (1)-(8) under a ground motion, and its result `Simulation`.
+//! `simulate`: the plant (1)-(8) under a ground motion, and its result `Simulation`;
+//! `simulate_detect`: the same run fused with the offline detector.
 
 use mrfault_core::{
-    simulate as core_simulate, simulate_controlled, ControlLaw, ControlledSimulation, Error,
-    Simulation,
+    simulate as core_simulate, simulate_controlled, simulate_detect_with, ControlLaw,
+    ControlledSimulation, Error, Monitor, Simulation,
 };
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -10,10 +11,12 @@ use pyo3::prelude::*;
 use crate::arrays::samples;
 use crate::arrays::to_numpy;
 use crate::damper::PyMRDamper;
+use crate::decision_options::DecisionOptions;
+use crate::detect::PyDetection;
 use crate::errors::{parameter_error, real_arg, to_py_err, OrRaise};
 use crate::fault::PyFault;
 use crate::ground_motion::PyGroundMotion;
-use crate::params::{params_or_default, PyIsolatorParams};
+use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
 use crate::repr;
 
 /// The plant's signals on the integration grid ``t[k] = k dt``, as returned by
@@ -269,4 +272,108 @@ fn control_law(
         };
     }
     Ok(ControlLaw::Record(samples(control, "control")?))
+}
+
+/// Simulate the structure and run the offline detector on it, one trajectory in one pass.
+///
+/// The same as ``sim = simulate(ground_motion, ...)`` followed by
+/// ``res = detect(sim.t, sim.x, sim.v, sim.phi, ...)``, bit for bit and with the same
+/// errors, without reading the trajectory back from memory: the plant hands each sample
+/// to the detector's observer and healthy model (eqs 9-15) as soon as it is computed. The
+/// spline derivative of ``w_hat`` needs every sample, so it, the residual (eq 16) and the
+/// decisions run after the last step, as in :func:`detect`. The GIL is released while
+/// computing. A passive isolator only: with an MR damper call :func:`simulate` and
+/// :func:`detect`.
+///
+/// Parameters
+/// ----------
+/// ground_motion : GroundMotion
+///     The record ``a_g`` [m/s^2].
+/// params : IsolatorParams, optional
+///     The plant, and the detector's model of it; the paper's values if omitted.
+/// gains : DetectorGains, optional
+///     ``k1, k2, K``; the paper's values if omitted.
+/// fault : Fault, optional
+///     A stiffness or damping fault ``Delta(t)``; healthy if omitted.
+/// dt : float, default 1e-3
+///     Integration and sampling step [s], > 0.
+/// duration : float, optional
+///     Simulated time [s], >= 0; the record's duration if omitted.
+/// lag, memory, threshold, min_velocity, smoothing, warmup, confirm, regression, acceleration
+///     The decision options, as in :func:`detect`.
+///
+/// Returns
+/// -------
+/// (Simulation, Detection)
+///     What :func:`simulate` and :func:`detect` would have returned.
+///
+/// Raises
+/// ------
+/// ParameterError
+///     As :func:`simulate` and :func:`detect` (and for a coil or stuck-voltage fault,
+///     which needs a damper).
+/// InputError
+///     If the run has fewer than 4 samples (too short for the spline).
+/// SimulationDiverged
+///     If the plant or the detector diverges; the plant's error comes first.
+///
+/// Examples
+/// --------
+/// >>> import numpy as np, mrfault as mf
+/// >>> gm = mf.GroundMotion(np.sin(np.linspace(0.0, 20.0, 501)), dt=0.01)
+/// >>> sim, res = mf.simulate_detect(gm, fault=mf.Fault.stiffness(-0.2, 1.0, 3.0))
+/// >>> len(sim) == len(res)
+/// True
+#[pyfunction]
+#[pyo3(signature = (ground_motion, *, params=None, gains=None, fault=None, dt=1e-3, duration=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None))]
+#[allow(clippy::too_many_arguments)] // the plant's and the decision stage's keyword options
+pub fn simulate_detect(
+    py: Python<'_>,
+    ground_motion: &Bound<'_, PyGroundMotion>,
+    params: Option<&Bound<'_, PyIsolatorParams>>,
+    gains: Option<&Bound<'_, PyDetectorGains>>,
+    fault: Option<&Bound<'_, PyFault>>,
+    #[pyo3(from_py_with = dt_arg)] dt: f64,
+    #[pyo3(from_py_with = duration_arg)] duration: Option<f64>,
+    lag: usize,
+    memory: f64,
+    threshold: Option<Bound<'_, PyAny>>,
+    min_velocity: f64,
+    smoothing: f64,
+    warmup: f64,
+    confirm: f64,
+    regression: Option<String>,
+    acceleration: Option<String>,
+) -> PyResult<(PySimulation, PyDetection)> {
+    let params = params_or_default(params);
+    let gains = gains_or_default(gains);
+    let ground = &ground_motion.get().inner;
+    let fault = fault.map(|f| &f.get().inner);
+    if fault.is_some_and(|f| f.is_voltage_fault()) {
+        return Err(parameter_error(
+            py,
+            "`fault`: a coil or stuck-voltage fault needs a `damper`; simulate_detect runs \
+             a passive isolator only (use simulate and detect with a damper)"
+                .into(),
+        ));
+    }
+    let settings = DecisionOptions {
+        memory,
+        threshold,
+        min_velocity,
+        smoothing,
+        warmup,
+        confirm,
+        regression,
+        acceleration,
+    }
+    .settings(py)?;
+    let (sim, det) = py
+        .detach(|| {
+            simulate_detect_with(ground, &params, fault, dt, duration, |step| {
+                Monitor::new(&params, &gains, step, lag, &settings)
+            })
+        })
+        .or_raise(py)?;
+    Ok((PySimulation::new(py, sim), PyDetection::new(py, det)?))
 }
