@@ -475,7 +475,7 @@ where
     out.damping.reserve_exact(n);
     out.verdict.reserve_exact(n);
     out.alarm.reserve_exact(n);
-    for i in 0..n {
+    for (i, &v) in v_used.iter().enumerate() {
         // Only what the decision stage reads: residual, validity, v, y_hat', w_hat, w_hat'.
         let output = crate::detector::DetectorOutput {
             index: i as u64,
@@ -489,7 +489,7 @@ where
                 ..Default::default()
             },
             input: Sample {
-                v: v_used[i],
+                v,
                 ..Sample::default()
             },
         };

@@ -8,9 +8,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::synthetic_quake;
 use mrfault_core::{
-    detect, simulate, simulate_controlled, sweep, ControlLaw, Detector, DetectorGains, Fault,
-    FaultKind, IsolatorParams, Monitor, MrDamper, Sample, Scoring, SensorNoise,
-    SensorNoiseSettings, SequentialSettings, SweepScenario, SweepSetup, VoltageTest,
+    detect, simulate, simulate_controlled, simulate_detect, sweep, ControlLaw, Detector,
+    DetectorGains, Fault, FaultKind, IsolatorParams, Monitor, MrDamper, Sample, Scoring,
+    SensorNoise, SensorNoiseSettings, SequentialSettings, SweepScenario, SweepSetup, VoltageTest,
     VoltageTestSettings,
 };
 
@@ -186,6 +186,16 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
     };
     let (short, long) = (detect_allocs(100), detect_allocs(10_000));
     eprintln!("detect: {short} allocations for 100 samples, {long} for 10 000");
+    assert_eq!(short, long);
+    let simulate_detect_allocs = |duration: f64| {
+        allocations_during(|| {
+            std::hint::black_box(
+                simulate_detect(&gm, &p, Some(&fault), 1e-3, Some(duration), &g).unwrap(),
+            );
+        })
+    };
+    let (short, long) = (simulate_detect_allocs(0.099), simulate_detect_allocs(9.999));
+    eprintln!("simulate_detect: {short} allocations for 100 steps, {long} for 10 000");
     assert_eq!(short, long);
 
     // The sweep kernel: its buffers are sized once per call, not per step, so a record four
