@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use criterion::{criterion_group, Criterion, Throughput};
 use mrfault_core::{
-    detect, simulate, Detector, DetectorGains, Fault, FaultKind, GroundMotion, IsolatorParams,
+    detect, simulate, simulate_detect, Detector, DetectorGains, Fault, FaultKind, GroundMotion, IsolatorParams,
     Monitor, Sample, SequentialSettings, Simulation,
 };
 
@@ -61,6 +61,9 @@ fn benches(c: &mut Criterion) {
     });
     group.bench_function("detect_sample", |b| {
         b.iter(|| black_box(detect(&sim.t, &sim.x, &sim.v, &sim.phi, &p, &g).unwrap()))
+    });
+    group.bench_function("simulate_detect_step", |b| {
+        b.iter(|| black_box(simulate_detect(&gm, &p, Some(&fault), 1e-3, None, &g).unwrap()))
     });
     group.finish();
 }
@@ -118,6 +121,12 @@ fn budget_summary() {
                 black_box(detect(&sim.t, &sim.x, &sim.v, &sim.phi, &p, &g).unwrap());
             }),
         ),
+        (
+            "simulate_detect, /step",
+            median_ns(runs, n, || {
+                black_box(simulate_detect(&gm, &p, Some(&fault), 1e-3, None, &g).unwrap());
+            }),
+        ),
     ];
     println!("\nReal-time budget at 1 kHz: {BUDGET_NS:.0} ns per sample (medians of {runs} runs of {n} steps)");
     println!(
@@ -131,6 +140,13 @@ fn budget_summary() {
             BUDGET_NS / ns
         );
     }
+    // Measured in this run, so the ratio survives a loaded machine better than the times.
+    let (sim_ns, det_ns, fused_ns) = (rows[2].1, rows[3].1, rows[4].1);
+    println!(
+        "simulate + detect / simulate_detect: {:.2} ({:.1} ns against {fused_ns:.1} ns per step)",
+        (sim_ns + det_ns) / fused_ns,
+        sim_ns + det_ns
+    );
 }
 
 criterion_group!(step_benches, benches);
