@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use criterion::{criterion_group, Criterion, Throughput};
 use mrfault_core::{
-    detect, simulate, simulate_detect, Detector, DetectorGains, Fault, FaultKind, GroundMotion, IsolatorParams,
-    Monitor, Sample, SequentialSettings, Simulation,
+    detect, simulate, simulate_detect, Detector, DetectorGains, Fault, FaultKind, GroundMotion,
+    IsolatorParams, Monitor, Sample, SequentialSettings, Simulation,
 };
 
 const BUDGET_NS: f64 = 1e6; // one sample at 1 kHz
