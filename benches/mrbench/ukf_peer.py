@@ -58,8 +58,9 @@ __all__ = [
 #: mrfault's default threshold on |dA| (``crates/mrfault-core/src/sequential.rs``: half the
 #: smallest fault size of interest, 0.05).
 DEFAULT_THRESHOLD = 0.025
-#: mrfault's default debounce [s] (``detect(confirm=0.1)``): an exceedance must last this
-#: long before the peer raises an alarm, as mrfault's CUSUM must reach its ceiling.
+#: The peers' debounce [s]: an exceedance must last this long before the peer raises an
+#: alarm (mrfault's CUSUM ceiling was 0.1 s when the README's peer figures were measured;
+#: it is 0.05 s now, a change that can only make the peers faster, not mrfault slower).
 DEFAULT_CONFIRM = 0.1
 #: mrfault's default warm-up [s] (``detect(warmup=0.5)``): no verdict until the building
 #: has moved (rms velocity over ``DEFAULT_MEMORY`` at least ``DEFAULT_MIN_VELOCITY``) for
