@@ -1236,6 +1236,52 @@ MONITOR_ERRORS = [
         mf.InputError,
         "is a monitor checkpoint, not a detector one",
     ),
+    # With a damper: a foreign damper, a missing or non-finite commanded voltage.
+    case(
+        "Monitor",
+        lambda: mf.Monitor(damper=mf.MRDamper(params=mf.IsolatorParams(c=0.0))),
+        mf.ParameterError,
+        "`damper`: its params differ from the monitor's `params`",
+    ),
+    case("Monitor", lambda: mf.Monitor(damper="MR"), TypeError, "damper"),
+    case(
+        "Monitor.update",
+        lambda: mf.Monitor(damper=mf.MRDamper()).update(0.0, 0.0, 0.0),
+        mf.ParameterError,
+        "`u`: a Monitor with a `damper` needs the commanded voltage",
+    ),
+    case(
+        "Monitor.update",
+        lambda: mf.Monitor(damper=mf.MRDamper()).update(0.0, 0.0, 0.0, u=NAN),
+        mf.InputError,
+        "`u` is invalid: the commanded voltage NaN is not finite",
+    ),
+    case(
+        "Monitor.update_many",
+        lambda: mf.Monitor(damper=mf.MRDamper()).update_many(ZEROS, ZEROS, ZEROS),
+        mf.ParameterError,
+        "`u`: a Monitor with a `damper` needs the commanded voltage",
+    ),
+    case(
+        "Monitor.update_many",
+        lambda: mf.Monitor(damper=mf.MRDamper()).update_many(ZEROS, ZEROS, ZEROS, u=ZEROS[:3]),
+        mf.InputError,
+        "`u` is invalid: has length 3, must match x (10)",
+    ),
+    case(
+        "Monitor.update_many",
+        lambda: mf.Monitor(damper=mf.MRDamper()).update_many(
+            ZEROS, ZEROS, ZEROS, u=[0.0] * 5 + [INF] * 5
+        ),
+        mf.InputError,
+        "`u` is invalid: the commanded voltage inf is not finite",
+    ),
+    case(
+        "Monitor.from_bytes",
+        lambda: mf.Detector.from_bytes(mf.Monitor(damper=mf.MRDamper()).to_bytes()),
+        mf.InputError,
+        "is a controlled monitor checkpoint, not a detector one",
+    ),
 ]
 
 def json_file(reader: Callable[..., object], text: str | bytes, **kwargs: Any):

@@ -1,9 +1,10 @@
-//! Checkpoints of a streaming [`Detector`] or [`Monitor`] with the paper's stages: a
+//! Checkpoints of a streaming [`Detector`], [`Monitor`] with the paper's stages, or
+//! [`ControlledMonitor`]: a
 //! versioned, checksummed envelope around a serde encoding of the state, so that a
 //! monitoring process can restart and go on exactly where it stopped.
 //!
 //! Envelope (little-endian): magic `b"MRFAULT\0"`, format version `u32`, kind `u32`
-//! (`1` detector, `2` monitor), payload length `u32`, payload, FNV-1a 64-bit checksum `u64`
+//! (`1` detector, `2` monitor, `3` controlled monitor), payload length `u32`, payload, FNV-1a 64-bit checksum `u64`
 //! of everything before it. The payload is [`bincode`] (fixed-width little-endian
 //! integers) of a struct that derives serde: the construction arguments (from which every
 //! derived constant is rebuilt) followed by what evolves. Loading checks the envelope,
@@ -13,23 +14,28 @@
 use serde::{Deserialize, Serialize};
 
 use crate::alarm::AlarmTracker;
+use crate::controlled_monitor::{ControlledMonitor, MergeState, VoltageStep};
 use crate::detector::Detector;
 use crate::error::{Error, Result};
 use crate::input_window::InputWindowSnapshot;
 use crate::monitor::Monitor;
+use crate::mr_damper::MrDamper;
 use crate::params::{DetectorGains, IsolatorParams};
 use crate::pipeline::PipelineSnapshot;
 use crate::sequential::{SequentialSettings, SequentialSnapshot};
+use crate::voltage_test::{VoltageState, VoltageTestSettings};
 
 const MAGIC: &[u8; 8] = b"MRFAULT\0";
 /// Bumped whenever the payload changes; older versions are refused, not guessed at.
 /// Version 1 (mrfault 0.1.0) was a hand-laid-out detector state; 4 added the anchored
-/// fit's velocity sum to the sequential test.
-pub const CHECKPOINT_VERSION: u32 = 4;
+/// fit's velocity sum to the sequential test, 5 the controlled monitor (kind 3; the
+/// detector's and monitor's payloads are version 4's).
+pub const CHECKPOINT_VERSION: u32 = 5;
 const HEADER_LEN: usize = 8 + 4 + 4 + 4;
 const CHECKSUM_LEN: usize = 8;
 const DETECTOR_KIND: u32 = 1;
 const MONITOR_KIND: u32 = 2;
+const CONTROLLED_KIND: u32 = 3;
 
 /// A detector's checkpoint payload.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -50,6 +56,18 @@ struct MonitorPayload {
     settings: SequentialSettings,
     decision: SequentialSnapshot,
     alarms: AlarmTracker,
+}
+
+/// A controlled monitor's checkpoint payload: its passive monitor's, the damper and
+/// voltage test, the ring of voltage decisions waiting for the monitor's, the merge.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct ControlledPayload {
+    monitor: MonitorPayload,
+    damper: MrDamper,
+    settings: VoltageTestSettings,
+    test: VoltageState,
+    ring: Vec<VoltageStep>,
+    merge: MergeState,
 }
 
 /// FNV-1a, 64 bit: small, dependency-free, and catches any corrupted byte.
@@ -73,6 +91,7 @@ fn kind_name(kind: u32) -> &'static str {
     match kind {
         DETECTOR_KIND => "a detector",
         MONITOR_KIND => "a monitor",
+        CONTROLLED_KIND => "a controlled monitor",
         _ => "an unknown kind of",
     }
 }
@@ -191,30 +210,83 @@ impl Detector {
     }
 }
 
+impl MonitorPayload {
+    fn of(monitor: &Monitor) -> Self {
+        Self {
+            detector: DetectorPayload::of(&monitor.detector),
+            settings: *monitor.decision.settings(),
+            decision: monitor.decision.snapshot(),
+            alarms: monitor.alarms,
+        }
+    }
+
+    /// The monitor it describes, rebuilt and restored.
+    fn restore(&self) -> Result<Monitor> {
+        let detector = self.detector.restore()?;
+        let mut monitor: Monitor = Monitor::with_stages(detector, &self.settings)?;
+        if !self.decision.is_finite() {
+            return Err(corrupt("holds a non-finite state value"));
+        }
+        monitor.decision.restore(&self.decision);
+        monitor.alarms = self.alarms;
+        Ok(monitor)
+    }
+}
+
 impl Monitor {
     /// The monitor's complete state as bytes (see the module docs for the format).
     pub fn to_bytes(&self) -> Vec<u8> {
-        let payload = MonitorPayload {
-            detector: DetectorPayload::of(&self.detector),
-            settings: *self.decision.settings(),
-            decision: self.decision.snapshot(),
-            alarms: self.alarms,
-        };
-        seal(MONITOR_KIND, &payload)
+        seal(MONITOR_KIND, &MonitorPayload::of(self))
     }
 
     /// A monitor restored from [`Monitor::to_bytes`]; it continues bit-identically.
     ///
     /// Errors as [`Detector::from_bytes`].
     pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
-        let payload: MonitorPayload = open(bytes, MONITOR_KIND)?;
-        let detector = payload.detector.restore()?;
-        let mut monitor: Monitor = Monitor::with_stages(detector, &payload.settings)?;
-        if !payload.decision.is_finite() {
+        open::<MonitorPayload>(bytes, MONITOR_KIND)?.restore()
+    }
+}
+
+impl ControlledMonitor {
+    /// Whether `bytes` announce a controlled monitor's checkpoint (its kind field; the
+    /// rest is checked by [`ControlledMonitor::from_bytes`]).
+    pub fn is_checkpoint(bytes: &[u8]) -> bool {
+        bytes.len() >= HEADER_LEN
+            && &bytes[..8] == MAGIC
+            && bytes[12..16] == CONTROLLED_KIND.to_le_bytes()
+    }
+
+    /// The controlled monitor's complete state as bytes (see the module docs).
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let payload = ControlledPayload {
+            monitor: MonitorPayload::of(&self.monitor),
+            damper: self.damper,
+            settings: self.settings,
+            test: *self.test.state(),
+            ring: self.ring.clone(),
+            merge: self.merge,
+        };
+        seal(CONTROLLED_KIND, &payload)
+    }
+
+    /// A controlled monitor restored from [`ControlledMonitor::to_bytes`]; it continues
+    /// bit-identically.
+    ///
+    /// Errors as [`Detector::from_bytes`]; `Parameter` for an invalid stored damper.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
+        let payload: ControlledPayload = open(bytes, CONTROLLED_KIND)?;
+        let monitor = payload.monitor.restore()?;
+        let mut restored = ControlledMonitor::around(monitor, &payload.damper, &payload.settings)?;
+        if payload.ring.len() != restored.ring.len() {
+            return Err(corrupt("holds a voltage ring of the wrong length"));
+        }
+        let m = &payload.merge;
+        if !payload.test.is_finite() || !m.run.is_finite() || m.level.is_infinite() {
             return Err(corrupt("holds a non-finite state value"));
         }
-        monitor.decision.restore(&payload.decision);
-        monitor.alarms = payload.alarms;
-        Ok(monitor)
+        restored.test.set_state(payload.test);
+        restored.ring.copy_from_slice(&payload.ring);
+        restored.merge = payload.merge;
+        Ok(restored)
     }
 }

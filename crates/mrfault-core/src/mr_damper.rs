@@ -44,7 +44,7 @@ pub const SPENCER_ETA: f64 = 190.0;
 pub const DYKE_V_MAX: f64 = 2.25;
 
 /// The voltage-dependent part of the damper and its driver.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MrDamper {
     /// `alpha_b` [N/V]: how much the hysteretic force coefficient grows per volt (D2).
     pub alpha_b: f64,

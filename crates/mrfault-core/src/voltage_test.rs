@@ -30,6 +30,8 @@
 //! that level otherwise. A voltage stuck at 0 V is a coil fault by this
 //! definition, and one stuck at the level that is being commanded cannot be seen.
 
+use serde::{Deserialize, Serialize};
+
 use crate::mr_damper::{MrDamper, MrIsolator};
 use crate::params::IsolatorParams;
 use crate::sample::Sample;
@@ -37,7 +39,7 @@ use crate::stages::IsolatorModel;
 use crate::verdict::Verdict;
 
 /// The voltage test's settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct VoltageTestSettings {
     /// Memory `tau` of the forgetting least squares [s].
     pub memory: f64,
@@ -83,7 +85,7 @@ pub struct VoltageDecision {
 }
 
 /// Forgetting sums of one regressor `g` against the unexplained force `rho'`.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 struct Regressor {
     s: f64,
     ss: f64,
@@ -124,8 +126,15 @@ pub struct VoltageTest {
     threshold: f64,
     confirm: f64,
     min_psi2: f64,
-    // Evolving state.
+    state: VoltageState,
+}
+
+/// What a [`VoltageTest`] accumulates sample by sample (its settings and derived
+/// constants aside): a fresh test has the default, and a checkpoint stores it.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub(crate) struct VoltageState {
     samples: u64,
+    /// The effective voltage `u[k]` and the (saturated) command held since the sample.
     u: f64,
     commanded: f64,
     w_m: f64,
@@ -144,7 +153,36 @@ pub struct VoltageTest {
     /// Least-squares sums anchored at the exceedance's start: `sum psi^2`, `sum psi rho`.
     a_pp: f64,
     a_pr: f64,
+    /// `Undetermined` (the default) until the first determined sample.
     alarm: Verdict,
+}
+
+impl VoltageState {
+    /// Whether every stored number is finite (a corrupted checkpoint is refused).
+    pub(crate) fn is_finite(&self) -> bool {
+        [
+            self.u,
+            self.commanded,
+            self.w_m,
+            self.v_prev,
+            self.s_pp,
+            self.s_pr,
+            self.s_pu,
+            self.s_n,
+            self.s_r,
+            self.s_rr,
+            self.exceeded,
+            self.a_pp,
+            self.a_pr,
+        ]
+        .into_iter()
+        .chain(
+            [self.on_psi, self.on_x, self.on_v]
+                .iter()
+                .flat_map(|r| [r.s, r.ss, r.sr]),
+        )
+        .all(f64::is_finite)
+    }
 }
 
 impl VoltageTest {
@@ -175,98 +213,96 @@ impl VoltageTest {
             threshold,
             confirm: settings.confirm,
             min_psi2: min_psi * min_psi,
-            samples: 0,
-            u: 0.0,
-            commanded: 0.0,
-            w_m: 0.0,
-            v_prev: 0.0,
-            s_pp: 0.0,
-            s_pr: 0.0,
-            s_pu: 0.0,
-            s_n: 0.0,
-            s_r: 0.0,
-            s_rr: 0.0,
-            on_psi: Regressor::default(),
-            on_x: Regressor::default(),
-            on_v: Regressor::default(),
-            exceeded: 0.0,
-            a_pp: 0.0,
-            a_pr: 0.0,
-            alarm: Verdict::Undetermined,
+            state: VoltageState::default(),
         }
     }
 
     /// Forgets every sample.
     pub fn reset(&mut self) {
-        *self = Self {
-            samples: 0,
-            u: 0.0,
-            commanded: 0.0,
-            w_m: 0.0,
-            v_prev: 0.0,
-            s_pp: 0.0,
-            s_pr: 0.0,
-            s_pu: 0.0,
-            s_n: 0.0,
-            s_r: 0.0,
-            s_rr: 0.0,
-            on_psi: Regressor::default(),
-            on_x: Regressor::default(),
-            on_v: Regressor::default(),
-            exceeded: 0.0,
-            a_pp: 0.0,
-            a_pr: 0.0,
-            alarm: Verdict::Undetermined,
-            ..*self
-        };
+        self.state = VoltageState::default();
+    }
+
+    /// The evolving state (for a checkpoint).
+    pub(crate) fn state(&self) -> &VoltageState {
+        &self.state
+    }
+
+    /// Puts back a state from [`VoltageTest::state`] of a test built alike.
+    pub(crate) fn set_state(&mut self, state: VoltageState) {
+        self.state = state;
+    }
+
+    /// A sample the sensors dropped: the driver's voltage goes on (it depends on the
+    /// command alone, (D4)), the force model and the sums wait for the next measured
+    /// sample, and the decision holds (an alarm stays raised, anything else is
+    /// undetermined). `passive` is the dropped sample itself, for the detector to bridge.
+    pub fn hold(&mut self, x: f64, v: f64, phi: f64, commanded: f64) -> VoltageDecision {
+        let damper = *self.isolator.damper();
+        let s = &mut self.state;
+        if s.samples > 0 {
+            s.u = MrDamper::next_voltage(s.u, s.commanded, self.decay);
+        }
+        s.commanded = damper.saturate(commanded);
+        VoltageDecision {
+            passive: Sample::passive(x, v, phi),
+            u: s.u,
+            u_hat: f64::NAN,
+            u_bar: f64::NAN,
+            verdict: if s.alarm.is_fault() {
+                s.alarm
+            } else {
+                Verdict::Undetermined
+            },
+            since: s.exceeded,
+        }
     }
 
     /// Takes in the measured `x, v, Phi` and the commanded voltage `V` of one sample.
     #[inline]
     pub fn update(&mut self, x: f64, v: f64, phi: f64, commanded: f64) -> VoltageDecision {
         let damper = *self.isolator.damper();
-        if self.samples == 0 {
-            self.u = 0.0;
-            self.w_m = self.isolator.hysteretic_state(&Sample::passive(x, v, phi));
+        if self.state.samples == 0 {
+            self.state.u = 0.0;
+            self.state.w_m = self.isolator.hysteretic_state(&Sample::passive(x, v, phi));
         } else {
             // (D4) over the interval the previous command was held, as the plant does.
-            self.u = MrDamper::next_voltage(self.u, self.commanded, self.decay);
-            self.w_m = self.advance_model(self.w_m, self.v_prev, v);
+            self.state.u = MrDamper::next_voltage(self.state.u, self.state.commanded, self.decay);
+            self.state.w_m = self.advance_model(self.state.w_m, self.state.v_prev, v);
         }
-        self.samples += 1;
-        self.commanded = damper.saturate(commanded);
-        self.v_prev = v;
+        self.state.samples += 1;
+        self.state.commanded = damper.saturate(commanded);
+        self.state.v_prev = v;
         let measured = Sample {
             x,
             v,
             phi,
-            u: self.u,
+            u: self.state.u,
         };
         let passive = Sample::passive(x, v, self.isolator.equivalent_passive_force(&measured));
         // (V1)
-        let psi = self.isolator.force_per_volt(v, self.w_m);
-        let rho = phi - self.elastic * x - self.alpha_a * self.w_m;
+        let psi = self.isolator.force_per_volt(v, self.state.w_m);
+        let rho = phi - self.elastic * x - self.alpha_a * self.state.w_m;
         let l = self.forget;
-        self.s_pp = l * self.s_pp + psi * psi;
-        self.s_pr = l * self.s_pr + psi * rho;
-        self.s_pu = l * self.s_pu + psi * psi * self.u;
-        self.s_n = l * self.s_n + 1.0;
+        self.state.s_pp = l * self.state.s_pp + psi * psi;
+        self.state.s_pr = l * self.state.s_pr + psi * rho;
+        self.state.s_pu = l * self.state.s_pu + psi * psi * self.state.u;
+        self.state.s_n = l * self.state.s_n + 1.0;
         // (V2): which single change explains the force the voltage does not, one
         // proportional to psi (a voltage fault), to x (the stiffness drift of w) or to v
         // (extra damping)? In the near-linear range psi ~ (alpha_b / D) x + c0_b v, so
         // it is the mix, not psi alone, that names a voltage fault.
-        let r = rho - self.u * psi;
-        self.s_r = l * self.s_r + r;
-        self.s_rr = l * self.s_rr + r * r;
-        self.on_psi.add(l, psi, r);
-        self.on_x.add(l, x, r);
-        self.on_v.add(l, v, r);
-        let determined = self.s_pp > self.min_psi2 * self.s_n;
+        let r = rho - self.state.u * psi;
+        self.state.s_r = l * self.state.s_r + r;
+        self.state.s_rr = l * self.state.s_rr + r * r;
+        self.state.on_psi.add(l, psi, r);
+        self.state.on_x.add(l, x, r);
+        self.state.on_v.add(l, v, r);
+        let determined = self.state.s_pp > self.min_psi2 * self.state.s_n;
         let (deviation, best) = {
-            let (n, sr, srr) = (self.s_n, self.s_r, self.s_rr);
-            let (d, rss_psi) = self.on_psi.fit(n, sr, srr);
-            let (_, rss_x) = self.on_x.fit(n, sr, srr);
-            let (_, rss_v) = self.on_v.fit(n, sr, srr);
+            let (n, sr, srr) = (self.state.s_n, self.state.s_r, self.state.s_rr);
+            let (d, rss_psi) = self.state.on_psi.fit(n, sr, srr);
+            let (_, rss_x) = self.state.on_x.fit(n, sr, srr);
+            let (_, rss_v) = self.state.on_v.fit(n, sr, srr);
             let centred = srr - sr * sr / n;
             (
                 d,
@@ -274,56 +310,56 @@ impl VoltageTest {
             )
         };
         let (u_hat, u_bar) = if determined {
-            let u_bar = self.s_pu / self.s_pp;
+            let u_bar = self.state.s_pu / self.state.s_pp;
             (u_bar + deviation, u_bar)
         } else {
             (f64::NAN, f64::NAN)
         };
         let deviation = (u_hat - u_bar).abs();
         let verdict = if !determined {
-            if self.alarm.is_fault() {
-                self.alarm
+            if self.state.alarm.is_fault() {
+                self.state.alarm
             } else {
                 Verdict::Undetermined
             }
-        } else if self.alarm.is_fault() {
+        } else if self.state.alarm.is_fault() {
             // An alarm holds until the voltage agrees again (half the threshold), whichever
             // single change explains the rest best meanwhile.
             if deviation < 0.5 * self.threshold {
-                self.exceeded = 0.0;
-                self.alarm = Verdict::Healthy;
+                self.state.exceeded = 0.0;
+                self.state.alarm = Verdict::Healthy;
             } else {
-                self.exceeded += self.dt;
-                self.a_pp += psi * psi;
-                self.a_pr += psi * rho;
-                self.alarm = self.kind();
+                self.state.exceeded += self.dt;
+                self.state.a_pp += psi * psi;
+                self.state.a_pr += psi * rho;
+                self.state.alarm = self.kind();
             }
-            self.alarm
+            self.state.alarm
         } else if best && deviation > self.threshold {
-            if self.exceeded == 0.0 {
-                (self.a_pp, self.a_pr) = (0.0, 0.0);
+            if self.state.exceeded == 0.0 {
+                (self.state.a_pp, self.state.a_pr) = (0.0, 0.0);
             }
-            self.exceeded += self.dt;
-            self.a_pp += psi * psi;
-            self.a_pr += psi * rho;
-            if self.exceeded >= self.confirm {
-                self.alarm = self.kind();
-                self.alarm
+            self.state.exceeded += self.dt;
+            self.state.a_pp += psi * psi;
+            self.state.a_pr += psi * rho;
+            if self.state.exceeded >= self.confirm {
+                self.state.alarm = self.kind();
+                self.state.alarm
             } else {
                 Verdict::Healthy
             }
         } else {
-            self.exceeded = 0.0;
-            self.alarm = Verdict::Healthy;
+            self.state.exceeded = 0.0;
+            self.state.alarm = Verdict::Healthy;
             Verdict::Healthy
         };
         VoltageDecision {
             passive,
-            u: self.u,
+            u: self.state.u,
             u_hat,
             u_bar,
             verdict,
-            since: self.exceeded,
+            since: self.state.exceeded,
         }
     }
 
@@ -332,7 +368,7 @@ impl VoltageTest {
     /// mixes in the voltage from before the fault).
     #[inline(always)]
     fn kind(&self) -> Verdict {
-        if (self.a_pr / self.a_pp).abs() < self.threshold {
+        if (self.state.a_pr / self.state.a_pp).abs() < self.threshold {
             Verdict::Coil
         } else {
             Verdict::StuckVoltage

@@ -8,8 +8,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::synthetic_quake;
 use mrfault_core::{
-    detect, simulate, simulate_controlled, simulate_detect, sweep, ControlLaw, Detector,
-    DetectorGains, Fault, FaultKind, IsolatorParams, Monitor, MrDamper, Sample, Scoring,
+    detect, simulate, simulate_controlled, simulate_detect, sweep, ControlLaw, ControlledMonitor,
+    Detector, DetectorGains, Fault, FaultKind, IsolatorParams, Monitor, MrDamper, Sample, Scoring,
     SensorNoise, SensorNoiseSettings, SequentialSettings, SweepScenario, SweepSetup, VoltageTest,
     VoltageTestSettings,
 };
@@ -147,6 +147,39 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
         "controlled monitor: {count} allocations in 1e5 steps, {voltage_alarms} alarm samples"
     );
     assert!(voltage_alarms > 0, "the coil fault must be named");
+    assert_eq!(count, 0);
+
+    // The streaming ControlledMonitor (the same, its voltage ring and merged alarm events)
+    // through the coil fault's merged alarm opening and closing at each reset.
+    let mut streaming = ControlledMonitor::new(
+        &p,
+        &g,
+        1e-3,
+        20,
+        &SequentialSettings::default(),
+        &damper,
+        &VoltageTestSettings::default(),
+    )
+    .unwrap();
+    let mut merged_alarms = 0;
+    let count = allocations_during(|| {
+        for j in 0..100_000 {
+            let k = j % controlled.sim.t.len();
+            if k == 0 {
+                streaming.reset();
+            }
+            let s = &controlled.sim;
+            let step = streaming
+                .update(s.x[k], s.v[k], s.phi[k], controlled.voltage[k])
+                .unwrap();
+            merged_alarms += usize::from(step.is_some_and(|c| c.alarm()));
+        }
+    });
+    eprintln!(
+        "streaming controlled monitor: {count} allocations in 1e5 steps, \
+         {merged_alarms} alarm samples"
+    );
+    assert!(merged_alarms > 0, "the coil fault must be named");
     assert_eq!(count, 0);
     let controlled_allocs = |duration: f64| {
         allocations_during(|| {

@@ -167,7 +167,7 @@ impl PyDetection {
     }
 
     /// The Python object of a detection under control, with its voltages.
-    fn controlled(py: Python<'_>, d: Detection, trace: VoltageTrace) -> PyResult<Self> {
+    pub(crate) fn controlled(py: Python<'_>, d: Detection, trace: VoltageTrace) -> PyResult<Self> {
         Ok(Self {
             u: Some(to_numpy(py, trace.u)),
             u_hat: Some(to_numpy(py, trace.u_hat)),

@@ -1,14 +1,18 @@
 //! `Monitor`: samples in, decisions out, for data-acquisition loops; and its `Step`.
 
-use mrfault_core::{AlarmEvent, Detection, Monitor, MonitorStep, Sample, DEFAULT_LAG};
+use mrfault_core::{
+    AlarmEvent, ControlledMonitor, ControlledStep, Detection, Monitor, MonitorStep, Sample,
+    VoltageTestSettings, VoltageTrace, DEFAULT_LAG,
+};
 use pyo3::prelude::*;
 
 use crate::decision_options::DecisionOptions;
 use pyo3::types::{PyAny, PyBytes, PyList};
 
 use crate::arrays::samples;
+use crate::damper::PyMRDamper;
 use crate::detect::PyDetection;
-use crate::errors::OrRaise;
+use crate::errors::{parameter_error, OrRaise};
 use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
 use crate::repr;
 use crate::verdict::{alarm_list, verdict_object};
@@ -40,6 +44,10 @@ const DETACH_MIN_SAMPLES: usize = 1024;
 ///     The verdict.
 /// alarm : bool
 ///     Whether the verdict names a fault.
+/// u, u_hat, u_expected : float or None
+///     With a damper: the effective voltage the detector assumed, the voltage the damper
+///     acts with as the voltage test estimates it (NaN while undetermined), and the one it
+///     should act with [V], as ``Detection.u``, ``u_hat``, ``u_expected``; None without.
 #[pyclass(module = "mrfault._core", name = "Step", frozen)]
 pub struct PyStep {
     #[pyo3(get)]
@@ -60,6 +68,32 @@ pub struct PyStep {
     verdict: Py<PyAny>,
     #[pyo3(get)]
     alarm: bool,
+    #[pyo3(get)]
+    u: Option<f64>,
+    #[pyo3(get)]
+    u_hat: Option<f64>,
+    #[pyo3(get)]
+    u_expected: Option<f64>,
+}
+
+impl PyStep {
+    fn of(py: Python<'_>, step: &MonitorStep, voltage: Option<&ControlledStep>) -> PyResult<Self> {
+        let (o, d) = (&step.output, &step.decision);
+        Ok(Self {
+            t: o.time,
+            index: o.index,
+            residual: o.residual,
+            valid: o.valid,
+            stiffness: d.stiffness,
+            damping: d.damping,
+            verdict: verdict_object(py, d.verdict)?,
+            alarm: d.alarm(),
+            smoothed_residual: d.smoothed,
+            u: voltage.map(|c| c.voltage.u),
+            u_hat: voltage.map(|c| c.voltage.u_hat),
+            u_expected: voltage.map(|c| c.voltage.u_bar),
+        })
+    }
 }
 
 #[pymethods]
@@ -119,6 +153,12 @@ impl PyStep {
 /// acceleration : {"velocity", "observer"}, default "velocity"
 ///     The damping regressor's ``v'``: the derivative of the smoothed measured velocity,
 ///     or the observer's ``y_hat'`` (eq 9), smoothed.
+/// damper : MRDamper, optional
+///     The isolator's semi-active damper (its `params` must be the monitor's): each
+///     sample then comes with its commanded voltage, ``update(x, v, phi, u=V)``, the
+///     detector runs on the equivalent passive force, and the voltage test's coil
+///     (``Verdict.COIL``) and stuck-voltage (``Verdict.STUCK_VOLTAGE``) verdicts are merged
+///     with the bearing's on the same sample (docs/mr_damper.md, "Streaming").
 ///
 /// Examples
 /// --------
@@ -128,9 +168,33 @@ impl PyStep {
 /// True
 #[pyclass(module = "mrfault._core", name = "Monitor")]
 pub struct PyMonitor {
-    inner: Monitor,
+    inner: Engine,
     /// Every alarm event so far, in time order; the last may be open.
     events: Vec<AlarmEvent>,
+}
+
+/// The passive monitor, or the controlled one with a damper.
+enum Engine {
+    Passive(Monitor),
+    Controlled(Box<ControlledMonitor>),
+}
+
+impl Engine {
+    /// The passive monitor (inside the controlled one).
+    fn passive(&self) -> &Monitor {
+        match self {
+            Engine::Passive(m) => m,
+            Engine::Controlled(c) => c.monitor(),
+        }
+    }
+
+    /// The (merged) alarm event open now.
+    fn open_event(&self) -> Option<&AlarmEvent> {
+        match self {
+            Engine::Passive(m) => m.open_event(),
+            Engine::Controlled(c) => c.open_event(),
+        }
+    }
 }
 
 impl PyMonitor {
@@ -145,10 +209,18 @@ impl PyMonitor {
     }
 }
 
+/// Error for a damper-less monitor given no voltage, or the reverse.
+fn missing_voltage(py: Python<'_>) -> PyErr {
+    parameter_error(
+        py,
+        "`u`: a Monitor with a `damper` needs the commanded voltage of each sample".into(),
+    )
+}
+
 #[pymethods]
 impl PyMonitor {
     #[new]
-    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None))]
+    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, damper=None))]
     #[allow(clippy::too_many_arguments)] // the stages' keyword options
     fn new<'py>(
         py: Python<'py>,
@@ -164,7 +236,16 @@ impl PyMonitor {
         confirm: f64,
         regression: Option<String>,
         acceleration: Option<String>,
+        damper: Option<&Bound<'py, PyMRDamper>>,
     ) -> PyResult<Self> {
+        let params = params_or_default(params);
+        let damper = damper.map(|d| *d.get());
+        if damper.is_some_and(|d| d.params != params) {
+            return Err(parameter_error(
+                py,
+                "`damper`: its params differ from the monitor's `params`".into(),
+            ));
+        }
         let settings = DecisionOptions {
             memory,
             threshold,
@@ -176,14 +257,22 @@ impl PyMonitor {
             acceleration,
         }
         .settings(py)?;
-        let inner = Monitor::new(
-            &params_or_default(params),
-            &gains_or_default(gains),
-            dt,
-            lag,
-            &settings,
-        )
-        .or_raise(py)?;
+        let monitor = Monitor::new(&params, &gains_or_default(gains), dt, lag, &settings);
+        let inner = match damper {
+            None => Engine::Passive(monitor.or_raise(py)?),
+            Some(d) => Engine::Controlled(Box::new(
+                ControlledMonitor::new(
+                    &params,
+                    &gains_or_default(gains),
+                    dt,
+                    lag,
+                    &settings,
+                    &d.inner,
+                    &VoltageTestSettings::default(),
+                )
+                .or_raise(py)?,
+            )),
+        };
         Ok(Self {
             inner,
             events: Vec::new(),
@@ -193,39 +282,39 @@ impl PyMonitor {
     /// Samples between an input and its decision.
     #[getter]
     fn lag(&self) -> usize {
-        self.inner.lag()
+        self.inner.passive().lag()
     }
 
     /// The sampling step [s].
     #[getter]
     fn dt(&self) -> f64 {
-        self.inner.dt()
+        self.inner.passive().dt()
     }
 
     /// RK4 steps the observer and healthy model take per sampling interval:
     /// ``ceil(max(k1, k2) dt / 0.5)``, 1 for the paper's gains at 1 kHz, 8 at 100 Hz.
     #[getter]
     fn substeps(&self) -> u32 {
-        self.inner.detector().substeps()
+        self.inner.passive().detector().substeps()
     }
 
     /// Samples taken in since construction or the last reset.
     #[getter]
     fn samples_seen(&self) -> u64 {
-        self.inner.detector().samples_seen()
+        self.inner.passive().detector().samples_seen()
     }
 
     /// Samples that arrived with a non-finite value (dropouts).
     #[getter]
     fn dropped_samples(&self) -> u64 {
-        self.inner.detector().dropped_samples()
+        self.inner.passive().detector().dropped_samples()
     }
 
     /// The model of the structure it was built with.
     #[getter]
     fn params(&self) -> PyIsolatorParams {
         PyIsolatorParams {
-            inner: *self.inner.detector().params(),
+            inner: *self.inner.passive().detector().params(),
         }
     }
 
@@ -233,7 +322,19 @@ impl PyMonitor {
     #[getter]
     fn gains(&self) -> PyDetectorGains {
         PyDetectorGains {
-            inner: *self.inner.detector().gains(),
+            inner: *self.inner.passive().detector().gains(),
+        }
+    }
+
+    /// The damper it was built with, or None for a passive isolator.
+    #[getter]
+    fn damper(&self) -> Option<PyMRDamper> {
+        match &self.inner {
+            Engine::Passive(_) => None,
+            Engine::Controlled(c) => Some(PyMRDamper {
+                inner: *c.damper(),
+                params: *c.monitor().detector().params(),
+            }),
         }
     }
 
@@ -244,47 +345,55 @@ impl PyMonitor {
     }
 
     /// Take in one sample: displacement `x` [m], velocity `v` [m/s], restoring force `phi`
-    /// [N] and control input `u` (0 for a passive isolator). Returns the :class:`Step` of
-    /// the sample ``lag`` steps back, or None while warming up.
+    /// [N] and control input `u`: with a damper its commanded voltage [V] (required),
+    /// else the passive isolator's (0 if omitted). Returns the :class:`Step` of the sample
+    /// ``lag`` steps back, or None while warming up.
     ///
     /// Raises
     /// ------
+    /// ParameterError
+    ///     If the monitor has a damper and `u` is omitted.
+    /// InputError
+    ///     If the monitor has a damper and `u` is not finite (nothing is taken in).
     /// SimulationDiverged
     ///     If the detector's states leave their bounds (every later call repeats it until
     ///     :meth:`reset`).
-    #[pyo3(signature = (x, v, phi, u=0.0))]
+    #[pyo3(signature = (x, v, phi, u=None))]
     fn update(
         &mut self,
         py: Python<'_>,
         x: f64,
         v: f64,
         phi: f64,
-        u: f64,
+        u: Option<f64>,
     ) -> PyResult<Option<PyStep>> {
-        let Some(step) = self.inner.update(Sample { x, v, phi, u }).or_raise(py)? else {
-            return Ok(None);
+        let (step, voltage) = match &mut self.inner {
+            Engine::Passive(m) => {
+                let u = u.unwrap_or(0.0);
+                let Some(step) = m.update(Sample { x, v, phi, u }).or_raise(py)? else {
+                    return Ok(None);
+                };
+                (step, None)
+            }
+            Engine::Controlled(c) => {
+                let u = u.ok_or_else(|| missing_voltage(py))?;
+                let Some(step) = c.update(x, v, phi, u).or_raise(py)? else {
+                    return Ok(None);
+                };
+                (step.step, Some(step))
+            }
         };
         if step.change.closed.is_some() || step.change.opened || step.alarm() {
             self.record(&step);
         }
-        let (o, d) = (&step.output, &step.decision);
-        Ok(Some(PyStep {
-            t: o.time,
-            index: o.index,
-            residual: o.residual,
-            valid: o.valid,
-            stiffness: d.stiffness,
-            damping: d.damping,
-            verdict: verdict_object(py, d.verdict)?,
-            alarm: d.alarm(),
-            smoothed_residual: d.smoothed,
-        }))
+        Ok(Some(PyStep::of(py, &step, voltage.as_ref())?))
     }
 
-    /// Feed a block of samples (`u` zero if omitted). Returns a :class:`Detection` of the
+    /// Feed a block of samples (`u`: with a damper the commanded voltages, required; else
+    /// zero if omitted). Returns a :class:`Detection` of the
     /// samples decided now (``lag`` fewer than given on a fresh monitor; ``res.t`` are their
     /// times from the first sample), with the estimates, verdicts and the events that
-    /// changed in the block.
+    /// changed in the block; with a damper also ``u``, ``u_hat`` and ``u_expected``.
     #[pyo3(signature = (x, v, phi, u=None))]
     fn update_many(
         &mut self,
@@ -297,36 +406,57 @@ impl PyMonitor {
         let (x, v, phi) = (samples(x, "x")?, samples(v, "v")?, samples(phi, "phi")?);
         let u = u.map(|u| samples(u, "u")).transpose()?;
         let mut out = Detection::with_capacity(x.len());
-        let monitor = &mut self.inner;
-        let mut run = || monitor.update_block(&x, &v, &phi, u.as_deref(), &mut out);
-        let result = if x.len() >= DETACH_MIN_SAMPLES {
-            py.detach(run)
-        } else {
-            run()
+        let detach = x.len() >= DETACH_MIN_SAMPLES;
+        let (result, trace) = match &mut self.inner {
+            Engine::Passive(monitor) => {
+                let mut run = || monitor.update_block(&x, &v, &phi, u.as_deref(), &mut out);
+                (if detach { py.detach(run) } else { run() }, None)
+            }
+            Engine::Controlled(monitor) => {
+                let u = u.ok_or_else(|| missing_voltage(py))?;
+                let mut trace = VoltageTrace::default();
+                let mut run = || monitor.update_block(&x, &v, &phi, &u, &mut out, &mut trace);
+                (if detach { py.detach(run) } else { run() }, Some(trace))
+            }
         };
         for event in &out.events {
             mrfault_core::alarm::record_event(&mut self.events, *event);
         }
         result.or_raise(py)?;
-        PyDetection::new(py, out)
+        match trace {
+            Some(trace) => PyDetection::controlled(py, out, trace),
+            None => PyDetection::new(py, out),
+        }
     }
 
     /// Back to the freshly constructed state (events forgotten too).
     fn reset(&mut self) {
-        self.inner.reset();
+        match &mut self.inner {
+            Engine::Passive(m) => m.reset(),
+            Engine::Controlled(c) => c.reset(),
+        }
         self.events.clear();
     }
 
     /// The monitor's complete state as bytes (a versioned, checksummed checkpoint). The
     /// list of past events is not part of it, only the open one.
     fn to_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
-        PyBytes::new(py, &self.inner.to_bytes())
+        let bytes = match &self.inner {
+            Engine::Passive(m) => m.to_bytes(),
+            Engine::Controlled(c) => c.to_bytes(),
+        };
+        PyBytes::new(py, &bytes)
     }
 
-    /// A monitor restored from :meth:`to_bytes`; it continues bit-identically.
+    /// A monitor restored from :meth:`to_bytes` (with its damper, if it had one); it
+    /// continues bit-identically.
     #[staticmethod]
     fn from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
-        let inner = Monitor::from_bytes(data).or_raise(py)?;
+        let inner = if ControlledMonitor::is_checkpoint(data) {
+            Engine::Controlled(Box::new(ControlledMonitor::from_bytes(data).or_raise(py)?))
+        } else {
+            Engine::Passive(Monitor::from_bytes(data).or_raise(py)?)
+        };
         let events = inner.open_event().copied().into_iter().collect();
         Ok(Self { inner, events })
     }
@@ -340,10 +470,15 @@ impl PyMonitor {
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         Ok(format!(
-            "Monitor(dt={}, lag={}, samples_seen={}, events={})",
-            repr::float(py, self.inner.dt())?,
-            self.inner.lag(),
-            self.inner.detector().samples_seen(),
+            "Monitor(dt={}, lag={}, {}samples_seen={}, events={})",
+            repr::float(py, self.inner.passive().dt())?,
+            self.inner.passive().lag(),
+            if matches!(self.inner, Engine::Controlled(_)) {
+                "damper=MRDamper(...), "
+            } else {
+                ""
+            },
+            self.inner.passive().detector().samples_seen(),
             self.events.len()
         ))
     }
