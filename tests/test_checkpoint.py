@@ -5,8 +5,8 @@ residuals bit-identical to the unsplit stream (also inside the warm-up lag and i
 dropout gap); corrupted, truncated, foreign or other-version bytes raise ``InputError``
 naming ``checkpoint`` and never load.
 
-The byte layout (crates/mrfault-core/src/checkpoint.rs, version 4): magic ``MRFAULT\\0``,
-format version u32, kind u32 (1 detector, 2 monitor), payload length u32, payload (bincode
+The byte layout (crates/mrfault-core/src/checkpoint.rs, version 5): magic ``MRFAULT\\0``,
+format version u32, kind u32 (1 detector, 2 monitor, 3 monitor with a damper), payload length u32, payload (bincode
 of the serde state: parameters, gains, dt, lag, the pipeline's states, the input rings,
 the counters), FNV-1a 64-bit checksum u64 of everything before it; all little-endian.
 """
@@ -44,7 +44,7 @@ SHORT_GAP = (1500, 1505)
 #: Checkpoints inside the gaps, at their first sample and at their last.
 GAP_SPLITS = [1000, 1010, 1029, 1502]
 
-# Byte offsets of version 4 (see the module docstring and checkpoint.rs).
+# Byte offsets of version 5 (see the module docstring and checkpoint.rs).
 VERSION_AT = 8
 KIND_AT = 12
 PAYLOAD_AT = 20
@@ -226,7 +226,7 @@ def test_a_checkpoint_round_trips_to_the_same_bytes(checkpoint: bytes) -> None:
     assert mf.Detector.from_bytes(checkpoint).to_bytes() == checkpoint
     assert resealed(checkpoint) == checkpoint  # the test's FNV-1a is the core's
     assert checkpoint[:8] == b"MRFAULT\0"
-    assert struct.unpack_from("<II", checkpoint, VERSION_AT) == (4, 1)  # version, detector
+    assert struct.unpack_from("<II", checkpoint, VERSION_AT) == (5, 1)  # version, detector
     assert struct.unpack_from("<Q", checkpoint, LAG_AT) == (LAG,)
 
 
@@ -278,12 +278,13 @@ def test_foreign_bytes_are_refused(checkpoint: bytes) -> None:
     assert_refused(b"MRFAULT\0" + bytes(n - 8))  # zeros: version 0
 
 
-@pytest.mark.parametrize("version", [0, 1, 2, 3, 5, 2**31, 2**32 - 1])
+@pytest.mark.parametrize("version", [0, 1, 2, 3, 4, 6, 2**31, 2**32 - 1])
 def test_other_versions_are_refused(checkpoint: bytes, version: int) -> None:
     # Resealed, so that the version check itself must object, not the checksum; version 1
     # is mrfault 0.1's hand-laid-out format, 2 the one before the sequential decision stage,
-    # 3 the one before the anchored fit's velocity sum.
-    fragment = f"has format version {version}, this build reads version 4"
+    # 3 the one before the anchored fit's velocity sum, 4 the one before the controlled
+    # monitor (the same detector payload, refused all the same: versions are not guessed at).
+    fragment = f"has format version {version}, this build reads version 5"
     assert_refused(patched(checkpoint, VERSION_AT, "<I", version), fragment)
     unsealed = bytearray(checkpoint)
     struct.pack_into("<I", unsealed, VERSION_AT, version)

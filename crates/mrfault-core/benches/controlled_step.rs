@@ -5,14 +5,15 @@
 //! Passive: `Monitor::update` on the paper's isolator. Controlled: the MR damper's front end
 //! and voltage test (`VoltageTest::update`: the driver's lag, the equivalent passive force,
 //! the voltage regression) and then the same `Monitor::update`, on a run under the
-//! Lyapunov law.
+//! Lyapunov law. Streaming: `ControlledMonitor::update`, the same two and the merge (the
+//! voltage ring and the merged alarm events) on the same run.
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use mrfault_core::{
     simulate, simulate_controlled, ControlLaw, DetectorGains, GroundMotion, IsolatorParams,
-    Monitor, MrDamper, Sample, SequentialSettings, VoltageTest, VoltageTestSettings,
+    ControlledMonitor, Monitor, MrDamper, Sample, SequentialSettings, VoltageTest, VoltageTestSettings,
 };
 
 /// The chirp record of `benches/step.rs`: 30 s at 0.01 s, realistic amplitudes.
@@ -54,9 +55,19 @@ fn main() {
     let mut monitor = Monitor::new(&p, &g, 1e-3, 20, &settings).unwrap();
     let mut controlled = Monitor::new(&p, &g, 1e-3, 20, &settings).unwrap();
     let mut test = VoltageTest::new(&p, &damper, 1e-3, &VoltageTestSettings::default());
+    let mut streaming = ControlledMonitor::new(
+        &p,
+        &g,
+        1e-3,
+        20,
+        &settings,
+        &damper,
+        &VoltageTestSettings::default(),
+    )
+    .unwrap();
     let runs = 31;
     // Alternate the two within each repetition so that both see the same machine load.
-    let (mut a, mut b) = (Vec::new(), Vec::new());
+    let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..runs {
         a.push(median_ns(1, n, || {
             monitor.reset();
@@ -74,15 +85,29 @@ fn main() {
                 black_box(controlled.update(d.passive).unwrap());
             }
         }));
+        c.push(median_ns(1, n, || {
+            streaming.reset();
+            let s = &run.sim;
+            for k in 0..n {
+                black_box(streaming.update(s.x[k], s.v[k], s.phi[k], run.voltage[k]).unwrap());
+            }
+        }));
     }
     a.sort_by(f64::total_cmp);
     b.sort_by(f64::total_cmp);
-    let (passive_ns, controlled_ns) = (a[runs / 2], b[runs / 2]);
+    c.sort_by(f64::total_cmp);
+    let (passive_ns, controlled_ns, streaming_ns) = (a[runs / 2], b[runs / 2], c[runs / 2]);
     println!("Detector step under control, medians of {runs} alternated runs of {n} samples:");
     println!("  passive    Monitor::update                      {passive_ns:8.1} ns/step");
     println!("  controlled VoltageTest::update + Monitor::update {controlled_ns:8.1} ns/step");
+    println!("  streaming  ControlledMonitor::update             {streaming_ns:8.1} ns/step");
     println!(
         "  ratio controlled / passive: {:.3}",
         controlled_ns / passive_ns
+    );
+    println!(
+        "  ratio streaming / passive: {:.3}, streaming / controlled: {:.3}",
+        streaming_ns / passive_ns,
+        streaming_ns / controlled_ns
     );
 }

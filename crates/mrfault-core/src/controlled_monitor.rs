@@ -14,16 +14,20 @@
 //! 1. a voltage fault (coil, stuck voltage) confirmed at `j` names the sample; if a
 //!    bearing event is open it is closed there and the voltage event opens, with the
 //!    onset where the voltage test's exceedance began (as offline);
-//! 2. a bearing verdict is held back (reported healthy) while the voltage test has an
-//!    exceedance running, at `j` or at the newest sample `j + lag`, or has an alarm raised
-//!    at the newest sample: a coil failure is not first announced as damping;
-//! 3. a bearing run held back once stays held back until its verdict stops naming a fault
-//!    (offline, the whole overlapping event is dropped).
+//! 2. a bearing verdict that would open a bearing event is held back (reported healthy)
+//!    while the voltage test has an exceedance running, at `j` or at the newest sample
+//!    `j + lag`, or has an alarm raised at the newest sample: a coil failure is not first
+//!    announced as damping. A bearing event already announced goes on (offline it stays
+//!    unless a voltage event follows), and a held-back one is announced once the test
+//!    lets go without an alarm, its onset the decision stage's;
+//! 3. a bearing run that overlapped a voltage event stays held back until its verdict
+//!    stops naming a fault (offline the whole overlapping event is dropped).
 //!
-//! What remains different from offline: bearing alarms raised more than `lag` samples
-//! before the voltage test's exceedance begins are announced (offline drops events
-//! starting up to 1 s before a voltage event), and an announced bearing event is closed,
-//! not removed, when a voltage event replaces it.
+//! What remains different from offline: bearing alarms raised before the voltage test's
+//! exceedance begins (more than `lag` samples before) are announced, and closed, not
+//! removed, when a voltage event replaces them (offline drops bearing events that start up
+//! to 1 s before a voltage event, and their verdicts); bearing verdicts held back while the
+//! test's exceedance runs without an alarm, which offline keeps.
 
 use serde::{Deserialize, Serialize};
 
@@ -262,8 +266,11 @@ impl ControlledMonitor {
             }
         } else if bearing.is_fault() {
             let pending = voltage.since > 0.0 || latest.since > 0.0 || latest.verdict.is_fault();
-            m.holding |= pending;
-            if m.holding {
+            let announced = m
+                .alarms
+                .open()
+                .is_some_and(|e| matches!(e.kind, Verdict::Stiffness | Verdict::Damping));
+            if m.holding || (pending && !announced) {
                 Decision {
                     verdict: Verdict::Healthy,
                     ..step.decision
