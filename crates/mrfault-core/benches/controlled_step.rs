@@ -12,8 +12,9 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use mrfault_core::{
-    simulate, simulate_controlled, ControlLaw, DetectorGains, GroundMotion, IsolatorParams,
-    ControlledMonitor, Monitor, MrDamper, Sample, SequentialSettings, VoltageTest, VoltageTestSettings,
+    simulate, simulate_controlled, ControlLaw, ControlledMonitor, DetectorGains, GroundMotion,
+    IsolatorParams, Monitor, MrDamper, Sample, SequentialSettings, VoltageTest,
+    VoltageTestSettings,
 };
 
 /// The chirp record of `benches/step.rs`: 30 s at 0.01 s, realistic amplitudes.
@@ -89,7 +90,11 @@ fn main() {
             streaming.reset();
             let s = &run.sim;
             for k in 0..n {
-                black_box(streaming.update(s.x[k], s.v[k], s.phi[k], run.voltage[k]).unwrap());
+                black_box(
+                    streaming
+                        .update(s.x[k], s.v[k], s.phi[k], run.voltage[k])
+                        .unwrap(),
+                );
             }
         }));
     }

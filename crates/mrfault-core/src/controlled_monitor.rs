@@ -337,3 +337,105 @@ impl ControlledMonitor {
         result
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::alarm::AlarmChange;
+    use crate::detector::DetectorOutput;
+    use crate::sample::Sample;
+
+    const DT: f64 = 1e-3;
+
+    fn monitor() -> ControlledMonitor {
+        let p = IsolatorParams::default();
+        let settings = SequentialSettings::default();
+        let damper = MrDamper::scaled_to(&p);
+        let g = DetectorGains::default();
+        ControlledMonitor::new(&p, &g, DT, 20, &settings, &damper, &Default::default()).unwrap()
+    }
+
+    /// The Monitor's step about sample `index` with the bearing verdict `verdict`.
+    fn bearing(index: u64, verdict: Verdict) -> MonitorStep {
+        MonitorStep {
+            output: DetectorOutput {
+                index,
+                time: index as f64 * DT,
+                residual: 0.0,
+                valid: true,
+                w_hat_dot: 0.0,
+                signals: Default::default(),
+                input: Sample::default(),
+            },
+            decision: Decision {
+                verdict,
+                stiffness: 0.05,
+                damping: 0.05,
+                ..Decision::UNDETERMINED
+            },
+            change: AlarmChange::default(),
+        }
+    }
+
+    fn voltage(verdict: Verdict, since: f64) -> VoltageStep {
+        VoltageStep {
+            verdict,
+            since,
+            level: 0.0,
+            ..VoltageStep::default()
+        }
+    }
+
+    /// Each rule of the module docs on a made-up sequence of decisions.
+    #[test]
+    fn the_causal_merge_follows_its_rules() {
+        use Verdict::{Coil, Damping, Healthy, Stiffness, StuckVoltage};
+        let mut m = monitor();
+        let quiet = voltage(Healthy, 0.0);
+        let running = voltage(Healthy, 0.05);
+        let confirm = m.settings.confirm;
+        // (sample's bearing verdict, voltage decision at j, at j + lag) -> merged verdict.
+        let script = [
+            (Healthy, quiet, quiet, Healthy),
+            // 2: not announced while the exceedance runs (at j, or only at j + lag) ...
+            (Damping, running, running, Healthy),
+            (Damping, quiet, running, Healthy),
+            // ... announced once the test lets go without an alarm.
+            (Damping, quiet, quiet, Damping),
+            (Healthy, quiet, quiet, Healthy),
+            // 1: a confirmed voltage fault names the sample, 3: the overlapping bearing run
+            // stays held back after it, until the run ends.
+            (Damping, running, running, Healthy),
+            (Damping, voltage(Coil, confirm), quiet, Coil),
+            (Damping, voltage(Coil, confirm + DT), quiet, Coil),
+            (Damping, quiet, quiet, Healthy),
+            (Healthy, quiet, quiet, Healthy),
+            // An announced bearing event goes on through an exceedance, and is closed by the
+            // voltage event that replaces it.
+            (Stiffness, quiet, quiet, Stiffness),
+            (Stiffness, running, running, Stiffness),
+            (
+                Stiffness,
+                voltage(StuckVoltage, confirm),
+                quiet,
+                StuckVoltage,
+            ),
+        ];
+        let mut events = Vec::new();
+        for (j, (bear, at_j, newest, expect)) in script.into_iter().enumerate() {
+            let c = m.merged(bearing(j as u64, bear), at_j, &newest);
+            assert_eq!(c.step.decision.verdict, expect, "sample {j}");
+            assert_eq!(c.bearing, bear);
+            events.extend(c.step.change.closed.map(|e| (e.kind, e.start, e.end)));
+        }
+        let t = |j: usize| j as f64 * DT;
+        // The coil event's onset is where its exceedance began, `confirm` before sample 6.
+        let onset = |e: &(Verdict, f64, Option<f64>)| e.1;
+        assert_eq!(events.len(), 3, "{events:?}");
+        assert_eq!((events[0].0, events[0].2), (Damping, Some(t(4))));
+        assert_eq!((events[1].0, events[1].2), (Coil, Some(t(8))));
+        assert!((onset(&events[1]) - (t(6) - confirm)).abs() < 1e-12);
+        assert_eq!((events[2].0, events[2].2), (Stiffness, Some(t(12))));
+        assert_eq!(m.open_event().map(|e| e.kind), Some(StuckVoltage));
+    }
+}
