@@ -6,9 +6,10 @@ dropout gap); corrupted, truncated, foreign or other-version bytes raise ``Input
 naming ``checkpoint`` and never load.
 
 The byte layout (crates/mrfault-core/src/checkpoint.rs, version 5): magic ``MRFAULT\\0``,
-format version u32, kind u32 (1 detector, 2 monitor, 3 monitor with a damper), payload length u32, payload (bincode
-of the serde state: parameters, gains, dt, lag, the pipeline's states, the input rings,
-the counters), FNV-1a 64-bit checksum u64 of everything before it; all little-endian.
+format version u32, kind u32 (1 detector, 2 monitor, 3 monitor with a damper), payload
+length u32, payload (bincode of the serde state: parameters, gains, dt, lag, the
+pipeline's states, the input rings, the counters), FNV-1a 64-bit checksum u64 of
+everything before it; all little-endian.
 """
 
 # mypy: disable-error-code="arg-type"

@@ -735,7 +735,7 @@ INPUT_ERRORS = [
         "Detector.from_bytes",
         lambda: mf.Detector.from_bytes(checkpoint_with(8, (1).to_bytes(4, "little"))),
         mf.InputError,
-        "`checkpoint` is invalid: has format version 1, this build reads version 4",
+        "`checkpoint` is invalid: has format version 1, this build reads version 5",
     ),
     case(
         "Detector.from_bytes",

@@ -174,9 +174,10 @@ pub struct PyMonitor {
 }
 
 /// The passive monitor, or the controlled one with a damper.
+#[allow(clippy::large_enum_variant)] // both are kilobytes, held once in the Python object
 enum Engine {
     Passive(Monitor),
-    Controlled(Box<ControlledMonitor>),
+    Controlled(ControlledMonitor),
 }
 
 impl Engine {
@@ -257,13 +258,15 @@ impl PyMonitor {
             acceleration,
         }
         .settings(py)?;
-        let monitor = Monitor::new(&params, &gains_or_default(gains), dt, lag, &settings);
+        let gains = gains_or_default(gains);
         let inner = match damper {
-            None => Engine::Passive(monitor.or_raise(py)?),
-            Some(d) => Engine::Controlled(Box::new(
+            None => {
+                Engine::Passive(Monitor::new(&params, &gains, dt, lag, &settings).or_raise(py)?)
+            }
+            Some(d) => Engine::Controlled(
                 ControlledMonitor::new(
                     &params,
-                    &gains_or_default(gains),
+                    &gains,
                     dt,
                     lag,
                     &settings,
@@ -271,7 +274,7 @@ impl PyMonitor {
                     &VoltageTestSettings::default(),
                 )
                 .or_raise(py)?,
-            )),
+            ),
         };
         Ok(Self {
             inner,
@@ -453,7 +456,7 @@ impl PyMonitor {
     #[staticmethod]
     fn from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
         let inner = if ControlledMonitor::is_checkpoint(data) {
-            Engine::Controlled(Box::new(ControlledMonitor::from_bytes(data).or_raise(py)?))
+            Engine::Controlled(ControlledMonitor::from_bytes(data).or_raise(py)?)
         } else {
             Engine::Passive(Monitor::from_bytes(data).or_raise(py)?)
         };
