@@ -12,9 +12,9 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use mrfault_core::{
-    simulate, simulate_controlled, ControlLaw, ControlledMonitor, DetectorGains, GroundMotion,
-    IsolatorParams, Monitor, MrDamper, Sample, SequentialSettings, VoltageTest,
-    VoltageTestSettings,
+    simulate, simulate_controlled, ControlLaw, ControlledMonitor, ControlledSimulation,
+    DetectorGains, GroundMotion, IsolatorParams, Monitor, MrDamper, Sample, SequentialSettings,
+    VoltageTest, VoltageTestSettings,
 };
 
 /// The chirp record of `benches/step.rs`: 30 s at 0.01 s, realistic amplitudes.
@@ -41,6 +41,46 @@ fn median_ns(runs: usize, elements: usize, mut f: impl FnMut()) -> f64 {
         .collect();
     samples.sort_by(f64::total_cmp);
     samples[runs / 2]
+}
+
+// One function per pass, never inlined, so that callgrind's inclusive counts name each:
+// `valgrind --tool=callgrind target/release/deps/controlled_step-*`, each count divided by
+// 31 runs of 30 001 steps.
+
+/// The passive `Monitor::update` over the passive run.
+#[inline(never)]
+fn passive_pass(monitor: &mut Monitor, sim: &mrfault_core::Simulation) {
+    monitor.reset();
+    for k in 0..sim.t.len() {
+        let sample = Sample::passive(sim.x[k], sim.v[k], sim.phi[k]);
+        black_box(monitor.update(sample).unwrap());
+    }
+}
+
+/// `VoltageTest::update` then `Monitor::update`, composed by hand, over the controlled run.
+#[inline(never)]
+fn composed_pass(monitor: &mut Monitor, test: &mut VoltageTest, run: &ControlledSimulation) {
+    monitor.reset();
+    test.reset();
+    let s = &run.sim;
+    for k in 0..s.t.len() {
+        let d = test.update(s.x[k], s.v[k], s.phi[k], run.voltage[k]);
+        black_box(monitor.update(d.passive).unwrap());
+    }
+}
+
+/// `ControlledMonitor::update` (the same two and the merge) over the controlled run.
+#[inline(never)]
+fn streaming_pass(monitor: &mut ControlledMonitor, run: &ControlledSimulation) {
+    monitor.reset();
+    let s = &run.sim;
+    for k in 0..s.t.len() {
+        black_box(
+            monitor
+                .update(s.x[k], s.v[k], s.phi[k], run.voltage[k])
+                .unwrap(),
+        );
+    }
 }
 
 fn main() {
@@ -70,33 +110,11 @@ fn main() {
     // Alternate the two within each repetition so that both see the same machine load.
     let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..runs {
-        a.push(median_ns(1, n, || {
-            monitor.reset();
-            for k in 0..n {
-                let sample = Sample::passive(passive.x[k], passive.v[k], passive.phi[k]);
-                black_box(monitor.update(sample).unwrap());
-            }
-        }));
+        a.push(median_ns(1, n, || passive_pass(&mut monitor, &passive)));
         b.push(median_ns(1, n, || {
-            controlled.reset();
-            test.reset();
-            let s = &run.sim;
-            for k in 0..n {
-                let d = test.update(s.x[k], s.v[k], s.phi[k], run.voltage[k]);
-                black_box(controlled.update(d.passive).unwrap());
-            }
+            composed_pass(&mut controlled, &mut test, &run)
         }));
-        c.push(median_ns(1, n, || {
-            streaming.reset();
-            let s = &run.sim;
-            for k in 0..n {
-                black_box(
-                    streaming
-                        .update(s.x[k], s.v[k], s.phi[k], run.voltage[k])
-                        .unwrap(),
-                );
-            }
-        }));
+        c.push(median_ns(1, n, || streaming_pass(&mut streaming, &run)));
     }
     a.sort_by(f64::total_cmp);
     b.sort_by(f64::total_cmp);
