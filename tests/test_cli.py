@@ -834,8 +834,18 @@ def test_evaluate_quick_writes_the_report_the_rows_and_the_curve(tmp_path, capsy
     except ImportError:
         assert not (out / "detection_curve.png").exists()
     else:
-        assert (out / "detection_curve.png").read_bytes().startswith(PNG_MAGIC)
+        for figure in ("detection_curve.png", "delay_curve.png", "roc.png"):
+            assert (out / figure).read_bytes().startswith(PNG_MAGIC), figure
+            assert f"]({figure})" in report, figure
     assert "wrote" in err and "report.md" in err
+    # The operating characteristic: healthy runs and the two smallest sizes of each kind
+    # at the default thresholds and the grid's own (0.025, taken from the grid's rows).
+    roc = (out / "roc.csv").read_text().strip().splitlines()
+    assert roc[0].startswith("threshold,rate,noise,mismatch,kind,delta_a,runs")
+    thresholds = sorted({float(line.split(",")[0]) for line in roc[1:]})
+    assert thresholds == [0.002, 0.005, 0.01, 0.015, 0.025, 0.05]
+    assert len(roc) == 1 + len(thresholds) * 4
+    assert "### Operating characteristic (threshold swept)" in report
 
 
 def test_evaluate_refuses_a_bad_process_count(tmp_path, capsys):

@@ -24,6 +24,7 @@ MODULES = [
     "mrfault.plot",
     "mrfault.cli",
     "mrfault.evaluation",
+    "mrfault.roc",
 ]
 
 

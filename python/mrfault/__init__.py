@@ -24,6 +24,7 @@ Quick start::
 
     df = mf.evaluate(["el_centro_1940_180"], seeds=3)    # a scenario grid (pandas)
     mf.evaluate_summary(df).detection                    # detection probability, delay
+    mf.evaluate_roc(["el_centro_1940_180"], thresholds=[0.01, 0.025])   # vs false alarms
 
 All arrays are 1-D float64 NumPy arrays in SI units. Errors derive from
 :class:`MrFaultError`. Files are read and written by :mod:`mrfault.io`, records by
@@ -60,6 +61,7 @@ from ._core import (
 from ._errors import InputError, MrFaultError, ParameterError, SimulationDiverged
 from ._verdict import Verdict
 from .evaluation import evaluate, evaluate_summary
+from .roc import evaluate_roc, roc_table
 
 __all__ = [
     "Alarm",
@@ -86,9 +88,11 @@ __all__ = [
     "detect_many",
     "estimate_faults",
     "evaluate",
+    "evaluate_roc",
     "evaluate_summary",
     "io",
     "records",
+    "roc_table",
     "thresholds",
     "Identification",
     "identify",

@@ -39,9 +39,11 @@ converted to SI (``x [mm]``, ``phi [kN]``, ``t [ms]``; no unit means SI, an unkn
 is refused). Lines starting with ``#`` are skipped. The output of ``simulate`` is such a
 file.
 
-``evaluate`` runs :func:`mrfault.evaluate` on a grid of bundled records (``--quick``: 3
-records, 1 seed, 3 sizes per kind) and writes ``DIR/report.md``, ``DIR/scenarios.csv`` and,
-with matplotlib, ``DIR/detection_curve.png``.
+``evaluate`` runs :func:`mrfault.evaluate` on a grid of bundled records (every record of
+at least 0.1 g; ``--quick``: 3 records, 1 seed, 3 sizes per kind), then
+:func:`mrfault.roc_table` over ``--roc-thresholds``, and writes ``DIR/report.md``,
+``DIR/scenarios.csv``, ``DIR/roc.csv`` and, with matplotlib, ``DIR/detection_curve.png``,
+``DIR/delay_curve.png`` and ``DIR/roc.png``.
 
 Every failure (a missing or malformed file, a parameter the library rejects, a diverging
 simulation, ...) prints one line ``mrfault: error: ...`` on stderr and returns exit code 2.

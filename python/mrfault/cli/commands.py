@@ -17,6 +17,7 @@ from typing import Any as _Any
 from .common import (
     DEFAULT_DELTA_A,
     DEFAULT_DT,
+    DEFAULT_THRESHOLD,
     DEMO_DPI,
     DEMO_FIGURES,
     DETECT_COLUMNS,
@@ -402,43 +403,42 @@ EVALUATE_SIZES = {"stiffness": (-0.02, -0.05, -0.1, -0.2), "damping": (0.02, 0.0
 EVALUATE_QUICK_SIZES = {"stiffness": (-0.02, -0.05, -0.1), "damping": (0.02, 0.05, 0.1)}
 
 
-def _detection_curve(summary: _Any, path: _Path) -> bool:
-    """Detection probability against |dA| per kind as a PNG; False without matplotlib."""
-    try:
-        import matplotlib
+#: The full grid's records, when none are named: every bundled record with a peak
+#: ground acceleration of at least this [g] (the vertical components included: weak,
+#: noisy shaking is where false alarms come from).
+EVALUATE_MIN_PGA = 0.1
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        return False
-    fig, ax = plt.subplots(figsize=(6, 4))
-    table = summary.detection
-    for key, group in table.groupby(["kind", "rate", "noise", "mismatch"], sort=True):
-        kind, rate, noise, mismatch = key
-        group = group.assign(size=group["delta_a"].abs()).sort_values("size")
-        label = f"{kind} ({rate} Hz, noise {noise}, mismatch {mismatch})"
-        ax.plot(group["size"], group["detection_probability"], marker="o", label=label)
-    ax.set_xlabel("|dA| [-]")
-    ax.set_ylabel("detection probability")
-    ax.set_ylim(-0.05, 1.05)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DEMO_DPI)
-    plt.close(fig)
-    return True
+#: Thresholds of the operating characteristic (the ROC) besides the grid's own: from
+#: where false alarms start at 1 kHz (about 0.002; lower still, both kinds' sizes pass
+#: their thresholds together and the isolation rule holds the verdicts back) to twice
+#: the default.
+EVALUATE_ROC_THRESHOLDS = (0.002, 0.005, 0.01, 0.015, 0.05)
+
+
+def _roc_faults(sizes: dict[str, tuple[float, ...]]) -> list[tuple[str, float]]:
+    """The ROC's faults: the two smallest sizes of each kind, where the threshold matters."""
+    return [(kind, d) for kind, values in sizes.items()
+            for d in sorted(values, key=abs)[:2]]
 
 
 def evaluate(args: argparse.Namespace) -> int:
-    """``mrfault evaluate``: a scenario grid, its summary as markdown, the rows as CSV."""
+    """``mrfault evaluate``: a scenario grid, its summary as markdown, the rows as CSV,
+    the operating characteristic over thresholds, and figures."""
     import time
+
+    from .evaluate_report import write_report
 
     mf = _mf()
     if args.processes < 1:
         raise CliError(f"--processes must be >= 1, got {args.processes}")
-    specs = list(args.records) if args.records else list(EVALUATE_RECORDS)
-    if args.quick and not args.records:
-        specs = specs[:3]
+    if args.records:
+        specs = list(args.records)
+    elif args.quick:
+        specs = list(EVALUATE_RECORDS[:3])
+    else:
+        specs = mf.records.select(EVALUATE_MIN_PGA if args.min_pga is None else args.min_pga)
+        if not specs:
+            raise CliError(f"no bundled record has a PGA of at least {args.min_pga} g")
     records = [
         spec if not _Path(spec).exists() and "/" not in spec else (spec, _load_record(spec))
         for spec in specs
@@ -450,42 +450,77 @@ def evaluate(args: argparse.Namespace) -> int:
         for name, *_ in DECISION_FLAGS
         if getattr(args, f"decision_{name}") is not None
     }
+    roc_thresholds = [] if args.no_roc else sorted(set(args.roc_thresholds or
+                                                       EVALUATE_ROC_THRESHOLDS))
+    if any(not (_math.isfinite(h) and h > 0) for h in roc_thresholds):
+        raise CliError("--roc-thresholds must be finite and > 0")
     out = _Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     seeds = 1 if args.quick else 3
+    roc_faults = _roc_faults(sizes)
     started = time.perf_counter()
+    pool = None
     if args.processes > 1:
         from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(args.processes) as pool:
-            frame = mf.evaluate(records, faults=faults, seeds=seeds, executor=pool, **settings)
-    else:
-        frame = mf.evaluate(records, faults=faults, seeds=seeds, **settings)
+        pool = ProcessPoolExecutor(args.processes)
+    try:
+        frame = mf.evaluate(records, faults=faults, seeds=seeds, executor=pool, **settings)
+        grid_seconds = time.perf_counter() - started
+        roc = None
+        if roc_thresholds:
+            own = settings.get("threshold")
+            options = {k: v for k, v in settings.items() if k != "threshold"}
+            frames = {}
+            for h in roc_thresholds:
+                if own is not None and h == own:
+                    continue
+                frames[h] = mf.evaluate(records, faults=roc_faults, seeds=seeds,
+                                        executor=pool, threshold=h, **options)
+            # The grid itself is the ROC's point at its own threshold (the default if
+            # none was given): its rows of the ROC's faults, no second run.
+            own_h = own if own is not None else DEFAULT_THRESHOLD
+            keep = frame["kind"].eq("healthy") | _any_fault(frame, roc_faults)
+            frames[own_h] = frame[keep]
+            roc = mf.roc_table(frames)
+    finally:
+        if pool is not None:
+            pool.shutdown()
     seconds = time.perf_counter() - started
     summary = mf.evaluate_summary(frame)
     frame.to_csv(out / "scenarios.csv", index=False)
-    note(f"wrote {out / 'scenarios.csv'} ({len(frame)} scenarios in {seconds:.1f} s)")
-    figure = out / "detection_curve.png"
-    drew = _detection_curve(summary, figure)
-    lines = [
-        "# mrfault evaluate" + (" --quick" if args.quick else ""),
-        "",
+    note(f"wrote {out / 'scenarios.csv'} ({len(frame)} scenarios in {grid_seconds:.1f} s)")
+    if roc is not None:
+        roc.to_csv(out / "roc.csv", index=False)
+        note(f"wrote {out / 'roc.csv'}")
+    heading = "# mrfault evaluate" + (" --quick" if args.quick else "")
+    grid = (
         f"{len(frame)} scenarios: {len(specs)} records ({', '.join(specs)}), "
         f"faults {', '.join(f'{k} {d:+g}' for k, d in faults)} for 10 s from a quarter "
         f"of the Arias intensity, healthy runs, sensor noise 0.1 mm, 1 mm/s, 1 kN rms, "
         f"{seeds} seed(s), 1 kHz; decision options {settings or 'the defaults'}; "
-        f"{seconds:.1f} s on {args.processes} process(es).",
-        "",
-        summary.to_markdown(),
-    ]
-    if drew:
-        lines += ["![detection probability against |dA|](detection_curve.png)", ""]
-    (out / "report.md").write_text("\n".join(lines), encoding="utf-8")
-    note(f"wrote {out / 'report.md'}")
-    if drew:
-        note(f"wrote {figure}")
+        f"{grid_seconds:.1f} s on {args.processes} process(es); with the operating "
+        f"characteristic, {seconds:.1f} s in all."
+    )
+    roc_grid = (
+        f"The same records, seeds and noise, healthy runs and faults "
+        f"{', '.join(f'{k} {d:+g}' for k, d in roc_faults)}, at thresholds "
+        f"{', '.join(f'{h:g}' for h in sorted(roc['threshold'].unique()))} on |dA| "
+        f"(both kinds); other decision options as above."
+        if roc is not None else ""
+    )
+    for path in write_report(out, heading, grid, frame, summary, roc, roc_grid):
+        note(f"wrote {path}")
     print(summary.to_markdown())
     return EXIT_OK
+
+
+def _any_fault(frame: _Any, faults: list[tuple[str, float]]) -> _Any:
+    """Rows of ``frame`` that are one of ``faults`` (kind and size)."""
+    mask = frame["kind"].eq("__none__")
+    for kind, d in faults:
+        mask |= frame["kind"].eq(kind) & frame["delta_a"].eq(d)
+    return mask
 
 
 #: The function of each subcommand (the parser sets ``command_name``).

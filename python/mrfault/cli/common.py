@@ -7,6 +7,7 @@ import sys as _sys
 __all__ = [
     "DEFAULT_DELTA_A",
     "DEFAULT_DT",
+    "DEFAULT_THRESHOLD",
     "DEMO_DPI",
     "DEMO_FIGURES",
     "DETECT_COLUMNS",
@@ -95,6 +96,10 @@ DEFAULT_DT = 1e-3
 
 #: Resolution of the demo's PNGs [dots per inch].
 DEMO_DPI = 120
+
+#: The decision stage's default threshold on |dA| (both kinds), the core's
+#: ``SequentialSettings::default``; tests/test_roc.py checks that passing it changes nothing.
+DEFAULT_THRESHOLD = 0.025
 
 DEMO_FIGURES = (
     # (file name, label, fault kind)

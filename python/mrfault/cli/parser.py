@@ -446,9 +446,12 @@ def build_parser() -> argparse.ArgumentParser:
             "Run mrfault.evaluate on the bundled PEER records (needs mrfault[records] and\n"
             "mrfault[evaluate]): stiffness faults -0.02 to -0.2 and damping faults +0.02 to\n"
             "+0.2 for 10 s from a quarter of the Arias intensity, healthy runs, sensor noise\n"
-            "of 0.1 mm, 1 mm/s, 1 kN (3 seeds), 1 kHz. --quick: 3 records, 1 seed, 2 sizes\n"
-            "per kind. Writes DIR/report.md (the summary tables), DIR/scenarios.csv (one\n"
-            "row per scenario) and, with matplotlib, DIR/detection_curve.png."
+            "of 0.1 mm, 1 mm/s, 1 kN (3 seeds), 1 kHz, on every bundled record of at least\n"
+            "0.1 g. --quick: 3 records, 1 seed, 3 sizes per kind. Then the operating\n"
+            "characteristic: healthy runs and the two smallest sizes per kind at each of\n"
+            "--roc-thresholds. Writes DIR/report.md (the summary tables), DIR/scenarios.csv\n"
+            "(one row per scenario), DIR/roc.csv and, with matplotlib, DIR/detection_curve.png,\n"
+            "DIR/delay_curve.png and DIR/roc.png."
         ),
         formatter_class=raw,
         allow_abbrev=False,
@@ -465,6 +468,26 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="NAME",
         nargs="+",
         help="bundled record names or .AT2/.csv files instead of the default set",
+    )
+    ev.add_argument(
+        "--min-pga",
+        metavar="G",
+        type=float,
+        help="without --records or --quick: every bundled record with a peak ground "
+        "acceleration of at least G [g] (default: 0.1)",
+    )
+    ev.add_argument(
+        "--roc-thresholds",
+        metavar="H",
+        type=float,
+        nargs="+",
+        help="thresholds on |dA| of the operating characteristic (default: 0.002 0.005 "
+        "0.01 0.015 0.05, and the grid's own)",
+    )
+    ev.add_argument(
+        "--no-roc",
+        action="store_true",
+        help="skip the operating characteristic (the grid re-run at each threshold)",
     )
     ev.add_argument(
         "--processes",
