@@ -39,6 +39,7 @@ import time
 import mrfault as mf
 import numpy as np
 from eval_noise import NOISE, PROMPT, RECORDS, SUSTAINED, WINDOW_AFTER_ONSET, onset
+from scipy.signal import lfilter
 
 LAWS = ("semiactive", "clipped")
 SEEDS = (1, 2, 3)
@@ -86,10 +87,8 @@ def held_command(volts: np.ndarray, dt: float, every: int) -> np.ndarray:
     since it is the model's voltage, not the damper's."""
     eta = mf.MRDamper().eta
     step = float(np.exp(-eta * dt))
-    model = np.empty_like(volts)
-    model[0] = 0.0
-    for j in range(len(volts) - 1):
-        model[j + 1] = volts[j] + (model[j] - volts[j]) * step
+    # u[j+1] = step u[j] + (1 - step) V[j], from u[0] = 0.
+    model = lfilter([0.0, 1.0 - step], [1.0, -step], volts)
     u = model[::every]
     d = float(np.exp(-eta * dt * every))
     held = np.empty_like(u)
