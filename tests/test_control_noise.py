@@ -24,7 +24,9 @@ SEED = 12
 RECORDS = ["el_centro_1940_180", "loma_prieta_1989_corralitos_000"]
 #: (step of the plant, controller and sensors [s]).
 STEPS = [1e-3, 5e-3]
-#: Issue #12's target: a coil failure named within half a second of its onset.
+#: Issue #12's target: a coil failure named within half a second of its onset. Measured
+#: over noise seeds 1-20 on these records and steps: at most 0.21 s (coil) and 0.22 s
+#: (stuck at 0.5 V); benches/eval_control.py gives the six-record figures.
 NAMING_DELAY = 0.5
 #: eval_noise's window for "detected": the right verdict within 3 s of the onset.
 DETECTION_WINDOW = 3.0
