@@ -1,5 +1,9 @@
 //! Zero heap allocation per step, counted by a global allocator in this test binary
 //! alone. Set-up happens before counting starts.
+//!
+//! The binary has no test harness (`harness = false` in Cargo.toml): libtest's own
+//! thread allocates while a test runs (its "has been running for over 60 seconds" note
+//! on a loaded machine), and the global count would take that for the stepping's.
 
 mod common;
 
@@ -42,8 +46,12 @@ fn allocations_during(f: impl FnOnce()) -> usize {
     ALLOCATIONS.load(Ordering::SeqCst) - before
 }
 
-/// One test function, so that no other test thread allocates while this one counts.
-#[test]
+fn main() {
+    stepping_allocates_nothing_and_batches_allocate_only_their_outputs();
+    eprintln!("allocations: every check passed");
+}
+
+/// One function on the main thread, so that no other thread allocates while it counts.
 fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
     let p = IsolatorParams::default();
     let g = DetectorGains::default();
