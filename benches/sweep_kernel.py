@@ -54,6 +54,8 @@ def main() -> None:
     parser.add_argument("--scenarios", type=int, default=1000)
     parser.add_argument("--scalar-scenarios", type=int, default=16)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--best-only", action="store_true",
+                        help="only the widest level on 1 and 2 threads (no scalar path)")
     args = parser.parse_args()
     gm = mf.records.el_centro()
     steps = round(gm.duration / 1e-3) + 1
@@ -62,11 +64,12 @@ def main() -> None:
     levels = _core._sweep_levels()
     best = levels[-1]
     modes = {f"kernel {best}, 1 thread": lambda: _core._sweep(gm, cases, threads=1)}
-    for level in levels:
+    for level in [best] if args.best_only else levels:
         modes[f"kernel {level}, 2 threads"] = (
             lambda level=level: _core._sweep(gm, cases, threads=2, dispatch=level)
         )
-    modes["scalar path (subset)"] = lambda: scalar(gm, subset)
+    if not args.best_only:
+        modes["scalar path (subset)"] = lambda: scalar(gm, subset)
     sizes = {name: (args.scalar_scenarios if name.startswith("scalar") else args.scenarios)
              for name in modes}
     _core._sweep(gm, cases[:16], threads=2)  # warm the per-thread buffers
@@ -82,7 +85,7 @@ def main() -> None:
           f"runs; load average {load:.2f} on {os.cpu_count()} CPUs at start")
     per_step = {name: statistics.median(t) / (sizes[name] * steps) * 1e9
                 for name, t in times.items()}
-    scalar_ns = per_step["scalar path (subset)"]
+    scalar_ns = per_step.get("scalar path (subset)", float("nan"))
     print(f"{'mode':<28} {'s (all scenarios)':>18} {'ns/scenario-step':>17} {'x scalar':>9}")
     for name, t in times.items():
         total = statistics.median(t) * args.scenarios / sizes[name]
