@@ -107,6 +107,9 @@ pub struct FaultEstimator {
     v2: f64,
     /// Forgetting- and weight-weighted sum of `r^2`, for the standard errors.
     rr: f64,
+    /// The weight of the last sample taken in, `1 / (v2 / weight + min_velocity^2)`: a
+    /// function of the state kept so that the decision stage does not divide twice more.
+    last_w: f64,
 }
 
 /// The evolving part of a [`FaultEstimator`], for checkpoints.
@@ -148,6 +151,7 @@ impl FaultEstimator {
             weight: 0.0,
             v2: 0.0,
             rr: 0.0,
+            last_w: weight_of(0.0, 0.0, settings.min_velocity),
         })
     }
 
@@ -158,6 +162,7 @@ impl FaultEstimator {
         self.weight = 0.0;
         self.v2 = 0.0;
         self.rr = 0.0;
+        self.last_w = weight_of(0.0, 0.0, self.settings.min_velocity);
     }
 
     /// `K / D`, the scale of the regressors `K v / D`, `K v' / D`.
@@ -165,10 +170,20 @@ impl FaultEstimator {
         self.k_over_d
     }
 
+    /// `K / D`, the forgetting factor, `min_velocity` and the threshold (for the sweep
+    /// kernel's lanes).
+    pub(crate) fn constants(&self) -> [f64; 4] {
+        [
+            self.k_over_d,
+            self.forget,
+            self.settings.min_velocity,
+            self.settings.threshold,
+        ]
+    }
+
     /// The weight the last sample was taken in with (see the module docs).
     pub(crate) fn last_weight(&self) -> f64 {
-        let floor = self.settings.min_velocity * self.settings.min_velocity;
-        1.0 / (self.v2 / self.weight + floor).max(f64::MIN_POSITIVE)
+        self.last_w
     }
 
     /// Its settings.
@@ -194,6 +209,7 @@ impl FaultEstimator {
         self.weight = s.weight;
         self.v2 = s.v2;
         self.rr = s.rr;
+        self.last_w = weight_of(s.v2, s.weight, self.settings.min_velocity);
     }
 
     /// Takes in the residual `r` [1/s] of a sample with velocity `v` [m/s] and acceleration
@@ -216,8 +232,9 @@ impl FaultEstimator {
         // floor grows with the shaking, so strong epochs are no more reliable than weak
         // ones; without it the estimate is an energy-weighted average of dA over the
         // memory and lags far behind a fault that starts as the shaking decays.
-        let floor = self.settings.min_velocity * self.settings.min_velocity;
-        let w = 1.0 / (self.v2 / self.weight + floor).max(f64::MIN_POSITIVE);
+        let mean_v2 = self.v2 / self.weight;
+        let w = weight_from_mean(mean_v2, self.settings.min_velocity);
+        self.last_w = w;
         self.p = [
             l * self.p[0] + w * phi_s * phi_s,
             l * self.p[1] + w * phi_s * phi_d,
@@ -225,18 +242,23 @@ impl FaultEstimator {
         ];
         self.q = [l * self.q[0] + w * phi_s * r, l * self.q[1] + w * phi_d * r];
         self.rr = l * self.rr + w * r * r;
-        Ok(self.estimate())
+        Ok(self.estimate_with(mean_v2))
     }
 
     /// The estimate from what has been taken in so far.
     pub fn estimate(&self) -> FaultEstimate {
+        self.estimate_with(self.v2 / self.weight)
+    }
+
+    /// [`FaultEstimator::estimate`] with `mean_v2 = v2 / weight` already computed.
+    #[inline(always)]
+    fn estimate_with(&self, mean_v2: f64) -> FaultEstimate {
         let undetermined = FaultEstimate {
             stiffness: f64::NAN,
             damping: f64::NAN,
             stderr: [f64::NAN; 2],
             verdict: Verdict::Undetermined,
         };
-        let mean_v2 = self.v2 / self.weight;
         if !(self.weight > 0.0) || !(mean_v2.sqrt() >= self.settings.min_velocity) || mean_v2 == 0.0
         {
             return undetermined;
@@ -273,6 +295,19 @@ impl FaultEstimator {
             verdict,
         }
     }
+}
+
+/// The weight `1 / (v2 / weight + min_velocity^2)` of a sample (see the module docs).
+#[inline(always)]
+fn weight_of(v2: f64, weight: f64, min_velocity: f64) -> f64 {
+    weight_from_mean(v2 / weight, min_velocity)
+}
+
+/// The weight from the mean `v^2` over the memory.
+#[inline(always)]
+fn weight_from_mean(mean_v2: f64, min_velocity: f64) -> f64 {
+    let floor = min_velocity * min_velocity;
+    1.0 / (mean_v2 + floor).max(f64::MIN_POSITIVE)
 }
 
 impl DecisionStage for FaultEstimator {

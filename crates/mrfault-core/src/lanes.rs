@@ -63,7 +63,7 @@ impl LawLanes {
 
     /// [`BoucWen::rate`] in every lane: `A v/D - |w|^(n-1) (beta0 |v| w + lam v |w|)/D`.
     #[inline(always)]
-    fn rate(&self, v: &Lanes, w: &Lanes) -> Lanes {
+    pub(crate) fn rate(&self, v: &Lanes, w: &Lanes) -> Lanes {
         // The exponent's case is chosen once for all lanes, as the scalar law chooses it.
         match self.exponent {
             Exponent::Zero => self.rate_with(v, w, |_| 1.0),

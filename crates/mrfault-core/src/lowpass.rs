@@ -83,6 +83,11 @@ impl ButterworthLowPass {
         y
     }
 
+    /// The coefficients `[b0, b1, b2]`, `a1`, `a2` (for the sweep kernel's lanes).
+    pub(crate) fn coefficients(&self) -> ([f64; 3], f64, f64) {
+        (self.b, self.a1, self.a2)
+    }
+
     /// Back to rest (zero input so far).
     pub fn reset(&mut self) {
         self.state = [0.0; 2];

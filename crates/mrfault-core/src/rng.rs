@@ -90,7 +90,7 @@ impl Xoshiro256PlusPlus {
     /// `k`, then `(k - 2^52) 2^-52`, exact in f64 (no rounding anywhere). `-1` itself can
     /// come out; the polar method rejects it with the rest of the square's corners.
     #[inline]
-    fn symmetric_unit(&mut self) -> f64 {
+    pub(crate) fn symmetric_unit(&mut self) -> f64 {
         const HALF: i64 = 1 << 52;
         let k = (self.next_u64() >> 11) as i64;
         (k - HALF) as f64 * f64::EPSILON // EPSILON = 2^-52
@@ -134,6 +134,20 @@ impl Gaussian {
     }
 }
 
+/// A stream of standard normal deviates: [`Gaussian`], or the same stream drawn ahead in
+/// blocks ([`crate::normal_blocks::NormalBlocks`]).
+pub(crate) trait NormalSource {
+    /// The stream's next deviate.
+    fn next_normal(&mut self) -> f64;
+}
+
+impl NormalSource for Gaussian {
+    #[inline(always)]
+    fn next_normal(&mut self) -> f64 {
+        Gaussian::next_normal(self)
+    }
+}
+
 /// `1 / (2k + 1)` for `k = 1..=10`: the atanh series of [`ln`]. Ten terms reach 2^-53:
 /// with `|z| <= (sqrt 2 - 1) / (sqrt 2 + 1)`, `z^2 <= 0.0295`, and the first term left
 /// out, `z^22 / 23`, is below `1e-17` of `z`.
@@ -154,6 +168,7 @@ const ATANH_SERIES: [f64; 10] = {
 /// `x = 2^e m` with `m` in `[sqrt(1/2), sqrt(2))`, so `ln x = e ln 2 + ln m` and
 /// `ln m = 2 atanh z = 2 (z + z^3/3 + z^5/5 + ...)` with `z = (m - 1) / (m + 1)`, `|z| <
 /// 0.172`. `m - 1` is exact (Sterbenz) and `m`, `e` come from the bits, exactly.
+#[inline]
 pub(crate) fn ln(x: f64) -> f64 {
     debug_assert!(
         x.is_normal() && x > 0.0,

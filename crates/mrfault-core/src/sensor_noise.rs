@@ -27,7 +27,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_param, Error, Result};
-use crate::rng::{Gaussian, SplitMix64, Xoshiro256PlusPlus};
+use crate::rng::{Gaussian, NormalSource, SplitMix64, Xoshiro256PlusPlus};
 use crate::simulate::Simulation;
 
 /// How one signal is measured: noise, bias and resolution, in the signal's unit.
@@ -52,8 +52,8 @@ impl ChannelNoise {
 
     /// `value` as this channel measures it, taking the next normal from `noise` when
     /// `sigma > 0` (and only then, so that a noiseless channel is a pure pass-through).
-    #[inline]
-    fn measure(&self, value: f64, noise: &mut Gaussian) -> f64 {
+    #[inline(always)]
+    pub(crate) fn measure(&self, value: f64, noise: &mut impl NormalSource) -> f64 {
         let mut y = value;
         if self.sigma > 0.0 {
             y += self.sigma * noise.next_normal();
@@ -173,8 +173,13 @@ impl SensorNoise {
 
     /// The streams of `x`, `v` and `Phi` for `seed`, in that order from one SplitMix64.
     fn streams(seed: u64) -> [Gaussian; 3] {
+        Self::generators(seed).map(Gaussian::new)
+    }
+
+    /// The generators of the `x`, `v` and `Phi` noise streams for `seed`.
+    pub(crate) fn generators(seed: u64) -> [Xoshiro256PlusPlus; 3] {
         let mut seeder = SplitMix64::new(seed);
-        let mut next = || Gaussian::new(Xoshiro256PlusPlus::from_splitmix(&mut seeder));
+        let mut next = || Xoshiro256PlusPlus::from_splitmix(&mut seeder);
         [next(), next(), next()]
     }
 

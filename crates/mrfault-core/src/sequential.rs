@@ -75,7 +75,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::bouc_wen::BoucWen;
 use crate::error::{check_param, Result};
-use crate::estimator::{EstimatorSettings, EstimatorSnapshot, FaultEstimator};
+use crate::estimator::{EstimatorSettings, EstimatorSnapshot, FaultEstimate, FaultEstimator};
 use crate::lowpass::{ButterworthLowPass, FilterStates, NOISE_BANDWIDTH_PER_CUTOFF};
 use crate::stages::{Decision, DecisionContext, DecisionInput, DecisionStage};
 use crate::verdict::Verdict;
@@ -229,8 +229,16 @@ pub struct SequentialTest {
     /// `sqrt` of the smoothed misfit's integral time scale in samples: the least squares'
     /// white-misfit standard errors times this.
     stderr_scale: f64,
-    /// The least rms smoothed velocity [m/s] over the anchored fit for a new alarm.
-    alarm_velocity: f64,
+    /// The square of the least rms smoothed velocity [m/s] over the anchored fit for a
+    /// new alarm.
+    alarm_velocity2: f64,
+    /// Per-step constants of the test, from the settings (computed once, not per
+    /// sample): the smear [s] (`SMEAR_PERIODS / smoothing`), the anchored fit's least
+    /// span past it [s] (`ANCHOR_PERIODS / smoothing`) and the settling time [s]
+    /// (`SETTLE_MEMORIES memory`).
+    smear: f64,
+    anchor_span: f64,
+    settle: f64,
     /// Filters of the regressed signal, `v` and the acceleration (the derivative filter of
     /// `v`, or the low-pass of `y_hat'`).
     filters: [ButterworthLowPass; 3],
@@ -312,15 +320,19 @@ impl SequentialTest {
             Acceleration::Observer => filter,
         };
         let correlated_samples = 1.0 / (2.0 * NOISE_BANDWIDTH_PER_CUTOFF * settings.smoothing * dt);
+        let alarm_velocity = ALARM_EXCITATION
+            * settings.min_velocity
+            * (dt / EXCITATION_REFERENCE_DT).sqrt().max(1.0);
         Ok(Self {
             settings: *settings,
             dt,
             k_residual: context.k_residual,
             law: BoucWen::new(&context.params),
             stderr_scale: correlated_samples.max(1.0).sqrt(),
-            alarm_velocity: ALARM_EXCITATION
-                * settings.min_velocity
-                * (dt / EXCITATION_REFERENCE_DT).sqrt().max(1.0),
+            smear: SMEAR_PERIODS / settings.smoothing,
+            anchor_span: ANCHOR_PERIODS / settings.smoothing,
+            settle: SETTLE_MEMORIES * settings.memory,
+            alarm_velocity2: alarm_velocity * alarm_velocity,
             filters: [filter, filter, accel_filter],
             estimator: FaultEstimator::new(
                 &settings.estimator_settings(),
@@ -335,6 +347,11 @@ impl SequentialTest {
     /// Its settings.
     pub fn settings(&self) -> &SequentialSettings {
         &self.settings
+    }
+
+    /// Its `K`, hysteresis law, filters and estimator (for the sweep kernel's lanes).
+    pub(crate) fn parts(&self) -> (f64, &BoucWen, &[ButterworthLowPass; 3], &FaultEstimator) {
+        (self.k_residual, &self.law, &self.filters, &self.estimator)
     }
 
     pub(crate) fn snapshot(&self) -> SequentialSnapshot {
@@ -395,7 +412,7 @@ impl SequentialTest {
             s.alarm = 0;
             return;
         }
-        let smear = SMEAR_PERIODS / self.settings.smoothing;
+        let smear = self.smear;
         if s.rising >= smear {
             s.anchored_p[0] += weight * phi[0] * phi[0];
             s.anchored_p[1] += weight * phi[0] * phi[1];
@@ -434,19 +451,18 @@ impl SequentialTest {
         // and revising it later is worse for an operator than raising it a little later.
         // And only for a significant size: when the shaking fades the estimate's noise
         // outgrows any fixed threshold, and a size within its noise is no evidence.
-        let excitation = self.alarm_velocity;
-        let clear = s.anchored_v2 >= excitation * excitation * s.anchored_n
+        let clear = s.anchored_v2 >= self.alarm_velocity2 * s.anchored_n
             && larger >= 1.0
             && larger >= KIND_DOMINANCE * smaller
             && anchored[named].abs() >= SIGNIFICANCE * s.anchored_stderr[named];
         // A new alarm also waits until the anchored fit spans a quarter period of the
         // cut-off past the smear: shorter fits named damping faults stiffness.
-        let anchored_long_enough = s.rising - smear >= ANCHOR_PERIODS / self.settings.smoothing;
+        let anchored_long_enough = s.rising - smear >= self.anchor_span;
         if clear && (s.alarm != 0 || (s.cusum >= ceiling && anchored_long_enough)) {
             // A raised alarm follows the anchored estimate's kind as evidence accrues.
             s.alarm = if named == 1 { 2 } else { 1 };
         }
-        if s.alarm != 0 && s.rising >= SETTLE_MEMORIES * self.settings.memory {
+        if s.alarm != 0 && s.rising >= self.settle {
             let k = usize::from(s.alarm - 1);
             if (theta[k] - s.anchored[k]).abs() <= PLATEAU_BAND * s.anchored[k].abs() {
                 s.settled_sum[0] += theta[0];
@@ -482,6 +498,33 @@ impl DecisionStage for SequentialTest {
         let Ok(estimate) = self.estimator.update(e, v, accel) else {
             return self.held();
         };
+        let weight = self.estimator.last_weight();
+        self.decide_estimated(e, v, accel, &estimate, weight)
+    }
+
+    fn reset(&mut self) {
+        for filter in &mut self.filters {
+            filter.reset();
+        }
+        self.estimator.reset();
+        self.state = SequentialState::default();
+    }
+}
+
+impl SequentialTest {
+    /// The rest of [`DecisionStage::decide`] once the smoothed signals `e`, `v`, `accel`
+    /// have been taken in and given `estimate` with the sample's `weight`: the warm-up,
+    /// the test and the verdict. The sweep kernel runs the filters and the estimator in
+    /// lanes ([`crate::decision_lanes`]) and calls this per lane.
+    #[inline(always)]
+    pub(crate) fn decide_estimated(
+        &mut self,
+        e: f64,
+        v: f64,
+        accel: f64,
+        estimate: &FaultEstimate,
+        weight: f64,
+    ) -> Decision {
         if estimate.verdict == Verdict::Undetermined {
             self.state = SequentialState::default();
             return Decision {
@@ -507,22 +550,11 @@ impl DecisionStage for SequentialTest {
             self.estimator.k_over_d() * v,
             self.estimator.k_over_d() * accel,
         ];
-        let weight = self.estimator.last_weight();
         self.test([estimate.stiffness, estimate.damping], phi, e, weight, v);
         self.decide_kind(&mut decision);
         decision
     }
 
-    fn reset(&mut self) {
-        for filter in &mut self.filters {
-            filter.reset();
-        }
-        self.estimator.reset();
-        self.state = SequentialState::default();
-    }
-}
-
-impl SequentialTest {
     /// The verdict from the raised alarm, with its onset.
     #[inline(always)]
     fn decide_kind(&self, decision: &mut Decision) {

@@ -7,8 +7,8 @@
 //! Eight scenarios run side by side ([`crate::lanes`]):
 //!
 //! 1. **Fused pass, in SIMD lanes.** Per sample: the plant's RK4 step (eqs 4-8), the
-//!    restoring force (2), the sensors (each lane its own noise streams, drawn in scalar
-//!    code), `w_hat` and the observer and healthy model's RK4 step (9)-(15). Kept per lane
+//!    restoring force (2), the sensors (each lane its own noise streams, drawn ahead in
+//!    blocks whose logarithms run in SIMD, [`crate::normal_blocks`]), `w_hat` and the observer and healthy model's RK4 step (9)-(15). Kept per lane
 //!    are the four signals the decision stage reads (`w_hat`, `w_h'`, `y_hat'`, measured
 //!    `v`: 32 bytes per scenario-sample in place of the 144 of `simulate` + `detect`, in
 //!    per-thread buffers reused from group to group and call to call).
@@ -37,9 +37,9 @@ use std::cell::RefCell;
 
 use rayon::prelude::*;
 
-use crate::alarm::{record_event, AlarmEvent};
+use crate::alarm::{record_event, AlarmEvent, AlarmTracker};
+use crate::decision_lanes::DecisionLanes;
 use crate::detect::{detect_with, uniform_step};
-use crate::detector::DetectorOutput;
 use crate::error::{Error, Result};
 use crate::fault::{Fault, FaultKind, Profile};
 use crate::ground_motion::GroundMotion;
@@ -49,15 +49,14 @@ use crate::lanes::{
     SampleLanes, SignalLanes, LANES,
 };
 use crate::monitor::Monitor;
+use crate::normal_blocks::BlockSensorNoise;
 use crate::observer::LyapunovObserver;
 use crate::params::{check_dt, DetectorGains, IsolatorParams};
-use crate::pipeline::SampleSignals;
-use crate::sample::Sample;
 use crate::scenario_metrics::{MetricsAccumulator, ScenarioMetrics, Scoring};
 use crate::sensor_noise::{SensorNoise, SensorNoiseSettings};
-use crate::sequential::SequentialSettings;
+use crate::sequential::{SequentialSettings, SequentialTest};
 use crate::simulate::{bouc_wen_bound, plant_substeps, simulate, DIVERGENCE_FACTOR};
-use crate::stages::Differentiator;
+use crate::stages::{DecisionStage, Differentiator};
 
 /// What every scenario of a sweep shares: the record, the detector and its rate.
 #[derive(Debug, Clone)]
@@ -319,10 +318,11 @@ struct Buffers {
     signals: Vec<SignalLanes>,
     v: Vec<Lanes>,
     w_hat: Vec<f64>,
-    slopes: Vec<f64>,
+    /// Each lane's spline slopes `w_hat'`.
+    slopes: [Vec<f64>; LANES],
     scratch: Vec<f64>,
-    events: Vec<AlarmEvent>,
-    metrics: MetricsAccumulator,
+    events: [Vec<AlarmEvent>; LANES],
+    metrics: [MetricsAccumulator; LANES],
 }
 
 /// Alarm events reserved per lane up front (as `detect` reserves them).
@@ -374,12 +374,14 @@ fn run_group(
                 let buffers = &mut *cell.borrow_mut();
                 flagged = fused_pass(dispatch, &mut lanes, setup, grid, buffers);
                 for (l, fit) in fits.iter().enumerate() {
-                    if fit.is_none() || flagged[l] {
-                        continue;
-                    }
-                    match decide_lane(setup, grid, &group[l].scoring, l, buffers) {
-                        Some(metrics) => out[l] = Some(Ok(metrics)),
-                        None => flagged[l] = true,
+                    flagged[l] |= fit.is_none();
+                }
+                let scoring: [Option<&Scoring>; LANES] =
+                    std::array::from_fn(|l| group.get(l).map(|s| &s.scoring));
+                let decided = decide_lanes(dispatch, setup, grid, &scoring, &flagged, buffers);
+                for (l, metrics) in decided.into_iter().enumerate() {
+                    if let Some(metrics) = metrics {
+                        out[l] = Some(Ok(metrics));
                     }
                 }
             });
@@ -400,7 +402,7 @@ struct GroupLanes {
     stiffness: [bool; LANES],
     w_limit: Lanes,
     substeps: u64,
-    noise: [SensorNoise; LANES],
+    noise: [BlockSensorNoise; LANES],
 }
 
 impl GroupLanes {
@@ -415,7 +417,7 @@ impl GroupLanes {
             stiffness: s.map(|s| s.stiffness),
             w_limit: s.map(|s| s.w_limit),
             substeps: s[0].substeps,
-            noise: s.map(|s| s.noise.clone()),
+            noise: s.map(|s| BlockSensorNoise::new(&s.noise)),
         })
     }
 
@@ -598,70 +600,153 @@ fn grid_w_bound(setup: &SweepSetup<'_>) -> f64 {
         .max(1.0)
 }
 
-/// Pass 2 for lane `l`: the spline's slopes, the residual and the decisions in sample
-/// order, as `detect` makes them, reduced to the metrics. `None` if the residual
-/// overflows (the scalar path then reports it).
-fn decide_lane(
+/// Pass 2 at the chosen level: each unflagged lane's metrics, `None` for the others and
+/// for a lane whose residual or smoothed signals overflow (the scalar path then reports
+/// it).
+fn decide_lanes(
+    dispatch: Dispatch,
     setup: &SweepSetup<'_>,
     grid: &Grid,
-    scoring: &Scoring,
-    l: usize,
+    scoring: &[Option<&Scoring>; LANES],
+    flagged: &[bool; LANES],
+    buffers: &mut Buffers,
+) -> [Option<ScenarioMetrics>; LANES] {
+    match dispatch {
+        Dispatch::Baseline => decide_lanes_generic(setup, grid, scoring, flagged, buffers),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `sweep_with` only passes a level `Dispatch::available` detected.
+        Dispatch::Avx2 => unsafe { decide_lanes_avx2(setup, grid, scoring, flagged, buffers) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        Dispatch::Avx512 => unsafe {
+            decide_lanes_avx512(setup, grid, scoring, flagged, buffers)
+        },
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => decide_lanes_generic(setup, grid, scoring, flagged, buffers),
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn decide_lanes_avx2(
+    setup: &SweepSetup<'_>,
+    grid: &Grid,
+    scoring: &[Option<&Scoring>; LANES],
+    flagged: &[bool; LANES],
+    buffers: &mut Buffers,
+) -> [Option<ScenarioMetrics>; LANES] {
+    decide_lanes_generic(setup, grid, scoring, flagged, buffers)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn decide_lanes_avx512(
+    setup: &SweepSetup<'_>,
+    grid: &Grid,
+    scoring: &[Option<&Scoring>; LANES],
+    flagged: &[bool; LANES],
+    buffers: &mut Buffers,
+) -> [Option<ScenarioMetrics>; LANES] {
+    decide_lanes_generic(setup, grid, scoring, flagged, buffers)
+}
+
+/// Pass 2 for every lane: the spline's slopes per lane, then sample by sample the
+/// residual (16) and the decision stage's filters and estimator in lanes
+/// ([`DecisionLanes`]) and its test, alarm events and metrics per lane, as `detect` makes
+/// them.
+#[inline(always)]
+fn decide_lanes_generic(
+    setup: &SweepSetup<'_>,
+    grid: &Grid,
+    scoring: &[Option<&Scoring>; LANES],
+    flagged: &[bool; LANES],
     b: &mut Buffers,
-) -> Option<ScenarioMetrics> {
+) -> [Option<ScenarioMetrics>; LANES] {
     let len = b.signals.len();
-    b.w_hat.clear();
-    b.w_hat.extend(b.signals.iter().map(|s| s.w_hat[l]));
-    b.slopes.resize(len, 0.0);
-    b.scratch.resize(len, 0.0);
-    let mut monitor = grid.monitor.clone();
-    monitor.reset();
-    monitor
-        .detector()
-        .differentiator()
-        .slopes(&b.w_hat, &mut b.slopes, &mut b.scratch);
+    let mut live = [false; LANES];
+    for l in 0..LANES {
+        live[l] = !flagged[l] && scoring[l].is_some();
+    }
+    for l in 0..LANES {
+        b.slopes[l].resize(len, 0.0);
+        if !live[l] {
+            continue;
+        }
+        b.w_hat.clear();
+        b.w_hat.extend(b.signals.iter().map(|s| s.w_hat[l]));
+        b.scratch.resize(len, 0.0);
+        grid.monitor
+            .detector()
+            .differentiator()
+            .slopes(&b.w_hat, &mut b.slopes[l], &mut b.scratch);
+    }
+    let fresh = {
+        let mut test = grid.monitor.decision_stage().clone();
+        DecisionStage::reset(&mut test);
+        test
+    };
+    let mut lanes = DecisionLanes::new(&fresh);
+    let mut tests: [SequentialTest; LANES] = std::array::from_fn(|_| fresh.clone());
+    let mut alarms: [AlarmTracker; LANES] = std::array::from_fn(|_| AlarmTracker::default());
+    for l in 0..LANES {
+        b.events[l].clear();
+        b.events[l].reserve(EVENTS_RESERVED);
+        if let Some(scoring) = scoring[l] {
+            b.metrics[l].start(scoring);
+            b.metrics[l].reserve(len);
+        }
+    }
     let k_residual = setup.gains.k_residual;
-    b.events.clear();
-    b.events.reserve(EVENTS_RESERVED);
-    b.metrics.start(scoring);
-    b.metrics.reserve(len);
     for i in 0..len {
         let s = &b.signals[i];
-        let w_hat_dot = b.slopes[i];
-        let residual = k_residual * (w_hat_dot - s.w_h_dot[l]); // (16)
-        if !residual.is_finite() {
+        let mut w_hat_dot = [0.0; LANES];
+        for l in 0..LANES {
+            w_hat_dot[l] = b.slopes[l][i];
+        }
+        let mut residual = [0.0; LANES];
+        for l in 0..LANES {
+            residual[l] = k_residual * (w_hat_dot[l] - s.w_h_dot[l]); // (16)
+        }
+        let smoothed =
+            lanes.smooth_and_estimate(&w_hat_dot, &residual, &b.v[i], &s.w_hat, &s.y_hat_dot);
+        let time = i as f64 * setup.dt;
+        for l in 0..LANES {
+            if !live[l] {
+                continue;
+            }
+            // The scalar path reports an overflowing residual; a non-finite smoothed
+            // signal would make the stage hold, which only the scalar stage does.
+            if !residual[l].is_finite() || !smoothed.finite[l] {
+                live[l] = false;
+                continue;
+            }
+            let estimate = smoothed.estimate.lane(l);
+            let d = tests[l].decide_estimated(
+                smoothed.e[l],
+                smoothed.v[l],
+                smoothed.accel[l],
+                &estimate,
+                smoothed.estimate.weight[l],
+            );
+            let change = alarms[l].update(time, &d);
+            if let Some(closed) = change.closed {
+                record_event(&mut b.events[l], closed);
+            }
+            if change.opened {
+                if let Some(open) = alarms[l].open() {
+                    record_event(&mut b.events[l], *open);
+                }
+            }
+            b.metrics[l].push(time, d.verdict, [d.stiffness, d.damping], d.smoothed);
+        }
+    }
+    std::array::from_fn(|l| {
+        if !live[l] {
             return None;
         }
-        let time = i as f64 * setup.dt;
-        let step = monitor.decide(DetectorOutput {
-            index: i as u64,
-            time,
-            residual,
-            valid: true,
-            w_hat_dot,
-            signals: SampleSignals {
-                y_hat_dot: s.y_hat_dot[l],
-                w_hat: s.w_hat[l],
-                ..SampleSignals::default()
-            },
-            input: Sample {
-                v: b.v[i][l],
-                ..Sample::default()
-            },
-        });
-        if let Some(closed) = step.change.closed {
-            record_event(&mut b.events, closed);
+        if let Some(open) = alarms[l].open() {
+            record_event(&mut b.events[l], *open);
         }
-        if step.change.opened {
-            if let Some(open) = monitor.open_event() {
-                record_event(&mut b.events, *open);
-            }
-        }
-        let d = &step.decision;
-        b.metrics
-            .push(time, d.verdict, [d.stiffness, d.damping], d.smoothed);
-    }
-    if let Some(open) = monitor.open_event() {
-        record_event(&mut b.events, *open);
-    }
-    Some(b.metrics.finish(&b.events))
+        Some(b.metrics[l].finish(&b.events[l]))
+    })
 }
