@@ -317,12 +317,15 @@ fn lane_scenario(setup: &SweepSetup<'_>, s: &SweepScenario) -> Option<LaneScenar
 struct Buffers {
     signals: Vec<SignalLanes>,
     v: Vec<Lanes>,
-    w_hat: Vec<f64>,
-    /// Each lane's spline slopes `w_hat'`.
-    slopes: [Vec<f64>; LANES],
+    /// Each lane's `w_hat`, contiguous for its spline.
+    w_hat: Box<[Vec<f64>; LANES]>,
+    /// Each lane's spline slopes `w_hat'`. The per-lane arrays are boxed: a thread-local
+    /// this large no longer fits the static TLS block of a library loaded by `dlopen`
+    /// (the Python extension fails to import).
+    slopes: Box<[Vec<f64>; LANES]>,
     scratch: Vec<f64>,
-    events: [Vec<AlarmEvent>; LANES],
-    metrics: [MetricsAccumulator; LANES],
+    events: Box<[Vec<AlarmEvent>; LANES]>,
+    metrics: Box<[MetricsAccumulator; LANES]>,
 }
 
 /// Alarm events reserved per lane up front (as `detect` reserves them).
@@ -667,18 +670,27 @@ fn decide_lanes_generic(
     for l in 0..LANES {
         live[l] = !flagged[l] && scoring[l].is_some();
     }
+    // Every lane's `w_hat` out of the samples in one pass (eight strided passes over
+    // the whole buffer cost more than the spline), then each lane's slopes.
     for l in 0..LANES {
+        b.w_hat[l].clear();
+        b.w_hat[l].reserve(len);
         b.slopes[l].resize(len, 0.0);
-        if !live[l] {
-            continue;
+    }
+    for s in &b.signals {
+        for l in 0..LANES {
+            b.w_hat[l].push(s.w_hat[l]);
         }
-        b.w_hat.clear();
-        b.w_hat.extend(b.signals.iter().map(|s| s.w_hat[l]));
-        b.scratch.resize(len, 0.0);
-        grid.monitor
-            .detector()
-            .differentiator()
-            .slopes(&b.w_hat, &mut b.slopes[l], &mut b.scratch);
+    }
+    b.scratch.resize(len, 0.0);
+    for l in 0..LANES {
+        if live[l] {
+            grid.monitor.detector().differentiator().slopes(
+                &b.w_hat[l],
+                &mut b.slopes[l],
+                &mut b.scratch,
+            );
+        }
     }
     let fresh = {
         let mut test = grid.monitor.decision_stage().clone();
