@@ -22,9 +22,8 @@ import os
 import tempfile
 import time
 
-import numpy as np
-
 import mrfault as mf
+import numpy as np
 from mrfault.cli import main as cli_main
 
 #: The grid's record filter [g] (issue 11).

@@ -15,7 +15,7 @@
 
 use crate::bouc_wen::BoucWen;
 use crate::estimator::{FaultEstimate, FaultEstimator};
-use crate::lanes::{LawLanes, Lanes, LANES};
+use crate::lanes::{Lanes, LawLanes, LANES};
 use crate::lowpass::ButterworthLowPass;
 use crate::sequential::{Acceleration, Regression, SequentialTest};
 use crate::verdict::Verdict;
@@ -376,7 +376,10 @@ mod tests {
                 }
             }
             // The run must reach every branch that matters: warm-up, healthy and alarms.
-            assert!(alarms > 1000 && undetermined > 100, "{alarms} {undetermined}");
+            assert!(
+                alarms > 1000 && undetermined > 100,
+                "{alarms} {undetermined}"
+            );
         }
     }
 }

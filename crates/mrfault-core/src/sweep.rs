@@ -621,9 +621,7 @@ fn decide_lanes(
         Dispatch::Avx2 => unsafe { decide_lanes_avx2(setup, grid, scoring, flagged, buffers) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as above.
-        Dispatch::Avx512 => unsafe {
-            decide_lanes_avx512(setup, grid, scoring, flagged, buffers)
-        },
+        Dispatch::Avx512 => unsafe { decide_lanes_avx512(setup, grid, scoring, flagged, buffers) },
         #[cfg(not(target_arch = "x86_64"))]
         _ => decide_lanes_generic(setup, grid, scoring, flagged, buffers),
     }
