@@ -256,10 +256,10 @@ impl SampleLanes {
 /// scenarios.
 pub(crate) type PipelineStateLanes = [Lanes; 5];
 
-/// What the decision stage needs of one sample of eight scenarios.
+/// What the decision stage needs of one sample of eight scenarios besides `w_hat` and
+/// `v` (the sweep keeps those per lane).
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct SignalLanes {
-    pub(crate) w_hat: Lanes,
     pub(crate) y_hat_dot: Lanes,
     pub(crate) w_h_dot: Lanes,
 }
@@ -362,15 +362,9 @@ impl PipelineLanes {
 
     /// What the decision stage reads at the sample `y` once the state has reached it.
     #[inline(always)]
-    pub(crate) fn signals(
-        &self,
-        s: &PipelineStateLanes,
-        y: &SampleLanes,
-        w_hat: &Lanes,
-    ) -> SignalLanes {
+    pub(crate) fn signals(&self, s: &PipelineStateLanes, y: &SampleLanes) -> SignalLanes {
         let f_hat = self.force_estimate(s, y);
         SignalLanes {
-            w_hat: *w_hat,
             y_hat_dot: self.acceleration(s, &f_hat, y),
             w_h_dot: self.law.rate(&s[3], &s[4]),
         }

@@ -8,15 +8,19 @@
 //!
 //! 1. **Fused pass, in SIMD lanes.** Per sample: the plant's RK4 step (eqs 4-8), the
 //!    restoring force (2), the sensors (each lane its own noise streams, drawn ahead in
-//!    blocks whose logarithms run in SIMD, [`crate::normal_blocks`]), `w_hat` and the observer and healthy model's RK4 step (9)-(15). Kept per lane
-//!    are the four signals the decision stage reads (`w_hat`, `w_h'`, `y_hat'`, measured
-//!    `v`: 32 bytes per scenario-sample in place of the 144 of `simulate` + `detect`, in
-//!    per-thread buffers reused from group to group and call to call).
-//! 2. **Per lane, in scalar code.** The differentiator's offline not-a-knot spline over
+//!    blocks whose logarithms run in SIMD, [`crate::normal_blocks`]), `w_hat` and the
+//!    observer and healthy model's RK4 step (9)-(15). Kept are the four signals the
+//!    decision stage reads (`w_hat` per lane, contiguous for its spline; `w_h'`, `y_hat'`
+//!    and the measured `v` per sample in lanes: 32 bytes per scenario-sample in place of
+//!    the 144 of `simulate` + `detect`, in per-thread buffers reused from group to group
+//!    and call to call).
+//! 2. **The decisions.** Per lane, the differentiator's offline not-a-knot spline over
 //!    `w_hat` (its back-substitution runs from the record's end, so `w_hat` must be
-//!    whole: this is why pass 1 keeps it), the residual (16), and the default decision
-//!    stage ([`crate::SequentialTest`], with its branches) and alarm events sample by
-//!    sample, reduced on the fly ([`MetricsAccumulator`]).
+//!    whole: this is why pass 1 keeps it); then sample by sample the residual (16) and the
+//!    default decision stage's filters and least squares in lanes
+//!    ([`crate::decision_lanes`]), its test ([`crate::SequentialTest`], with its
+//!    branches) and the alarm events per lane in scalar code, reduced on the fly
+//!    ([`MetricsAccumulator`]).
 //!
 //! Every lane computes exactly what [`crate::simulate`] -> [`SensorNoise::measure`] ->
 //! [`crate::detect_with`] compute for its scenario, bit for bit (`tests/sweep.rs`), on
@@ -317,7 +321,8 @@ fn lane_scenario(setup: &SweepSetup<'_>, s: &SweepScenario) -> Option<LaneScenar
 struct Buffers {
     signals: Vec<SignalLanes>,
     v: Vec<Lanes>,
-    /// Each lane's `w_hat`, contiguous for its spline.
+    /// Each lane's `w_hat`, contiguous for its spline (written per lane in pass 1: a
+    /// strided pass per lane over the samples cost more than the spline).
     w_hat: Box<[Vec<f64>; LANES]>,
     /// Each lane's spline slopes `w_hat'`. The per-lane arrays are boxed: a thread-local
     /// this large no longer fits the static TLS block of a library loaded by `dlopen`
@@ -518,6 +523,10 @@ fn fused_pass_generic(
     let (dt, steps, len) = (setup.dt, grid.steps, grid.steps + 1);
     buffers.signals.clear();
     buffers.v.clear();
+    for w in buffers.w_hat.iter_mut() {
+        w.clear();
+        w.reserve(len);
+    }
     buffers.signals.reserve(len);
     buffers.v.reserve(len);
     let mut flagged = [false; LANES];
@@ -560,9 +569,10 @@ fn fused_pass_generic(
             }
             state = next;
         }
-        buffers
-            .signals
-            .push(g.pipeline.signals(&state, &measured, &w_hat));
+        buffers.signals.push(g.pipeline.signals(&state, &measured));
+        for l in 0..LANES {
+            buffers.w_hat[l].push(w_hat[l]);
+        }
         buffers.v.push(measured.v);
         previous = measured;
         if k == steps {
@@ -668,17 +678,8 @@ fn decide_lanes_generic(
     for l in 0..LANES {
         live[l] = !flagged[l] && scoring[l].is_some();
     }
-    // Every lane's `w_hat` out of the samples in one pass (eight strided passes over
-    // the whole buffer cost more than the spline), then each lane's slopes.
     for l in 0..LANES {
-        b.w_hat[l].clear();
-        b.w_hat[l].reserve(len);
         b.slopes[l].resize(len, 0.0);
-    }
-    for s in &b.signals {
-        for l in 0..LANES {
-            b.w_hat[l].push(s.w_hat[l]);
-        }
     }
     b.scratch.resize(len, 0.0);
     for l in 0..LANES {
@@ -709,16 +710,17 @@ fn decide_lanes_generic(
     let k_residual = setup.gains.k_residual;
     for i in 0..len {
         let s = &b.signals[i];
-        let mut w_hat_dot = [0.0; LANES];
+        let (mut w_hat_dot, mut w_hat) = ([0.0; LANES], [0.0; LANES]);
         for l in 0..LANES {
             w_hat_dot[l] = b.slopes[l][i];
+            w_hat[l] = b.w_hat[l][i];
         }
         let mut residual = [0.0; LANES];
         for l in 0..LANES {
             residual[l] = k_residual * (w_hat_dot[l] - s.w_h_dot[l]); // (16)
         }
         let smoothed =
-            lanes.smooth_and_estimate(&w_hat_dot, &residual, &b.v[i], &s.w_hat, &s.y_hat_dot);
+            lanes.smooth_and_estimate(&w_hat_dot, &residual, &b.v[i], &w_hat, &s.y_hat_dot);
         let time = i as f64 * setup.dt;
         for l in 0..LANES {
             if !live[l] {
