@@ -9,7 +9,9 @@ scenarios and scenario-steps per second, and the CPU time of all the process's t
 (less sensitive than the wall time to other processes on a shared machine).
 
 ``--fraction F`` runs the first ``F`` of the records (by name) and extrapolates the full
-grid's time by scenario-steps, saying so. Needs ``mrfault[records,evaluate]``.
+grid's time by scenario-steps, saying so. The report is written without the operating
+characteristic (``--no-roc``: it re-runs part of the grid at five more thresholds);
+``--roc`` includes it. Needs ``mrfault[records,evaluate]``.
 """
 
 from __future__ import annotations
@@ -23,30 +25,24 @@ import tempfile
 import time
 
 import mrfault as mf
-import numpy as np
 from mrfault.cli import main as cli_main
 
 #: The grid's record filter [g] (issue 11).
 MIN_PGA_G = 0.1
-#: Standard gravity [m/s^2], the unit of the filter.
-G = 9.80665
 #: Scenarios per record: 8 fault sizes + healthy, 3 seeds.
 SCENARIOS_PER_RECORD = (8 + 1) * 3
 
 
 def grid_records() -> list[tuple[str, int]]:
     """(name, 1 kHz steps) of every bundled record with PGA >= 0.1 g."""
-    out = []
-    for name in mf.records.available():
-        gm = mf.records.load(name)
-        if np.max(np.abs(np.asarray(gm.accel))) >= MIN_PGA_G * G:
-            out.append((name, round(gm.duration / 1e-3) + 1))
-    return out
+    return [(name, round(mf.records.load(name).duration / 1e-3) + 1)
+            for name in mf.records.select(MIN_PGA_G)]
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--fraction", type=float, default=1.0)
+    parser.add_argument("--roc", action="store_true", help="the report's threshold sweep too")
     args = parser.parse_args()
     records = grid_records()
     total_steps = sum(steps for _, steps in records) * SCENARIOS_PER_RECORD
@@ -56,14 +52,16 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as out:
         start, cpu = time.perf_counter(), time.process_time()
         with contextlib.redirect_stdout(io.StringIO()):  # the report's tables
-            cli_main(["evaluate", "--out", out, "--records", *[name for name, _ in chosen]])
+            cli_main(["evaluate", "--out", out, "--records", *[name for name, _ in chosen],
+                      *([] if args.roc else ["--no-roc"])])
         seconds, cpu = time.perf_counter() - start, time.process_time() - cpu
     scenarios = len(chosen) * SCENARIOS_PER_RECORD
     print(f"grid: {len(records)} records with PGA >= {MIN_PGA_G} g, "
           f"{len(records) * SCENARIOS_PER_RECORD} scenarios, {total_steps} scenario-steps "
           f"at 1 kHz; load average {load:.2f} on {os.cpu_count()} CPUs at start")
+    what = "the report and its threshold sweep" if args.roc else "the report"
     print(f"ran {len(chosen)} records ({scenarios} scenarios, {steps} scenario-steps) with "
-          f"the report in {seconds:.1f} s: {scenarios / seconds:.1f} scenarios/s, "
+          f"{what} in {seconds:.1f} s: {scenarios / seconds:.1f} scenarios/s, "
           f"{steps / seconds / 1e6:.2f} M scenario-steps/s; CPU time of all threads "
           f"{cpu:.1f} s")
     if len(chosen) < len(records):
