@@ -42,7 +42,10 @@ pub enum Profile {
 
 impl Profile {
     /// `dA(t)` (NaN for a NaN time on a piecewise-linear profile; a step is zero there).
-    #[inline]
+    ///
+    /// Inlined into the plant's step loop: a step profile is two comparisons there; the
+    /// piecewise-linear search stays out of line ([`Profile::interpolate`]).
+    #[inline(always)]
     pub fn at(&self, time: f64) -> f64 {
         match self {
             Profile::Step {
@@ -56,30 +59,34 @@ impl Profile {
                     0.0
                 }
             }
-            Profile::PiecewiseLinear { t, delta_a } => {
-                if time.is_nan() {
-                    return f64::NAN; // no knot to interpolate from; callers pass finite times
-                }
-                let last = t.len() - 1;
-                if time <= t[0] {
-                    return delta_a[0];
-                }
-                if time >= t[last] {
-                    return delta_a[last];
-                }
-                // First knot strictly after `time`; 1 <= i <= last here.
-                let i = t.partition_point(|&tk| tk <= time);
-                let frac = (time - t[i - 1]) / (t[i] - t[i - 1]);
-                delta_a[i - 1] + frac * (delta_a[i] - delta_a[i - 1])
-            }
+            Profile::PiecewiseLinear { t, delta_a } => Self::interpolate(t, delta_a, time),
         }
+    }
+
+    /// `numpy.interp(time, t, delta_a)` over knots that are non-empty and increasing.
+    #[inline(never)]
+    fn interpolate(t: &[f64], delta_a: &[f64], time: f64) -> f64 {
+        if time.is_nan() {
+            return f64::NAN; // no knot to interpolate from; callers pass finite times
+        }
+        let last = t.len() - 1;
+        if time <= t[0] {
+            return delta_a[0];
+        }
+        if time >= t[last] {
+            return delta_a[last];
+        }
+        // First knot strictly after `time`; 1 <= i <= last here.
+        let i = t.partition_point(|&tk| tk <= time);
+        let frac = (time - t[i - 1]) / (t[i] - t[i - 1]);
+        delta_a[i - 1] + frac * (delta_a[i] - delta_a[i - 1])
     }
 
     /// `dA` just before `time`, the limit from the left: the value an RK4 step that ends
     /// at `time` must see at its end stage. It differs from [`Profile::at`] only at a
     /// step's `start` (zero here) and `end` (`delta_a` here); a piecewise-linear profile is
     /// continuous, and both agree.
-    #[inline]
+    #[inline(always)]
     pub fn before(&self, time: f64) -> f64 {
         match self {
             Profile::Step {

@@ -82,7 +82,10 @@ pub use batch::{detect_many, simulate_many, DetectionCase, SimulationCase};
 pub use checkpoint::CHECKPOINT_VERSION;
 pub use control::ControlLaw;
 pub use controlled::{simulate_controlled, ControlledSimulation};
-pub use detect::{check_step, detect, detect_with, uniform_step, Detection, TIME_GRID_TOLERANCE};
+pub use detect::{
+    check_step, detect, detect_into, detect_with, detect_with_columns, detect_with_into,
+    uniform_step, Detection, DetectionColumns, VerdictSlot, TIME_GRID_TOLERANCE,
+};
 pub use detector::{Detector, DetectorOutput, DEFAULT_LAG, MAX_LAG, MIN_LAG};
 pub use error::{Error, Result};
 pub use estimator::{estimate_faults, EstimatorSettings, FaultEstimate, FaultEstimator};
@@ -100,8 +103,13 @@ pub use sample::Sample;
 pub use scenario_metrics::{MetricsAccumulator, ScenarioMetrics, Scoring};
 pub use sensor_noise::{ChannelNoise, Measurement, SensorNoise, SensorNoiseSettings};
 pub use sequential::{Acceleration, Regression, SequentialSettings, SequentialTest};
-pub use simulate::{plant_fastest_rate, plant_substeps, simulate, Simulation, DIVERGENCE_FACTOR};
-pub use simulate_detect::{simulate_detect, simulate_detect_with};
+pub use simulate::{
+    plant_fastest_rate, plant_substeps, simulate, simulate_into, simulate_into_columns, Simulation,
+    SimulationColumns, DIVERGENCE_FACTOR,
+};
+pub use simulate_detect::{
+    simulate_detect, simulate_detect_into, simulate_detect_with, simulate_detect_with_into,
+};
 pub use spline::CubicSplineDifferentiator;
 pub use stages::{
     Decision, DecisionContext, DecisionInput, DecisionStage, Differentiator, DisturbanceObserver,

@@ -2,7 +2,7 @@
 //! experiment, whose sampled `x, v, Phi` feed the detector.
 
 use crate::error::{check_param, Error, Result};
-use crate::fault::{Fault, FaultKind};
+use crate::fault::{Fault, FaultKind, Profile};
 use crate::ground_motion::GroundMotion;
 use crate::params::{check_dt, IsolatorParams};
 use crate::pipeline::{MAX_SUBSTEPS, Z_MAX};
@@ -27,6 +27,96 @@ pub struct Simulation {
     pub f: Vec<f64>,
     /// Fault size `dA(t)` [-] (zero without a fault).
     pub delta_a: Vec<f64>,
+}
+
+/// The columns of a [`Simulation`] as caller-owned slices, all of one length: where
+/// [`simulate_into_columns`] writes a run (the Python bindings hand it the buffers of the
+/// NumPy arrays of an earlier result, so that a repeated run writes into memory that is
+/// already mapped).
+#[derive(Debug)]
+pub struct SimulationColumns<'a> {
+    /// Time [s].
+    pub t: &'a mut [f64],
+    /// Displacement `x` [m].
+    pub x: &'a mut [f64],
+    /// Velocity `v` [m/s].
+    pub v: &'a mut [f64],
+    /// Bouc-Wen variable `w` [-].
+    pub w: &'a mut [f64],
+    /// Restoring force `Phi` [N], eq (2).
+    pub phi: &'a mut [f64],
+    /// Seismic force `f = -m a_g` [N].
+    pub f: &'a mut [f64],
+    /// Fault size `dA(t)` [-].
+    pub delta_a: &'a mut [f64],
+}
+
+impl SimulationColumns<'_> {
+    /// `Err(Input)` naming `out` unless every column holds `len` samples.
+    fn check_len(&self, len: usize) -> Result<()> {
+        let lengths = [
+            ("t", self.t.len()),
+            ("x", self.x.len()),
+            ("v", self.v.len()),
+            ("w", self.w.len()),
+            ("phi", self.phi.len()),
+            ("f", self.f.len()),
+            ("delta_a", self.delta_a.len()),
+        ];
+        match lengths.iter().find(|(_, l)| *l != len) {
+            None => Ok(()),
+            Some((column, l)) => Err(Error::Input {
+                name: "out",
+                problem: format!(
+                    "column `{column}` has length {l}, this run has {len} samples \
+                     (floor(duration / dt) + 1)"
+                ),
+            }),
+        }
+    }
+}
+
+impl Simulation {
+    /// Its columns as slices, for [`simulate_into_columns`].
+    pub fn columns_mut(&mut self) -> SimulationColumns<'_> {
+        SimulationColumns {
+            t: &mut self.t,
+            x: &mut self.x,
+            v: &mut self.v,
+            w: &mut self.w,
+            phi: &mut self.phi,
+            f: &mut self.f,
+            delta_a: &mut self.delta_a,
+        }
+    }
+
+    /// Gives every column `len` samples in place: a longer column is truncated, a
+    /// shorter one grows, reallocating only when its capacity is short of `len`. A column
+    /// already of that length is left as it is (its values are overwritten by the run).
+    ///
+    /// Errors: `Parameter` naming `duration` (its value given) if memory runs out.
+    fn set_len(&mut self, len: usize, duration: f64) -> Result<()> {
+        for column in [
+            &mut self.t,
+            &mut self.x,
+            &mut self.v,
+            &mut self.w,
+            &mut self.phi,
+            &mut self.f,
+            &mut self.delta_a,
+        ] {
+            column.truncate(len);
+            column
+                .try_reserve_exact(len - column.len())
+                .map_err(|_| Error::Parameter {
+                    name: "duration",
+                    value: duration,
+                    bound: format!("small enough for {len} samples of 7 signals to fit in memory"),
+                })?;
+            column.resize(len, 0.0);
+        }
+        Ok(())
+    }
 }
 
 /// How far `|w|` may exceed the largest bound the Bouc-Wen model guarantees before the run
@@ -145,7 +235,51 @@ pub fn simulate(
     dt: f64,
     duration: Option<f64>,
 ) -> Result<Simulation> {
-    PlantRun::new(ground, params, fault, dt, duration)?.run(|_, _| {})
+    let mut out = Simulation::default();
+    simulate_into(ground, params, fault, dt, duration, &mut out)?;
+    Ok(out)
+}
+
+/// [`simulate`] into a caller-owned `out`, typically the result of an earlier run reused:
+/// every column is set to the run's length in place (truncated or grown; no reallocation
+/// while its capacity suffices, so a run of the same length as the last allocates
+/// nothing and writes into memory that is already mapped), then overwritten. The values
+/// are those [`simulate`] returns, bit for bit.
+///
+/// Errors: as [`simulate`]. After an argument error `out` is unchanged; after `Diverged`
+/// its columns have the run's length and hold the samples up to the divergence, the rest
+/// is unspecified.
+pub fn simulate_into(
+    ground: &GroundMotion,
+    params: &IsolatorParams,
+    fault: Option<&Fault>,
+    dt: f64,
+    duration: Option<f64>,
+    out: &mut Simulation,
+) -> Result<()> {
+    let run = PlantRun::new(ground, params, fault, dt, duration)?;
+    run.prepare(out)?;
+    run.run(out.columns_mut(), |_, _| {})
+}
+
+/// [`simulate`] into caller-owned slices, each of exactly the run's length
+/// (`floor(duration / dt) + 1`, what [`simulate`] returns).
+///
+/// Errors: as [`simulate`], and `Input` naming `out` when a column's length differs from
+/// the run's (checked before anything is written). After `Diverged` the columns hold the
+/// samples up to the divergence, the rest is unspecified.
+pub fn simulate_into_columns(
+    ground: &GroundMotion,
+    params: &IsolatorParams,
+    fault: Option<&Fault>,
+    dt: f64,
+    duration: Option<f64>,
+    out: SimulationColumns<'_>,
+) -> Result<()> {
+    let run = PlantRun::new(ground, params, fault, dt, duration)?;
+    out.check_len(run.len())?;
+    run.check_record()?;
+    run.run(out, |_, _| {})
 }
 
 /// A plant run whose arguments [`simulate`] has checked, before its first step: the
@@ -222,42 +356,77 @@ impl<'a> PlantRun<'a> {
         self.dt
     }
 
-    /// Integrates the plant, handing every output sample `k` (its `x, v, Phi`, `u = 0`)
-    /// to `each` as soon as it is on the grid, before the step that leaves it: a consumer
-    /// sees the samples in order while they are still in registers and cache.
+    /// Sizes `out` for the run ([`Simulation::set_len`]) and checks the record
+    /// ([`PlantRun::check_record`]), the checks [`simulate`] makes before its first step.
+    pub(crate) fn prepare(&self, out: &mut Simulation) -> Result<()> {
+        out.set_len(self.len(), self.duration)?;
+        self.check_record()
+    }
+
+    /// `Err(Input)` naming `accel` if `m a_g` overflows at a sample of the record.
+    pub(crate) fn check_record(&self) -> Result<()> {
+        let (ground, m) = (self.ground, self.params.m);
+        match ground.accel().iter().position(|a| !(m * a).is_finite()) {
+            None => Ok(()),
+            Some(i) => Err(Error::Input {
+                name: "accel",
+                problem: format!(
+                    "m a_g overflows f64 at sample {i} (a_g = {:e})",
+                    ground.accel()[i]
+                ),
+            }),
+        }
+    }
+
+    /// Integrates the plant into `out` (columns of [`PlantRun::len`] samples each, which
+    /// the caller has checked, as it has the record), handing every output sample `k`
+    /// (its `x, v, Phi`, `u = 0`) to `each` as soon as it is on the grid, before the step
+    /// that leaves it: a consumer sees the samples in order while they are still in
+    /// registers and cache.
+    ///
+    /// The loop writes through slices cut to the run's length, so that no store is
+    /// bounds-checked, and its divergence checks are single predicted branches whose
+    /// errors are built out of line ([`diverged`], [`phi_overflowed`]).
     #[inline(always)]
-    pub(crate) fn run(&self, mut each: impl FnMut(usize, &Sample)) -> Result<Simulation> {
+    pub(crate) fn run(
+        &self,
+        out: SimulationColumns<'_>,
+        mut each: impl FnMut(usize, &Sample),
+    ) -> Result<()> {
         let Self {
             ground,
             params,
             fault,
             dt,
-            duration,
             steps,
             substeps,
             w_limit,
+            ..
         } = *self;
         let len = steps + 1;
-        let mut out = Simulation::default();
-        for column in [
-            &mut out.t,
-            &mut out.x,
-            &mut out.v,
-            &mut out.w,
-            &mut out.phi,
-            &mut out.f,
-            &mut out.delta_a,
-        ] {
-            column
-                .try_reserve_exact(len)
-                .map_err(|_| Error::Parameter {
-                    name: "duration",
-                    value: duration,
-                    bound: format!("small enough for {len} samples of 7 signals to fit in memory"),
-                })?;
-        }
+        let SimulationColumns {
+            t: t_out,
+            x: x_out,
+            v: v_out,
+            w: w_out,
+            phi: phi_out,
+            f: f_out,
+            delta_a: delta_a_out,
+        } = out;
+        let (t_out, x_out, v_out, w_out) = (
+            &mut t_out[..len],
+            &mut x_out[..len],
+            &mut v_out[..len],
+            &mut w_out[..len],
+        );
+        let (phi_out, f_out, delta_a_out) = (
+            &mut phi_out[..len],
+            &mut f_out[..len],
+            &mut delta_a_out[..len],
+        );
 
         let plant = Plant::new(params);
+        let split = FaultSplit::new(fault);
         let inputs = |force: f64, (stiffness_delta, damping_delta): (f64, f64)| PlantInputs {
             force,
             stiffness_delta,
@@ -265,43 +434,22 @@ impl<'a> PlantRun<'a> {
             u: 0.0,
         };
         let force_at = |time: f64| -params.m * ground.accel_at(time);
-        let split_at = |time: f64| fault.map_or((0.0, 0.0), |f| f.split_at(time));
-        let inputs_at = |time: f64| inputs(force_at(time), split_at(time));
-        if let Some(i) = ground
-            .accel()
-            .iter()
-            .position(|a| !(params.m * a).is_finite())
-        {
-            return Err(Error::Input {
-                name: "accel",
-                problem: format!(
-                    "m a_g overflows f64 at sample {i} (a_g = {:e})",
-                    ground.accel()[i]
-                ),
-            });
-        }
+        let inputs_at = |time: f64| inputs(force_at(time), split.at(time));
         let mut y = State::<3>::zeros();
         let mut start = inputs_at(0.0);
         for k in 0..len {
             let time = k as f64 * dt;
             let phi = plant.restoring_force(&y, 0.0);
             if !phi.is_finite() {
-                return Err(Error::Diverged {
-                    time,
-                    reason: format!(
-                        "the restoring force overflowed (x = {:e}, w = {:e})",
-                        y[0], y[2]
-                    ),
-                });
+                return Err(phi_overflowed(&y, time));
             }
-            out.t.push(time);
-            out.x.push(y[0]);
-            out.v.push(y[1]);
-            out.w.push(y[2]);
-            out.phi.push(phi);
-            out.f.push(start.force);
-            out.delta_a
-                .push(start.stiffness_delta + start.damping_delta);
+            t_out[k] = time;
+            x_out[k] = y[0];
+            v_out[k] = y[1];
+            w_out[k] = y[2];
+            phi_out[k] = phi;
+            f_out[k] = start.force;
+            delta_a_out[k] = start.stiffness_delta + start.damping_delta;
             each(
                 k,
                 &Sample {
@@ -328,21 +476,85 @@ impl<'a> PlantRun<'a> {
                 let end_force = force_at(end_time);
                 // The end stage sees the fault's limit from the left, the next step's start
                 // its value at that time (they differ only at a step fault's onset or end).
-                let before = fault.map_or((0.0, 0.0), |f| f.split_before(end_time));
                 let step = PlantStep {
                     plant: &plant,
                     inputs: [
                         start,
                         inputs_at(at((j as f64 + 0.5) / n)),
-                        inputs(end_force, before),
+                        inputs(end_force, split.before(end_time)),
                     ],
                 };
                 y = rk4_step(&step, &y, dt / n);
-                check_state(&y, w_limit, end_time)?;
-                start = inputs(end_force, split_at(end_time));
+                if !state_is_bounded(&y, w_limit) {
+                    return Err(diverged(&y, w_limit, end_time));
+                }
+                start = inputs(end_force, split.at(end_time));
             }
         }
-        Ok(out)
+        Ok(())
+    }
+}
+
+/// A fault's `dA` split by kind, the kind resolved once per run: the plant's inputs at
+/// a stage are a match on this (always the same arm, so a predicted branch) and, for a
+/// step profile, two comparisons, all inlined into the step loop. The values are those
+/// of [`Fault::split_at`] and [`Fault::split_before`], bit for bit.
+#[derive(Clone, Copy)]
+enum FaultSplit<'a> {
+    /// No fault, or one that acts on a damper's voltage: `(0, 0)`.
+    Healthy,
+    /// `(dA, 0)`.
+    Stiffness(&'a Profile),
+    /// `(0, dA)`.
+    Damping(&'a Profile),
+}
+
+impl<'a> FaultSplit<'a> {
+    fn new(fault: Option<&'a Fault>) -> Self {
+        match fault {
+            Some(Fault {
+                kind: FaultKind::Stiffness,
+                profile,
+            }) => Self::Stiffness(profile),
+            Some(Fault {
+                kind: FaultKind::Damping,
+                profile,
+            }) => Self::Damping(profile),
+            Some(_) | None => Self::Healthy,
+        }
+    }
+
+    /// `(stiffness dA, damping dA)` at `time`.
+    #[inline(always)]
+    fn at(self, time: f64) -> (f64, f64) {
+        match self {
+            Self::Healthy => (0.0, 0.0),
+            Self::Stiffness(p) => (p.at(time), 0.0),
+            Self::Damping(p) => (0.0, p.at(time)),
+        }
+    }
+
+    /// The same, the limit from the left ([`Profile::before`]).
+    #[inline(always)]
+    fn before(self, time: f64) -> (f64, f64) {
+        match self {
+            Self::Healthy => (0.0, 0.0),
+            Self::Stiffness(p) => (p.before(time), 0.0),
+            Self::Damping(p) => (0.0, p.before(time)),
+        }
+    }
+}
+
+/// The `Diverged` error of a restoring force that overflowed at `time`.
+#[cold]
+#[inline(never)]
+fn phi_overflowed(y: &State<3>, time: f64) -> Error {
+    Error::Diverged {
+        time,
+        reason: format!(
+            "the restoring force overflowed (x = {:e}, w = {:e})",
+            y[0], y[2]
+        ),
     }
 }
 
@@ -376,22 +588,35 @@ pub(crate) fn bouc_wen_bound(params: &IsolatorParams, fault: Option<&Fault>) -> 
     Ok(bound.max(1.0))
 }
 
+/// Whether the state is finite and `|w|` within `w_limit` (the test [`check_state`] makes).
+#[inline(always)]
+pub(crate) fn state_is_bounded(y: &State<3>, w_limit: f64) -> bool {
+    y[2].abs() <= w_limit && y[0].is_finite() && y[1].is_finite()
+}
+
 /// `Err(Diverged)` if the state is non-finite or `|w|` is beyond `w_limit`.
 #[inline]
 pub(crate) fn check_state(y: &State<3>, w_limit: f64, time: f64) -> Result<()> {
-    if !(y[2].abs() <= w_limit) || !y[0].is_finite() || !y[1].is_finite() {
-        let reason = if y.iter().all(|s| s.is_finite()) {
-            format!(
-                "|w| = {:.3e} exceeds {w_limit:.3} ({DIVERGENCE_FACTOR} x the Bouc-Wen bound)",
-                y[2].abs()
-            )
-        } else {
-            format!(
-                "state became non-finite (x = {}, v = {}, w = {})",
-                y[0], y[1], y[2]
-            )
-        };
-        return Err(Error::Diverged { time, reason });
+    if !state_is_bounded(y, w_limit) {
+        return Err(diverged(y, w_limit, time));
     }
     Ok(())
+}
+
+/// The `Diverged` error of a state that left its bounds at `time`.
+#[cold]
+#[inline(never)]
+fn diverged(y: &State<3>, w_limit: f64, time: f64) -> Error {
+    let reason = if y.iter().all(|s| s.is_finite()) {
+        format!(
+            "|w| = {:.3e} exceeds {w_limit:.3} ({DIVERGENCE_FACTOR} x the Bouc-Wen bound)",
+            y[2].abs()
+        )
+    } else {
+        format!(
+            "state became non-finite (x = {}, v = {}, w = {})",
+            y[0], y[1], y[2]
+        )
+    };
+    Error::Diverged { time, reason }
 }

@@ -23,7 +23,9 @@
 //! that diverges earlier is stopped, and its error is reported only once the plant has run
 //! to the end.
 
-use crate::detect::{finish_offline, run_offline, uniform_step, Detection, GridChecked};
+use crate::detect::{
+    at_sample, finish_offline, run_offline_into, uniform_step, Detection, GridChecked,
+};
 use crate::detector::DEFAULT_LAG;
 use crate::error::{Error, Result};
 use crate::fault::Fault;
@@ -48,15 +50,48 @@ pub fn simulate_detect(
     duration: Option<f64>,
     gains: &DetectorGains,
 ) -> Result<(Simulation, Detection)> {
-    simulate_detect_with(ground, params, fault, dt, duration, |step| {
-        Monitor::new(
-            params,
-            gains,
-            step,
-            DEFAULT_LAG,
-            &SequentialSettings::default(),
-        )
-    })
+    let (mut sim, mut det) = (Simulation::default(), Detection::default());
+    simulate_detect_into(
+        ground, params, fault, dt, duration, gains, &mut sim, &mut det,
+    )?;
+    Ok((sim, det))
+}
+
+/// [`simulate_detect`] into caller-owned results, typically those of an earlier run
+/// reused: their columns are set to the run's length in place, as [`crate::simulate_into`]
+/// and [`crate::detect_into`] do (no reallocation while the capacity suffices), then
+/// overwritten with the values [`simulate_detect`] returns, bit for bit.
+///
+/// Errors: as [`simulate_detect`]; after one the contents are unspecified.
+#[allow(clippy::too_many_arguments)] // the plant's arguments, the gains and the two outputs
+pub fn simulate_detect_into(
+    ground: &GroundMotion,
+    params: &IsolatorParams,
+    fault: Option<&Fault>,
+    dt: f64,
+    duration: Option<f64>,
+    gains: &DetectorGains,
+    sim: &mut Simulation,
+    det: &mut Detection,
+) -> Result<()> {
+    simulate_detect_with_into(
+        ground,
+        params,
+        fault,
+        dt,
+        duration,
+        |step| {
+            Monitor::new(
+                params,
+                gains,
+                step,
+                DEFAULT_LAG,
+                &SequentialSettings::default(),
+            )
+        },
+        sim,
+        det,
+    )
 }
 
 /// Simulates the plant as [`crate::simulate`] does and detects on its `x, v, Phi` as
@@ -83,6 +118,42 @@ where
     Dc: DecisionStage,
     F: Fn(f64) -> Result<Monitor<O, H, Df, Dc>>,
 {
+    let (mut sim, mut det) = (Simulation::default(), Detection::default());
+    simulate_detect_with_into(
+        ground,
+        params,
+        fault,
+        dt,
+        duration,
+        monitor_for,
+        &mut sim,
+        &mut det,
+    )?;
+    Ok((sim, det))
+}
+
+/// [`simulate_detect_with`] into caller-owned results, resized in place as
+/// [`simulate_detect_into`] does.
+///
+/// Errors: as [`simulate_detect_with`]; after one the contents are unspecified.
+#[allow(clippy::too_many_arguments)] // the plant's arguments, the stages and the two outputs
+pub fn simulate_detect_with_into<O, H, Df, Dc, F>(
+    ground: &GroundMotion,
+    params: &IsolatorParams,
+    fault: Option<&Fault>,
+    dt: f64,
+    duration: Option<f64>,
+    monitor_for: F,
+    sim: &mut Simulation,
+    det: &mut Detection,
+) -> Result<()>
+where
+    O: DisturbanceObserver,
+    H: HealthyModel,
+    Df: Differentiator,
+    Dc: DecisionStage,
+    F: Fn(f64) -> Result<Monitor<O, H, Df, Dc>>,
+{
     let plant = PlantRun::new(ground, params, fault, dt, duration)?;
     let n = plant.len();
     // The step detect reads from t = [0, dt, ..., (n - 1) dt], (t[n-1] - t[0]) / (n - 1)
@@ -92,16 +163,18 @@ where
         Some(Ok(monitor)) => monitor,
         // detect would refuse this run: let the sequential path name why, after the
         // plant's own errors.
-        _ => return sequential(&plant, monitor_for),
+        _ => return sequential(&plant, monitor_for, sim, det),
     };
     let mut monitor = monitor;
     monitor.reset();
-    let mut out = Detection::for_offline(n);
+    plant.prepare(sim)?;
+    det.set_len(n);
+    let mut out = det.columns_mut();
     let mut state = Fused::Running;
     let mut previous = Sample::default();
     let pipeline = monitor.detector.parts_mut().pipeline;
-    let sim = plant.run(|k, sample| {
-        out.t.push(k as f64 * dt);
+    plant.run(sim.columns_mut(), |k, sample| {
+        out.t[k] = k as f64 * dt;
         if matches!(state, Fused::Sequential) {
             return;
         }
@@ -115,17 +188,20 @@ where
             return;
         }
         match pipeline.advance(k as u64, &previous, *sample) {
-            Ok(signals) => out.push_signals(&signals),
+            Ok(signals) => out.set_signals(k, &signals),
             Err(e) => state = Fused::Failed(at_sample(e, k as f64 * dt)),
         }
         previous = *sample;
     })?;
     match state {
-        Fused::Running => {}
-        Fused::Failed(e) => return Err(e),
+        Fused::Running => {
+            out.valid.fill(true);
+            finish_offline(&mut monitor, &sim.v, out)
+        }
+        Fused::Failed(e) => Err(e),
         Fused::Sequential => {
             let monitor = monitor_for(step)?;
-            let det = run_offline(
+            run_offline_into(
                 &monitor,
                 &sim.t,
                 &sim.x,
@@ -133,13 +209,10 @@ where
                 &sim.phi,
                 None,
                 GridChecked::No,
-            )?;
-            return Ok((sim, det));
+                det,
+            )
         }
     }
-    out.valid.resize(n, true);
-    finish_offline(&mut monitor, &sim.v, &mut out)?;
-    Ok((sim, out))
 }
 
 /// Where the fused pass stands.
@@ -152,19 +225,13 @@ enum Fused {
     Sequential,
 }
 
-/// The detector's divergence dated, as detect dates it, with the sample's time.
-fn at_sample(e: Error, time: f64) -> Error {
-    match e {
-        Error::Diverged { reason, .. } => Error::Diverged { time, reason },
-        other => other,
-    }
-}
-
 /// Simulate, then detect as `detect` does: for the runs the fused pass does not take.
 fn sequential<O, H, Df, Dc, F>(
     plant: &PlantRun<'_>,
     monitor_for: F,
-) -> Result<(Simulation, Detection)>
+    sim: &mut Simulation,
+    det: &mut Detection,
+) -> Result<()>
 where
     O: DisturbanceObserver,
     H: HealthyModel,
@@ -172,9 +239,10 @@ where
     Dc: DecisionStage,
     F: Fn(f64) -> Result<Monitor<O, H, Df, Dc>>,
 {
-    let sim = plant.run(|_, _| {})?;
+    plant.prepare(sim)?;
+    plant.run(sim.columns_mut(), |_, _| {})?;
     let monitor = monitor_for(uniform_step(&sim.t)?)?;
-    let det = run_offline(
+    run_offline_into(
         &monitor,
         &sim.t,
         &sim.x,
@@ -182,6 +250,6 @@ where
         &sim.phi,
         None,
         GridChecked::No,
-    )?;
-    Ok((sim, det))
+        det,
+    )
 }
