@@ -503,7 +503,82 @@ PARAMETER_ERRORS = [
         TypeError,
         "damper",
     ),
+    # out=: an earlier result of the same kind and length, writeable, not an input.
+    case("simulate", lambda: mf.simulate(GM, out=np.zeros(31)), mf.InputError, "`out`"),
+    case("simulate", lambda: mf.simulate(GM, out=_detection()), mf.InputError, "a Simulation"),
+    case(
+        "simulate",
+        lambda: mf.simulate(GM, duration=0.01, out=mf.simulate(GM)),
+        mf.InputError,
+        "has length 31, this run has 11",
+    ),
+    case(
+        "simulate",
+        lambda: mf.simulate(GM, out=_read_only(mf.simulate(GM), "phi")),
+        mf.InputError,
+        "`phi` cannot be written",
+    ),
+    case(
+        "simulate",
+        lambda: mf.simulate(GM, damper=mf.MRDamper(), out=mf.simulate(GM)),
+        mf.InputError,
+        "with a `damper`",
+    ),
+    case(
+        "simulate",
+        lambda: mf.simulate(GM, dt=0.0, out=mf.simulate(GM)),
+        mf.ParameterError,
+        "`dt`",
+    ),
+    case("detect", lambda: mf.detect(T, ZEROS, ZEROS, ZEROS, out=[]), mf.InputError, "`out`"),
+    case(
+        "detect",
+        lambda: mf.detect(T, ZEROS, ZEROS, ZEROS, out=mf.simulate(GM)),
+        mf.InputError,
+        "a Detection",
+    ),
+    case(
+        "detect",
+        lambda: mf.detect(T[:8], ZEROS[:8], ZEROS[:8], ZEROS[:8], out=_detection()),
+        mf.InputError,
+        "has length 10, the input has 8",
+    ),
+    case(
+        "detect",
+        lambda: mf.detect(T, ZEROS, ZEROS, ZEROS, out=_read_only(_detection(), "verdict")),
+        mf.InputError,
+        "`verdict` cannot be written",
+    ),
+    case(
+        "detect",
+        lambda: _aliased_detect("x_h"),
+        mf.InputError,
+        "shares memory with the input `phi`",
+    ),
+    case(
+        "detect",
+        lambda: mf.detect(T, ZEROS, ZEROS, ZEROS, u=ZEROS, damper=mf.MRDamper(), out=_detection()),
+        mf.InputError,
+        "with a `damper`",
+    ),
 ]
+
+
+def _detection() -> Any:
+    """A detection of the 10 zero samples (the out= rows' target)."""
+    return mf.detect(T, ZEROS, ZEROS, ZEROS)
+
+
+def _read_only(result: Any, column: str) -> Any:
+    """`result` with its array `column` made read-only."""
+    getattr(result, column).flags.writeable = False
+    return result
+
+
+def _aliased_detect(column: str) -> object:
+    """detect with `out` whose array `column` is (a view of) the `phi` input."""
+    res = _detection()
+    return mf.detect(T, ZEROS, ZEROS, getattr(res, column)[:], out=res)
 
 INPUT_ERRORS = [
     # GroundMotion's samples.

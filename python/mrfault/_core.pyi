@@ -498,6 +498,7 @@ def simulate(
     control: Literal["passive-off", "passive-on", "semiactive", "clipped"]
     | npt.ArrayLike
     | None = None,
+    out: Simulation | None = None,
 ) -> Simulation: ...
 def detect(
     t: npt.ArrayLike,
@@ -519,6 +520,7 @@ def detect(
     regression: Literal["equation-error", "paper"] | None = None,
     acceleration: Literal["velocity", "observer"] | None = None,
     damper: MRDamper | None = None,
+    out: Detection | None = None,
 ) -> Detection: ...
 def simulate_detect(
     ground_motion: GroundMotion,

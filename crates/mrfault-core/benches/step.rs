@@ -8,8 +8,9 @@ use std::time::Instant;
 
 use criterion::{criterion_group, Criterion, Throughput};
 use mrfault_core::{
-    detect, simulate, simulate_detect, Detector, DetectorGains, Fault, FaultKind, GroundMotion,
-    IsolatorParams, Monitor, Sample, SequentialSettings, Simulation,
+    detect, detect_into, simulate, simulate_detect, simulate_detect_into, simulate_into, Detection,
+    Detector, DetectorGains, Fault, FaultKind, GroundMotion, IsolatorParams, Monitor, Sample,
+    SequentialSettings, Simulation,
 };
 
 const BUDGET_NS: f64 = 1e6; // one sample at 1 kHz
@@ -88,6 +89,10 @@ fn budget_summary() {
     let n = sim.t.len();
     let mut det = Detector::new(&p, &g, 1e-3, 20).unwrap();
     let mut monitor = Monitor::new(&p, &g, 1e-3, 20, &SequentialSettings::default()).unwrap();
+    // Outputs reused from run to run, as `out=` does in Python: after the first run every
+    // store lands in memory that is already mapped.
+    let (mut sim_out, mut det_out) = (Simulation::default(), Detection::default());
+    let (mut fused_sim, mut fused_det) = (Simulation::default(), Detection::default());
     let runs = 31;
     let rows = [
         (
@@ -127,6 +132,37 @@ fn budget_summary() {
                 black_box(simulate_detect(&gm, &p, Some(&fault), 1e-3, None, &g).unwrap());
             }),
         ),
+        (
+            "simulate_into, reused",
+            median_ns(runs, n, || {
+                simulate_into(&gm, &p, Some(&fault), 1e-3, None, &mut sim_out).unwrap();
+                black_box(&sim_out);
+            }),
+        ),
+        (
+            "detect_into, reused",
+            median_ns(runs, n, || {
+                detect_into(&sim.t, &sim.x, &sim.v, &sim.phi, &p, &g, &mut det_out).unwrap();
+                black_box(&det_out);
+            }),
+        ),
+        (
+            "simulate_detect_into",
+            median_ns(runs, n, || {
+                simulate_detect_into(
+                    &gm,
+                    &p,
+                    Some(&fault),
+                    1e-3,
+                    None,
+                    &g,
+                    &mut fused_sim,
+                    &mut fused_det,
+                )
+                .unwrap();
+                black_box((&fused_sim, &fused_det));
+            }),
+        ),
     ];
     println!("\nReal-time budget at 1 kHz: {BUDGET_NS:.0} ns per sample (medians of {runs} runs of {n} steps)");
     println!(
@@ -146,6 +182,13 @@ fn budget_summary() {
         "simulate + detect / simulate_detect: {:.2} ({:.1} ns against {fused_ns:.1} ns per step)",
         (sim_ns + det_ns) / fused_ns,
         sim_ns + det_ns
+    );
+    let ratio = |fresh: f64, reused: f64| fresh / reused;
+    println!(
+        "fresh / reused outputs: simulate {:.2}, detect {:.2}, simulate_detect {:.2}",
+        ratio(rows[2].1, rows[5].1),
+        ratio(rows[3].1, rows[6].1),
+        ratio(rows[4].1, rows[7].1)
     );
 }
 

@@ -1,8 +1,11 @@
 //! `detect`: the offline detector over recorded measurements, and its result `Detection`.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use mrfault_core::{
-    detect_controlled, detect_with, uniform_step, Detection, Monitor, VoltageTestSettings,
-    VoltageTrace,
+    detect_controlled, detect_with, detect_with_columns, uniform_step, DecisionStage, Detection,
+    DetectionColumns, Differentiator, DisturbanceObserver, HealthyModel, Monitor,
+    VoltageTestSettings, VoltageTrace,
 };
 
 use crate::decision_options::DecisionOptions;
@@ -13,7 +16,9 @@ use pyo3::types::{PyAny, PyList};
 use crate::arrays::{samples, to_numpy};
 use crate::damper::PyMRDamper;
 use crate::errors::{parameter_error, OrRaise};
+use crate::out_arrays::{out_error, refuse_aliasing, writable};
 use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
+use crate::simulate::type_name;
 use crate::verdict::alarm_list;
 
 /// Every signal of the offline detector at every sample, as returned by :func:`detect`.
@@ -117,9 +122,8 @@ pub struct PyDetection {
     /// The alarm events.
     #[pyo3(get)]
     events: Py<PyList>,
-    /// Samples that were dropouts.
-    #[pyo3(get)]
-    dropped: u64,
+    /// Samples that were dropouts (atomic: a frozen result written over by `out=`).
+    dropped: AtomicU64,
     /// With a damper: the effective voltage the detector assumed [V]; None otherwise.
     #[pyo3(get)]
     u: Option<Py<PyArray1<f64>>>,
@@ -147,7 +151,7 @@ impl PyDetection {
             verdict: PyArray1::from_vec(py, codes).unbind(),
             alarm: PyArray1::from_vec(py, d.alarm).unbind(),
             events,
-            dropped: d.dropped,
+            dropped: AtomicU64::new(d.dropped),
             t: to_numpy(py, d.t),
             f_hat: to_numpy(py, d.f_hat),
             y_hat: to_numpy(py, d.y_hat),
@@ -177,8 +181,134 @@ impl PyDetection {
     }
 }
 
+impl PyDetection {
+    /// Runs the offline detector into this result's own arrays (`out=`), attached to the
+    /// interpreter so that no other thread can touch them meanwhile.
+    #[allow(clippy::too_many_arguments)] // the stages, the signals and their arrays
+    fn overwrite<O, H, Df, Dc>(
+        &self,
+        py: Python<'_>,
+        monitor: &Monitor<O, H, Df, Dc>,
+        t: &[f64],
+        x: &[f64],
+        v: &[f64],
+        phi: &[f64],
+        u: Option<&[f64]>,
+    ) -> PyResult<()>
+    where
+        O: DisturbanceObserver,
+        H: HealthyModel,
+        Df: Differentiator,
+        Dc: DecisionStage,
+    {
+        let mut events = Vec::new();
+        let mut dropped = 0;
+        {
+            let f = |a: &'_ Py<PyArray1<f64>>| a.bind(py).clone();
+            let (ta, f_hat, y_hat, y_hat_dot, x_h, y_h) = (
+                f(&self.t),
+                f(&self.f_hat),
+                f(&self.y_hat),
+                f(&self.y_hat_dot),
+                f(&self.x_h),
+                f(&self.y_h),
+            );
+            let (w_h, w_hat, w_hat_dot, w_h_dot, residual, smoothed) = (
+                f(&self.w_h),
+                f(&self.w_hat),
+                f(&self.w_hat_dot),
+                f(&self.w_h_dot),
+                f(&self.residual),
+                f(&self.smoothed_residual),
+            );
+            let (stiffness, damping) = (f(&self.stiffness), f(&self.damping));
+            let (valid, verdict, alarm) = (
+                self.valid.bind(py).clone(),
+                self.verdict.bind(py).clone(),
+                self.alarm.bind(py).clone(),
+            );
+            let mut ta = writable(&ta, "t")?;
+            let mut f_hat = writable(&f_hat, "f_hat")?;
+            let mut y_hat = writable(&y_hat, "y_hat")?;
+            let mut y_hat_dot = writable(&y_hat_dot, "y_hat_dot")?;
+            let mut x_h = writable(&x_h, "x_h")?;
+            let mut y_h = writable(&y_h, "y_h")?;
+            let mut w_h = writable(&w_h, "w_h")?;
+            let mut w_hat = writable(&w_hat, "w_hat")?;
+            let mut w_hat_dot = writable(&w_hat_dot, "w_hat_dot")?;
+            let mut w_h_dot = writable(&w_h_dot, "w_h_dot")?;
+            let mut residual = writable(&residual, "residual")?;
+            let mut smoothed = writable(&smoothed, "smoothed_residual")?;
+            let mut valid = writable(&valid, "valid")?;
+            let mut stiffness = writable(&stiffness, "stiffness")?;
+            let mut damping = writable(&damping, "damping")?;
+            let mut verdict = writable(&verdict, "verdict")?;
+            let mut alarm = writable(&alarm, "alarm")?;
+            let columns: DetectionColumns<'_, i8> = DetectionColumns {
+                t: ta.as_slice_mut()?,
+                f_hat: f_hat.as_slice_mut()?,
+                y_hat: y_hat.as_slice_mut()?,
+                y_hat_dot: y_hat_dot.as_slice_mut()?,
+                x_h: x_h.as_slice_mut()?,
+                y_h: y_h.as_slice_mut()?,
+                w_h: w_h.as_slice_mut()?,
+                w_hat: w_hat.as_slice_mut()?,
+                w_hat_dot: w_hat_dot.as_slice_mut()?,
+                w_h_dot: w_h_dot.as_slice_mut()?,
+                residual: residual.as_slice_mut()?,
+                smoothed_residual: smoothed.as_slice_mut()?,
+                valid: valid.as_slice_mut()?,
+                stiffness: stiffness.as_slice_mut()?,
+                damping: damping.as_slice_mut()?,
+                verdict: verdict.as_slice_mut()?,
+                alarm: alarm.as_slice_mut()?,
+                events: &mut events,
+                dropped: &mut dropped,
+            };
+            detect_with_columns(monitor, t, x, v, phi, u, columns).or_raise(py)?;
+        }
+        let list = self.events.bind(py);
+        list.del_slice(0, list.len())?;
+        for alarm in alarm_list(py, &events)? {
+            list.append(alarm)?;
+        }
+        self.dropped.store(dropped, Ordering::Relaxed);
+        Ok(())
+    }
+
+    /// The arrays of this result, named, for the aliasing check of `out=`.
+    fn named_arrays<'py>(&self, py: Python<'py>) -> Vec<(&'static str, Bound<'py, PyAny>)> {
+        let f = |name, a: &Py<PyArray1<f64>>| (name, a.bind(py).clone().into_any());
+        vec![
+            f("t", &self.t),
+            f("f_hat", &self.f_hat),
+            f("y_hat", &self.y_hat),
+            f("y_hat_dot", &self.y_hat_dot),
+            f("x_h", &self.x_h),
+            f("y_h", &self.y_h),
+            f("w_h", &self.w_h),
+            f("w_hat", &self.w_hat),
+            f("w_hat_dot", &self.w_hat_dot),
+            f("w_h_dot", &self.w_h_dot),
+            f("residual", &self.residual),
+            f("smoothed_residual", &self.smoothed_residual),
+            f("stiffness", &self.stiffness),
+            f("damping", &self.damping),
+            ("valid", self.valid.bind(py).clone().into_any()),
+            ("verdict", self.verdict.bind(py).clone().into_any()),
+            ("alarm", self.alarm.bind(py).clone().into_any()),
+        ]
+    }
+}
+
 #[pymethods]
 impl PyDetection {
+    /// Samples that were dropouts (non-finite), bridged as in the streaming Monitor.
+    #[getter]
+    fn dropped(&self) -> u64 {
+        self.dropped.load(Ordering::Relaxed)
+    }
+
     fn __len__(&self) -> usize {
         self.len
     }
@@ -262,20 +392,29 @@ impl PyDetection {
 ///     driver's lag, runs on the equivalent passive force, and its voltage test names
 ///     coil (``Verdict.COIL``) and stuck-voltage (``Verdict.STUCK_VOLTAGE``) faults
 ///     (docs/mr_damper.md). Its `params` must be the detector's.
+/// out : Detection, optional
+///     An earlier result without a damper, of the length of `t`, whose arrays are written
+///     over in place (its events list refilled) and which is returned, as NumPy's
+///     ``out=``: a repeated call then allocates nothing for its columns and writes into
+///     memory that is already mapped. The values are those of a fresh call, bit for bit.
+///     No input may share memory with it. The GIL is held while writing into it; after an
+///     error its contents are unspecified.
 ///
 /// Returns
 /// -------
 /// Detection
 ///     Every signal of the detector, ``res.residual`` being ``r`` of eq (16), and the
 ///     decisions: ``res.stiffness``, ``res.damping``, ``res.verdict``, ``res.alarm``,
-///     ``res.events``.
+///     ``res.events`` (`out` itself if given).
 ///
 /// Raises
 /// ------
 /// InputError
 ///     If an array is not 1-D, differs in length from `t`, has fewer than 4 samples, holds
 ///     no valid sample at all, or `t` is not a uniform increasing grid, or its step
-///     disagrees with `dt`.
+///     disagrees with `dt`; or if `out` is not a Detection, is one made with a damper (or
+///     `damper` is given), differs in length from `t`, has an array that is not
+///     writeable, or shares memory with an input.
 /// ParameterError
 ///     If `params`, `gains`, `lag` or the estimator's settings are out of range, or `dt`
 ///     is not finite and positive.
@@ -297,7 +436,7 @@ impl PyDetection {
 /// >>> res.residual.shape == sim.t.shape
 /// True
 #[pyfunction]
-#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, damper=None))]
+#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, damper=None, out=None))]
 #[allow(clippy::too_many_arguments)] // the signals and the stages' keyword options
 pub fn detect(
     py: Python<'_>,
@@ -319,7 +458,40 @@ pub fn detect(
     regression: Option<String>,
     acceleration: Option<String>,
     damper: Option<&Bound<'_, PyMRDamper>>,
-) -> PyResult<PyDetection> {
+    out: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Py<PyDetection>> {
+    let out = out
+        .map(|o| {
+            o.cast::<PyDetection>().map(Bound::clone).map_err(|_| {
+                out_error(
+                    py,
+                    format!(
+                        "must be a Detection returned by an earlier detect, not {}",
+                        type_name(o)
+                    ),
+                )
+            })
+        })
+        .transpose()?;
+    if let Some(out) = &out {
+        if damper.is_some() || out.get().u.is_some() {
+            return Err(out_error(
+                py,
+                "is not supported with a `damper` (a passive isolator's detection only)".into(),
+            ));
+        }
+        let arrays = out.get().named_arrays(py);
+        let arrays: Vec<(&str, &Bound<'_, PyAny>)> = arrays.iter().map(|(n, a)| (*n, a)).collect();
+        for (input, name) in [
+            (Some(t), "t"),
+            (Some(x), "x"),
+            (Some(v), "v"),
+            (Some(phi), "phi"),
+            (u, "u"),
+        ] {
+            refuse_aliasing(input, name, &arrays)?;
+        }
+    }
     let params = params_or_default(params);
     let damper = damper.map(|d| *d.get());
     if let Some(d) = &damper {
@@ -355,6 +527,17 @@ pub fn detect(
         acceleration,
     }
     .settings(py)?;
+    if let Some(out) = out {
+        let step = match dt {
+            Some(dt) => mrfault_core::check_step(&t, dt),
+            None => uniform_step(&t),
+        }
+        .or_raise(py)?;
+        let monitor = Monitor::new(&params, &gains, step, lag, &settings).or_raise(py)?;
+        out.get()
+            .overwrite(py, &monitor, &t, &x, &v, &phi, u.as_deref())?;
+        return Ok(out.unbind());
+    }
     let detection = py
         .detach(|| {
             // The step is always t's own; a stated one must agree with it.
@@ -380,8 +563,9 @@ pub fn detect(
             }
         })
         .or_raise(py)?;
-    match detection {
-        (d, Some(trace)) => PyDetection::controlled(py, d, trace),
-        (d, None) => PyDetection::new(py, d),
-    }
+    let result = match detection {
+        (d, Some(trace)) => PyDetection::controlled(py, d, trace)?,
+        (d, None) => PyDetection::new(py, d)?,
+    };
+    Py::new(py, result)
 }

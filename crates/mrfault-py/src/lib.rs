@@ -39,6 +39,7 @@ mod fault;
 mod ground_motion;
 mod identify;
 mod monitor;
+mod out_arrays;
 mod params;
 mod repr;
 mod sensor_noise;

@@ -2,10 +2,10 @@
 //! `simulate_detect`: the same run fused with the offline detector.
 
 use mrfault_core::{
-    simulate as core_simulate, simulate_controlled, simulate_detect_with, ControlLaw,
-    ControlledSimulation, Error, Monitor, Simulation,
+    simulate as core_simulate, simulate_controlled, simulate_detect_with, simulate_into_columns,
+    ControlLaw, ControlledSimulation, Error, Monitor, Simulation, SimulationColumns,
 };
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 
 use crate::arrays::samples;
@@ -16,6 +16,7 @@ use crate::detect::PyDetection;
 use crate::errors::{parameter_error, real_arg, to_py_err, OrRaise};
 use crate::fault::PyFault;
 use crate::ground_motion::PyGroundMotion;
+use crate::out_arrays::{out_error, writable};
 use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
 use crate::repr;
 
@@ -75,17 +76,12 @@ pub struct PySimulation {
     #[pyo3(get)]
     damper_force: Option<Py<PyArray1<f64>>>,
     len: usize,
-    span: (f64, f64),
 }
 
 impl PySimulation {
     /// The Python object of a core result; the arrays take ownership of its vectors.
     pub(crate) fn new(py: Python<'_>, sim: Simulation) -> Self {
         let len = sim.t.len();
-        let span = (
-            sim.t.first().copied().unwrap_or(0.0),
-            sim.t.last().copied().unwrap_or(0.0),
-        );
         Self {
             t: to_numpy(py, sim.t),
             x: to_numpy(py, sim.x),
@@ -98,7 +94,6 @@ impl PySimulation {
             u: None,
             damper_force: None,
             len,
-            span,
         }
     }
 
@@ -110,6 +105,51 @@ impl PySimulation {
             damper_force: Some(to_numpy(py, run.damper_force)),
             ..Self::new(py, run.sim)
         }
+    }
+
+    /// Writes a passive run into this result's own arrays (`out=`), attached to the
+    /// interpreter so that no other thread can touch them meanwhile.
+    fn overwrite(
+        &self,
+        py: Python<'_>,
+        ground: &mrfault_core::GroundMotion,
+        params: &mrfault_core::IsolatorParams,
+        fault: Option<&mrfault_core::Fault>,
+        dt: f64,
+        duration: Option<f64>,
+    ) -> PyResult<()> {
+        if self.voltage.is_some() {
+            return Err(out_error(
+                py,
+                "is the Simulation of a run with a damper; a passive run needs one of a \
+                 passive run"
+                    .into(),
+            ));
+        }
+        let (t, x, v, w) = (
+            self.t.bind(py),
+            self.x.bind(py),
+            self.v.bind(py),
+            self.w.bind(py),
+        );
+        let (phi, f, delta_a) = (self.phi.bind(py), self.f.bind(py), self.delta_a.bind(py));
+        let mut t = writable(t, "t")?;
+        let mut x = writable(x, "x")?;
+        let mut v = writable(v, "v")?;
+        let mut w = writable(w, "w")?;
+        let mut phi = writable(phi, "phi")?;
+        let mut f = writable(f, "f")?;
+        let mut delta_a = writable(delta_a, "delta_a")?;
+        let columns = SimulationColumns {
+            t: t.as_slice_mut()?,
+            x: x.as_slice_mut()?,
+            v: v.as_slice_mut()?,
+            w: w.as_slice_mut()?,
+            phi: phi.as_slice_mut()?,
+            f: f.as_slice_mut()?,
+            delta_a: delta_a.as_slice_mut()?,
+        };
+        simulate_into_columns(ground, params, fault, dt, duration, columns).or_raise(py)
     }
 
     /// The measured signals ``t, x, v, phi``, the inputs of the detector.
@@ -125,11 +165,18 @@ impl PySimulation {
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        // Read from `t` (a run written over with `out=` may have another span).
+        let t = self.t.bind(py).try_readonly()?;
+        let t = t.as_slice().unwrap_or(&[]);
+        let (first, last) = (
+            t.first().copied().unwrap_or(0.0),
+            t.last().copied().unwrap_or(0.0),
+        );
         Ok(format!(
             "Simulation(len={}, t=[{}, {}] s)",
             self.len,
-            repr::float(py, self.span.0)?,
-            repr::float(py, self.span.1)?
+            repr::float(py, first)?,
+            repr::float(py, last)?
         ))
     }
 }
@@ -172,16 +219,26 @@ real_arg!(duration_arg, "duration", optional);
 ///     ``"semiactive"`` (Lyapunov control, Jansen & Dyke 2000), ``"clipped"`` (Dyke et al.
 ///     1996's clipping of a desired viscous force of damping ratio 0.3), or one commanded
 ///     voltage per output sample [V]; each saturated to ``[0, v_max]``.
+/// out : Simulation, optional
+///     An earlier result of a passive run (no damper) with as many samples as this run
+///     has, whose arrays are written over in place and which is returned, as NumPy's
+///     ``out=``: a repeated run then allocates nothing and writes into memory that is
+///     already mapped. The values are those of a fresh call, bit for bit. The GIL is held
+///     while writing into it; after an error its contents are unspecified.
 ///
 /// Returns
 /// -------
 /// Simulation
-///     ``t, x, v, w, phi, f, delta_a`` on the grid, ``floor(duration / dt) + 1`` samples.
+///     ``t, x, v, w, phi, f, delta_a`` on the grid, ``floor(duration / dt) + 1`` samples
+///     (`out` itself if given).
 ///
 /// Raises
 /// ------
 /// ParameterError
 ///     If `dt` or `duration` is out of range, or a stiffness fault makes ``A + dA <= 0``.
+/// InputError
+///     If `out` is not a Simulation, is one of a run with a damper (or `damper` is
+///     given), its length differs from this run's, or an array of it is not writeable.
 /// SimulationDiverged
 ///     If a state becomes non-finite or ``|w|`` leaves ten times its Bouc-Wen bound (e.g.
 ///     a large negative damping fault); ``.time`` is when it happened.
@@ -194,7 +251,7 @@ real_arg!(duration_arg, "duration", optional);
 /// >>> len(sim), float(sim.t[-1])
 /// (5001, 5.0)
 #[pyfunction]
-#[pyo3(signature = (ground_motion, *, params=None, fault=None, dt=1e-3, duration=None, damper=None, control=None))]
+#[pyo3(signature = (ground_motion, *, params=None, fault=None, dt=1e-3, duration=None, damper=None, control=None, out=None))]
 #[allow(clippy::too_many_arguments)] // the plant's keyword options
 pub fn simulate(
     py: Python<'_>,
@@ -205,7 +262,27 @@ pub fn simulate(
     #[pyo3(from_py_with = duration_arg)] duration: Option<f64>,
     damper: Option<&Bound<'_, PyMRDamper>>,
     control: Option<&Bound<'_, PyAny>>,
-) -> PyResult<PySimulation> {
+    out: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Py<PySimulation>> {
+    let out = out
+        .map(|o| {
+            o.cast::<PySimulation>().map(Bound::clone).map_err(|_| {
+                out_error(
+                    py,
+                    format!(
+                        "must be a Simulation returned by an earlier simulate, not {}",
+                        type_name(o)
+                    ),
+                )
+            })
+        })
+        .transpose()?;
+    if out.is_some() && damper.is_some() {
+        return Err(out_error(
+            py,
+            "is not supported with a `damper` (a passive run only)".into(),
+        ));
+    }
     let params = params_or_default(params);
     // Frozen classes: their Rust data is immutable and kept alive by the borrowed
     // references, so the core may read it while detached.
@@ -224,17 +301,29 @@ pub fn simulate(
                 "`fault`: a coil or stuck-voltage fault needs a `damper`".into(),
             ));
         }
+        if let Some(out) = out {
+            out.get()
+                .overwrite(py, ground, &params, fault, dt, duration)?;
+            return Ok(out.unbind());
+        }
         let sim = py
             .detach(|| core_simulate(ground, &params, fault, dt, duration))
             .or_raise(py)?;
-        return Ok(PySimulation::new(py, sim));
+        return Py::new(py, PySimulation::new(py, sim));
     };
     let law = control_law(control, &params)?;
     let damper = damper.get().inner;
     let run = py
         .detach(|| simulate_controlled(ground, &params, &damper, &law, fault, dt, duration))
         .or_raise(py)?;
-    Ok(PySimulation::controlled(py, run))
+    Py::new(py, PySimulation::controlled(py, run))
+}
+
+/// The name of an argument's type, for messages.
+pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map_or_else(|_| "an object".to_owned(), |n| n.to_string())
 }
 
 /// The damping ratio of the clipped law's desired viscous force, on the isolator's

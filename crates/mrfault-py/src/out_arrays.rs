@@ -1,0 +1,84 @@
+//! `out=`: the NumPy arrays of an earlier result, written over in place by the next call.
+//!
+//! An `out` array is written through a mutable borrow of its buffer
+//! ([`PyArrayMethods::try_readwrite`]), which NumPy's borrow tracking grants only to an
+//! aligned, writeable array that no other Rust code is reading or writing. The call
+//! stays attached to the interpreter while it writes, so no other Python thread can touch
+//! the arrays meanwhile (without `out=` the core runs detached, on memory of its own).
+//!
+//! Inputs are copied out of NumPy before anything is written, so an input that shares
+//! memory with `out` would still be read correctly; it is refused all the same
+//! ([`refuse_aliasing`]), since the caller almost certainly meant something else.
+
+use mrfault_core::Error;
+use numpy::{Element, PyArray1, PyArrayMethods, PyReadwriteArray1, PyUntypedArray};
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+
+use crate::errors::to_py_err;
+
+static MAY_SHARE_MEMORY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+/// An `InputError` naming `out`.
+pub(crate) fn out_error(py: Python<'_>, problem: String) -> PyErr {
+    to_py_err(
+        py,
+        Error::Input {
+            name: "out",
+            problem,
+        },
+    )
+}
+
+/// A writable view of the `out` array `array` (the result's column `column`).
+///
+/// Errors: `InputError` naming `out` if the array is read-only, misaligned, not
+/// contiguous, or already borrowed.
+pub(crate) fn writable<'py, T: Element>(
+    array: &'py Bound<'py, PyArray1<T>>,
+    column: &str,
+) -> PyResult<PyReadwriteArray1<'py, T>> {
+    let py = array.py();
+    let view = array.try_readwrite().map_err(|e| {
+        out_error(
+            py,
+            format!("column `{column}` cannot be written in place ({e}); pass a result whose arrays are writeable"),
+        )
+    })?;
+    if view.as_slice().is_err() {
+        return Err(out_error(
+            py,
+            format!("column `{column}` is not a contiguous array"),
+        ));
+    }
+    Ok(view)
+}
+
+/// `InputError` naming `out` and the input if `input` (a NumPy array) shares memory with
+/// any of `out_arrays` (their names alongside); anything that is not an array is skipped.
+pub(crate) fn refuse_aliasing(
+    input: Option<&Bound<'_, PyAny>>,
+    input_name: &str,
+    out_arrays: &[(&str, &Bound<'_, PyAny>)],
+) -> PyResult<()> {
+    let Some(input) = input else {
+        return Ok(());
+    };
+    if input.cast::<PyUntypedArray>().is_err() {
+        return Ok(());
+    }
+    let py = input.py();
+    let may_share = MAY_SHARE_MEMORY.import(py, "numpy", "may_share_memory")?;
+    for (column, array) in out_arrays {
+        if may_share.call1((input, array))?.is_truthy()? {
+            return Err(out_error(
+                py,
+                format!(
+                    "shares memory with the input `{input_name}` (its column `{column}`); \
+                     pass a copy of the input or another result"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
