@@ -8,10 +8,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::synthetic_quake;
 use mrfault_core::{
-    detect, simulate, simulate_controlled, simulate_detect, sweep, ControlLaw, Detector,
-    DetectorGains, Fault, FaultKind, IsolatorParams, Monitor, MrDamper, Sample, Scoring,
-    SensorNoise, SensorNoiseSettings, SequentialSettings, SweepScenario, SweepSetup, VoltageTest,
-    VoltageTestSettings,
+    detect, detect_into, simulate, simulate_controlled, simulate_detect, simulate_detect_into,
+    simulate_into, sweep, ControlLaw, Detection, Detector, DetectorGains, Fault, FaultKind,
+    IsolatorParams, Monitor, MrDamper, Sample, Scoring, SensorNoise, SensorNoiseSettings,
+    SequentialSettings, Simulation, SweepScenario, SweepSetup, VoltageTest, VoltageTestSettings,
 };
 
 struct Counting;
@@ -196,6 +196,57 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
     };
     let (short, long) = (simulate_detect_allocs(0.099), simulate_detect_allocs(9.999));
     eprintln!("simulate_detect: {short} allocations for 100 steps, {long} for 10 000");
+    assert_eq!(short, long);
+
+    // Outputs reused (`out=`): a run of the length of the last one allocates nothing for
+    // its columns. simulate_into then allocates nothing at all; detect_into and
+    // simulate_detect_into only their monitor's copy, as often for 100 samples as for
+    // 10 000.
+    let mut sim_out = Simulation::default();
+    simulate_into(&gm, &p, Some(&fault), 1e-3, Some(9.999), &mut sim_out).unwrap();
+    let reused = allocations_during(|| {
+        simulate_into(&gm, &p, Some(&fault), 1e-3, Some(9.999), &mut sim_out).unwrap();
+    });
+    eprintln!("simulate_into, reused: {reused} allocations for 10 000 steps");
+    assert_eq!(reused, 0);
+    let detect_reused = |n: usize| {
+        let (t, x, v, phi) = (&sim.t[..n], &sim.x[..n], &sim.v[..n], &sim.phi[..n]);
+        let mut out = Detection::default();
+        detect_into(t, x, v, phi, &p, &g, &mut out).unwrap();
+        allocations_during(|| detect_into(t, x, v, phi, &p, &g, &mut out).unwrap())
+    };
+    let (short, long) = (detect_reused(100), detect_reused(10_000));
+    eprintln!("detect_into, reused: {short} allocations for 100 samples, {long} for 10 000");
+    assert_eq!(short, long);
+    let fused_reused = |duration: f64| {
+        let (mut s, mut d) = (Simulation::default(), Detection::default());
+        simulate_detect_into(
+            &gm,
+            &p,
+            Some(&fault),
+            1e-3,
+            Some(duration),
+            &g,
+            &mut s,
+            &mut d,
+        )
+        .unwrap();
+        allocations_during(|| {
+            simulate_detect_into(
+                &gm,
+                &p,
+                Some(&fault),
+                1e-3,
+                Some(duration),
+                &g,
+                &mut s,
+                &mut d,
+            )
+            .unwrap();
+        })
+    };
+    let (short, long) = (fused_reused(0.099), fused_reused(9.999));
+    eprintln!("simulate_detect_into, reused: {short} allocations for 100 steps, {long} for 10 000");
     assert_eq!(short, long);
 
     // The sweep kernel: its buffers are sized once per call, not per step, so a record four
