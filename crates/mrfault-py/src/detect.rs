@@ -462,7 +462,7 @@ pub fn detect(
 ) -> PyResult<Py<PyDetection>> {
     let out = out
         .map(|o| {
-            o.cast::<PyDetection>().map(Bound::clone).map_err(|_| {
+            o.cast::<PyDetection>().cloned().map_err(|_| {
                 out_error(
                     py,
                     format!(

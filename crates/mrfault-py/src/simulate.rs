@@ -266,7 +266,7 @@ pub fn simulate(
 ) -> PyResult<Py<PySimulation>> {
     let out = out
         .map(|o| {
-            o.cast::<PySimulation>().map(Bound::clone).map_err(|_| {
+            o.cast::<PySimulation>().cloned().map_err(|_| {
                 out_error(
                     py,
                     format!(
