@@ -8,6 +8,9 @@ figure alike, it times
 - ``mf.simulate`` fresh, and with ``out=`` an earlier result;
 - ``mf.detect`` fresh, and with ``out=``;
 - ``mf.simulate_detect`` (fresh: it has no ``out=``);
+- ``Detector.update_many`` in 1000-sample blocks, code this work did not change, as a
+  gauge of the machine's load: BENCHMARKS.md has it at 59.5 ns/sample on a quiet machine,
+  and the figures scaled by that ratio are printed too (an estimate, not a measurement);
 
 and prints each median per step beside the targets of issue 11 (45 ns for simulate, 60 ns
 for detect, 45 ns for simulate_detect) and the fresh / ``out=`` ratios. Run it in a fresh
@@ -28,6 +31,10 @@ from mrbench.runner import interleaved, load_problem  # noqa: E402
 
 #: Issue 11's targets [ns per step].
 TARGETS = {"simulate": 45.0, "detect": 60.0, "simulate_detect": 45.0}
+#: ``Detector.update_many`` (1000-sample blocks) on the quiet machine, BENCHMARKS.md's
+#: Python table [ns per sample].
+GAUGE_QUIET_NS = 59.5
+BLOCK = 1000
 
 
 def main() -> int:
@@ -49,23 +56,37 @@ def main() -> int:
             pb.gm, params=pb.params, fault=pb.fault, dt=pb.dt
         ),
     }
+
+    def gauge() -> None:
+        det = mf.Detector()
+        for k in range(0, pb.samples, BLOCK):
+            det.update_many(sim.x[k : k + BLOCK], sim.v[k : k + BLOCK], sim.phi[k : k + BLOCK])
+
+    fns["gauge: update_many"] = gauge
     timings = interleaved(fns, {name: args.repeats for name in fns})
     ns = {name: s.median / pb.samples * 1e9 for name, s in timings.items()}
     print(
         f"El Centro, dt = {pb.dt} s, {pb.samples} steps; medians of {args.repeats} "
         "interleaved runs, one process"
     )
-    print(f"{'figure':<18} {'ns/step':>8} {'min':>8} {'target':>7} {'ratio':>6}")
+    scale = GAUGE_QUIET_NS / ns["gauge: update_many"]
+    print(f"{'figure':<20} {'ns/step':>8} {'min':>8} {'scaled':>7} {'target':>7} {'ratio':>6}")
     for name, s in timings.items():
-        target = TARGETS[name.split(",")[0]]
         low = min(s.values) / pb.samples * 1e9
-        print(f"{name:<18} {ns[name]:>8.1f} {low:>8.1f} {target:>7.0f} {target / ns[name]:>6.2f}")
+        row = f"{name:<20} {ns[name]:>8.1f} {low:>8.1f} {ns[name] * scale:>7.1f}"
+        target = TARGETS.get(name.split(",")[0])
+        if target is not None:
+            row += f" {target:>7.0f} {target / ns[name]:>6.2f}"
+        print(row)
     print(
         "fresh / out=: simulate {:.2f}, detect {:.2f}".format(
             ns["simulate"] / ns["simulate, out="], ns["detect"] / ns["detect, out="]
         )
     )
-    print("ratio = target / measured, >= 1 meets it")
+    print(
+        f"scaled = ns/step x {GAUGE_QUIET_NS} / the gauge's ns/sample ({scale:.3f}), an "
+        "estimate of a quiet machine; ratio = target / measured, >= 1 meets it"
+    )
     return 0
 
 

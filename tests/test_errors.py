@@ -553,7 +553,13 @@ PARAMETER_ERRORS = [
         "detect",
         lambda: _aliased_detect("x_h"),
         mf.InputError,
-        "shares memory with the input `phi`",
+        "shares memory with the input `phi` (its column `x_h`)",
+    ),
+    case(
+        "detect",
+        lambda: _aliased_detect("verdict", step=2),
+        mf.InputError,
+        "shares memory with the input `phi` (its column `verdict`)",
     ),
     case(
         "detect",
@@ -575,10 +581,11 @@ def _read_only(result: Any, column: str) -> Any:
     return result
 
 
-def _aliased_detect(column: str) -> object:
-    """detect with `out` whose array `column` is (a view of) the `phi` input."""
+def _aliased_detect(column: str, step: int = 1) -> object:
+    """detect with `out` whose array `column` is (a view of, every `step`-th sample) the
+    `phi` input: a contiguous float64 view, or another dtype or stride."""
     res = _detection()
-    return mf.detect(T, ZEROS, ZEROS, getattr(res, column)[:], out=res)
+    return mf.detect(T, ZEROS, ZEROS, getattr(res, column)[::step], out=res)
 
 INPUT_ERRORS = [
     # GroundMotion's samples.

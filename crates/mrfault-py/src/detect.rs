@@ -16,7 +16,7 @@ use pyo3::types::{PyAny, PyList};
 use crate::arrays::{samples, to_numpy};
 use crate::damper::PyMRDamper;
 use crate::errors::{parameter_error, OrRaise};
-use crate::out_arrays::{out_error, refuse_aliasing, writable};
+use crate::out_arrays::{out_error, refuse_aliasing, writable, OutExtent};
 use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
 use crate::simulate::type_name;
 use crate::verdict::alarm_list;
@@ -276,9 +276,9 @@ impl PyDetection {
         Ok(())
     }
 
-    /// The arrays of this result, named, for the aliasing check of `out=`.
-    fn named_arrays<'py>(&self, py: Python<'py>) -> Vec<(&'static str, Bound<'py, PyAny>)> {
-        let f = |name, a: &Py<PyArray1<f64>>| (name, a.bind(py).clone().into_any());
+    /// Where this result's arrays lie, for the aliasing check of `out=`.
+    fn extents<'py>(&self, py: Python<'py>) -> Vec<OutExtent<'py>> {
+        let f = |column, a: &Py<PyArray1<f64>>| OutExtent::of(column, a.bind(py));
         vec![
             f("t", &self.t),
             f("f_hat", &self.f_hat),
@@ -294,9 +294,9 @@ impl PyDetection {
             f("smoothed_residual", &self.smoothed_residual),
             f("stiffness", &self.stiffness),
             f("damping", &self.damping),
-            ("valid", self.valid.bind(py).clone().into_any()),
-            ("verdict", self.verdict.bind(py).clone().into_any()),
-            ("alarm", self.alarm.bind(py).clone().into_any()),
+            OutExtent::of("valid", self.valid.bind(py)),
+            OutExtent::of("verdict", self.verdict.bind(py)),
+            OutExtent::of("alarm", self.alarm.bind(py)),
         ]
     }
 }
@@ -480,8 +480,7 @@ pub fn detect(
                 "is not supported with a `damper` (a passive isolator's detection only)".into(),
             ));
         }
-        let arrays = out.get().named_arrays(py);
-        let arrays: Vec<(&str, &Bound<'_, PyAny>)> = arrays.iter().map(|(n, a)| (*n, a)).collect();
+        let arrays = out.get().extents(py);
         for (input, name) in [
             (Some(t), "t"),
             (Some(x), "x"),

@@ -11,7 +11,9 @@
 //! ([`refuse_aliasing`]), since the caller almost certainly meant something else.
 
 use mrfault_core::Error;
-use numpy::{Element, PyArray1, PyArrayMethods, PyReadwriteArray1, PyUntypedArray};
+use numpy::{
+    Element, PyArray1, PyArrayMethods, PyReadwriteArray1, PyUntypedArray, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 
@@ -54,12 +56,40 @@ pub(crate) fn writable<'py, T: Element>(
     Ok(view)
 }
 
+/// The bytes `[start, end)` an `out` array spans (its arrays are contiguous), with its
+/// column's name and the array, for [`refuse_aliasing`].
+pub(crate) struct OutExtent<'py> {
+    column: &'static str,
+    bytes: (usize, usize),
+    array: Bound<'py, PyAny>,
+}
+
+impl<'py> OutExtent<'py> {
+    /// The extent of the `out` array `array`, its column `column`.
+    pub(crate) fn of<T: Element>(column: &'static str, array: &Bound<'py, PyArray1<T>>) -> Self {
+        Self {
+            column,
+            bytes: span(array),
+            array: array.clone().into_any(),
+        }
+    }
+}
+
+/// The bytes of a 1-D array's buffer if it is contiguous: from its first element's
+/// address over `len` elements (the pointer is only compared, never read).
+fn span<T: Element>(array: &Bound<'_, PyArray1<T>>) -> (usize, usize) {
+    let start = array.data() as usize;
+    (start, start + array.len() * std::mem::size_of::<T>())
+}
+
 /// `InputError` naming `out` and the input if `input` (a NumPy array) shares memory with
-/// any of `out_arrays` (their names alongside); anything that is not an array is skipped.
+/// any of `out_arrays`; anything that is not an array is skipped. A contiguous float64
+/// input (the usual one) is compared by address range here; any other array through
+/// `numpy.may_share_memory`.
 pub(crate) fn refuse_aliasing(
     input: Option<&Bound<'_, PyAny>>,
     input_name: &str,
-    out_arrays: &[(&str, &Bound<'_, PyAny>)],
+    out_arrays: &[OutExtent<'_>],
 ) -> PyResult<()> {
     let Some(input) = input else {
         return Ok(());
@@ -68,14 +98,25 @@ pub(crate) fn refuse_aliasing(
         return Ok(());
     }
     let py = input.py();
+    let contiguous = input
+        .cast::<PyArray1<f64>>()
+        .ok()
+        .filter(|a| a.is_contiguous())
+        .map(span);
     let may_share = MAY_SHARE_MEMORY.import(py, "numpy", "may_share_memory")?;
-    for (column, array) in out_arrays {
-        if may_share.call1((input, array))?.is_truthy()? {
+    for out in out_arrays {
+        let shares = match contiguous {
+            // An empty input spans no byte.
+            Some((start, end)) => start < end && start < out.bytes.1 && out.bytes.0 < end,
+            None => may_share.call1((input, &out.array))?.is_truthy()?,
+        };
+        if shares {
             return Err(out_error(
                 py,
                 format!(
-                    "shares memory with the input `{input_name}` (its column `{column}`); \
-                     pass a copy of the input or another result"
+                    "shares memory with the input `{input_name}` (its column `{}`); \
+                     pass a copy of the input or another result",
+                    out.column
                 ),
             ));
         }
