@@ -18,7 +18,7 @@ detector's driver model assumes) -- and ``sub`` -- the controller runs at 1 kHz 
 monitor logs every 5th / 10th sample of ``x, v, Phi`` and of the command (the command
 then changes inside the detector's sampling interval); ``sub, held`` -- the same, with the command
 logged as the one that, held over each logged interval, has the effect of the controller's
-commands inside it (``held_command``).
+commands inside it (``mf.MRDamper.held_command``).
 
 The controller sees the plant's true state; the noise is added to what the detector reads.
 
@@ -39,7 +39,6 @@ import time
 import mrfault as mf
 import numpy as np
 from eval_noise import NOISE, PROMPT, RECORDS, SUSTAINED, WINDOW_AFTER_ONSET, onset
-from scipy.signal import lfilter
 
 LAWS = ("semiactive", "clipped")
 SEEDS = (1, 2, 3)
@@ -76,27 +75,6 @@ def make_fault(kind: str, size: float | None, t0: float) -> mf.Fault:
     return getattr(mf.Fault, kind)(delta_a=size, start=t0, end=t0 + BEARING_SECONDS)
 
 
-def held_command(volts: np.ndarray, dt: float, every: int) -> np.ndarray:
-    """The command the detector should be given when the controller runs ``every`` times
-    faster than the logger: the one that, held over each logged interval, takes the
-    driver (D4) where the controller's own commands take it. The driver model is run on
-    the controller's commands (``u[j+1] = V[j] + (u[j] - V[j]) exp(-eta dt)``, the plant's
-    exact step) and its voltage logged; then ``V[k] = (u[k+1] - d u[k]) / (1 - d)``,
-    ``d = exp(-eta every dt)`` (the last one repeated): a weighted mean of the commands
-    inside the interval, so within ``[0, V_max]``. A voltage fault still differs from it,
-    since it is the model's voltage, not the damper's."""
-    eta = mf.MRDamper().eta
-    step = float(np.exp(-eta * dt))
-    # u[j+1] = step u[j] + (1 - step) V[j], from u[0] = 0.
-    model = lfilter([0.0, 1.0 - step], [1.0, -step], volts)
-    u = model[::every]
-    d = float(np.exp(-eta * dt * every))
-    held = np.empty_like(u)
-    held[:-1] = (u[1:] - d * u[:-1]) / (1.0 - d)
-    held[-1] = held[-2]
-    return np.clip(held, 0.0, mf.MRDamper().v_max)
-
-
 def measured(sim: mf.Simulation, every: int, seed: int | None, logged: str = "command"):
     """``t, x, v, Phi, V`` as the monitor logs them: every ``every``-th sample, noisy."""
     x, v, phi = (np.asarray(a) for a in (sim.x, sim.v, sim.phi))
@@ -106,7 +84,7 @@ def measured(sim: mf.Simulation, every: int, seed: int | None, logged: str = "co
     t, volts = np.asarray(sim.t), np.asarray(sim.voltage)
     logged_volts = volts[::every]
     if logged == "held":
-        logged_volts = held_command(volts, t[1] - t[0], every)
+        logged_volts = mf.MRDamper().held_command(volts, every, dt=t[1] - t[0])
     return (t[::every], *(a[::every] for a in (x, v, phi)), logged_volts)
 
 

@@ -226,3 +226,37 @@ def test_voltage_faults_repr_and_pickle_round_trip(fault: mf.Fault) -> None:
     assert eval(repr(fault), {"Fault": mf.Fault}) == fault
     assert pickle.loads(pickle.dumps(fault)) == fault
     assert fault.kind in ("coil", "stuck_voltage")
+
+
+#: Rounding of a few hundred driver steps, in volts (ulps of V_max).
+HELD_TOLERANCE = 1e-11
+
+
+def _driver(commands: np.ndarray, dt: float) -> np.ndarray:
+    """The effective voltage at each sample, (D4) solved exactly over each held interval,
+    written out here from the law itself: u <- V + (u - V) exp(-eta dt) from 0 V."""
+    decay = np.exp(-DAMPER.eta * dt)
+    u, out = 0.0, np.empty(len(commands))
+    for k, volts in enumerate(np.clip(commands, 0.0, DAMPER.v_max)):
+        out[k] = u
+        u = volts + (u - volts) * decay
+    return out
+
+
+def test_held_command_takes_the_driver_where_the_fast_controller_took_it() -> None:
+    # A 1 kHz bang-bang controller, logged at 200 Hz: the held commands, applied at 5 ms,
+    # must leave the driver at every logged instant where the 1 ms commands left it.
+    rng = np.random.default_rng(7)
+    dt, every = 1e-3, 5
+    commands = np.where(rng.random(2003) < 0.5, 2.6, rng.uniform(0.0, 2.0, 2003))
+    held = DAMPER.held_command(commands, every, dt=dt)
+    assert held.shape == (-(-len(commands) // every),)
+    assert np.all((held >= 0.0) & (held <= DAMPER.v_max))
+    fine = _driver(commands, dt)[::every]
+    np.testing.assert_allclose(_driver(held, dt * every), fine, rtol=0, atol=HELD_TOLERANCE)
+    # Logging every 5th command instead does not: the error the detector would see.
+    assert np.max(np.abs(_driver(commands[::every], dt * every) - fine)) > 0.1
+    # As fast as the log: the saturated commands themselves.
+    np.testing.assert_allclose(DAMPER.held_command(commands, 1, dt=dt),
+                               np.clip(commands, 0.0, DAMPER.v_max), rtol=0,
+                               atol=HELD_TOLERANCE)

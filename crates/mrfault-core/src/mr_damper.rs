@@ -116,6 +116,43 @@ impl MrDamper {
         commanded + (u - commanded) * decay
     }
 
+    /// The command to log when a controller runs `every` times faster than the
+    /// monitor samples: for each logged interval of `every dt`, the one command that,
+    /// held over the interval, takes the driver (D4) where the controller's own commands
+    /// `commanded` (one per `dt`, each saturated) take it. (D4) is linear, so over an
+    /// interval from `u_k` to `u_{k+1}` (the driver run on the controller's commands from
+    /// 0 V) the held command is `(u_{k+1} - d u_k) / (1 - d)`, `d = exp(-eta every dt)`: a
+    /// weighted mean of the commands inside, within `[0, V_max]` up to rounding (clamped
+    /// there). Logging every `every`-th command instead makes the detector rebuild a
+    /// wrong effective voltage at every switch, which the bearing stage reads as a fault.
+    ///
+    /// `out` gets one command per logged sample (`commanded.len()` divided by `every`,
+    /// rounded up); a last, incomplete interval repeats the command before it (the
+    /// commands of a lone interval are averaged over what there is). `dt > 0` and
+    /// `every >= 1` are the caller's to check.
+    pub fn held_commands(&self, commanded: &[f64], dt: f64, every: usize, out: &mut Vec<f64>) {
+        out.clear();
+        let (fine, coarse) = (self.decay(dt), self.decay(dt * every as f64));
+        let mut u = 0.0;
+        for chunk in commanded.chunks(every) {
+            let start = u;
+            for &v in chunk {
+                u = Self::next_voltage(u, self.saturate(v), fine);
+            }
+            let held = if chunk.len() == every || out.is_empty() {
+                let d = if chunk.len() == every {
+                    coarse
+                } else {
+                    self.decay(dt * chunk.len() as f64)
+                };
+                ((u - d * start) / (1.0 - d)).clamp(0.0, self.v_max)
+            } else {
+                out[out.len() - 1]
+            };
+            out.push(held);
+        }
+    }
+
     /// The effective voltage `u[k]` at every sample of the commanded `V[k]` (each
     /// saturated), from `u[0] = 0`, into `out` (same length as `commanded`).
     pub fn effective_voltage(&self, commanded: &[f64], dt: f64, out: &mut [f64]) {
@@ -284,6 +321,46 @@ mod tests {
             let phi = mr.restoring_force(x, v, w, u);
             let w_hat = mr.hysteretic_state(&Sample { x, v, phi, u });
             assert!((w_hat - w).abs() < 1e-14, "{w_hat} vs {w}");
+        }
+    }
+
+    /// Rounding of a few driver steps on volts (a handful of ulps of `V_max`).
+    const HELD_TOLERANCE: f64 = 1e-12;
+
+    #[test]
+    fn held_commands_take_the_driver_where_the_controller_took_it() {
+        let d = MrDamper::scaled_to(&IsolatorParams::default());
+        let (dt, every) = (1e-3, 5);
+        // A bang-bang controller switching at odd instants, with saturation to exercise.
+        let commanded: Vec<f64> = (0..1003)
+            .map(|j| {
+                if (j * 7 / 13) % 3 == 0 {
+                    3.0
+                } else {
+                    0.4 * (j % 4) as f64
+                }
+            })
+            .collect();
+        let mut fine = vec![0.0; commanded.len()];
+        d.effective_voltage(&commanded, dt, &mut fine);
+        let mut held = Vec::new();
+        d.held_commands(&commanded, dt, every, &mut held);
+        assert_eq!(held.len(), commanded.len().div_ceil(every));
+        let mut coarse = vec![0.0; held.len()];
+        d.effective_voltage(&held, dt * every as f64, &mut coarse);
+        // The defining property: at every logged instant the driver is where it was.
+        for (k, &u) in coarse.iter().enumerate() {
+            let want = fine[k * every];
+            assert!(
+                (u - want).abs() < HELD_TOLERANCE,
+                "sample {k}: {u} vs {want}"
+            );
+        }
+        assert!(held.iter().all(|&v| (0.0..=d.v_max).contains(&v)));
+        // A controller as fast as the log: the saturated commands themselves.
+        d.held_commands(&commanded, dt, 1, &mut held);
+        for (h, &v) in held.iter().zip(&commanded) {
+            assert!((h - d.saturate(v)).abs() < HELD_TOLERANCE, "{h} vs {v}");
         }
     }
 

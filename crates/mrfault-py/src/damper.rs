@@ -183,6 +183,93 @@ impl PyMRDamper {
         Ok((to_numpy(py, f), to_numpy(py, u), to_numpy(py, w)))
     }
 
+    /// The command to log when the controller runs `every` times faster than the
+    /// monitor samples.
+    ///
+    /// Logging every `every`-th command of a faster controller makes the detector rebuild
+    /// a wrong effective voltage at each switch, which it reads as a bearing fault (13
+    /// false alarms per hour for a 1 kHz controller logged at 200 Hz). This gives, for
+    /// each logged interval, the single command that, held over it, takes the driver
+    /// (D4) where the controller's own commands take it: ``(u[k+1] - d u[k]) / (1 - d)``
+    /// with ``d = exp(-eta every dt)``, a weighted mean of the commands inside. Pass it as
+    /// ``u=`` to :func:`detect` or :class:`Monitor` with the samples logged at
+    /// ``every * dt``.
+    ///
+    /// Parameters
+    /// ----------
+    /// voltage : array_like
+    ///     The controller's commanded voltages [V], one per `dt` (saturated to
+    ///     ``[0, v_max]``, as the driver does).
+    /// every : int
+    ///     Controller steps per logged sample, >= 1.
+    /// dt : float, default 1e-3
+    ///     The controller's step [s], > 0.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray
+    ///     One command per logged sample (``ceil(len(voltage) / every)``); a last,
+    ///     incomplete interval repeats the one before.
+    ///
+    /// Raises
+    /// ------
+    /// ParameterError
+    ///     If `every` < 1 or `dt` is not finite and > 0.
+    /// InputError
+    ///     If `voltage` is empty or holds NaN or infinity.
+    #[pyo3(signature = (voltage, every, dt=1e-3))]
+    fn held_command(
+        &self,
+        py: Python<'_>,
+        voltage: &Bound<'_, PyAny>,
+        every: i64,
+        dt: f64,
+    ) -> PyResult<Py<PyArray1<f64>>> {
+        if every < 1 {
+            return Err(to_py_err(
+                py,
+                Error::Parameter {
+                    name: "every",
+                    value: every as f64,
+                    bound: ">= 1 (controller steps per logged sample)".into(),
+                },
+            ));
+        }
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(to_py_err(
+                py,
+                Error::Parameter {
+                    name: "dt",
+                    value: dt,
+                    bound: "finite and > 0 [s]".into(),
+                },
+            ));
+        }
+        let volts = samples(voltage, "voltage")?;
+        if volts.is_empty() {
+            return Err(to_py_err(
+                py,
+                Error::Input {
+                    name: "voltage",
+                    problem: "is empty".into(),
+                },
+            ));
+        }
+        if let Some(i) = volts.iter().position(|a| !a.is_finite()) {
+            return Err(to_py_err(
+                py,
+                Error::Input {
+                    name: "voltage",
+                    problem: format!("element {i} = {} is not finite", volts[i]),
+                },
+            ));
+        }
+        let mut held = Vec::new();
+        self.inner
+            .held_commands(&volts, dt, every as usize, &mut held);
+        Ok(to_numpy(py, held))
+    }
+
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         Ok(format!(
             "MRDamper({})",
