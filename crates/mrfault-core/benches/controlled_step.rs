@@ -8,40 +8,17 @@
 //! Lyapunov law. Streaming: `ControlledMonitor::update`, the same two and the merge (the
 //! voltage ring and the merged alarm events) on the same run.
 
+mod common;
+
+use common::median_ns;
+
 use std::hint::black_box;
-use std::time::Instant;
 
 use mrfault_core::{
     simulate, simulate_controlled, ControlLaw, ControlledMonitor, ControlledSimulation,
-    DetectorGains, GroundMotion, IsolatorParams, Monitor, MrDamper, Sample, SequentialSettings,
-    VoltageTest, VoltageTestSettings,
+    DetectorGains, IsolatorParams, Monitor, MrDamper, Sample, SequentialSettings, VoltageTest,
+    VoltageTestSettings,
 };
-
-/// The chirp record of `benches/step.rs`: 30 s at 0.01 s, realistic amplitudes.
-fn record() -> GroundMotion {
-    let accel = (0..3001)
-        .map(|k| {
-            let t = k as f64 * 0.01;
-            3.0 * (t / 3.0).min(1.0)
-                * (-(t - 10.0).max(0.0) / 8.0).exp()
-                * (2.0 * (1.0 + 0.1 * t) * t).sin()
-        })
-        .collect();
-    GroundMotion::new(accel, 0.01, "chirp").unwrap()
-}
-
-/// Median over `runs` of the time per element of `f`, which processes `elements` items.
-fn median_ns(runs: usize, elements: usize, mut f: impl FnMut()) -> f64 {
-    let mut samples: Vec<f64> = (0..runs)
-        .map(|_| {
-            let start = Instant::now();
-            f();
-            start.elapsed().as_nanos() as f64 / elements as f64
-        })
-        .collect();
-    samples.sort_by(f64::total_cmp);
-    samples[runs / 2]
-}
 
 // One function per pass, never inlined, so that callgrind's inclusive counts name each:
 // `valgrind --tool=callgrind target/release/deps/controlled_step-*`, each count divided by
@@ -84,7 +61,7 @@ fn streaming_pass(monitor: &mut ControlledMonitor, run: &ControlledSimulation) {
 }
 
 fn main() {
-    let gm = record();
+    let gm = common::chirp(3001); // 30 s
     let p = IsolatorParams::default();
     let g = DetectorGains::default();
     let damper = MrDamper::scaled_to(&p);

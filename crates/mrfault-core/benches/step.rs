@@ -3,8 +3,11 @@
 //! `cargo bench -p mrfault-core --bench step`: criterion's statistics, then a summary of
 //! medians over repeated runs, each beside the budget.
 
+mod common;
+
+use common::median_ns;
+
 use std::hint::black_box;
-use std::time::Instant;
 
 use criterion::{criterion_group, Criterion, Throughput};
 use mrfault_core::{
@@ -15,22 +18,8 @@ use mrfault_core::{
 
 const BUDGET_NS: f64 = 1e6; // one sample at 1 kHz
 
-/// A deterministic earthquake-like record: a chirp with a rise-decay envelope, 30 s at
-/// 0.01 s (the benches need no randomness, only realistic amplitudes).
-fn record() -> GroundMotion {
-    let accel = (0..3001)
-        .map(|k| {
-            let t = k as f64 * 0.01;
-            3.0 * (t / 3.0).min(1.0)
-                * (-(t - 10.0).max(0.0) / 8.0).exp()
-                * (2.0 * (1.0 + 0.1 * t) * t).sin()
-        })
-        .collect();
-    GroundMotion::new(accel, 0.01, "chirp").unwrap()
-}
-
 fn scenario() -> (GroundMotion, Fault, Simulation) {
-    let gm = record();
+    let gm = common::chirp(3001); // 30 s
     let fault = Fault::step(FaultKind::Stiffness, -0.2, 10.0, 20.0).unwrap();
     let sim = simulate(&gm, &IsolatorParams::default(), Some(&fault), 1e-3, None).unwrap();
     (gm, fault, sim)
@@ -67,19 +56,6 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(simulate_detect(&gm, &p, Some(&fault), 1e-3, None, &g).unwrap()))
     });
     group.finish();
-}
-
-/// Median over `runs` of the time per element of `f`, which processes `elements` items.
-fn median_ns(runs: usize, elements: usize, mut f: impl FnMut()) -> f64 {
-    let mut samples: Vec<f64> = (0..runs)
-        .map(|_| {
-            let start = Instant::now();
-            f();
-            start.elapsed().as_nanos() as f64 / elements as f64
-        })
-        .collect();
-    samples.sort_by(f64::total_cmp);
-    samples[runs / 2]
 }
 
 fn budget_summary() {

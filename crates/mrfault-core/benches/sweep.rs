@@ -14,30 +14,19 @@
 //! `valgrind --tool=callgrind`, whose instruction counts do not depend on the load of this
 //! shared machine).
 
-use std::hint::black_box;
+mod common;
+
 use std::time::Instant;
 
+use std::hint::black_box;
+
 use mrfault_core::{
-    score_scalar, sweep_with, DetectorGains, Dispatch, Fault, FaultKind, GroundMotion,
-    IsolatorParams, Scoring, SensorNoiseSettings, SequentialSettings, SweepScenario, SweepSetup,
+    score_scalar, sweep_with, DetectorGains, Dispatch, Fault, FaultKind, IsolatorParams, Scoring,
+    SensorNoiseSettings, SequentialSettings, SweepScenario, SweepSetup,
 };
 
 const SCENARIOS: usize = 64;
 const RUNS: usize = 5;
-
-/// A deterministic earthquake-like record: a chirp with a rise-decay envelope, 53.71 s at
-/// 0.01 s (El Centro 1940's length and step; 53 711 samples at 1 kHz).
-fn record() -> GroundMotion {
-    let accel = (0..5372)
-        .map(|k| {
-            let t = k as f64 * 0.01;
-            3.0 * (t / 3.0).min(1.0)
-                * (-(t - 10.0).max(0.0) / 8.0).exp()
-                * (2.0 * (1.0 + 0.1 * t) * t).sin()
-        })
-        .collect();
-    GroundMotion::new(accel, 0.01, "chirp").unwrap()
-}
 
 fn scenarios(noisy: bool) -> Vec<SweepScenario> {
     let (onset, duration) = (10.0, 10.0);
@@ -104,7 +93,8 @@ fn run(setup: &SweepSetup<'_>, cases: &[SweepScenario], mode: Option<(Dispatch, 
 }
 
 fn main() {
-    let gm = record();
+    // 53.71 s at 0.01 s: El Centro 1940's length and step (53 711 samples at 1 kHz).
+    let gm = common::chirp(5372);
     let setup = SweepSetup {
         ground: &gm,
         model: IsolatorParams::default(),

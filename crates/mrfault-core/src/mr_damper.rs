@@ -23,10 +23,13 @@
 //! linear, the same interpolation the detector applies to every input.
 
 use crate::bouc_wen::BoucWen;
-use crate::error::{check_param, Result};
+use crate::error::{check_param, Error, Result};
 use crate::params::IsolatorParams;
 use crate::sample::Sample;
 use crate::stages::IsolatorModel;
+
+/// The bound on [`MrDamper::held_commands`]'s `every`, as its errors state it.
+pub const HELD_EVERY_BOUND: &str = ">= 1 (controller steps per logged sample)";
 
 /// Spencer et al. (1997), Table 1 (the prototype damper): `alpha_a` [N/cm].
 pub const SPENCER_ALPHA_A: f64 = 140.0;
@@ -128,9 +131,39 @@ impl MrDamper {
     ///
     /// `out` gets one command per logged sample (`commanded.len()` divided by `every`,
     /// rounded up); a last, incomplete interval repeats the command before it (the
-    /// commands of a lone interval are averaged over what there is). `dt > 0` and
-    /// `every >= 1` are the caller's to check.
-    pub fn held_commands(&self, commanded: &[f64], dt: f64, every: usize, out: &mut Vec<f64>) {
+    /// commands of a lone interval are averaged over what there is).
+    ///
+    /// Errors: `Parameter` for `dt` not finite and > 0 or `every` = 0; `Input` naming
+    /// `voltage` if `commanded` is empty or holds a non-finite command.
+    pub fn held_commands(
+        &self,
+        commanded: &[f64],
+        dt: f64,
+        every: usize,
+        out: &mut Vec<f64>,
+    ) -> Result<()> {
+        check_param("dt", dt, |dt| dt > 0.0, "> 0 [s]")?;
+        if every == 0 {
+            return Err(Error::Parameter {
+                name: "every",
+                value: 0.0,
+                bound: HELD_EVERY_BOUND.into(),
+            });
+        }
+        let problem = if commanded.is_empty() {
+            Some("is empty".to_string())
+        } else {
+            commanded
+                .iter()
+                .position(|v| !v.is_finite())
+                .map(|i| format!("element {i} = {} is not finite", commanded[i]))
+        };
+        if let Some(problem) = problem {
+            return Err(Error::Input {
+                name: "voltage",
+                problem,
+            });
+        }
         out.clear();
         let (fine, coarse) = (self.decay(dt), self.decay(dt * every as f64));
         let mut u = 0.0;
@@ -151,6 +184,7 @@ impl MrDamper {
             };
             out.push(held);
         }
+        Ok(())
     }
 
     /// The effective voltage `u[k]` at every sample of the commanded `V[k]` (each
@@ -344,7 +378,7 @@ mod tests {
         let mut fine = vec![0.0; commanded.len()];
         d.effective_voltage(&commanded, dt, &mut fine);
         let mut held = Vec::new();
-        d.held_commands(&commanded, dt, every, &mut held);
+        d.held_commands(&commanded, dt, every, &mut held).unwrap();
         assert_eq!(held.len(), commanded.len().div_ceil(every));
         let mut coarse = vec![0.0; held.len()];
         d.effective_voltage(&held, dt * every as f64, &mut coarse);
@@ -358,7 +392,9 @@ mod tests {
         }
         assert!(held.iter().all(|&v| (0.0..=d.v_max).contains(&v)));
         // A controller as fast as the log: the saturated commands themselves.
-        d.held_commands(&commanded, dt, 1, &mut held);
+        d.held_commands(&commanded, dt, 1, &mut held).unwrap();
+        assert!(d.held_commands(&commanded, dt, 0, &mut held).is_err());
+        assert!(d.held_commands(&[], dt, 5, &mut held).is_err());
         for (h, &v) in held.iter().zip(&commanded) {
             assert!((h - d.saturate(v)).abs() < HELD_TOLERANCE, "{h} vs {v}");
         }

@@ -1,6 +1,6 @@
 //! `MRDamper`: the semi-active MR damper's voltage-dependent part and current driver.
 
-use mrfault_core::mr_damper::prescribed_motion;
+use mrfault_core::mr_damper::{prescribed_motion, HELD_EVERY_BOUND};
 use mrfault_core::{check_step, Error, IsolatorParams, MrDamper};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -225,48 +225,22 @@ impl PyMRDamper {
         every: i64,
         dt: f64,
     ) -> PyResult<Py<PyArray1<f64>>> {
-        if every < 1 {
+        // A negative count cannot become a usize: refused here with its own value.
+        let Ok(every) = usize::try_from(every) else {
             return Err(to_py_err(
                 py,
                 Error::Parameter {
                     name: "every",
                     value: every as f64,
-                    bound: ">= 1 (controller steps per logged sample)".into(),
+                    bound: HELD_EVERY_BOUND.into(),
                 },
             ));
-        }
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(to_py_err(
-                py,
-                Error::Parameter {
-                    name: "dt",
-                    value: dt,
-                    bound: "finite and > 0 [s]".into(),
-                },
-            ));
-        }
+        };
         let volts = samples(voltage, "voltage")?;
-        if volts.is_empty() {
-            return Err(to_py_err(
-                py,
-                Error::Input {
-                    name: "voltage",
-                    problem: "is empty".into(),
-                },
-            ));
-        }
-        if let Some(i) = volts.iter().position(|a| !a.is_finite()) {
-            return Err(to_py_err(
-                py,
-                Error::Input {
-                    name: "voltage",
-                    problem: format!("element {i} = {} is not finite", volts[i]),
-                },
-            ));
-        }
         let mut held = Vec::new();
         self.inner
-            .held_commands(&volts, dt, every as usize, &mut held);
+            .held_commands(&volts, dt, every, &mut held)
+            .or_raise(py)?;
         Ok(to_numpy(py, held))
     }
 

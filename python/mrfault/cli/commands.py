@@ -480,8 +480,7 @@ def evaluate(args: argparse.Namespace) -> int:
             # The grid itself is the ROC's point at its own threshold (the default if
             # none was given): its rows of the ROC's faults, no second run.
             own_h = own if own is not None else DEFAULT_THRESHOLD
-            keep = frame["kind"].eq("healthy") | _any_fault(frame, roc_faults)
-            frames[own_h] = frame[keep]
+            frames[own_h] = frame[_healthy_or(frame, roc_faults)]
             roc = mf.roc_table(frames)
     finally:
         if pool is not None:
@@ -515,12 +514,10 @@ def evaluate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def _any_fault(frame: _Any, faults: list[tuple[str, float]]) -> _Any:
-    """Rows of ``frame`` that are one of ``faults`` (kind and size)."""
-    mask = frame["kind"].eq("__none__")
-    for kind, d in faults:
-        mask |= frame["kind"].eq(kind) & frame["delta_a"].eq(d)
-    return mask
+def _healthy_or(frame: _Any, faults: list[tuple[str, float]]) -> list[bool]:
+    """Which rows of ``frame`` are healthy runs (delta_a 0) or one of ``faults``."""
+    wanted = {("healthy", 0.0), *faults}
+    return [(kind, d) in wanted for kind, d in zip(frame["kind"], frame["delta_a"])]
 
 
 #: The function of each subcommand (the parser sets ``command_name``).
