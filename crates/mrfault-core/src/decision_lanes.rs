@@ -14,11 +14,10 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::bouc_wen::BoucWen;
-use crate::estimator::{FaultEstimate, FaultEstimator};
+use crate::estimator::FaultEstimator;
 use crate::lanes::{Lanes, LawLanes, LANES};
 use crate::lowpass::ButterworthLowPass;
-use crate::sequential::{Acceleration, Regression, SequentialTest};
-use crate::verdict::Verdict;
+use crate::sequential::{Acceleration, EstimatedSizes, Regression, SequentialTest};
 
 /// One [`ButterworthLowPass`] per lane, sharing its coefficients, from rest.
 #[derive(Debug, Clone, Copy)]
@@ -40,58 +39,41 @@ impl FilterLanes {
         }
     }
 
-    /// [`ButterworthLowPass::apply`] in every lane.
+    /// [`ButterworthLowPass::apply`] in every lane. The old state is read whole and the
+    /// new one written whole (the same operations in the same order per lane): updating
+    /// it in place lane by lane left the compiler's vectoriser shuffling between lanes.
     #[inline(always)]
     fn apply(&mut self, x: &Lanes) -> Lanes {
-        let [s0, s1] = &mut self.state;
-        let mut y = [0.0; LANES];
-        for l in 0..LANES {
-            y[l] = self.b[0] * x[l] + s0[l];
-            s0[l] = self.b[1] * x[l] - self.a1 * y[l] + s1[l];
-            s1[l] = self.b[2] * x[l] - self.a2 * y[l];
-        }
+        let ([s0, s1], x) = (self.state, *x);
+        let (b, a1, a2) = (self.b, self.a1, self.a2);
+        let y: Lanes = std::array::from_fn(|l| b[0] * x[l] + s0[l]);
+        let next0: Lanes = std::array::from_fn(|l| b[1] * x[l] - a1 * y[l] + s1[l]);
+        let next1: Lanes = std::array::from_fn(|l| b[2] * x[l] - a2 * y[l]);
+        self.state = [next0, next1];
         y
     }
 }
 
-/// What the eight estimators conclude at one sample (see [`FaultEstimate`]).
+/// What the eight estimators conclude at one sample (see [`crate::FaultEstimate`]).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct EstimateLanes {
     stiffness: Lanes,
     damping: Lanes,
     stderr: [Lanes; 2],
     determined: [bool; LANES],
-    threshold: f64,
     /// The weight each lane's sample was taken in with.
     pub(crate) weight: Lanes,
 }
 
 impl EstimateLanes {
-    /// Lane `l`'s estimate, as [`FaultEstimator::estimate`] returns it.
+    /// Lane `l`'s sizes and standard errors as [`FaultEstimator::estimate`] gives them,
+    /// `None` when it is undetermined (the decision stage reads no more of an estimate).
     #[inline(always)]
-    pub(crate) fn lane(&self, l: usize) -> FaultEstimate {
-        if !self.determined[l] {
-            return FaultEstimate {
-                stiffness: f64::NAN,
-                damping: f64::NAN,
-                stderr: [f64::NAN; 2],
-                verdict: Verdict::Undetermined,
-            };
-        }
-        let (stiffness, damping) = (self.stiffness[l], self.damping[l]);
-        let verdict = if stiffness.abs().max(damping.abs()) <= self.threshold {
-            Verdict::Healthy
-        } else if stiffness.abs() >= damping.abs() {
-            Verdict::Stiffness
-        } else {
-            Verdict::Damping
-        };
-        FaultEstimate {
-            stiffness,
-            damping,
+    pub(crate) fn sizes(&self, l: usize) -> Option<EstimatedSizes> {
+        self.determined[l].then(|| EstimatedSizes {
+            theta: [self.stiffness[l], self.damping[l]],
             stderr: [self.stderr[0][l], self.stderr[1][l]],
-            verdict,
-        }
+        })
     }
 }
 
@@ -101,7 +83,6 @@ struct EstimatorLanes {
     k_over_d: f64,
     forget: f64,
     min_velocity: f64,
-    threshold: f64,
     p: [Lanes; 3],
     q: [Lanes; 2],
     weight: Lanes,
@@ -111,12 +92,12 @@ struct EstimatorLanes {
 
 impl EstimatorLanes {
     fn new(estimator: &FaultEstimator) -> Self {
-        let [k_over_d, forget, min_velocity, threshold] = estimator.constants();
+        // The threshold only classifies the estimate, which the decision stage does not read.
+        let [k_over_d, forget, min_velocity, _threshold] = estimator.constants();
         Self {
             k_over_d,
             forget,
             min_velocity,
-            threshold,
             p: [[0.0; LANES]; 3],
             q: [[0.0; LANES]; 2],
             weight: [0.0; LANES],
@@ -136,7 +117,6 @@ impl EstimatorLanes {
             damping: [0.0; LANES],
             stderr: [[0.0; LANES]; 2],
             determined: [false; LANES],
-            threshold: self.threshold,
             weight: [0.0; LANES],
         };
         let [p0, p1, p2] = &mut self.p;
@@ -261,6 +241,7 @@ impl DecisionLanes {
 mod tests {
     use super::*;
     use crate::stages::{Decision, DecisionContext, DecisionInput, DecisionStage};
+    use crate::verdict::Verdict;
     use crate::{DetectorGains, IsolatorParams, SequentialSettings};
 
     /// A deterministic noise in [-1, 1) (a 64-bit LCG's top bits).
@@ -367,7 +348,7 @@ mod tests {
                         smoothed.e[l],
                         smoothed.v[l],
                         smoothed.accel[l],
-                        &smoothed.estimate.lane(l),
+                        smoothed.estimate.sizes(l),
                         smoothed.estimate.weight[l],
                     );
                     assert_eq!(bits(&got), bits(&want), "{regression:?}, lane {l}, t {t}");

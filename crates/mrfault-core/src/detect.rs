@@ -17,7 +17,7 @@ use crate::sample::Sample;
 use crate::sequential::SequentialSettings;
 use crate::spline::MIN_SPLINE_SAMPLES;
 use crate::stages::{
-    DecisionStage, Differentiator, DisturbanceObserver, HealthyModel, IsolatorModel,
+    DecisionInput, DecisionStage, Differentiator, DisturbanceObserver, HealthyModel, IsolatorModel,
 };
 use crate::verdict::Verdict;
 
@@ -782,34 +782,27 @@ where
     let events = out.events;
     events.clear();
     for i in 0..n {
-        // Only what the decision stage reads: residual, validity, v, y_hat', w_hat, w_hat'.
-        let output = crate::detector::DetectorOutput {
-            index: i as u64,
-            time: t[i],
+        // What `Monitor::decide` does, straight from the columns: the decision stage's
+        // input (residual, validity, v, y_hat', w_hat, w_hat'), then the alarm events,
+        // without assembling a whole detector output per sample.
+        let d = monitor.decision.decide(&DecisionInput {
             residual: residual[i],
             valid: valid[i],
+            v: v_used[i],
+            accel: y_hat_dot[i],
+            w_hat: w_hat[i],
             w_hat_dot: w_hat_dot[i],
-            signals: crate::SampleSignals {
-                y_hat_dot: y_hat_dot[i],
-                w_hat: w_hat[i],
-                ..Default::default()
-            },
-            input: Sample {
-                v: v_used[i],
-                ..Sample::default()
-            },
-        };
-        let step = monitor.decide(output);
-        let d = &step.decision;
+        });
+        let change = monitor.alarms.update(t[i], &d);
         smoothed[i] = d.smoothed;
         stiffness[i] = d.stiffness;
         damping[i] = d.damping;
         verdict[i] = V::from_verdict(d.verdict);
         alarm[i] = d.alarm();
-        if let Some(closed) = step.change.closed {
+        if let Some(closed) = change.closed {
             record_event(events, closed);
         }
-        if step.change.opened {
+        if change.opened {
             if let Some(open) = monitor.open_event() {
                 record_event(events, *open);
             }

@@ -69,6 +69,9 @@ pub struct ScenarioMetrics {
 #[derive(Debug, Default)]
 pub struct MetricsAccumulator {
     scoring: Option<Scoring>,
+    /// The scoring's window bounds, summed once in [`MetricsAccumulator::start`] rather
+    /// than at every sample (the same sums, so the same bits).
+    bounds: WindowBounds,
     code: Option<Verdict>,
     first_time: f64,
     last_time: f64,
@@ -84,10 +87,33 @@ pub struct MetricsAccumulator {
     tail: Vec<f64>,
 }
 
+/// A scenario's window bounds [s], from its [`Scoring`] (and its first sample's time).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct WindowBounds {
+    /// The onset `t0`.
+    onset: f64,
+    /// `t0 + duration`: the fault window's end (excluded).
+    end: f64,
+    /// `t0 + window`: the last time an alarm counts as prompt.
+    prompt_end: f64,
+    /// `t0 + 2`: the estimates' median starts after it.
+    tail_start: f64,
+    /// `t_first + warmup`: the quiet window's start (set at the first sample).
+    quiet_start: f64,
+}
+
 impl MetricsAccumulator {
     /// Starts a scenario scored by `scoring`, keeping the buffers' memory.
     pub fn start(&mut self, scoring: &Scoring) {
         self.scoring = Some(*scoring);
+        let t0 = scoring.onset;
+        self.bounds = WindowBounds {
+            onset: t0,
+            end: t0 + scoring.duration,
+            prompt_end: t0 + scoring.window,
+            tail_start: t0 + 2.0,
+            quiet_start: f64::NAN,
+        };
         self.code = scoring.kind.map(|k| match k {
             FaultKind::Stiffness => Verdict::Stiffness,
             FaultKind::Damping => Verdict::Damping,
@@ -114,27 +140,29 @@ impl MetricsAccumulator {
     }
 
     /// Takes in the decision at one sample, in time order.
-    #[inline]
+    #[inline(always)]
     pub fn push(&mut self, time: f64, verdict: Verdict, estimates: [f64; 2], smoothed: f64) {
-        let s = self.scoring.as_ref().expect("start() before push()");
+        let warmup = self.scoring.as_ref().expect("start() before push()").warmup;
         match self.samples {
-            0 => self.first_time = time,
+            0 => {
+                self.first_time = time;
+                self.bounds.quiet_start = time + warmup;
+            }
             1 => self.second_time = time,
             _ => {}
         }
         self.samples += 1;
         self.last_time = time;
-        let (t0, end) = (s.onset, s.onset + s.duration);
-        let before = time < t0;
-        if verdict.is_fault() && (self.code.is_none() || before) {
-            self.false_alarm_samples += 1;
-        }
+        let b = self.bounds;
+        let before = time < b.onset;
+        // Counted without a branch: a fault verdict is rare, and its test unpredictable.
+        self.false_alarm_samples += u64::from(verdict.is_fault() & (self.code.is_none() | before));
         if smoothed.is_finite() {
             let square = smoothed * smoothed;
-            if time >= t0 && time < end {
+            if time >= b.onset && time < b.end {
                 self.during.push(square);
             }
-            if time >= self.first_time + s.warmup && before {
+            if time >= b.quiet_start && before {
                 self.quiet.push(square);
             }
         }
@@ -148,7 +176,7 @@ impl MetricsAccumulator {
                 self.right_open = false;
             }
         }
-        if time >= t0 && time <= t0 + s.window {
+        if time >= b.onset && time <= b.prompt_end {
             if self.first_alarm.is_none() && verdict.code() >= 1 {
                 self.first_alarm = Some(verdict);
             }
@@ -158,7 +186,7 @@ impl MetricsAccumulator {
                 self.right_open = true;
             }
         }
-        if time > t0 + 2.0 && time < end {
+        if time > b.tail_start && time < b.end {
             let estimate = match code {
                 Verdict::Damping => estimates[1],
                 _ => estimates[0],

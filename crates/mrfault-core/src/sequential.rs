@@ -499,7 +499,7 @@ impl DecisionStage for SequentialTest {
             return self.held();
         };
         let weight = self.estimator.last_weight();
-        self.decide_estimated(e, v, accel, &estimate, weight)
+        self.decide_estimated(e, v, accel, EstimatedSizes::of(&estimate), weight)
     }
 
     fn reset(&mut self) {
@@ -511,32 +511,53 @@ impl DecisionStage for SequentialTest {
     }
 }
 
+/// A determined estimate's sizes and their (white-misfit) standard errors: all the test
+/// reads of a [`FaultEstimate`] (its verdict only says whether it is determined).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct EstimatedSizes {
+    /// `[stiffness, damping]`.
+    pub(crate) theta: [f64; 2],
+    pub(crate) stderr: [f64; 2],
+}
+
+impl EstimatedSizes {
+    /// The sizes of `estimate`, `None` when it is undetermined.
+    #[inline(always)]
+    pub(crate) fn of(estimate: &FaultEstimate) -> Option<Self> {
+        (estimate.verdict != Verdict::Undetermined).then_some(Self {
+            theta: [estimate.stiffness, estimate.damping],
+            stderr: estimate.stderr,
+        })
+    }
+}
+
 impl SequentialTest {
     /// The rest of [`DecisionStage::decide`] once the smoothed signals `e`, `v`, `accel`
-    /// have been taken in and given `estimate` with the sample's `weight`: the warm-up,
-    /// the test and the verdict. The sweep kernel runs the filters and the estimator in
-    /// lanes ([`crate::decision_lanes`]) and calls this per lane.
+    /// have been taken in and given the estimate's `sizes` (`None`: undetermined) with the
+    /// sample's `weight`: the warm-up, the test and the verdict. The sweep kernel runs the
+    /// filters and the estimator in lanes ([`crate::decision_lanes`]) and calls this per
+    /// lane.
     #[inline(always)]
     pub(crate) fn decide_estimated(
         &mut self,
         e: f64,
         v: f64,
         accel: f64,
-        estimate: &FaultEstimate,
+        sizes: Option<EstimatedSizes>,
         weight: f64,
     ) -> Decision {
-        if estimate.verdict == Verdict::Undetermined {
+        let Some(sizes) = sizes else {
             self.state = SequentialState::default();
             return Decision {
                 smoothed: e,
                 ..Decision::UNDETERMINED
             };
-        }
+        };
         self.state.determined_for += self.dt;
-        let stderr = estimate.stderr.map(|s| s * self.stderr_scale);
+        let stderr = sizes.stderr.map(|s| s * self.stderr_scale);
         let mut decision = Decision {
-            stiffness: estimate.stiffness,
-            damping: estimate.damping,
+            stiffness: sizes.theta[0],
+            damping: sizes.theta[1],
             stderr,
             verdict: Verdict::Undetermined,
             since: 0.0,
@@ -550,7 +571,7 @@ impl SequentialTest {
             self.estimator.k_over_d() * v,
             self.estimator.k_over_d() * accel,
         ];
-        self.test([estimate.stiffness, estimate.damping], phi, e, weight, v);
+        self.test(sizes.theta, phi, e, weight, v);
         self.decide_kind(&mut decision);
         decision
     }

@@ -722,22 +722,22 @@ fn decide_lanes_generic(
         let smoothed =
             lanes.smooth_and_estimate(&w_hat_dot, &residual, &b.v[i], &w_hat, &s.y_hat_dot);
         let time = i as f64 * setup.dt;
+        // The scalar path reports an overflowing residual; a non-finite smoothed signal
+        // would make the stage hold, which only the scalar stage does. Either takes the
+        // lane out (for good: the scalar path then scores it), tested in every lane at
+        // once.
+        for l in 0..LANES {
+            live[l] &= residual[l].is_finite() & smoothed.finite[l];
+        }
         for l in 0..LANES {
             if !live[l] {
                 continue;
             }
-            // The scalar path reports an overflowing residual; a non-finite smoothed
-            // signal would make the stage hold, which only the scalar stage does.
-            if !residual[l].is_finite() || !smoothed.finite[l] {
-                live[l] = false;
-                continue;
-            }
-            let estimate = smoothed.estimate.lane(l);
             let d = tests[l].decide_estimated(
                 smoothed.e[l],
                 smoothed.v[l],
                 smoothed.accel[l],
-                &estimate,
+                smoothed.estimate.sizes(l),
                 smoothed.estimate.weight[l],
             );
             let change = alarms[l].update(time, &d);
