@@ -55,7 +55,7 @@ impl FilterLanes {
 }
 
 /// What the eight estimators conclude at one sample (see [`crate::FaultEstimate`]).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct EstimateLanes {
     stiffness: Lanes,
     damping: Lanes,
@@ -70,7 +70,10 @@ impl EstimateLanes {
     /// `None` when it is undetermined (the decision stage reads no more of an estimate).
     #[inline(always)]
     pub(crate) fn sizes(&self, l: usize) -> Option<EstimatedSizes> {
-        self.determined[l].then(|| EstimatedSizes {
+        if !self.determined[l] {
+            return None;
+        }
+        Some(EstimatedSizes {
             theta: [self.stiffness[l], self.damping[l]],
             stderr: [self.stderr[0][l], self.stderr[1][l]],
         })
@@ -107,18 +110,11 @@ impl EstimatorLanes {
     }
 
     /// [`FaultEstimator::update`] in every lane (inputs already known finite), then
-    /// [`FaultEstimator::estimate`].
+    /// [`FaultEstimator::estimate`], into `out` (every field written).
     #[inline(always)]
-    fn update(&mut self, r: &Lanes, v: &Lanes, accel: &Lanes) -> EstimateLanes {
+    fn update(&mut self, r: &Lanes, v: &Lanes, accel: &Lanes, out: &mut EstimateLanes) {
         let l_ = self.forget;
         let floor = self.min_velocity * self.min_velocity;
-        let mut out = EstimateLanes {
-            stiffness: [0.0; LANES],
-            damping: [0.0; LANES],
-            stderr: [[0.0; LANES]; 2],
-            determined: [false; LANES],
-            weight: [0.0; LANES],
-        };
         let [p0, p1, p2] = &mut self.p;
         let [q0, q1] = &mut self.q;
         for l in 0..LANES {
@@ -150,7 +146,6 @@ impl EstimatorLanes {
             out.stderr[0][l] = (sigma2 * p2[l] / det).sqrt();
             out.stderr[1][l] = (sigma2 * p0[l] / det).sqrt();
         }
-        out
     }
 }
 
@@ -167,7 +162,7 @@ pub(crate) struct DecisionLanes {
 }
 
 /// One sample's smoothed signals and estimates in every lane.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct SmoothedLanes {
     /// The smoothed regressed signal `e`, velocity `v` and acceleration.
     pub(crate) e: Lanes,
@@ -195,7 +190,9 @@ impl DecisionLanes {
     /// [`crate::DecisionStage::decide`] of [`SequentialTest`] on a valid sample up to the
     /// estimate: `w_hat'`, the detector's residual `r`, the measured `v`, `w_hat` and the
     /// observer's `y_hat'` of every lane. A lane whose smoothed signals are not all finite
-    /// has taken them in all the same (it must leave the lanes).
+    /// has taken them in all the same (it must leave the lanes). Written into `out`, which
+    /// the caller keeps from sample to sample (every field is overwritten): returned by
+    /// value, the half-kilobyte was copied at every sample.
     #[inline(always)]
     pub(crate) fn smooth_and_estimate(
         &mut self,
@@ -204,7 +201,8 @@ impl DecisionLanes {
         v: &Lanes,
         w_hat: &Lanes,
         y_hat_dot: &Lanes,
-    ) -> SmoothedLanes {
+        out: &mut SmoothedLanes,
+    ) {
         let regressed = match self.regression {
             Regression::EquationError => {
                 let rate = self.law.rate(v, w_hat);
@@ -216,24 +214,17 @@ impl DecisionLanes {
             }
             Regression::Paper => *residual,
         };
-        let e = self.filters[0].apply(&regressed);
-        let vs = self.filters[1].apply(v);
-        let accel = self.filters[2].apply(match self.acceleration {
+        out.e = self.filters[0].apply(&regressed);
+        out.v = self.filters[1].apply(v);
+        out.accel = self.filters[2].apply(match self.acceleration {
             Acceleration::Velocity => v,
             Acceleration::Observer => y_hat_dot,
         });
-        let mut finite = [false; LANES];
         for l in 0..LANES {
-            finite[l] = e[l].is_finite() & vs[l].is_finite() & accel[l].is_finite();
+            out.finite[l] = out.e[l].is_finite() & out.v[l].is_finite() & out.accel[l].is_finite();
         }
-        let estimate = self.estimator.update(&e, &vs, &accel);
-        SmoothedLanes {
-            e,
-            v: vs,
-            accel,
-            finite,
-            estimate,
-        }
+        self.estimator
+            .update(&out.e, &out.v, &out.accel, &mut out.estimate);
     }
 }
 
@@ -334,12 +325,14 @@ mod tests {
                 let field = |f: fn(&DecisionInput) -> f64| -> Lanes {
                     std::array::from_fn(|l| f(&input[l]))
                 };
-                let smoothed = lanes.smooth_and_estimate(
+                let mut smoothed = SmoothedLanes::default();
+                lanes.smooth_and_estimate(
                     &field(|d| d.w_hat_dot),
                     &field(|d| d.residual),
                     &field(|d| d.v),
                     &field(|d| d.w_hat),
                     &field(|d| d.accel),
+                    &mut smoothed,
                 );
                 for l in 0..LANES {
                     assert!(smoothed.finite[l]);

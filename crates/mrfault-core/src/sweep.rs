@@ -42,7 +42,7 @@ use std::cell::RefCell;
 use rayon::prelude::*;
 
 use crate::alarm::{record_event, AlarmEvent, AlarmTracker};
-use crate::decision_lanes::DecisionLanes;
+use crate::decision_lanes::{DecisionLanes, SmoothedLanes};
 use crate::detect::{detect_with, uniform_step};
 use crate::error::{Error, Result};
 use crate::fault::{Fault, FaultKind, Profile};
@@ -708,6 +708,7 @@ fn decide_lanes_generic(
         }
     }
     let k_residual = setup.gains.k_residual;
+    let mut smoothed = SmoothedLanes::default();
     for i in 0..len {
         let s = &b.signals[i];
         let (mut w_hat_dot, mut w_hat) = ([0.0; LANES], [0.0; LANES]);
@@ -719,18 +720,23 @@ fn decide_lanes_generic(
         for l in 0..LANES {
             residual[l] = k_residual * (w_hat_dot[l] - s.w_h_dot[l]); // (16)
         }
-        let smoothed =
-            lanes.smooth_and_estimate(&w_hat_dot, &residual, &b.v[i], &w_hat, &s.y_hat_dot);
+        lanes.smooth_and_estimate(
+            &w_hat_dot,
+            &residual,
+            &b.v[i],
+            &w_hat,
+            &s.y_hat_dot,
+            &mut smoothed,
+        );
         let time = i as f64 * setup.dt;
-        // The scalar path reports an overflowing residual; a non-finite smoothed signal
-        // would make the stage hold, which only the scalar stage does. Either takes the
-        // lane out (for good: the scalar path then scores it), tested in every lane at
-        // once.
-        for l in 0..LANES {
-            live[l] &= residual[l].is_finite() & smoothed.finite[l];
-        }
         for l in 0..LANES {
             if !live[l] {
+                continue;
+            }
+            // The scalar path reports an overflowing residual; a non-finite smoothed
+            // signal would make the stage hold, which only the scalar stage does.
+            if !residual[l].is_finite() || !smoothed.finite[l] {
+                live[l] = false;
                 continue;
             }
             let d = tests[l].decide_estimated(
