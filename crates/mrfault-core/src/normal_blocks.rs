@@ -13,7 +13,7 @@
 //! sees (`tests/sweep.rs` compares the kernel against [`crate::SensorNoise::measure`]).
 
 use crate::rng::{ln, NormalSource, Xoshiro256PlusPlus};
-use crate::sensor_noise::{SensorNoise, SensorNoiseSettings};
+use crate::sensor_noise::{ChannelNoise, SensorNoise, SensorNoiseSettings};
 
 /// Pairs of deviates per block: 16 (32 deviates, 256 bytes); four AVX2 registers of `s`.
 pub(crate) const PAIRS: usize = 16;
@@ -93,6 +93,12 @@ impl BlockSensorNoise {
         }
     }
 
+    /// Whether every channel passes its value through unchanged.
+    pub(crate) fn is_exact(&self) -> bool {
+        let s = &self.settings;
+        [s.x, s.v, s.phi].iter().all(ChannelNoise::is_exact)
+    }
+
     /// [`SensorNoise::sample`].
     #[inline(always)]
     pub(crate) fn sample(&mut self, x: f64, v: f64, phi: f64) -> (f64, f64, f64) {
@@ -145,6 +151,26 @@ mod tests {
                 [want.0, want.1, want.2].map(f64::to_bits),
                 "sample {k}"
             );
+        }
+    }
+
+    #[test]
+    fn exact_sensors_are_recognised() {
+        let exact = |settings: &SensorNoiseSettings| {
+            BlockSensorNoise::new(&SensorNoise::new(settings).unwrap()).is_exact()
+        };
+        let mut settings = SensorNoiseSettings::default();
+        assert!(exact(&settings));
+        settings.v.bias = -0.0; // adds nothing: `ChannelNoise::measure` skips it
+        assert!(exact(&settings));
+        for spoil in [
+            |s: &mut SensorNoiseSettings| s.x.sigma = 1e-9,
+            |s: &mut SensorNoiseSettings| s.v.bias = 1e-9,
+            |s: &mut SensorNoiseSettings| s.phi.step = 1.0,
+        ] {
+            let mut s = SensorNoiseSettings::default();
+            spoil(&mut s);
+            assert!(!exact(&s), "{s:?}");
         }
     }
 }

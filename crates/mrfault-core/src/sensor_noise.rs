@@ -67,6 +67,13 @@ impl ChannelNoise {
         y
     }
 
+    /// Whether [`Self::measure`] returns its value unchanged (none of its three steps
+    /// applies), so that a caller may skip it.
+    pub(crate) fn is_exact(&self) -> bool {
+        let (noisy, quantised) = (self.sigma > 0.0, self.step > 0.0);
+        !noisy && self.bias == 0.0 && !quantised
+    }
+
     /// Every bound, naming the Python keyword arguments `names = [sigma, bias, step]`.
     fn validate(&self, names: [&'static str; 3]) -> Result<()> {
         check_param(

@@ -8,7 +8,8 @@
 //!
 //! 1. **Fused pass, in SIMD lanes.** Per sample: the plant's RK4 step (eqs 4-8), the
 //!    restoring force (2), the sensors (each lane its own noise streams, drawn ahead in
-//!    blocks whose logarithms run in SIMD, [`crate::normal_blocks`]), `w_hat` and the
+//!    blocks whose logarithms run in SIMD, [`crate::normal_blocks`]; skipped when every
+//!    lane measures exactly), `w_hat` and the
 //!    observer and healthy model's RK4 step (9)-(15). Kept are the four signals the
 //!    decision stage reads (`w_hat` per lane, contiguous for its spline; `w_h'`, `y_hat'`
 //!    and the measured `v` per sample in lanes: 32 bytes per scenario-sample in place of
@@ -49,8 +50,8 @@ use crate::fault::{Fault, FaultKind, Profile};
 use crate::ground_motion::GroundMotion;
 use crate::healthy::BoucWenHealthyModel;
 use crate::lanes::{
-    Lanes, PipelineLanes, PipelineStateLanes, PlantInputLanes, PlantLanes, PlantStateLanes,
-    SampleLanes, SignalLanes, LANES,
+    LaneHealth, Lanes, PipelineLanes, PipelineStateLanes, PlantInputLanes, PlantLanes,
+    PlantStateLanes, SampleLanes, SignalLanes, LANES,
 };
 use crate::monitor::Monitor;
 use crate::normal_blocks::BlockSensorNoise;
@@ -441,7 +442,8 @@ impl GroupLanes {
     }
 
     /// The plant's inputs at `time`: the fault's value there (`before`: its limit from the
-    /// left, [`Profile::before`]) split by kind, as `Fault::split_at` splits it.
+    /// left, [`Profile::before`]) split by kind, as `Fault::split_at` splits it. Selects,
+    /// not branches, so that the lanes stay in vector registers.
     #[inline(always)]
     fn inputs(&self, force: Lanes, time: f64, before: bool) -> PlantInputLanes {
         let [delta, start, end] = &self.fault;
@@ -451,16 +453,14 @@ impl GroupLanes {
         };
         for l in 0..LANES {
             let on = if before {
-                time > start[l] && time <= end[l]
+                (time > start[l]) & (time <= end[l])
             } else {
-                time >= start[l] && time < end[l]
+                (time >= start[l]) & (time < end[l])
             };
             let da = if on { delta[l] } else { 0.0 };
-            if self.stiffness[l] {
-                out.stiffness_delta[l] = da;
-            } else {
-                out.damping_delta[l] = da;
-            }
+            let stiffness = self.stiffness[l];
+            out.stiffness_delta[l] = if stiffness { da } else { 0.0 };
+            out.damping_delta[l] = if stiffness { 0.0 } else { da };
         }
         out
     }
@@ -529,29 +529,32 @@ fn fused_pass_generic(
     }
     buffers.signals.reserve(len);
     buffers.v.reserve(len);
-    let mut flagged = [false; LANES];
     let mut y: PlantStateLanes = [[0.0; LANES]; 3];
     let mut start = g.inputs(g.force(setup.ground, 0.0), 0.0, false);
     let mut state: PipelineStateLanes = [[0.0; LANES]; 5];
     let mut previous = SampleLanes::default();
     let mut w_limit = [DIVERGENCE_FACTOR * grid_w_bound(setup); LANES];
+    let mut health = LaneHealth::default();
+    let exact = g.noise.iter().all(BlockSensorNoise::is_exact);
     let n = g.substeps as f64;
     for k in 0..len {
         let phi = g.plant.restoring_force(&y);
-        let mut measured = SampleLanes::default();
-        for l in 0..LANES {
-            let (x, v, p) = g.noise[l].sample(y[0][l], y[1][l], phi[l]);
-            (measured.x[l], measured.v[l], measured.phi[l]) = (x, v, p);
-        }
+        let measured = if exact {
+            SampleLanes {
+                x: y[0],
+                v: y[1],
+                phi,
+            }
+        } else {
+            let mut measured = SampleLanes::default();
+            for l in 0..LANES {
+                let (x, v, p) = g.noise[l].sample(y[0][l], y[1][l], phi[l]);
+                (measured.x[l], measured.v[l], measured.phi[l]) = (x, v, p);
+            }
+            measured
+        };
         let w_hat = g.pipeline.w_hat(&measured);
-        for l in 0..LANES {
-            let usable = phi[l].is_finite()
-                && measured.x[l].is_finite()
-                && measured.v[l].is_finite()
-                && measured.phi[l].is_finite()
-                && w_hat[l].is_finite();
-            flagged[l] |= !usable;
-        }
+        health.require_finite(&[phi, measured.x, measured.v, measured.phi, w_hat]);
         if k == 0 {
             state = g.pipeline.initial(&measured, &w_hat);
             for l in 0..LANES {
@@ -559,14 +562,8 @@ fn fused_pass_generic(
             }
         } else {
             let next = g.pipeline.step(&state, &previous, &measured, grid.step);
-            for l in 0..LANES {
-                let bounded = next[4][l].abs() <= w_limit[l];
-                let mut finite = true;
-                for signal in &next {
-                    finite &= signal[l].is_finite();
-                }
-                flagged[l] |= !(finite && bounded);
-            }
+            health.require_finite(&next);
+            health.require_bounded(&next[4], &w_limit);
             state = next;
         }
         buffers.signals.push(g.pipeline.signals(&state, &measured));
@@ -593,16 +590,12 @@ fn fused_pass_generic(
                 g.inputs(end_force, end_time, true),
             ];
             y = g.plant.step(&y, &inputs, dt / n);
-            for l in 0..LANES {
-                let bad = !(y[2][l].abs() <= g.w_limit[l])
-                    || !y[0][l].is_finite()
-                    || !y[1][l].is_finite();
-                flagged[l] |= bad;
-            }
+            health.require_finite(&y);
+            health.require_bounded(&y[2], &g.w_limit);
             start = g.inputs(end_force, end_time, false);
         }
     }
-    flagged
+    health.flagged()
 }
 
 /// The detector's initial `|w_h|` bound, as its pipeline sets it.

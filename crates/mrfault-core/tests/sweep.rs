@@ -11,8 +11,9 @@ use mrfault_core::{
 };
 
 /// A grid of 21 scenarios (three lane groups, the last one partial): healthy and faulty,
-/// both kinds, several sizes, seeds and one plant mismatch.
-fn scenarios(onset: f64, duration: f64) -> Vec<SweepScenario> {
+/// both kinds, several sizes, seeds and one plant mismatch; noisy sensors, or exact ones
+/// (which the kernel's pass skips).
+fn scenarios(onset: f64, duration: f64, noisy: bool) -> Vec<SweepScenario> {
     let mut out = Vec::new();
     let mismatch = IsolatorParams {
         c: IsolatorParams::default().c * 1.1,
@@ -38,7 +39,11 @@ fn scenarios(onset: f64, duration: f64) -> Vec<SweepScenario> {
                 plant,
                 fault: fault
                     .map(|(kind, d)| Fault::step(kind, d, onset, onset + duration).unwrap()),
-                noise: SensorNoiseSettings::white(1e-4, 1e-3, 1e3, 17 * i as u64 + seed),
+                noise: if noisy {
+                    SensorNoiseSettings::white(1e-4, 1e-3, 1e3, 17 * i as u64 + seed)
+                } else {
+                    SensorNoiseSettings::default()
+                },
                 scoring: Scoring {
                     onset,
                     duration,
@@ -79,27 +84,32 @@ fn every_dispatch_level_equals_the_scalar_path() {
         settings: SequentialSettings::default(),
         dt: 1e-3,
     };
-    let cases = scenarios(4.0, 10.0);
-    let reference: Vec<ScenarioMetrics> = cases
-        .iter()
-        .map(|s| score_scalar(&setup, s).unwrap())
-        .collect();
-    // The grid must exercise the metrics, not only agree on zeros.
-    assert!(reference.iter().any(|m| m.detected), "{reference:?}");
-    assert!(reference.iter().any(|m| m.delta_a_error.is_finite()));
-    let levels = Dispatch::available();
-    println!("dispatch levels on this machine: {levels:?}");
-    for level in levels {
-        for threads in [1, 2] {
-            let got = sweep_with(&setup, &cases, Some(threads), level).unwrap();
-            assert_eq!(got.len(), cases.len());
-            for (i, (g, r)) in got.iter().zip(&reference).enumerate() {
-                let g = g.as_ref().unwrap();
-                assert!(
-                    !g.scalar,
-                    "{level:?}: scenario {i} fell back to the scalar path"
-                );
-                assert!(same(g, r), "{level:?}, scenario {i}:\n{g:?}\n{r:?}");
+    for noisy in [true, false] {
+        let cases = scenarios(4.0, 10.0, noisy);
+        let reference: Vec<ScenarioMetrics> = cases
+            .iter()
+            .map(|s| score_scalar(&setup, s).unwrap())
+            .collect();
+        // The grid must exercise the metrics, not only agree on zeros.
+        assert!(reference.iter().any(|m| m.detected), "{reference:?}");
+        assert!(reference.iter().any(|m| m.delta_a_error.is_finite()));
+        let levels = Dispatch::available();
+        println!("dispatch levels on this machine: {levels:?}");
+        for level in levels {
+            for threads in [1, 2] {
+                let got = sweep_with(&setup, &cases, Some(threads), level).unwrap();
+                assert_eq!(got.len(), cases.len());
+                for (i, (g, r)) in got.iter().zip(&reference).enumerate() {
+                    let g = g.as_ref().unwrap();
+                    assert!(
+                        !g.scalar,
+                        "{level:?}, noisy {noisy}: scenario {i} fell back to the scalar path"
+                    );
+                    assert!(
+                        same(g, r),
+                        "{level:?}, noisy {noisy}, scenario {i}:\n{g:?}\n{r:?}"
+                    );
+                }
             }
         }
     }
@@ -116,7 +126,7 @@ fn a_diverging_lane_is_rerun_on_the_scalar_path_and_reports_its_error() {
         settings: SequentialSettings::default(),
         dt: 1e-3,
     };
-    let mut cases = scenarios(3.0, 6.0);
+    let mut cases = scenarios(3.0, 6.0, true);
     cases.truncate(8);
     // A damping fault far below -c / ((1 - alpha0) kappa) makes the plant unstable.
     cases[3].fault = Some(Fault::step(FaultKind::Damping, -5.0, 3.0, 9.0).unwrap());
