@@ -5,7 +5,7 @@ residuals bit-identical to the unsplit stream (also inside the warm-up lag and i
 dropout gap); corrupted, truncated, foreign or other-version bytes raise ``InputError``
 naming ``checkpoint`` and never load.
 
-The byte layout (crates/mrfault-core/src/checkpoint.rs, version 5): magic ``MRFAULT\\0``,
+The byte layout (crates/mrfault-core/src/checkpoint.rs, version 6): magic ``MRFAULT\\0``,
 format version u32, kind u32 (1 detector, 2 monitor, 3 monitor with a damper), payload
 length u32, payload (bincode of the serde state: parameters, gains, dt, lag, the
 pipeline's states, the input rings, the counters), FNV-1a 64-bit checksum u64 of
@@ -45,7 +45,7 @@ SHORT_GAP = (1500, 1505)
 #: Checkpoints inside the gaps, at their first sample and at their last.
 GAP_SPLITS = [1000, 1010, 1029, 1502]
 
-# Byte offsets of version 5 (see the module docstring and checkpoint.rs).
+# Byte offsets of version 6 (see the module docstring and checkpoint.rs).
 VERSION_AT = 8
 KIND_AT = 12
 PAYLOAD_AT = 20
@@ -279,13 +279,14 @@ def test_foreign_bytes_are_refused(checkpoint: bytes) -> None:
     assert_refused(b"MRFAULT\0" + bytes(n - 8))  # zeros: version 0
 
 
-@pytest.mark.parametrize("version", [0, 1, 2, 3, 4, 6, 2**31, 2**32 - 1])
+@pytest.mark.parametrize("version", [0, 1, 2, 3, 4, 5, 7, 2**31, 2**32 - 1])
 def test_other_versions_are_refused(checkpoint: bytes, version: int) -> None:
     # Resealed, so that the version check itself must object, not the checksum; version 1
     # is mrfault 0.1's hand-laid-out format, 2 the one before the sequential decision stage,
     # 3 the one before the anchored fit's velocity sum, 4 the one before the controlled
-    # monitor (the same detector payload, refused all the same: versions are not guessed at).
-    fragment = f"has format version {version}, this build reads version 5"
+    # monitor (the same detector payload, refused all the same: versions are not guessed at),
+    # 5 the one before the alarm events' raised time.
+    fragment = f"has format version {version}, this build reads version 6"
     assert_refused(patched(checkpoint, VERSION_AT, "<I", version), fragment)
     unsealed = bytearray(checkpoint)
     struct.pack_into("<I", unsealed, VERSION_AT, version)

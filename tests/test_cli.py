@@ -27,7 +27,7 @@ DETECT_HEADER = (
 #: The paper's signals among the columns of ``mrfault detect`` (finite everywhere); the
 #: decision stage's follow (its estimates are NaN while undetermined).
 SIGNAL_COLUMNS = 11
-EVENTS_HEADER = "kind,start [s],end [s],delta_a [-],ci_low [-],ci_high [-]"
+EVENTS_HEADER = "kind,start [s],end [s],delta_a [-],ci_low [-],ci_high [-],raised [s]"
 
 #: Synthetic record: duration [s], sampling step [s], peak ground acceleration [g].
 RECORD_DURATION = 25.0
@@ -345,6 +345,7 @@ def test_detect_writes_the_alarm_events_of_a_faulted_record(capsys, stiffness_cs
         assert (row[2] == "") == (alarm.end is None)
         assert row[2] == "" or float(row[2]) == alarm.end
         assert (float(row[3]), (float(row[4]), float(row[5]))) == (alarm.delta_a, alarm.ci)
+        assert float(row[6]) == alarm.raised >= alarm.start
     # a stiffness alarm raised inside the fault window, sized beyond the verdict's
     # threshold (|dA| > 0.1, the library's default) with the fault's sign
     stiff = [r for r in rows if r[0] == "stiffness" and FAULT_START <= float(r[1]) < FAULT_END]

@@ -76,14 +76,44 @@ def test_roc_table_of_frames_equals_evaluate_roc(frames, roc):
     assert mf.roc_table(frames).equals(roc)
 
 
-def test_a_lower_threshold_trades_false_alarms_for_smaller_faults(roc):
+#: A plant 0.5 % softer than the model: parameters a little off, as a commissioned
+#: isolator's always are. On these records it raises alarms in healthy runs at the low
+#: threshold and none at the default (found by sweeping kappa x 0.99 .. 0.998).
+SOFTER = 0.995
+
+
+def test_a_lower_threshold_trades_false_alarms_for_smaller_faults():
     # -0.01 is below the default threshold 0.025 and above 0.002: the low threshold finds
-    # it, and pays with alarms before the onsets that the default does not raise.
-    small = roc[(roc["kind"] == "stiffness")].set_index("threshold")
-    assert small.loc[DEFAULT_THRESHOLD, "detection_probability"] == 0.0
-    assert small.loc[0.002, "detection_probability"] > 0.0
-    assert small.loc[DEFAULT_THRESHOLD, "pre_onset_events"] == 0
-    assert small.loc[0.002, "pre_onset_events"] > 0
+    # it more often, and pays with alarms in healthy runs that the default does not raise.
+    model = mf.IsolatorParams()
+    plant = mf.IsolatorParams.from_dict(dict(model.to_dict(), kappa=model.kappa * SOFTER))
+    roc = mf.evaluate_roc(RECORDS, thresholds=list(THRESHOLDS), faults=[FAULTS[0]],
+                          seeds=2, onset=4.0, mismatch=[plant])
+    by = roc.set_index("threshold")
+    low, default = by.loc[0.002], by.loc[DEFAULT_THRESHOLD]
+    assert low.detection_probability > default.detection_probability
+    assert low.false_alarm_events > 0
+    assert default.false_alarm_events == 0
+
+
+def test_detections_dated_before_the_onset_are_not_false_alarms(frames):
+    # The decision stage dates an event back to when its evidence began, which for a
+    # detection can be before the onset: such an event was still raised after it, and
+    # counts as the detection, not as a false alarm before the onset. The faulty runs at
+    # the low threshold, rebuilt through mf.detect: some events are dated before the
+    # onset and raised after it, and no run counts a false alarm.
+    onset, frame = GRID["onset"], frames[0.002]
+    dated_back = 0
+    for row in frame[frame["kind"] != "healthy"].itertuples(index=False):
+        gm = dict(RECORDS)[row.record]
+        fault = getattr(mf.Fault, row.kind)(delta_a=row.delta_a, start=onset, end=onset + 10)
+        sim = mf.simulate(gm, fault=fault, dt=1e-3)
+        sensors = mf.SensorNoise(seed=row.noise_seed, **mf.evaluation.DEFAULT_NOISE)
+        events = mf.detect(*sensors.measure(sim), threshold=0.002).events
+        raised_before = sum(1 for e in events if e.raised < onset)
+        assert row.false_alarm_events == raised_before
+        dated_back += sum(1 for e in events if e.start < onset <= e.raised)
+    assert dated_back > 0
 
 
 @pytest.mark.parametrize(

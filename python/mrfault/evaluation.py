@@ -15,12 +15,16 @@ Scoring (the rules of ``benches/eval_noise.py``):
 - onset ``t0``: when a quarter of the record's Arias intensity (the cumulative sum of the
   squared ground acceleration) has arrived, or a fixed time; the fault acts on
   ``[t0, t0 + duration)``;
-- detected: an alarm of the fault's kind starts within ``window`` s of the onset and lasts
-  ``sustained`` s; delay: from the onset to that alarm's first sample (NaN if undetected);
+- detected: the first sample within ``window`` s after the onset whose verdict names the
+  fault's kind begins a run of that verdict at least ``sustained`` s long (only that first
+  run is tried); delay: from the onset to that sample (NaN if undetected);
 - kind_right: the first alarm sample after the onset (within ``window``) names the fault's
-  kind; event_kind_right: the first alarm event starting in that window has its kind;
-- false alarms: events (and alarm samples) before the onset of a fault run, and all of
-  them in a healthy run;
+  kind; event_kind_right: the first alarm event *raised* in that window has its kind (its
+  final kind, after any revision);
+- false alarms: alarm events raised before the onset of a fault run (by the time the
+  alarm was raised, ``Alarm.raised``: the decision stage dates an event's ``start`` back
+  to when its evidence began, which for a detection can be before the onset) and alarm
+  samples before the onset; all of them in a healthy run;
 - delta_a_error: median estimate of the fault's kind from 2 s after the onset to the end
   of the fault window, minus dA (NaN for a healthy run);
 - residual_rms_ratio: rms of the smoothed residual during the fault window over its rms
@@ -233,11 +237,20 @@ def _faults(faults: Any) -> list[tuple[str, float]]:
     return out
 
 
+def _listed(value: Any, name: str, what: str) -> list[Any]:
+    """``value`` as a list, or an ``InputError`` naming ``name`` if it is not a list of
+    ``what`` (a string is not a list here)."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
+        raise InputError(f"`{name}` must be a list of {what}, got {value!r}", name,
+                         f"not a list of {what}")
+    return list(value)
+
+
 def _noises(noise: Any) -> list[dict[str, float] | None]:
     if noise is None or isinstance(noise, (Mapping, SensorNoise)):
         noise = [noise]
     out: list[dict[str, float] | None] = []
-    for i, item in enumerate(noise):
+    for i, item in enumerate(_listed(noise, "noise", "None, SensorNoise or dict")):
         if item is None:
             out.append(None)
             continue
@@ -262,14 +275,17 @@ def _noises(noise: Any) -> list[dict[str, float] | None]:
 def _seeds(seeds: Any) -> list[int]:
     if isinstance(seeds, numbers.Integral) and not isinstance(seeds, bool):
         return list(range(_check_positive("seeds", seeds, integer=True)))
-    try:
-        out = [int(s) for s in seeds]
-    except (TypeError, ValueError):
+    listed = _listed(seeds, "seeds", "integers") if not isinstance(seeds, numbers.Real) else None
+    if listed is None or any(
+        not isinstance(s, numbers.Integral) or isinstance(s, bool) for s in listed
+    ):
+        # A float seed is refused, not truncated: 1.7 and 1 would be the same scenario.
         raise InputError(
             f"`seeds` must be a count or a list of integers, got {seeds!r}",
             "seeds",
             "not a count or a list of integers",
-        ) from None
+        )
+    out = [int(s) for s in listed]
     if not out or any(s < 0 for s in out):
         raise InputError(
             f"`seeds` = {seeds!r} must list non-negative integers", "seeds", "empty or negative"
@@ -281,7 +297,7 @@ def _rates(rates: Any) -> list[int]:
     if isinstance(rates, numbers.Real):
         rates = [rates]
     out = []
-    for rate in rates:
+    for rate in _listed(rates, "rates", "sampling rates [Hz]"):
         ok = isinstance(rate, numbers.Real) and not isinstance(rate, bool) and rate > 0
         if ok:
             ok = math.isfinite(rate) and float(SIMULATION_RATE / rate).is_integer()
@@ -303,7 +319,7 @@ def _mismatches(mismatch: Any) -> list[dict[str, float] | None]:
     if mismatch is None or isinstance(mismatch, IsolatorParams):
         mismatch = [mismatch]
     out: list[dict[str, float] | None] = []
-    for i, item in enumerate(mismatch):
+    for i, item in enumerate(_listed(mismatch, "mismatch", "None or IsolatorParams")):
         if item is None:
             out.append(None)
         elif isinstance(item, IsolatorParams):
@@ -344,7 +360,9 @@ def _score(
         out["false_alarm_events"] = len(events)
         out["false_alarm_samples"] = int(alarm.sum())
     else:
-        out["false_alarm_events"] = sum(1 for e in events if e.start < t0)
+        # By when each alarm was raised: one raised after the onset is the detection,
+        # however far back the decision stage dates its evidence (``start``).
+        out["false_alarm_events"] = sum(1 for e in events if e.raised < t0)
         out["false_alarm_samples"] = int(alarm[before].sum())
     during = (t >= t0) & (t < t0 + duration)
     quiet = (t >= t[0] + warmup) & before
@@ -360,7 +378,7 @@ def _score(
     after = (t >= t0) & (t <= t0 + window)
     alarmed = np.flatnonzero(after & (verdict >= 1))
     out["kind_right"] = bool(alarmed.size) and int(verdict[alarmed[0]]) == code
-    later = [e for e in events if t0 <= e.start <= t0 + window]
+    later = [e for e in events if t0 <= e.raised <= t0 + window]
     out["event_kind_right"] = bool(later) and int(later[0].kind) == code
     right = np.flatnonzero(after & (verdict == code))
     detected, delay = False, math.nan
@@ -624,6 +642,16 @@ def evaluate(
                          "set by rates")
     model = params.to_dict() if params is not None else None
     # The decision options are checked here, once, rather than in every worker.
+    known = set(inspect.signature(detect).parameters) - {"t", "x", "v", "phi", "params", "u",
+                                                        "damper", "out"}
+    for name in decision_options:
+        if name not in known:
+            raise InputError(
+                f"`{name}` is not an option of evaluate or a decision option of "
+                f"mrfault.detect ({', '.join(sorted(known))})",
+                name,
+                "unknown option",
+            )
     probe = np.zeros(16)
     detect(np.arange(16) * 1e-3, probe, probe, probe, params=params, **decision_options)
 

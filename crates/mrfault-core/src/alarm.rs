@@ -1,5 +1,5 @@
 //! Alarm events: the runs of samples whose verdict names a fault, with their kind, onset,
-//! clearing time and estimated size. The rule is the decision stage's verdict as it is
+//! the time the alarm was raised, clearing time and estimated size. The rule is the decision stage's verdict as it is
 //! (no debounce of its own); an event ends where the verdict stops naming a fault or names
 //! another kind with another onset. A kind revised while the alarm is open (same onset)
 //! stays one event, of the latest kind.
@@ -17,9 +17,14 @@ const Z_95: f64 = 1.959_963_984_540_054;
 pub struct AlarmEvent {
     /// The fault's kind ([`Verdict::Stiffness`] or [`Verdict::Damping`]).
     pub kind: Verdict,
-    /// Onset [s]: the first sample with this verdict, less the decision stage's
-    /// [`Decision::since`] (when its evidence began to accumulate).
+    /// Onset [s]: the decision stage's estimate of when the fault began, the first sample
+    /// with this verdict less its [`Decision::since`] (when its evidence began to
+    /// accumulate). Earlier than [`Self::raised`], sometimes by seconds.
     pub start: f64,
+    /// Time [s] of the first sample with this verdict: when the alarm was raised, what an
+    /// operator sees. Scoring an alarm as early or late against a known onset must use
+    /// this, not `start`.
+    pub raised: f64,
     /// Time [s] of the first sample without it; `None` while the alarm is open.
     pub end: Option<f64>,
     /// The estimated size `dA` of this kind at the event's last alarm sample: the decision
@@ -89,6 +94,7 @@ impl AlarmTracker {
             let event = AlarmEvent {
                 kind,
                 start: time - since,
+                raised: time,
                 end: None,
                 delta_a: f64::NAN,
                 ci: (f64::NAN, f64::NAN),
@@ -132,5 +138,47 @@ pub fn record_event(events: &mut Vec<AlarmEvent>, event: AlarmEvent) {
     match events.last_mut() {
         Some(last) if same_onset(last.start, event.start) => *last = event,
         _ => events.push(event),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn decision(verdict: Verdict, since: f64) -> Decision {
+        Decision {
+            verdict,
+            since,
+            stiffness: -0.1,
+            stderr: [0.01, 0.01],
+            ..Decision::UNDETERMINED
+        }
+    }
+
+    #[test]
+    fn an_event_is_dated_back_but_raised_at_its_first_alarm_sample() {
+        // Evidence accumulating for 2.5 s before the first stiffness sample at 12 s: the
+        // event starts at 9.5 s and was raised at 12 s, also after its kind is revised.
+        let mut tracker = AlarmTracker::default();
+        assert!(
+            !tracker
+                .update(11.999, &decision(Verdict::Healthy, 0.0))
+                .opened
+        );
+        assert!(
+            tracker
+                .update(12.0, &decision(Verdict::Stiffness, 2.5))
+                .opened
+        );
+        let open = *tracker.open().unwrap();
+        assert_eq!((open.start, open.raised), (9.5, 12.0));
+        tracker.update(12.001, &decision(Verdict::Damping, 2.501));
+        let revised = *tracker.open().unwrap();
+        assert_eq!(revised.kind, Verdict::Damping);
+        assert_eq!((revised.start, revised.raised), (9.5, 12.0));
+        let closed = tracker
+            .update(13.0, &decision(Verdict::Healthy, 0.0))
+            .closed;
+        assert_eq!(closed.map(|e| (e.raised, e.end)), Some((12.0, Some(13.0))));
     }
 }

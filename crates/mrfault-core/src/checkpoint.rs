@@ -29,8 +29,8 @@ const MAGIC: &[u8; 8] = b"MRFAULT\0";
 /// Bumped whenever the payload changes; older versions are refused, not guessed at.
 /// Version 1 (mrfault 0.1.0) was a hand-laid-out detector state; 4 added the anchored
 /// fit's velocity sum to the sequential test, 5 the controlled monitor (kind 3; the
-/// detector's and monitor's payloads are version 4's).
-pub const CHECKPOINT_VERSION: u32 = 5;
+/// detector's and monitor's payloads are version 4's), 6 the alarm events' raised time.
+pub const CHECKPOINT_VERSION: u32 = 6;
 const HEADER_LEN: usize = 8 + 4 + 4 + 4;
 const CHECKSUM_LEN: usize = 8;
 const DETECTOR_KIND: u32 = 1;

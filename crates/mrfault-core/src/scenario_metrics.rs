@@ -2,12 +2,15 @@
 //! (the rules of `mrfault.evaluate`, python/mrfault/evaluation.py, which this reproduces
 //! bit for bit):
 //!
-//! - false alarms: alarm events (by onset) and alarm samples before the fault's onset
-//!   `t0`, all of them in a healthy run;
+//! - false alarms: alarm events raised before the fault's onset `t0` (by
+//!   [`AlarmEvent::raised`], not by the onset the decision stage dates them to: an alarm
+//!   raised after `t0` is the detection) and alarm samples before `t0`; all of them in a
+//!   healthy run;
 //! - `residual_rms_ratio`: the rms of the smoothed residual on `[t0, t0 + duration)` over
 //!   its rms on `[t_first + warmup, t0)` (NaN when the latter is 0 or empty);
 //! - kind right: the first alarm sample in `[t0, t0 + window]` names the fault's kind;
-//!   event kind right: so does the first event starting in that window;
+//!   event kind right: so does the first event raised in that window (of its final
+//!   kind, after any revision);
 //! - detected: the first sample of the right kind in that window starts a run of it at
 //!   least `sustained` long; the delay is from `t0` to that sample;
 //! - `delta_a_error`: the median of the finite estimates of the fault's kind on
@@ -50,9 +53,9 @@ pub struct ScenarioMetrics {
     pub delay: f64,
     /// The first alarm sample in the window names the kind (`None` when healthy).
     pub kind_right: Option<bool>,
-    /// The first event starting in the window has the kind (`None` when healthy).
+    /// The first event raised in the window has the kind (`None` when healthy).
     pub event_kind_right: Option<bool>,
-    /// Alarm events before the onset (all of them when healthy).
+    /// Alarm events raised before the onset (all of them when healthy).
     pub false_alarm_events: u64,
     /// Alarm samples before the onset (all of them when healthy).
     pub false_alarm_samples: u64,
@@ -191,12 +194,14 @@ impl MetricsAccumulator {
             out.false_alarm_samples = self.false_alarm_samples;
             return out;
         };
-        out.false_alarm_events = events.iter().filter(|e| e.start < t0).count() as u64;
+        // By the time an alarm was raised: an event raised after the onset is the
+        // detection, however far back the decision stage dates its evidence.
+        out.false_alarm_events = events.iter().filter(|e| e.raised < t0).count() as u64;
         out.false_alarm_samples = self.false_alarm_samples;
         out.kind_right = Some(self.first_alarm == Some(code));
         let first_event = events
             .iter()
-            .find(|e| t0 <= e.start && e.start <= t0 + s.window);
+            .find(|e| t0 <= e.raised && e.raised <= t0 + s.window);
         out.event_kind_right = Some(first_event.is_some_and(|e| e.kind == code));
         let dt = self.second_time - self.first_time;
         if let Some(start) = self.right_start {
@@ -274,6 +279,55 @@ fn median(values: &mut [f64]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pre_onset_false_alarms_and_event_kinds_go_by_when_an_alarm_was_raised() {
+        // Onset 10 s, window 3 s. A damping alarm raised at 4 s is a false alarm; the
+        // stiffness alarm raised at 11 s is the detection, although the decision stage dates
+        // it back to 8 s, before the onset: neither a false alarm nor outside the window.
+        let scoring = Scoring {
+            onset: 10.0,
+            duration: 10.0,
+            window: 3.0,
+            sustained: 0.5,
+            warmup: 0.5,
+            kind: Some(FaultKind::Stiffness),
+            delta_a: -0.1,
+        };
+        let event = |kind, start, raised, end| AlarmEvent {
+            kind,
+            start,
+            raised,
+            end,
+            delta_a: -0.1,
+            ci: (-0.11, -0.09),
+        };
+        let events = [
+            event(Verdict::Damping, 3.5, 4.0, Some(4.5)),
+            event(Verdict::Stiffness, 8.0, 11.0, None),
+        ];
+        let mut acc = MetricsAccumulator::default();
+        acc.start(&scoring);
+        for k in 0..=200 {
+            let time = k as f64 * 0.1;
+            let verdict = if (4.0..4.5).contains(&time) {
+                Verdict::Damping
+            } else if time >= 11.0 {
+                Verdict::Stiffness
+            } else {
+                Verdict::Healthy
+            };
+            acc.push(time, verdict, [-0.1, 0.0], 0.0);
+        }
+        let m = acc.finish(&events);
+        assert_eq!(m.false_alarm_events, 1);
+        assert_eq!(m.event_kind_right, Some(true));
+        assert!(m.detected);
+        // Dated by `start`, the detection would have counted as a second false alarm and
+        // the window would have held no event.
+        let by_start = events.iter().filter(|e| e.start < scoring.onset).count();
+        assert_eq!(by_start, 2);
+    }
 
     #[test]
     fn pairwise_sum_is_exact_on_integers_and_median_takes_the_middle() {

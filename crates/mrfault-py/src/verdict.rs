@@ -36,7 +36,12 @@ pub(crate) fn verdict_object(py: Python<'_>, verdict: Verdict) -> PyResult<Py<Py
 ///     ``Verdict.STIFFNESS``, ``Verdict.DAMPING``, ``Verdict.COIL`` or
 ///     ``Verdict.STUCK_VOLTAGE``.
 /// start : float
-///     Time [s] of the first sample with this verdict.
+///     The fault's onset [s] as the decision stage estimates it: the first sample with
+///     this verdict less the time its evidence took to accumulate, so earlier than
+///     ``raised``, sometimes by seconds.
+/// raised : float
+///     Time [s] of the first sample with this verdict: when the alarm was raised. Score
+///     an alarm against a known onset by this, not by ``start``.
 /// end : float or None
 ///     Time [s] of the first sample without it; None while the alarm is open.
 /// delta_a : float
@@ -51,6 +56,8 @@ pub struct PyAlarm {
     #[pyo3(get)]
     start: f64,
     #[pyo3(get)]
+    raised: f64,
+    #[pyo3(get)]
     end: Option<f64>,
     #[pyo3(get)]
     delta_a: f64,
@@ -63,6 +70,7 @@ impl PyAlarm {
         Ok(Self {
             kind: verdict_object(py, e.kind)?,
             start: e.start,
+            raised: e.raised,
             end: e.end,
             delta_a: e.delta_a,
             ci: e.ci,
@@ -81,8 +89,8 @@ impl PyAlarm {
         let kind = self.kind.bind(py).str()?;
         let end = self.end.map_or("None".to_string(), |e| format!("{e}"));
         Ok(format!(
-            "Alarm(kind={kind}, start={}, end={end}, delta_a={:.4}, ci=({:.4}, {:.4}))",
-            self.start, self.delta_a, self.ci.0, self.ci.1
+            "Alarm(kind={kind}, start={}, raised={}, end={end}, delta_a={:.4}, ci=({:.4}, {:.4}))",
+            self.start, self.raised, self.delta_a, self.ci.0, self.ci.1
         ))
     }
 }

@@ -455,7 +455,6 @@ def evaluate(args: argparse.Namespace) -> int:
     if any(not (_math.isfinite(h) and h > 0) for h in roc_thresholds):
         raise CliError("--roc-thresholds must be finite and > 0")
     out = _Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     seeds = 1 if args.quick else 3
     roc_faults = _roc_faults(sizes)
     started = time.perf_counter()
@@ -464,8 +463,16 @@ def evaluate(args: argparse.Namespace) -> int:
         from concurrent.futures import ProcessPoolExecutor
 
         pool = ProcessPoolExecutor(args.processes)
+    # With workers, one chunk per record (its healthy run and every fault): the kernel
+    # fills its eight lanes with the record's scenarios. Chunks of one simulation each
+    # (evaluate's default) leave most lanes empty and ran slower on 2 processes than
+    # the whole grid in this one.
+    def chunk(fault_list: list[tuple[str, float]]) -> int:
+        return len(fault_list) + 1
+
     try:
-        frame = mf.evaluate(records, faults=faults, seeds=seeds, executor=pool, **settings)
+        frame = mf.evaluate(records, faults=faults, seeds=seeds, executor=pool,
+                            chunk_size=chunk(faults), **settings)
         grid_seconds = time.perf_counter() - started
         roc = None
         if roc_thresholds:
@@ -476,7 +483,8 @@ def evaluate(args: argparse.Namespace) -> int:
                 if own is not None and h == own:
                     continue
                 frames[h] = mf.evaluate(records, faults=roc_faults, seeds=seeds,
-                                        executor=pool, threshold=h, **options)
+                                        executor=pool, chunk_size=chunk(roc_faults),
+                                        threshold=h, **options)
             # The grid itself is the ROC's point at its own threshold (the default if
             # none was given): its rows of the ROC's faults, no second run.
             own_h = own if own is not None else DEFAULT_THRESHOLD
@@ -487,6 +495,7 @@ def evaluate(args: argparse.Namespace) -> int:
             pool.shutdown()
     seconds = time.perf_counter() - started
     summary = mf.evaluate_summary(frame)
+    out.mkdir(parents=True, exist_ok=True)  # only now: a bad option leaves no directory
     frame.to_csv(out / "scenarios.csv", index=False)
     note(f"wrote {out / 'scenarios.csv'} ({len(frame)} scenarios in {grid_seconds:.1f} s)")
     if roc is not None:

@@ -66,9 +66,11 @@ DETECT_COLUMNS: tuple[tuple[str, str], ...] = (
 )
 
 #: Columns of the alarm-event file of ``mrfault detect --events``: (name, unit). ``kind`` is
-#: the fault's kind (stiffness or damping), ``end`` is empty while the alarm is still open
-#: at the end of the record, ``delta_a`` the estimated size and ``ci_low``, ``ci_high`` its
-#: confidence interval (mrfault.Alarm).
+#: the fault's kind (stiffness or damping), ``start`` the onset the decision stage dates
+#: the fault to, ``end`` is empty while the alarm is still open at the end of the record,
+#: ``delta_a`` the estimated size and ``ci_low``, ``ci_high`` its confidence interval,
+#: ``raised`` when the alarm was raised (mrfault.Alarm; last, so that files read by
+#: column position before it was added read the same).
 EVENT_COLUMNS: tuple[tuple[str, str], ...] = (
     ("kind", ""),
     ("start", "s"),
@@ -76,6 +78,7 @@ EVENT_COLUMNS: tuple[tuple[str, str], ...] = (
     ("delta_a", "-"),
     ("ci_low", "-"),
     ("ci_high", "-"),
+    ("raised", "s"),
 )
 
 #: Columns ``mrfault detect`` needs in its input.

@@ -456,7 +456,7 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=raw,
         allow_abbrev=False,
     )
-    ev.add_argument("--quick", action="store_true", help="the small grid (about a minute)")
+    ev.add_argument("--quick", action="store_true", help="the small grid (seconds)")
     ev.add_argument(
         "--out",
         metavar="DIR",

@@ -170,6 +170,7 @@ def event_rows(events: _Any) -> list[list[str]]:
                 repr(float(alarm.delta_a)),
                 repr(float(low)),
                 repr(float(high)),
+                repr(float(alarm.raised)),
             ]
         )
     return rows
@@ -202,7 +203,8 @@ def event_lines(events: _Any) -> list[str]:
         low, high = alarm.ci
         end = "open" if alarm.end is None else f"{alarm.end:.3f} s"
         lines.append(
-            f"  {_kind(alarm):<9} from {alarm.start:.3f} s to {end}: dA {alarm.delta_a:+.3f} "
+            f"  {_kind(alarm):<9} from {alarm.start:.3f} s (raised at {alarm.raised:.3f} s) "
+            f"to {end}: dA {alarm.delta_a:+.3f} "
             f"(95 % interval {low:+.3f} .. {high:+.3f})"
         )
     return lines
