@@ -227,7 +227,7 @@ def test_a_checkpoint_round_trips_to_the_same_bytes(checkpoint: bytes) -> None:
     assert mf.Detector.from_bytes(checkpoint).to_bytes() == checkpoint
     assert resealed(checkpoint) == checkpoint  # the test's FNV-1a is the core's
     assert checkpoint[:8] == b"MRFAULT\0"
-    assert struct.unpack_from("<II", checkpoint, VERSION_AT) == (5, 1)  # version, detector
+    assert struct.unpack_from("<II", checkpoint, VERSION_AT) == (6, 1)  # version, detector
     assert struct.unpack_from("<Q", checkpoint, LAG_AT) == (LAG,)
 
 

@@ -36,8 +36,25 @@ def _pyplot() -> Any:
     return plt
 
 
-def _label(kind: str, rate: int, noise: int, mismatch: int) -> str:
-    return f"{kind} ({rate} Hz, noise {noise}, mismatch {mismatch})"
+def _setting(frame: Any, rate: int, noise: int, mismatch: int) -> str:
+    """The rate, and the noise setting and plant mismatch (indices into ``evaluate``'s
+    lists) only where the frame has several: "noise 0" read as no noise."""
+    parts = [f"{rate} Hz"]
+    if frame["noise"].nunique() > 1:
+        parts.append(f"noise setting {noise}")
+    if frame["mismatch"].nunique() > 1:
+        parts.append(f"plant mismatch {mismatch}")
+    return ", ".join(parts)
+
+
+def _label(frame: Any, kind: str, rate: int, noise: int, mismatch: int) -> str:
+    return f"{kind} ({_setting(frame, rate, noise, mismatch)})"
+
+
+def _style(kind: str) -> dict[str, str]:
+    """Kinds often coincide: distinct markers and a dashed damping line keep both seen."""
+    damping = kind == "damping"
+    return {"marker": "s" if damping else "o", "linestyle": "--" if damping else "-"}
 
 
 def _save(plt: Any, fig: Any, path: Path) -> None:
@@ -52,12 +69,11 @@ def detection_curve(summary: Any, path: Path) -> bool:
     if plt is None:
         return False
     fig, ax = plt.subplots(figsize=FIGURE_SIZE)
-    for key, group in summary.detection.groupby(["kind", "rate", "noise", "mismatch"]):
+    detection = summary.detection
+    for key, group in detection.groupby(["kind", "rate", "noise", "mismatch"]):
         group = group.assign(size=group["delta_a"].abs()).sort_values("size")
-        # Kinds often coincide: distinct markers and a dashed damping line keep both seen.
-        damping = key[0] == "damping"
-        ax.plot(group["size"], group["detection_probability"], marker="s" if damping else "o",
-                linestyle="--" if damping else "-", label=_label(*key))
+        ax.plot(group["size"], group["detection_probability"], label=_label(detection, *key),
+                **_style(key[0]))
     ax.set_xlabel("|dA| [-]")
     ax.set_ylabel("detection probability")
     ax.set_ylim(-0.05, 1.05)
@@ -81,8 +97,9 @@ def delay_curve(frame: Any, path: Path) -> bool:
         low = median - delays.quantile(0.25)
         high = delays.quantile(0.75) - median
         ax.errorbar(median.index, median.values, yerr=[low.values, high.values],
-                    marker="o", capsize=3, label=_label(*key))
-    ax.set_xlabel("|dA| [-]")
+                    capsize=3, label=_label(frame, *key), **_style(key[0]))
+    # Only sizes with a detected run have a point.
+    ax.set_xlabel("|dA| [-] (sizes never detected have no point)")
     ax.set_ylabel("detection delay [s] (median, quartiles)")
     ax.set_ylim(bottom=0.0)
     ax.grid(True, alpha=0.3)
@@ -101,16 +118,20 @@ def roc_curve(roc: Any, path: Path) -> bool:
     setting = ["rate", "noise", "mismatch"]
     for (rate, noise, mismatch), group in roc.groupby(setting):
         alarms = group.drop_duplicates("threshold").sort_values("threshold")
-        where = f"{rate} Hz, noise {noise}, mismatch {mismatch}"
+        where = _setting(roc, rate, noise, mismatch)
         top.plot(alarms["threshold"], alarms["false_alarms_per_hour"], marker="o",
                  label=f"{where}: healthy runs ({alarms['healthy_hours'].iloc[0]:.2f} h)")
         top.plot(alarms["threshold"], alarms["pre_onset_alarms_per_hour"], marker="s",
                  linestyle="--", label=f"{where}: before the onsets "
                  f"({alarms['pre_onset_hours'].iloc[0]:.2f} h)")
-    for (kind, delta_a, rate), group in roc.groupby(["kind", "delta_a", "rate"]):
+    sizes = roc.assign(size=roc["delta_a"].abs())
+    lines = sizes.groupby(["kind", "size", "rate", "noise", "mismatch"], sort=True)
+    for (kind, _, rate, noise, mismatch), group in lines:
         group = group.sort_values("threshold")
-        bottom.plot(group["threshold"], group["detection_probability"], marker="o",
-                    label=f"{kind} {delta_a:+g} ({rate} Hz)")
+        delta_a = group["delta_a"].iloc[0]
+        bottom.plot(group["threshold"], group["detection_probability"], alpha=0.85,
+                    label=f"{kind} {delta_a:+g} ({_setting(roc, rate, noise, mismatch)})",
+                    **_style(kind))
     top.set_ylabel("false alarms per hour")
     peak = roc[["false_alarms_per_hour", "pre_onset_alarms_per_hour"]].max().max()
     top.set_ylim(bottom=-0.05 * max(1.0, float(peak)))
