@@ -1038,6 +1038,13 @@ INPUT_ERRORS = [
     ),
     case(
         "evaluate",
+        lambda: mf.evaluate([GM], record_seconds=0.4),
+        mf.ParameterError,
+        "no longer than the decision stage's warm-up (0.5 s): nothing could be detected",
+        marks=NEEDS_PANDAS,
+    ),
+    case(
+        "evaluate",
         lambda: mf.evaluate([GM], executor="pool"),
         mf.InputError,
         "`executor` = 'pool' has no submit()",

@@ -657,7 +657,18 @@ def evaluate(
 
     jobs = []
     order = 0
+    warmup = float(decision_options.get("warmup", _DEFAULT_WARMUP))
     for r, (label, gm) in enumerate(chosen):
+        if gm.duration <= warmup:
+            # No verdict before the warm-up ends: every row would be a silent miss.
+            name = "record_seconds" if record_seconds is not None else "records"
+            raise ParameterError(
+                f"{label} lasts {gm.duration:g} s, no longer than the decision stage's "
+                f"warm-up ({warmup:g} s): nothing could be detected",
+                name,
+                float(gm.duration),
+                f"> {warmup:g} s (warmup)",
+            )
         if onset == "arias-quarter":
             t0 = arias_quarter(np.asarray(gm.accel), gm.dt)
         else:
@@ -749,7 +760,10 @@ class EvaluationSummary:
         event) and median size error.
     false_alarms : pandas.DataFrame
         Per (rate, noise, mismatch): healthy runs, their hours, false alarm events in them
-        and per hour, and events before the onset of the fault runs.
+        and per hour, and events raised before the onset of the fault runs. The hours are
+        whole measured lengths, the decision stage's warm-up (0.5 s by default, when no
+        alarm can be raised) included: per hour, the rates are a little low (by
+        ``warmup / seconds``).
     smallest_reliable : pandas.DataFrame
         Per (rate, noise, mismatch, kind): the smallest |dA| detected in at least 90 % of
         its runs (NaN if none is).

@@ -91,7 +91,10 @@ def roc_table(frames: Mapping[float, Any]) -> Any:
         detected within 0.5 s and median delay [s] (as in
         :func:`mrfault.evaluate_summary`), and the setting's healthy hours, false alarm
         events in them and false alarms per hour, and the same before the onsets of its
-        fault runs (events, hours, per hour).
+        fault runs (events raised before them, hours from the start to the onsets, per
+        hour). Both hours include the decision stage's warm-up, when no alarm can be
+        raised, so that the rates per hour are a little low: by ``warmup / onset`` before
+        an onset (19 % for a 0.5 s warm-up and an onset at 2.6 s).
 
     Raises
     ------

@@ -782,18 +782,18 @@ where
     let events = out.events;
     events.clear();
     for i in 0..n {
-        // What `Monitor::decide` does, straight from the columns: the decision stage's
-        // input (residual, validity, v, y_hat', w_hat, w_hat'), then the alarm events,
-        // without assembling a whole detector output per sample.
-        let d = monitor.decision.decide(&DecisionInput {
-            residual: residual[i],
-            valid: valid[i],
-            v: v_used[i],
-            accel: y_hat_dot[i],
-            w_hat: w_hat[i],
-            w_hat_dot: w_hat_dot[i],
-        });
-        let change = monitor.alarms.update(t[i], &d);
+        // Straight from the columns: no whole detector output assembled per sample.
+        let (d, change) = monitor.decide_input(
+            t[i],
+            &DecisionInput {
+                residual: residual[i],
+                valid: valid[i],
+                v: v_used[i],
+                accel: y_hat_dot[i],
+                w_hat: w_hat[i],
+                w_hat_dot: w_hat_dot[i],
+            },
+        );
         smoothed[i] = d.smoothed;
         stiffness[i] = d.stiffness;
         damping[i] = d.damping;

@@ -168,19 +168,35 @@ where
     /// The decision and alarm change for one detector output.
     #[inline(always)]
     pub(crate) fn decide(&mut self, output: DetectorOutput) -> MonitorStep {
-        let decision = self.decision.decide(&DecisionInput {
-            residual: output.residual,
-            valid: output.valid,
-            v: output.input.v,
-            accel: output.signals.y_hat_dot,
-            w_hat: output.signals.w_hat,
-            w_hat_dot: output.w_hat_dot,
-        });
-        let change = self.alarms.update(output.time, &decision);
+        let (decision, change) = self.decide_input(
+            output.time,
+            &DecisionInput {
+                residual: output.residual,
+                valid: output.valid,
+                v: output.input.v,
+                accel: output.signals.y_hat_dot,
+                w_hat: output.signals.w_hat,
+                w_hat_dot: output.w_hat_dot,
+            },
+        );
         MonitorStep {
             output,
             decision,
             change,
         }
+    }
+
+    /// The decision on one sample's decision input at `time` and what it did to the
+    /// alarm events: [`Self::decide`] without a detector output around it (offline
+    /// `detect` has its columns, not outputs).
+    #[inline(always)]
+    pub(crate) fn decide_input(
+        &mut self,
+        time: f64,
+        input: &DecisionInput,
+    ) -> (Decision, AlarmChange) {
+        let decision = self.decision.decide(input);
+        let change = self.alarms.update(time, &decision);
+        (decision, change)
     }
 }
