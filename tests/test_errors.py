@@ -1045,6 +1045,13 @@ INPUT_ERRORS = [
     ),
     case(
         "evaluate",
+        lambda: mf.evaluate([GM, "el_centro_1941"]),
+        mf.InputError,
+        "`records[1]`: unknown record 'el_centro_1941'; available: el_centro_1940_180",
+        marks=NEEDS_PANDAS,
+    ),
+    case(
+        "evaluate",
         lambda: mf.evaluate([GM], executor="pool"),
         mf.InputError,
         "`executor` = 'pool' has no submit()",

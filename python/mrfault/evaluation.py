@@ -162,7 +162,12 @@ def _records(records: Any, record_seconds: float | None) -> list[tuple[str, Grou
         if isinstance(item, str):
             from . import records as _bundled
 
-            gm = _bundled.load(item)
+            try:
+                gm = _bundled.load(item)
+            except InputError as error:
+                # Name the list entry, not `load`'s own argument.
+                raise InputError(f"`records[{i}]`: {error.problem}", f"records[{i}]",
+                                 error.problem) from None
             label = item
         elif isinstance(item, GroundMotion):
             gm = item
