@@ -280,7 +280,9 @@ def _noises(noise: Any) -> list[dict[str, float] | None]:
 def _seeds(seeds: Any) -> list[int]:
     if isinstance(seeds, numbers.Integral) and not isinstance(seeds, bool):
         return list(range(_check_positive("seeds", seeds, integer=True)))
-    listed = _listed(seeds, "seeds", "integers") if not isinstance(seeds, numbers.Real) else None
+    listed = None  # a number other than a count, a string or a non-iterable: neither
+    if not isinstance(seeds, (numbers.Real, str, bytes)) and isinstance(seeds, Iterable):
+        listed = list(seeds)
     if listed is None or any(
         not isinstance(s, numbers.Integral) or isinstance(s, bool) for s in listed
     ):
