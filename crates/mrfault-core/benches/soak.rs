@@ -5,7 +5,7 @@
 
 use std::time::Instant;
 
-use mrfault_core::plant::{Plant, PlantInputs, PlantStep};
+use mrfault_core::model::plant::{Plant, PlantInputs, PlantStep};
 use mrfault_core::rk4::{rk4_step, State};
 use mrfault_core::{Detector, DetectorGains, IsolatorParams};
 

@@ -13,17 +13,17 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::alarm::AlarmTracker;
-use crate::controlled_monitor::{ControlledMonitor, MergeState, VoltageStep};
-use crate::detector::Detector;
+use crate::decision::alarm::AlarmTracker;
+use crate::decision::controlled_monitor::{ControlledMonitor, MergeState, VoltageStep};
+use crate::decision::monitor::Monitor;
+use crate::decision::sequential::{SequentialSettings, SequentialSnapshot};
+use crate::decision::voltage_test::{VoltageState, VoltageTestSettings};
+use crate::detector::input_window::InputWindowSnapshot;
+use crate::detector::pipeline::PipelineSnapshot;
+use crate::detector::streaming::Detector;
 use crate::error::{Error, Result};
-use crate::input_window::InputWindowSnapshot;
-use crate::monitor::Monitor;
-use crate::mr_damper::MrDamper;
-use crate::params::{DetectorGains, IsolatorParams};
-use crate::pipeline::PipelineSnapshot;
-use crate::sequential::{SequentialSettings, SequentialSnapshot};
-use crate::voltage_test::{VoltageState, VoltageTestSettings};
+use crate::model::mr_damper::MrDamper;
+use crate::model::params::{DetectorGains, IsolatorParams};
 
 const MAGIC: &[u8; 8] = b"MRFAULT\0";
 /// Bumped whenever the payload changes; older versions are refused, not guessed at.

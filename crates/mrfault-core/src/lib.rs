@@ -39,88 +39,62 @@
 //!
 //! All integration is fixed-step RK4 ([`rk4`]) over stack-allocated nalgebra vectors.
 
-pub mod alarm;
-pub mod batch;
-pub mod bouc_wen;
 pub mod checkpoint;
-pub mod control;
-pub mod controlled;
-pub mod controlled_monitor;
-pub(crate) mod decision_lanes;
-pub mod detect;
+pub mod decision;
 pub mod detector;
 pub mod error;
-pub mod estimator;
-pub mod fault;
-pub mod ground_motion;
-pub mod healthy;
 pub mod identify;
-pub mod input_window;
-pub mod isolator;
-pub mod lanes;
-pub mod lowpass;
-pub mod monitor;
-pub mod mr_damper;
-pub(crate) mod normal_blocks;
-pub mod observer;
-pub mod params;
-pub mod pipeline;
-pub mod plant;
+pub mod model;
+pub mod offline;
 pub mod rk4;
-pub mod rng;
 pub mod sample;
-pub mod scenario_metrics;
-pub mod sensor_noise;
-pub mod sequential;
-pub mod simulate;
-pub mod simulate_detect;
-pub mod spline;
+pub mod sensors;
 pub mod stages;
 pub mod sweep;
-pub mod verdict;
-pub mod voltage_test;
 
-pub use alarm::{AlarmChange, AlarmEvent, AlarmTracker};
-pub use batch::{detect_many, simulate_many, DetectionCase, SimulationCase};
 pub use checkpoint::CHECKPOINT_VERSION;
-pub use control::ControlLaw;
-pub use controlled::{simulate_controlled, ControlledSimulation};
-pub use controlled_monitor::{ControlledMonitor, ControlledStep, VoltageStep};
-pub use detect::{
+pub use decision::alarm::{AlarmChange, AlarmEvent, AlarmTracker};
+pub use decision::controlled_monitor::{ControlledMonitor, ControlledStep, VoltageStep};
+pub use decision::estimator::{estimate_faults, EstimatorSettings, FaultEstimate, FaultEstimator};
+pub use decision::monitor::{Monitor, MonitorStep};
+pub use decision::sequential::{Acceleration, Regression, SequentialSettings, SequentialTest};
+pub use decision::verdict::Verdict;
+pub use decision::voltage_test::{
+    detect_controlled, VoltageDecision, VoltageTest, VoltageTestSettings, VoltageTrace,
+};
+pub use detector::healthy::BoucWenHealthyModel;
+pub use detector::observer::LyapunovObserver;
+pub use detector::pipeline::SampleSignals;
+pub use detector::spline::CubicSplineDifferentiator;
+pub use detector::streaming::{Detector, DetectorOutput, DEFAULT_LAG, MAX_LAG, MIN_LAG};
+pub use error::{Error, Result};
+pub use identify::fit::{identify, predict_force, Identification, IdentifySettings, Param};
+pub use model::bouc_wen::DIVERGENCE_FACTOR;
+pub use model::control::ControlLaw;
+pub use model::fault::{Fault, FaultKind, Profile};
+pub use model::ground_motion::GroundMotion;
+pub use model::isolator::BoucWenIsolator;
+pub use model::mr_damper::{MrDamper, MrIsolator};
+pub use model::params::{DetectorGains, IsolatorParams};
+pub use offline::batch::{detect_many, simulate_many, DetectionCase, SimulationCase};
+pub use offline::detect::{
     check_step, detect, detect_into, detect_with, detect_with_columns, detect_with_into,
     uniform_step, Detection, DetectionColumns, VerdictSlot, TIME_GRID_TOLERANCE,
 };
-pub use detector::{Detector, DetectorOutput, DEFAULT_LAG, MAX_LAG, MIN_LAG};
-pub use error::{Error, Result};
-pub use estimator::{estimate_faults, EstimatorSettings, FaultEstimate, FaultEstimator};
-pub use fault::{Fault, FaultKind, Profile};
-pub use ground_motion::GroundMotion;
-pub use healthy::BoucWenHealthyModel;
-pub use identify::{identify, predict_force, Identification, IdentifySettings, Param};
-pub use isolator::BoucWenIsolator;
-pub use monitor::{Monitor, MonitorStep};
-pub use mr_damper::{MrDamper, MrIsolator};
-pub use observer::LyapunovObserver;
-pub use params::{DetectorGains, IsolatorParams};
-pub use pipeline::{SampleSignals, MAX_SUBSTEPS, Z_MAX};
-pub use sample::Sample;
-pub use scenario_metrics::{MetricsAccumulator, ScenarioMetrics, Scoring};
-pub use sensor_noise::{ChannelNoise, Measurement, SensorNoise, SensorNoiseSettings};
-pub use sequential::{Acceleration, Regression, SequentialSettings, SequentialTest};
-pub use simulate::{
+pub use offline::simulate::{
     plant_fastest_rate, plant_substeps, simulate, simulate_into, simulate_into_columns, Simulation,
-    SimulationColumns, DIVERGENCE_FACTOR,
+    SimulationColumns,
 };
-pub use simulate_detect::{
+pub use offline::simulate_controlled::{simulate_controlled, ControlledSimulation};
+pub use offline::simulate_detect::{
     simulate_detect, simulate_detect_into, simulate_detect_with, simulate_detect_with_into,
 };
-pub use spline::CubicSplineDifferentiator;
+pub use rk4::{MAX_SUBSTEPS, Z_MAX};
+pub use sample::Sample;
+pub use sensors::noise::{ChannelNoise, Measurement, SensorNoise, SensorNoiseSettings};
 pub use stages::{
     Decision, DecisionContext, DecisionInput, DecisionStage, Differentiator, DisturbanceObserver,
     HealthyModel, IsolatorModel,
 };
-pub use sweep::{score_scalar, sweep, sweep_with, Dispatch, SweepScenario, SweepSetup};
-pub use verdict::Verdict;
-pub use voltage_test::{
-    detect_controlled, VoltageDecision, VoltageTest, VoltageTestSettings, VoltageTrace,
-};
+pub use sweep::kernel::{score_scalar, sweep, sweep_with, Dispatch, SweepScenario, SweepSetup};
+pub use sweep::scenario_metrics::{MetricsAccumulator, ScenarioMetrics, Scoring};

@@ -3,6 +3,14 @@
 
 use nalgebra::SVector;
 
+/// Largest `lambda h` per RK4 sub-step, `lambda` the fastest rate of the system stepped
+/// (the sub-stepping rule is in [`crate::detector::pipeline`]'s module docs).
+pub const Z_MAX: f64 = 0.5;
+/// Most sub-steps per sampling interval: beyond it the sampling is too coarse for the
+/// gains (the seismic force itself is then aliased long before the observer's stability
+/// matters), and the configuration is refused.
+pub const MAX_SUBSTEPS: u32 = 64;
+
 /// A state vector of `N` components.
 pub type State<const N: usize> = SVector<f64, N>;
 

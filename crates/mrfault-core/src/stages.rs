@@ -51,7 +51,7 @@ pub trait DisturbanceObserver: Copy + std::fmt::Debug {
     /// The acceleration estimate `y_hat'` [m/s^2] at state `s`, eq (9).
     fn acceleration_estimate(&self, s: &[f64; 2], f_hat: f64, y: &Sample) -> f64;
     /// The fastest decay rate of its error dynamics [1/s]: the integration's sub-steps are
-    /// sized from it ([`crate::pipeline`]).
+    /// sized from it ([`crate::detector::pipeline`]).
     fn fastest_rate(&self) -> f64;
 }
 

@@ -6,7 +6,7 @@
 mod common;
 
 use common::synthetic_quake;
-use mrfault_core::identify::{force_sensitivities, w_from_force, MIN_EXCITATION};
+use mrfault_core::identify::fit::{force_sensitivities, w_from_force, MIN_EXCITATION};
 use mrfault_core::{
     identify, predict_force, simulate, Error, GroundMotion, IdentifySettings, IsolatorParams,
     Param, Simulation,

@@ -1,6 +1,6 @@
 //! The cubic-spline differentiator on a smooth signal at 1 kHz.
 
-use mrfault_core::spline::not_a_knot_slopes;
+use mrfault_core::detector::spline::not_a_knot_slopes;
 use std::f64::consts::PI;
 
 /// The target. The interior slope error of a cubic spline is O(h^4 y^(5)), about

@@ -4,7 +4,7 @@
 mod common;
 
 use common::synthetic_quake;
-use mrfault_core::spline::RHO;
+use mrfault_core::detector::spline::RHO;
 use mrfault_core::{detect, simulate, Detector, DetectorGains, Fault, FaultKind, IsolatorParams};
 
 /// Rounding floor of the comparison: slopes are sums of terms of size |w|/h ≈ 1e3 with

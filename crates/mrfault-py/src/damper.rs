@@ -1,6 +1,6 @@
 //! `MRDamper`: the semi-active MR damper's voltage-dependent part and current driver.
 
-use mrfault_core::mr_damper::{prescribed_motion, HELD_EVERY_BOUND};
+use mrfault_core::model::mr_damper::{prescribed_motion, HELD_EVERY_BOUND};
 use mrfault_core::{check_step, Error, IsolatorParams, MrDamper};
 use numpy::PyArray1;
 use pyo3::prelude::*;

@@ -1,5 +1,5 @@
 //! `FaultEstimator` and `estimate_faults`: the residual turned into fault sizes and a
-//! verdict (beyond the paper; the least squares live in `mrfault_core::estimator`).
+//! verdict (beyond the paper; the least squares live in `mrfault_core::decision::estimator`).
 
 use mrfault_core::{
     estimate_faults as core_estimate, EstimatorSettings, FaultEstimate, FaultEstimator,

@@ -3,7 +3,7 @@
 
 use std::ffi::CString;
 
-use mrfault_core::identify::{w_from_force, DEFAULT_FIXED, DEFAULT_PRIOR};
+use mrfault_core::identify::fit::{w_from_force, DEFAULT_FIXED, DEFAULT_PRIOR};
 use mrfault_core::{identify as core_identify, predict_force as core_predict, Error};
 use mrfault_core::{Identification, IdentifySettings, Param};
 use numpy::PyArray1;

@@ -202,10 +202,10 @@ impl PyMonitor {
     /// Brings the event list up to date after one step.
     fn record(&mut self, step: &MonitorStep) {
         if let Some(closed) = step.change.closed {
-            mrfault_core::alarm::record_event(&mut self.events, closed);
+            mrfault_core::decision::alarm::record_event(&mut self.events, closed);
         }
         if let Some(open) = self.inner.open_event() {
-            mrfault_core::alarm::record_event(&mut self.events, *open);
+            mrfault_core::decision::alarm::record_event(&mut self.events, *open);
         }
     }
 }
@@ -423,7 +423,7 @@ impl PyMonitor {
             }
         };
         for event in &out.events {
-            mrfault_core::alarm::record_event(&mut self.events, *event);
+            mrfault_core::decision::alarm::record_event(&mut self.events, *event);
         }
         result.or_raise(py)?;
         match trace {

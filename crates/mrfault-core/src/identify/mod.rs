@@ -1,0 +1,4 @@
+//! Commissioning calibration: the isolator's parameters fitted to a healthy record
+//! (docs/identification.md).
+
+pub mod fit;

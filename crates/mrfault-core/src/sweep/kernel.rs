@@ -1,0 +1,764 @@
+//! The fused sweep kernel: many scenarios of one record, plant -> sensors -> detector ->
+//! decision per step, each reduced to its [`ScenarioMetrics`] without storing its
+//! trajectory.
+//!
+//! A scenario is a plant (its parameters may differ from the detector's model), a step
+//! fault or none, seeded sensor noise ([`crate::SensorNoise`]) and its scoring rules.
+//! Eight scenarios run side by side ([`crate::sweep::lanes`]):
+//!
+//! 1. **Fused pass, in SIMD lanes.** Per sample: the plant's RK4 step (eqs 4-8), the
+//!    restoring force (2), the sensors (each lane its own noise streams, drawn ahead in
+//!    blocks whose logarithms run in SIMD, [`crate::sweep::normal_blocks`]; skipped when every
+//!    lane measures exactly), `w_hat` and the
+//!    observer and healthy model's RK4 step (9)-(15). Kept are the four signals the
+//!    decision stage reads (`w_hat` per lane, contiguous for its spline; `w_h'`, `y_hat'`
+//!    and the measured `v` per sample in lanes: 32 bytes per scenario-sample in place of
+//!    the 144 of `simulate` + `detect`, in per-thread buffers reused from group to group
+//!    and call to call).
+//! 2. **The decisions.** Per lane, the differentiator's offline not-a-knot spline over
+//!    `w_hat` (its back-substitution runs from the record's end, so `w_hat` must be
+//!    whole: this is why pass 1 keeps it); then sample by sample the residual (16) and the
+//!    default decision stage's filters and least squares in lanes
+//!    ([`crate::sweep::decision_lanes`]), its test ([`crate::SequentialTest`], with its
+//!    branches) and the alarm events per lane in scalar code, reduced on the fly
+//!    ([`MetricsAccumulator`]).
+//!
+//! Every lane computes exactly what [`crate::offline::simulate`] -> [`SensorNoise::measure`] ->
+//! [`crate::detect_with`] compute for its scenario, bit for bit (`tests/sweep.rs`), on
+//! every dispatch level ([`Dispatch`]): pass 1 is one generic function compiled three
+//! times, for the baseline target, AVX2 and AVX-512F, chosen at run time. A lane whose
+//! plant or detector diverges, whose residual overflows or whose samples are dropouts is
+//! flagged and its scenario re-run on the scalar path, which returns its error (with its
+//! time) or its metrics ([`ScenarioMetrics::scalar`]); so is a scenario that does not fit
+//! the lanes (a piecewise-linear fault, a plant whose sub-steps or Bouc-Wen exponent
+//! differ from its group's, a detector with sub-steps).
+//!
+//! Lane groups run in parallel on rayon.
+
+// Lane code indexes several arrays by one lane index, as the scalar code names fields.
+#![allow(clippy::needless_range_loop)]
+
+use std::cell::RefCell;
+
+use rayon::prelude::*;
+
+use crate::decision::alarm::{record_event, AlarmEvent, AlarmTracker};
+use crate::decision::monitor::Monitor;
+use crate::decision::sequential::{SequentialSettings, SequentialTest};
+use crate::detector::healthy::BoucWenHealthyModel;
+use crate::detector::observer::LyapunovObserver;
+use crate::error::{Error, Result};
+use crate::model::bouc_wen::DIVERGENCE_FACTOR;
+use crate::model::fault::{Fault, FaultKind, Profile};
+use crate::model::ground_motion::GroundMotion;
+use crate::model::params::{check_dt, DetectorGains, IsolatorParams};
+use crate::offline::detect::{detect_with, uniform_step};
+use crate::offline::simulate::{bouc_wen_bound, plant_substeps, simulate};
+use crate::sensors::noise::{SensorNoise, SensorNoiseSettings};
+use crate::stages::{DecisionStage, Differentiator};
+use crate::sweep::decision_lanes::{DecisionLanes, SmoothedLanes};
+use crate::sweep::lanes::{
+    LaneHealth, Lanes, PipelineLanes, PipelineStateLanes, PlantInputLanes, PlantLanes,
+    PlantStateLanes, SampleLanes, SignalLanes, LANES,
+};
+use crate::sweep::normal_blocks::BlockSensorNoise;
+use crate::sweep::scenario_metrics::{MetricsAccumulator, ScenarioMetrics, Scoring};
+
+/// What every scenario of a sweep shares: the record, the detector and its rate.
+#[derive(Debug, Clone)]
+pub struct SweepSetup<'a> {
+    /// The record.
+    pub ground: &'a GroundMotion,
+    /// The detector's model of the isolator.
+    pub model: IsolatorParams,
+    /// The detector's gains.
+    pub gains: DetectorGains,
+    /// The differentiator's lag [samples].
+    pub lag: usize,
+    /// The decision stage's settings.
+    pub settings: SequentialSettings,
+    /// Simulation and sampling step [s] (the sensors measure every simulated sample).
+    pub dt: f64,
+}
+
+/// One scenario: the plant, its fault, its sensors and how it is scored.
+#[derive(Debug, Clone)]
+pub struct SweepScenario {
+    /// The plant's parameters (the model's, or a mismatch).
+    pub plant: IsolatorParams,
+    /// The fault, if any.
+    pub fault: Option<Fault>,
+    /// The sensors, with this scenario's seed.
+    pub noise: SensorNoiseSettings,
+    /// The scoring rules.
+    pub scoring: Scoring,
+}
+
+/// Which build of the fused pass runs; every level gives the same bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dispatch {
+    /// The crate's target (SSE2 on x86-64): two lanes per instruction.
+    Baseline,
+    /// AVX2: four lanes per instruction.
+    Avx2,
+    /// AVX-512F: eight lanes per instruction.
+    Avx512,
+}
+
+impl Dispatch {
+    /// The levels this processor can run, baseline first.
+    pub fn available() -> Vec<Dispatch> {
+        let mut out = vec![Dispatch::Baseline];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                out.push(Dispatch::Avx2);
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                out.push(Dispatch::Avx512);
+            }
+        }
+        out
+    }
+
+    /// The widest level available.
+    pub fn best() -> Dispatch {
+        *Self::available()
+            .last()
+            .expect("the baseline is always there")
+    }
+
+    /// Its name: `"baseline"`, `"avx2"` or `"avx512"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Dispatch::Baseline => "baseline",
+            Dispatch::Avx2 => "avx2",
+            Dispatch::Avx512 => "avx512",
+        }
+    }
+}
+
+/// [`sweep_with`] at the widest dispatch level available.
+pub fn sweep(
+    setup: &SweepSetup<'_>,
+    scenarios: &[SweepScenario],
+    threads: Option<usize>,
+) -> Result<Vec<Result<ScenarioMetrics>>> {
+    sweep_with(setup, scenarios, threads, Dispatch::best())
+}
+
+/// Every scenario's metrics, in their order, on `threads` threads (default: rayon's
+/// global pool) with the fused pass built for `dispatch`.
+///
+/// Errors: the setup's (`Parameter` for the model, gains, `dt`, lag or settings; the
+/// detector's sub-step bound), `Parameter` naming `threads` or `dispatch` (a level this
+/// processor lacks). A scenario's own error (its plant diverged, a bad fault or noise
+/// setting) is its entry's.
+pub fn sweep_with(
+    setup: &SweepSetup<'_>,
+    scenarios: &[SweepScenario],
+    threads: Option<usize>,
+    dispatch: Dispatch,
+) -> Result<Vec<Result<ScenarioMetrics>>> {
+    if !Dispatch::available().contains(&dispatch) {
+        return Err(Error::Parameter {
+            name: "dispatch",
+            value: f64::NAN,
+            bound: format!(
+                "a level this processor has ({:?}), not {}",
+                Dispatch::available(),
+                dispatch.name()
+            ),
+        });
+    }
+    let grid = Grid::new(setup)?;
+    let groups: Vec<&[SweepScenario]> = scenarios.chunks(LANES).collect();
+    let run = || -> Vec<Vec<Result<ScenarioMetrics>>> {
+        groups
+            .par_iter()
+            .map(|group| run_group(setup, &grid, group, dispatch))
+            .collect()
+    };
+    let results = match threads {
+        None => run(),
+        Some(n) => {
+            if n == 0 {
+                return Err(Error::Parameter {
+                    name: "threads",
+                    value: 0.0,
+                    bound: "at least 1".into(),
+                });
+            }
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| Error::Parameter {
+                    name: "threads",
+                    value: n as f64,
+                    bound: format!("a thread count the system can start ({e})"),
+                })?
+                .install(run)
+        }
+    };
+    Ok(results.into_iter().flatten().collect())
+}
+
+/// One scenario on the scalar path: [`simulate`], [`SensorNoise::measure`] and
+/// [`detect_with`] (the default stages with the setup's options), then the same
+/// reduction. The reference the kernel is tested against, and its fallback.
+pub fn score_scalar(setup: &SweepSetup<'_>, scenario: &SweepScenario) -> Result<ScenarioMetrics> {
+    let sim = simulate(
+        setup.ground,
+        &scenario.plant,
+        scenario.fault.as_ref(),
+        setup.dt,
+        None,
+    )?;
+    let m = SensorNoise::new(&scenario.noise)?.measure(&sim, 1)?;
+    let step = uniform_step(&m.t)?;
+    let monitor = Monitor::new(&setup.model, &setup.gains, step, setup.lag, &setup.settings)?;
+    let d = detect_with(&monitor, &m.t, &m.x, &m.v, &m.phi, None)?;
+    let mut acc = MetricsAccumulator::default();
+    acc.start(&scenario.scoring);
+    for i in 0..d.len() {
+        acc.push(
+            d.t[i],
+            d.verdict[i],
+            [d.stiffness[i], d.damping[i]],
+            d.smoothed_residual[i],
+        );
+    }
+    Ok(ScenarioMetrics {
+        scalar: true,
+        ..acc.finish(&d.events)
+    })
+}
+
+/// The sample grid and the detector every lane shares.
+struct Grid {
+    /// Output steps: samples `0..=steps`, `t[k] = k dt`.
+    steps: usize,
+    /// The detector's step as `detect` derives it from the time column.
+    step: f64,
+    monitor: Monitor,
+    /// Whether the detector takes one RK4 step per sample (else: scalar path only).
+    lanes_fit: bool,
+}
+
+impl Grid {
+    fn new(setup: &SweepSetup<'_>) -> Result<Self> {
+        setup.model.validate()?;
+        setup.gains.validate()?;
+        check_dt(setup.dt)?;
+        // simulate's grid: the same rounding allowance on duration / dt.
+        let duration = setup.ground.duration();
+        let steps = (duration / setup.dt * (1.0 + 1e-12)).floor() as usize;
+        // uniform_step on t[k] = k dt: (t[last] - t[0]) / last.
+        let step = if steps > 0 {
+            (steps as f64 * setup.dt - 0.0) / steps as f64
+        } else {
+            setup.dt
+        };
+        let monitor = Monitor::new(&setup.model, &setup.gains, step, setup.lag, &setup.settings)?;
+        let lanes_fit = monitor.detector().substeps() == 1
+            && steps + 1 >= crate::detector::spline::MIN_SPLINE_SAMPLES
+            && steps < u32::MAX as usize;
+        Ok(Self {
+            steps,
+            step,
+            monitor,
+            lanes_fit,
+        })
+    }
+}
+
+/// A scenario's constants for its lane, if it fits the lanes.
+struct LaneScenario {
+    plant: IsolatorParams,
+    /// `dA`, onset and end of a step fault (0, +inf, +inf when healthy).
+    fault: [f64; 3],
+    stiffness: bool,
+    noise: SensorNoise,
+    w_limit: f64,
+    substeps: u64,
+}
+
+fn lane_scenario(setup: &SweepSetup<'_>, s: &SweepScenario) -> Option<LaneScenario> {
+    s.plant.validate().ok()?;
+    let (fault, stiffness) = match &s.fault {
+        None => ([0.0, f64::INFINITY, f64::INFINITY], true),
+        Some(Fault {
+            kind,
+            profile:
+                Profile::Step {
+                    delta_a,
+                    start,
+                    end,
+                },
+        }) if matches!(kind, FaultKind::Stiffness | FaultKind::Damping) => {
+            ([*delta_a, *start, *end], *kind == FaultKind::Stiffness)
+        }
+        // Piecewise profiles, and the MR damper's voltage faults (which act on no
+        // passive plant), go to the scalar path.
+        Some(_) => return None,
+    };
+    let w_limit = DIVERGENCE_FACTOR * bouc_wen_bound(&s.plant, s.fault.as_ref()).ok()?;
+    let substeps = plant_substeps(setup.ground, &s.plant, s.fault.as_ref(), setup.dt).ok()?;
+    let m = s.plant.m;
+    if setup.ground.accel().iter().any(|a| !(m * a).is_finite()) {
+        return None;
+    }
+    Some(LaneScenario {
+        plant: s.plant,
+        fault,
+        stiffness,
+        noise: SensorNoise::new(&s.noise).ok()?,
+        w_limit,
+        substeps,
+    })
+}
+
+/// Per-thread buffers, kept between groups and calls (their pages stay mapped).
+#[derive(Default)]
+struct Buffers {
+    signals: Vec<SignalLanes>,
+    v: Vec<Lanes>,
+    /// Each lane's `w_hat`, contiguous for its spline (written per lane in pass 1: a
+    /// strided pass per lane over the samples cost more than the spline).
+    w_hat: Box<[Vec<f64>; LANES]>,
+    /// Each lane's spline slopes `w_hat'`. The per-lane arrays are boxed: a thread-local
+    /// this large no longer fits the static TLS block of a library loaded by `dlopen`
+    /// (the Python extension fails to import).
+    slopes: Box<[Vec<f64>; LANES]>,
+    scratch: Vec<f64>,
+    events: Box<[Vec<AlarmEvent>; LANES]>,
+    metrics: Box<[MetricsAccumulator; LANES]>,
+}
+
+/// Alarm events reserved per lane up front (as `detect` reserves them).
+const EVENTS_RESERVED: usize = 16;
+
+thread_local! {
+    static BUFFERS: RefCell<Buffers> = RefCell::new(Buffers::default());
+}
+
+/// Up to [`LANES`] scenarios: those that fit in lanes through the kernel, the others (and
+/// flagged lanes) on the scalar path.
+fn run_group(
+    setup: &SweepSetup<'_>,
+    grid: &Grid,
+    group: &[SweepScenario],
+    dispatch: Dispatch,
+) -> Vec<Result<ScenarioMetrics>> {
+    let mut fits: Vec<Option<LaneScenario>> = group
+        .iter()
+        .map(|s| grid.lanes_fit.then(|| lane_scenario(setup, s)).flatten())
+        .collect();
+    // The lanes share the sub-step count and the Bouc-Wen exponent of the first fit.
+    let first = fits
+        .iter()
+        .flatten()
+        .next()
+        .map(|s| (s.substeps, s.plant.n));
+    if let Some((substeps, n)) = first {
+        for f in &mut fits {
+            if f.as_ref()
+                .is_some_and(|s| s.substeps != substeps || s.plant.n != n)
+            {
+                *f = None;
+            }
+        }
+    }
+    let mut flagged = [true; LANES];
+    let mut out: Vec<Option<Result<ScenarioMetrics>>> = vec![None; group.len()];
+    if let Some(lead) = fits.iter().position(Option::is_some) {
+        // Empty lanes repeat the lead scenario; their results are dropped.
+        let pick = |l: usize| {
+            fits.get(l)
+                .and_then(Option::as_ref)
+                .unwrap_or_else(|| fits[lead].as_ref().expect("lead fits"))
+        };
+        let lanes = GroupLanes::new(setup, &std::array::from_fn(pick));
+        if let Some(mut lanes) = lanes {
+            BUFFERS.with(|cell| {
+                let buffers = &mut *cell.borrow_mut();
+                flagged = fused_pass(dispatch, &mut lanes, setup, grid, buffers);
+                for (l, fit) in fits.iter().enumerate() {
+                    flagged[l] |= fit.is_none();
+                }
+                let scoring: [Option<&Scoring>; LANES] =
+                    std::array::from_fn(|l| group.get(l).map(|s| &s.scoring));
+                let decided = decide_lanes(dispatch, setup, grid, &scoring, &flagged, buffers);
+                for (l, metrics) in decided.into_iter().enumerate() {
+                    if let Some(metrics) = metrics {
+                        out[l] = Some(Ok(metrics));
+                    }
+                }
+            });
+        }
+    }
+    out.into_iter()
+        .enumerate()
+        .map(|(l, r)| r.unwrap_or_else(|| score_scalar(setup, &group[l])))
+        .collect()
+}
+
+/// The eight lanes' constants and their sensors.
+struct GroupLanes {
+    plant: PlantLanes,
+    pipeline: PipelineLanes,
+    mass: Lanes,
+    fault: [Lanes; 3],
+    stiffness: [bool; LANES],
+    w_limit: Lanes,
+    substeps: u64,
+    noise: [BlockSensorNoise; LANES],
+}
+
+impl GroupLanes {
+    fn new(setup: &SweepSetup<'_>, s: &[&LaneScenario; LANES]) -> Option<Self> {
+        let observer = LyapunovObserver::new(&setup.model, &setup.gains);
+        let healthy = BoucWenHealthyModel::new(&setup.model);
+        Some(Self {
+            plant: PlantLanes::new(&s.map(|s| s.plant))?,
+            pipeline: PipelineLanes::new(&observer, &healthy),
+            mass: s.map(|s| s.plant.m),
+            fault: std::array::from_fn(|i| s.map(|s| s.fault[i])),
+            stiffness: s.map(|s| s.stiffness),
+            w_limit: s.map(|s| s.w_limit),
+            substeps: s[0].substeps,
+            noise: s.map(|s| BlockSensorNoise::new(&s.noise)),
+        })
+    }
+
+    /// The seismic force `-m a_g` of every lane at `time`.
+    #[inline(always)]
+    fn force(&self, ground: &GroundMotion, time: f64) -> Lanes {
+        let a = ground.accel_at(time);
+        let mut out = [0.0; LANES];
+        for l in 0..LANES {
+            out[l] = -self.mass[l] * a;
+        }
+        out
+    }
+
+    /// The plant's inputs at `time`: the fault's value there (`before`: its limit from the
+    /// left, [`Profile::before`]) split by kind, as `Fault::split_at` splits it. Selects,
+    /// not branches, so that the lanes stay in vector registers.
+    #[inline(always)]
+    fn inputs(&self, force: Lanes, time: f64, before: bool) -> PlantInputLanes {
+        let [delta, start, end] = &self.fault;
+        let mut out = PlantInputLanes {
+            force,
+            ..PlantInputLanes::default()
+        };
+        for l in 0..LANES {
+            let on = if before {
+                (time > start[l]) & (time <= end[l])
+            } else {
+                (time >= start[l]) & (time < end[l])
+            };
+            let da = if on { delta[l] } else { 0.0 };
+            let stiffness = self.stiffness[l];
+            out.stiffness_delta[l] = if stiffness { da } else { 0.0 };
+            out.damping_delta[l] = if stiffness { 0.0 } else { da };
+        }
+        out
+    }
+}
+
+/// Pass 1 at the chosen level; returns the lanes flagged for the scalar path.
+fn fused_pass(
+    dispatch: Dispatch,
+    lanes: &mut GroupLanes,
+    setup: &SweepSetup<'_>,
+    grid: &Grid,
+    buffers: &mut Buffers,
+) -> [bool; LANES] {
+    match dispatch {
+        Dispatch::Baseline => fused_pass_generic(lanes, setup, grid, buffers),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `sweep_with` only passes a level `Dispatch::available` detected.
+        Dispatch::Avx2 => unsafe { fused_pass_avx2(lanes, setup, grid, buffers) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        Dispatch::Avx512 => unsafe { fused_pass_avx512(lanes, setup, grid, buffers) },
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => fused_pass_generic(lanes, setup, grid, buffers),
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn fused_pass_avx2(
+    lanes: &mut GroupLanes,
+    setup: &SweepSetup<'_>,
+    grid: &Grid,
+    buffers: &mut Buffers,
+) -> [bool; LANES] {
+    fused_pass_generic(lanes, setup, grid, buffers)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn fused_pass_avx512(
+    lanes: &mut GroupLanes,
+    setup: &SweepSetup<'_>,
+    grid: &Grid,
+    buffers: &mut Buffers,
+) -> [bool; LANES] {
+    fused_pass_generic(lanes, setup, grid, buffers)
+}
+
+/// Plant -> sensors -> observer and healthy model for every sample, in lanes, keeping
+/// the decision stage's inputs. The scalar paths' operations in their order:
+/// `simulate`'s loop (its stage times and the fault's left limits included), then
+/// `detect`'s no-dropout loop over the measured samples.
+#[inline(always)]
+fn fused_pass_generic(
+    g: &mut GroupLanes,
+    setup: &SweepSetup<'_>,
+    grid: &Grid,
+    buffers: &mut Buffers,
+) -> [bool; LANES] {
+    let (dt, steps, len) = (setup.dt, grid.steps, grid.steps + 1);
+    buffers.signals.clear();
+    buffers.v.clear();
+    for w in buffers.w_hat.iter_mut() {
+        w.clear();
+        w.reserve(len);
+    }
+    buffers.signals.reserve(len);
+    buffers.v.reserve(len);
+    let mut y: PlantStateLanes = [[0.0; LANES]; 3];
+    let mut start = g.inputs(g.force(setup.ground, 0.0), 0.0, false);
+    let mut state: PipelineStateLanes = [[0.0; LANES]; 5];
+    let mut previous = SampleLanes::default();
+    let mut w_limit = [DIVERGENCE_FACTOR * grid_w_bound(setup); LANES];
+    let mut health = LaneHealth::default();
+    let exact = g.noise.iter().all(BlockSensorNoise::is_exact);
+    let n = g.substeps as f64;
+    for k in 0..len {
+        let phi = g.plant.restoring_force(&y);
+        let measured = if exact {
+            SampleLanes {
+                x: y[0],
+                v: y[1],
+                phi,
+            }
+        } else {
+            let mut measured = SampleLanes::default();
+            for l in 0..LANES {
+                let (x, v, p) = g.noise[l].sample(y[0][l], y[1][l], phi[l]);
+                (measured.x[l], measured.v[l], measured.phi[l]) = (x, v, p);
+            }
+            measured
+        };
+        let w_hat = g.pipeline.w_hat(&measured);
+        health.require_finite(&[phi, measured.x, measured.v, measured.phi, w_hat]);
+        if k == 0 {
+            state = g.pipeline.initial(&measured, &w_hat);
+            for l in 0..LANES {
+                w_limit[l] = w_limit[l].max(DIVERGENCE_FACTOR * w_hat[l].abs());
+            }
+        } else {
+            let next = g.pipeline.step(&state, &previous, &measured, grid.step);
+            health.require_finite(&next);
+            health.require_bounded(&next[4], &w_limit);
+            state = next;
+        }
+        buffers.signals.push(g.pipeline.signals(&state, &measured));
+        for l in 0..LANES {
+            buffers.w_hat[l].push(w_hat[l]);
+        }
+        buffers.v.push(measured.v);
+        previous = measured;
+        if k == steps {
+            break;
+        }
+        for j in 0..g.substeps {
+            let at = |fraction: f64| (k as f64 + fraction) * dt;
+            let end_time = if j + 1 == g.substeps {
+                (k + 1) as f64 * dt
+            } else {
+                at((j + 1) as f64 / n)
+            };
+            let mid_time = at((j as f64 + 0.5) / n);
+            let end_force = g.force(setup.ground, end_time);
+            let inputs = [
+                start,
+                g.inputs(g.force(setup.ground, mid_time), mid_time, false),
+                g.inputs(end_force, end_time, true),
+            ];
+            y = g.plant.step(&y, &inputs, dt / n);
+            health.require_finite(&y);
+            health.require_bounded(&y[2], &g.w_limit);
+            start = g.inputs(end_force, end_time, false);
+        }
+    }
+    health.flagged()
+}
+
+/// The detector's initial `|w_h|` bound, as its pipeline sets it.
+fn grid_w_bound(setup: &SweepSetup<'_>) -> f64 {
+    use crate::stages::IsolatorModel;
+    crate::model::isolator::BoucWenIsolator::new(&setup.model)
+        .w_bound()
+        .max(1.0)
+}
+
+/// Pass 2 at the chosen level: each unflagged lane's metrics, `None` for the others and
+/// for a lane whose residual or smoothed signals overflow (the scalar path then reports
+/// it).
+fn decide_lanes(
+    dispatch: Dispatch,
+    setup: &SweepSetup<'_>,
+    grid: &Grid,
+    scoring: &[Option<&Scoring>; LANES],
+    flagged: &[bool; LANES],
+    buffers: &mut Buffers,
+) -> [Option<ScenarioMetrics>; LANES] {
+    match dispatch {
+        Dispatch::Baseline => decide_lanes_generic(setup, grid, scoring, flagged, buffers),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `sweep_with` only passes a level `Dispatch::available` detected.
+        Dispatch::Avx2 => unsafe { decide_lanes_avx2(setup, grid, scoring, flagged, buffers) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        Dispatch::Avx512 => unsafe { decide_lanes_avx512(setup, grid, scoring, flagged, buffers) },
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => decide_lanes_generic(setup, grid, scoring, flagged, buffers),
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn decide_lanes_avx2(
+    setup: &SweepSetup<'_>,
+    grid: &Grid,
+    scoring: &[Option<&Scoring>; LANES],
+    flagged: &[bool; LANES],
+    buffers: &mut Buffers,
+) -> [Option<ScenarioMetrics>; LANES] {
+    decide_lanes_generic(setup, grid, scoring, flagged, buffers)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn decide_lanes_avx512(
+    setup: &SweepSetup<'_>,
+    grid: &Grid,
+    scoring: &[Option<&Scoring>; LANES],
+    flagged: &[bool; LANES],
+    buffers: &mut Buffers,
+) -> [Option<ScenarioMetrics>; LANES] {
+    decide_lanes_generic(setup, grid, scoring, flagged, buffers)
+}
+
+/// Pass 2 for every lane: the spline's slopes per lane, then sample by sample the
+/// residual (16) and the decision stage's filters and estimator in lanes
+/// ([`DecisionLanes`]) and its test, alarm events and metrics per lane, as `detect` makes
+/// them.
+#[inline(always)]
+fn decide_lanes_generic(
+    setup: &SweepSetup<'_>,
+    grid: &Grid,
+    scoring: &[Option<&Scoring>; LANES],
+    flagged: &[bool; LANES],
+    b: &mut Buffers,
+) -> [Option<ScenarioMetrics>; LANES] {
+    let len = b.signals.len();
+    let mut live = [false; LANES];
+    for l in 0..LANES {
+        live[l] = !flagged[l] && scoring[l].is_some();
+    }
+    for l in 0..LANES {
+        b.slopes[l].resize(len, 0.0);
+    }
+    b.scratch.resize(len, 0.0);
+    for l in 0..LANES {
+        if live[l] {
+            grid.monitor.detector().differentiator().slopes(
+                &b.w_hat[l],
+                &mut b.slopes[l],
+                &mut b.scratch,
+            );
+        }
+    }
+    let fresh = {
+        let mut test = grid.monitor.decision_stage().clone();
+        DecisionStage::reset(&mut test);
+        test
+    };
+    let mut lanes = DecisionLanes::new(&fresh);
+    let mut tests: [SequentialTest; LANES] = std::array::from_fn(|_| fresh.clone());
+    let mut alarms: [AlarmTracker; LANES] = std::array::from_fn(|_| AlarmTracker::default());
+    for l in 0..LANES {
+        b.events[l].clear();
+        b.events[l].reserve(EVENTS_RESERVED);
+        if let Some(scoring) = scoring[l] {
+            b.metrics[l].start(scoring);
+            b.metrics[l].reserve(len);
+        }
+    }
+    let k_residual = setup.gains.k_residual;
+    let mut smoothed = SmoothedLanes::default();
+    for i in 0..len {
+        let s = &b.signals[i];
+        let (mut w_hat_dot, mut w_hat) = ([0.0; LANES], [0.0; LANES]);
+        for l in 0..LANES {
+            w_hat_dot[l] = b.slopes[l][i];
+            w_hat[l] = b.w_hat[l][i];
+        }
+        let mut residual = [0.0; LANES];
+        for l in 0..LANES {
+            residual[l] = k_residual * (w_hat_dot[l] - s.w_h_dot[l]); // (16)
+        }
+        lanes.smooth_and_estimate(
+            &w_hat_dot,
+            &residual,
+            &b.v[i],
+            &w_hat,
+            &s.y_hat_dot,
+            &mut smoothed,
+        );
+        let time = i as f64 * setup.dt;
+        for l in 0..LANES {
+            if !live[l] {
+                continue;
+            }
+            // The scalar path reports an overflowing residual; a non-finite smoothed
+            // signal would make the stage hold, which only the scalar stage does.
+            if !residual[l].is_finite() || !smoothed.finite[l] {
+                live[l] = false;
+                continue;
+            }
+            let d = tests[l].decide_estimated(
+                smoothed.e[l],
+                smoothed.v[l],
+                smoothed.accel[l],
+                smoothed.estimate.sizes(l),
+                smoothed.estimate.weight[l],
+            );
+            let change = alarms[l].update(time, &d);
+            if let Some(closed) = change.closed {
+                record_event(&mut b.events[l], closed);
+            }
+            if change.opened {
+                if let Some(open) = alarms[l].open() {
+                    record_event(&mut b.events[l], *open);
+                }
+            }
+            b.metrics[l].push(time, d.verdict, [d.stiffness, d.damping], d.smoothed);
+        }
+    }
+    std::array::from_fn(|l| {
+        if !live[l] {
+            return None;
+        }
+        if let Some(open) = alarms[l].open() {
+            record_event(&mut b.events[l], *open);
+        }
+        Some(b.metrics[l].finish(&b.events[l]))
+    })
+}
