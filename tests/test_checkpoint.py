@@ -5,7 +5,8 @@ residuals bit-identical to the unsplit stream (also inside the warm-up lag and i
 dropout gap); corrupted, truncated, foreign or other-version bytes raise ``InputError``
 naming ``checkpoint`` and never load.
 
-The byte layout (crates/mrfault-core/src/checkpoint.rs, version 6): magic ``MRFAULT\\0``,
+The byte layout (crates/mrfault-core/src/checkpoint/, version 7; a detector's payload is
+the same in version 6, which is read too): magic ``MRFAULT\\0``,
 format version u32, kind u32 (1 detector, 2 monitor, 3 monitor with a damper), payload
 length u32, payload (bincode of the serde state: parameters, gains, dt, lag, the
 pipeline's states, the input rings, the counters), FNV-1a 64-bit checksum u64 of
@@ -45,7 +46,7 @@ SHORT_GAP = (1500, 1505)
 #: Checkpoints inside the gaps, at their first sample and at their last.
 GAP_SPLITS = [1000, 1010, 1029, 1502]
 
-# Byte offsets of version 6 (see the module docstring and checkpoint.rs).
+# Byte offsets of version 7 (see the module docstring and checkpoint/mod.rs).
 VERSION_AT = 8
 KIND_AT = 12
 PAYLOAD_AT = 20
@@ -227,7 +228,7 @@ def test_a_checkpoint_round_trips_to_the_same_bytes(checkpoint: bytes) -> None:
     assert mf.Detector.from_bytes(checkpoint).to_bytes() == checkpoint
     assert resealed(checkpoint) == checkpoint  # the test's FNV-1a is the core's
     assert checkpoint[:8] == b"MRFAULT\0"
-    assert struct.unpack_from("<II", checkpoint, VERSION_AT) == (6, 1)  # version, detector
+    assert struct.unpack_from("<II", checkpoint, VERSION_AT) == (7, 1)  # version, detector
     assert struct.unpack_from("<Q", checkpoint, LAG_AT) == (LAG,)
 
 
@@ -279,18 +280,26 @@ def test_foreign_bytes_are_refused(checkpoint: bytes) -> None:
     assert_refused(b"MRFAULT\0" + bytes(n - 8))  # zeros: version 0
 
 
-@pytest.mark.parametrize("version", [0, 1, 2, 3, 4, 5, 7, 2**31, 2**32 - 1])
+@pytest.mark.parametrize("version", [0, 1, 2, 3, 4, 5, 8, 2**31, 2**32 - 1])
 def test_other_versions_are_refused(checkpoint: bytes, version: int) -> None:
     # Resealed, so that the version check itself must object, not the checksum; version 1
     # is mrfault 0.1's hand-laid-out format, 2 the one before the sequential decision stage,
     # 3 the one before the anchored fit's velocity sum, 4 the one before the controlled
     # monitor (the same detector payload, refused all the same: versions are not guessed at),
-    # 5 the one before the alarm events' raised time.
-    fragment = f"has format version {version}, this build reads version 6"
+    # 5 the one before the alarm events' raised time; 6 is migrated (test below), 8 is
+    # a later build's.
+    fragment = f"has format version {version}, this build reads versions 6 and 7"
     assert_refused(patched(checkpoint, VERSION_AT, "<I", version), fragment)
     unsealed = bytearray(checkpoint)
     struct.pack_into("<I", unsealed, VERSION_AT, version)
     assert_refused(bytes(unsealed), fragment)
+
+
+def test_a_version_6_detector_checkpoint_is_read(checkpoint: bytes) -> None:
+    # A detector's payload did not change from version 6 to 7: the same bytes under
+    # version 6 load to the same detector.
+    old = patched(checkpoint, VERSION_AT, "<I", 6)
+    assert mf.Detector.from_bytes(old).to_bytes() == checkpoint
 
 
 def test_a_well_sealed_checkpoint_is_still_validated(checkpoint: bytes) -> None:

@@ -817,7 +817,7 @@ INPUT_ERRORS = [
         "Detector.from_bytes",
         lambda: mf.Detector.from_bytes(checkpoint_with(8, (1).to_bytes(4, "little"))),
         mf.InputError,
-        "`checkpoint` is invalid: has format version 1, this build reads version 6",
+        "`checkpoint` is invalid: has format version 1, this build reads versions 6 and 7",
     ),
     case(
         "Detector.from_bytes",
@@ -1420,6 +1420,25 @@ DIVERGENCES = [
 #: The Monitor: its stages' settings, block lengths, mistyped samples, foreign checkpoints.
 MONITOR_ERRORS = [
     case("Monitor", lambda: mf.Monitor(dt=0.0), mf.ParameterError, "`dt` = 0"),
+    case(
+        "Monitor",
+        lambda: mf.Monitor(max_events=2**20 + 1),
+        mf.ParameterError,
+        "`max_events` = 1048577",
+    ),
+    case("Monitor", lambda: mf.Monitor(max_events=-1), OverflowError, "negative"),
+    case(
+        "Alarm",
+        lambda: mf.Alarm(mf.Verdict.HEALTHY, 0.0, 0.0, None, 0.0, (0.0, 0.0)),
+        mf.ParameterError,
+        "`kind` = 0: must be a Verdict naming a fault",
+    ),
+    case(
+        "Alarm",
+        lambda: mf.Alarm(mf.Verdict.STIFFNESS, 0.0, 1.0, 0.5, 0.0, (0.0, 0.0)),
+        mf.ParameterError,
+        "`end` = 0.5: must be finite and at least `raised`",
+    ),
     case("Monitor", lambda: mf.Monitor(lag=2), mf.ParameterError, "`lag` = 2"),
     case("Monitor", lambda: mf.Monitor(threshold=-1.0), mf.ParameterError, "`threshold`"),
     case("Monitor", lambda: mf.Monitor(memory=NAN), mf.ParameterError, "`memory` = NaN"),

@@ -56,6 +56,7 @@ pub use checkpoint::CHECKPOINT_VERSION;
 pub use decision::alarm::{AlarmChange, AlarmEvent, AlarmTracker};
 pub use decision::controlled_monitor::{ControlledMonitor, ControlledStep, VoltageStep};
 pub use decision::estimator::{estimate_faults, EstimatorSettings, FaultEstimate, FaultEstimator};
+pub use decision::event_log::{EventLog, DEFAULT_EVENT_CAPACITY, MAX_EVENT_CAPACITY};
 pub use decision::monitor::{Monitor, MonitorStep};
 pub use decision::sequential::{Acceleration, Regression, SequentialSettings, SequentialTest};
 pub use decision::verdict::Verdict;

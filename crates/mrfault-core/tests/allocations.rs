@@ -102,6 +102,30 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
     );
     assert_eq!(count, 0);
 
+    // Its bounded list of closed events, kept to 2 so that it fills and lets the oldest
+    // go: the record replayed back to back without a reset, in a clone of the monitor
+    // (whose ring must be whole too).
+    let mut bounded = Monitor::new(&p, &g, 1e-3, 20, &SequentialSettings::default())
+        .unwrap()
+        .with_event_capacity(2)
+        .unwrap()
+        .clone();
+    let count = allocations_during(|| {
+        for j in 0..100_000 {
+            let k = j % sim.t.len();
+            let sample = Sample::passive(sim.x[k], sim.v[k], sim.phi[k]);
+            bounded.update(sample).unwrap();
+        }
+    });
+    let log = bounded.closed_events();
+    eprintln!(
+        "monitor, 2 events kept: {count} allocations in 1e5 steps, {} kept, {} let go",
+        log.len(),
+        log.let_go()
+    );
+    assert!(log.let_go() > 0, "the log must have let events go");
+    assert_eq!(count, 0);
+
     // The sensor model, streaming: 10^5 samples with noise, bias and quantisation on
     // every channel, through resets.
     let mut settings = SensorNoiseSettings::white(1e-4, 1e-3, 1e3, 42);

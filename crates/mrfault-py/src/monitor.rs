@@ -1,8 +1,8 @@
 //! `Monitor`: samples in, decisions out, for data-acquisition loops; and its `Step`.
 
 use mrfault_core::{
-    AlarmEvent, ControlledMonitor, ControlledStep, Detection, Monitor, MonitorStep, Sample,
-    VoltageTestSettings, VoltageTrace, DEFAULT_LAG,
+    AlarmEvent, ControlledMonitor, ControlledStep, Detection, EventLog, Monitor, MonitorStep,
+    Sample, VoltageTestSettings, VoltageTrace, DEFAULT_EVENT_CAPACITY, DEFAULT_LAG,
 };
 use pyo3::prelude::*;
 
@@ -19,6 +19,7 @@ use crate::verdict::{alarm_list, verdict_object};
 
 // The signature below spells the default lag out so that it shows in `help()`.
 const _: () = assert!(DEFAULT_LAG == 20);
+const _: () = assert!(DEFAULT_EVENT_CAPACITY == 1024);
 
 /// Blocks at least this long run without the GIL (shorter ones are not worth the switch).
 const DETACH_MIN_SAMPLES: usize = 1024;
@@ -159,6 +160,15 @@ impl PyStep {
 ///     detector runs on the equivalent passive force, and the voltage test's coil
 ///     (``Verdict.COIL``) and stuck-voltage (``Verdict.STUCK_VOLTAGE``) verdicts are merged
 ///     with the bearing's on the same sample (docs/mr_damper.md, "Streaming").
+/// max_events : int, default 1024
+///     Closed alarm events kept, the most recent; older ones are let go and counted
+///     (``discarded_events``), so that a monitor running for years holds bounded memory.
+///     At most 2**20. Checkpoints and pickles carry the events kept and the open one.
+///
+/// Raises
+/// ------
+/// ParameterError
+///     For an option out of its bounds (named, with the bound).
 ///
 /// Examples
 /// --------
@@ -169,8 +179,6 @@ impl PyStep {
 #[pyclass(module = "mrfault._core", name = "Monitor")]
 pub struct PyMonitor {
     inner: Engine,
-    /// Every alarm event so far, in time order; the last may be open.
-    events: Vec<AlarmEvent>,
 }
 
 /// The passive monitor, or the controlled one with a damper.
@@ -196,16 +204,12 @@ impl Engine {
             Engine::Controlled(c) => c.open_event(),
         }
     }
-}
 
-impl PyMonitor {
-    /// Brings the event list up to date after one step.
-    fn record(&mut self, step: &MonitorStep) {
-        if let Some(closed) = step.change.closed {
-            mrfault_core::decision::alarm::record_event(&mut self.events, closed);
-        }
-        if let Some(open) = self.inner.open_event() {
-            mrfault_core::decision::alarm::record_event(&mut self.events, *open);
+    /// The (merged) closed events kept.
+    fn closed_events(&self) -> &EventLog {
+        match self {
+            Engine::Passive(m) => m.closed_events(),
+            Engine::Controlled(c) => c.closed_events(),
         }
     }
 }
@@ -221,7 +225,7 @@ fn missing_voltage(py: Python<'_>) -> PyErr {
 #[pymethods]
 impl PyMonitor {
     #[new]
-    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, damper=None))]
+    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, damper=None, max_events=1024))]
     #[allow(clippy::too_many_arguments)] // the stages' keyword options
     fn new<'py>(
         py: Python<'py>,
@@ -238,6 +242,7 @@ impl PyMonitor {
         regression: Option<String>,
         acceleration: Option<String>,
         damper: Option<&Bound<'py, PyMRDamper>>,
+        max_events: usize,
     ) -> PyResult<Self> {
         let params = params_or_default(params);
         let damper = damper.map(|d| *d.get());
@@ -260,9 +265,11 @@ impl PyMonitor {
         .settings(py)?;
         let gains = gains_or_default(gains);
         let inner = match damper {
-            None => {
-                Engine::Passive(Monitor::new(&params, &gains, dt, lag, &settings).or_raise(py)?)
-            }
+            None => Engine::Passive(
+                Monitor::new(&params, &gains, dt, lag, &settings)
+                    .and_then(|m| m.with_event_capacity(max_events))
+                    .or_raise(py)?,
+            ),
             Some(d) => Engine::Controlled(
                 ControlledMonitor::new(
                     &params,
@@ -273,13 +280,11 @@ impl PyMonitor {
                     &d.inner,
                     &VoltageTestSettings::default(),
                 )
+                .and_then(|m| m.with_event_capacity(max_events))
                 .or_raise(py)?,
             ),
         };
-        Ok(Self {
-            inner,
-            events: Vec::new(),
-        })
+        Ok(Self { inner })
     }
 
     /// Samples between an input and its decision.
@@ -341,10 +346,24 @@ impl PyMonitor {
         }
     }
 
-    /// Every alarm event so far (a new list of :class:`Alarm`; the last may be open).
+    /// The alarm events, oldest first: the most recent ``max_events`` closed ones, then
+    /// the open one if any (a new list of :class:`Alarm`).
     #[getter]
     fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        PyList::new(py, alarm_list(py, &self.events)?)
+        let events = self.inner.closed_events().iter();
+        PyList::new(py, alarm_list(py, events.chain(self.inner.open_event()))?)
+    }
+
+    /// How many closed events it keeps at most.
+    #[getter]
+    fn max_events(&self) -> usize {
+        self.inner.closed_events().capacity()
+    }
+
+    /// How many closed events were let go to keep ``max_events``.
+    #[getter]
+    fn discarded_events(&self) -> u64 {
+        self.inner.closed_events().let_go()
     }
 
     /// Take in one sample: displacement `x` [m], velocity `v` [m/s], restoring force `phi`
@@ -386,9 +405,6 @@ impl PyMonitor {
                 (step.step, Some(step))
             }
         };
-        if step.change.closed.is_some() || step.change.opened || step.alarm() {
-            self.record(&step);
-        }
         Ok(Some(PyStep::of(py, &step, voltage.as_ref())?))
     }
 
@@ -422,9 +438,6 @@ impl PyMonitor {
                 (if detach { py.detach(run) } else { run() }, Some(trace))
             }
         };
-        for event in &out.events {
-            mrfault_core::decision::alarm::record_event(&mut self.events, *event);
-        }
         result.or_raise(py)?;
         match trace {
             Some(trace) => PyDetection::controlled(py, out, trace),
@@ -438,11 +451,10 @@ impl PyMonitor {
             Engine::Passive(m) => m.reset(),
             Engine::Controlled(c) => c.reset(),
         }
-        self.events.clear();
     }
 
-    /// The monitor's complete state as bytes (a versioned, checksummed checkpoint). The
-    /// list of past events is not part of it, only the open one.
+    /// The monitor's complete state as bytes (a versioned, checksummed checkpoint),
+    /// with the closed events kept and the open one.
     fn to_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
         let bytes = match &self.inner {
             Engine::Passive(m) => m.to_bytes(),
@@ -451,8 +463,14 @@ impl PyMonitor {
         PyBytes::new(py, &bytes)
     }
 
-    /// A monitor restored from :meth:`to_bytes` (with its damper, if it had one); it
-    /// continues bit-identically.
+    /// A monitor restored from :meth:`to_bytes` (with its damper, if it had one, and its
+    /// events); it continues bit-identically. A checkpoint of the previous format version
+    /// (6) is migrated: its state and open event are kept (it held no closed events).
+    ///
+    /// Raises
+    /// ------
+    /// InputError
+    ///     For a foreign, truncated, corrupted or older-version byte string.
     #[staticmethod]
     fn from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
         let inner = if ControlledMonitor::is_checkpoint(data) {
@@ -460,8 +478,7 @@ impl PyMonitor {
         } else {
             Engine::Passive(Monitor::from_bytes(data).or_raise(py)?)
         };
-        let events = inner.open_event().copied().into_iter().collect();
-        Ok(Self { inner, events })
+        Ok(Self { inner })
     }
 
     fn __reduce__<'py>(
@@ -482,7 +499,7 @@ impl PyMonitor {
                 ""
             },
             self.inner.passive().detector().samples_seen(),
-            self.events.len()
+            self.inner.closed_events().len() + usize::from(self.inner.open_event().is_some())
         ))
     }
 }

@@ -3,6 +3,9 @@
 use mrfault_core::{AlarmEvent, Verdict};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
+use pyo3::types::PyDict;
+
+use crate::errors::parameter_error;
 
 /// The Python module that defines the `Verdict` enum.
 const VERDICT_MODULE: &str = "mrfault._verdict";
@@ -49,48 +52,174 @@ pub(crate) fn verdict_object(py: Python<'_>, verdict: Verdict) -> PyResult<Py<Py
 /// ci : tuple of float
 ///     ``delta_a -+ 1.96`` standard errors of the least-squares estimate (computed as if
 ///     the residual's misfit were white, so narrower than the truth).
+///
+/// Alarms pickle, and compare equal when every field is (a NaN size equals a NaN size:
+/// two copies of one event are equal). ``Alarm(kind, start, raised, end, delta_a, ci)``
+/// builds one from its fields (for a restored list, or a test).
 #[pyclass(module = "mrfault._core", name = "Alarm", frozen)]
 pub struct PyAlarm {
-    #[pyo3(get)]
+    event: AlarmEvent,
     kind: Py<PyAny>,
-    #[pyo3(get)]
-    start: f64,
-    #[pyo3(get)]
-    raised: f64,
-    #[pyo3(get)]
-    end: Option<f64>,
-    #[pyo3(get)]
-    delta_a: f64,
-    #[pyo3(get)]
-    ci: (f64, f64),
 }
 
 impl PyAlarm {
     pub(crate) fn new(py: Python<'_>, e: &AlarmEvent) -> PyResult<Self> {
         Ok(Self {
+            event: *e,
             kind: verdict_object(py, e.kind)?,
-            start: e.start,
-            raised: e.raised,
-            end: e.end,
-            delta_a: e.delta_a,
-            ci: e.ci,
         })
     }
 }
 
 /// Python objects of a list of events.
-pub(crate) fn alarm_list(py: Python<'_>, events: &[AlarmEvent]) -> PyResult<Vec<PyAlarm>> {
-    events.iter().map(|e| PyAlarm::new(py, e)).collect()
+pub(crate) fn alarm_list<'a>(
+    py: Python<'_>,
+    events: impl IntoIterator<Item = &'a AlarmEvent>,
+) -> PyResult<Vec<PyAlarm>> {
+    events.into_iter().map(|e| PyAlarm::new(py, e)).collect()
+}
+
+/// An alarm's constructor arguments: kind code, start, raised, end, size, interval.
+type AlarmFields = (i8, f64, f64, Option<f64>, f64, (f64, f64));
+
+/// Equal, or both NaN: the same event's undetermined size.
+fn same(a: f64, b: f64) -> bool {
+    a == b || (a.is_nan() && b.is_nan())
 }
 
 #[pymethods]
 impl PyAlarm {
+    #[new]
+    #[pyo3(signature = (kind, start, raised, end, delta_a, ci))]
+    fn py_new(
+        py: Python<'_>,
+        kind: i8,
+        start: f64,
+        raised: f64,
+        end: Option<f64>,
+        delta_a: f64,
+        ci: (f64, f64),
+    ) -> PyResult<Self> {
+        let Some(kind) = Verdict::from_code(kind).filter(|k| k.is_fault()) else {
+            return Err(parameter_error(
+                py,
+                format!("`kind` = {kind}: must be a Verdict naming a fault (1 to 4)"),
+            ));
+        };
+        for (name, value) in [("start", start), ("raised", raised)] {
+            if !value.is_finite() {
+                return Err(parameter_error(
+                    py,
+                    format!("`{name}` = {value}: must be finite"),
+                ));
+            }
+        }
+        if let Some(e) = end.filter(|e| !(e.is_finite() && *e >= raised)) {
+            return Err(parameter_error(
+                py,
+                format!("`end` = {e}: must be finite and at least `raised` ({raised})"),
+            ));
+        }
+        PyAlarm::new(
+            py,
+            &AlarmEvent {
+                kind,
+                start,
+                raised,
+                end,
+                delta_a,
+                ci,
+            },
+        )
+    }
+
+    /// The fault's kind.
+    #[getter]
+    fn kind(&self, py: Python<'_>) -> Py<PyAny> {
+        self.kind.clone_ref(py)
+    }
+
+    /// Onset [s].
+    #[getter]
+    fn start(&self) -> f64 {
+        self.event.start
+    }
+
+    /// When the alarm was raised [s].
+    #[getter]
+    fn raised(&self) -> f64 {
+        self.event.raised
+    }
+
+    /// When it cleared [s], None while open.
+    #[getter]
+    fn end(&self) -> Option<f64> {
+        self.event.end
+    }
+
+    /// Estimated fault size.
+    #[getter]
+    fn delta_a(&self) -> f64 {
+        self.event.delta_a
+    }
+
+    /// The size's 95 % interval.
+    #[getter]
+    fn ci(&self) -> (f64, f64) {
+        self.event.ci
+    }
+
+    /// The event as a plain dict, the columns of the service's ``events`` table:
+    /// ``kind`` (lower-case name, ``"stiffness"``, ...), ``start``, ``raised``, ``end``
+    /// (None while open), ``delta_a``, ``ci_low``, ``ci_high``.
+    ///
+    /// Returns
+    /// -------
+    /// dict
+    ///     The fields by name.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let e = &self.event;
+        let d = PyDict::new(py);
+        d.set_item("kind", e.kind.name())?;
+        d.set_item("start", e.start)?;
+        d.set_item("raised", e.raised)?;
+        d.set_item("end", e.end)?;
+        d.set_item("delta_a", e.delta_a)?;
+        d.set_item("ci_low", e.ci.0)?;
+        d.set_item("ci_high", e.ci.1)?;
+        Ok(d)
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        let Ok(other) = other.cast::<PyAlarm>() else {
+            return false;
+        };
+        let (a, b) = (&self.event, &other.get().event);
+        a.kind == b.kind
+            && same(a.start, b.start)
+            && same(a.raised, b.raised)
+            && a.end.is_some() == b.end.is_some()
+            && same(a.end.unwrap_or(0.0), b.end.unwrap_or(0.0))
+            && same(a.delta_a, b.delta_a)
+            && same(a.ci.0, b.ci.0)
+            && same(a.ci.1, b.ci.1)
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, AlarmFields)> {
+        let e = slf.get().event;
+        Ok((
+            slf.get_type().into_any(),
+            (e.kind.code(), e.start, e.raised, e.end, e.delta_a, e.ci),
+        ))
+    }
+
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let kind = self.kind.bind(py).str()?;
-        let end = self.end.map_or("None".to_string(), |e| format!("{e}"));
+        let e = &self.event;
+        let end = e.end.map_or("None".to_string(), |e| format!("{e}"));
         Ok(format!(
             "Alarm(kind={kind}, start={}, raised={}, end={end}, delta_a={:.4}, ci=({:.4}, {:.4}))",
-            self.start, self.raised, self.delta_a, self.ci.0, self.ci.1
+            e.start, e.raised, e.delta_a, e.ci.0, e.ci.1
         ))
     }
 }

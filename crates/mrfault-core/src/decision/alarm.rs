@@ -135,9 +135,21 @@ fn same_onset(a: f64, b: f64) -> bool {
 /// same event (same onset: seen again later, or with its kind revised), and is appended
 /// otherwise.
 pub fn record_event(events: &mut Vec<AlarmEvent>, event: AlarmEvent) {
-    match events.last_mut() {
-        Some(last) if same_onset(last.start, event.start) => *last = event,
-        _ => events.push(event),
+    if !record_event_in(events.last_mut(), event) {
+        events.push(event);
+    }
+}
+
+/// Replaces `last` by `event` if they are the same event (same onset); returns whether
+/// it did, so that the caller appends `event` otherwise.
+#[inline]
+pub(crate) fn record_event_in(last: Option<&mut AlarmEvent>, event: AlarmEvent) -> bool {
+    match last {
+        Some(last) if same_onset(last.start, event.start) => {
+            *last = event;
+            true
+        }
+        _ => false,
     }
 }
 

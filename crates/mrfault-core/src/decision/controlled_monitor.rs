@@ -32,6 +32,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::decision::alarm::{AlarmEvent, AlarmTracker};
+use crate::decision::event_log::EventLog;
 use crate::decision::monitor::{Monitor, MonitorStep};
 use crate::decision::sequential::SequentialSettings;
 use crate::decision::verdict::Verdict;
@@ -117,6 +118,8 @@ pub struct ControlledMonitor {
     /// The voltage decisions of the last `lag + 1` samples, sample `k` at `k % (lag + 1)`.
     pub(crate) ring: Vec<VoltageStep>,
     pub(crate) merge: MergeState,
+    /// The merged events closed, bounded.
+    pub(crate) events: EventLog,
 }
 
 impl ControlledMonitor {
@@ -152,7 +155,24 @@ impl ControlledMonitor {
             settings: *settings,
             ring,
             merge: MergeState::default(),
+            events: EventLog::default(),
         })
+    }
+
+    /// The same monitor keeping the most recent `max_events` closed merged events (as
+    /// [`Monitor::with_event_capacity`], which the passive monitor inside gets too).
+    ///
+    /// Errors as [`Monitor::with_event_capacity`].
+    pub fn with_event_capacity(mut self, max_events: usize) -> Result<Self> {
+        self.events = EventLog::new(max_events)?;
+        self.monitor = self.monitor.with_event_capacity(max_events)?;
+        Ok(self)
+    }
+
+    /// The merged alarm events closed and kept (the most recent, oldest first) and how
+    /// many older ones were let go.
+    pub fn closed_events(&self) -> &EventLog {
+        &self.events
     }
 
     /// The passive Monitor inside (its detector, parameters, raw bearing events).
@@ -190,6 +210,7 @@ impl ControlledMonitor {
         self.monitor.reset();
         self.test.reset();
         self.merge = MergeState::default();
+        self.events.clear();
     }
 
     /// Takes in one sample and its commanded voltage `commanded` [V] (saturated to
@@ -285,6 +306,9 @@ impl ControlledMonitor {
             step.decision
         };
         let change = m.alarms.update(step.output.time, &decision);
+        if let Some(closed) = change.closed {
+            self.events.record(closed);
+        }
         ControlledStep {
             step: MonitorStep {
                 decision,

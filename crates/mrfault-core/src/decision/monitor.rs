@@ -1,9 +1,11 @@
 //! The object a DAQ loop holds: samples in, decisions out. A [`Detector`] (residual) feeds
 //! a [`DecisionStage`] (fault sizes and verdict) built from the detector's own `dt`, `K`
-//! and `D`, and an [`AlarmTracker`] (events); one sample in, at most one [`MonitorStep`]
-//! out, with no allocation.
+//! and `D`, an [`AlarmTracker`] (the open event) and an [`EventLog`] (the most recent
+//! closed ones, bounded); one sample in, at most one [`MonitorStep`] out, with no
+//! allocation.
 
 use crate::decision::alarm::{AlarmChange, AlarmEvent, AlarmTracker};
+use crate::decision::event_log::EventLog;
 use crate::decision::sequential::{SequentialSettings, SequentialTest};
 use crate::detector::healthy::BoucWenHealthyModel;
 use crate::detector::observer::LyapunovObserver;
@@ -45,6 +47,7 @@ pub struct Monitor<
     pub(crate) detector: Detector<O, H, Df>,
     pub(crate) decision: Dc,
     pub(crate) alarms: AlarmTracker,
+    pub(crate) events: EventLog,
 }
 
 impl Monitor {
@@ -75,7 +78,24 @@ where
             detector,
             decision,
             alarms: AlarmTracker::default(),
+            events: EventLog::default(),
         })
+    }
+
+    /// The same monitor keeping the most recent `max_events` closed events (default
+    /// [`crate::decision::event_log::DEFAULT_EVENT_CAPACITY`]); any it held are forgotten.
+    ///
+    /// Errors: `Parameter` naming `max_events` above
+    /// [`crate::decision::event_log::MAX_EVENT_CAPACITY`].
+    pub fn with_event_capacity(mut self, max_events: usize) -> Result<Self> {
+        self.events = EventLog::new(max_events)?;
+        Ok(self)
+    }
+
+    /// The closed alarm events kept (the most recent, oldest first) and how many older
+    /// ones were let go.
+    pub fn closed_events(&self) -> &EventLog {
+        &self.events
     }
 
     /// The detector.
@@ -108,6 +128,7 @@ where
         self.detector.reset();
         self.decision.reset();
         self.alarms.reset();
+        self.events.clear();
     }
 
     /// Takes in one sample; returns what is decided about the sample `lag` steps back, or
@@ -197,6 +218,9 @@ where
     ) -> (Decision, AlarmChange) {
         let decision = self.decision.decide(input);
         let change = self.alarms.update(time, &decision);
+        if let Some(closed) = change.closed {
+            self.events.record(closed);
+        }
         (decision, change)
     }
 }

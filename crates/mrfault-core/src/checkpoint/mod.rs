@@ -9,12 +9,21 @@
 //! integers) of a struct that derives serde: the construction arguments (from which every
 //! derived constant is rebuilt) followed by what evolves. Loading checks the envelope,
 //! decodes, and re-validates everything, so a corrupted, truncated, foreign or
-//! other-version checkpoint is an error, never garbage.
+//! unknown-version checkpoint is an error, never garbage.
+//!
+//! **Versions.** Version 7 is the current one; a version-6 checkpoint (mrfault 0.1 after
+//! session 6) is migrated on load ([`v6`]): a service upgraded in place keeps its open
+//! event and its learned state. Older ones are refused. Adding a field to version 7
+//! (before it ships) means appending it to its payload struct below and giving it its
+//! value for a migrated checkpoint in [`v6`]'s `migrate` functions.
 
 use serde::{Deserialize, Serialize};
 
+mod v6;
+
 use crate::decision::alarm::AlarmTracker;
 use crate::decision::controlled_monitor::{ControlledMonitor, MergeState, VoltageStep};
+use crate::decision::event_log::{EventLog, EventLogSnapshot};
 use crate::decision::monitor::Monitor;
 use crate::decision::sequential::{SequentialSettings, SequentialSnapshot};
 use crate::decision::voltage_test::{VoltageState, VoltageTestSettings};
@@ -26,11 +35,14 @@ use crate::model::mr_damper::MrDamper;
 use crate::model::params::{DetectorGains, IsolatorParams};
 
 const MAGIC: &[u8; 8] = b"MRFAULT\0";
-/// Bumped whenever the payload changes; older versions are refused, not guessed at.
-/// Version 1 (mrfault 0.1.0) was a hand-laid-out detector state; 4 added the anchored
-/// fit's velocity sum to the sequential test, 5 the controlled monitor (kind 3; the
-/// detector's and monitor's payloads are version 4's), 6 the alarm events' raised time.
-pub const CHECKPOINT_VERSION: u32 = 6;
+/// Bumped whenever the payload changes; the previous version is migrated, older ones are
+/// refused, not guessed at. Version 1 (mrfault 0.1.0) was a hand-laid-out detector state;
+/// 4 added the anchored fit's velocity sum to the sequential test, 5 the controlled
+/// monitor (kind 3; the detector's and monitor's payloads are version 4's), 6 the alarm
+/// events' raised time, 7 the closed events (a bounded [`EventLog`]).
+pub const CHECKPOINT_VERSION: u32 = 7;
+/// The version [`v6`] migrates.
+const PREVIOUS_VERSION: u32 = 6;
 const HEADER_LEN: usize = 8 + 4 + 4 + 4;
 const CHECKSUM_LEN: usize = 8;
 const DETECTOR_KIND: u32 = 1;
@@ -56,6 +68,7 @@ struct MonitorPayload {
     settings: SequentialSettings,
     decision: SequentialSnapshot,
     alarms: AlarmTracker,
+    events: EventLogSnapshot,
 }
 
 /// A controlled monitor's checkpoint payload: its passive monitor's, the damper and
@@ -68,6 +81,7 @@ struct ControlledPayload {
     test: VoltageState,
     ring: Vec<VoltageStep>,
     merge: MergeState,
+    events: EventLogSnapshot,
 }
 
 /// FNV-1a, 64 bit: small, dependency-free, and catches any corrupted byte.
@@ -99,19 +113,24 @@ fn kind_name(kind: u32) -> &'static str {
 /// The envelope around a payload.
 fn seal<T: Serialize>(kind: u32, payload: &T) -> Vec<u8> {
     let payload = bincode::serialize(payload).expect("plain data always serialises");
+    seal_bytes(CHECKPOINT_VERSION, kind, &payload)
+}
+
+/// The envelope around an encoded payload, of any version.
+fn seal_bytes(version: u32, kind: u32, payload: &[u8]) -> Vec<u8> {
     let mut bytes = Vec::with_capacity(HEADER_LEN + payload.len() + CHECKSUM_LEN);
     bytes.extend_from_slice(MAGIC);
-    bytes.extend_from_slice(&CHECKPOINT_VERSION.to_le_bytes());
+    bytes.extend_from_slice(&version.to_le_bytes());
     bytes.extend_from_slice(&kind.to_le_bytes());
     bytes.extend_from_slice(&(payload.len() as u32).to_le_bytes());
-    bytes.extend_from_slice(&payload);
+    bytes.extend_from_slice(payload);
     let checksum = fnv1a(&bytes);
     bytes.extend_from_slice(&checksum.to_le_bytes());
     bytes
 }
 
-/// The payload inside a checked envelope of the expected kind.
-fn open<T: for<'de> Deserialize<'de>>(bytes: &[u8], kind: u32) -> Result<T> {
+/// The version and encoded payload inside a checked envelope of the expected kind.
+fn open(bytes: &[u8], kind: u32) -> Result<(u32, &[u8])> {
     if bytes.len() < HEADER_LEN + CHECKSUM_LEN || &bytes[..8] != MAGIC {
         return Err(corrupt(
             "is not an mrfault checkpoint (bad magic or too short)",
@@ -119,10 +138,11 @@ fn open<T: for<'de> Deserialize<'de>>(bytes: &[u8], kind: u32) -> Result<T> {
     }
     let word = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
     let version = word(8);
-    if version != CHECKPOINT_VERSION {
+    if version != CHECKPOINT_VERSION && version != PREVIOUS_VERSION {
         return Err(corrupt(format!(
-            "has format version {version}, this build reads version {CHECKPOINT_VERSION} \
-             (checkpoints do not carry over between versions: start a fresh detector)"
+            "has format version {version}, this build reads versions {PREVIOUS_VERSION} \
+             and {CHECKPOINT_VERSION} (older checkpoints do not carry over: start a fresh \
+             detector)"
         )));
     }
     let found = word(12);
@@ -147,7 +167,11 @@ fn open<T: for<'de> Deserialize<'de>>(bytes: &[u8], kind: u32) -> Result<T> {
     if fnv1a(body) != stored {
         return Err(corrupt("checksum mismatch: the bytes were corrupted"));
     }
-    let payload = &body[HEADER_LEN..];
+    Ok((version, &body[HEADER_LEN..]))
+}
+
+/// A payload decoded, all of it.
+fn decode<T: for<'de> Deserialize<'de>>(payload: &[u8]) -> Result<T> {
     let mut reader = payload;
     let decoded: T = bincode::deserialize_from(&mut reader)
         .map_err(|e| corrupt(format!("does not decode ({e})")))?;
@@ -206,7 +230,9 @@ impl Detector {
     /// Errors: `Input` naming `checkpoint` for a foreign, truncated, corrupted or
     /// other-version byte string; `Parameter` if the stored parameters are invalid.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
-        open::<DetectorPayload>(bytes, DETECTOR_KIND)?.restore()
+        // A detector's payload is the same in versions 6 and 7.
+        let (_, payload) = open(bytes, DETECTOR_KIND)?;
+        decode::<DetectorPayload>(payload)?.restore()
     }
 }
 
@@ -217,6 +243,7 @@ impl MonitorPayload {
             settings: *monitor.decision.settings(),
             decision: monitor.decision.snapshot(),
             alarms: monitor.alarms,
+            events: monitor.events.snapshot(),
         }
     }
 
@@ -229,6 +256,7 @@ impl MonitorPayload {
         }
         monitor.decision.restore(&self.decision);
         monitor.alarms = self.alarms;
+        monitor.events = EventLog::restore(&self.events).map_err(corrupt)?;
         Ok(monitor)
     }
 }
@@ -243,7 +271,11 @@ impl Monitor {
     ///
     /// Errors as [`Detector::from_bytes`].
     pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
-        open::<MonitorPayload>(bytes, MONITOR_KIND)?.restore()
+        let (version, payload) = open(bytes, MONITOR_KIND)?;
+        match version {
+            PREVIOUS_VERSION => v6::monitor(payload)?.restore(),
+            _ => decode::<MonitorPayload>(payload)?.restore(),
+        }
     }
 }
 
@@ -265,6 +297,7 @@ impl ControlledMonitor {
             test: *self.test.state(),
             ring: self.ring.clone(),
             merge: self.merge,
+            events: self.events.snapshot(),
         };
         seal(CONTROLLED_KIND, &payload)
     }
@@ -274,7 +307,10 @@ impl ControlledMonitor {
     ///
     /// Errors as [`Detector::from_bytes`]; `Parameter` for an invalid stored damper.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
-        let payload: ControlledPayload = open(bytes, CONTROLLED_KIND)?;
+        let payload = match open(bytes, CONTROLLED_KIND)? {
+            (PREVIOUS_VERSION, payload) => v6::controlled(payload)?,
+            (_, payload) => decode::<ControlledPayload>(payload)?,
+        };
         let monitor = payload.monitor.restore()?;
         let mut restored = ControlledMonitor::around(monitor, &payload.damper, &payload.settings)?;
         if payload.ring.len() != restored.ring.len() {
@@ -287,6 +323,7 @@ impl ControlledMonitor {
         restored.test.set_state(payload.test);
         restored.ring.copy_from_slice(&payload.ring);
         restored.merge = payload.merge;
+        restored.events = EventLog::restore(&payload.events).map_err(corrupt)?;
         Ok(restored)
     }
 }
