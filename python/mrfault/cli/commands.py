@@ -48,6 +48,7 @@ __all__ = [
     "detect",
     "evaluate",
     "identify",
+    "monitor",
     "simulate",
 ]
 
@@ -417,8 +418,7 @@ EVALUATE_ROC_THRESHOLDS = (0.002, 0.005, 0.01, 0.015, 0.05)
 
 def _roc_faults(sizes: dict[str, tuple[float, ...]]) -> list[tuple[str, float]]:
     """The ROC's faults: the two smallest sizes of each kind, where the threshold matters."""
-    return [(kind, d) for kind, values in sizes.items()
-            for d in sorted(values, key=abs)[:2]]
+    return [(kind, d) for kind, values in sizes.items() for d in sorted(values, key=abs)[:2]]
 
 
 def evaluate(args: argparse.Namespace) -> int:
@@ -450,8 +450,9 @@ def evaluate(args: argparse.Namespace) -> int:
         for name, *_ in DECISION_FLAGS
         if getattr(args, f"decision_{name}") is not None
     }
-    roc_thresholds = [] if args.no_roc else sorted(set(args.roc_thresholds or
-                                                       EVALUATE_ROC_THRESHOLDS))
+    roc_thresholds = (
+        [] if args.no_roc else sorted(set(args.roc_thresholds or EVALUATE_ROC_THRESHOLDS))
+    )
     if any(not (_math.isfinite(h) and h > 0) for h in roc_thresholds):
         raise CliError("--roc-thresholds must be finite and > 0")
     out = _Path(args.out)
@@ -463,6 +464,7 @@ def evaluate(args: argparse.Namespace) -> int:
         from concurrent.futures import ProcessPoolExecutor
 
         pool = ProcessPoolExecutor(args.processes)
+
     # With workers, one chunk per record (its healthy run and every fault): the kernel
     # fills its eight lanes with the record's scenarios. Chunks of one simulation each
     # (evaluate's default) leave most lanes empty and ran slower on 2 processes than
@@ -471,8 +473,9 @@ def evaluate(args: argparse.Namespace) -> int:
         return len(fault_list) + 1
 
     try:
-        frame = mf.evaluate(records, faults=faults, seeds=seeds, executor=pool,
-                            chunk_size=chunk(faults), **settings)
+        frame = mf.evaluate(
+            records, faults=faults, seeds=seeds, executor=pool, chunk_size=chunk(faults), **settings
+        )
         grid_seconds = time.perf_counter() - started
         roc = None
         if roc_thresholds:
@@ -482,9 +485,15 @@ def evaluate(args: argparse.Namespace) -> int:
             for h in roc_thresholds:
                 if own is not None and h == own:
                     continue
-                frames[h] = mf.evaluate(records, faults=roc_faults, seeds=seeds,
-                                        executor=pool, chunk_size=chunk(roc_faults),
-                                        threshold=h, **options)
+                frames[h] = mf.evaluate(
+                    records,
+                    faults=roc_faults,
+                    seeds=seeds,
+                    executor=pool,
+                    chunk_size=chunk(roc_faults),
+                    threshold=h,
+                    **options,
+                )
             # The grid itself is the ROC's point at its own threshold (the default if
             # none was given): its rows of the ROC's faults, no second run.
             own_h = own if own is not None else DEFAULT_THRESHOLD
@@ -515,7 +524,8 @@ def evaluate(args: argparse.Namespace) -> int:
         f"{', '.join(f'{k} {d:+g}' for k, d in roc_faults)}, at thresholds "
         f"{', '.join(f'{h:g}' for h in sorted(roc['threshold'].unique()))} on |dA| "
         f"(both kinds); other decision options as above."
-        if roc is not None else ""
+        if roc is not None
+        else ""
     )
     for path in write_report(out, heading, grid, frame, summary, roc, roc_grid):
         note(f"wrote {path}")
@@ -529,6 +539,55 @@ def _healthy_or(frame: _Any, faults: list[tuple[str, float]]) -> list[bool]:
     return [(kind, d) in wanted for kind, d in zip(frame["kind"], frame["delta_a"])]
 
 
+def monitor(args: argparse.Namespace) -> int:
+    """``mrfault monitor``: the service (mrfault.service), configured from the arguments
+    or a TOML file; the configuration is checked whole before anything is read."""
+    import logging
+
+    from ..service import ConfigError, MonitorConfig, ServiceConfig, load_toml, run_service
+
+    logging.basicConfig(
+        level=getattr(logging, args.log_level),
+        format="%(asctime)s %(levelname)s %(name)s: %(message)s",
+    )
+    try:
+        if args.config is not None:
+            cfg = load_toml(args.config)
+            if args.db is not None:
+                cfg.db = args.db
+            for key in ("http", "token", "tls_cert", "tls_key", "hook", "reports"):
+                if getattr(args, key) is not None:
+                    setattr(cfg, key, getattr(args, key))
+        else:
+            cfg = ServiceConfig(
+                db=args.db or "monitor.sqlite",
+                http=args.http,
+                token=args.token,
+                tls_cert=args.tls_cert,
+                tls_key=args.tls_key,
+                hook=args.hook,
+                reports=args.reports,
+                monitors=[
+                    MonitorConfig(
+                        name=args.name,
+                        input=args.input,
+                        dt=args.dt,
+                        lag=args.lag,
+                        params=args.params,
+                        thresholds=args.thresholds,
+                        checkpoint_every=args.checkpoint_every,
+                        quiet_after=args.quiet_after,
+                        trend_rate=args.trend_rate,
+                        design_displacement=args.design_displacement,
+                        moat_gap=args.moat_gap,
+                    )
+                ],
+            )
+        return run_service(cfg)
+    except ConfigError as exc:
+        raise CliError(f"monitor: {exc}") from None
+
+
 #: The function of each subcommand (the parser sets ``command_name``).
 COMMANDS = {
     "demo": demo,
@@ -536,6 +595,7 @@ COMMANDS = {
     "identify": identify,
     "detect": detect,
     "evaluate": evaluate,
+    "monitor": monitor,
 }
 
 

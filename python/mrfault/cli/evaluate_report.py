@@ -72,8 +72,12 @@ def detection_curve(summary: Any, path: Path) -> bool:
     detection = summary.detection
     for key, group in detection.groupby(["kind", "rate", "noise", "mismatch"]):
         group = group.assign(size=group["delta_a"].abs()).sort_values("size")
-        ax.plot(group["size"], group["detection_probability"], label=_label(detection, *key),
-                **_style(key[0]))
+        ax.plot(
+            group["size"],
+            group["detection_probability"],
+            label=_label(detection, *key),
+            **_style(key[0]),
+        )
     ax.set_xlabel("|dA| [-]")
     ax.set_ylabel("detection probability")
     ax.set_ylim(-0.05, 1.05)
@@ -96,8 +100,14 @@ def delay_curve(frame: Any, path: Path) -> bool:
         median = delays.median()
         low = median - delays.quantile(0.25)
         high = delays.quantile(0.75) - median
-        ax.errorbar(median.index, median.values, yerr=[low.values, high.values],
-                    capsize=3, label=_label(frame, *key), **_style(key[0]))
+        ax.errorbar(
+            median.index,
+            median.values,
+            yerr=[low.values, high.values],
+            capsize=3,
+            label=_label(frame, *key),
+            **_style(key[0]),
+        )
     # Only sizes with a detected run have a point.
     ax.set_xlabel("|dA| [-] (sizes never detected have no point)")
     ax.set_ylabel("detection delay [s] (median, quartiles)")
@@ -119,19 +129,31 @@ def roc_curve(roc: Any, path: Path) -> bool:
     for (rate, noise, mismatch), group in roc.groupby(setting):
         alarms = group.drop_duplicates("threshold").sort_values("threshold")
         where = _setting(roc, rate, noise, mismatch)
-        top.plot(alarms["threshold"], alarms["false_alarms_per_hour"], marker="o",
-                 label=f"{where}: healthy runs ({alarms['healthy_hours'].iloc[0]:.2f} h)")
-        top.plot(alarms["threshold"], alarms["pre_onset_alarms_per_hour"], marker="s",
-                 linestyle="--", label=f"{where}: before the onsets "
-                 f"({alarms['pre_onset_hours'].iloc[0]:.2f} h)")
+        top.plot(
+            alarms["threshold"],
+            alarms["false_alarms_per_hour"],
+            marker="o",
+            label=f"{where}: healthy runs ({alarms['healthy_hours'].iloc[0]:.2f} h)",
+        )
+        top.plot(
+            alarms["threshold"],
+            alarms["pre_onset_alarms_per_hour"],
+            marker="s",
+            linestyle="--",
+            label=f"{where}: before the onsets ({alarms['pre_onset_hours'].iloc[0]:.2f} h)",
+        )
     sizes = roc.assign(size=roc["delta_a"].abs())
     lines = sizes.groupby(["kind", "size", "rate", "noise", "mismatch"], sort=True)
     for (kind, _, rate, noise, mismatch), group in lines:
         group = group.sort_values("threshold")
         delta_a = group["delta_a"].iloc[0]
-        bottom.plot(group["threshold"], group["detection_probability"], alpha=0.85,
-                    label=f"{kind} {delta_a:+g} ({_setting(roc, rate, noise, mismatch)})",
-                    **_style(kind))
+        bottom.plot(
+            group["threshold"],
+            group["detection_probability"],
+            alpha=0.85,
+            label=f"{kind} {delta_a:+g} ({_setting(roc, rate, noise, mismatch)})",
+            **_style(kind),
+        )
     top.set_ylabel("false alarms per hour")
     peak = roc[["false_alarms_per_hour", "pre_onset_alarms_per_hour"]].max().max()
     top.set_ylim(bottom=-0.05 * max(1.0, float(peak)))
@@ -156,21 +178,39 @@ def roc_curve(roc: Any, path: Path) -> bool:
 def _roc_markdown(roc: Any) -> str:
     from mrfault.evaluation import _markdown
 
-    shown = roc[["threshold", "rate", "kind", "delta_a", "runs", "detection_probability",
-                 "within_0_5_s", "median_delay", "healthy_hours", "false_alarm_events",
-                 "false_alarms_per_hour", "pre_onset_events", "pre_onset_alarms_per_hour"]]
+    shown = roc[
+        [
+            "threshold",
+            "rate",
+            "kind",
+            "delta_a",
+            "runs",
+            "detection_probability",
+            "within_0_5_s",
+            "median_delay",
+            "healthy_hours",
+            "false_alarm_events",
+            "false_alarms_per_hour",
+            "pre_onset_events",
+            "pre_onset_alarms_per_hour",
+        ]
+    ]
     return _markdown(shown)
 
 
-def write_report(out: Path, heading: str, grid: str, frame: Any, summary: Any,
-                 roc: Any, roc_grid: str) -> list[Path]:
+def write_report(
+    out: Path, heading: str, grid: str, frame: Any, summary: Any, roc: Any, roc_grid: str
+) -> list[Path]:
     """``out/report.md`` with the tables and the figures drawn; returns the files
     written (the report last)."""
     written = []
     lines = [heading, "", grid, "", summary.to_markdown()]
     figures = [
-        ("detection_curve.png", "detection probability against |dA|",
-         lambda p: detection_curve(summary, p)),
+        (
+            "detection_curve.png",
+            "detection probability against |dA|",
+            lambda p: detection_curve(summary, p),
+        ),
         ("delay_curve.png", "detection delay against |dA|", lambda p: delay_curve(frame, p)),
     ]
     for name, alt, draw in figures:
@@ -178,8 +218,14 @@ def write_report(out: Path, heading: str, grid: str, frame: Any, summary: Any,
             lines += [f"![{alt}]({name})", ""]
             written.append(out / name)
     if roc is not None:
-        lines += ["### Operating characteristic (threshold swept)", "", roc_grid, "",
-                  _roc_markdown(roc), ""]
+        lines += [
+            "### Operating characteristic (threshold swept)",
+            "",
+            roc_grid,
+            "",
+            _roc_markdown(roc),
+            "",
+        ]
         if roc_curve(roc, out / "roc.png"):
             alt = "false alarms and detection probability against the threshold"
             lines += [f"![{alt}](roc.png)", ""]

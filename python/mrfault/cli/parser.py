@@ -499,7 +499,92 @@ def build_parser() -> argparse.ArgumentParser:
     _add_decision_flags(ev)
     ev.set_defaults(command_name="evaluate")
 
+    _add_monitor(sub, raw)
     return parser
+
+
+def _add_monitor(sub: Any, raw: Any) -> None:
+    """The ``monitor`` subcommand: the always-on service (mrfault.service)."""
+    mon = sub.add_parser(
+        "monitor",
+        help="run the always-on monitor service: samples in, alarms, SQLite, dashboard",
+        description=(
+            "Run the fault monitor as a service. Reads samples one line each, from stdin\n"
+            "by default: a header line naming the channels (t,x,v,phi or seq,x,v,phi),\n"
+            "then values; --input names a TCP stream or an MQTT topic instead. Alarm\n"
+            "events, a 10 Hz trend, heartbeats and the monitor's checkpoint go into the\n"
+            "SQLite file --db. Restarted on the same --db it resumes from its checkpoint\n"
+            "and skips samples whose t is not after the last one it holds, so replaying a\n"
+            "stream from its start is safe. --http serves /healthz, /metrics, /api/events\n"
+            "and a live dashboard at /. --config runs several monitors from a TOML file\n"
+            "(docs/running-for-years.md)."
+        ),
+        formatter_class=raw,
+        allow_abbrev=False,
+    )
+    mon.add_argument("--config", metavar="TOML", help="several monitors from a TOML file")
+    mon.add_argument("--db", metavar="FILE", help="SQLite database (default: monitor.sqlite)")
+    mon.add_argument("--name", default="default", help="the monitor's name (default: %(default)s)")
+    mon.add_argument(
+        "--input",
+        metavar="SOURCE",
+        default="-",
+        help="'-' (stdin, default), tcp://HOST:PORT or mqtt://HOST[:PORT]/TOPIC",
+    )
+    mon.add_argument(
+        "--dt", type=float, default=DEFAULT_DT, help="sampling step [s] (default: %(default)s)"
+    )
+    mon.add_argument(
+        "--lag", type=int, default=20, help="detector lag [samples] (default: %(default)s)"
+    )
+    mon.add_argument("--params", metavar="FILE", help="IsolatorParams JSON (mrfault identify)")
+    mon.add_argument(
+        "--thresholds",
+        metavar="FILE",
+        help='JSON {"stiffness": h, "damping": h} (mf.thresholds.calibrate), reloaded on change',
+    )
+    mon.add_argument(
+        "--http", metavar="HOST:PORT", help="serve the dashboard and API (e.g. 127.0.0.1:8050)"
+    )
+    mon.add_argument("--token", help="token required by the HTTP side (needed off localhost)")
+    mon.add_argument("--tls-cert", metavar="FILE", help="TLS certificate (PEM) for the HTTP side")
+    mon.add_argument("--tls-key", metavar="FILE", help="TLS private key (PEM)")
+    mon.add_argument(
+        "--hook", metavar="CMD|URL", help="run CMD or POST to URL with each event change as JSON"
+    )
+    mon.add_argument(
+        "--reports", metavar="DIR", help="post-earthquake reports (default: DB's folder/reports)"
+    )
+    mon.add_argument(
+        "--checkpoint-every",
+        type=float,
+        default=5.0,
+        metavar="S",
+        help="seconds between checkpoints (default: %(default)s)",
+    )
+    mon.add_argument(
+        "--quiet-after",
+        type=float,
+        default=5.0,
+        metavar="S",
+        help="seconds without data before 'no data' (default: %(default)s)",
+    )
+    mon.add_argument(
+        "--trend-rate",
+        type=float,
+        default=10.0,
+        metavar="HZ",
+        help="rows per second of the trend (default: %(default)s)",
+    )
+    mon.add_argument(
+        "--design-displacement",
+        type=float,
+        metavar="M",
+        help="design displacement [m], for the report",
+    )
+    mon.add_argument("--moat-gap", type=float, metavar="M", help="moat gap [m], for the report")
+    mon.add_argument("--log-level", default="INFO", choices=("DEBUG", "INFO", "WARNING", "ERROR"))
+    mon.set_defaults(command_name="monitor")
 
 
 def __dir__() -> list[str]:

@@ -1,0 +1,517 @@
+"""The loop of one monitor: batches of lines in, the Monitor's decisions, the database
+and the hooks out; and the service that runs every monitor of a configuration with its
+HTTP side.
+
+**Time.** Each sample's time stamp (or sequence number) places it on the monitor's grid,
+``index = round((t - t0) / dt)`` with ``t0`` the first sample's time. A missing index is a
+gap, filled with dropouts (the Monitor bridges them and flags the residual invalid) up to
+``max_gap`` seconds; a longer gap re-bases the clock. A sample whose index is not after
+the last one taken in is skipped: a replay (counted) when it is not after the checkpoint
+the service resumed from, else time going backwards (logged, counted).
+
+**Restart.** The Monitor's checkpoint is written every ``checkpoint_every`` seconds with
+the time of the last sample it holds; a restart on the same database resumes from it and
+says which sample it resumes after (log, ``/healthz``); samples up to it are skipped, so a
+replay of the stream from its start, or from any point before it, is idempotent: the
+``events`` table ends as after an uninterrupted run.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+import signal
+import threading
+import time
+from collections import Counter, deque
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .config import MonitorConfig, ServiceConfig, read_thresholds
+from .hooks import Hook
+from .samples import BadLine, LineParser, Row
+from .sources import Batch, Source, make_source
+from .store import Checkpoint, Store
+
+__all__ = ["MonitorRunner", "run_service"]
+
+log = logging.getLogger("mrfault.service")
+
+#: Lines taken from the queue into one block at most: large enough to amortise the
+#: per-block costs (one transaction, one ``update_many``), small enough to keep latency.
+MAX_BLOCK_LINES = 8192
+#: Seconds between heartbeats (and checks of the thresholds file).
+HEARTBEAT_EVERY = 5.0
+#: Trend rows kept in memory for the dashboard's live traces (60 s at 10 Hz).
+RECENT_ROWS = 600
+#: Blocks whose arrival-to-decision latency is kept for the p99.
+LATENCY_BLOCKS = 4096
+
+
+def _runs(values: list[Any]) -> list[Any]:
+    """`values` (arrays of rows from the fast path, single rows from the line-by-line
+    one) as a list of arrays and lists of rows, in order."""
+    out: list[Any] = []
+    single: list[Any] = []
+    for v in values:
+        if isinstance(v, np.ndarray):
+            if single:
+                out.append(single)
+                single = []
+            out.append(v)
+        else:
+            single.append(v)
+    if single:
+        out.append(single)
+    return out
+
+
+def _finite_or_none(value: float | None) -> float | None:
+    return None if value is None or not math.isfinite(value) else float(value)
+
+
+class MonitorRunner:
+    """One monitor's state: the Monitor, its clock, counters and recent trend.
+
+    Parameters
+    ----------
+    cfg : MonitorConfig
+        The monitor's configuration (checked).
+    store : Store
+        The database.
+    hook : Hook or None
+        The alarm hook.
+    reports : Path or None
+        Directory for post-earthquake reports.
+    """
+
+    def __init__(
+        self,
+        cfg: MonitorConfig,
+        store: Store,
+        hook: Hook | None = None,
+        reports: Path | None = None,
+    ) -> None:
+        import mrfault as mf
+
+        self.mf = mf
+        self.cfg = cfg
+        self.name = cfg.name
+        self.store = store
+        self.hook = hook
+        self.dt = cfg.dt
+        self.decimation = max(1, round(1.0 / (cfg.trend_rate * cfg.dt)))
+        self.thresholds = read_thresholds(cfg.thresholds) if cfg.thresholds else None
+        self._thresholds_stamp = self._stamp()
+        self.parser = LineParser(cfg.dt, cfg.name)
+        self.lock = threading.Lock()
+        self.counts: Counter[str] = Counter()
+        self.recent: deque[tuple[float, ...]] = deque(maxlen=RECENT_ROWS)
+        self.latencies: deque[tuple[float, int]] = deque(maxlen=LATENCY_BLOCKS)
+        self.open_event: dict[str, Any] | None = None
+        self.last_arrival: float | None = None  # wall clock
+        self.last_t: float | None = None
+        self.passed_resume = False
+        self._last_checkpoint = time.monotonic()
+        self._last_heartbeat = 0.0
+        self._tail = np.empty((0, 3))
+        self._placed = 0
+        self.report = None
+        if reports is not None:
+            from .report import QuakeReporter
+
+            self.report = QuakeReporter(self, reports)
+        checkpoint = store.checkpoint(cfg.name)
+        if checkpoint is None:
+            self.monitor = self._new_monitor()
+            self.t0: float | None = None
+            self.resumed_after: dict[str, Any] | None = None
+            log.info("%s: no checkpoint in %s, starting fresh", self.name, store.path)
+        else:
+            self.monitor = mf.Monitor.from_bytes(checkpoint.state)
+            if abs(self.monitor.dt - cfg.dt) > 1e-12 * cfg.dt:
+                raise ValueError(
+                    f"monitor {self.name!r}: the checkpoint in {store.path} has dt = "
+                    f"{self.monitor.dt}, the configuration {cfg.dt}: use another --db"
+                )
+            self.t0 = checkpoint.t0
+            self.last_t = checkpoint.last_t
+            self.resumed_after = {"t": checkpoint.last_t, "samples": checkpoint.samples}
+            events = self.monitor.events
+            if events and events[-1].end is None:
+                self.open_event = self._row(events[-1])
+            log.info(
+                "%s: resuming after sample %d (t = %r s) from the checkpoint in %s",
+                self.name,
+                checkpoint.samples,
+                checkpoint.last_t,
+                store.path,
+            )
+        self.known = store.known_events(cfg.name)
+
+    # -- the Monitor ------------------------------------------------------------------
+
+    def _new_monitor(self) -> Any:
+        mf = self.mf
+        params = None
+        if self.cfg.params is not None:
+            params = mf.IsolatorParams.from_json(self.cfg.params, strict=True)
+        return mf.Monitor(
+            params=params, dt=self.cfg.dt, lag=self.cfg.lag, threshold=self.thresholds
+        )
+
+    def _stamp(self) -> float | None:
+        try:
+            return os.stat(self.cfg.thresholds).st_mtime_ns if self.cfg.thresholds else None
+        except OSError:
+            return None
+
+    def reload_thresholds(self) -> bool:
+        """Read the thresholds file again if it changed; the Monitor is rebuilt with them
+        (its estimator warms up again) and its clock goes on. Returns whether it did."""
+        stamp = self._stamp()
+        if stamp is None or stamp == self._thresholds_stamp:
+            return False
+        self._thresholds_stamp = stamp
+        try:
+            new = read_thresholds(self.cfg.thresholds)  # type: ignore[arg-type]
+        except ValueError as exc:
+            log.warning("%s: thresholds not reloaded: %s", self.name, exc)
+            self.counts["thresholds refused"] += 1
+            return False
+        with self.lock:
+            if self.t0 is not None:
+                self.t0 += self.monitor.samples_seen * self.dt
+            self.thresholds = new
+            self.monitor = self._new_monitor()
+            self._tail = np.empty((0, 3))
+            self.open_event = None
+        self.counts["thresholds reloaded"] += 1
+        log.info("%s: thresholds reloaded from %s: %s", self.name, self.cfg.thresholds, new)
+        return True
+
+    # -- blocks -----------------------------------------------------------------------
+
+    def process(self, batches: list[Batch]) -> None:
+        """Take in the lines of `batches`: parse, place on the grid, decide, persist."""
+        values: list[tuple[float, float, float]] = []
+        with self.lock:
+            first_index = self.monitor.samples_seen
+            self._placed = 0  # samples placed in this block so far
+            for batch in batches:
+                if self._fast(batch, first_index, values):
+                    continue
+                for text, where in batch.lines:
+                    row = self.parser.parse(text, where)
+                    if row is None or isinstance(row, BadLine):
+                        continue
+                    self._place(row, first_index, values)
+            self.last_arrival = time.time()
+            if values:
+                self._decide(values, first_index)
+        done = time.perf_counter()
+        for batch in batches:
+            self.latencies.append((done - batch.arrived, len(batch.lines)))
+
+    def _fast(self, batch: Batch, first_index: int, values: list[Any]) -> bool:
+        """The common case at full speed: a batch of well-formed value lines that follow
+        the last sample without a gap, parsed and placed by numpy at once. Returns False
+        (nothing taken) for anything else, which the line-by-line path then handles."""
+        columns = self.parser.columns
+        if columns is None or self.t0 is None:
+            return False
+        try:
+            flat = np.array(",".join([text for text, _ in batch.lines]).split(","), dtype=float)
+        except ValueError:
+            return False
+        n, width = len(batch.lines), len(columns)
+        if flat.size != n * width:
+            return False
+        table = flat.reshape(n, width)
+        clock = table[:, columns[self.parser.clock]]
+        if self.parser.clock == "seq":
+            clock = clock * self.dt
+        next_index = first_index + self._placed
+        k = np.rint((clock - self.t0) / self.dt)
+        if not (k[0] == next_index and np.all(np.diff(k) == 1)):
+            return False
+        values.append(table[:, [columns["x"], columns["v"], columns["phi"]]])
+        self._placed += n
+        self.last_t = float(clock[-1])
+        self.passed_resume = True
+        return True
+
+    def _place(self, row: Row, first_index: int, values: list[tuple[float, float, float]]) -> None:
+        if self.t0 is None:
+            self.t0 = row.t
+        next_index = first_index + self._placed
+        k = round((row.t - self.t0) / self.dt)
+        if k < next_index:
+            if (
+                not self.passed_resume
+                and self.resumed_after is not None
+                and row.t <= self.resumed_after["t"] + 0.5 * self.dt
+            ):
+                self.counts["replayed samples skipped"] += 1
+            else:
+                self.parser.reject(
+                    "time going backwards", row.where, f"t = {row.t!r}", f"last t = {self.last_t!r}"
+                )
+            return
+        self.passed_resume = True
+        gap = k - next_index
+        if gap:
+            bridged = min(gap, round(self.cfg.max_gap / self.dt))
+            values.extend([(math.nan, math.nan, math.nan)] * bridged)
+            self._placed += bridged
+            self.counts["gap samples"] += bridged
+            if bridged < gap:
+                self.t0 += (gap - bridged) * self.dt
+                self.counts["clock re-based"] += 1
+                log.warning(
+                    "%s: a gap of %.3f s at t = %r s: %d samples bridged, the clock re-based",
+                    self.name,
+                    gap * self.dt,
+                    row.t,
+                    bridged,
+                )
+            else:
+                log.info(
+                    "%s: a gap of %d samples before t = %r s, bridged as dropouts",
+                    self.name,
+                    gap,
+                    row.t,
+                )
+        values.append((row.x, row.v, row.phi))
+        self._placed += 1
+        self.last_t = row.t
+
+    def _decide(self, values: list[tuple[float, float, float]], first_index: int) -> None:
+        block = np.concatenate([np.asarray(v, dtype=float).reshape(-1, 3) for v in _runs(values)])
+        res = self.monitor.update_many(block[:, 0], block[:, 1], block[:, 2])
+        assert self.t0 is not None
+        t0 = self.t0
+        # The inputs of the decided samples: the tail of earlier blocks, then this one.
+        inputs = np.concatenate([self._tail, block])
+        inputs_start = first_index - len(self._tail)
+        self._tail = inputs[-self.monitor.lag :] if self.monitor.lag else inputs[:0]
+        trend: list[tuple[Any, ...]] = []
+        if len(res):
+            index = np.rint(res.t / self.dt).astype(np.int64)
+            keep = np.nonzero(index % self.decimation == 0)[0]
+            for i in keep:
+                j = index[i] - inputs_start
+                x, v, phi = inputs[j] if 0 <= j < len(inputs) else (math.nan,) * 3
+                row = (
+                    self.name,
+                    t0 + float(res.t[i]),
+                    _finite_or_none(x),
+                    _finite_or_none(v),
+                    _finite_or_none(phi),
+                    _finite_or_none(res.smoothed_residual[i]),
+                    _finite_or_none(res.stiffness[i]),
+                    _finite_or_none(res.damping[i]),
+                    int(res.verdict[i]),
+                )
+                trend.append(row)
+                self.recent.append(row[1:])
+            if self.report is not None:
+                self.report.observe(t0 + res.t, inputs, index - inputs_start)
+        changes = []
+        rows = []
+        for event in res.events:
+            row = self._row(event)
+            known = self.known.get(row["start"])
+            if known is not None and known[1] is not None:
+                continue  # closed already (a replay): never reopened
+            if known is None:
+                changes.append((row, "open"))
+                if row["end"] is not None:
+                    changes.append((row, "close"))
+            elif known[0] != row["kind"]:
+                changes.append((row, "revise"))
+            if known is not None and row["end"] is not None:
+                changes.append((row, "close"))
+            self.known[row["start"]] = (row["kind"], row["end"])
+            rows.append(row)
+            self.open_event = row if row["end"] is None else None
+        if res.events and res.events[-1].end is not None:
+            self.open_event = None
+        self.counts["samples"] += len(block)
+        checkpoint = None
+        now = time.monotonic()
+        if now - self._last_checkpoint >= self.cfg.checkpoint_every:
+            checkpoint = self.checkpoint()
+            self._last_checkpoint = now
+        self.store.write_block(self.name, rows, trend, checkpoint)
+        if self.hook is not None:
+            for row, change in changes:
+                self.hook.fire(row, change)
+        for row, change in changes:
+            log.warning("%s: alarm %s: %s", self.name, change, row)
+
+    def _row(self, event: Any) -> dict[str, Any]:
+        """An ``events`` row of a Monitor's ``Alarm``, in the stream's clock."""
+        d = event.to_dict()
+        t0 = self.t0 or 0.0
+        return {
+            "monitor": self.name,
+            "sensor": None,
+            "kind": d["kind"],
+            "start": t0 + d["start"],
+            "raised": t0 + d["raised"],
+            "end": None if d["end"] is None else t0 + d["end"],
+            "delta_a": _finite_or_none(d["delta_a"]),
+            "ci_low": _finite_or_none(d["ci_low"]),
+            "ci_high": _finite_or_none(d["ci_high"]),
+        }
+
+    def checkpoint(self) -> Checkpoint | None:
+        """The Monitor's checkpoint now (None before the first sample)."""
+        n = self.monitor.samples_seen
+        if self.t0 is None or n == 0:
+            return None
+        return Checkpoint(self.t0, self.t0 + (n - 1) * self.dt, n, self.monitor.to_bytes())
+
+    # -- housekeeping -----------------------------------------------------------------
+
+    def tick(self) -> None:
+        """Heartbeat and thresholds check, when due."""
+        now = time.monotonic()
+        if now - self._last_heartbeat < HEARTBEAT_EVERY:
+            return
+        self._last_heartbeat = now
+        self.reload_thresholds()
+        s = self.status()
+        self.store.heartbeat(
+            self.name, s["samples"], s["last_t"], s["state"], s["bad_lines"], s["dropped"]
+        )
+
+    def finish(self) -> None:
+        """At the end: the last checkpoint and the report of a quake still running."""
+        with self.lock:
+            checkpoint = self.checkpoint()
+            if self.report is not None:
+                self.report.flush()
+            self.store.write_block(self.name, [], [], checkpoint)
+        if checkpoint is not None:
+            log.info(
+                "%s: checkpoint after sample %d (t = %r s)",
+                self.name,
+                checkpoint.samples,
+                checkpoint.last_t,
+            )
+
+    def state(self) -> str:
+        """``"no data"``, ``"alarm"``, ``"warming up"`` or ``"healthy"``."""
+        if self.last_arrival is None or time.time() - self.last_arrival > self.cfg.quiet_after:
+            return "no data"
+        if self.open_event is not None:
+            return "alarm"
+        return "healthy"
+
+    def latency_p99(self) -> float | None:
+        """The 99th percentile [s] of arrival-to-decision latency over recent samples."""
+        if not self.latencies:
+            return None
+        lat = np.array([a for a, _ in self.latencies])
+        weights = np.array([n for _, n in self.latencies], dtype=float)
+        order = np.argsort(lat)
+        cumulative = np.cumsum(weights[order])
+        return float(lat[order][np.searchsorted(cumulative, 0.99 * cumulative[-1])])
+
+    def status(self) -> dict[str, Any]:
+        """What ``/healthz`` and the dashboard say about this monitor."""
+        age = None if self.last_arrival is None else time.time() - self.last_arrival
+        bad = dict(self.parser.bad)
+        return {
+            "name": self.name,
+            "state": self.state(),
+            "alarm": self.open_event,
+            "samples": int(self.monitor.samples_seen),
+            "last_t": self.last_t,
+            "last_sample_age": age,
+            "resumed_after": self.resumed_after,
+            "dropped": int(self.monitor.dropped_samples),
+            "gap_samples": self.counts["gap samples"],
+            "replayed_skipped": self.counts["replayed samples skipped"],
+            "bad_lines": sum(bad.values()),
+            "bad_by_reason": bad,
+            "latency_p99": self.latency_p99(),
+            "thresholds": self.thresholds or {"stiffness": None, "damping": None},
+            "discarded_events": int(self.monitor.discarded_events),
+        }
+
+    def run(self, source: Source, stop: threading.Event) -> None:
+        """Read `source` until it ends or `stop` is set."""
+        source.start()
+        try:
+            while not stop.is_set():
+                item = source.get(timeout=0.25)
+                if item is None:
+                    log.info("%s: end of input", self.name)
+                    break
+                if item is False:
+                    self.tick()
+                    continue
+                batches, lines, ended = [item], len(item.lines), False
+                while lines < MAX_BLOCK_LINES:
+                    more = source.get(timeout=0)
+                    if more is False:
+                        break
+                    if more is None:
+                        ended = True
+                        break
+                    batches.append(more)
+                    lines += len(more.lines)
+                self.process(batches)
+                self.tick()
+                if ended:
+                    log.info("%s: end of input", self.name)
+                    break
+        finally:
+            source.stop()
+            self.finish()
+        for reason, n in sorted(source.events.items()):
+            log.info("%s: source %s: %d", self.name, reason, n)
+
+
+def run_service(cfg: ServiceConfig) -> int:
+    """Run every monitor of `cfg` (checked first) until its inputs end or SIGTERM/SIGINT;
+    returns the exit code."""
+    cfg.check()
+    store = Store(cfg.db)
+    hook = Hook(cfg.hook) if cfg.hook else None
+    reports = Path(cfg.reports) if cfg.reports else Path(cfg.db).resolve().parent / "reports"
+    runners = [MonitorRunner(m, store, hook, reports) for m in cfg.monitors]
+    stop = threading.Event()
+    server = None
+    if cfg.http is not None:
+        from .http import serve
+
+        server = serve(cfg, runners, store)
+
+    def on_signal(signum: int, _frame: Any) -> None:
+        log.info("signal %d: stopping after the current block", signum)
+        stop.set()
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, on_signal)
+        signal.signal(signal.SIGINT, on_signal)
+    threads = []
+    for runner, m in zip(runners, cfg.monitors):
+        source = make_source(m.input, client_id=f"mrfault-{m.name}")
+        thread = threading.Thread(target=runner.run, args=(source, stop), name=f"monitor {m.name}")
+        thread.start()
+        threads.append(thread)
+    for thread in threads:
+        while thread.is_alive():
+            thread.join(0.5)
+    if server is not None:
+        server.shutdown()
+    if hook is not None:
+        hook.close()
+    return 0
