@@ -354,6 +354,13 @@ impl PyMonitor {
         PyList::new(py, alarm_list(py, events.chain(self.inner.open_event()))?)
     }
 
+    /// The alarm thresholds on ``|dA|`` it decides with, ``(stiffness, damping)``.
+    #[getter]
+    fn thresholds(&self) -> (f64, f64) {
+        let [k, c] = self.inner.passive().decision_stage().settings().thresholds;
+        (k, c)
+    }
+
     /// How many closed events it keeps at most.
     #[getter]
     fn max_events(&self) -> usize {

@@ -107,7 +107,9 @@ class MonitorRunner:
         self.thresholds = read_thresholds(cfg.thresholds) if cfg.thresholds else None
         self._thresholds_stamp = self._stamp()
         self.parser = LineParser(cfg.dt, cfg.name)
-        self.lock = threading.Lock()
+        # Held while the Monitor is in use: update_many runs without the GIL, and a
+        # status read from the HTTP thread must wait for it.
+        self.lock = threading.RLock()
         self.counts: Counter[str] = Counter()
         self.recent: deque[tuple[float, ...]] = deque(maxlen=RECENT_ROWS)
         self.latencies: deque[tuple[float, int]] = deque(maxlen=LATENCY_BLOCKS)
@@ -425,6 +427,10 @@ class MonitorRunner:
 
     def status(self) -> dict[str, Any]:
         """What ``/healthz`` and the dashboard say about this monitor."""
+        with self.lock:
+            return self._status()
+
+    def _status(self) -> dict[str, Any]:
         age = None if self.last_arrival is None else time.time() - self.last_arrival
         bad = dict(self.parser.bad)
         return {
@@ -441,7 +447,7 @@ class MonitorRunner:
             "bad_lines": sum(bad.values()),
             "bad_by_reason": bad,
             "latency_p99": self.latency_p99(),
-            "thresholds": self.thresholds or {"stiffness": None, "damping": None},
+            "thresholds": dict(zip(("stiffness", "damping"), self.monitor.thresholds)),
             "discarded_events": int(self.monitor.discarded_events),
         }
 

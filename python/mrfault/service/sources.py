@@ -224,8 +224,10 @@ class MqttSource(Source):
                 self._stop.wait(1.0)
         client.loop_start()
         self._stop.wait()
-        client.loop_stop()
+        # Disconnect while the network loop still runs, so that the broker knows at once
+        # and queues what comes next for the persistent session.
         client.disconnect()
+        client.loop_stop()
 
 
 def make_source(spec: str, client_id: str = "mrfault") -> Source:
