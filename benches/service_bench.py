@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import io
+import json
 import os
 import socket
 import subprocess
@@ -117,7 +118,6 @@ def throughput() -> None:
 def mqtt_throughput(tmp: str, rows: np.ndarray) -> None:
     import shutil
 
-    import paho.mqtt.client as mqtt
 
     broker_exe = shutil.which("mosquitto") or "/usr/sbin/mosquitto"
     with socket.socket() as s:
@@ -134,15 +134,21 @@ def mqtt_throughput(tmp: str, rows: np.ndarray) -> None:
         thread = threading.Thread(target=runner.run, args=(source, stop))
         thread.start()
         time.sleep(1.0)
-        pub = mqtt.Client(mqtt.CallbackAPIVersion.VERSION2, client_id="bench-daq")
-        pub.connect("127.0.0.1", port)
-        pub.loop_start()
+        # The DAQ publishes from its own process, as it would (not sharing the GIL).
+        Path(f"{tmp}/messages.json").write_text(json.dumps(messages))
+        publisher = (
+            "import json, sys, paho.mqtt.client as m\n"
+            "c = m.Client(m.CallbackAPIVersion.VERSION2, client_id='bench-daq')\n"
+            f"c.connect('127.0.0.1', {port}); c.loop_start()\n"
+            f"for p in json.load(open({tmp + '/messages.json'!r})):\n"
+            "    c.publish('bench', p, qos=1)\n"
+            "sys.stdin.read(); c.loop_stop()\n"
+        )
+        pub = subprocess.Popen([sys.executable, "-c", publisher], stdin=subprocess.PIPE)
         start = time.perf_counter()
-        for m in messages:
-            pub.publish("bench", m, qos=1)
         wait_samples(runner, len(rows))
         wall = time.perf_counter() - start
-        pub.loop_stop()
+        pub.communicate(b"")
         stop.set()
         thread.join()
         print(
@@ -269,6 +275,9 @@ def main() -> int:
     parser.add_argument("what", choices=("throughput", "latency", "memory"))
     parser.add_argument("--hours", type=float, default=24.0)
     args = parser.parse_args()
+    import logging
+
+    logging.basicConfig(level=logging.ERROR)  # the alarms' log lines are not the figures
     if args.what == "throughput":
         throughput()
     elif args.what == "latency":

@@ -1,0 +1,106 @@
+"""What operators ask of the service: the alarm hook (a command given each event change
+as JSON), thresholds reloaded from their file without a restart, several monitors from
+one TOML file, and the post-earthquake report."""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from mrfault.service import MonitorConfig, MonitorRunner, Store, load_toml
+from mrfault.service.config import ConfigError
+from mrfault.service.hooks import Hook
+from mrfault.service.sources import StdinSource
+from service_support import events_table, lines_of, quake_channels
+
+
+@pytest.fixture(scope="module")
+def rows() -> np.ndarray:
+    return quake_channels((22,))
+
+
+def feed(runner: MonitorRunner, rows: np.ndarray) -> None:
+    data = ("\n".join(lines_of(rows)) + "\n").encode()
+    runner.run(StdinSource(io.BytesIO(data)), threading.Event())
+
+
+def test_the_hook_gets_each_event_change_as_json(tmp_path: Path, rows: np.ndarray) -> None:
+    out = tmp_path / "hook.jsonl"
+    script = tmp_path / "hook.py"
+    script.write_text(f"import sys\nopen({str(out)!r}, 'a').write(sys.stdin.read() + '\\n')\n")
+    hook = Hook(f"{sys.executable} {script}")
+    runner = MonitorRunner(MonitorConfig(), Store(tmp_path / "m.sqlite"), hook)
+    feed(runner, rows)
+    hook.close()
+    calls = [json.loads(line) for line in out.read_text().splitlines()]
+    assert [c["change"] for c in calls] == ["open", "close"], calls
+    (row,) = events_table(tmp_path / "m.sqlite")
+    assert calls[-1]["end"] == row[5] and calls[-1]["kind"] == "stiffness"
+    assert hook.counts == {"ok": 2}
+
+
+def test_thresholds_are_reloaded_from_their_file(tmp_path: Path, rows: np.ndarray) -> None:
+    thresholds = tmp_path / "thresholds.json"
+    thresholds.write_text(json.dumps({"stiffness": 0.5, "damping": 0.5}))
+    runner = MonitorRunner(MonitorConfig(thresholds=str(thresholds)), Store(tmp_path / "m.sqlite"))
+    assert runner.monitor.thresholds == (0.5, 0.5)
+    assert not runner.reload_thresholds()  # unchanged
+    time.sleep(0.01)
+    thresholds.write_text(json.dumps({"thresholds": {"stiffness": 0.03, "damping": 0.04}}))
+    os.utime(thresholds, ns=(time.time_ns(), time.time_ns() + 1_000_000))
+    assert runner.reload_thresholds()
+    assert runner.monitor.thresholds == (0.03, 0.04)
+    thresholds.write_text("not json")
+    os.utime(thresholds, ns=(time.time_ns(), time.time_ns() + 2_000_000))
+    assert not runner.reload_thresholds()  # refused, logged, counted; the old ones stay
+    assert runner.counts["thresholds refused"] == 1 and runner.monitor.thresholds == (0.03, 0.04)
+
+
+def test_several_monitors_from_one_toml_file(tmp_path: Path) -> None:
+    (tmp_path / "north.json").write_text(json.dumps({"stiffness": 0.03, "damping": 0.03}))
+    config = tmp_path / "service.toml"
+    config.write_text(
+        f"""
+db = "{tmp_path / "all.sqlite"}"
+http = "127.0.0.1:0"
+
+[[monitor]]
+name = "north"
+input = "tcp://127.0.0.1:5001"
+thresholds = "{tmp_path / "north.json"}"
+design_displacement = 0.3
+moat_gap = 0.45
+
+[[monitor]]
+name = "south"
+input = "-"
+dt = 5e-3
+"""
+    )
+    cfg = load_toml(str(config))
+    cfg.check()
+    assert [m.name for m in cfg.monitors] == ["north", "south"]
+    assert cfg.monitors[1].dt == 5e-3 and cfg.monitors[0].moat_gap == 0.45
+    config.write_text('[[monitor]]\nname = "x"\nspeed = 3\n')
+    with pytest.raises(ConfigError, match="unknown keys"):
+        load_toml(str(config))
+
+
+def test_a_report_after_the_earthquake(tmp_path: Path, rows: np.ndarray) -> None:
+    cfg = MonitorConfig(design_displacement=0.3, moat_gap=0.45)
+    store = Store(tmp_path / "m.sqlite")
+    runner = MonitorRunner(cfg, store, reports=tmp_path / "reports")
+    feed(runner, rows)
+    (report,) = store.reports()
+    text = Path(report["path"]).read_text()
+    peak = float(np.max(np.abs(rows[:, 1])))
+    assert f"| peak displacement | {peak:.4f} m | {peak / 0.3:.0%} of 0.300 m" in text
+    assert "| stiffness |" in text and "![displacement]" in text
+    assert (tmp_path / "reports" / Path(report["path"]).name.replace(".md", ".svg")).is_file()
