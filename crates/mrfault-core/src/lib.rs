@@ -44,6 +44,7 @@ pub mod decision;
 pub mod detector;
 pub mod error;
 pub mod identify;
+pub mod lane;
 pub mod model;
 pub mod offline;
 pub mod rk4;

@@ -1,7 +1,11 @@
-//! Classical fixed-step fourth-order Runge-Kutta over fixed-size nalgebra states: the
-//! stages live on the stack, so a step never allocates.
+//! Classical fixed-step fourth-order Runge-Kutta over fixed-size states: the stages live
+//! on the stack, so a step never allocates. One step, [`rk4`], is written over any number
+//! type ([`Real`]: `f64`, or eight scenarios side by side); [`rk4_step`] runs it on
+//! nalgebra states.
 
 use nalgebra::SVector;
+
+use crate::lane::Real;
 
 /// Largest `lambda h` per RK4 sub-step, `lambda` the fastest rate of the system stepped
 /// (the sub-stepping rule is in [`crate::detector::pipeline`]'s module docs).
@@ -36,6 +40,16 @@ impl Stage {
             Stage::End => 1.0,
         }
     }
+
+    /// `0, 1, 2` for the start, midpoint and end: the index of the stage's inputs.
+    #[inline(always)]
+    pub(crate) fn index(self) -> usize {
+        match self {
+            Stage::Start => 0,
+            Stage::Mid => 1,
+            Stage::End => 2,
+        }
+    }
 }
 
 /// An ODE `y' = F(stage, y)` over one step, with whatever inputs it needs already fixed
@@ -45,14 +59,56 @@ pub trait System<const N: usize> {
     fn derivative(&self, stage: Stage, y: &State<N>) -> State<N>;
 }
 
-/// One RK4 step of size `h` from `y`.
+/// A right-hand side of `N` components in the number type `T`, its inputs fixed for a
+/// step's three stage instants (as [`System`]).
+pub(crate) trait Rates<T, const N: usize> {
+    /// The right-hand side at `stage` of the current step.
+    fn rates(&self, stage: Stage, y: &[T; N]) -> [T; N];
+}
+
+/// `y + k s`, component by component.
+#[inline(always)]
+fn shifted<T: Real, const N: usize>(y: &[T; N], k: &[T; N], s: f64) -> [T; N] {
+    let mut out = *y;
+    for i in 0..N {
+        out[i] = y[i] + k[i] * s;
+    }
+    out
+}
+
+/// One RK4 step of size `h` from `y`, component by component:
+/// `y + (k1 + (k2 + k3) 2 + k4) (h/6)` with the stages at `y + k (h/2)` and `y + k3 h`.
+#[inline(always)]
+pub(crate) fn rk4<T: Real, S: Rates<T, N>, const N: usize>(
+    system: &S,
+    y: &[T; N],
+    h: f64,
+) -> [T; N] {
+    let k1 = system.rates(Stage::Start, y);
+    let k2 = system.rates(Stage::Mid, &shifted(y, &k1, 0.5 * h));
+    let k3 = system.rates(Stage::Mid, &shifted(y, &k2, 0.5 * h));
+    let k4 = system.rates(Stage::End, &shifted(y, &k3, h));
+    let mut out = *y;
+    for i in 0..N {
+        out[i] = y[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (h / 6.0);
+    }
+    out
+}
+
+/// A [`System`] on nalgebra states as [`Rates`] on arrays.
+struct OnArrays<'a, S>(&'a S);
+
+impl<S: System<N>, const N: usize> Rates<f64, N> for OnArrays<'_, S> {
+    #[inline(always)]
+    fn rates(&self, stage: Stage, y: &[f64; N]) -> [f64; N] {
+        self.0.derivative(stage, &State::from(*y)).into()
+    }
+}
+
+/// One RK4 step of size `h` from `y` ([`rk4`]).
 #[inline(always)]
 pub fn rk4_step<S: System<N>, const N: usize>(system: &S, y: &State<N>, h: f64) -> State<N> {
-    let k1 = system.derivative(Stage::Start, y);
-    let k2 = system.derivative(Stage::Mid, &(y + k1 * (0.5 * h)));
-    let k3 = system.derivative(Stage::Mid, &(y + k2 * (0.5 * h)));
-    let k4 = system.derivative(Stage::End, &(y + k3 * h));
-    y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
+    State::from(rk4(&OnArrays(system), &(*y).into(), h))
 }
 
 #[cfg(test)]

@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::lane::Real;
+
 /// Displacement `x` [m], velocity `v` [m/s], restoring force `Phi` [N] and the control
 /// input `u` (the commanded voltage of a semi-active damper [V]; 0 for a passive isolator).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -34,10 +36,20 @@ impl Sample {
     #[inline]
     pub fn midpoint(&self, other: &Self) -> Self {
         Self {
-            x: 0.5 * (self.x + other.x),
-            v: 0.5 * (self.v + other.v),
-            phi: 0.5 * (self.phi + other.phi),
-            u: 0.5 * (self.u + other.u),
+            x: halfway(self.x, other.x),
+            v: halfway(self.v, other.v),
+            phi: halfway(self.phi, other.phi),
+            u: halfway(self.u, other.u),
+        }
+    }
+
+    /// Its passive part.
+    #[inline(always)]
+    pub(crate) fn measured(&self) -> Measured<f64> {
+        Measured {
+            x: self.x,
+            v: self.v,
+            phi: self.phi,
         }
     }
 
@@ -49,6 +61,33 @@ impl Sample {
             v: self.v + s * (other.v - self.v),
             phi: self.phi + s * (other.phi - self.phi),
             u: self.u + s * (other.u - self.u),
+        }
+    }
+}
+
+/// `(a + b) / 2` as `0.5 (a + b)`.
+#[inline(always)]
+fn halfway<T: Real>(a: T, b: T) -> T {
+    T::splat(0.5) * (a + b)
+}
+
+/// A passive isolator's measurement `(x, v, Phi)` in the number type `T` (`f64`, or
+/// eight scenarios side by side).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Measured<T> {
+    pub(crate) x: T,
+    pub(crate) v: T,
+    pub(crate) phi: T,
+}
+
+impl<T: Real> Measured<T> {
+    /// The RK4 midpoint input, as [`Sample::midpoint`].
+    #[inline(always)]
+    pub(crate) fn midpoint(&self, other: &Self) -> Self {
+        Self {
+            x: halfway(self.x, other.x),
+            v: halfway(self.v, other.v),
+            phi: halfway(self.phi, other.phi),
         }
     }
 }

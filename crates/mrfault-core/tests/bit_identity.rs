@@ -8,9 +8,24 @@ mod common;
 
 use common::synthetic_quake;
 use mrfault_core::{
-    detect, simulate, simulate_detect, Detection, DetectorGains, Fault, FaultKind, GroundMotion,
-    IsolatorParams, Simulation,
+    detect_with, simulate, simulate_detect_with, uniform_step, BoucWenHealthyModel,
+    CubicSplineDifferentiator, Detection, Detector, DetectorGains, Fault, FaultKind, GroundMotion,
+    IsolatorParams, LyapunovObserver, Monitor, Result, SequentialSettings, SequentialTest,
+    Simulation, DEFAULT_LAG,
 };
+
+/// The pinned stages, named rather than taken as the defaults (a new default stage must
+/// not move these prints): the paper's detector and the sequential test with its default
+/// settings, as `detect` and `simulate_detect` ran them when the prints were taken.
+type PinnedMonitor =
+    Monitor<LyapunovObserver, BoucWenHealthyModel, CubicSplineDifferentiator, SequentialTest>;
+
+fn pinned_monitor(p: &IsolatorParams, g: &DetectorGains, dt: f64) -> Result<PinnedMonitor> {
+    PinnedMonitor::with_stages(
+        Detector::new(p, g, dt, DEFAULT_LAG)?,
+        &SequentialSettings::default(),
+    )
+}
 
 /// FNV-1a over 64-bit words: order-sensitive, and enough to tell two runs apart.
 #[derive(Clone, Copy)]
@@ -106,8 +121,12 @@ fn scenario_prints(fault: Option<&Fault>, dt: f64, dropouts: &[usize]) -> Vec<u6
     for &k in dropouts {
         v[k] = f64::NAN;
     }
-    let det = detect(&sim.t, &sim.x, &v, &sim.phi, &p, &g).unwrap();
-    let (fused_sim, fused_det) = simulate_detect(&gm, &p, fault, dt, None, &g).unwrap();
+    let monitor = pinned_monitor(&p, &g, uniform_step(&sim.t).unwrap()).unwrap();
+    let det = detect_with(&monitor, &sim.t, &sim.x, &v, &sim.phi, None).unwrap();
+    let (fused_sim, fused_det) = simulate_detect_with(&gm, &p, fault, dt, None, |step| {
+        pinned_monitor(&p, &g, step)
+    })
+    .unwrap();
     let mut all: Vec<u64> = Vec::new();
     for (_, print) in simulation_prints(&sim)
         .into_iter()

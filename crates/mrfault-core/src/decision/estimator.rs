@@ -34,6 +34,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::decision::verdict::Verdict;
 use crate::error::{check_param, Error, Result};
+use crate::lane::Real;
 use crate::stages::{Decision, DecisionContext, DecisionInput, DecisionStage};
 
 /// What the estimator concludes at one sample.
@@ -92,24 +93,120 @@ impl EstimatorSettings {
     }
 }
 
-/// Streaming least-squares fault estimator fed with the residual and its regressors.
+/// Streaming least-squares fault estimator fed with the residual and its regressors, in
+/// the number type `T` (`f64`, or one estimator per lane of [`crate::lane::F64x8`],
+/// sharing the settings).
 #[derive(Debug, Clone, PartialEq)]
-pub struct FaultEstimator {
+pub struct FaultEstimator<T = f64> {
     settings: EstimatorSettings,
     /// `K / D`, the regressors' scale.
     k_over_d: f64,
     forget: f64,
     /// `[P_ss, P_sd, P_dd]`, `[q_s, q_d]` (weighted, see the module docs), the
     /// forgetting-weighted count of samples and sum of `v^2`.
-    p: [f64; 3],
-    q: [f64; 2],
-    weight: f64,
-    v2: f64,
+    p: [T; 3],
+    q: [T; 2],
+    weight: T,
+    v2: T,
     /// Forgetting- and weight-weighted sum of `r^2`, for the standard errors.
-    rr: f64,
+    rr: T,
     /// The weight of the last sample taken in, `1 / (v2 / weight + min_velocity^2)`: a
     /// function of the state kept so that the decision stage does not divide twice more.
-    last_w: f64,
+    last_w: T,
+}
+
+/// The least squares' solution in the number type `T`, computed whether or not it is
+/// determined (so that lanes need no branch); only `determined` lanes are meaningful.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Solution<T: Real> {
+    /// Whether the building moved enough and the regressors are not collinear.
+    pub(crate) determined: T::Mask,
+    /// `[stiffness, damping]`.
+    pub(crate) theta: [T; 2],
+    /// Their white-misfit standard errors.
+    pub(crate) stderr: [T; 2],
+}
+
+impl<T: Real> FaultEstimator<T> {
+    /// The same estimator from nothing, in the number type `U`.
+    pub(crate) fn at_rest<U: Real>(&self) -> FaultEstimator<U> {
+        let zero = U::splat(0.0);
+        FaultEstimator {
+            settings: self.settings,
+            k_over_d: self.k_over_d,
+            forget: self.forget,
+            p: [zero; 3],
+            q: [zero; 2],
+            weight: zero,
+            v2: zero,
+            rr: zero,
+            last_w: weight_of(zero, zero, self.settings.min_velocity),
+        }
+    }
+
+    /// `K / D`, the scale of the regressors `K v / D`, `K v' / D`.
+    pub(crate) fn k_over_d(&self) -> f64 {
+        self.k_over_d
+    }
+
+    /// The weight the last sample was taken in with (see the module docs).
+    #[inline(always)]
+    pub(crate) fn last_weight(&self) -> T {
+        self.last_w
+    }
+
+    /// Takes in the residual `r` of a sample with velocity `v` and acceleration `accel`
+    /// (finite: the caller checks); returns the mean `v^2` over the memory.
+    #[inline(always)]
+    pub(crate) fn take_in(&mut self, r: T, v: T, accel: T) -> T {
+        let (phi_s, phi_d) = (T::splat(self.k_over_d) * v, T::splat(self.k_over_d) * accel);
+        let l = T::splat(self.forget);
+        self.weight = l * self.weight + 1.0;
+        self.v2 = l * self.v2 + v * v;
+        // Weight 1 / (mean v^2 over the memory + min_velocity^2): the residual's healthy
+        // floor grows with the shaking, so strong epochs are no more reliable than weak
+        // ones; without it the estimate is an energy-weighted average of dA over the
+        // memory and lags far behind a fault that starts as the shaking decays.
+        let mean_v2 = self.v2 / self.weight;
+        let w = weight_from_mean(mean_v2, self.settings.min_velocity);
+        self.last_w = w;
+        self.p = [
+            l * self.p[0] + w * phi_s * phi_s,
+            l * self.p[1] + w * phi_s * phi_d,
+            l * self.p[2] + w * phi_d * phi_d,
+        ];
+        self.q = [l * self.q[0] + w * phi_s * r, l * self.q[1] + w * phi_d * r];
+        self.rr = l * self.rr + w * r * r;
+        mean_v2
+    }
+
+    /// The sizes and standard errors from what has been taken in, `mean_v2 = v2 / weight`.
+    #[inline(always)]
+    pub(crate) fn solve(&self, mean_v2: T) -> Solution<T> {
+        let [p0, p1, p2] = self.p;
+        let [q0, q1] = self.q;
+        let zero = T::splat(0.0);
+        let det = p0 * p2 - p1 * p1;
+        // Undetermined while the building barely moves, or for nearly collinear regressors
+        // (a pure drift, or no acceleration at all): the two kinds cannot be told apart.
+        // 1e-9 of the product of the energies is far below anything seismic motion gives
+        // (their correlation is at most 0.99995 there). `&`, not `&&`: no short cut.
+        let determined = self.weight.gt(zero)
+            & mean_v2.sqrt().ge(T::splat(self.settings.min_velocity))
+            & mean_v2.ne(zero)
+            & det.gt(T::splat(1e-9) * p0 * p2);
+        let stiffness = (p2 * q0 - p1 * q1) / det;
+        let damping = (p0 * q1 - p1 * q0) / det;
+        // Weighted misfit per degree of freedom (two estimated sizes), then the
+        // least-squares covariance sigma^2 P^-1.
+        let misfit = (self.rr - stiffness * q0 - damping * q1).max(zero);
+        let sigma2 = misfit / (self.weight - 2.0).max(T::splat(1.0));
+        Solution {
+            determined,
+            theta: [stiffness, damping],
+            stderr: [(sigma2 * p2 / det).sqrt(), (sigma2 * p0 / det).sqrt()],
+        }
+    }
 }
 
 /// The evolving part of a [`FaultEstimator`], for checkpoints.
@@ -165,27 +262,6 @@ impl FaultEstimator {
         self.last_w = weight_of(0.0, 0.0, self.settings.min_velocity);
     }
 
-    /// `K / D`, the scale of the regressors `K v / D`, `K v' / D`.
-    pub(crate) fn k_over_d(&self) -> f64 {
-        self.k_over_d
-    }
-
-    /// `K / D`, the forgetting factor, `min_velocity` and the threshold (for the sweep
-    /// kernel's lanes).
-    pub(crate) fn constants(&self) -> [f64; 4] {
-        [
-            self.k_over_d,
-            self.forget,
-            self.settings.min_velocity,
-            self.settings.threshold,
-        ]
-    }
-
-    /// The weight the last sample was taken in with (see the module docs).
-    pub(crate) fn last_weight(&self) -> f64 {
-        self.last_w
-    }
-
     /// Its settings.
     pub fn settings(&self) -> &EstimatorSettings {
         &self.settings
@@ -224,24 +300,7 @@ impl FaultEstimator {
                 });
             }
         }
-        let (phi_s, phi_d) = (self.k_over_d * v, self.k_over_d * accel);
-        let l = self.forget;
-        self.weight = l * self.weight + 1.0;
-        self.v2 = l * self.v2 + v * v;
-        // Weight 1 / (mean v^2 over the memory + min_velocity^2): the residual's healthy
-        // floor grows with the shaking, so strong epochs are no more reliable than weak
-        // ones; without it the estimate is an energy-weighted average of dA over the
-        // memory and lags far behind a fault that starts as the shaking decays.
-        let mean_v2 = self.v2 / self.weight;
-        let w = weight_from_mean(mean_v2, self.settings.min_velocity);
-        self.last_w = w;
-        self.p = [
-            l * self.p[0] + w * phi_s * phi_s,
-            l * self.p[1] + w * phi_s * phi_d,
-            l * self.p[2] + w * phi_d * phi_d,
-        ];
-        self.q = [l * self.q[0] + w * phi_s * r, l * self.q[1] + w * phi_d * r];
-        self.rr = l * self.rr + w * r * r;
+        let mean_v2 = self.take_in(r, v, accel);
         Ok(self.estimate_with(mean_v2))
     }
 
@@ -253,25 +312,16 @@ impl FaultEstimator {
     /// [`FaultEstimator::estimate`] with `mean_v2 = v2 / weight` already computed.
     #[inline(always)]
     fn estimate_with(&self, mean_v2: f64) -> FaultEstimate {
-        let undetermined = FaultEstimate {
-            stiffness: f64::NAN,
-            damping: f64::NAN,
-            stderr: [f64::NAN; 2],
-            verdict: Verdict::Undetermined,
-        };
-        if !(self.weight > 0.0) || !(mean_v2.sqrt() >= self.settings.min_velocity) || mean_v2 == 0.0
-        {
-            return undetermined;
+        let solution = self.solve(mean_v2);
+        if !solution.determined {
+            return FaultEstimate {
+                stiffness: f64::NAN,
+                damping: f64::NAN,
+                stderr: [f64::NAN; 2],
+                verdict: Verdict::Undetermined,
+            };
         }
-        let det = self.p[0] * self.p[2] - self.p[1] * self.p[1];
-        // Nearly collinear regressors (a pure drift, or no acceleration at all): the two
-        // kinds cannot be told apart. 1e-9 of the product of the energies is far below
-        // anything seismic motion gives (their correlation is at most 0.99995 there).
-        if !(det > 1e-9 * self.p[0] * self.p[2]) {
-            return undetermined;
-        }
-        let stiffness = (self.p[2] * self.q[0] - self.p[1] * self.q[1]) / det;
-        let damping = (self.p[0] * self.q[1] - self.p[1] * self.q[0]) / det;
+        let [stiffness, damping] = solution.theta;
         let threshold = self.settings.threshold;
         let verdict = if stiffness.abs().max(damping.abs()) <= threshold {
             Verdict::Healthy
@@ -280,18 +330,10 @@ impl FaultEstimator {
         } else {
             Verdict::Damping
         };
-        // Weighted misfit per degree of freedom (two estimated sizes), then the
-        // least-squares covariance sigma^2 P^-1.
-        let misfit = (self.rr - stiffness * self.q[0] - damping * self.q[1]).max(0.0);
-        let sigma2 = misfit / (self.weight - 2.0).max(1.0);
-        let stderr = [
-            (sigma2 * self.p[2] / det).sqrt(),
-            (sigma2 * self.p[0] / det).sqrt(),
-        ];
         FaultEstimate {
             stiffness,
             damping,
-            stderr,
+            stderr: solution.stderr,
             verdict,
         }
     }
@@ -299,15 +341,15 @@ impl FaultEstimator {
 
 /// The weight `1 / (v2 / weight + min_velocity^2)` of a sample (see the module docs).
 #[inline(always)]
-fn weight_of(v2: f64, weight: f64, min_velocity: f64) -> f64 {
+fn weight_of<T: Real>(v2: T, weight: T, min_velocity: f64) -> T {
     weight_from_mean(v2 / weight, min_velocity)
 }
 
 /// The weight from the mean `v^2` over the memory.
 #[inline(always)]
-fn weight_from_mean(mean_v2: f64, min_velocity: f64) -> f64 {
+fn weight_from_mean<T: Real>(mean_v2: T, min_velocity: f64) -> T {
     let floor = min_velocity * min_velocity;
-    1.0 / (mean_v2 + floor).max(f64::MIN_POSITIVE)
+    T::splat(1.0) / (mean_v2 + floor).max(T::splat(f64::MIN_POSITIVE))
 }
 
 impl DecisionStage for FaultEstimator {

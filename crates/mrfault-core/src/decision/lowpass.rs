@@ -20,19 +20,21 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_param, Result};
+use crate::lane::Real;
 
 /// Noise-equivalent bandwidth of a second-order Butterworth low-pass, as a multiple of its
 /// cut-off: `pi / (4 sin(pi / 4))`. White noise of variance `s^2` sampled every `dt` comes
 /// out with variance `s^2 2 B dt` and an integral time scale `1 / (2 B)`.
 pub const NOISE_BANDWIDTH_PER_CUTOFF: f64 = 1.110_720_734_539_591_5;
 
-/// Coefficients and state of one filter.
+/// Coefficients and state of one filter, its signal in the number type `T` (`f64`, or
+/// one filter per lane of [`crate::lane::F64x8`], sharing the coefficients).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ButterworthLowPass {
+pub struct ButterworthLowPass<T = f64> {
     b: [f64; 3],
     a1: f64,
     a2: f64,
-    state: [f64; 2],
+    state: [T; 2],
 }
 
 impl ButterworthLowPass {
@@ -74,20 +76,6 @@ impl ButterworthLowPass {
         })
     }
 
-    /// Filters one sample.
-    #[inline(always)]
-    pub fn apply(&mut self, x: f64) -> f64 {
-        let y = self.b[0] * x + self.state[0];
-        self.state[0] = self.b[1] * x - self.a1 * y + self.state[1];
-        self.state[1] = self.b[2] * x - self.a2 * y;
-        y
-    }
-
-    /// The coefficients `[b0, b1, b2]`, `a1`, `a2` (for the sweep kernel's lanes).
-    pub(crate) fn coefficients(&self) -> ([f64; 3], f64, f64) {
-        (self.b, self.a1, self.a2)
-    }
-
     /// Back to rest (zero input so far).
     pub fn reset(&mut self) {
         self.state = [0.0; 2];
@@ -101,6 +89,30 @@ impl ButterworthLowPass {
     /// Puts back what [`ButterworthLowPass::state`] took.
     pub(crate) fn set_state(&mut self, state: [f64; 2]) {
         self.state = state;
+    }
+}
+
+impl<T: Real> ButterworthLowPass<T> {
+    /// Filters one sample. The old state is read whole and the new one written whole.
+    #[inline(always)]
+    pub fn apply(&mut self, x: T) -> T {
+        let [s0, s1] = self.state;
+        let y = T::splat(self.b[0]) * x + s0;
+        self.state = [
+            T::splat(self.b[1]) * x - T::splat(self.a1) * y + s1,
+            T::splat(self.b[2]) * x - T::splat(self.a2) * y,
+        ];
+        y
+    }
+
+    /// The same filter from rest, its signal in the number type `U`.
+    pub(crate) fn at_rest<U: Real>(&self) -> ButterworthLowPass<U> {
+        ButterworthLowPass {
+            b: self.b,
+            a1: self.a1,
+            a2: self.a2,
+            state: [U::splat(0.0); 2],
+        }
     }
 }
 

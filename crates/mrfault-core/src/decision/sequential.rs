@@ -79,6 +79,7 @@ use crate::decision::estimator::{
 use crate::decision::lowpass::{ButterworthLowPass, FilterStates, NOISE_BANDWIDTH_PER_CUTOFF};
 use crate::decision::verdict::Verdict;
 use crate::error::{check_param, Result};
+use crate::lane::Real;
 use crate::model::bouc_wen::BoucWen;
 use crate::stages::{Decision, DecisionContext, DecisionInput, DecisionStage};
 
@@ -226,8 +227,6 @@ impl SequentialSettings {
 pub struct SequentialTest {
     settings: SequentialSettings,
     dt: f64,
-    k_residual: f64,
-    law: BoucWen,
     /// `sqrt` of the smoothed misfit's integral time scale in samples: the least squares'
     /// white-misfit standard errors times this.
     stderr_scale: f64,
@@ -241,9 +240,7 @@ pub struct SequentialTest {
     smear: f64,
     anchor_span: f64,
     settle: f64,
-    /// Filters of the regressed signal, `v` and the acceleration (the derivative filter of
-    /// `v`, or the low-pass of `y_hat'`).
-    filters: [ButterworthLowPass; 3],
+    smoothing: Smoothing<f64>,
     estimator: FaultEstimator,
     state: SequentialState,
 }
@@ -328,14 +325,18 @@ impl SequentialTest {
         Ok(Self {
             settings: *settings,
             dt,
-            k_residual: context.k_residual,
-            law: BoucWen::new(&context.params),
+            smoothing: Smoothing {
+                k_residual: context.k_residual,
+                law: BoucWen::new(&context.params),
+                regression: settings.regression,
+                acceleration: settings.acceleration,
+                filters: [filter, filter, accel_filter],
+            },
             stderr_scale: correlated_samples.max(1.0).sqrt(),
             smear: SMEAR_PERIODS / settings.smoothing,
             anchor_span: ANCHOR_PERIODS / settings.smoothing,
             settle: SETTLE_MEMORIES * settings.memory,
             alarm_velocity2: alarm_velocity * alarm_velocity,
-            filters: [filter, filter, accel_filter],
             estimator: FaultEstimator::new(
                 &settings.estimator_settings(),
                 context.k_residual,
@@ -351,17 +352,29 @@ impl SequentialTest {
         &self.settings
     }
 
-    /// Its `K`, hysteresis law, filters and estimator (for the sweep kernel's lanes).
-    pub(crate) fn parts(&self) -> (f64, &BoucWen, &[ButterworthLowPass; 3], &FaultEstimator) {
-        (self.k_residual, &self.law, &self.filters, &self.estimator)
+    /// Its linear part (the smoothing and the forgetting least squares) from rest in the
+    /// number type `T`, for the sweep kernel's lanes: the kernel runs these in lanes and
+    /// [`SequentialTest::decide_estimated`] per lane.
+    pub(crate) fn linear_part_at_rest<T: Real>(&self) -> (Smoothing<T>, FaultEstimator<T>) {
+        let s = &self.smoothing;
+        (
+            Smoothing {
+                k_residual: s.k_residual,
+                law: BoucWen::splat(&s.law),
+                regression: s.regression,
+                acceleration: s.acceleration,
+                filters: s.filters.map(|f| f.at_rest()),
+            },
+            self.estimator.at_rest(),
+        )
     }
 
     pub(crate) fn snapshot(&self) -> SequentialSnapshot {
         SequentialSnapshot {
             filters: FilterStates([
-                self.filters[0].state(),
-                self.filters[1].state(),
-                self.filters[2].state(),
+                self.smoothing.filters[0].state(),
+                self.smoothing.filters[1].state(),
+                self.smoothing.filters[2].state(),
             ]),
             estimator: self.estimator.snapshot(),
             state: self.state,
@@ -369,22 +382,11 @@ impl SequentialTest {
     }
 
     pub(crate) fn restore(&mut self, snapshot: &SequentialSnapshot) {
-        for (filter, state) in self.filters.iter_mut().zip(snapshot.filters.0) {
+        for (filter, state) in self.smoothing.filters.iter_mut().zip(snapshot.filters.0) {
             filter.set_state(state);
         }
         self.estimator.restore(&snapshot.estimator);
         self.state = snapshot.state;
-    }
-
-    /// The signal regressed on `K v / D` and `K v' / D` for one sample.
-    #[inline(always)]
-    fn regressed(&self, input: &DecisionInput) -> f64 {
-        match self.settings.regression {
-            Regression::EquationError => {
-                self.k_residual * (input.w_hat_dot - self.law.rate(input.v, input.w_hat))
-            }
-            Regression::Paper => input.residual,
-        }
     }
 
     /// One step of the test for the sizes `theta` and the sample's weighted regressors
@@ -489,12 +491,13 @@ impl DecisionStage for SequentialTest {
         if !input.valid {
             return self.held();
         }
-        let e = self.filters[0].apply(self.regressed(input));
-        let v = self.filters[1].apply(input.v);
-        let accel = self.filters[2].apply(match self.settings.acceleration {
-            Acceleration::Velocity => input.v,
-            Acceleration::Observer => input.accel,
-        });
+        let [e, v, accel] = self.smoothing.smooth(
+            input.w_hat_dot,
+            input.residual,
+            input.v,
+            input.w_hat,
+            input.accel,
+        );
         // The detector hands over finite values only; should one slip through, the sample
         // is skipped like an invalid one.
         let Ok(estimate) = self.estimator.update(e, v, accel) else {
@@ -505,11 +508,54 @@ impl DecisionStage for SequentialTest {
     }
 
     fn reset(&mut self) {
-        for filter in &mut self.filters {
+        for filter in &mut self.smoothing.filters {
             filter.reset();
         }
         self.estimator.reset();
         self.state = SequentialState::default();
+    }
+}
+
+/// The regressed signal and its three filters in the number type `T` (`f64`, or one
+/// test per lane of [`crate::lane::F64x8`], sharing the settings and the model).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Smoothing<T> {
+    k_residual: f64,
+    /// The model's hysteresis law (3), for the equation error.
+    law: BoucWen<T>,
+    regression: Regression,
+    acceleration: Acceleration,
+    /// Filters of the regressed signal, `v` and the acceleration (the derivative filter of
+    /// `v`, or the low-pass of `y_hat'`).
+    filters: [ButterworthLowPass<T>; 3],
+}
+
+impl<T: Real> Smoothing<T> {
+    /// The smoothed regressed signal `e`, velocity and acceleration of one valid sample:
+    /// its `w_hat'`, residual `r` (16), measured `v`, `w_hat` and the observer's `y_hat'`.
+    #[inline(always)]
+    pub(crate) fn smooth(
+        &mut self,
+        w_hat_dot: T,
+        residual: T,
+        v: T,
+        w_hat: T,
+        y_hat_dot: T,
+    ) -> [T; 3] {
+        let regressed = match self.regression {
+            Regression::EquationError => {
+                T::splat(self.k_residual) * (w_hat_dot - self.law.rate(v, w_hat))
+            }
+            Regression::Paper => residual,
+        };
+        [
+            self.filters[0].apply(regressed),
+            self.filters[1].apply(v),
+            self.filters[2].apply(match self.acceleration {
+                Acceleration::Velocity => v,
+                Acceleration::Observer => y_hat_dot,
+            }),
+        ]
     }
 }
 
@@ -537,7 +583,7 @@ impl SequentialTest {
     /// The rest of [`DecisionStage::decide`] once the smoothed signals `e`, `v`, `accel`
     /// have been taken in and given the estimate's `sizes` (`None`: undetermined) with the
     /// sample's `weight`: the warm-up, the test and the verdict. The sweep kernel runs the
-    /// filters and the estimator in lanes ([`crate::sweep::decision_lanes`]) and calls this per
+    /// filters and the estimator in lanes (`crate::sweep::kernel`) and calls this per
     /// lane.
     #[inline(always)]
     pub(crate) fn decide_estimated(
@@ -630,5 +676,125 @@ impl SequentialTest {
             self.decide_kind(&mut decision);
         }
         decision
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lane::{F64x8, LANES};
+    use crate::{DetectorGains, IsolatorParams};
+
+    /// A deterministic noise in [-1, 1) (a 64-bit LCG's top bits).
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 11) as f64 * 2f64.powi(-52) - 1.0
+        }
+    }
+
+    fn bits(d: &Decision) -> [u64; 9] {
+        [
+            d.stiffness,
+            d.damping,
+            d.stderr[0],
+            d.stderr[1],
+            d.since,
+            d.event_size[0],
+            d.event_size[1],
+            d.smoothed,
+            f64::from(d.verdict.code()),
+        ]
+        .map(f64::to_bits)
+    }
+
+    /// Eight lanes of a shaking isolator (0.5 Hz, rising then fading), lane `l` with a
+    /// step fault of its own kind and size from 6 s on and its own noise: every sample's
+    /// decision from the linear part in lanes ([`F64x8`]) + `decide_estimated` equals
+    /// `SequentialTest::decide`'s, bit for bit, for both regressions and acceleration
+    /// sources.
+    #[test]
+    fn the_linear_part_in_lanes_decides_as_the_scalar_stage() {
+        let params = IsolatorParams::default();
+        let gains = DetectorGains::default();
+        let dt = 1e-3;
+        let context = DecisionContext {
+            dt,
+            k_residual: gains.k_residual,
+            d: params.d,
+            params,
+        };
+        let law = BoucWen::new(&params);
+        for (regression, acceleration) in [
+            (Regression::EquationError, Acceleration::Velocity),
+            (Regression::Paper, Acceleration::Observer),
+        ] {
+            let settings = SequentialSettings {
+                regression,
+                acceleration,
+                ..SequentialSettings::default()
+            };
+            let fresh = SequentialTest::new(&settings, &context).unwrap();
+            let mut scalar: [SequentialTest; LANES] = std::array::from_fn(|_| fresh.clone());
+            let mut tails: [SequentialTest; LANES] = std::array::from_fn(|_| fresh.clone());
+            let (mut smoothing, mut estimator) = fresh.linear_part_at_rest::<F64x8>();
+            let mut noise = Lcg(7);
+            let mut w = [0.0; LANES];
+            let (mut alarms, mut undetermined) = (0, 0);
+            for i in 0..12_000 {
+                let t = i as f64 * dt;
+                let envelope = (t / 3.0).min(1.0) * (-(t - 8.0).max(0.0) / 2.0).exp();
+                let omega = 2.0 * std::f64::consts::PI * 0.5;
+                let mut input = [DecisionInput::default(); LANES];
+                for l in 0..LANES {
+                    let v = 0.3 * envelope * (omega * t).sin() + 1e-3 * noise.next();
+                    let accel = 0.3 * envelope * omega * (omega * t).cos();
+                    let size = if t >= 6.0 { 0.02 * l as f64 } else { 0.0 };
+                    let fault = if l % 2 == 0 { size * v } else { size * accel } / params.d;
+                    let w_dot = law.rate(v, w[l]) + fault;
+                    input[l] = DecisionInput {
+                        residual: gains.k_residual * fault + 0.1 * noise.next(),
+                        valid: true,
+                        v,
+                        accel,
+                        w_hat: w[l],
+                        w_hat_dot: w_dot + 0.05 * noise.next(),
+                    };
+                    w[l] += w_dot * dt;
+                }
+                let field = |f: fn(&DecisionInput) -> f64| F64x8::from_fn(|l| f(&input[l]));
+                let [e, v, accel] = smoothing.smooth(
+                    field(|d| d.w_hat_dot),
+                    field(|d| d.residual),
+                    field(|d| d.v),
+                    field(|d| d.w_hat),
+                    field(|d| d.accel),
+                );
+                let mean_v2 = estimator.take_in(e, v, accel);
+                let solution = estimator.solve(mean_v2);
+                let weight = estimator.last_weight();
+                for l in 0..LANES {
+                    assert!(e[l].is_finite() && v[l].is_finite() && accel[l].is_finite());
+                    let want = scalar[l].decide(&input[l]);
+                    let sizes = solution.determined.0[l].then(|| EstimatedSizes {
+                        theta: solution.theta.map(|t| t[l]),
+                        stderr: solution.stderr.map(|s| s[l]),
+                    });
+                    let got = tails[l].decide_estimated(e[l], v[l], accel[l], sizes, weight[l]);
+                    assert_eq!(bits(&got), bits(&want), "{regression:?}, lane {l}, t {t}");
+                    alarms += usize::from(want.verdict.is_fault());
+                    undetermined += usize::from(want.verdict == Verdict::Undetermined);
+                }
+            }
+            // The run must reach every branch that matters: warm-up, healthy and alarms.
+            assert!(
+                alarms > 1000 && undetermined > 100,
+                "{alarms} {undetermined}"
+            );
+        }
     }
 }

@@ -1,7 +1,8 @@
 //! The Lyapunov-based seismic disturbance observer, Theorem 1, eqs (9)-(11).
 
+use crate::lane::Real;
 use crate::model::params::{DetectorGains, IsolatorParams};
-use crate::sample::Sample;
+use crate::sample::{Measured, Sample};
 use crate::stages::DisturbanceObserver;
 
 /// Observer constants. Its states are `y_hat` (filtered velocity) and `z`, from which
@@ -36,10 +37,30 @@ impl LyapunovObserver {
         }
     }
 
-    /// `(k1, k2, c, 1/m, k2 c - k2^2 m, k2 m)`, for the lane kernel ([`crate::sweep::lanes`]).
-    #[inline]
-    pub(crate) fn constants(&self) -> [f64; 6] {
-        [self.k1, self.k2, self.c, self.inv_m, self.v_gain, self.k2_m]
+    /// The initial `[y_hat, z]` (see [`DisturbanceObserver::initial_state`]).
+    #[inline(always)]
+    pub(crate) fn initial_of<T: Real>(&self, y: &Measured<T>) -> [T; 2] {
+        let f0 = y.phi + T::splat(self.c) * y.v;
+        [y.v, f0 - y.x - T::splat(self.k2_m) * y.v]
+    }
+
+    /// `f_hat = z + x + k2 m v`, eq (11).
+    #[inline(always)]
+    pub(crate) fn force_of<T: Real>(&self, z: T, y: &Measured<T>) -> T {
+        z + y.x + T::splat(self.k2_m) * y.v
+    }
+
+    /// `y_hat' = k1 (v - y_hat) + (f_hat - Phi - c v) / m`, eq (9).
+    #[inline(always)]
+    pub(crate) fn acceleration_of<T: Real>(&self, y_hat: T, f_hat: T, y: &Measured<T>) -> T {
+        T::splat(self.k1) * (y.v - y_hat) + (f_hat - y.phi - T::splat(self.c) * y.v) * self.inv_m
+    }
+
+    /// `z' = -k2 z - y_hat + (k2 c - k2^2 m) v - k2 x + k2 Phi`, eq (10).
+    #[inline(always)]
+    pub(crate) fn z_rate_of<T: Real>(&self, y_hat: T, z: T, y: &Measured<T>) -> T {
+        let k2 = T::splat(self.k2);
+        T::splat(-self.k2) * z - y_hat + T::splat(self.v_gain) * y.v - k2 * y.x + k2 * y.phi
     }
 
     /// Mass `m` [kg].
@@ -52,24 +73,22 @@ impl DisturbanceObserver for LyapunovObserver {
     /// `y_hat = v` and the `z` that makes `f_hat = f0 = Phi + c v`: the force that holds
     /// the structure at zero acceleration, exact for a building at rest.
     fn initial_state(&self, y: &Sample) -> [f64; 2] {
-        let f0 = y.phi + self.c * y.v;
-        [y.v, f0 - y.x - self.k2_m * y.v]
+        self.initial_of(&y.measured())
     }
 
     /// `f_hat = z + x + k2 m v`, eq (11).
     #[inline(always)]
     fn force_estimate(&self, s: &[f64; 2], y: &Sample) -> f64 {
-        s[1] + y.x + self.k2_m * y.v
+        self.force_of(s[1], &y.measured())
     }
 
     /// `[y_hat', z']`, eqs (9)-(10).
     #[inline(always)]
     fn rates(&self, s: &[f64; 2], f_hat: f64, y: &Sample) -> [f64; 2] {
-        let (y_hat, z) = (s[0], s[1]);
+        let y = y.measured();
         [
-            self.acceleration_estimate(s, f_hat, y),
-            // (10): z' = -k2 z - y_hat + (k2 c - k2^2 m) v - k2 x + k2 Phi
-            -self.k2 * z - y_hat + self.v_gain * y.v - self.k2 * y.x + self.k2 * y.phi,
+            self.acceleration_of(s[0], f_hat, &y),
+            self.z_rate_of(s[0], s[1], &y),
         ]
     }
 
@@ -87,6 +106,6 @@ impl DisturbanceObserver for LyapunovObserver {
     /// `y_hat' = k1 (v - y_hat) + (f_hat - Phi - c v) / m`, eq (9).
     #[inline(always)]
     fn acceleration_estimate(&self, s: &[f64; 2], f_hat: f64, y: &Sample) -> f64 {
-        self.k1 * (y.v - s[0]) + (f_hat - y.phi - self.c * y.v) * self.inv_m
+        self.acceleration_of(s[0], f_hat, &y.measured())
     }
 }

@@ -22,10 +22,14 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::detector::healthy::BoucWenHealthyModel;
+use crate::detector::observer::LyapunovObserver;
 use crate::error::{Error, Result};
-use crate::model::bouc_wen::DIVERGENCE_FACTOR;
-use crate::rk4::{rk4_step, Stage, State, System, MAX_SUBSTEPS, Z_MAX};
-use crate::sample::Sample;
+use crate::lane::Real;
+use crate::model::bouc_wen::{BoucWen, DIVERGENCE_FACTOR};
+use crate::model::isolator::BoucWenIsolator;
+use crate::rk4::{rk4, rk4_step, Rates, Stage, State, System, MAX_SUBSTEPS, Z_MAX};
+use crate::sample::{Measured, Sample};
 use crate::stages::{DisturbanceObserver, HealthyModel, IsolatorModel};
 
 /// Pipeline state `[observer (2), healthy model (3)]`, `[y_hat, z, x_h, y_h, w_h]` for the
@@ -259,5 +263,101 @@ impl<O: DisturbanceObserver, H: HealthyModel> Pipeline<O, H> {
                 next[0], next[1], next[2], next[3], next[4], self.w_limit
             ),
         })
+    }
+}
+
+/// The paper's observer and healthy model, one model for every lane of the number type
+/// `T` (the sweep kernel's eight scenarios share the detector; their plants may differ).
+/// Its equations are the stages' own ([`LyapunovObserver::force_of`] and the rest, which
+/// the [`DisturbanceObserver`] and [`HealthyModel`] implementations call), composed as
+/// [`PipelineStep`] composes them for one passive sample with one RK4 step per interval.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PaperPipeline<T> {
+    observer: LyapunovObserver,
+    healthy: BoucWenHealthyModel,
+    /// The model's isolator and law in every lane.
+    isolator: BoucWenIsolator<T>,
+    law: BoucWen<T>,
+}
+
+/// A [`PaperPipeline`] over one sampling interval, its inputs at the stage instants.
+struct PaperPipelineStep<'a, T> {
+    pipeline: &'a PaperPipeline<T>,
+    inputs: [Measured<T>; 3],
+}
+
+impl<T: Real> Rates<T, 5> for PaperPipelineStep<'_, T> {
+    #[inline(always)]
+    fn rates(&self, stage: Stage, s: &[T; 5]) -> [T; 5] {
+        self.pipeline.derivative(s, &self.inputs[stage.index()])
+    }
+}
+
+impl<T: Real> PaperPipeline<T> {
+    pub(crate) fn new(observer: &LyapunovObserver, healthy: &BoucWenHealthyModel) -> Self {
+        let isolator = BoucWenIsolator::gather(&vec![*healthy.isolator(); T::WIDTH])
+            .expect("one isolator has one exponent");
+        Self {
+            observer: *observer,
+            healthy: *healthy,
+            isolator,
+            law: *isolator.law(),
+        }
+    }
+
+    /// `w_hat`, eq (2) inverted.
+    #[inline(always)]
+    pub(crate) fn w_hat(&self, y: &Measured<T>) -> T {
+        self.isolator.w_of(y.x, y.phi)
+    }
+
+    /// The state `[y_hat, z, x_h, y_h, w_h]` at the first sample (as [`Pipeline::advance`]).
+    #[inline(always)]
+    pub(crate) fn initial(&self, y: &Measured<T>, w_hat: T) -> [T; 5] {
+        let [s0, s1] = self.observer.initial_of(y);
+        [s0, s1, y.x, y.v, w_hat]
+    }
+
+    /// The right-hand side, eqs (9)-(11) and (13)-(15).
+    #[inline(always)]
+    fn derivative(&self, s: &[T; 5], y: &Measured<T>) -> [T; 5] {
+        let f_hat = self.observer.force_of(s[1], y); // (11)
+        let y_hat_dot = self.observer.acceleration_of(s[0], f_hat, y); // (9)
+        let z_dot = self.observer.z_rate_of(s[0], s[1], y); // (10)
+        let modelled = [s[2], s[3], s[4]];
+        let coefficients = self.isolator.coefficients();
+        let y_h_dot = self
+            .healthy
+            .velocity_rate_of(coefficients, &modelled, f_hat, y); // (14)
+        let w_h_dot = self.law.rate(s[3], s[4]); // (15)
+        [y_hat_dot, z_dot, s[3], y_h_dot, w_h_dot]
+    }
+
+    /// One RK4 step over a sampling interval from `previous` to `y`, inputs interpolated
+    /// linearly as in [`Pipeline::advance`].
+    #[inline(always)]
+    pub(crate) fn step(
+        &self,
+        s: &[T; 5],
+        previous: &Measured<T>,
+        y: &Measured<T>,
+        h: f64,
+    ) -> [T; 5] {
+        let step = PaperPipelineStep {
+            pipeline: self,
+            inputs: [*previous, previous.midpoint(y), *y],
+        };
+        rk4(&step, s, h)
+    }
+
+    /// `y_hat'` (9) and `w_h'` (15) at the sample `y` once the state `s` has reached it
+    /// (as [`Pipeline::signals_at`]).
+    #[inline(always)]
+    pub(crate) fn signals(&self, s: &[T; 5], y: &Measured<T>) -> [T; 2] {
+        let f_hat = self.observer.force_of(s[1], y);
+        [
+            self.observer.acceleration_of(s[0], f_hat, y),
+            self.law.rate(s[3], s[4]),
+        ]
     }
 }

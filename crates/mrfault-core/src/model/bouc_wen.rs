@@ -1,5 +1,6 @@
 //! The Bouc-Wen hysteresis law, eq (3) without the fault term.
 
+use crate::lane::Real;
 use crate::model::params::IsolatorParams;
 
 /// How far `|w|` may exceed the largest bound the Bouc-Wen model guarantees before the run
@@ -27,12 +28,13 @@ pub(crate) enum Exponent {
 }
 
 /// Bouc-Wen rate `w' = (A v - beta0 |v| |w|^(n-1) w - lam v |w|^n) / D` for fixed
-/// parameters.
+/// parameters, in the number type `T` (`f64`, or one law per lane of
+/// [`crate::lane::F64x8`], all with one exponent).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BoucWen {
-    a_over_d: f64,
-    beta0_over_d: f64,
-    lam_over_d: f64,
+pub struct BoucWen<T = f64> {
+    a_over_d: T,
+    beta0_over_d: T,
+    lam_over_d: T,
     exponent_minus_one: Exponent,
 }
 
@@ -41,16 +43,6 @@ pub struct BoucWen {
 const MAX_INTEGER_EXPONENT: f64 = 64.0;
 
 impl BoucWen {
-    /// `(A/D, beta0/D, lam/D)` and the exponent `n - 1`, for the lane kernel
-    /// ([`crate::sweep::lanes`]), which evaluates [`BoucWen::rate`] term by term.
-    #[inline]
-    pub(crate) fn terms(&self) -> ([f64; 3], Exponent) {
-        (
-            [self.a_over_d, self.beta0_over_d, self.lam_over_d],
-            self.exponent_minus_one,
-        )
-    }
-
     /// The law for validated `params`.
     pub fn new(params: &IsolatorParams) -> Self {
         let nm1 = params.n - 1.0;
@@ -85,14 +77,46 @@ impl BoucWen {
             };
         (self.a_over_d / (self.beta0_over_d + self.lam_over_d)).powf(1.0 / n)
     }
+}
+
+impl<T: Real> BoucWen<T> {
+    /// The laws `laws[0..T::WIDTH]` side by side, or `None` if their exponents differ.
+    pub(crate) fn gather(laws: &[BoucWen]) -> Option<Self> {
+        let exponent_minus_one = laws[0].exponent_minus_one;
+        if laws[..T::WIDTH]
+            .iter()
+            .any(|law| law.exponent_minus_one != exponent_minus_one)
+        {
+            return None;
+        }
+        Some(Self {
+            a_over_d: T::from_fn(|l| laws[l].a_over_d),
+            beta0_over_d: T::from_fn(|l| laws[l].beta0_over_d),
+            lam_over_d: T::from_fn(|l| laws[l].lam_over_d),
+            exponent_minus_one,
+        })
+    }
+
+    /// `law` in every lane.
+    pub(crate) fn splat(law: &BoucWen) -> Self {
+        Self {
+            a_over_d: T::splat(law.a_over_d),
+            beta0_over_d: T::splat(law.beta0_over_d),
+            lam_over_d: T::splat(law.lam_over_d),
+            exponent_minus_one: law.exponent_minus_one,
+        }
+    }
 
     /// `w'` for velocity `v` and internal variable `w`, eq (3) with `Delta = 0`.
     #[inline(always)]
-    pub fn rate(&self, v: f64, w: f64) -> f64 {
+    pub fn rate(&self, v: T, w: T) -> T {
         let abs_w = w.abs();
-        // |w|^(n-1); |w|^n is that times |w|, so one power serves both terms.
+        // |w|^(n-1); |w|^n is that times |w|, so one power serves both terms. The
+        // exponent's case is a branch, not a select: it is one for every lane (the lanes
+        // of a group share `n`), so it is taken once for all of them; `powi` and `powf`
+        // are library calls, made lane by lane.
         let abs_w_nm1 = match self.exponent_minus_one {
-            Exponent::Zero => 1.0,
+            Exponent::Zero => T::splat(1.0),
             Exponent::One => abs_w,
             Exponent::Two => abs_w * abs_w,
             Exponent::Integer(k) => abs_w.powi(k),

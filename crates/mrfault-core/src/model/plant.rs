@@ -1,9 +1,10 @@
 //! The base-isolated structure with an optional fault, eqs (4)-(8), as an RK4 system with
 //! state `[x, v, w]`.
 
+use crate::lane::Real;
 use crate::model::isolator::BoucWenIsolator;
 use crate::model::params::IsolatorParams;
-use crate::rk4::{Stage, State, System};
+use crate::rk4::{rk4, Rates, Stage, State, System};
 use crate::stages::IsolatorModel;
 
 /// The plant's inputs at one instant: the seismic force and the fault size split by kind.
@@ -25,8 +26,108 @@ pub struct PlantInputs {
 pub struct Plant<M: IsolatorModel = BoucWenIsolator> {
     params: IsolatorParams,
     isolator: M,
-    inv_m: f64,
-    inv_d: f64,
+    structure: Structure<f64>,
+}
+
+/// The structure's constants for eqs (5)-(8): `c`, `1/m`, `1/D`, in the number type `T`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Structure<T> {
+    c: T,
+    inv_m: T,
+    inv_d: T,
+}
+
+/// The seismic force and the fault size split by kind, in the number type `T` (the
+/// passive part of [`PlantInputs`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Forcing<T> {
+    pub(crate) force: T,
+    pub(crate) stiffness_delta: T,
+    pub(crate) damping_delta: T,
+}
+
+impl<T: Real> Structure<T> {
+    /// The structures `params[0..T::WIDTH]` side by side.
+    pub(crate) fn gather(params: &[IsolatorParams]) -> Self {
+        Self {
+            c: T::from_fn(|l| params[l].c),
+            inv_m: T::from_fn(|l| 1.0 / params[l].m),
+            inv_d: T::from_fn(|l| 1.0 / params[l].d),
+        }
+    }
+
+    /// `[x', v', w']` at velocity `v` given the restoring force `phi` (2) and the
+    /// fault-free hysteresis rate `rate` (3): eqs (4)-(6) with the fault of (7)-(8).
+    #[inline(always)]
+    pub(crate) fn rates(&self, v: T, phi: T, rate: T, input: &Forcing<T>) -> [T; 3] {
+        // eq (5)
+        let accel = (input.force - self.c * v - phi) * self.inv_m;
+        // eq (6) + Delta: stiffness dA v / D (7) or damping dA v' / D (8).
+        let fault = (input.stiffness_delta * v + input.damping_delta * accel) * self.inv_d;
+        [v, accel, rate + fault]
+    }
+}
+
+/// The paper's passive plant, eqs (2)-(8), in the number type `T`: for the sweep kernel,
+/// eight plants (their parameters may differ) side by side in [`crate::lane::F64x8`]. Its
+/// equations are [`Plant`]'s: the same [`Structure::rates`] and [`BoucWenIsolator`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PassivePlant<T> {
+    structure: Structure<T>,
+    isolator: BoucWenIsolator<T>,
+}
+
+impl<T: Real> PassivePlant<T> {
+    /// The plants of `params[0..T::WIDTH]` (validated), or `None` if their Bouc-Wen
+    /// exponents differ.
+    pub(crate) fn gather(params: &[IsolatorParams]) -> Option<Self> {
+        let isolators: Vec<BoucWenIsolator> = params.iter().map(BoucWenIsolator::new).collect();
+        Some(Self {
+            structure: Structure::gather(params),
+            isolator: BoucWenIsolator::gather(&isolators)?,
+        })
+    }
+
+    /// The restoring force (2) at state `y`.
+    #[inline(always)]
+    pub(crate) fn restoring_force(&self, y: &[T; 3]) -> T {
+        self.isolator.force(y[0], y[2])
+    }
+
+    /// `[x', v', w']`, eqs (4)-(8).
+    #[inline(always)]
+    pub(crate) fn derivative(&self, y: &[T; 3], input: &Forcing<T>) -> [T; 3] {
+        let [x, v, w] = *y;
+        let phi = self.isolator.force(x, w); // (2)
+        self.structure
+            .rates(v, phi, self.isolator.law().rate(v, w), input)
+    }
+
+    /// One RK4 step of size `h` with the inputs at the step's start, midpoint and end.
+    #[inline(always)]
+    pub(crate) fn step(&self, y: &[T; 3], inputs: &[Forcing<T>; 3], h: f64) -> [T; 3] {
+        rk4(
+            &PassivePlantStep {
+                plant: self,
+                inputs,
+            },
+            y,
+            h,
+        )
+    }
+}
+
+/// A [`PassivePlant`] over one step.
+struct PassivePlantStep<'a, T> {
+    plant: &'a PassivePlant<T>,
+    inputs: &'a [Forcing<T>; 3],
+}
+
+impl<T: Real> Rates<T, 3> for PassivePlantStep<'_, T> {
+    #[inline(always)]
+    fn rates(&self, stage: Stage, y: &[T; 3]) -> [T; 3] {
+        self.plant.derivative(y, &self.inputs[stage.index()])
+    }
 }
 
 impl Plant {
@@ -42,8 +143,7 @@ impl<M: IsolatorModel> Plant<M> {
         Self {
             params: *params,
             isolator,
-            inv_m: 1.0 / params.m,
-            inv_d: 1.0 / params.d,
+            structure: Structure::gather(std::slice::from_ref(params)),
         }
     }
 
@@ -68,15 +168,13 @@ impl<M: IsolatorModel> Plant<M> {
     pub fn derivative(&self, y: &State<3>, input: &PlantInputs) -> State<3> {
         let (x, v, w) = (y[0], y[1], y[2]);
         let phi = self.isolator.restoring_force(x, v, w, input.u); // eq (2)
-                                                                   // eq (5)
-        let accel = (input.force - self.params.c * v - phi) * self.inv_m;
-        // eq (6) + Delta: stiffness dA v / D (7) or damping dA v' / D (8).
-        let fault = (input.stiffness_delta * v + input.damping_delta * accel) * self.inv_d;
-        State::<3>::new(
-            v,
-            accel,
-            self.isolator.hysteresis_rate(v, w, input.u) + fault,
-        )
+        let forcing = Forcing {
+            force: input.force,
+            stiffness_delta: input.stiffness_delta,
+            damping_delta: input.damping_delta,
+        };
+        let rate = self.isolator.hysteresis_rate(v, w, input.u);
+        State::<3>::from(self.structure.rates(v, phi, rate, &forcing))
     }
 }
 

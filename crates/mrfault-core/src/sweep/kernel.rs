@@ -4,7 +4,10 @@
 //!
 //! A scenario is a plant (its parameters may differ from the detector's model), a step
 //! fault or none, seeded sensor noise ([`crate::SensorNoise`]) and its scoring rules.
-//! Eight scenarios run side by side ([`crate::sweep::lanes`]):
+//! Eight scenarios run side by side, one [`F64x8`] per signal, through the stages' own
+//! generic code (the plant `model::plant::PassivePlant`, the detector
+//! `detector::pipeline::PaperPipeline`, the decision stage's `Smoothing` and
+//! [`crate::FaultEstimator`], all written over [`crate::lane::Real`]):
 //!
 //! 1. **Fused pass, in SIMD lanes.** Per sample: the plant's RK4 step (eqs 4-8), the
 //!    restoring force (2), the sensors (each lane its own noise streams, drawn ahead in
@@ -18,8 +21,8 @@
 //! 2. **The decisions.** Per lane, the differentiator's offline not-a-knot spline over
 //!    `w_hat` (its back-substitution runs from the record's end, so `w_hat` must be
 //!    whole: this is why pass 1 keeps it); then sample by sample the residual (16) and the
-//!    default decision stage's filters and least squares in lanes
-//!    ([`crate::sweep::decision_lanes`]), its test ([`crate::SequentialTest`], with its
+//!    default decision stage's filters and least squares in lanes, its test
+//!    ([`crate::SequentialTest`], with its
 //!    branches) and the alarm events per lane in scalar code, reduced on the fly
 //!    ([`MetricsAccumulator`]).
 //!
@@ -38,29 +41,35 @@
 // Lane code indexes several arrays by one lane index, as the scalar code names fields.
 #![allow(clippy::needless_range_loop)]
 
+// Every `*_generic` function here is `#[inline(always)]` into its dispatch level's
+// `#[target_feature]` function, with the stages it calls, so that each level compiles
+// the generic stages for its own instructions.
+
 use std::cell::RefCell;
 
 use rayon::prelude::*;
 
 use crate::decision::alarm::{record_event, AlarmEvent, AlarmTracker};
 use crate::decision::monitor::Monitor;
-use crate::decision::sequential::{SequentialSettings, SequentialTest};
+use crate::decision::sequential::{EstimatedSizes, SequentialSettings, SequentialTest};
 use crate::detector::healthy::BoucWenHealthyModel;
 use crate::detector::observer::LyapunovObserver;
+use crate::detector::pipeline::PaperPipeline;
+use crate::detector::spline::CubicSplineDifferentiator;
+use crate::detector::streaming::Detector;
 use crate::error::{Error, Result};
+use crate::lane::{F64x8, Mask8, Real, LANES};
 use crate::model::bouc_wen::DIVERGENCE_FACTOR;
 use crate::model::fault::{Fault, FaultKind, Profile};
 use crate::model::ground_motion::GroundMotion;
 use crate::model::params::{check_dt, DetectorGains, IsolatorParams};
+use crate::model::plant::{Forcing, PassivePlant};
 use crate::offline::detect::{detect_with, uniform_step};
 use crate::offline::simulate::{bouc_wen_bound, plant_substeps, simulate};
+use crate::sample::Measured;
 use crate::sensors::noise::{SensorNoise, SensorNoiseSettings};
 use crate::stages::{DecisionStage, Differentiator};
-use crate::sweep::decision_lanes::{DecisionLanes, SmoothedLanes};
-use crate::sweep::lanes::{
-    LaneHealth, Lanes, PipelineLanes, PipelineStateLanes, PlantInputLanes, PlantLanes,
-    PlantStateLanes, SampleLanes, SignalLanes, LANES,
-};
+use crate::sweep::lane_health::LaneHealth;
 use crate::sweep::normal_blocks::BlockSensorNoise;
 use crate::sweep::scenario_metrics::{MetricsAccumulator, ScenarioMetrics, Scoring};
 
@@ -204,8 +213,8 @@ pub fn sweep_with(
 }
 
 /// One scenario on the scalar path: [`simulate`], [`SensorNoise::measure`] and
-/// [`detect_with`] (the default stages with the setup's options), then the same
-/// reduction. The reference the kernel is tested against, and its fallback.
+/// [`detect_with`] (the paper's detector and the sequential test with the setup's
+/// options), then the same reduction. The reference the kernel is tested against, and its fallback.
 pub fn score_scalar(setup: &SweepSetup<'_>, scenario: &SweepScenario) -> Result<ScenarioMetrics> {
     let sim = simulate(
         setup.ground,
@@ -216,7 +225,7 @@ pub fn score_scalar(setup: &SweepSetup<'_>, scenario: &SweepScenario) -> Result<
     )?;
     let m = SensorNoise::new(&scenario.noise)?.measure(&sim, 1)?;
     let step = uniform_step(&m.t)?;
-    let monitor = Monitor::new(&setup.model, &setup.gains, step, setup.lag, &setup.settings)?;
+    let monitor = sweep_monitor(setup, step)?;
     let d = detect_with(&monitor, &m.t, &m.x, &m.v, &m.phi, None)?;
     let mut acc = MetricsAccumulator::default();
     acc.start(&scenario.scoring);
@@ -234,13 +243,27 @@ pub fn score_scalar(setup: &SweepSetup<'_>, scenario: &SweepScenario) -> Result<
     })
 }
 
+/// The stages the kernel runs in lanes, named (not the crate's defaults): the paper's
+/// detector and the sequential test. `tests/sweep.rs` compares the kernel with
+/// [`score_scalar`] on these stages.
+type SweepMonitor =
+    Monitor<LyapunovObserver, BoucWenHealthyModel, CubicSplineDifferentiator, SequentialTest>;
+
+/// The monitor of `setup` for samples `step` apart.
+fn sweep_monitor(setup: &SweepSetup<'_>, step: f64) -> Result<SweepMonitor> {
+    SweepMonitor::with_stages(
+        Detector::new(&setup.model, &setup.gains, step, setup.lag)?,
+        &setup.settings,
+    )
+}
+
 /// The sample grid and the detector every lane shares.
 struct Grid {
     /// Output steps: samples `0..=steps`, `t[k] = k dt`.
     steps: usize,
     /// The detector's step as `detect` derives it from the time column.
     step: f64,
-    monitor: Monitor,
+    monitor: SweepMonitor,
     /// Whether the detector takes one RK4 step per sample (else: scalar path only).
     lanes_fit: bool,
 }
@@ -259,7 +282,7 @@ impl Grid {
         } else {
             setup.dt
         };
-        let monitor = Monitor::new(&setup.model, &setup.gains, step, setup.lag, &setup.settings)?;
+        let monitor = sweep_monitor(setup, step)?;
         let lanes_fit = monitor.detector().substeps() == 1
             && steps + 1 >= crate::detector::spline::MIN_SPLINE_SAMPLES
             && steps < u32::MAX as usize;
@@ -321,8 +344,9 @@ fn lane_scenario(setup: &SweepSetup<'_>, s: &SweepScenario) -> Option<LaneScenar
 /// Per-thread buffers, kept between groups and calls (their pages stay mapped).
 #[derive(Default)]
 struct Buffers {
-    signals: Vec<SignalLanes>,
-    v: Vec<Lanes>,
+    /// `y_hat'` and `w_h'` per sample, in lanes.
+    signals: Vec<[F64x8; 2]>,
+    v: Vec<F64x8>,
     /// Each lane's `w_hat`, contiguous for its spline (written per lane in pass 1: a
     /// strided pass per lane over the samples cost more than the spline).
     w_hat: Box<[Vec<f64>; LANES]>,
@@ -405,12 +429,12 @@ fn run_group(
 
 /// The eight lanes' constants and their sensors.
 struct GroupLanes {
-    plant: PlantLanes,
-    pipeline: PipelineLanes,
-    mass: Lanes,
-    fault: [Lanes; 3],
-    stiffness: [bool; LANES],
-    w_limit: Lanes,
+    plant: PassivePlant<F64x8>,
+    pipeline: PaperPipeline<F64x8>,
+    mass: F64x8,
+    fault: [F64x8; 3],
+    stiffness: Mask8,
+    w_limit: F64x8,
     substeps: u64,
     noise: [BlockSensorNoise; LANES],
 }
@@ -420,12 +444,12 @@ impl GroupLanes {
         let observer = LyapunovObserver::new(&setup.model, &setup.gains);
         let healthy = BoucWenHealthyModel::new(&setup.model);
         Some(Self {
-            plant: PlantLanes::new(&s.map(|s| s.plant))?,
-            pipeline: PipelineLanes::new(&observer, &healthy),
-            mass: s.map(|s| s.plant.m),
-            fault: std::array::from_fn(|i| s.map(|s| s.fault[i])),
-            stiffness: s.map(|s| s.stiffness),
-            w_limit: s.map(|s| s.w_limit),
+            plant: PassivePlant::gather(&s.map(|s| s.plant))?,
+            pipeline: PaperPipeline::new(&observer, &healthy),
+            mass: F64x8(s.map(|s| s.plant.m)),
+            fault: std::array::from_fn(|i| F64x8(s.map(|s| s.fault[i]))),
+            stiffness: Mask8(s.map(|s| s.stiffness)),
+            w_limit: F64x8(s.map(|s| s.w_limit)),
             substeps: s[0].substeps,
             noise: s.map(|s| BlockSensorNoise::new(&s.noise)),
         })
@@ -433,37 +457,29 @@ impl GroupLanes {
 
     /// The seismic force `-m a_g` of every lane at `time`.
     #[inline(always)]
-    fn force(&self, ground: &GroundMotion, time: f64) -> Lanes {
-        let a = ground.accel_at(time);
-        let mut out = [0.0; LANES];
-        for l in 0..LANES {
-            out[l] = -self.mass[l] * a;
-        }
-        out
+    fn force(&self, ground: &GroundMotion, time: f64) -> F64x8 {
+        -self.mass * ground.accel_at(time)
     }
 
     /// The plant's inputs at `time`: the fault's value there (`before`: its limit from the
     /// left, [`Profile::before`]) split by kind, as `Fault::split_at` splits it. Selects,
     /// not branches, so that the lanes stay in vector registers.
     #[inline(always)]
-    fn inputs(&self, force: Lanes, time: f64, before: bool) -> PlantInputLanes {
-        let [delta, start, end] = &self.fault;
-        let mut out = PlantInputLanes {
-            force,
-            ..PlantInputLanes::default()
+    fn inputs(&self, force: F64x8, time: f64, before: bool) -> Forcing<F64x8> {
+        let [delta, start, end] = self.fault;
+        let time = F64x8::splat(time);
+        let on = if before {
+            time.gt(start) & time.le(end)
+        } else {
+            time.ge(start) & time.lt(end)
         };
-        for l in 0..LANES {
-            let on = if before {
-                (time > start[l]) & (time <= end[l])
-            } else {
-                (time >= start[l]) & (time < end[l])
-            };
-            let da = if on { delta[l] } else { 0.0 };
-            let stiffness = self.stiffness[l];
-            out.stiffness_delta[l] = if stiffness { da } else { 0.0 };
-            out.damping_delta[l] = if stiffness { 0.0 } else { da };
+        let zero = F64x8::splat(0.0);
+        let da = F64x8::select(on, delta, zero);
+        Forcing {
+            force,
+            stiffness_delta: F64x8::select(self.stiffness, da, zero),
+            damping_delta: F64x8::select(self.stiffness, zero, da),
         }
-        out
     }
 }
 
@@ -530,24 +546,24 @@ fn fused_pass_generic(
     }
     buffers.signals.reserve(len);
     buffers.v.reserve(len);
-    let mut y: PlantStateLanes = [[0.0; LANES]; 3];
+    let mut y = [F64x8::splat(0.0); 3];
     let mut start = g.inputs(g.force(setup.ground, 0.0), 0.0, false);
-    let mut state: PipelineStateLanes = [[0.0; LANES]; 5];
-    let mut previous = SampleLanes::default();
-    let mut w_limit = [DIVERGENCE_FACTOR * grid_w_bound(setup); LANES];
+    let mut state = [F64x8::splat(0.0); 5];
+    let mut previous = Measured::<F64x8>::default();
+    let mut w_limit = F64x8::splat(DIVERGENCE_FACTOR * grid_w_bound(setup));
     let mut health = LaneHealth::default();
     let exact = g.noise.iter().all(BlockSensorNoise::is_exact);
     let n = g.substeps as f64;
     for k in 0..len {
         let phi = g.plant.restoring_force(&y);
         let measured = if exact {
-            SampleLanes {
+            Measured {
                 x: y[0],
                 v: y[1],
                 phi,
             }
         } else {
-            let mut measured = SampleLanes::default();
+            let mut measured = Measured::<F64x8>::default();
             for l in 0..LANES {
                 let (x, v, p) = g.noise[l].sample(y[0][l], y[1][l], phi[l]);
                 (measured.x[l], measured.v[l], measured.phi[l]) = (x, v, p);
@@ -557,14 +573,12 @@ fn fused_pass_generic(
         let w_hat = g.pipeline.w_hat(&measured);
         health.require_finite(&[phi, measured.x, measured.v, measured.phi, w_hat]);
         if k == 0 {
-            state = g.pipeline.initial(&measured, &w_hat);
-            for l in 0..LANES {
-                w_limit[l] = w_limit[l].max(DIVERGENCE_FACTOR * w_hat[l].abs());
-            }
+            state = g.pipeline.initial(&measured, w_hat);
+            w_limit = w_limit.max(F64x8::splat(DIVERGENCE_FACTOR) * w_hat.abs());
         } else {
             let next = g.pipeline.step(&state, &previous, &measured, grid.step);
             health.require_finite(&next);
-            health.require_bounded(&next[4], &w_limit);
+            health.require_bounded(next[4], w_limit);
             state = next;
         }
         buffers.signals.push(g.pipeline.signals(&state, &measured));
@@ -592,7 +606,7 @@ fn fused_pass_generic(
             ];
             y = g.plant.step(&y, &inputs, dt / n);
             health.require_finite(&y);
-            health.require_bounded(&y[2], &g.w_limit);
+            health.require_bounded(y[2], g.w_limit);
             start = g.inputs(end_force, end_time, false);
         }
     }
@@ -657,7 +671,7 @@ unsafe fn decide_lanes_avx512(
 
 /// Pass 2 for every lane: the spline's slopes per lane, then sample by sample the
 /// residual (16) and the decision stage's filters and estimator in lanes
-/// ([`DecisionLanes`]) and its test, alarm events and metrics per lane, as `detect` makes
+/// (`Smoothing`, [`crate::FaultEstimator`]) and its test, alarm events and metrics per lane, as `detect` makes
 /// them.
 #[inline(always)]
 fn decide_lanes_generic(
@@ -690,7 +704,7 @@ fn decide_lanes_generic(
         DecisionStage::reset(&mut test);
         test
     };
-    let mut lanes = DecisionLanes::new(&fresh);
+    let (mut smoothing, mut estimator) = fresh.linear_part_at_rest::<F64x8>();
     let mut tests: [SequentialTest; LANES] = std::array::from_fn(|_| fresh.clone());
     let mut alarms: [AlarmTracker; LANES] = std::array::from_fn(|_| AlarmTracker::default());
     for l in 0..LANES {
@@ -701,27 +715,19 @@ fn decide_lanes_generic(
             b.metrics[l].reserve(len);
         }
     }
-    let k_residual = setup.gains.k_residual;
-    let mut smoothed = SmoothedLanes::default();
+    let k_residual = F64x8::splat(setup.gains.k_residual);
     for i in 0..len {
-        let s = &b.signals[i];
-        let (mut w_hat_dot, mut w_hat) = ([0.0; LANES], [0.0; LANES]);
-        for l in 0..LANES {
-            w_hat_dot[l] = b.slopes[l][i];
-            w_hat[l] = b.w_hat[l][i];
-        }
-        let mut residual = [0.0; LANES];
-        for l in 0..LANES {
-            residual[l] = k_residual * (w_hat_dot[l] - s.w_h_dot[l]); // (16)
-        }
-        lanes.smooth_and_estimate(
-            &w_hat_dot,
-            &residual,
-            &b.v[i],
-            &w_hat,
-            &s.y_hat_dot,
-            &mut smoothed,
-        );
+        let [y_hat_dot, w_h_dot] = b.signals[i];
+        let w_hat_dot = F64x8::from_fn(|l| b.slopes[l][i]);
+        let w_hat = F64x8::from_fn(|l| b.w_hat[l][i]);
+        let residual = k_residual * (w_hat_dot - w_h_dot); // (16)
+        let [e, v, accel] = smoothing.smooth(w_hat_dot, residual, b.v[i], w_hat, y_hat_dot);
+        let finite = e.is_finite() & v.is_finite() & accel.is_finite();
+        // Every lane takes the sample in; a lane whose signals are not finite leaves the
+        // lanes below (the scalar stage would hold).
+        let mean_v2 = estimator.take_in(e, v, accel);
+        let solution = estimator.solve(mean_v2);
+        let weight = estimator.last_weight();
         let time = i as f64 * setup.dt;
         for l in 0..LANES {
             if !live[l] {
@@ -729,17 +735,15 @@ fn decide_lanes_generic(
             }
             // The scalar path reports an overflowing residual; a non-finite smoothed
             // signal would make the stage hold, which only the scalar stage does.
-            if !residual[l].is_finite() || !smoothed.finite[l] {
+            if !residual[l].is_finite() || !finite.0[l] {
                 live[l] = false;
                 continue;
             }
-            let d = tests[l].decide_estimated(
-                smoothed.e[l],
-                smoothed.v[l],
-                smoothed.accel[l],
-                smoothed.estimate.sizes(l),
-                smoothed.estimate.weight[l],
-            );
+            let sizes = solution.determined.0[l].then(|| EstimatedSizes {
+                theta: solution.theta.map(|t| t[l]),
+                stderr: solution.stderr.map(|s| s[l]),
+            });
+            let d = tests[l].decide_estimated(e[l], v[l], accel[l], sizes, weight[l]);
             let change = alarms[l].update(time, &d);
             if let Some(closed) = change.closed {
                 record_event(&mut b.events[l], closed);
