@@ -126,7 +126,7 @@ def mqtt_throughput(tmp: str, rows: np.ndarray) -> None:
     broker = subprocess.Popen([broker_exe, "-p", str(port)], stderr=subprocess.DEVNULL)
     try:
         time.sleep(0.5)
-        block = 1000
+        block = 5000
         messages = ["\n".join(lines_of(rows[i : i + block])) for i in range(0, len(rows), block)]
         runner = MonitorRunner(MonitorConfig(name="mqtt"), Store(f"{tmp}/mqtt.sqlite"))
         source = MqttSource("127.0.0.1", port, "bench", client_id="bench-service")
