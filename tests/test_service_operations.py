@@ -46,6 +46,31 @@ def test_the_hook_gets_each_event_change_as_json(tmp_path: Path, rows: np.ndarra
     assert hook.counts == {"ok": 2}
 
 
+def test_the_hook_can_post_to_a_url(tmp_path: Path, rows: np.ndarray) -> None:
+    from http.server import BaseHTTPRequestHandler, HTTPServer
+
+    received: list[dict[str, object]] = []
+
+    class Receiver(BaseHTTPRequestHandler):
+        def do_POST(self) -> None:  # noqa: N802
+            received.append(json.loads(self.rfile.read(int(self.headers["Content-Length"]))))
+            self.send_response(204)
+            self.end_headers()
+
+        def log_message(self, *args: object) -> None:
+            pass
+
+    server = HTTPServer(("127.0.0.1", 0), Receiver)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    hook = Hook(f"http://127.0.0.1:{server.server_address[1]}/alarm")
+    runner = MonitorRunner(MonitorConfig(), Store(tmp_path / "m.sqlite"), hook)
+    feed(runner, rows)
+    hook.close()
+    server.shutdown()
+    assert [r["change"] for r in received] == ["open", "close"]
+    assert received[0]["monitor"] == "default" and received[0]["kind"] == "stiffness"
+
+
 def test_thresholds_are_reloaded_from_their_file(tmp_path: Path, rows: np.ndarray) -> None:
     thresholds = tmp_path / "thresholds.json"
     thresholds.write_text(json.dumps({"stiffness": 0.5, "damping": 0.5}))
