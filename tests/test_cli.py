@@ -320,6 +320,26 @@ def test_detect_plot(stiffness_csv, tmp_path):
     assert png.read_bytes()[:8] == PNG_MAGIC
 
 
+def test_detect_plot_draws_the_decision_stage(stiffness_csv, tmp_path, monkeypatch):
+    # The raw residual alone hides a fault under sensor noise: the figure is the decision
+    # stage's, as mf.plot.alarm_figure draws it (smoothed residual, sizes, alarms), with
+    # the file's true fault size when it has one.
+    pytest.importorskip("matplotlib")
+    from mrfault import plot
+
+    drawn = []
+    monkeypatch.setattr(plot, "save_figure", lambda fig, path, dpi=120: drawn.append(fig))
+    out = tmp_path / "res.csv"
+    png = tmp_path / "decision.png"
+    assert cli.main(["detect", str(stiffness_csv), "-o", str(out), "--plot", str(png)]) == 0
+    (figure,) = drawn
+    labels = {line.get_label() for ax in figure.axes for line in ax.get_lines()}
+    assert {"smoothed residual", "stiffness dA", "damping dA", "true dA"} <= labels
+    assert "r" not in labels  # the raw residual of residual_figure
+    shaded = [patch.get_label() for ax in figure.axes for patch in ax.patches]
+    assert "stiffness alarm" in shaded  # the paper's fault raised an alarm, shaded
+
+
 def read_events(path):
     """(header, rows) of an events CSV of ``mrfault detect --events``."""
     import csv
@@ -830,6 +850,13 @@ def test_evaluate_quick_writes_the_report_the_rows_and_the_curve(tmp_path, capsy
     assert "### Detection per kind and size" in report
     assert "false_alarms_per_hour" in report
     assert "### Detection per kind and size" in stdout
+    # The noise column names the sensors' noise, not its index in evaluate's list (it read
+    # 0 on this noisy grid): every row of the three tables, in the file and on stdout.
+    for text in (report, stdout):
+        rows = [line for line in text.splitlines() if line.startswith("| 1000 |")]
+        assert rows, text
+        for row in rows:
+            assert row.split(" | ")[1] == "x 0.1 mm, v 1 mm/s, phi 1 kN", row
     try:
         import matplotlib  # noqa: F401
     except ImportError:

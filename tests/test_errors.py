@@ -370,26 +370,6 @@ PARAMETER_ERRORS = [
         "scenario 0: parameter `dt` = 0",
     ),
     case("detect_many", lambda: mf.detect_many([], threads=2000), mf.ParameterError, "`threads`"),
-    # The fault estimator's settings.
-    case("FaultEstimator", lambda: mf.FaultEstimator(dt=0.0), mf.ParameterError, "`dt` = 0"),
-    case(
-        "FaultEstimator",
-        lambda: mf.FaultEstimator(dt=1e-3, memory=0.0),
-        mf.ParameterError,
-        "`memory`",
-    ),
-    case(
-        "FaultEstimator",
-        lambda: mf.FaultEstimator(dt=1e-3, min_velocity=-1.0),
-        mf.ParameterError,
-        "`min_velocity` = -1 is invalid: must be finite and >= 0",
-    ),
-    case(
-        "estimate_faults",
-        lambda: mf.estimate_faults(ZEROS, ZEROS, ZEROS, threshold=NAN, dt=1e-3),
-        mf.ParameterError,
-        "`threshold` = NaN",
-    ),
     case("Detector", lambda: mf.Detector(lag=True), mf.ParameterError, "`lag` = 1"),
     # The semi-active MR damper, its control and its faults.
     case("MRDamper", lambda: mf.MRDamper(alpha_b=-1.0), mf.ParameterError, "`alpha_b` = -1"),
@@ -952,19 +932,6 @@ INPUT_ERRORS = [
         mf.InputError,
         "scenario 1: input `x` is invalid: has length 9",
     ),
-    # The fault estimator's inputs.
-    case(
-        "FaultEstimator.update",
-        lambda: mf.FaultEstimator(dt=1e-3).update(NAN, 0.0, 0.0),
-        mf.InputError,
-        "`residual` is invalid: is NaN",
-    ),
-    case(
-        "estimate_faults",
-        lambda: mf.estimate_faults(ZEROS, ZEROS[:4], ZEROS, dt=1e-3),
-        mf.InputError,
-        "`v` is invalid: has length 4, must match residual (10)",
-    ),
     # mrfault.io: measurement and record files, units, the time grid.
     case(
         "evaluate",
@@ -1350,19 +1317,6 @@ TYPE_ERRORS = [
     case("simulate_many", lambda: mf.simulate_many([GM], dt="1e-3"), TypeError, "`dt` must be"),
     case("detect_many", lambda: mf.detect_many(mf.simulate(GM)), TypeError, "one Simulation"),
     case("detect_many", lambda: mf.detect_many([3.0]), TypeError, "simulations_or_tuples[0]"),
-    case("FaultEstimator", lambda: mf.FaultEstimator(dt=1e-3, memory="1"), TypeError, "'memory'"),
-    case(
-        "FaultEstimator.update",
-        lambda: mf.FaultEstimator(dt=1e-3).update("r", 0, 0),
-        TypeError,
-        "'r'",
-    ),
-    case(
-        "estimate_faults",
-        lambda: mf.estimate_faults("r", ZEROS, ZEROS, dt=1e-3),
-        TypeError,
-        "`residual`",
-    ),
     case(
         "io.write_csv", lambda: mf.io.write_csv("out.csv", [("x", "m")], None), AttributeError, "x"
     ),
@@ -2143,14 +2097,11 @@ def test_the_table_covers_every_public_callable() -> None:
 
 def test_the_walk_finds_what_the_table_must_cover() -> None:
     # The walk over mf.__all__ is what keeps new names from escaping: it must see the
-    # batch calls, the estimator, methods and the modules' functions, and leave out what
+    # batch calls, methods and the modules' functions, and leave out what
     # takes no argument and the exceptions.
     for name in (
         "simulate_many",
         "detect_many",
-        "FaultEstimator",
-        "FaultEstimator.update",
-        "estimate_faults",
         "Detector.update",
         "Fault.stiffness",
         "records.read_csv",
@@ -2449,9 +2400,6 @@ SCALAR_ARGUMENTS_TO_DO = [
     (lambda: mf.detect(T, ZEROS, ZEROS, ZEROS, dt="1e-3"), "dt"),
     (lambda: mf.Detector(dt="1e-3"), "dt"),
     (lambda: mf.Detector().update("x", 0.0, 0.0), "x"),
-    (lambda: mf.FaultEstimator(dt=1e-3, memory="1"), "memory"),
-    (lambda: mf.FaultEstimator(dt=1e-3).update(0.0, "v", 0.0), "v"),
-    (lambda: mf.estimate_faults(ZEROS, ZEROS, ZEROS, dt="1e-3"), "dt"),
 ]
 
 

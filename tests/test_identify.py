@@ -140,7 +140,7 @@ def test_el_centro_is_flagged_as_marginal(fit_record: mf.GroundMotion) -> None:
     assert 0.2 < ident.excitation < 0.25
 
 
-def _longest_alarm(est: mf.FaultEstimates, dt: float) -> float:
+def _longest_alarm(est: mf.Detection, dt: float) -> float:
     alarm = (est.verdict != int(mf.Verdict.HEALTHY)) & (est.verdict != int(mf.Verdict.UNDETERMINED))
     longest = run = 0
     for a in alarm:
@@ -149,10 +149,8 @@ def _longest_alarm(est: mf.FaultEstimates, dt: float) -> float:
     return longest * dt
 
 
-def _estimates(sim: mf.Simulation, p: mf.IsolatorParams) -> mf.FaultEstimates:
-    dt = float(sim.t[1] - sim.t[0])
-    res = mf.detect(sim.t, sim.x, sim.v, sim.phi, params=p)
-    return mf.estimate_faults(res.residual, sim.v, res.y_hat_dot, params=p, dt=dt)
+def _estimates(sim: mf.Simulation, p: mf.IsolatorParams) -> mf.Detection:
+    return mf.detect(sim.t, sim.x, sim.v, sim.phi, params=p)
 
 
 @pytest.mark.parametrize("noisy", [False, True], ids=["noise-free", "noisy"])
@@ -182,10 +180,10 @@ def test_calibrated_detector_sizes_a_stiffness_fault(
     sim = mf.simulate(check_record, params=truth, fault=fault)
     est = _estimates(sim, ident.params)
     last = (sim.t >= 15.0) & (sim.t < 20.0)  # the last half of the fault window
-    median = float(np.median(est.stiffness[last]))
+    median = float(np.nanmedian(est.stiffness[last]))
     print(f"fault estimate {median:+.4f} (true {DELTA_A})")
     assert abs(median - DELTA_A) <= SIZE_TOLERANCE
-    nominal = float(np.median(_estimates(sim, NOMINAL).stiffness[last]))
+    nominal = float(np.nanmedian(_estimates(sim, NOMINAL).stiffness[last]))
     assert abs(nominal - DELTA_A) > SIZE_TOLERANCE  # measured +0.09: the wrong sign
 
 
@@ -293,7 +291,7 @@ def test_on_a_marginal_noisy_record_fitting_kappa_alone_sizes_the_fault(
     fault = mf.Fault.stiffness(delta_a=DELTA_A, start=10.0, end=20.0)
     sim = mf.simulate(check_record, params=truth, fault=fault)
     last = (sim.t >= 15.0) & (sim.t < 20.0)
-    median = float(np.median(_estimates(sim, ident.params).stiffness[last]))
+    median = float(np.nanmedian(_estimates(sim, ident.params).stiffness[last]))
     print(f"{case}: kappa-only calibration, fault estimate {median:+.4f}")
     assert abs(median - DELTA_A) <= SIZE_TOLERANCE
 
@@ -330,10 +328,25 @@ def test_result_fields(small: mf.Simulation) -> None:
 def test_fixed_parameters_stay(small: mf.Simulation) -> None:
     start = NOMINAL.replace(lam=0.45)
     ident = _identify(
-        small.t, small.x, small.v, small.phi, initial=start, fixed=["m", "c", "D", "A", "n", "lam"]
+        small.t, small.x, small.v, small.phi, params=start, fixed=["m", "c", "D", "A", "n", "lam"]
     )
     assert ident.params.lam == 0.45 and ident.params.D == NOMINAL.D
     assert "lam" not in ident.stderr
+
+
+def test_params_is_the_keyword_and_initial_its_alias(small: mf.Simulation) -> None:
+    # params= like every other function; initial= (its former name) gives the same fit.
+    start = NOMINAL.replace(lam=0.45)
+    fixed = ["m", "c", "D", "A", "n", "lam"]
+    signals = (small.t, small.x, small.v, small.phi)
+    by_params = _identify(*signals, params=start, fixed=fixed)
+    by_initial = _identify(*signals, initial=start, fixed=fixed)
+    assert by_params.params == by_initial.params
+    assert by_params.params.lam == 0.45
+    assert list(inspect.signature(mf.identify).parameters).index("params") == 4
+    with pytest.raises(mf.InputError, match="`initial`.*together with `params`") as caught:
+        mf.identify(*signals, params=start, initial=start)
+    assert caught.value.name == "initial"
 
 
 @pytest.mark.parametrize(

@@ -38,8 +38,6 @@ from ._core import (
     Detector,
     DetectorGains,
     Fault,
-    FaultEstimates,
-    FaultEstimator,
     GroundMotion,
     Identification,
     IsolatorParams,
@@ -51,7 +49,6 @@ from ._core import (
     __version__,
     detect,
     detect_many,
-    estimate_faults,
     identify,
     predict_force,
     simulate,
@@ -82,11 +79,8 @@ __all__ = [
     "Step",
     "__version__",
     "detect",
-    "FaultEstimates",
-    "FaultEstimator",
     "Verdict",
     "detect_many",
-    "estimate_faults",
     "evaluate",
     "evaluate_roc",
     "evaluate_summary",
@@ -101,6 +95,33 @@ __all__ = [
     "simulate_detect",
     "simulate_many",
 ]
+
+
+#: The deprecated names and what replaces them: the stand-alone least squares on a residual
+#: of your own, superseded by the decision stage that :func:`detect` and :class:`Monitor`
+#: run (smoothed, sized from the measured state, with a sequential test and alarm events).
+_DEPRECATED = {
+    "estimate_faults": "mrfault.detect (its result's stiffness, damping, verdict, events)",
+    "FaultEstimator": "mrfault.Monitor (each step's stiffness, damping, verdict, alarm)",
+    "FaultEstimates": "mrfault.Detection (what mrfault.detect returns)",
+}
+
+
+def __getattr__(name: str) -> object:
+    # PEP 562: the deprecated names still work, with a warning dated at the caller's line
+    # (stacklevel 2: the frame that wrote ``mf.estimate_faults`` or imported it).
+    if name in _DEPRECATED:
+        import warnings
+
+        from . import _core
+
+        warnings.warn(
+            f"mrfault.{name} is deprecated and will be removed; use {_DEPRECATED[name]}",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return getattr(_core, name)
+    raise AttributeError(f"module 'mrfault' has no attribute {name!r}")
 
 
 def __dir__() -> list[str]:

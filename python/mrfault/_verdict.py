@@ -1,5 +1,4 @@
-"""The verdicts of the decision stages (:class:`mrfault.Monitor`, :func:`mrfault.detect`,
-:class:`mrfault.FaultEstimator`)."""
+"""The verdicts of the decision stage (:class:`mrfault.Monitor`, :func:`mrfault.detect`)."""
 
 from __future__ import annotations
 
@@ -15,8 +14,7 @@ class Verdict(IntEnum):
     test, during its warm-up; ``HEALTHY`` while no alarm is raised; ``STIFFNESS`` or
     ``DAMPING`` while the alarm of that kind is raised (for the monitor: its sequential
     test has confirmed the estimated ``|dA|`` above the kind's threshold and not yet seen
-    it fall back; for :class:`mrfault.FaultEstimator`: the kind whose ``|dA|`` exceeds the
-    threshold, the larger one if both do). ``COIL`` and ``STUCK_VOLTAGE`` are the MR
+    it fall back). ``COIL`` and ``STUCK_VOLTAGE`` are the MR
     damper's voltage faults, named by :func:`mrfault.detect` given a ``damper``: no
     effective voltage whatever is commanded, or one stuck at another level.
     """

@@ -61,7 +61,7 @@ def calibrate(
     if missing:
         raise KeyError(f"missing column(s) {', '.join(missing)}; need {', '.join(COLUMNS)}")
     t, x, v, phi = (np.asarray(columns[name], dtype=float) for name in COLUMNS)
-    ident = identify(t, x, v, phi, initial=initial, fixed=fixed, prior=prior)
+    ident = identify(t, x, v, phi, params=initial, fixed=fixed, prior=prior)
     if output is not None:
         ident.params.to_json(output)
     return ident
@@ -103,7 +103,19 @@ def calibrate_csv(
 
 
 def summary(ident: Identification) -> str:
-    """A few lines describing a fit, for the command line to print."""
+    """A few lines describing a fit, for the command line to print.
+
+    Parameters
+    ----------
+    ident : Identification
+        What :func:`mrfault.identify` returned.
+
+    Returns
+    -------
+    str
+        The fitted parameters with their standard errors, the force error and the
+        warnings, one per line.
+    """
     lines = [
         f"identified {', '.join(ident.free)} in {ident.iterations} iterations: "
         f"rms force error {ident.rms_force_error:.4g} N "

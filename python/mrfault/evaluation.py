@@ -781,7 +781,13 @@ class EvaluationSummary:
     smallest_reliable: Any
 
     def to_markdown(self) -> str:
-        """The three tables as markdown (no extra dependency)."""
+        """The three tables as markdown (no extra dependency).
+
+        Returns
+        -------
+        str
+            Three ``###`` sections, each a markdown table.
+        """
         parts = [
             "### Detection per kind and size\n\n" + _markdown(self.detection),
             "### False alarms\n\n" + _markdown(self.false_alarms),

@@ -136,8 +136,26 @@ def unit_factor(quantity: str, unit: str | None, where: str = "", column: str = 
     """The factor that converts ``unit`` of ``quantity`` to SI (``unit_factor("length",
     "mm") == 1e-3``); ``None`` or ``""`` (no unit) is SI.
 
-    Raises :class:`mrfault.InputError` naming the unit if it is not one of ``UNITS``
-    for ``quantity``; ``where`` (``"file:line"``) and ``column`` go into the message.
+    Parameters
+    ----------
+    quantity : str
+        A key of :data:`UNITS` (``"time"``, ``"length"``, ``"velocity"``, ...).
+    unit : str or None
+        The unit as written in a header.
+    where : str, default ""
+        ``"file:line"`` for the message.
+    column : str, default ""
+        The column's name, for the message.
+
+    Returns
+    -------
+    float
+        The factor to SI.
+
+    Raises
+    ------
+    InputError
+        Naming the unit if it is not one of ``UNITS`` for ``quantity``.
     """
     if unit is None or not unit.strip():
         return 1.0
@@ -233,7 +251,26 @@ def uniform_grid(
     dropped or repeated sample at the line after it; every stamp is within ``rtol dt`` of
     the fitted grid, which finds a slow drift that no single step shows.
 
-    Raises :class:`mrfault.InputError` (``"<label>:<line>: ..."``) on the first failure.
+    Parameters
+    ----------
+    t : array_like
+        The time stamps [s].
+    lines : sequence of int, optional
+        The file line of each stamp, for messages (the sample index if omitted).
+    label : str, default "t"
+        What the messages name (a file name).
+    rtol : float, default TIME_RTOL
+        Tolerance, relative to the step.
+
+    Returns
+    -------
+    (numpy.ndarray, float)
+        The stamps (the input, or the fitted grid) and the step ``dt`` [s].
+
+    Raises
+    ------
+    InputError
+        ``"<label>:<line>: ..."`` on the first failure.
     """
     t = _np.asarray(t, dtype=_np.float64)
     n = t.size
@@ -425,7 +462,28 @@ def write_csv(dest: PathLike, columns: _Sequence[tuple[str, str]], obj: _Any) ->
     ``dest`` is a path or ``"-"`` for standard output. The header is ``name [unit],...``;
     floating-point numbers use ``repr`` (Python's shortest round-trip form), so reading the
     file back gives the same float64 bits; integer and boolean columns (verdict codes,
-    flags) are written as integers (``-1``, ``0``, ``1``). Returns the number of data rows.
+    flags) are written as integers (``-1``, ``0``, ``1``).
+
+    Parameters
+    ----------
+    dest : str or os.PathLike
+        The file (overwritten), or ``"-"`` for standard output.
+    columns : sequence of (str, str)
+        ``(attribute name, unit)`` of each column, in order.
+    obj : object
+        What holds the columns as 1-D arrays (a Simulation, a Detection).
+
+    Returns
+    -------
+    int
+        The number of data rows.
+
+    Raises
+    ------
+    ValueError
+        If the columns differ in length.
+    OSError
+        If the file cannot be written.
     """
     header = ",".join(f"{name} [{unit}]" for name, unit in columns)
     cells = [_column_text(_np.asarray(getattr(obj, name))) for name, _ in columns]
@@ -497,11 +555,29 @@ def read_record_csv(path: PathLike, units: str | None = None) -> tuple[_np.ndarr
     (the first line that is not blank, not a ``#`` comment and not numeric) names them,
     with units as in the module notes (time ``s`` or ``ms``; acceleration ``m/s^2``,
     ``cm/s^2`` or ``g``; a bare trailing ``g`` as in ``acc g`` also means g; no unit is
-    SI). ``units`` (an acceleration unit) overrides the header's. The stamps must increase
-    and be uniform to within :data:`TIME_RTOL` of the step; the first is taken as t = 0.
+    SI). The stamps must increase and be uniform to within :data:`TIME_RTOL` of the step;
+    the first is taken as t = 0.
 
-    Raises :class:`mrfault.InputError` ``"<file>:<line>: ..."`` for a malformed file, an
-    unknown unit or a non-uniform time column; ``OSError`` if the file cannot be read.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file (UTF-8).
+    units : str, optional
+        An acceleration unit (``"m/s^2"``, ``"cm/s^2"``, ``"g"``) that overrides the
+        header's.
+
+    Returns
+    -------
+    (numpy.ndarray, float, str)
+        The accelerations [m/s^2], the step [s] and a name (the file's stem).
+
+    Raises
+    ------
+    InputError
+        ``"<file>:<line>: ..."`` for a malformed file, an unknown unit or a non-uniform
+        time column.
+    OSError
+        If the file cannot be read.
     """
     label = _os.fspath(path)
     forced = None if units is None else _forced_accel_unit(units)

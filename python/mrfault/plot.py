@@ -68,6 +68,11 @@ def require_matplotlib() -> Any:
     The backend is left alone when the user chose one (``MPLBACKEND``) or pyplot is already
     imported; otherwise Agg is selected when there is no display.
 
+    Returns
+    -------
+    module
+        ``matplotlib.pyplot``.
+
     Raises
     ------
     ImportError
@@ -106,6 +111,18 @@ def fault_windows(t: np.ndarray, delta_a: np.ndarray) -> list[tuple[float, float
 
     ``end`` is the time of the first healthy sample after the interval, or the last time of
     the grid when the fault lasts to the end.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times [s].
+    delta_a : numpy.ndarray
+        The fault size at each sample (``Simulation.delta_a``).
+
+    Returns
+    -------
+    list of (float, float)
+        The intervals, in time order (empty without a fault).
     """
     t = np.asarray(t, dtype=float)
     active = np.asarray(delta_a, dtype=float) != 0.0
@@ -367,7 +384,24 @@ def alarm_figure(
 
 
 def save_figure(fig: Any, path: str | os.PathLike, dpi: int = DEFAULT_DPI) -> None:
-    """Save ``fig`` to ``path`` (format from the suffix, PNG without one) and close it."""
+    """Save ``fig`` to ``path`` and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (closed afterwards, even when saving fails).
+    path : str or os.PathLike
+        The file; its suffix names the format, PNG without one.
+    dpi : int, default 120
+        Resolution [dots per inch].
+
+    Raises
+    ------
+    ImportError
+        If matplotlib is not installed.
+    OSError
+        If the file cannot be written.
+    """
     plt = require_matplotlib()
     path = os.fspath(path)
     # Without a suffix matplotlib would append ".png" to the name; write the name as given.

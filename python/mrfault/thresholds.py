@@ -56,6 +56,16 @@ def default_min_threshold(dt: float) -> float:
     noisy runs, thresholds of 0.01, 0.015 and 0.02 gave 7, 2 and 0 false alarms, and
     thresholds calibrated for 1 per hour with the 1 kHz floor gave 3.6 per hour.
 
+    Parameters
+    ----------
+    dt : float
+        The sampling step [s].
+
+    Returns
+    -------
+    float
+        The least threshold on ``|dA|``.
+
     Raises
     ------
     ParameterError
@@ -88,6 +98,25 @@ class ThresholdCalibration:
 
     Pass ``threshold=cal.thresholds`` to :func:`mrfault.detect` or :class:`mrfault.Monitor`
     together with the same decision options (``cal.options``).
+
+    Attributes
+    ----------
+    thresholds : Mapping[str, float]
+        ``{"stiffness": ..., "damping": ...}``: the alarm thresholds on ``|dA|``, each > 0.
+    false_alarms_per_hour : float
+        The rate they were solved for (an upper bound: an alarm needs more than a
+        crossing).
+    statistics : Mapping[str, KindStatistics]
+        Per kind, the healthy estimate's mean, standard deviation and up-crossing rate.
+    duration : float
+        Seconds of determined estimates the calibration used.
+    options : Mapping[str, Any]
+        The decision options the estimates were computed with.
+
+    Raises
+    ------
+    ParameterError
+        If a threshold is missing or not > 0, or a kind has no statistics.
     """
 
     thresholds: Mapping[str, float]
@@ -114,6 +143,18 @@ class ThresholdCalibration:
 
     def predicted_rate(self, kind: str, threshold: float) -> float:
         """Rice's up-crossing rate [per hour] of ``|theta|`` of ``kind`` above ``threshold``.
+
+        Parameters
+        ----------
+        kind : {"stiffness", "damping"}
+            Which estimate.
+        threshold : float
+            The level on ``|dA|``, >= 0.
+
+        Returns
+        -------
+        float
+            Up-crossings per hour predicted from the record's statistics.
 
         Raises
         ------

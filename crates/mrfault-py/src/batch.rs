@@ -82,8 +82,8 @@ real_arg!(duration_arg, "duration", optional);
 /// -----
 /// All scenarios run to the end; if some fail, the exception of the first failing one (by
 /// index) is raised with ``"scenario <i>: "`` prepended to its message, keeping its class
-/// and attributes, and with ``.scenario = i``. All results are held in memory at once: for many long records, call
-/// this on chunks of scenarios.
+/// and attributes, and with ``.scenario = i``. All results are held in memory at once:
+/// for many long records, call this on chunks of scenarios.
 ///
 /// See Also
 /// --------

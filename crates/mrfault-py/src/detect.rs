@@ -16,7 +16,7 @@ use pyo3::types::{PyAny, PyList};
 use crate::arrays::{samples, to_numpy};
 use crate::damper::PyMRDamper;
 use crate::errors::{parameter_error, OrRaise};
-use crate::out_arrays::{out_error, refuse_aliasing, writable, OutExtent};
+use crate::out_arrays::{out_error, refuse_aliasing, with_writable, writable, OutExtent};
 use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
 use crate::simulate::type_name;
 use crate::verdict::alarm_list;
@@ -203,70 +203,41 @@ impl PyDetection {
     {
         let mut events = Vec::new();
         let mut dropped = 0;
-        {
-            let f = |a: &'_ Py<PyArray1<f64>>| a.bind(py).clone();
-            let (ta, f_hat, y_hat, y_hat_dot, x_h, y_h) = (
-                f(&self.t),
-                f(&self.f_hat),
-                f(&self.y_hat),
-                f(&self.y_hat_dot),
-                f(&self.x_h),
-                f(&self.y_h),
-            );
-            let (w_h, w_hat, w_hat_dot, w_h_dot, residual, smoothed) = (
-                f(&self.w_h),
-                f(&self.w_hat),
-                f(&self.w_hat_dot),
-                f(&self.w_h_dot),
-                f(&self.residual),
-                f(&self.smoothed_residual),
-            );
-            let (stiffness, damping) = (f(&self.stiffness), f(&self.damping));
-            let (valid, verdict, alarm) = (
-                self.valid.bind(py).clone(),
-                self.verdict.bind(py).clone(),
-                self.alarm.bind(py).clone(),
-            );
-            let mut ta = writable(&ta, "t")?;
-            let mut f_hat = writable(&f_hat, "f_hat")?;
-            let mut y_hat = writable(&y_hat, "y_hat")?;
-            let mut y_hat_dot = writable(&y_hat_dot, "y_hat_dot")?;
-            let mut x_h = writable(&x_h, "x_h")?;
-            let mut y_h = writable(&y_h, "y_h")?;
-            let mut w_h = writable(&w_h, "w_h")?;
-            let mut w_hat = writable(&w_hat, "w_hat")?;
-            let mut w_hat_dot = writable(&w_hat_dot, "w_hat_dot")?;
-            let mut w_h_dot = writable(&w_h_dot, "w_h_dot")?;
-            let mut residual = writable(&residual, "residual")?;
-            let mut smoothed = writable(&smoothed, "smoothed_residual")?;
-            let mut valid = writable(&valid, "valid")?;
-            let mut stiffness = writable(&stiffness, "stiffness")?;
-            let mut damping = writable(&damping, "damping")?;
-            let mut verdict = writable(&verdict, "verdict")?;
-            let mut alarm = writable(&alarm, "alarm")?;
+        let (valid, verdict, alarm) = (
+            self.valid.bind(py),
+            self.verdict.bind(py),
+            self.alarm.bind(py),
+        );
+        let mut valid = writable(valid, "valid")?;
+        let mut verdict = writable(verdict, "verdict")?;
+        let mut alarm = writable(alarm, "alarm")?;
+        with_writable(py, self.float_columns(), |floats| {
+            let [t_out, f_hat, y_hat, y_hat_dot, x_h, y_h, w_h, w_hat, w_hat_dot, w_h_dot, residual, smoothed_residual, stiffness, damping] =
+                floats;
             let columns: DetectionColumns<'_, i8> = DetectionColumns {
-                t: ta.as_slice_mut()?,
-                f_hat: f_hat.as_slice_mut()?,
-                y_hat: y_hat.as_slice_mut()?,
-                y_hat_dot: y_hat_dot.as_slice_mut()?,
-                x_h: x_h.as_slice_mut()?,
-                y_h: y_h.as_slice_mut()?,
-                w_h: w_h.as_slice_mut()?,
-                w_hat: w_hat.as_slice_mut()?,
-                w_hat_dot: w_hat_dot.as_slice_mut()?,
-                w_h_dot: w_h_dot.as_slice_mut()?,
-                residual: residual.as_slice_mut()?,
-                smoothed_residual: smoothed.as_slice_mut()?,
+                t: t_out,
+                f_hat,
+                y_hat,
+                y_hat_dot,
+                x_h,
+                y_h,
+                w_h,
+                w_hat,
+                w_hat_dot,
+                w_h_dot,
+                residual,
+                smoothed_residual,
                 valid: valid.as_slice_mut()?,
-                stiffness: stiffness.as_slice_mut()?,
-                damping: damping.as_slice_mut()?,
+                stiffness,
+                damping,
                 verdict: verdict.as_slice_mut()?,
                 alarm: alarm.as_slice_mut()?,
                 events: &mut events,
                 dropped: &mut dropped,
             };
-            detect_with_columns(monitor, t, x, v, phi, u, columns).or_raise(py)?;
-        }
+            detect_with_columns(monitor, t, x, v, phi, u, columns).or_raise(py)
+        })?;
+        drop((valid, verdict, alarm));
         let list = self.events.bind(py);
         list.del_slice(0, list.len())?;
         for alarm in alarm_list(py, &events)? {
@@ -276,28 +247,39 @@ impl PyDetection {
         Ok(())
     }
 
+    /// The float columns and their names, in the order of `DetectionColumns`.
+    fn float_columns(&self) -> [(&'static str, &Py<PyArray1<f64>>); 14] {
+        [
+            ("t", &self.t),
+            ("f_hat", &self.f_hat),
+            ("y_hat", &self.y_hat),
+            ("y_hat_dot", &self.y_hat_dot),
+            ("x_h", &self.x_h),
+            ("y_h", &self.y_h),
+            ("w_h", &self.w_h),
+            ("w_hat", &self.w_hat),
+            ("w_hat_dot", &self.w_hat_dot),
+            ("w_h_dot", &self.w_h_dot),
+            ("residual", &self.residual),
+            ("smoothed_residual", &self.smoothed_residual),
+            ("stiffness", &self.stiffness),
+            ("damping", &self.damping),
+        ]
+    }
+
     /// Where this result's arrays lie, for the aliasing check of `out=`.
     fn extents<'py>(&self, py: Python<'py>) -> Vec<OutExtent<'py>> {
-        let f = |column, a: &Py<PyArray1<f64>>| OutExtent::of(column, a.bind(py));
-        vec![
-            f("t", &self.t),
-            f("f_hat", &self.f_hat),
-            f("y_hat", &self.y_hat),
-            f("y_hat_dot", &self.y_hat_dot),
-            f("x_h", &self.x_h),
-            f("y_h", &self.y_h),
-            f("w_h", &self.w_h),
-            f("w_hat", &self.w_hat),
-            f("w_hat_dot", &self.w_hat_dot),
-            f("w_h_dot", &self.w_h_dot),
-            f("residual", &self.residual),
-            f("smoothed_residual", &self.smoothed_residual),
-            f("stiffness", &self.stiffness),
-            f("damping", &self.damping),
+        let mut extents: Vec<OutExtent<'py>> = self
+            .float_columns()
+            .into_iter()
+            .map(|(column, array)| OutExtent::of(column, array.bind(py)))
+            .collect();
+        extents.extend([
             OutExtent::of("valid", self.valid.bind(py)),
             OutExtent::of("verdict", self.verdict.bind(py)),
             OutExtent::of("alarm", self.alarm.bind(py)),
-        ]
+        ]);
+        extents
     }
 }
 
@@ -318,6 +300,14 @@ impl PyDetection {
     }
 }
 
+/// The step of the time column `t`: always its own; a stated `dt` must agree with it.
+fn sampling_step(t: &[f64], dt: Option<f64>) -> Result<f64, mrfault_core::Error> {
+    match dt {
+        Some(dt) => mrfault_core::check_step(t, dt),
+        None => uniform_step(t),
+    }
+}
+
 /// Run the paper's fault detector offline over sampled measurements ``x, v, Phi``.
 ///
 /// ::
@@ -333,8 +323,11 @@ impl PyDetection {
 ///     (16)     r    = K (w_hat' - w_h'),
 ///              w_hat = (Phi - alpha0 kappa x) / ((1 - alpha0) D kappa)
 ///
-/// The observer and healthy model are integrated with one RK4 step per sampling interval,
-/// the measurements interpolated linearly in between; ``w_hat'`` comes from the not-a-knot
+/// The observer and healthy model are integrated with fixed-step RK4, taking
+/// ``ceil(max(k1, k2) dt / 0.5)`` sub-steps per sampling interval (one at 1 kHz with the
+/// paper's gains, 4 at 200 Hz, 8 at 100 Hz: ``Detector.substeps``) so that ``k dt`` stays
+/// inside RK4's stability region, with the measurements interpolated linearly between
+/// samples; ``w_hat'`` comes from the not-a-knot
 /// cubic spline through all samples. The residual then feeds the same decision stage as
 /// :class:`Monitor` (least-squares fault sizes, verdicts, alarm events), so the offline and
 /// streaming results agree once aligned. A non-finite sample is a dropout, bridged exactly
@@ -527,11 +520,7 @@ pub fn detect(
     }
     .settings(py)?;
     if let Some(out) = out {
-        let step = match dt {
-            Some(dt) => mrfault_core::check_step(&t, dt),
-            None => uniform_step(&t),
-        }
-        .or_raise(py)?;
+        let step = sampling_step(&t, dt).or_raise(py)?;
         let monitor = Monitor::new(&params, &gains, step, lag, &settings).or_raise(py)?;
         out.get()
             .overwrite(py, &monitor, &t, &x, &v, &phi, u.as_deref())?;
@@ -539,11 +528,7 @@ pub fn detect(
     }
     let detection = py
         .detach(|| {
-            // The step is always t's own; a stated one must agree with it.
-            let step = match dt {
-                Some(dt) => mrfault_core::check_step(&t, dt)?,
-                None => uniform_step(&t)?,
-            };
+            let step = sampling_step(&t, dt)?;
             let monitor = Monitor::new(&params, &gains, step, lag, &settings)?;
             match (&damper, &u) {
                 (Some(d), Some(u)) => detect_controlled(

@@ -159,7 +159,6 @@ impl PyDetector {
         self.inner.dt()
     }
 
-    /// Samples taken in since construction or the last :meth:`reset`.
     /// RK4 steps the observer and healthy model take per sampling interval:
     /// ``ceil(max(k1, k2) dt / 0.5)``, 1 for the paper's gains at 1 kHz, 8 at 100 Hz.
     #[getter]
@@ -167,6 +166,7 @@ impl PyDetector {
         self.inner.substeps()
     }
 
+    /// Samples taken in since construction or the last :meth:`reset`.
     #[getter]
     fn samples_seen(&self) -> u64 {
         self.inner.samples_seen()

@@ -148,11 +148,11 @@ fn max_iterations_arg(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
 ///     (3)  w'  = (A v - beta0 |v| |w|^(n-1) w - lam v |w|^n) / D
 ///
 /// ``w`` follows from eq (3) driven by the measured ``v`` (the cubic spline through its
-/// samples, one RK4 step per sample) from ``w(0)`` given by eq (2) inverted at the first sample; the
-/// predicted ``Phi`` from eq (2). The free parameters minimise the squared force error (with
-/// a weak prior, see `prior`) by Levenberg-Marquardt, with the exact Jacobian from the
-/// sensitivities ``dw/dtheta`` integrated alongside ``w``. The GIL is released while
-/// fitting.
+/// samples, one RK4 step per sample) from ``w(0)`` given by eq (2) inverted at the first
+/// sample; the predicted ``Phi`` from eq (2). The free parameters minimise the squared
+/// force error (with a weak prior, see `prior`) by Levenberg-Marquardt, with the exact
+/// Jacobian from the sensitivities ``dw/dtheta`` integrated alongside ``w``. The GIL is
+/// released while fitting.
 ///
 /// Parameters
 /// ----------
@@ -161,18 +161,20 @@ fn max_iterations_arg(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
 /// x, v, phi : array_like
 ///     Measured displacement [m], velocity [m/s] and restoring force [N] of a *healthy*
 ///     isolator, 1-D, finite, of the length of `t`.
-/// initial : IsolatorParams, optional
+/// params : IsolatorParams, optional
 ///     Starting point, and the values of the fixed parameters (the design values); the
-///     paper's values if omitted.
+///     paper's values if omitted. The same keyword as every other function's.
+/// initial : IsolatorParams, optional
+///     The former name of `params`, still accepted; give one of the two.
 /// fixed : sequence of str, default ('m', 'c', 'D', 'A', 'n')
-///     Parameters kept at their `initial` values; the others are fitted. ``m`` and ``c``
+///     Parameters kept at their `params` values; the others are fitted. ``m`` and ``c``
 ///     must be fixed (they do not enter eqs (2)-(3)). Bouc-Wen is over-parameterised:
 ///     scaling ``w`` trades ``A``, ``beta0``, ``lam`` and ``(1 - alpha0) kappa``, and ``D``
 ///     trades with ``A``, ``beta0``, ``lam`` and ``kappa``, so two of them must be fixed
 ///     (``D`` and ``A`` by default); ``n`` is fixed by default because a record rarely
 ///     determines it. A set that leaves the redundancy free is refused.
 /// prior : float or None, default 0.2
-///     Relative width (one sigma) of a Gaussian prior centred on `initial`, weighted by
+///     Relative width (one sigma) of a Gaussian prior centred on `params`, weighted by
 ///     the residual variance of a plain fit: what the record determines follows the data,
 ///     what it leaves undetermined (on a weak record, ``alpha0`` against ``beta0 + lam``)
 ///     stays near the design instead of drifting along a valley of equal force error.
@@ -196,9 +198,9 @@ fn max_iterations_arg(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
 ///     If an array is not 1-D, holds NaN or infinity, differs in length from `t`, is too
 ///     short, `t` is not uniform, `phi` is zero throughout, or `fixed` names an unknown
 ///     parameter, frees ``m`` or ``c``, leaves the Bouc-Wen redundancy free or fixes every
-///     parameter.
+///     parameter; or if both `params` and `initial` are given.
 /// ParameterError
-///     If `initial`, `prior`, `max_iterations` or `tolerance` are out of range.
+///     If `params`, `prior`, `max_iterations` or `tolerance` are out of range.
 /// SimulationDiverged
 ///     If eq (3) overflows at the initial parameters.
 /// TypeError
@@ -228,26 +230,36 @@ fn max_iterations_arg(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
 #[pyfunction]
 #[pyo3(
     signature = (
-        t, x, v, phi, *, initial=None, fixed=None, prior=Some(DEFAULT_PRIOR),
+        t, x, v, phi, *, params=None, initial=None, fixed=None, prior=Some(DEFAULT_PRIOR),
         max_iterations=100, tolerance=1e-10
     ),
-    text_signature = "(t, x, v, phi, *, initial=None, fixed=('m', 'c', 'D', 'A', 'n'), \
+    text_signature = "(t, x, v, phi, *, params=None, initial=None, fixed=('m', 'c', 'D', 'A', 'n'), \
                       prior=0.2, max_iterations=100, tolerance=1e-10)"
 )]
-#[allow(clippy::too_many_arguments)] // the four signals and five keyword options
+#[allow(clippy::too_many_arguments)] // the four signals and six keyword options
 pub fn identify(
     py: Python<'_>,
     t: &Bound<'_, PyAny>,
     x: &Bound<'_, PyAny>,
     v: &Bound<'_, PyAny>,
     phi: &Bound<'_, PyAny>,
+    params: Option<&Bound<'_, PyIsolatorParams>>,
     initial: Option<&Bound<'_, PyIsolatorParams>>,
     fixed: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = prior_arg)] prior: Option<f64>,
     #[pyo3(from_py_with = max_iterations_arg)] max_iterations: usize,
     #[pyo3(from_py_with = tolerance_arg)] tolerance: f64,
 ) -> PyResult<PyIdentification> {
-    let initial = params_or_default(initial);
+    if params.is_some() && initial.is_some() {
+        return Err(to_py_err(
+            py,
+            Error::Input {
+                name: "initial",
+                problem: "given together with `params`, whose former name it is: give one".into(),
+            },
+        ));
+    }
+    let initial = params_or_default(params.or(initial));
     let fixed = match fixed {
         None => DEFAULT_FIXED.to_vec(),
         Some(names) => parse_fixed(py, names)?,

@@ -347,10 +347,25 @@ impl PyMonitor {
         PyList::new(py, alarm_list(py, &self.events)?)
     }
 
-    /// Take in one sample: displacement `x` [m], velocity `v` [m/s], restoring force `phi`
-    /// [N] and control input `u`: with a damper its commanded voltage [V] (required),
-    /// else the passive isolator's (0 if omitted). Returns the :class:`Step` of the sample
-    /// ``lag`` steps back, or None while warming up.
+    /// Take in one sample and decide about the sample ``lag`` steps back.
+    ///
+    /// Parameters
+    /// ----------
+    /// x : float
+    ///     Displacement [m]; a non-finite value is a dropout (bridged, flagged ``valid``).
+    /// v : float
+    ///     Velocity [m/s].
+    /// phi : float
+    ///     Restoring force ``Phi`` [N].
+    /// u : float, optional
+    ///     Control input: with a damper its commanded voltage [V] (required); else the
+    ///     passive isolator's, 0 if omitted.
+    ///
+    /// Returns
+    /// -------
+    /// Step or None
+    ///     The decision about the sample ``lag`` steps back (residual, fault sizes,
+    ///     verdict, alarm), or None for the first ``lag`` samples.
     ///
     /// Raises
     /// ------
@@ -392,11 +407,35 @@ impl PyMonitor {
         Ok(Some(PyStep::of(py, &step, voltage.as_ref())?))
     }
 
-    /// Feed a block of samples (`u`: with a damper the commanded voltages, required; else
-    /// zero if omitted). Returns a :class:`Detection` of the
-    /// samples decided now (``lag`` fewer than given on a fresh monitor; ``res.t`` are their
-    /// times from the first sample), with the estimates, verdicts and the events that
-    /// changed in the block; with a damper also ``u``, ``u_hat`` and ``u_expected``.
+    /// Take in a block of samples, as many calls of :meth:`update` would, bit for bit.
+    ///
+    /// Parameters
+    /// ----------
+    /// x, v, phi : array_like
+    ///     Displacements [m], velocities [m/s] and restoring forces [N], 1-D, of one
+    ///     length; non-finite values are dropouts.
+    /// u : array_like, optional
+    ///     With a damper the commanded voltages [V] (required); else the control input,
+    ///     zero if omitted.
+    ///
+    /// Returns
+    /// -------
+    /// Detection
+    ///     The samples decided now (``lag`` fewer than given on a fresh monitor;
+    ///     ``res.t`` are their times from the first sample), with the estimates, verdicts
+    ///     and the events that changed in the block; with a damper also ``u``, ``u_hat``
+    ///     and ``u_expected``.
+    ///
+    /// Raises
+    /// ------
+    /// InputError
+    ///     If the arrays are not 1-D or differ in length.
+    /// ParameterError
+    ///     If the monitor has a damper and `u` is omitted.
+    /// SimulationDiverged
+    ///     If the detector's states leave their bounds.
+    /// TypeError
+    ///     If an array is not numeric.
     #[pyo3(signature = (x, v, phi, u=None))]
     fn update_many(
         &mut self,
@@ -441,8 +480,14 @@ impl PyMonitor {
         self.events.clear();
     }
 
-    /// The monitor's complete state as bytes (a versioned, checksummed checkpoint). The
-    /// list of past events is not part of it, only the open one.
+    /// The monitor's complete state as bytes (a versioned, checksummed checkpoint).
+    ///
+    /// Returns
+    /// -------
+    /// bytes
+    ///     A checkpoint; :meth:`from_bytes` restores a monitor that continues
+    ///     bit-identically (pickle uses the same bytes). The list of past events is not
+    ///     part of it, only the open one.
     fn to_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
         let bytes = match &self.inner {
             Engine::Passive(m) => m.to_bytes(),
@@ -451,8 +496,25 @@ impl PyMonitor {
         PyBytes::new(py, &bytes)
     }
 
-    /// A monitor restored from :meth:`to_bytes` (with its damper, if it had one); it
-    /// continues bit-identically.
+    /// A monitor restored from :meth:`to_bytes` (with its damper, if it had one).
+    ///
+    /// Parameters
+    /// ----------
+    /// data : bytes
+    ///     A checkpoint written by :meth:`to_bytes`.
+    ///
+    /// Returns
+    /// -------
+    /// Monitor
+    ///     A monitor that continues bit-identically.
+    ///
+    /// Raises
+    /// ------
+    /// InputError
+    ///     If `data` is not a checkpoint of this format version, or is truncated or
+    ///     corrupted.
+    /// ParameterError
+    ///     If the stored settings are invalid.
     #[staticmethod]
     fn from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
         let inner = if ControlledMonitor::is_checkpoint(data) {

@@ -56,6 +56,32 @@ pub(crate) fn writable<'py, T: Element>(
     Ok(view)
 }
 
+/// Runs `write` on writable slices of the float columns `columns` (name, array) of an
+/// `out` result, in their order: the borrows that `simulate`'s and `detect`'s `out=`
+/// both take before the core writes.
+///
+/// Errors: as [`writable`], for the first column that cannot be written.
+pub(crate) fn with_writable<const N: usize, R>(
+    py: Python<'_>,
+    columns: [(&'static str, &Py<PyArray1<f64>>); N],
+    write: impl FnOnce([&mut [f64]; N]) -> PyResult<R>,
+) -> PyResult<R> {
+    let bound = columns.map(|(name, array)| (name, array.bind(py).clone()));
+    let mut views = Vec::with_capacity(N);
+    for (name, array) in &bound {
+        views.push(writable(array, name)?);
+    }
+    let mut slices = Vec::with_capacity(N);
+    for view in &mut views {
+        slices.push(view.as_slice_mut()?);
+    }
+    match <[&mut [f64]; N]>::try_from(slices) {
+        Ok(slices) => write(slices),
+        // One slice per column by construction: unreachable, but no panic across FFI.
+        Err(_) => Err(out_error(py, "lost a column while borrowing it".into())),
+    }
+}
+
 /// The bytes `[start, end)` an `out` array spans (its arrays are contiguous), with its
 /// column's name and the array, for [`refuse_aliasing`].
 pub(crate) struct OutExtent<'py> {

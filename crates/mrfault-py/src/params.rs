@@ -8,6 +8,195 @@ use pyo3::types::{PyDict, PyString, PyTuple, PyType};
 use crate::errors::{parameter_error, type_error, OrRaise};
 use crate::repr;
 
+/// The `#[pymethods]` of a value class of named numbers: the class's own items (`$own`:
+/// constructor, getters) and the methods `IsolatorParams` and `DetectorGains` share
+/// through [`NamedNumbers`], written once with docstrings that name the class.
+macro_rules! named_numbers_class {
+    (
+        $rust:ident,
+        class: $class:literal,
+        noun: ($noun:literal, $Noun:literal, $one:literal),
+        eqs: $eqs:literal,
+        names: $names:literal,
+        example: $example:literal,
+        flag: $flag:literal,
+        { $($own:tt)* }
+    ) => {
+        #[pymethods]
+        impl $rust {
+            $($own)*
+
+            #[doc = concat!(
+                "A copy with some ", $noun, " changed, e.g. ``", $example, "``\n",
+                "(eqs ", $eqs, ").\n",
+                "\n",
+                "Parameters\n",
+                "----------\n",
+                "**changes : float\n",
+                "    New values, by the constructor's keyword names\n",
+                "    (``", $names, "``).\n",
+                "\n",
+                "Returns\n",
+                "-------\n",
+                $class, "\n",
+                "    A new instance; this one is unchanged (instances are immutable).\n",
+                "\n",
+                "Raises\n",
+                "------\n",
+                "TypeError\n",
+                "    For a keyword that is not a ", $one, " (naming it) or a value that is not a\n",
+                "    number.\n",
+                "ParameterError\n",
+                "    If a value is out of range, as for the constructor.",
+            )]
+            #[pyo3(signature = (**changes))]
+            fn replace(
+                &self,
+                py: Python<'_>,
+                changes: Option<&Bound<'_, PyDict>>,
+            ) -> PyResult<Self> {
+                let inner = replaced(py, self.inner, changes)?;
+                Ok(Self { inner })
+            }
+
+            #[doc = concat!(
+                "The ", $noun, " as a dict ``{name: value}``, in the constructor's order; the\n",
+                "inverse of :meth:`from_dict`, and ``", $class, "(**x.to_dict()) == x``.\n",
+                "\n",
+                "Returns\n",
+                "-------\n",
+                "dict[str, float]\n",
+                "    ``", $names, "`` of eqs ", $eqs, ".",
+            )]
+            // Python's names; a #[pymethods] receiver is `&self` even for a Copy type.
+            #[allow(clippy::wrong_self_convention)]
+            fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+                fields_dict(py, &self.inner.fields())
+            }
+
+            #[doc = concat!(
+                $Noun, " from a mapping ``{name: value}`` such as :meth:`to_dict` returns or\n",
+                "a JSON object holds (eqs ", $eqs, ").\n",
+                "\n",
+                "Parameters\n",
+                "----------\n",
+                "d : Mapping[str, float]\n",
+                "    Values by the constructor's keyword names. A missing name takes its default\n",
+                "    (the paper's value), exactly as with the constructor, unless `strict`.\n",
+                "strict : bool, default False\n",
+                "    Require every ", $one, " to be present.\n",
+                "\n",
+                "Returns\n",
+                "-------\n",
+                $class, "\n",
+                "\n",
+                "Raises\n",
+                "------\n",
+                "ParameterError\n",
+                "    For a name that is not a ", $one, " (naming it), a missing name when `strict`,\n",
+                "    or a value out of range.\n",
+                "TypeError\n",
+                "    If `d` is not a mapping or a value is not a number.",
+            )]
+            #[classmethod]
+            #[pyo3(signature = (d, *, strict = false))]
+            fn from_dict(
+                _cls: &Bound<'_, PyType>,
+                py: Python<'_>,
+                d: &Bound<'_, PyAny>,
+                strict: bool,
+            ) -> PyResult<Self> {
+                let inner = from_mapping(py, d, strict)?;
+                Ok(Self { inner })
+            }
+
+            #[doc = concat!(
+                "Write the ", $noun, " as a JSON object ``{name: value}`` (that of\n",
+                ":meth:`to_dict`), for :meth:`from_json` and ``mrfault detect ", $flag, "``\n",
+                "(eqs ", $eqs, ").\n",
+                "\n",
+                "Parameters\n",
+                "----------\n",
+                "path : str or os.PathLike, optional\n",
+                "    File to write (UTF-8, overwritten). If omitted, the JSON text is returned\n",
+                "    instead.\n",
+                "\n",
+                "Returns\n",
+                "-------\n",
+                "str or None\n",
+                "    The JSON text if `path` is omitted, else None.",
+            )]
+            // Python's names; a #[pymethods] receiver is `&self` even for a Copy type.
+            #[allow(clippy::wrong_self_convention)]
+            #[pyo3(signature = (path = None))]
+            fn to_json(
+                &self,
+                py: Python<'_>,
+                path: Option<&Bound<'_, PyAny>>,
+            ) -> PyResult<Option<String>> {
+                write_json(py, &self.inner.fields(), path)
+            }
+
+            #[doc = concat!(
+                $Noun, " from a JSON file holding one object ``{name: value}``, as written by\n",
+                ":meth:`to_json` (eqs ", $eqs, "); read with :meth:`from_dict` (missing names\n",
+                "take their defaults unless `strict`).\n",
+                "\n",
+                "Parameters\n",
+                "----------\n",
+                "path : str or os.PathLike\n",
+                "    The file (UTF-8).\n",
+                "strict : bool, default False\n",
+                "    Require every ", $one, " to be present.\n",
+                "\n",
+                "Returns\n",
+                "-------\n",
+                $class, "\n",
+                "\n",
+                "Raises\n",
+                "------\n",
+                "OSError\n",
+                "    If the file cannot be read.\n",
+                "ValueError\n",
+                "    If it is not valid JSON (``json.JSONDecodeError``) or not UTF-8\n",
+                "    (``UnicodeDecodeError``); the message names the file.\n",
+                "TypeError\n",
+                "    If `path` is not a str or os.PathLike, or a value is not a number.\n",
+                "ParameterError\n",
+                "    If it does not hold an object, names an unknown ", $one, " or a value is out of\n",
+                "    range; the message names the file.",
+            )]
+            #[classmethod]
+            #[pyo3(signature = (path, *, strict = false))]
+            fn from_json(
+                _cls: &Bound<'_, PyType>,
+                py: Python<'_>,
+                path: &Bound<'_, PyAny>,
+                strict: bool,
+            ) -> PyResult<Self> {
+                let inner = from_json_file(py, path, strict)?;
+                Ok(Self { inner })
+            }
+
+            fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+                keywords_repr(py, &self.inner)
+            }
+
+            fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
+                hash_values(py, &self.inner)
+            }
+
+            /// Keyword arguments for pickle and copy: the constructor is keyword-only.
+            fn __getnewargs_ex__<'py>(
+                &self,
+                py: Python<'py>,
+            ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
+                Ok((PyTuple::empty(py), fields_dict(py, &self.inner.fields())?))
+            }
+        }
+    };
+}
+
 /// Physical parameters of the base-isolated structure, paper eqs (1)-(3).
 ///
 /// ::
@@ -66,8 +255,15 @@ pub struct PyIsolatorParams {
     pub(crate) inner: IsolatorParams,
 }
 
-#[pymethods]
-impl PyIsolatorParams {
+named_numbers_class! {
+    PyIsolatorParams,
+    class: "IsolatorParams",
+    noun: ("parameters", "Parameters", "parameter"),
+    eqs: "(1)-(3)",
+    names: "m, c, kappa, alpha0, D, A, beta0, lam, n",
+    example: "p.replace(kappa=6.5e6)",
+    flag: "--params",
+    {
     // Keyword arguments named as in the paper (`D`, `A`), so more than clippy's seven.
     #[allow(clippy::too_many_arguments, non_snake_case)]
     // The defaults are the core's `Default` (one definition); the text signature spells
@@ -184,192 +380,6 @@ impl PyIsolatorParams {
     fn w1(&self) -> Option<f64> {
         self.inner.w1()
     }
-
-    /// A copy with some parameters changed, e.g. ``p.replace(kappa=6.5e6)`` (eqs (1)-(3)).
-    ///
-    /// Parameters
-    /// ----------
-    /// **changes : float
-    ///     New values, by the constructor's keyword names (``m, c, kappa, alpha0, D, A,
-    ///     beta0, lam, n``).
-    ///
-    /// Returns
-    /// -------
-    /// IsolatorParams
-    ///     A new instance; this one is unchanged (instances are immutable).
-    ///
-    /// Raises
-    /// ------
-    /// TypeError
-    ///     For a keyword that is not a parameter (naming it) or a value that is not a number.
-    /// ParameterError
-    ///     If a value is out of range, as for the constructor.
-    #[pyo3(signature = (**changes))]
-    fn replace(&self, py: Python<'_>, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let mut inner = self.inner;
-        if let Some(changes) = changes {
-            apply(changes, |name, value| {
-                let param = Param::from_name(name)
-                    .ok_or_else(|| unexpected_keyword("IsolatorParams", name, &ISOLATOR_NAMES))?;
-                param.set(&mut inner, number(name, value)?);
-                Ok(())
-            })?;
-        }
-        inner.validate().or_raise(py)?;
-        Ok(Self { inner })
-    }
-
-    /// The parameters as a dict ``{name: value}``, in the constructor's order; the inverse
-    /// of :meth:`from_dict`, and ``IsolatorParams(**p.to_dict()) == p``.
-    ///
-    /// Returns
-    /// -------
-    /// dict[str, float]
-    ///     ``m, c, kappa, alpha0, D, A, beta0, lam, n`` of eqs (1)-(3).
-    // Python's names; a #[pymethods] receiver is `&self` even for a Copy type.
-    #[allow(clippy::wrong_self_convention)]
-    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        fields_dict(py, &self.fields())
-    }
-
-    /// Parameters from a mapping ``{name: value}`` such as :meth:`to_dict` returns or a JSON
-    /// object holds (eqs (1)-(3)).
-    ///
-    /// Parameters
-    /// ----------
-    /// d : Mapping[str, float]
-    ///     Values by the constructor's keyword names. A missing name takes its default (the
-    ///     paper's value), exactly as with the constructor, unless `strict`.
-    /// strict : bool, default False
-    ///     Require every parameter to be present.
-    ///
-    /// Returns
-    /// -------
-    /// IsolatorParams
-    ///
-    /// Raises
-    /// ------
-    /// ParameterError
-    ///     For a name that is not a parameter (naming it), a missing name when `strict`, or a
-    ///     value out of range.
-    /// TypeError
-    ///     If `d` is not a mapping or a value is not a number.
-    #[classmethod]
-    #[pyo3(signature = (d, *, strict = false))]
-    fn from_dict(
-        _cls: &Bound<'_, PyType>,
-        py: Python<'_>,
-        d: &Bound<'_, PyAny>,
-        strict: bool,
-    ) -> PyResult<Self> {
-        let mut inner = IsolatorParams::default();
-        let mut seen = Vec::new();
-        apply(&as_dict(d, "d")?, |name, value| {
-            let param = Param::from_name(name)
-                .ok_or_else(|| unknown_key(py, "IsolatorParams", name, &ISOLATOR_NAMES))?;
-            param.set(&mut inner, number(name, value)?);
-            seen.push(param.name());
-            Ok(())
-        })?;
-        if strict {
-            require_all(py, "IsolatorParams", &ISOLATOR_NAMES, &seen)?;
-        }
-        inner.validate().or_raise(py)?;
-        Ok(Self { inner })
-    }
-
-    /// Write the parameters as a JSON object ``{name: value}`` (that of :meth:`to_dict`),
-    /// for :meth:`from_json` and ``mrfault detect --params`` (eqs (1)-(3)).
-    ///
-    /// Parameters
-    /// ----------
-    /// path : str or os.PathLike, optional
-    ///     File to write (UTF-8, overwritten). If omitted, the JSON text is returned instead.
-    ///
-    /// Returns
-    /// -------
-    /// str or None
-    ///     The JSON text if `path` is omitted, else None.
-    // Python's names; a #[pymethods] receiver is `&self` even for a Copy type.
-    #[allow(clippy::wrong_self_convention)]
-    #[pyo3(signature = (path = None))]
-    fn to_json(&self, py: Python<'_>, path: Option<&Bound<'_, PyAny>>) -> PyResult<Option<String>> {
-        write_json(py, &self.fields(), path)
-    }
-
-    /// Parameters from a JSON file holding one object ``{name: value}``, as written by
-    /// :meth:`to_json` (eqs (1)-(3)); read with :meth:`from_dict` (missing names take
-    /// their defaults unless `strict`).
-    ///
-    /// Parameters
-    /// ----------
-    /// path : str or os.PathLike
-    ///     The file (UTF-8).
-    /// strict : bool, default False
-    ///     Require every parameter to be present.
-    ///
-    /// Returns
-    /// -------
-    /// IsolatorParams
-    ///
-    /// Raises
-    /// ------
-    /// OSError
-    ///     If the file cannot be read.
-    /// ValueError
-    ///     If it is not valid JSON (``json.JSONDecodeError``) or not UTF-8
-    ///     (``UnicodeDecodeError``); the message names the file.
-    /// TypeError
-    ///     If `path` is not a str or os.PathLike, or a value is not a number.
-    /// ParameterError
-    ///     If it does not hold an object, names an unknown parameter or a value is out of
-    ///     range; the message names the file.
-    #[classmethod]
-    #[pyo3(signature = (path, *, strict = false))]
-    fn from_json(
-        cls: &Bound<'_, PyType>,
-        py: Python<'_>,
-        path: &Bound<'_, PyAny>,
-        strict: bool,
-    ) -> PyResult<Self> {
-        let (label, object) = read_json(py, path)?;
-        Self::from_dict(cls, py, &object, strict).map_err(|e| in_file(py, &label, e))
-    }
-
-    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        let fields = self.fields();
-        Ok(format!("IsolatorParams({})", repr::keywords(py, &fields)?))
-    }
-
-    fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
-        let values = self.fields().map(|(_, value)| value);
-        PyTuple::new(py, values)?.hash()
-    }
-
-    /// Keyword arguments for pickle and copy: the constructor is keyword-only.
-    fn __getnewargs_ex__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-        Ok((PyTuple::empty(py), fields_dict(py, &self.fields())?))
-    }
-}
-
-impl PyIsolatorParams {
-    /// The constructor's keyword arguments and their values, in signature order.
-    fn fields(&self) -> [(&'static str, f64); 9] {
-        let p = &self.inner;
-        [
-            ("m", p.m),
-            ("c", p.c),
-            ("kappa", p.kappa),
-            ("alpha0", p.alpha0),
-            ("D", p.d),
-            ("A", p.a),
-            ("beta0", p.beta0),
-            ("lam", p.lam),
-            ("n", p.n),
-        ]
     }
 }
 
@@ -413,8 +423,15 @@ pub struct PyDetectorGains {
     pub(crate) inner: DetectorGains,
 }
 
-#[pymethods]
-impl PyDetectorGains {
+named_numbers_class! {
+    PyDetectorGains,
+    class: "DetectorGains",
+    noun: ("gains", "Gains", "gain"),
+    eqs: "(9), (10), (16)",
+    names: "k1, k2, K",
+    example: "g.replace(K=10.0)",
+    flag: "--gains",
+    {
     // `K` is the paper's name of the residual weight.
     #[allow(non_snake_case)]
     #[new]
@@ -449,189 +466,148 @@ impl PyDetectorGains {
     fn k_residual(&self) -> f64 {
         self.inner.k_residual
     }
+    }
+}
 
-    /// A copy with some gains changed, e.g. ``g.replace(K=10.0)`` (eqs (9), (10), (16)).
-    ///
-    /// Parameters
-    /// ----------
-    /// **changes : float
-    ///     New values of ``k1``, ``k2`` or ``K``.
-    ///
-    /// Returns
-    /// -------
-    /// DetectorGains
-    ///
-    /// Raises
-    /// ------
-    /// TypeError
-    ///     For a keyword that is not a gain (naming it) or a value that is not a number.
-    /// ParameterError
-    ///     If a gain is not finite and positive.
-    #[pyo3(signature = (**changes))]
-    fn replace(&self, py: Python<'_>, changes: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
-        let mut inner = self.inner;
-        if let Some(changes) = changes {
-            apply(changes, |name, value| {
-                let slot = gain_slot(&mut inner, name)
-                    .ok_or_else(|| unexpected_keyword("DetectorGains", name, &GAIN_NAMES))?;
-                *slot = number(name, value)?;
-                Ok(())
-            })?;
-        }
-        inner.validate().or_raise(py)?;
-        Ok(Self { inner })
+/// A value class of named numbers as Python sees it: the constructor's keyword names in
+/// signature order, and the core's validation. `IsolatorParams` and `DetectorGains` share
+/// `replace`, `from_dict`, `from_json`, `repr` and `hash` through it.
+pub(crate) trait NamedNumbers: Copy + Default {
+    /// The Python class name, for messages and `repr`.
+    const CLASS: &'static str;
+    /// The keyword names, in signature order.
+    const NAMES: &'static [&'static str];
+    /// The values by keyword name, in signature order.
+    fn fields(&self) -> Vec<(&'static str, f64)>;
+    /// Sets the field called `name` (a Python keyword name); false for no such field.
+    fn set(&mut self, name: &str, value: f64) -> bool;
+    /// The core's range checks, as the typed Python error.
+    fn check(&self, py: Python<'_>) -> PyResult<()>;
+}
+
+impl NamedNumbers for IsolatorParams {
+    const CLASS: &'static str = "IsolatorParams";
+    const NAMES: &'static [&'static str] =
+        &["m", "c", "kappa", "alpha0", "D", "A", "beta0", "lam", "n"];
+
+    fn fields(&self) -> Vec<(&'static str, f64)> {
+        let p = self;
+        vec![
+            ("m", p.m),
+            ("c", p.c),
+            ("kappa", p.kappa),
+            ("alpha0", p.alpha0),
+            ("D", p.d),
+            ("A", p.a),
+            ("beta0", p.beta0),
+            ("lam", p.lam),
+            ("n", p.n),
+        ]
     }
 
-    /// The gains as a dict ``{"k1": .., "k2": .., "K": ..}`` (eqs (9), (10), (16)).
-    ///
-    /// Returns
-    /// -------
-    /// dict[str, float]
-    // Python's names; a #[pymethods] receiver is `&self` even for a Copy type.
-    #[allow(clippy::wrong_self_convention)]
-    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        fields_dict(py, &self.fields())
+    fn set(&mut self, name: &str, value: f64) -> bool {
+        Param::from_name(name)
+            .map(|param| param.set(self, value))
+            .is_some()
     }
 
-    /// Gains from a mapping ``{name: value}`` (eqs (9), (10), (16)); a missing name takes
-    /// its default (the paper's value) unless `strict`.
-    ///
-    /// Parameters
-    /// ----------
-    /// d : Mapping[str, float]
-    ///     Values of ``k1``, ``k2``, ``K``.
-    /// strict : bool, default False
-    ///     Require every gain to be present.
-    ///
-    /// Returns
-    /// -------
-    /// DetectorGains
-    ///
-    /// Raises
-    /// ------
-    /// ParameterError
-    ///     For an unknown name (naming it), a missing one when `strict`, or a bad value.
-    /// TypeError
-    ///     If `d` is not a mapping or a value is not a number.
-    #[classmethod]
-    #[pyo3(signature = (d, *, strict = false))]
-    fn from_dict(
-        _cls: &Bound<'_, PyType>,
-        py: Python<'_>,
-        d: &Bound<'_, PyAny>,
-        strict: bool,
-    ) -> PyResult<Self> {
-        let mut inner = DetectorGains::default();
-        let mut seen = Vec::new();
-        apply(&as_dict(d, "d")?, |name, value| {
-            let slot = gain_slot(&mut inner, name)
-                .ok_or_else(|| unknown_key(py, "DetectorGains", name, &GAIN_NAMES))?;
-            *slot = number(name, value)?;
-            seen.push(GAIN_NAMES.into_iter().find(|n| *n == name).unwrap_or("?"));
+    fn check(&self, py: Python<'_>) -> PyResult<()> {
+        self.validate().or_raise(py)
+    }
+}
+
+impl NamedNumbers for DetectorGains {
+    const CLASS: &'static str = "DetectorGains";
+    const NAMES: &'static [&'static str] = &["k1", "k2", "K"];
+
+    fn fields(&self) -> Vec<(&'static str, f64)> {
+        vec![("k1", self.k1), ("k2", self.k2), ("K", self.k_residual)]
+    }
+
+    fn set(&mut self, name: &str, value: f64) -> bool {
+        let slot = match name {
+            "k1" => &mut self.k1,
+            "k2" => &mut self.k2,
+            "K" => &mut self.k_residual,
+            _ => return false,
+        };
+        *slot = value;
+        true
+    }
+
+    fn check(&self, py: Python<'_>) -> PyResult<()> {
+        self.validate().or_raise(py)
+    }
+}
+
+/// `base` with `changes` applied and checked (`replace`): an unknown keyword is a
+/// `TypeError`, as for a function call.
+fn replaced<T: NamedNumbers>(
+    py: Python<'_>,
+    base: T,
+    changes: Option<&Bound<'_, PyDict>>,
+) -> PyResult<T> {
+    let mut inner = base;
+    if let Some(changes) = changes {
+        apply(changes, |name, value| {
+            // The keyword first, as a call would: an unknown one whatever its value.
+            if !T::NAMES.contains(&name) {
+                return Err(unexpected_keyword(T::CLASS, name, T::NAMES));
+            }
+            inner.set(name, number(name, value)?);
             Ok(())
         })?;
-        if strict {
-            require_all(py, "DetectorGains", &GAIN_NAMES, &seen)?;
-        }
-        inner.validate().or_raise(py)?;
-        Ok(Self { inner })
     }
-
-    /// Write the gains as a JSON object (that of :meth:`to_dict`; eqs (9), (10), (16)).
-    ///
-    /// Parameters
-    /// ----------
-    /// path : str or os.PathLike, optional
-    ///     File to write (UTF-8, overwritten). If omitted, the JSON text is returned.
-    ///
-    /// Returns
-    /// -------
-    /// str or None
-    ///     The JSON text if `path` is omitted, else None.
-    // Python's names; a #[pymethods] receiver is `&self` even for a Copy type.
-    #[allow(clippy::wrong_self_convention)]
-    #[pyo3(signature = (path = None))]
-    fn to_json(&self, py: Python<'_>, path: Option<&Bound<'_, PyAny>>) -> PyResult<Option<String>> {
-        write_json(py, &self.fields(), path)
-    }
-
-    /// Gains from a JSON file holding one object, as written by :meth:`to_json`
-    /// (eqs (9), (10), (16)).
-    ///
-    /// Parameters
-    /// ----------
-    /// path : str or os.PathLike
-    ///     The file (UTF-8).
-    /// strict : bool, default False
-    ///     Require every gain to be present.
-    ///
-    /// Returns
-    /// -------
-    /// DetectorGains
-    ///
-    /// Raises
-    /// ------
-    /// OSError
-    ///     If the file cannot be read.
-    /// ValueError
-    ///     If it is not valid JSON or not UTF-8; the message names the file.
-    /// TypeError
-    ///     If `path` is not a str or os.PathLike, or a value is not a number.
-    /// ParameterError
-    ///     If it does not hold an object, names an unknown gain or a value is out of range.
-    #[classmethod]
-    #[pyo3(signature = (path, *, strict = false))]
-    fn from_json(
-        cls: &Bound<'_, PyType>,
-        py: Python<'_>,
-        path: &Bound<'_, PyAny>,
-        strict: bool,
-    ) -> PyResult<Self> {
-        let (label, object) = read_json(py, path)?;
-        Self::from_dict(cls, py, &object, strict).map_err(|e| in_file(py, &label, e))
-    }
-
-    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        let g = &self.inner;
-        let fields = [("k1", g.k1), ("k2", g.k2), ("K", g.k_residual)];
-        Ok(format!("DetectorGains({})", repr::keywords(py, &fields)?))
-    }
-
-    fn __hash__(&self, py: Python<'_>) -> PyResult<isize> {
-        let g = &self.inner;
-        PyTuple::new(py, [g.k1, g.k2, g.k_residual])?.hash()
-    }
-
-    /// Keyword arguments for pickle and copy: the constructor is keyword-only.
-    fn __getnewargs_ex__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyTuple>, Bound<'py, PyDict>)> {
-        Ok((PyTuple::empty(py), fields_dict(py, &self.fields())?))
-    }
+    inner.check(py)?;
+    Ok(inner)
 }
 
-impl PyDetectorGains {
-    /// The constructor's keyword arguments and their values, in signature order.
-    fn fields(&self) -> [(&'static str, f64); 3] {
-        let g = &self.inner;
-        [("k1", g.k1), ("k2", g.k2), ("K", g.k_residual)]
+/// The values of mapping `d` over the defaults, checked (`from_dict`): an unknown key is a
+/// `ParameterError`, and with `strict` every name must be given.
+fn from_mapping<T: NamedNumbers>(
+    py: Python<'_>,
+    d: &Bound<'_, PyAny>,
+    strict: bool,
+) -> PyResult<T> {
+    let mut inner = T::default();
+    let mut seen = Vec::new();
+    apply(&as_dict(d, "d")?, |name, value| {
+        let Some(known) = T::NAMES.iter().find(|n| **n == name) else {
+            return Err(unknown_key(py, T::CLASS, name, T::NAMES));
+        };
+        inner.set(name, number(name, value)?);
+        seen.push(*known);
+        Ok(())
+    })?;
+    if strict {
+        require_all(py, T::CLASS, T::NAMES, &seen)?;
     }
+    inner.check(py)?;
+    Ok(inner)
 }
 
-/// The constructor's keyword names of `IsolatorParams`, in signature order.
-const ISOLATOR_NAMES: [&str; 9] = ["m", "c", "kappa", "alpha0", "D", "A", "beta0", "lam", "n"];
-/// The constructor's keyword names of `DetectorGains`.
-const GAIN_NAMES: [&str; 3] = ["k1", "k2", "K"];
+/// The values of the JSON object in file `path` (`from_json`), errors naming the file.
+fn from_json_file<T: NamedNumbers>(
+    py: Python<'_>,
+    path: &Bound<'_, PyAny>,
+    strict: bool,
+) -> PyResult<T> {
+    let (label, object) = read_json(py, path)?;
+    from_mapping(py, &object, strict).map_err(|e| in_file(py, &label, e))
+}
 
-/// The field of `gains` called `name` in the Python API.
-fn gain_slot<'a>(gains: &'a mut DetectorGains, name: &str) -> Option<&'a mut f64> {
-    match name {
-        "k1" => Some(&mut gains.k1),
-        "k2" => Some(&mut gains.k2),
-        "K" => Some(&mut gains.k_residual),
-        _ => None,
-    }
+/// `Class(name=value, ...)`, the constructor call that rebuilds `value`.
+fn keywords_repr<T: NamedNumbers>(py: Python<'_>, value: &T) -> PyResult<String> {
+    Ok(format!(
+        "{}({})",
+        T::CLASS,
+        repr::keywords(py, &value.fields())?
+    ))
+}
+
+/// The hash of the values' tuple, consistent with equality by value.
+fn hash_values<T: NamedNumbers>(py: Python<'_>, value: &T) -> PyResult<isize> {
+    PyTuple::new(py, value.fields().into_iter().map(|(_, v)| v))?.hash()
 }
 
 /// `{name: value}` of `fields`, in their order.

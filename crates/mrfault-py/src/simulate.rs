@@ -16,7 +16,7 @@ use crate::detect::PyDetection;
 use crate::errors::{parameter_error, real_arg, to_py_err, OrRaise};
 use crate::fault::PyFault;
 use crate::ground_motion::PyGroundMotion;
-use crate::out_arrays::{out_error, writable};
+use crate::out_arrays::{out_error, with_writable};
 use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
 use crate::repr;
 
@@ -126,30 +126,27 @@ impl PySimulation {
                     .into(),
             ));
         }
-        let (t, x, v, w) = (
-            self.t.bind(py),
-            self.x.bind(py),
-            self.v.bind(py),
-            self.w.bind(py),
-        );
-        let (phi, f, delta_a) = (self.phi.bind(py), self.f.bind(py), self.delta_a.bind(py));
-        let mut t = writable(t, "t")?;
-        let mut x = writable(x, "x")?;
-        let mut v = writable(v, "v")?;
-        let mut w = writable(w, "w")?;
-        let mut phi = writable(phi, "phi")?;
-        let mut f = writable(f, "f")?;
-        let mut delta_a = writable(delta_a, "delta_a")?;
-        let columns = SimulationColumns {
-            t: t.as_slice_mut()?,
-            x: x.as_slice_mut()?,
-            v: v.as_slice_mut()?,
-            w: w.as_slice_mut()?,
-            phi: phi.as_slice_mut()?,
-            f: f.as_slice_mut()?,
-            delta_a: delta_a.as_slice_mut()?,
-        };
-        simulate_into_columns(ground, params, fault, dt, duration, columns).or_raise(py)
+        let columns = [
+            ("t", &self.t),
+            ("x", &self.x),
+            ("v", &self.v),
+            ("w", &self.w),
+            ("phi", &self.phi),
+            ("f", &self.f),
+            ("delta_a", &self.delta_a),
+        ];
+        with_writable(py, columns, |[t, x, v, w, phi, f, delta_a]| {
+            let columns = SimulationColumns {
+                t,
+                x,
+                v,
+                w,
+                phi,
+                f,
+                delta_a,
+            };
+            simulate_into_columns(ground, params, fault, dt, duration, columns).or_raise(py)
+        })
     }
 
     /// The measured signals ``t, x, v, phi``, the inputs of the detector.

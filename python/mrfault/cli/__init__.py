@@ -95,7 +95,20 @@ def _exit_code(code: _Any) -> int:
 
 
 def main(argv: _Sequence[str] | None = None) -> int:
-    """Run ``mrfault`` with ``argv`` (default ``sys.argv[1:]``) and return the exit code."""
+    """Run the ``mrfault`` command line.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments after the program name; ``sys.argv[1:]`` if omitted.
+
+    Returns
+    -------
+    int
+        The exit code: 0 on success, 2 for an error (reported on one line of standard
+        error, never a traceback) or a usage error, 1 when the reader of standard output
+        went away (``| head``).
+    """
     parser = build_parser()
     argv = list(_sys.argv[1:] if argv is None else argv)
     try:

@@ -12,6 +12,7 @@ import math as _math
 import os as _os
 import sys as _sys
 from pathlib import Path as _Path
+from types import SimpleNamespace as _SimpleNamespace
 from typing import Any as _Any
 
 from .common import (
@@ -378,11 +379,15 @@ def detect(args: argparse.Namespace) -> int:
         if args.events != "-":
             note(f"wrote {args.events} ({count} events)")
     if args.plot:
-        windows = []
-        if "delta_a" in data:
-            windows = plot.fault_windows(data["t"], data["delta_a"])
+        # The decision stage, as mf.plot.alarm_figure draws it: under sensor noise the
+        # raw residual (eq 16) buries the fault, its smoothed form and the sizes do not.
+        truth = None
+        if "delta_a" in data:  # a simulated file: its true fault size, drawn and shaded
+            truth = _SimpleNamespace(t=data["t"], delta_a=data["delta_a"])
+        threshold = settings.get("threshold", DEFAULT_THRESHOLD)
         title = f"mrfault detect: {'<stdin>' if args.measured == '-' else args.measured}"
-        plot.save_figure(plot.residual_figure(res, title=title, windows=windows), args.plot)
+        figure = plot.alarm_figure(res, threshold=threshold, sim=truth, title=title)
+        plot.save_figure(figure, args.plot)
         note(f"wrote {args.plot}")
     return EXIT_OK
 
@@ -426,7 +431,9 @@ def evaluate(args: argparse.Namespace) -> int:
     the operating characteristic over thresholds, and figures."""
     import time
 
-    from .evaluate_report import write_report
+    from mrfault.evaluation import DEFAULT_NOISE
+
+    from .evaluate_report import labelled_summary, write_report
 
     mf = _mf()
     if args.processes < 1:
@@ -517,9 +524,10 @@ def evaluate(args: argparse.Namespace) -> int:
         f"(both kinds); other decision options as above."
         if roc is not None else ""
     )
-    for path in write_report(out, heading, grid, frame, summary, roc, roc_grid):
+    noise = [DEFAULT_NOISE]  # the grid's one setting (evaluate's default)
+    for path in write_report(out, heading, grid, frame, summary, roc, roc_grid, noise):
         note(f"wrote {path}")
-    print(summary.to_markdown())
+    print(labelled_summary(summary, noise).to_markdown())
     return EXIT_OK
 
 

@@ -139,7 +139,14 @@ def _add_decision_flags(parser: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of ``mrfault`` (exposed for documentation and tests)."""
+    """The argument parser of ``mrfault`` (exposed for documentation and tests).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser with its subcommands ``demo``, ``simulate``, ``identify``, ``detect``
+        and ``evaluate``.
+    """
     raw = argparse.RawDescriptionHelpFormatter
     parser = argparse.ArgumentParser(
         prog=PROG,
