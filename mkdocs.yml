@@ -52,6 +52,7 @@ plugins:
             filters: ["!^_"]
             merge_init_into_class: true
             show_if_no_docstring: false
+            docstring_section_style: list
 
 nav:
   - Home: index.md

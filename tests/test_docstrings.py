@@ -4,7 +4,8 @@ Walks the public API (``mrfault.__all__`` and the ``__all__`` of the public modu
 the manner of python-control's ``docstrings_test.py``: every public class, function and
 method needs a docstring; every parameter of its signature must be listed under
 ``Parameters`` (or ``Other Parameters``); a function or method that returns something
-needs a ``Returns`` section; a property needs a docstring of its own or an entry under its
+needs a ``Returns`` section, and nothing is documented that is not a parameter (the site's
+build leaves that check to this test); a property needs a docstring of its own or an entry under its
 class's ``Attributes``. The compiled classes are checked through their run-time
 docstrings (the ``///`` comments of ``crates/mrfault-py/src``), and the type stubs must
 carry the same text (``scripts/stub_docstrings.py``), since the documentation site reads
@@ -127,9 +128,12 @@ def problems_of_callable(obj: Any, qualname: str, compiled: bool, *, bound: bool
         listed = documented_names(found.get("Parameters", "")) | documented_names(
             found.get("Other Parameters", "")
         )
-        for name in _parameters(sig, bound):
+        params = _parameters(sig, bound)
+        for name in params:
             if name not in listed:
                 problems.append(f"{qualname}: parameter `{name}` is not documented")
+        for name in sorted(listed - set(params)):
+            problems.append(f"{qualname}: documents `{name}`, which is not a parameter")
     if needs_returns and _returns_something(obj, qualname, compiled):
         if "Returns" not in found and "Yields" not in found:
             problems.append(f"{qualname}: no Returns section")
@@ -160,9 +164,12 @@ def problems_of_class(cls: type, qualname: str) -> list[str]:
         listed = documented_names(found.get("Parameters", "")) | documented_names(
             found.get("Attributes", "")
         )
-        for name in _parameters(constructor, bound=False):
+        params = _parameters(constructor, bound=False)
+        for name in params:
             if name not in listed:
                 problems.append(f"{qualname}(): parameter `{name}` is not documented")
+        for name in sorted(documented_names(found.get("Parameters", "")) - set(params)):
+            problems.append(f"{qualname}(): documents `{name}`, which is not a parameter")
     attributes = documented_names(found.get("Attributes", ""))
     for name, raw in vars(cls).items():
         if name.startswith("_"):
