@@ -1357,19 +1357,52 @@ class Alarm:
     ci : tuple of float
         ``delta_a -+ 1.96`` standard errors of the least-squares estimate (computed as if
         the residual's misfit were white, so narrower than the truth).
+
+    Alarms pickle, and compare equal when every field is (a NaN size equals a NaN size:
+    two copies of one event are equal). ``Alarm(kind, start, raised, end, delta_a, ci)``
+    builds one from its fields (for a restored list, or a test).
     """
+    def __new__(
+        cls,
+        kind: int,
+        start: float,
+        raised: float,
+        end: float | None,
+        delta_a: float,
+        ci: tuple[float, float],
+    ) -> Alarm: ...
+    def to_dict(self) -> dict[str, str | float | None]:
+        """The event as a plain dict, the columns of the service's ``events`` table:
+        ``kind`` (lower-case name, ``"stiffness"``, ...), ``start``, ``raised``, ``end``
+        (None while open), ``delta_a``, ``ci_low``, ``ci_high``.
+
+        Returns
+        -------
+        dict
+            The fields by name.
+        """
+    def __eq__(self, value: object, /) -> bool: ...
+    def __ne__(self, value: object, /) -> bool: ...
+    __hash__: None  # type: ignore[assignment]
+    def __reduce__(self) -> tuple[object, tuple[object, ...]]: ...
     @property
-    def kind(self) -> Verdict: ...
+    def kind(self) -> Verdict:
+        """The fault's kind."""
     @property
-    def start(self) -> float: ...
+    def start(self) -> float:
+        """Onset [s]."""
     @property
-    def raised(self) -> float: ...
+    def raised(self) -> float:
+        """When the alarm was raised [s]."""
     @property
-    def end(self) -> float | None: ...
+    def end(self) -> float | None:
+        """When it cleared [s], None while open."""
     @property
-    def delta_a(self) -> float: ...
+    def delta_a(self) -> float:
+        """Estimated fault size."""
     @property
-    def ci(self) -> tuple[float, float]: ...
+    def ci(self) -> tuple[float, float]:
+        """The size's 95 % interval."""
 
 @final
 class Step:
@@ -1473,6 +1506,15 @@ class Monitor:
         detector runs on the equivalent passive force, and the voltage test's coil
         (``Verdict.COIL``) and stuck-voltage (``Verdict.STUCK_VOLTAGE``) verdicts are merged
         with the bearing's on the same sample (docs/mr_damper.md, "Streaming").
+    max_events : int, default 1024
+        Closed alarm events kept, the most recent; older ones are let go and counted
+        (``discarded_events``), so that a monitor running for years holds bounded memory.
+        At most 2**20. Checkpoints and pickles carry the events kept and the open one.
+
+    Raises
+    ------
+    ParameterError
+        For an option out of its bounds (named, with the bound).
 
     Examples
     --------
@@ -1497,6 +1539,7 @@ class Monitor:
         regression: Literal["equation-error", "paper"] | None = None,
         acceleration: Literal["velocity", "observer"] | None = None,
         damper: MRDamper | None = None,
+        max_events: int = 1024,
     ) -> Monitor: ...
     @property
     def lag(self) -> int:
@@ -1526,7 +1569,15 @@ class Monitor:
         """The damper it was built with, or None for a passive isolator."""
     @property
     def events(self) -> list[Alarm]:
-        """Every alarm event so far (a new list of :class:`Alarm`; the last may be open)."""
+        """The alarm events, oldest first: the most recent ``max_events`` closed ones, then
+        the open one if any (a new list of :class:`Alarm`).
+        """
+    @property
+    def max_events(self) -> int:
+        """How many closed events it keeps at most."""
+    @property
+    def discarded_events(self) -> int:
+        """How many closed events were let go to keep ``max_events``."""
     def update(self, x: float, v: float, phi: float, u: float | None = None) -> Step | None:
         """Take in one sample and decide about the sample ``lag`` steps back.
 
@@ -1598,18 +1649,20 @@ class Monitor:
     def reset(self) -> None:
         """Back to the freshly constructed state (events forgotten too)."""
     def to_bytes(self) -> bytes:
-        """The monitor's complete state as bytes (a versioned, checksummed checkpoint).
+        """The monitor's complete state as bytes (a versioned, checksummed checkpoint), with
+        the closed events kept and the open one.
 
         Returns
         -------
         bytes
             A checkpoint; :meth:`from_bytes` restores a monitor that continues
-            bit-identically (pickle uses the same bytes). The list of past events is not
-            part of it, only the open one.
+            bit-identically (pickle uses the same bytes).
         """
     @staticmethod
     def from_bytes(data: bytes) -> Monitor:
-        """A monitor restored from :meth:`to_bytes` (with its damper, if it had one).
+        """A monitor restored from :meth:`to_bytes` (with its damper, if it had one, and its
+        events). A checkpoint of the previous format version (6) is migrated: its state and
+        open event are kept (it held no closed events).
 
         Parameters
         ----------
@@ -1624,8 +1677,7 @@ class Monitor:
         Raises
         ------
         InputError
-            If `data` is not a checkpoint of this format version, or is truncated or
-            corrupted.
+            For a foreign, truncated, corrupted or older-version byte string.
         ParameterError
             If the stored settings are invalid.
         """
