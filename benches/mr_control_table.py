@@ -5,7 +5,7 @@ of Jansen & Dyke 2000) and clipped (Dyke et al. 1996's clipping of a desired vis
 with ``mf.MRDamper()``; peak base displacement, peak absolute
 acceleration ``|x'' + a_g| = |c v + Phi| / m`` and peak damper force (the controllable
 part ``u (alpha_b w + c0_b v)``, and the whole isolator force ``Phi``), each also as a
-ratio to passive-off. Prints a Markdown table (README "Semi-active MR damper").
+ratio to passive-off. Prints a Markdown table (docs/mr_damper.md, "Using it").
 
     python benches/mr_control_table.py
 """

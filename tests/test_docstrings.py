@@ -266,3 +266,26 @@ def test_the_stubs_carry_the_compiled_docstrings() -> None:
         "the stubs' docstrings differ from the compiled module's: run "
         "python scripts/stub_docstrings.py"
     )
+
+
+def test_detect_says_it_sub_steps() -> None:
+    # It said "one RK4 step per sampling interval" after detect had learnt to sub-step
+    # (4 RK4 steps per sample at 200 Hz, 8 at 100 Hz: Detector.substeps).
+    doc = " ".join(mf.detect.__doc__.split())
+    assert "one RK4 step per sampling interval" not in doc
+    assert "sub-steps per sampling interval" in doc and "Detector.substeps" in doc
+    assert mf.Detector(dt=1e-2).substeps == 8  # the figure the docstring quotes
+
+
+def test_substeps_and_samples_seen_have_their_own_docstrings() -> None:
+    # The two getters' doc comments had slid onto one (substeps read "Samples taken in").
+    assert "RK4" in mf.Detector.substeps.__doc__
+    assert "Samples taken in" not in mf.Detector.substeps.__doc__
+    assert "Samples taken in" in mf.Detector.samples_seen.__doc__
+
+
+def test_ground_motion_documents_its_attributes() -> None:
+    found = documented_names(sections(mf.GroundMotion.__doc__).get("Attributes", ""))
+    assert {"accel", "dt", "name", "t", "duration"} <= found
+    for name in ("accel", "dt", "name", "t", "duration"):
+        assert getattr(mf.GroundMotion, name).__doc__

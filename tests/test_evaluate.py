@@ -2,8 +2,8 @@
 
 The grid is small: two seeded El Centro-like records (tests/synthetic.py) cut to 14 s,
 a stiffness and a damping fault of the paper's size (|dA| = 0.2) on [5, 11) s, healthy
-runs, the README's sensor noise with one seed, at 1 kHz. It runs in this process, in a
-``ProcessPoolExecutor(2)`` and on a real ``dask.distributed.LocalCluster`` of two worker
+runs, docs/thresholds.md's sensor noise with one seed, at 1 kHz. It runs in this process,
+in a ``ProcessPoolExecutor(2)`` and on a real ``dask.distributed.LocalCluster`` of two worker
 processes, and the rows must be the same bits.
 """
 
@@ -29,12 +29,13 @@ FAULTS = [("stiffness", -0.2), ("damping", 0.2)]
 ONSET, DURATION = 5.0, 6.0
 GRID = dict(faults=FAULTS, seeds=1, onset=ONSET, duration=DURATION)
 
-#: Delay bound of "detected promptly" for |dA| = 0.2: README's table measures 0.23-0.33 s
-#: for such faults on real records (noisy, 1 kHz); the scoring itself allows up to its
-#: window of 3 s. 1 s keeps a factor 3 of room for the synthetic records.
+#: Delay bound of "detected promptly" for |dA| = 0.2: docs/thresholds.md's table measures
+#: 0.25-0.29 s for such faults on real records (noisy, 1 kHz); the scoring itself allows up
+#: to its window of 3 s. 1 s keeps a factor 3 of room for the synthetic records.
 PROMPT_DELAY = 1.0
-#: Size-error bound for |dA| = 0.2: README measures a median error below 0.0002 on real
-#: records; the synthetic records' smaller motions leave larger errors, 0.02 is 10 % of dA.
+#: Size-error bound for |dA| = 0.2: docs/thresholds.md measures a median error of at most
+#: 0.0003 on real records; the synthetic records' smaller motions leave larger errors, 0.02
+#: is 10 % of dA.
 SIZE_ERROR = 0.02
 #: A fault of 0.2 raises the smoothed residual far above its healthy level (the demo shows
 #: ratios of 5-50, tests/test_cli.py DETECTION_RATIO); 3 is a floor with room.

@@ -18,7 +18,7 @@ FAULT = (-0.2, 5.0, 13.0)
 #: Settling time of the estimate after an onset: two of its 1 s memories.
 SETTLE = 2.0
 #: Median estimate error once settled: the paper-size fault is sized within 0.02 on El
-#: Centro (README, fault estimator); the same bound here.
+#: Centro (docs/method.md, section 7); the same bound here.
 SIZE_TOLERANCE = 0.02
 #: The streaming differentiator differs from the whole-record spline by O(rho^20) of the
 #: slopes; measured about 1e-11 on such records (crates/mrfault-core/tests), 1e-9 leaves

@@ -103,7 +103,7 @@ ISOLATION_RECORDS = (
 )
 #: The issue's criterion: the right kind on the majority of the determined samples.
 MAJORITY = 0.5
-#: Median estimate over [start + SETTLE, end) against the true size: 0.02, the README's
+#: Median estimate over [start + SETTLE, end) against the true size: 0.02, docs/method.md's
 #: and tests/test_monitor.py's bound for the paper-size fault (measured within 0.008).
 SIZE_TOLERANCE = 0.02
 

@@ -773,7 +773,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
 
     # The whole Python object: the Rust detector (4040 B by size_of, asserted by the core's
-    # tests) plus the object header and PyO3's borrow flag; README quotes this figure.
+    # tests) plus the object header and PyO3's borrow flag; BENCHMARKS.md quotes this figure.
     size = pb.mf.Detector(dt=pb.dt).__sizeof__()
     rows.append(at_most_row("Detector size, object (__sizeof__)", size, TARGET_DETECTOR_BYTES, "B"))
 

@@ -59,7 +59,7 @@ __all__ = [
 #: smallest fault size of interest, 0.05).
 DEFAULT_THRESHOLD = 0.025
 #: The peers' debounce [s]: an exceedance must last this long before the peer raises an
-#: alarm (mrfault's CUSUM ceiling was 0.1 s when the README's peer figures were measured;
+#: alarm (mrfault's CUSUM ceiling was 0.1 s when docs/evaluating.md's peer figures were taken;
 #: it is 0.05 s now, a change that can only make the peers faster, not mrfault slower).
 DEFAULT_CONFIRM = 0.1
 #: mrfault's default warm-up [s] (``detect(warmup=0.5)``): no verdict until the building

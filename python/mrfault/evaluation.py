@@ -68,8 +68,7 @@ DEFAULT_FAULTS: tuple[tuple[str, float], ...] = tuple(
     + [("damping", d) for d in (0.02, 0.05, 0.1, 0.2)]
 )
 
-#: The default sensors: 0.1 mm, 1 mm/s and 1 kN rms white noise (README, "Choosing
-#: thresholds").
+#: The default sensors: 0.1 mm, 1 mm/s and 1 kN rms white noise (docs/thresholds.md).
 DEFAULT_NOISE: dict[str, float] = {"x": 1e-4, "v": 1e-3, "phi": 1e3}
 
 #: A delay at most this long counts as prompt (the summary's "within 0.5 s").
