@@ -37,6 +37,9 @@ plugins:
           load_external_modules: false
           options:
             allow_inspection: false
+            extensions:
+              - scripts/griffe_site.py:StubOverloads
+              - scripts/griffe_site.py:SphinxRoles
             docstring_style: numpy
             # A class's Parameters are its constructor's, which the stubs declare as
             # __new__ (PyO3's); griffe matches them against __init__ only. Completeness

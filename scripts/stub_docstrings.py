@@ -74,8 +74,13 @@ def _edits(tree: ast.Module, module: object) -> list[tuple[int, int, int, int, s
     edits: list[tuple[int, int, int, int, str]] = []
 
     def visit(nodes: list[ast.stmt], path: tuple[str, ...], indent: str) -> None:
+        # Of overloads, the last definition carries the docstring (the one the site reads
+        # as the function); the others keep ``...``.
+        final = {n.name: n for n in nodes if isinstance(n, ast.FunctionDef)}
         for node in nodes:
             if not isinstance(node, (ast.ClassDef, ast.FunctionDef)):
+                continue
+            if isinstance(node, ast.FunctionDef) and final[node.name] is not node:
                 continue
             here = path + (node.name,)
             doc = _runtime_doc(module, here)

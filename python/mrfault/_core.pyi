@@ -221,22 +221,7 @@ class IsolatorParams:
             If `d` is not a mapping or a value is not a number.
         """
     @overload
-    def to_json(self, path: None = None) -> str:
-        """Write the parameters as a JSON object ``{name: value}`` (that of
-        :meth:`to_dict`), for :meth:`from_json` and ``mrfault detect --params``
-        (eqs (1)-(3)).
-
-        Parameters
-        ----------
-        path : str or os.PathLike, optional
-            File to write (UTF-8, overwritten). If omitted, the JSON text is returned
-            instead.
-
-        Returns
-        -------
-        str or None
-            The JSON text if `path` is omitted, else None.
-        """
+    def to_json(self, path: None = None) -> str: ...
     @overload
     def to_json(self, path: str | os.PathLike[str]) -> None:
         """Write the parameters as a JSON object ``{name: value}`` (that of
@@ -394,22 +379,7 @@ class DetectorGains:
             If `d` is not a mapping or a value is not a number.
         """
     @overload
-    def to_json(self, path: None = None) -> str:
-        """Write the gains as a JSON object ``{name: value}`` (that of
-        :meth:`to_dict`), for :meth:`from_json` and ``mrfault detect --gains``
-        (eqs (9), (10), (16)).
-
-        Parameters
-        ----------
-        path : str or os.PathLike, optional
-            File to write (UTF-8, overwritten). If omitted, the JSON text is returned
-            instead.
-
-        Returns
-        -------
-        str or None
-            The JSON text if `path` is omitted, else None.
-        """
+    def to_json(self, path: None = None) -> str: ...
     @overload
     def to_json(self, path: str | os.PathLike[str]) -> None:
         """Write the gains as a JSON object ``{name: value}`` (that of
@@ -724,28 +694,7 @@ class Fault:
         damper's voltage, ``"coil"`` or ``"stuck_voltage"``.
         """
     @overload
-    def delta_a_at(self, t: float) -> float:
-        """The fault size ``dA(t)`` [-] of eqs (7)-(8) at time(s) `t` [s].
-
-        Parameters
-        ----------
-        t : float or array_like
-            A time, or a 1-D array of times [s].
-
-        Returns
-        -------
-        float or numpy.ndarray
-            ``dA`` at `t`: a float for a scalar `t`, else an array of the same length.
-            A step is ``delta_a`` on ``[start, end)`` and 0 elsewhere; a profile is
-            interpolated linearly and held beyond its ends (also at ``t = +-inf``).
-
-        Raises
-        ------
-        InputError
-            If a time is NaN, or `t` is an array that is not 1-D.
-        TypeError
-            If `t` is not numeric.
-        """
+    def delta_a_at(self, t: float) -> float: ...
     @overload
     def delta_a_at(self, t: npt.ArrayLike) -> _FloatArray:
         """The fault size ``dA(t)`` [-] of eqs (7)-(8) at time(s) `t` [s].
@@ -1834,41 +1783,7 @@ class Detector:
         phi: npt.ArrayLike,
         *,
         return_valid: Literal[False] = False,
-    ) -> _FloatArray:
-        """Take in a block of samples; return the residual (16) for each.
-
-        Parameters
-        ----------
-        x, v, phi : array_like
-            Displacement [m], velocity [m/s] and restoring force [N], 1-D, of one length.
-            NaN or infinite values are dropouts, bridged as in :meth:`update`.
-        return_valid : bool, default False
-            Also return, for each output, whether it is a residual whose spline window was
-            free of dropouts (False while warming up).
-
-        Returns
-        -------
-        rs : numpy.ndarray
-            ``rs[i]`` is the residual of the input ``lag`` samples before input ``i``
-            (counting across calls); NaN while warming up, i.e. for the first `lag` samples
-            after construction or :meth:`reset`.
-        valid : numpy.ndarray of bool
-            Only if `return_valid`: the :attr:`last_output_valid` flag of each output.
-
-        Raises
-        ------
-        InputError
-            If the arrays differ in length or are not 1-D.
-        SimulationDiverged
-            If the detector's states leave their bounds (the samples before have been taken
-            in).
-        TypeError
-            If an array is not numeric.
-
-        Notes
-        -----
-        Blocks of 1024 samples or more are processed with the GIL released.
-        """
+    ) -> _FloatArray: ...
     @overload
     def update_many(
         self,
@@ -1877,41 +1792,7 @@ class Detector:
         phi: npt.ArrayLike,
         *,
         return_valid: Literal[True],
-    ) -> tuple[_FloatArray, _BoolArray]:
-        """Take in a block of samples; return the residual (16) for each.
-
-        Parameters
-        ----------
-        x, v, phi : array_like
-            Displacement [m], velocity [m/s] and restoring force [N], 1-D, of one length.
-            NaN or infinite values are dropouts, bridged as in :meth:`update`.
-        return_valid : bool, default False
-            Also return, for each output, whether it is a residual whose spline window was
-            free of dropouts (False while warming up).
-
-        Returns
-        -------
-        rs : numpy.ndarray
-            ``rs[i]`` is the residual of the input ``lag`` samples before input ``i``
-            (counting across calls); NaN while warming up, i.e. for the first `lag` samples
-            after construction or :meth:`reset`.
-        valid : numpy.ndarray of bool
-            Only if `return_valid`: the :attr:`last_output_valid` flag of each output.
-
-        Raises
-        ------
-        InputError
-            If the arrays differ in length or are not 1-D.
-        SimulationDiverged
-            If the detector's states leave their bounds (the samples before have been taken
-            in).
-        TypeError
-            If an array is not numeric.
-
-        Notes
-        -----
-        Blocks of 1024 samples or more are processed with the GIL released.
-        """
+    ) -> tuple[_FloatArray, _BoolArray]: ...
     @overload
     def update_many(
         self,
