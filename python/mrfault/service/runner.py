@@ -480,6 +480,12 @@ class MonitorRunner:
                     break
         finally:
             source.stop()
+            # A network source may have taken (and acknowledged) more before it stopped:
+            # decide it too, so that nothing received is lost.
+            source.join(5.0)
+            left = source.drain()
+            if left:
+                self.process(left)
             self.finish()
         for reason, n in sorted(source.events.items()):
             log.info("%s: source %s: %d", self.name, reason, n)

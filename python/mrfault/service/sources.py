@@ -63,6 +63,23 @@ class Source:
         """Stop reading (the thread ends at its next read)."""
         self._stop.set()
 
+    def join(self, timeout: float) -> None:
+        """Wait up to `timeout` seconds for the reader to end (an MQTT source disconnects,
+        so that the broker keeps what comes next for its persistent session)."""
+        if self._thread.is_alive() and self._thread is not threading.current_thread():
+            self._thread.join(timeout)
+
+    def drain(self) -> list[Batch]:
+        """The batches still queued (read before the reader stopped, not yet decided)."""
+        out = []
+        while True:
+            try:
+                item = self._queue.get_nowait()
+            except queue.Empty:
+                return out
+            if item is not None:
+                out.append(item)
+
     def get(self, timeout: float) -> Batch | None | bool:
         """The next batch, ``None`` at the end of a finite source, ``False`` if nothing
         arrived within `timeout` seconds."""
