@@ -1,5 +1,15 @@
 //! What stands between the building and the detector: sensors with noise, bias,
-//! quantisation and decimation, and the seeded generator they draw from.
+//! quantisation and decimation, the seeded generator they draw from, and the front ends
+//! that turn the sensors a structure has into the observer's `x, v, Phi`.
 
+pub mod accelerometers;
+pub mod base_shear;
+pub mod building;
+pub mod front_end;
+pub mod lab;
+pub mod monitor;
 pub mod noise;
+pub mod offline;
+pub mod paper;
 pub mod rng;
+pub mod sets;

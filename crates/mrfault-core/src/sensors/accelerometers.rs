@@ -1,0 +1,159 @@
+//! Accelerometers only (`a_base, a_ground`, and floors): `x` and `v` integrated from the
+//! relative acceleration `a_rel = a_base - a_ground`, `Phi` from the accelerations
+//! ([`super::base_shear`]) and that `v`.
+//!
+//! Integration drifts (a random walk from the accelerometers' noise, a ramp from any
+//! offset), so each form controls it its own way:
+//!
+//! - **Streaming** ([`AccelerometerFrontEnd`], causal): two leaky integrators,
+//!   `v' = a_rel - omega_h v`, `x' = v - omega_h x`, a high-pass of corner
+//!   [`HIGH_PASS_HZ`] on each. It bounds the drift and costs phase: `2 atan(f_h / f)`
+//!   on `x` (5.7 deg at the isolator's 0.4 Hz), and it forgets a permanent offset of `x`
+//!   over `1 / omega_h` = 8 s.
+//! - **Offline** ([`baseline_corrected`], the whole record, as record processing does):
+//!   trapezoidal integration, then the least-squares line removed from `v` (an offset or
+//!   a slow tilt of the accelerometers) and from `x`.
+//!
+//! What each costs in detection is measured in `benches/eval_sensors.py`
+//! (docs/sensors.md).
+
+use serde::{Deserialize, Serialize};
+
+use crate::sample::Sample;
+use crate::sensors::base_shear::BaseShear;
+use crate::sensors::front_end::{all_finite, Channels, FrontEnd, DROPOUT};
+
+/// Corner of the streaming high-pass filters [Hz].
+pub const HIGH_PASS_HZ: f64 = 0.02;
+
+/// Causal integration of the relative acceleration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AccelerometerFrontEnd {
+    dt: f64,
+    shear: BaseShear,
+    /// `1 - omega_h dt`.
+    leak: f64,
+    /// `[x_hat, v_hat]` and the last finite `a_rel`.
+    state: [f64; 2],
+    a_prev: f64,
+    started: bool,
+}
+
+impl AccelerometerFrontEnd {
+    /// A front end at step `dt` [s] with the masses and damping of `shear`.
+    pub fn new(dt: f64, shear: BaseShear) -> Self {
+        Self {
+            dt,
+            shear,
+            leak: 1.0 - 2.0 * std::f64::consts::PI * HIGH_PASS_HZ * dt,
+            state: [0.0; 2],
+            a_prev: 0.0,
+            started: false,
+        }
+    }
+}
+
+impl AccelerometerFrontEnd {
+    /// Its masses and damping.
+    pub fn shear(&self) -> &BaseShear {
+        &self.shear
+    }
+}
+
+impl FrontEnd for AccelerometerFrontEnd {
+    fn lookahead(&self) -> usize {
+        0
+    }
+
+    #[inline]
+    fn push(&mut self, c: &Channels) -> Option<Sample> {
+        let a_rel = c.a_base - c.a_ground;
+        let ok = a_rel.is_finite() && all_finite(&c.a_floors[..self.shear.floors]);
+        let a = if a_rel.is_finite() { a_rel } else { self.a_prev };
+        if !self.started {
+            if !ok {
+                return Some(DROPOUT);
+            }
+            self.state = [0.0; 2];
+            self.a_prev = a;
+            self.started = true;
+            return Some(Sample::passive(0.0, 0.0, self.shear.restoring_force(c, 0.0)));
+        }
+        let dt = self.dt;
+        let [x, v] = self.state;
+        let v_new = self.leak * v + 0.5 * dt * (self.a_prev + a);
+        let x_new = self.leak * x + 0.5 * dt * (v + v_new);
+        self.state = [x_new, v_new];
+        self.a_prev = a;
+        if !ok {
+            return Some(DROPOUT);
+        }
+        Some(Sample::passive(x_new, v_new, self.shear.restoring_force(c, v_new)))
+    }
+
+    fn drain(&mut self) -> Option<Sample> {
+        None
+    }
+
+    fn reset(&mut self) {
+        self.state = [0.0; 2];
+        self.a_prev = 0.0;
+        self.started = false;
+    }
+}
+
+/// Offline: `x` and `v` from the whole record of `a_rel` at step `dt`, into `x` and `v`
+/// (same length): trapezoidal integration from rest, the least-squares line of `v`
+/// removed, integrated again, the least-squares line of `x` removed. Non-finite samples
+/// of `a_rel` are bridged linearly for the integration and come out NaN (dropouts).
+pub fn baseline_corrected(dt: f64, a_rel: &[f64], x: &mut [f64], v: &mut [f64]) {
+    let n = a_rel.len();
+    assert!(x.len() == n && v.len() == n, "columns of one length");
+    if n == 0 {
+        return;
+    }
+    // Bridge gaps: the last finite value held (0 before the first).
+    let mut last = a_rel.iter().copied().find(|a| a.is_finite()).unwrap_or(0.0);
+    let mut prev_a = last;
+    v[0] = 0.0;
+    for i in 0..n {
+        let a = if a_rel[i].is_finite() { a_rel[i] } else { last };
+        last = a;
+        if i > 0 {
+            v[i] = v[i - 1] + 0.5 * dt * (prev_a + a);
+        }
+        prev_a = a;
+    }
+    remove_line(v);
+    x[0] = 0.0;
+    for i in 1..n {
+        x[i] = x[i - 1] + 0.5 * dt * (v[i - 1] + v[i]);
+    }
+    remove_line(x);
+    for i in 0..n {
+        if !a_rel[i].is_finite() {
+            x[i] = f64::NAN;
+            v[i] = f64::NAN;
+        }
+    }
+}
+
+/// Subtracts the least-squares line over the sample index.
+fn remove_line(y: &mut [f64]) {
+    let n = y.len();
+    if n < 2 {
+        return;
+    }
+    let mean_k = 0.5 * (n - 1) as f64;
+    let mean_y = y.iter().sum::<f64>() / n as f64;
+    let (mut num, mut den) = (0.0, 0.0);
+    for (k, &yk) in y.iter().enumerate() {
+        let d = k as f64 - mean_k;
+        num += d * (yk - mean_y);
+        den += d * d;
+    }
+    let slope = num / den;
+    for (k, yk) in y.iter_mut().enumerate() {
+        *yk -= mean_y + slope * (k as f64 - mean_k);
+    }
+}

@@ -1,0 +1,162 @@
+//! The sensor front end: what a structure's sensors give (any of `x`, `v`, `Phi`, the
+//! base and ground accelerations, floor accelerations) turned into the observer's
+//! [`Sample`] `(x, v, Phi)`. One trait, one implementation per sensor set (`paper`, `lab`,
+//! `building`, `accelerometers`), the same code streaming ([`super::monitor`]) and
+//! offline ([`super::offline`]); fixed-size state, so no allocation per sample.
+//!
+//! **Causality.** A front end may look [`FrontEnd::lookahead`] samples ahead (at most the
+//! detector's lag, [`crate::MAX_LAG`]): [`FrontEnd::push`] of sample `j` returns sample
+//! `j - lookahead`. A monitor behind it decides a sample `lag + lookahead` samples after
+//! it came in.
+//!
+//! **Dropouts.** A non-finite value in a channel the set uses makes that sample a dropout
+//! (its `x`, `v` and `Phi` NaN), which the detector repairs as it repairs any dropout.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::sample::Sample;
+
+/// Most floors a building front end takes (accelerometers above the base slab).
+pub const MAX_FLOORS: usize = 16;
+
+/// Most samples a front end looks ahead: the detector's own bound on its lag.
+pub const MAX_LOOKAHEAD: usize = crate::detector::spline::MAX_LAG;
+
+/// Relative tolerance on `sum(masses) = params.m`: masses typed from a drawing or a file
+/// with six significant digits sum to the total within 1e-6 of it; a larger difference
+/// is a different building, which the caller must say with `params.m`.
+pub const MASS_SUM_TOLERANCE: f64 = 1e-6;
+
+/// The channels of one sample; a channel a set does not use is ignored (NaN by default).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Channels {
+    /// Isolator displacement (LVDT across the isolation plane) [m].
+    pub x: f64,
+    /// Isolator velocity [m/s].
+    pub v: f64,
+    /// Isolator restoring force (load cell) [N].
+    pub phi: f64,
+    /// Absolute acceleration of the base slab (the isolated mass) [m/s^2].
+    pub a_base: f64,
+    /// Absolute acceleration of the ground (free field or below the isolators) [m/s^2].
+    pub a_ground: f64,
+    /// Absolute accelerations of the floors above the base slab, storey 1 first [m/s^2].
+    pub a_floors: [f64; MAX_FLOORS],
+}
+
+impl Default for Channels {
+    fn default() -> Self {
+        Self {
+            x: f64::NAN,
+            v: f64::NAN,
+            phi: f64::NAN,
+            a_base: f64::NAN,
+            a_ground: f64::NAN,
+            a_floors: [f64::NAN; MAX_FLOORS],
+        }
+    }
+}
+
+/// The dropout sample: every value NaN, `u = 0`.
+pub const DROPOUT: Sample = Sample {
+    x: f64::NAN,
+    v: f64::NAN,
+    phi: f64::NAN,
+    u: 0.0,
+};
+
+/// Channels to the observer's sample, one sample at a time.
+pub trait FrontEnd: Clone + std::fmt::Debug {
+    /// Samples it looks ahead: `push` of sample `j` returns sample `j - lookahead()`.
+    fn lookahead(&self) -> usize;
+    /// Takes in one sample's channels; returns the sample `lookahead()` back, or `None`
+    /// while the first `lookahead()` samples come in.
+    fn push(&mut self, channels: &Channels) -> Option<Sample>;
+    /// At a record's end: the samples still held, one per call, oldest first (offline
+    /// only; their windows are cut at the record's end). `None` when none is left.
+    fn drain(&mut self) -> Option<Sample>;
+    /// Back to the freshly constructed state.
+    fn reset(&mut self);
+}
+
+/// The sensor sets, by the channels they take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SensorSet {
+    /// `x, v, Phi`: the paper's set, passed through unchanged.
+    Paper,
+    /// `x, Phi` (LVDT and load cell): `v` derived from `x` over a centred window.
+    Lab,
+    /// `x, a_base, a_ground` (and floors with masses): `Phi` from the accelerations and
+    /// masses, `v` from `x` fused with the relative acceleration.
+    Building,
+    /// `a_base, a_ground` (and floors): `x` and `v` integrated from the relative
+    /// acceleration with drift-controlling high-pass filters.
+    Accelerometers,
+}
+
+impl SensorSet {
+    /// The set a list of channel names makes, the names as in the Python API (`x`, `v`,
+    /// `phi`, `a_base`, `a_ground`, `a_floors`); the order does not matter.
+    ///
+    /// Errors: `Input` naming `channels` for an unknown name, a repeated one, or a
+    /// combination that is no set (saying which channels each set takes).
+    pub fn from_channels<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<(Self, bool)> {
+        let mut has = [false; 6];
+        const NAMES: [&str; 6] = ["x", "v", "phi", "a_base", "a_ground", "a_floors"];
+        for name in names {
+            let Some(i) = NAMES.iter().position(|n| *n == name) else {
+                return Err(Error::Input {
+                    name: "channels",
+                    problem: format!("unknown channel {name:?}; the channels are {NAMES:?}"),
+                });
+            };
+            if has[i] {
+                return Err(Error::Input {
+                    name: "channels",
+                    problem: format!("channel {name:?} is given twice"),
+                });
+            }
+            has[i] = true;
+        }
+        let [x, v, phi, a_base, a_ground, floors] = has;
+        let set = match (x, v, phi, a_base, a_ground) {
+            (true, true, true, false, false) if !floors => Self::Paper,
+            (true, false, true, false, false) if !floors => Self::Lab,
+            (true, false, false, true, true) => Self::Building,
+            (false, false, false, true, true) => Self::Accelerometers,
+            _ => {
+                let given: Vec<&str> = NAMES
+                    .iter()
+                    .zip(has)
+                    .filter_map(|(n, h)| h.then_some(*n))
+                    .collect();
+                return Err(Error::Input {
+                    name: "channels",
+                    problem: format!(
+                        "{given:?} is no sensor set; the sets are (x, v, phi) [paper], \
+                         (x, phi) [lab], (x, a_base, a_ground[, a_floors]) [building] and \
+                         (a_base, a_ground[, a_floors]) [accelerometers]"
+                    ),
+                });
+            }
+        };
+        Ok((set, floors))
+    }
+
+    /// Its name as the Python API and the docs spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Paper => "paper",
+            Self::Lab => "lab",
+            Self::Building => "building",
+            Self::Accelerometers => "accelerometers",
+        }
+    }
+}
+
+/// Whether every value is finite.
+#[inline(always)]
+pub(crate) fn all_finite(values: &[f64]) -> bool {
+    values.iter().all(|v| v.is_finite())
+}

@@ -1,0 +1,131 @@
+//! The laboratory's set `x, Phi` (an LVDT and a load cell): `v` is the least-squares
+//! slope of `x` over a centred window of `2 L + 1` samples (`L` the look-ahead), the
+//! derivative a laboratory computes from its displacement record.
+//!
+//! **Noise it adds.** White noise `sigma_x` on `x` gives the slope a white error of
+//! `sigma_v = sigma_x sqrt(12 / (N (N^2 - 1))) / dt` with `N = 2 L + 1`: 1.3 mm/s for an
+//! LVDT of 0.1 mm at 1 kHz with `L = 20`, 2.6 mm/s at 200 Hz with `L = 4` (the default
+//! window, [`default_lookahead`]: 20 ms each side). **Bias:** the slope of a line fit
+//! over `+-T` attenuates a sinusoid of angular frequency `omega` by about
+//! `(omega T)^2 / 10`: 0.02 % at the isolator's 0.5 Hz, 0.6 % at 3 Hz, with `T = 20 ms`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_param, Result};
+use crate::sample::Sample;
+use crate::sensors::front_end::{Channels, FrontEnd, DROPOUT, MAX_LOOKAHEAD};
+
+/// Half-width of the default derivative window [s].
+pub const DEFAULT_HALF_WINDOW: f64 = 0.02;
+
+/// The default look-ahead at step `dt`: `round(DEFAULT_HALF_WINDOW / dt)`, at least 1
+/// and at most `max` (the detector's lag).
+pub fn default_lookahead(dt: f64, max: usize) -> usize {
+    let l = (DEFAULT_HALF_WINDOW / dt).round();
+    let l = if l.is_finite() && l >= 1.0 { l as usize } else { 1 };
+    l.clamp(1, max.max(1))
+}
+
+/// `v` from `x` over a centred window; `x` and `Phi` passed through, `lookahead` late.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LabFrontEnd {
+    dt: f64,
+    lookahead: usize,
+    /// The last `2 lookahead + 1` samples of `x` and `Phi`, sample `k` at `k % len`.
+    x: Vec<f64>,
+    phi: Vec<f64>,
+    /// Samples pushed.
+    pushed: u64,
+    /// Samples returned.
+    returned: u64,
+}
+
+impl LabFrontEnd {
+    /// A front end at step `dt` [s] looking `lookahead` samples ahead (1 to
+    /// [`MAX_LOOKAHEAD`]).
+    ///
+    /// Errors: `Parameter` naming `dt` or `lookahead`.
+    pub fn new(dt: f64, lookahead: usize) -> Result<Self> {
+        crate::model::params::check_dt(dt)?;
+        check_param("lookahead", lookahead as f64, |l| {
+            (1.0..=MAX_LOOKAHEAD as f64).contains(&l)
+        }, &format!("1 to {MAX_LOOKAHEAD} samples (the detector's largest lag)"))?;
+        let len = 2 * lookahead + 1;
+        Ok(Self {
+            dt,
+            lookahead,
+            x: vec![f64::NAN; len],
+            phi: vec![f64::NAN; len],
+            pushed: 0,
+            returned: 0,
+        })
+    }
+
+    /// The sample `i` from the window of samples `first..=last` (all held).
+    #[inline]
+    fn sample(&self, i: u64, first: u64, last: u64) -> Sample {
+        let len = self.x.len() as u64;
+        let at = |k: u64| (k % len) as usize;
+        let (xi, phi) = (self.x[at(i)], self.phi[at(i)]);
+        if !(xi.is_finite() && phi.is_finite()) {
+            return DROPOUT;
+        }
+        // Least-squares slope about the window's mean index, values relative to x_i.
+        let centre = 0.5 * (first + last) as f64;
+        let (mut num, mut den) = (0.0, 0.0);
+        for k in first..=last {
+            let d = k as f64 - centre;
+            num += d * (self.x[at(k)] - xi);
+            den += d * d;
+        }
+        let v = num / (den * self.dt);
+        if !v.is_finite() {
+            return DROPOUT;
+        }
+        Sample::passive(xi, v, phi)
+    }
+}
+
+impl FrontEnd for LabFrontEnd {
+    fn lookahead(&self) -> usize {
+        self.lookahead
+    }
+
+    #[inline]
+    fn push(&mut self, c: &Channels) -> Option<Sample> {
+        let len = self.x.len() as u64;
+        let slot = (self.pushed % len) as usize;
+        self.x[slot] = c.x;
+        self.phi[slot] = c.phi;
+        self.pushed += 1;
+        let l = self.lookahead as u64;
+        if self.pushed <= l {
+            return None;
+        }
+        let i = self.pushed - 1 - l;
+        self.returned += 1;
+        Some(self.sample(i, i.saturating_sub(l), self.pushed - 1))
+    }
+
+    fn drain(&mut self) -> Option<Sample> {
+        if self.returned >= self.pushed {
+            return None;
+        }
+        let i = self.returned;
+        self.returned += 1;
+        let l = self.lookahead as u64;
+        let (first, last) = (i.saturating_sub(l), self.pushed - 1);
+        if first == last {
+            // One sample alone has no slope.
+            return Some(DROPOUT);
+        }
+        Some(self.sample(i, first, last))
+    }
+
+    fn reset(&mut self) {
+        self.x.fill(f64::NAN);
+        self.phi.fill(f64::NAN);
+        self.pushed = 0;
+        self.returned = 0;
+    }
+}

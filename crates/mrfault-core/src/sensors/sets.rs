@@ -1,0 +1,162 @@
+//! One front end of any set, chosen at run time (what the bindings and the checkpoint
+//! hold): a match over the set's own type, each arm monomorphised and inlined.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::model::params::IsolatorParams;
+use crate::sample::Sample;
+use crate::sensors::accelerometers::AccelerometerFrontEnd;
+use crate::sensors::base_shear::BaseShear;
+use crate::sensors::building::BuildingFrontEnd;
+use crate::sensors::front_end::{Channels, FrontEnd, SensorSet, MAX_FLOORS};
+use crate::sensors::lab::{default_lookahead, LabFrontEnd};
+use crate::sensors::paper::PaperFrontEnd;
+
+/// A front end of any set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum SensorFrontEnd {
+    /// `x, v, Phi`.
+    Paper(PaperFrontEnd),
+    /// `x, Phi`.
+    Lab(LabFrontEnd),
+    /// `x, a_base, a_ground` (+ floors).
+    Building(BuildingFrontEnd),
+    /// `a_base, a_ground` (+ floors).
+    Accelerometers(AccelerometerFrontEnd),
+}
+
+impl SensorFrontEnd {
+    /// The front end of `set` at step `dt` for a detector of `params` and lag `lag`:
+    /// `floors` floor accelerometers, `masses` (`[base slab, storey 1, ...]`, summing to
+    /// `params.m`; `None`: the paper's single mass, no floors), `lookahead` of the lab
+    /// set (`None`: [`default_lookahead`], at most `lag`).
+    ///
+    /// Errors: `Input` naming `masses` (see [`BaseShear::new`]) or when `masses` and the
+    /// floors disagree or a set that takes no accelerations is given some; `Parameter`
+    /// naming `lookahead` beyond `lag`.
+    pub fn new(
+        set: SensorSet,
+        dt: f64,
+        params: &IsolatorParams,
+        lag: usize,
+        floors: usize,
+        masses: Option<&[f64]>,
+        lookahead: Option<usize>,
+    ) -> Result<Self> {
+        let accelerations = matches!(set, SensorSet::Building | SensorSet::Accelerometers);
+        if !accelerations && (floors > 0 || masses.is_some()) {
+            return Err(Error::Input {
+                name: "masses",
+                problem: format!(
+                    "the {} set takes no accelerations, so no floors or masses",
+                    set.name()
+                ),
+            });
+        }
+        if floors > MAX_FLOORS {
+            return Err(Error::Input {
+                name: "a_floors",
+                problem: format!("has {floors} floors, at most {MAX_FLOORS}"),
+            });
+        }
+        if accelerations {
+            let given = masses.map_or(0, |m| m.len().saturating_sub(1));
+            if masses.is_some() != (floors > 0) || given != floors {
+                return Err(Error::Input {
+                    name: "masses",
+                    problem: format!(
+                        "{} for {floors} floor(s): floor accelerations need masses = \
+                         [base slab, storey 1, ...], one more than the floors",
+                        masses.map_or("none given".to_string(), |m| format!("{} given", m.len()))
+                    ),
+                });
+            }
+        }
+        if lookahead.is_some() && set != SensorSet::Lab {
+            return Err(Error::Input {
+                name: "lookahead",
+                problem: format!("only the lab set looks ahead, not the {} set", set.name()),
+            });
+        }
+        Ok(match set {
+            SensorSet::Paper => Self::Paper(PaperFrontEnd),
+            SensorSet::Lab => {
+                let l = lookahead.unwrap_or_else(|| default_lookahead(dt, lag));
+                if l > lag {
+                    return Err(Error::Parameter {
+                        name: "lookahead",
+                        value: l as f64,
+                        bound: format!("at most the detector's lag, {lag} samples"),
+                    });
+                }
+                Self::Lab(LabFrontEnd::new(dt, l)?)
+            }
+            SensorSet::Building => {
+                Self::Building(BuildingFrontEnd::new(dt, BaseShear::new(params.m, params.c, masses)?))
+            }
+            SensorSet::Accelerometers => Self::Accelerometers(AccelerometerFrontEnd::new(
+                dt,
+                BaseShear::new(params.m, params.c, masses)?,
+            )),
+        })
+    }
+
+    /// Its set.
+    pub fn set(&self) -> SensorSet {
+        match self {
+            Self::Paper(_) => SensorSet::Paper,
+            Self::Lab(_) => SensorSet::Lab,
+            Self::Building(_) => SensorSet::Building,
+            Self::Accelerometers(_) => SensorSet::Accelerometers,
+        }
+    }
+
+    /// Floor accelerometers it reads.
+    pub fn floors(&self) -> usize {
+        match self {
+            Self::Building(b) => b.shear().floors,
+            Self::Accelerometers(a) => a.shear().floors,
+            _ => 0,
+        }
+    }
+}
+
+impl FrontEnd for SensorFrontEnd {
+    fn lookahead(&self) -> usize {
+        match self {
+            Self::Paper(f) => f.lookahead(),
+            Self::Lab(f) => f.lookahead(),
+            Self::Building(f) => f.lookahead(),
+            Self::Accelerometers(f) => f.lookahead(),
+        }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, c: &Channels) -> Option<Sample> {
+        match self {
+            Self::Paper(f) => f.push(c),
+            Self::Lab(f) => f.push(c),
+            Self::Building(f) => f.push(c),
+            Self::Accelerometers(f) => f.push(c),
+        }
+    }
+
+    fn drain(&mut self) -> Option<Sample> {
+        match self {
+            Self::Paper(f) => f.drain(),
+            Self::Lab(f) => f.drain(),
+            Self::Building(f) => f.drain(),
+            Self::Accelerometers(f) => f.drain(),
+        }
+    }
+
+    fn reset(&mut self) {
+        match self {
+            Self::Paper(f) => f.reset(),
+            Self::Lab(f) => f.reset(),
+            Self::Building(f) => f.reset(),
+            Self::Accelerometers(f) => f.reset(),
+        }
+    }
+}
