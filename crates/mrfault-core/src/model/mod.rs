@@ -12,3 +12,4 @@ pub mod isolator;
 pub mod mr_damper;
 pub mod params;
 pub mod plant;
+pub mod superstructure;

@@ -7,5 +7,6 @@
 pub mod batch;
 pub mod detect;
 pub mod simulate;
+pub mod simulate_building;
 pub mod simulate_controlled;
 pub mod simulate_detect;

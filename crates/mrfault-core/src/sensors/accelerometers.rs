@@ -69,7 +69,11 @@ impl FrontEnd for AccelerometerFrontEnd {
     fn push(&mut self, c: &Channels) -> Option<Sample> {
         let a_rel = c.a_base - c.a_ground;
         let ok = a_rel.is_finite() && all_finite(&c.a_floors[..self.shear.floors]);
-        let a = if a_rel.is_finite() { a_rel } else { self.a_prev };
+        let a = if a_rel.is_finite() {
+            a_rel
+        } else {
+            self.a_prev
+        };
         if !self.started {
             if !ok {
                 return Some(DROPOUT);
@@ -77,7 +81,11 @@ impl FrontEnd for AccelerometerFrontEnd {
             self.state = [0.0; 2];
             self.a_prev = a;
             self.started = true;
-            return Some(Sample::passive(0.0, 0.0, self.shear.restoring_force(c, 0.0)));
+            return Some(Sample::passive(
+                0.0,
+                0.0,
+                self.shear.restoring_force(c, 0.0),
+            ));
         }
         let dt = self.dt;
         let [x, v] = self.state;
@@ -88,7 +96,11 @@ impl FrontEnd for AccelerometerFrontEnd {
         if !ok {
             return Some(DROPOUT);
         }
-        Some(Sample::passive(x_new, v_new, self.shear.restoring_force(c, v_new)))
+        Some(Sample::passive(
+            x_new,
+            v_new,
+            self.shear.restoring_force(c, v_new),
+        ))
     }
 
     fn drain(&mut self) -> Option<Sample> {

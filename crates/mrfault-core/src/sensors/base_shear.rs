@@ -47,7 +47,10 @@ impl BaseShear {
             )));
         }
         if let Some(i) = masses.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
-            return Err(bad(format!("element {i} is {}, must be finite and > 0", masses[i])));
+            return Err(bad(format!(
+                "element {i} is {}, must be finite and > 0",
+                masses[i]
+            )));
         }
         let sum: f64 = masses.iter().sum();
         if !((sum - m).abs() <= MASS_SUM_TOLERANCE * m) {

@@ -71,7 +71,11 @@ impl FrontEnd for BuildingFrontEnd {
         let a_rel = c.a_base - c.a_ground;
         let floors_ok = all_finite(&c.a_floors[..self.shear.floors]);
         let a_ok = a_rel.is_finite() && floors_ok;
-        let a = if a_rel.is_finite() { a_rel } else { self.a_prev };
+        let a = if a_rel.is_finite() {
+            a_rel
+        } else {
+            self.a_prev
+        };
         let dt = self.dt;
         if !self.started {
             if !(c.x.is_finite() && a_ok) {
@@ -81,7 +85,11 @@ impl FrontEnd for BuildingFrontEnd {
             self.state = [c.x, 0.0];
             self.a_prev = a;
             self.started = true;
-            return Some(Sample::passive(c.x, 0.0, self.shear.restoring_force(c, 0.0)));
+            return Some(Sample::passive(
+                c.x,
+                0.0,
+                self.shear.restoring_force(c, 0.0),
+            ));
         }
         // Predict over the step with a_rel linear in between (trapezoid in v, its exact
         // integral in x), then correct towards the measured x.

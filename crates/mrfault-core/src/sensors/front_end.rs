@@ -17,8 +17,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::sample::Sample;
 
-/// Most floors a building front end takes (accelerometers above the base slab).
-pub const MAX_FLOORS: usize = 16;
+/// Most floors a building front end takes (accelerometers above the base slab): the
+/// superstructure's storeys.
+pub const MAX_FLOORS: usize = crate::model::superstructure::MAX_STOREYS;
 
 /// Most samples a front end looks ahead: the detector's own bound on its lag.
 pub const MAX_LOOKAHEAD: usize = crate::detector::spline::MAX_LAG;

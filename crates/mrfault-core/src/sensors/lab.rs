@@ -22,7 +22,11 @@ pub const DEFAULT_HALF_WINDOW: f64 = 0.02;
 /// and at most `max` (the detector's lag).
 pub fn default_lookahead(dt: f64, max: usize) -> usize {
     let l = (DEFAULT_HALF_WINDOW / dt).round();
-    let l = if l.is_finite() && l >= 1.0 { l as usize } else { 1 };
+    let l = if l.is_finite() && l >= 1.0 {
+        l as usize
+    } else {
+        1
+    };
     l.clamp(1, max.max(1))
 }
 
@@ -47,9 +51,12 @@ impl LabFrontEnd {
     /// Errors: `Parameter` naming `dt` or `lookahead`.
     pub fn new(dt: f64, lookahead: usize) -> Result<Self> {
         crate::model::params::check_dt(dt)?;
-        check_param("lookahead", lookahead as f64, |l| {
-            (1.0..=MAX_LOOKAHEAD as f64).contains(&l)
-        }, &format!("1 to {MAX_LOOKAHEAD} samples (the detector's largest lag)"))?;
+        check_param(
+            "lookahead",
+            lookahead as f64,
+            |l| (1.0..=MAX_LOOKAHEAD as f64).contains(&l),
+            &format!("1 to {MAX_LOOKAHEAD} samples (the detector's largest lag)"),
+        )?;
         let len = 2 * lookahead + 1;
         Ok(Self {
             dt,

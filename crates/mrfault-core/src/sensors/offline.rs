@@ -93,7 +93,10 @@ pub fn observer_inputs(
     front.reset();
     let mut out = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
     if let (true, SensorFrontEnd::Accelerometers(acc)) = (offline, &*front) {
-        let (base, ground) = (columns.a_base.unwrap_or(&[]), columns.a_ground.unwrap_or(&[]));
+        let (base, ground) = (
+            columns.a_base.unwrap_or(&[]),
+            columns.a_ground.unwrap_or(&[]),
+        );
         let a_rel: Vec<f64> = base.iter().zip(ground).map(|(b, g)| b - g).collect();
         if a_rel.len() != n {
             return Err(Error::Input {

@@ -92,9 +92,10 @@ impl SensorFrontEnd {
                 }
                 Self::Lab(LabFrontEnd::new(dt, l)?)
             }
-            SensorSet::Building => {
-                Self::Building(BuildingFrontEnd::new(dt, BaseShear::new(params.m, params.c, masses)?))
-            }
+            SensorSet::Building => Self::Building(BuildingFrontEnd::new(
+                dt,
+                BaseShear::new(params.m, params.c, masses)?,
+            )),
             SensorSet::Accelerometers => Self::Accelerometers(AccelerometerFrontEnd::new(
                 dt,
                 BaseShear::new(params.m, params.c, masses)?,
