@@ -48,8 +48,8 @@ from ._core import (
     SensorNoise,
     Simulation,
     Step,
+    Superstructure,
     __version__,
-    detect,
     detect_many,
     estimate_faults,
     identify,
@@ -61,6 +61,7 @@ from ._core import (
 from ._errors import InputError, MrFaultError, ParameterError, SimulationDiverged
 from ._verdict import Verdict
 from .evaluation import evaluate, evaluate_summary
+from .sensors import detect
 from .roc import evaluate_roc, roc_table
 
 __all__ = [
@@ -78,6 +79,7 @@ __all__ = [
     "ParameterError",
     "SensorNoise",
     "Simulation",
+    "Superstructure",
     "SimulationDiverged",
     "Step",
     "__version__",

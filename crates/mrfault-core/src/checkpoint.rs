@@ -4,7 +4,8 @@
 //! monitoring process can restart and go on exactly where it stopped.
 //!
 //! Envelope (little-endian): magic `b"MRFAULT\0"`, format version `u32`, kind `u32`
-//! (`1` detector, `2` monitor, `3` controlled monitor), payload length `u32`, payload, FNV-1a 64-bit checksum `u64`
+//! (`1` detector, `2` monitor, `3` controlled monitor, `4` monitor behind a sensor front
+//! end), payload length `u32`, payload, FNV-1a 64-bit checksum `u64`
 //! of everything before it. The payload is [`bincode`] (fixed-width little-endian
 //! integers) of a struct that derives serde: the construction arguments (from which every
 //! derived constant is rebuilt) followed by what evolves. Loading checks the envelope,
@@ -24,6 +25,8 @@ use crate::detector::streaming::Detector;
 use crate::error::{Error, Result};
 use crate::model::mr_damper::MrDamper;
 use crate::model::params::{DetectorGains, IsolatorParams};
+use crate::sensors::monitor::SensorMonitor;
+use crate::sensors::sets::SensorFrontEnd;
 
 const MAGIC: &[u8; 8] = b"MRFAULT\0";
 /// Bumped whenever the payload changes; older versions are refused, not guessed at.
@@ -36,6 +39,9 @@ const CHECKSUM_LEN: usize = 8;
 const DETECTOR_KIND: u32 = 1;
 const MONITOR_KIND: u32 = 2;
 const CONTROLLED_KIND: u32 = 3;
+/// A [`SensorMonitor`]: the monitor's payload, then its front end's state (new with the
+/// sensor sets, in the version that brought them; the other kinds' payloads unchanged).
+const SENSOR_KIND: u32 = 4;
 
 /// A detector's checkpoint payload.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -70,6 +76,14 @@ struct ControlledPayload {
     merge: MergeState,
 }
 
+/// A sensor-set monitor's payload: its monitor's, then the front end (construction
+/// arguments and state together: it is plain data).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct SensorPayload {
+    monitor: MonitorPayload,
+    front: SensorFrontEnd,
+}
+
 /// FNV-1a, 64 bit: small, dependency-free, and catches any corrupted byte.
 fn fnv1a(bytes: &[u8]) -> u64 {
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
@@ -92,6 +106,7 @@ fn kind_name(kind: u32) -> &'static str {
         DETECTOR_KIND => "a detector",
         MONITOR_KIND => "a monitor",
         CONTROLLED_KIND => "a controlled monitor",
+        SENSOR_KIND => "a sensor-set monitor",
         _ => "an unknown kind of",
     }
 }
@@ -288,5 +303,46 @@ impl ControlledMonitor {
         restored.ring.copy_from_slice(&payload.ring);
         restored.merge = payload.merge;
         Ok(restored)
+    }
+}
+
+impl SensorMonitor {
+    /// Whether `bytes` announce a sensor-set monitor's checkpoint (its kind field; the
+    /// rest is checked by [`SensorMonitor::from_bytes`]).
+    pub fn is_checkpoint(bytes: &[u8]) -> bool {
+        bytes.len() >= HEADER_LEN
+            && &bytes[..8] == MAGIC
+            && bytes[12..16] == SENSOR_KIND.to_le_bytes()
+    }
+
+    /// The complete state of `monitor` behind `front` as bytes (see the module docs).
+    pub fn checkpoint(monitor: &Monitor, front: &SensorFrontEnd) -> Vec<u8> {
+        seal(
+            SENSOR_KIND,
+            &SensorPayload {
+                monitor: MonitorPayload::of(monitor),
+                front: front.clone(),
+            },
+        )
+    }
+
+    /// Its complete state as bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        Self::checkpoint(&self.monitor, &self.front)
+    }
+
+    /// A sensor-set monitor restored from [`SensorMonitor::to_bytes`]; it continues
+    /// bit-identically.
+    ///
+    /// Errors as [`Detector::from_bytes`], and `Input` naming `checkpoint` for a front end
+    /// whose state does not fit its settings or the monitor's step.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
+        let payload: SensorPayload = open(bytes, SENSOR_KIND)?;
+        let monitor = payload.monitor.restore()?;
+        payload
+            .front
+            .check_restored(monitor.dt())
+            .map_err(corrupt)?;
+        Ok(SensorMonitor::new(payload.front, monitor))
     }
 }

@@ -169,7 +169,8 @@ pub fn simulate_many<'py>(
     Ok(results
         .into_iter()
         .flatten()
-        .map(|sim| PySimulation::new(py, sim))
+        .enumerate()
+        .map(|(i, sim)| PySimulation::new(py, sim, all_params.get(i)))
         .collect())
 }
 

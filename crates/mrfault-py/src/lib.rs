@@ -43,7 +43,9 @@ mod out_arrays;
 mod params;
 mod repr;
 mod sensor_noise;
+mod sensors;
 mod simulate;
+mod superstructure;
 mod sweep;
 mod verdict;
 
@@ -61,6 +63,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<damper::PyMRDamper>()?;
     m.add_class::<simulate::PySimulation>()?;
     m.add_class::<sensor_noise::PySensorNoise>()?;
+    m.add_class::<superstructure::PySuperstructure>()?;
+    m.add_function(wrap_pyfunction!(sensors::_observer_inputs, m)?)?;
     m.add_class::<detect::PyDetection>()?;
     m.add_class::<detector::PyDetector>()?;
     m.add_class::<monitor::PyMonitor>()?;

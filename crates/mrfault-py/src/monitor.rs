@@ -7,6 +7,10 @@ use mrfault_core::{
 use pyo3::prelude::*;
 
 use crate::decision_options::DecisionOptions;
+use crate::sensors::{channels_of, front_end};
+use mrfault_core::sensors::front_end::{FrontEnd, SensorSet};
+use mrfault_core::sensors::monitor::SensorMonitor;
+use mrfault_core::sensors::sets::SensorFrontEnd;
 use pyo3::types::{PyAny, PyBytes, PyList};
 
 use crate::arrays::samples;
@@ -160,6 +164,19 @@ impl PyStep {
 ///     (``Verdict.COIL``) and stuck-voltage (``Verdict.STUCK_VOLTAGE``) verdicts are merged
 ///     with the bearing's on the same sample (docs/mr_damper.md, "Streaming").
 ///
+/// channels : sequence of str, optional
+///     The sensors each sample comes with (docs/sensors.md): ``("x", "v", "phi")`` (the
+///     paper's set, the default), ``("x", "phi")`` (lab: ``v`` derived over a centred
+///     window, which delays the decisions by ``lookahead`` more samples),
+///     ``("x", "a_base", "a_ground")`` (building: ``Phi = -m a_base - c v``),
+///     ``("a_base", "a_ground")`` (accelerometers only); add ``"a_floors"`` with
+///     `masses` for a building's floors. :meth:`update` then takes them by keyword.
+/// masses : sequence of float, optional
+///     With ``"a_floors"``: ``[base slab, storey 1, ...]`` [kg], summing to ``params.m``
+///     within a relative 1e-6.
+/// lookahead : int, optional
+///     The lab set's derivative half-window in samples (default 20 ms, at most `lag`).
+///
 /// Examples
 /// --------
 /// >>> import mrfault as mf
@@ -169,6 +186,8 @@ impl PyStep {
 #[pyclass(module = "mrfault._core", name = "Monitor")]
 pub struct PyMonitor {
     inner: Engine,
+    /// The sensor front end of a monitor built with `channels` other than the paper's.
+    front: Option<SensorFrontEnd>,
     /// Every alarm event so far, in time order; the last may be open.
     events: Vec<AlarmEvent>,
 }
@@ -221,7 +240,7 @@ fn missing_voltage(py: Python<'_>) -> PyErr {
 #[pymethods]
 impl PyMonitor {
     #[new]
-    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, damper=None))]
+    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, damper=None, channels=None, masses=None, lookahead=None))]
     #[allow(clippy::too_many_arguments)] // the stages' keyword options
     fn new<'py>(
         py: Python<'py>,
@@ -238,8 +257,50 @@ impl PyMonitor {
         regression: Option<String>,
         acceleration: Option<String>,
         damper: Option<&Bound<'py, PyMRDamper>>,
+        channels: Option<Vec<String>>,
+        masses: Option<Vec<f64>>,
+        lookahead: Option<usize>,
     ) -> PyResult<Self> {
         let params = params_or_default(params);
+        let front = match &channels {
+            None if masses.is_none() && lookahead.is_none() => None,
+            None => {
+                return Err(parameter_error(
+                    py,
+                    "`masses` and `lookahead` need `channels` (the sensor set)".into(),
+                ))
+            }
+            Some(names) => {
+                let (set, floors) =
+                    SensorSet::from_channels(names.iter().map(String::as_str)).or_raise(py)?;
+                if set == SensorSet::Paper {
+                    None
+                } else {
+                    let floors = if floors {
+                        masses.as_ref().map_or(1, |m| m.len().max(2) - 1)
+                    } else {
+                        0
+                    };
+                    Some(front_end(
+                        py,
+                        set,
+                        dt,
+                        &params,
+                        lag,
+                        floors,
+                        masses.as_deref(),
+                        lookahead,
+                    )?)
+                }
+            }
+        };
+        if front.is_some() && damper.is_some() {
+            return Err(parameter_error(
+                py,
+                "`channels`: a Monitor with a `damper` takes the paper's set (x, v, phi) only"
+                    .into(),
+            ));
+        }
         let damper = damper.map(|d| *d.get());
         if damper.is_some_and(|d| d.params != params) {
             return Err(parameter_error(
@@ -278,14 +339,22 @@ impl PyMonitor {
         };
         Ok(Self {
             inner,
+            front,
             events: Vec::new(),
         })
     }
 
-    /// Samples between an input and its decision.
+    /// Samples between an input and its decision (the detector's lag plus the sensor
+    /// front end's look-ahead).
     #[getter]
     fn lag(&self) -> usize {
-        self.inner.passive().lag()
+        self.inner.passive().lag() + self.front.as_ref().map_or(0, FrontEnd::lookahead)
+    }
+
+    /// The sensor set: ``"paper"``, ``"lab"``, ``"building"`` or ``"accelerometers"``.
+    #[getter]
+    fn sensor_set(&self) -> &'static str {
+        self.front.as_ref().map_or("paper", |f| f.set().name())
     }
 
     /// The sampling step [s].
@@ -361,15 +430,57 @@ impl PyMonitor {
     /// SimulationDiverged
     ///     If the detector's states leave their bounds (every later call repeats it until
     ///     :meth:`reset`).
-    #[pyo3(signature = (x, v, phi, u=None))]
+    #[pyo3(signature = (x=None, v=None, phi=None, u=None, *, a_base=None, a_ground=None, a_floors=None))]
+    #[allow(clippy::too_many_arguments)] // one keyword per channel
     fn update(
         &mut self,
         py: Python<'_>,
-        x: f64,
-        v: f64,
-        phi: f64,
+        x: Option<f64>,
+        v: Option<f64>,
+        phi: Option<f64>,
         u: Option<f64>,
+        a_base: Option<f64>,
+        a_ground: Option<f64>,
+        a_floors: Option<Vec<f64>>,
     ) -> PyResult<Option<PyStep>> {
+        let sample = match &self.front {
+            Some(front) => {
+                let channels = channels_of(
+                    py,
+                    front,
+                    [
+                        ("x", x),
+                        ("v", v),
+                        ("phi", phi),
+                        ("a_base", a_base),
+                        ("a_ground", a_ground),
+                    ],
+                    a_floors,
+                )?;
+                let front = self.front.as_mut().expect("checked above");
+                match front.push(&channels) {
+                    Some(sample) => sample,
+                    None => return Ok(None),
+                }
+            }
+            None => {
+                let paper = SensorFrontEnd::Paper(mrfault_core::sensors::paper::PaperFrontEnd);
+                let channels = channels_of(
+                    py,
+                    &paper,
+                    [
+                        ("x", x),
+                        ("v", v),
+                        ("phi", phi),
+                        ("a_base", a_base),
+                        ("a_ground", a_ground),
+                    ],
+                    a_floors,
+                )?;
+                Sample::passive(channels.x, channels.v, channels.phi)
+            }
+        };
+        let (x, v, phi) = (sample.x, sample.v, sample.phi);
         let (step, voltage) = match &mut self.inner {
             Engine::Passive(m) => {
                 let u = u.unwrap_or(0.0);
@@ -406,6 +517,16 @@ impl PyMonitor {
         phi: &Bound<'_, PyAny>,
         u: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyDetection> {
+        if let Some(front) = &self.front {
+            return Err(parameter_error(
+                py,
+                format!(
+                    "update_many takes the paper's set (x, v, phi); this monitor's is the {} \
+                     set: feed it sample by sample with update(...)",
+                    front.set().name()
+                ),
+            ));
+        }
         let (x, v, phi) = (samples(x, "x")?, samples(v, "v")?, samples(phi, "phi")?);
         let u = u.map(|u| samples(u, "u")).transpose()?;
         let mut out = Detection::with_capacity(x.len());
@@ -434,6 +555,9 @@ impl PyMonitor {
 
     /// Back to the freshly constructed state (events forgotten too).
     fn reset(&mut self) {
+        if let Some(front) = &mut self.front {
+            front.reset();
+        }
         match &mut self.inner {
             Engine::Passive(m) => m.reset(),
             Engine::Controlled(c) => c.reset(),
@@ -444,9 +568,10 @@ impl PyMonitor {
     /// The monitor's complete state as bytes (a versioned, checksummed checkpoint). The
     /// list of past events is not part of it, only the open one.
     fn to_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
-        let bytes = match &self.inner {
-            Engine::Passive(m) => m.to_bytes(),
-            Engine::Controlled(c) => c.to_bytes(),
+        let bytes = match (&self.inner, &self.front) {
+            (Engine::Passive(m), Some(front)) => SensorMonitor::checkpoint(m, front),
+            (Engine::Passive(m), None) => m.to_bytes(),
+            (Engine::Controlled(c), _) => c.to_bytes(),
         };
         PyBytes::new(py, &bytes)
     }
@@ -455,13 +580,26 @@ impl PyMonitor {
     /// continues bit-identically.
     #[staticmethod]
     fn from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
-        let inner = if ControlledMonitor::is_checkpoint(data) {
-            Engine::Controlled(ControlledMonitor::from_bytes(data).or_raise(py)?)
+        let (inner, front) = if ControlledMonitor::is_checkpoint(data) {
+            (
+                Engine::Controlled(ControlledMonitor::from_bytes(data).or_raise(py)?),
+                None,
+            )
+        } else if SensorMonitor::is_checkpoint(data) {
+            let restored = SensorMonitor::from_bytes(data).or_raise(py)?;
+            (Engine::Passive(restored.monitor), Some(restored.front))
         } else {
-            Engine::Passive(Monitor::from_bytes(data).or_raise(py)?)
+            (
+                Engine::Passive(Monitor::from_bytes(data).or_raise(py)?),
+                None,
+            )
         };
         let events = inner.open_event().copied().into_iter().collect();
-        Ok(Self { inner, events })
+        Ok(Self {
+            inner,
+            front,
+            events,
+        })
     }
 
     fn __reduce__<'py>(

@@ -2,8 +2,11 @@
 //! class over the core's `SensorNoiseSettings`. Every call starts the noise streams from
 //! the seed, so a call is a pure function of its arguments.
 
+use mrfault_core::sensors::accelerometer_noise::{
+    add_accelerometer_noise, ACCEL_BASE, ACCEL_FLOOR_1, ACCEL_GROUND,
+};
 use mrfault_core::{ChannelNoise, Error, SensorNoise, SensorNoiseSettings};
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyOverflowError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
@@ -23,10 +26,11 @@ real_arg!(phi_bias_arg, "phi_bias");
 real_arg!(x_step_arg, "x_step");
 real_arg!(v_step_arg, "v_step");
 real_arg!(phi_step_arg, "phi_step");
+real_arg!(a_arg, "a");
 
 /// The constructor's keyword names, in signature order.
-const NAMES: [&str; 10] = [
-    "x", "v", "phi", "seed", "x_bias", "v_bias", "phi_bias", "x_step", "v_step", "phi_step",
+const NAMES: [&str; 11] = [
+    "x", "v", "phi", "seed", "x_bias", "v_bias", "phi_bias", "x_step", "v_step", "phi_step", "a",
 ];
 
 /// What a seed must be, in the words of its `ParameterError`.
@@ -175,6 +179,8 @@ type TimedSignals = (Array, Array, Array, Array);
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PySensorNoise {
     pub(crate) inner: SensorNoiseSettings,
+    /// Standard deviation of every accelerometer's noise [m/s^2].
+    pub(crate) a: f64,
 }
 
 #[pymethods]
@@ -195,9 +201,10 @@ impl PySensorNoise {
             x_step = 0.0,
             v_step = 0.0,
             phi_step = 0.0,
+            a = 0.0,
         ),
         text_signature = "(*, x=0.0, v=0.0, phi=0.0, seed=0, x_bias=0.0, v_bias=0.0, \
-                          phi_bias=0.0, x_step=0.0, v_step=0.0, phi_step=0.0)"
+                          phi_bias=0.0, x_step=0.0, v_step=0.0, phi_step=0.0, a=0.0)"
     )]
     fn new(
         py: Python<'_>,
@@ -211,6 +218,7 @@ impl PySensorNoise {
         #[pyo3(from_py_with = x_step_arg)] x_step: f64,
         #[pyo3(from_py_with = v_step_arg)] v_step: f64,
         #[pyo3(from_py_with = phi_step_arg)] phi_step: f64,
+        #[pyo3(from_py_with = a_arg)] a: f64,
     ) -> PyResult<Self> {
         let channel = |sigma, bias, step| ChannelNoise { sigma, bias, step };
         let inner = SensorNoiseSettings {
@@ -220,7 +228,102 @@ impl PySensorNoise {
             seed,
         };
         inner.validate().or_raise(py)?;
-        Ok(Self { inner })
+        check_accelerometer(py, a)?;
+        Ok(Self { inner, a })
+    }
+
+    /// Standard deviation of every accelerometer's noise [m/s^2].
+    #[getter]
+    fn a(&self) -> f64 {
+        self.a
+    }
+
+    /// The accelerations of a simulation as its accelerometers measure them: white
+    /// noise of standard deviation `a` on each, each accelerometer its own stream of the
+    /// seed (after those of ``x``, ``v``, ``phi``: the ground's, the base slab's, then
+    /// floor 1's, 2's, ...), so that they are independent of each other and of the other
+    /// channels. Each call starts from the seed.
+    ///
+    /// Parameters
+    /// ----------
+    /// sim : Simulation
+    ///     From :func:`simulate` (with a :class:`Superstructure` for floors).
+    ///
+    /// Returns
+    /// -------
+    /// tuple
+    ///     ``(a_ground, a_base, a_floors)``, new float64 arrays; `a_floors` of shape
+    ///     ``(len(sim), storeys)`` or None without a superstructure.
+    ///
+    /// Raises
+    /// ------
+    /// TypeError
+    ///     If `sim` is not a :class:`Simulation`.
+    fn accelerations<'py>(
+        &self,
+        py: Python<'py>,
+        sim: &Bound<'py, PySimulation>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Option<Bound<'py, PyArray2<f64>>>,
+    )> {
+        let seed = self.inner.seed;
+        let noisy = |values: &Bound<'py, PyArray1<f64>>,
+                     index: usize|
+         -> PyResult<Bound<'py, PyArray1<f64>>> {
+            let mut v = values.to_vec()?;
+            add_accelerometer_noise(&mut v, self.a, seed, index).or_raise(py)?;
+            Ok(PyArray1::from_vec(py, v))
+        };
+        let ground = noisy(&sim.get().a_ground_array(py)?, ACCEL_GROUND)?;
+        let base = noisy(&sim.get().a_base_array(py)?, ACCEL_BASE)?;
+        let floors = match sim.get().a_floors_array(py) {
+            None => None,
+            Some(f) => {
+                let mut values = f.to_owned_array();
+                for (i, mut column) in values.columns_mut().into_iter().enumerate() {
+                    let mut v = column.to_vec();
+                    add_accelerometer_noise(&mut v, self.a, seed, ACCEL_FLOOR_1 + i)
+                        .or_raise(py)?;
+                    for (slot, x) in column.iter_mut().zip(v) {
+                        *slot = x;
+                    }
+                }
+                Some(PyArray2::from_owned_array(py, values))
+            }
+        };
+        Ok((ground, base, floors))
+    }
+
+    /// One accelerometer's record measured: white noise of standard deviation `a` from
+    /// the stream of accelerometer `index` (0 the ground, 1 the base slab, ``1 + i`` floor
+    /// ``i``), as :meth:`accelerations` draws it.
+    ///
+    /// Parameters
+    /// ----------
+    /// values : array_like
+    ///     The accelerometer's true signal [m/s^2], 1-D.
+    /// index : int
+    ///     The accelerometer.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray
+    ///
+    /// Raises
+    /// ------
+    /// InputError
+    ///     If `values` is not 1-D.
+    fn apply_accelerometer<'py>(
+        &self,
+        py: Python<'py>,
+        values: &Bound<'py, PyAny>,
+        index: usize,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mut v = samples(values, "values")?;
+        add_accelerometer_noise(&mut v, self.a, self.inner.seed, index).or_raise(py)?;
+        Ok(PyArray1::from_vec(py, v))
     }
 
     /// Standard deviation of the displacement noise [m].
@@ -456,6 +559,7 @@ impl PySensorNoise {
         strict: bool,
     ) -> PyResult<Self> {
         let mut inner = SensorNoiseSettings::default();
+        let mut a = 0.0;
         let mut seen = Vec::new();
         apply(&as_dict(d, "d")?, |name, value| {
             let known = NAMES
@@ -464,6 +568,8 @@ impl PySensorNoise {
                 .ok_or_else(|| unknown_key(py, "SensorNoise", name, &NAMES))?;
             if *known == "seed" {
                 inner.seed = seed_arg(value)?;
+            } else if *known == "a" {
+                a = number(known, value)?;
             } else if let Some(slot) = float_slot(&mut inner, known) {
                 *slot = number(known, value)?;
             }
@@ -474,7 +580,8 @@ impl PySensorNoise {
             require_all(py, "SensorNoise", &NAMES, &seen)?;
         }
         inner.validate().or_raise(py)?;
-        Ok(Self { inner })
+        check_accelerometer(py, a)?;
+        Ok(Self { inner, a })
     }
 
     /// ``SensorNoise(x=..., v=..., phi=..., seed=...)``, with the biases and steps that
@@ -483,7 +590,7 @@ impl PySensorNoise {
         let mut parts = Vec::with_capacity(NAMES.len());
         for name in NAMES {
             match self.float_field(name) {
-                Some(value) if name.contains('_') && value == 0.0 => {}
+                Some(value) if (name.contains('_') || name == "a") && value == 0.0 => {}
                 Some(value) => parts.push(format!("{name}={}", repr::float(py, value)?)),
                 None => parts.push(format!("seed={}", self.inner.seed)),
             }
@@ -507,6 +614,9 @@ impl PySensorNoise {
 impl PySensorNoise {
     /// The float setting called `name` (None for `seed`, the one integer).
     fn float_field(&self, name: &str) -> Option<f64> {
+        if name == "a" {
+            return Some(self.a);
+        }
         let mut copy = self.inner;
         float_slot(&mut copy, name).map(|slot| *slot)
     }
@@ -525,6 +635,11 @@ impl PySensorNoise {
             .or_raise(py)?;
         Ok((to_numpy(py, x), to_numpy(py, v), to_numpy(py, phi)))
     }
+}
+
+/// `Err(ParameterError)` naming `a` unless it is finite and >= 0.
+fn check_accelerometer(py: Python<'_>, a: f64) -> PyResult<()> {
+    add_accelerometer_noise(&mut [], a, 0, 0).or_raise(py)
 }
 
 /// The float field of `settings` called `name` in the Python API (None for `seed`).

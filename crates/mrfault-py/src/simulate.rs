@@ -1,11 +1,13 @@
 //! `simulate`: the plant (1)-(8) under a ground motion, and its result `Simulation`;
 //! `simulate_detect`: the same run fused with the offline detector.
 
+use mrfault_core::offline::simulate_building::{simulate_building, BuildingSimulation};
+use mrfault_core::IsolatorParams;
 use mrfault_core::{
     simulate as core_simulate, simulate_controlled, simulate_detect_with, simulate_into_columns,
     ControlLaw, ControlledSimulation, Error, Monitor, Simulation, SimulationColumns,
 };
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 
 use crate::arrays::samples;
@@ -19,6 +21,7 @@ use crate::ground_motion::PyGroundMotion;
 use crate::out_arrays::{out_error, writable};
 use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
 use crate::repr;
+use crate::superstructure::PySuperstructure;
 
 /// The plant's signals on the integration grid ``t[k] = k dt``, as returned by
 /// :func:`simulate`. All arrays have the same length, ``len(sim)``.
@@ -42,6 +45,13 @@ use crate::repr;
 /// voltage, u, damper_force : numpy.ndarray or None
 ///     With a damper: the commanded voltage [V], the effective voltage at the damper [V]
 ///     and its controllable force [N]; None otherwise.
+/// a_ground, a_base : numpy.ndarray
+///     The ground's and the isolated base slab's absolute accelerations [m/s^2]: what
+///     accelerometers record (without a superstructure ``a_base = -(c v + Phi) / m``,
+///     eq 1; ``a_ground = -f / m``).
+/// a_floors : numpy.ndarray or None
+///     With a :class:`Superstructure`: the floors' absolute accelerations [m/s^2], shape
+///     ``(len(t), storeys)``, storey 1 first; None otherwise.
 #[pyclass(module = "mrfault._core", name = "Simulation", frozen)]
 pub struct PySimulation {
     /// Time [s].
@@ -75,12 +85,16 @@ pub struct PySimulation {
     /// damper.
     #[pyo3(get)]
     damper_force: Option<Py<PyArray1<f64>>>,
+    /// `(a_ground, a_base, a_floors)` of a building run; None: derived from eq (1).
+    accelerations: Option<(Py<PyArray1<f64>>, Py<PyArray1<f64>>, Py<PyArray2<f64>>)>,
+    /// `(m, c)` of the run, for the derived accelerations.
+    mass_damping: (f64, f64),
     len: usize,
 }
 
 impl PySimulation {
     /// The Python object of a core result; the arrays take ownership of its vectors.
-    pub(crate) fn new(py: Python<'_>, sim: Simulation) -> Self {
+    pub(crate) fn new(py: Python<'_>, sim: Simulation, params: &IsolatorParams) -> Self {
         let len = sim.t.len();
         Self {
             t: to_numpy(py, sim.t),
@@ -93,17 +107,43 @@ impl PySimulation {
             voltage: None,
             u: None,
             damper_force: None,
+            accelerations: None,
+            mass_damping: (params.m, params.c),
             len,
         }
     }
 
+    /// The Python object of a building run.
+    pub(crate) fn building(
+        py: Python<'_>,
+        run: BuildingSimulation,
+        params: &IsolatorParams,
+    ) -> PyResult<Self> {
+        let storeys = run.storeys;
+        let rows = run.a_base.len();
+        let floors = numpy::ndarray::Array2::from_shape_vec((rows, storeys), run.a_floors)
+            .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+        Ok(Self {
+            accelerations: Some((
+                to_numpy(py, run.a_ground),
+                to_numpy(py, run.a_base),
+                PyArray2::from_owned_array(py, floors).unbind(),
+            )),
+            ..Self::new(py, run.sim, params)
+        })
+    }
+
     /// The Python object of a controlled run.
-    pub(crate) fn controlled(py: Python<'_>, run: ControlledSimulation) -> Self {
+    pub(crate) fn controlled(
+        py: Python<'_>,
+        run: ControlledSimulation,
+        params: &IsolatorParams,
+    ) -> Self {
         Self {
             voltage: Some(to_numpy(py, run.voltage)),
             u: Some(to_numpy(py, run.u)),
             damper_force: Some(to_numpy(py, run.damper_force)),
-            ..Self::new(py, run.sim)
+            ..Self::new(py, run.sim, params)
         }
     }
 
@@ -158,8 +198,70 @@ impl PySimulation {
     }
 }
 
+impl PySimulation {
+    /// The ground's acceleration (derived as ``-f / m`` without a superstructure).
+    pub(crate) fn a_ground_array<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        if let Some((a, _, _)) = &self.accelerations {
+            return Ok(a.bind(py).clone());
+        }
+        let f = self.f.bind(py).try_readonly()?;
+        let m = self.mass_damping.0;
+        Ok(PyArray1::from_iter(
+            py,
+            f.as_slice()?.iter().map(|f| -f / m),
+        ))
+    }
+
+    /// The base slab's acceleration.
+    pub(crate) fn a_base_array<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        if let Some((_, a, _)) = &self.accelerations {
+            return Ok(a.bind(py).clone());
+        }
+        let (v, phi) = (
+            self.v.bind(py).try_readonly()?,
+            self.phi.bind(py).try_readonly()?,
+        );
+        let (m, c) = self.mass_damping;
+        let values = v
+            .as_slice()?
+            .iter()
+            .zip(phi.as_slice()?)
+            .map(|(v, p)| -(c * v + p) / m);
+        Ok(PyArray1::from_iter(py, values))
+    }
+
+    /// The floors' accelerations, None without a superstructure.
+    pub(crate) fn a_floors_array<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f64>>> {
+        self.accelerations
+            .as_ref()
+            .map(|(_, _, a)| a.bind(py).clone())
+    }
+}
+
 #[pymethods]
 impl PySimulation {
+    /// Absolute ground acceleration [m/s^2].
+    #[getter]
+    fn a_ground<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.a_ground_array(py)
+    }
+
+    /// Absolute acceleration of the isolated base slab [m/s^2].
+    #[getter]
+    fn a_base<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.a_base_array(py)
+    }
+
+    /// Absolute floor accelerations [m/s^2], ``(len(t), storeys)``; None without a
+    /// superstructure.
+    #[getter]
+    fn a_floors<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f64>>> {
+        self.a_floors_array(py)
+    }
+
     fn __len__(&self) -> usize {
         self.len
     }
@@ -251,7 +353,7 @@ real_arg!(duration_arg, "duration", optional);
 /// >>> len(sim), float(sim.t[-1])
 /// (5001, 5.0)
 #[pyfunction]
-#[pyo3(signature = (ground_motion, *, params=None, fault=None, dt=1e-3, duration=None, damper=None, control=None, out=None))]
+#[pyo3(signature = (ground_motion, *, params=None, fault=None, dt=1e-3, duration=None, damper=None, control=None, out=None, superstructure=None))]
 #[allow(clippy::too_many_arguments)] // the plant's keyword options
 pub fn simulate(
     py: Python<'_>,
@@ -263,7 +365,26 @@ pub fn simulate(
     damper: Option<&Bound<'_, PyMRDamper>>,
     control: Option<&Bound<'_, PyAny>>,
     out: Option<&Bound<'_, PyAny>>,
+    superstructure: Option<&Bound<'_, PySuperstructure>>,
 ) -> PyResult<Py<PySimulation>> {
+    if let Some(storeys) = superstructure {
+        if out.is_some() || damper.is_some() || control.is_some() {
+            return Err(parameter_error(
+                py,
+                "`superstructure` takes no `out`, `damper` or `control` (a passive run of \
+                 a new building)"
+                    .into(),
+            ));
+        }
+        let params = params_or_default(params);
+        let ground = &ground_motion.get().inner;
+        let fault = fault.map(|f| &f.get().inner);
+        let storeys = &storeys.get().inner;
+        let run = py
+            .detach(|| simulate_building(ground, &params, storeys, fault, dt, duration))
+            .or_raise(py)?;
+        return Py::new(py, PySimulation::building(py, run, &params)?);
+    }
     let out = out
         .map(|o| {
             o.cast::<PySimulation>().cloned().map_err(|_| {
@@ -309,14 +430,14 @@ pub fn simulate(
         let sim = py
             .detach(|| core_simulate(ground, &params, fault, dt, duration))
             .or_raise(py)?;
-        return Py::new(py, PySimulation::new(py, sim));
+        return Py::new(py, PySimulation::new(py, sim, &params));
     };
     let law = control_law(control, &params)?;
     let damper = damper.get().inner;
     let run = py
         .detach(|| simulate_controlled(ground, &params, &damper, &law, fault, dt, duration))
         .or_raise(py)?;
-    Py::new(py, PySimulation::controlled(py, run))
+    Py::new(py, PySimulation::controlled(py, run, &params))
 }
 
 /// The name of an argument's type, for messages.
@@ -464,5 +585,8 @@ pub fn simulate_detect(
             })
         })
         .or_raise(py)?;
-    Ok((PySimulation::new(py, sim), PyDetection::new(py, det)?))
+    Ok((
+        PySimulation::new(py, sim, &params),
+        PyDetection::new(py, det)?,
+    ))
 }

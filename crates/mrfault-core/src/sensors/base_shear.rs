@@ -70,6 +70,15 @@ impl BaseShear {
         })
     }
 
+    /// Whether decoded masses are ones [`Self::new`] accepts (their sum not rechecked).
+    pub(crate) fn is_consistent(&self) -> bool {
+        self.floors <= MAX_FLOORS
+            && self.c.is_finite()
+            && std::iter::once(&self.base)
+                .chain(&self.floor_masses[..self.floors])
+                .all(|m| m.is_finite() && *m > 0.0)
+    }
+
     /// `sum_i m_i a_i` [N], NaN if an acceleration used is non-finite.
     #[inline(always)]
     pub fn inertia(&self, ch: &Channels) -> f64 {

@@ -59,6 +59,14 @@ impl BuildingFrontEnd {
     pub fn shear(&self) -> &BaseShear {
         &self.shear
     }
+
+    /// Whether a decoded front end fits a monitor at `dt` and is a state it can reach.
+    pub(crate) fn is_consistent(&self, dt: f64) -> bool {
+        self.dt == dt
+            && self.shear.is_consistent()
+            && self.state.iter().all(|v| v.is_finite())
+            && self.a_prev.is_finite()
+    }
 }
 
 impl FrontEnd for BuildingFrontEnd {

@@ -68,6 +68,16 @@ impl LabFrontEnd {
         })
     }
 
+    /// Whether a decoded front end fits a monitor at `dt` and its own look-ahead.
+    pub(crate) fn is_consistent(&self, dt: f64) -> bool {
+        let len = 2 * self.lookahead + 1;
+        self.dt == dt
+            && (1..=MAX_LOOKAHEAD).contains(&self.lookahead)
+            && self.x.len() == len
+            && self.phi.len() == len
+            && self.returned <= self.pushed
+    }
+
     /// The sample `i` from the window of samples `first..=last` (all held).
     #[inline]
     fn sample(&self, i: u64, first: u64, last: u64) -> Sample {

@@ -2,6 +2,7 @@
 //! quantisation and decimation, the seeded generator they draw from, and the front ends
 //! that turn the sensors a structure has into the observer's `x, v, Phi`.
 
+pub mod accelerometer_noise;
 pub mod accelerometers;
 pub mod base_shear;
 pub mod building;

@@ -113,6 +113,25 @@ impl SensorFrontEnd {
         }
     }
 
+    /// `Ok` if a front end decoded from a checkpoint is one its constructor could have
+    /// built for a monitor at step `dt`, in a state it could reach; else what is wrong.
+    pub fn check_restored(&self, dt: f64) -> std::result::Result<(), String> {
+        let ok = match self {
+            Self::Paper(_) => true,
+            Self::Lab(f) => f.is_consistent(dt),
+            Self::Building(f) => f.is_consistent(dt),
+            Self::Accelerometers(f) => f.is_consistent(dt),
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(format!(
+                "holds a {} front end inconsistent with its settings",
+                self.set().name()
+            ))
+        }
+    }
+
     /// Floor accelerometers it reads.
     pub fn floors(&self) -> usize {
         match self {

@@ -1,0 +1,179 @@
+//! The sensor front ends for the bindings: channels by keyword to the observer's
+//! `x, v, Phi` (offline), and the channel checks the streaming `Monitor` shares.
+
+use mrfault_core::sensors::front_end::{Channels, SensorSet};
+use mrfault_core::sensors::offline::{observer_inputs, ChannelColumns};
+use mrfault_core::sensors::sets::SensorFrontEnd;
+use mrfault_core::{Error, IsolatorParams};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+
+use crate::arrays::{samples, to_numpy};
+use crate::errors::{to_py_err, OrRaise};
+use crate::params::{params_or_default, PyIsolatorParams};
+
+/// The set named by which channels are given, and whether floors are.
+pub(crate) fn set_of(
+    py: Python<'_>,
+    given: &[(&'static str, bool)],
+) -> PyResult<(SensorSet, bool)> {
+    SensorSet::from_channels(given.iter().filter(|(_, g)| *g).map(|(n, _)| *n)).or_raise(py)
+}
+
+/// A front end of the set `channels` names.
+pub(crate) fn front_end(
+    py: Python<'_>,
+    set: SensorSet,
+    dt: f64,
+    params: &IsolatorParams,
+    lag: usize,
+    floors: usize,
+    masses: Option<&[f64]>,
+    lookahead: Option<usize>,
+) -> PyResult<SensorFrontEnd> {
+    SensorFrontEnd::new(set, dt, params, lag, floors, masses, lookahead).or_raise(py)
+}
+
+/// One sample's channels for `front`, refusing a missing channel or one the set does not
+/// take (naming it).
+pub(crate) fn channels_of(
+    py: Python<'_>,
+    front: &SensorFrontEnd,
+    values: [(&'static str, Option<f64>); 5],
+    a_floors: Option<Vec<f64>>,
+) -> PyResult<Channels> {
+    let set = front.set();
+    let takes = |name: &str| match set {
+        SensorSet::Paper => matches!(name, "x" | "v" | "phi"),
+        SensorSet::Lab => matches!(name, "x" | "phi"),
+        SensorSet::Building => matches!(name, "x" | "a_base" | "a_ground"),
+        SensorSet::Accelerometers => matches!(name, "a_base" | "a_ground"),
+    };
+    let mut out = [f64::NAN; 5];
+    for (slot, (name, value)) in out.iter_mut().zip(values) {
+        match (takes(name), value) {
+            (true, Some(v)) => *slot = v,
+            (true, None) => {
+                return Err(input(
+                    py,
+                    name,
+                    format!("is missing: the {} set takes it", set.name()),
+                ))
+            }
+            (false, Some(_)) => {
+                return Err(input(
+                    py,
+                    name,
+                    format!("is not a channel of this monitor's {} set", set.name()),
+                ))
+            }
+            (false, None) => {}
+        }
+    }
+    let floors = front.floors();
+    let mut ch = Channels {
+        x: out[0],
+        v: out[1],
+        phi: out[2],
+        a_base: out[3],
+        a_ground: out[4],
+        ..Channels::default()
+    };
+    match (floors, a_floors) {
+        (0, None) => {}
+        (0, Some(_)) => return Err(input(py, "a_floors", "this monitor has no floors".into())),
+        (_, None) => {
+            return Err(input(
+                py,
+                "a_floors",
+                format!("is missing: {floors} floors"),
+            ))
+        }
+        (n, Some(f)) if f.len() != n => {
+            return Err(input(
+                py,
+                "a_floors",
+                format!("has {} values, this monitor has {n} floors", f.len()),
+            ))
+        }
+        (n, Some(f)) => ch.a_floors[..n].copy_from_slice(&f),
+    }
+    Ok(ch)
+}
+
+fn input(py: Python<'_>, name: &'static str, problem: String) -> PyErr {
+    to_py_err(py, Error::Input { name, problem })
+}
+
+/// The observer's inputs ``(x, v, phi)`` from the channels given by keyword (internal:
+/// :func:`mrfault.detect` calls it for any set but the paper's).
+#[pyfunction]
+#[pyo3(signature = (n, *, dt, params=None, lag=20, x=None, v=None, phi=None, a_base=None, a_ground=None, a_floors=None, floors=0, masses=None, lookahead=None, offline=true))]
+#[allow(clippy::too_many_arguments)]
+pub fn _observer_inputs(
+    py: Python<'_>,
+    n: usize,
+    dt: f64,
+    params: Option<&Bound<'_, PyIsolatorParams>>,
+    lag: usize,
+    x: Option<&Bound<'_, PyAny>>,
+    v: Option<&Bound<'_, PyAny>>,
+    phi: Option<&Bound<'_, PyAny>>,
+    a_base: Option<&Bound<'_, PyAny>>,
+    a_ground: Option<&Bound<'_, PyAny>>,
+    a_floors: Option<&Bound<'_, PyAny>>,
+    floors: usize,
+    masses: Option<&Bound<'_, PyAny>>,
+    lookahead: Option<usize>,
+    offline: bool,
+) -> PyResult<(
+    Py<PyArray1<f64>>,
+    Py<PyArray1<f64>>,
+    Py<PyArray1<f64>>,
+    &'static str,
+)> {
+    let params = params_or_default(params);
+    let column = |c: Option<&Bound<'_, PyAny>>, name| c.map(|c| samples(c, name)).transpose();
+    let (x, v, phi) = (column(x, "x")?, column(v, "v")?, column(phi, "phi")?);
+    let (a_base, a_ground) = (column(a_base, "a_base")?, column(a_ground, "a_ground")?);
+    let a_floors = column(a_floors, "a_floors")?;
+    let masses = column(masses, "masses")?;
+    let (set, _) = set_of(
+        py,
+        &[
+            ("x", x.is_some()),
+            ("v", v.is_some()),
+            ("phi", phi.is_some()),
+            ("a_base", a_base.is_some()),
+            ("a_ground", a_ground.is_some()),
+            ("a_floors", a_floors.is_some()),
+        ],
+    )?;
+    let mut front = front_end(
+        py,
+        set,
+        dt,
+        &params,
+        lag,
+        floors,
+        masses.as_deref(),
+        lookahead,
+    )?;
+    let columns = ChannelColumns {
+        x: x.as_deref(),
+        v: v.as_deref(),
+        phi: phi.as_deref(),
+        a_base: a_base.as_deref(),
+        a_ground: a_ground.as_deref(),
+        a_floors: a_floors.as_deref(),
+    };
+    let [x, v, phi] = py
+        .detach(|| observer_inputs(&mut front, &columns, n, dt, offline))
+        .or_raise(py)?;
+    Ok((
+        to_numpy(py, x),
+        to_numpy(py, v),
+        to_numpy(py, phi),
+        set.name(),
+    ))
+}
