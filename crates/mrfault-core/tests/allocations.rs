@@ -49,6 +49,7 @@ fn allocations_during(f: impl FnOnce()) -> usize {
 
 fn main() {
     stepping_allocates_nothing_and_batches_allocate_only_their_outputs();
+    every_sensor_set_steps_without_allocating();
     eprintln!("allocations: every check passed");
 }
 
@@ -331,4 +332,62 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
     let (short, long) = (fewest(3.0), fewest(12.0));
     eprintln!("sweep: {short} allocations for 3 s of 8 scenarios, {long} for 12 s");
     assert_eq!(short, long);
+}
+
+/// Every sensor front end behind a monitor: 10^5 samples each, resets included, counted
+/// after construction (the lab set's window is allocated once, by its constructor).
+fn every_sensor_set_steps_without_allocating() {
+    use mrfault_core::model::superstructure::Superstructure;
+    use mrfault_core::offline::simulate_building::simulate_building;
+    use mrfault_core::sensors::front_end::{Channels, SensorSet};
+    use mrfault_core::sensors::monitor::SensorMonitor;
+    use mrfault_core::sensors::sets::SensorFrontEnd;
+
+    let p = IsolatorParams::default();
+    let g = DetectorGains::default();
+    let gm = synthetic_quake(2, 12.0, 0.01, 3.0);
+    let storeys = Superstructure::uniform(p.m, 5, 0.5, 0.05).unwrap();
+    let run = simulate_building(&gm, &p, &storeys, None, 1e-3, None).unwrap();
+    let mut masses = vec![p.m - storeys.total_mass()];
+    masses.extend_from_slice(storeys.masses());
+    let cases: [(SensorSet, usize, Option<&[f64]>); 5] = [
+        (SensorSet::Paper, 0, None),
+        (SensorSet::Lab, 0, None),
+        (SensorSet::Building, 0, None),
+        (SensorSet::Building, 5, Some(&masses)),
+        (SensorSet::Accelerometers, 5, Some(&masses)),
+    ];
+    for (set, floors, masses) in cases {
+        let front = SensorFrontEnd::new(set, 1e-3, &p, 20, floors, masses, None).unwrap();
+        let monitor = Monitor::new(&p, &g, 1e-3, 20, &SequentialSettings::default()).unwrap();
+        let mut sensors = SensorMonitor::new(front, monitor);
+        let n = run.sim.t.len();
+        let count = allocations_during(|| {
+            let mut alarms = 0usize;
+            for j in 0..100_000 {
+                let k = j % n;
+                if k == 0 {
+                    sensors.reset();
+                }
+                let mut ch = Channels {
+                    x: run.sim.x[k],
+                    v: run.sim.v[k],
+                    phi: run.sim.phi[k],
+                    a_base: run.a_base[k],
+                    a_ground: run.a_ground[k],
+                    ..Channels::default()
+                };
+                ch.a_floors[..floors].copy_from_slice(&run.a_floors[k * 5..k * 5 + floors]);
+                if let Some(step) = sensors.update(&ch).unwrap() {
+                    alarms += usize::from(step.alarm());
+                }
+            }
+            std::hint::black_box(alarms);
+        });
+        eprintln!(
+            "{} set ({floors} floors): {count} allocations in 1e5 samples",
+            set.name()
+        );
+        assert_eq!(count, 0, "{} set allocates", set.name());
+    }
 }
