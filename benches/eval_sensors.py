@@ -165,12 +165,15 @@ def main() -> int:
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--sets", default=",".join(SETS))
+    parser.add_argument("--healthy-only", action="store_true",
+                        help="no faults: false alarms over more healthy hours (use --seeds)")
     args = parser.parse_args()
     records = EVALUATE_RECORDS[:2] if args.quick else EVALUATE_RECORDS
     seeds = 1 if args.quick else args.seeds
     rates = (1000,) if args.quick else (1000, 200)
     sets = tuple(args.sets.split(","))
-    jobs = [(r, s, rate, sets, FAULTS) for r in records for s in range(seeds) for rate in rates]
+    faults = () if args.healthy_only else FAULTS
+    jobs = [(r, s, rate, sets, faults) for r in records for s in range(seeds) for rate in rates]
     rows: list[dict] = []
     with ProcessPoolExecutor(args.workers) as pool:
         for chunk in pool.map(run_record, jobs):

@@ -41,7 +41,11 @@ fn lab_slope_of_a_sine_is_its_derivative_within_the_window_bias() {
     let mut worst = 0.0_f64;
     for k in 0..2000 {
         let t = k as f64 * DT;
-        let ch = Channels { x: (omega * t).sin(), phi: 1.0, ..Channels::default() };
+        let ch = Channels {
+            x: (omega * t).sin(),
+            phi: 1.0,
+            ..Channels::default()
+        };
         if let Some(s) = front.push(&ch) {
             let i = k - l;
             if i >= l {
@@ -50,7 +54,10 @@ fn lab_slope_of_a_sine_is_its_derivative_within_the_window_bias() {
             }
         }
     }
-    assert!(worst < bias_bound, "slope error {worst} beyond {bias_bound}");
+    assert!(
+        worst < bias_bound,
+        "slope error {worst} beyond {bias_bound}"
+    );
     assert!(worst > 0.0, "a line fit cannot be exact on a sine");
 }
 
@@ -66,7 +73,11 @@ fn lab_noise_matches_the_least_squares_formula() {
     let (mut sum2, mut count) = (0.0, 0usize);
     for k in 0..200_000 {
         let (x, _, _) = noise.sample(0.0, 0.0, 0.0);
-        if let Some(s) = front.push(&Channels { x, phi: 0.0, ..Channels::default() }) {
+        if let Some(s) = front.push(&Channels {
+            x,
+            phi: 0.0,
+            ..Channels::default()
+        }) {
             if k >= 3 * l {
                 sum2 += s.v * s.v;
                 count += 1;
@@ -75,7 +86,10 @@ fn lab_noise_matches_the_least_squares_formula() {
     }
     let rms = (sum2 / count as f64).sqrt();
     // 2e5 correlated samples (window 41): the rms is known to about 1 %.
-    assert!((rms / expected - 1.0).abs() < 0.03, "rms {rms}, formula {expected}");
+    assert!(
+        (rms / expected - 1.0).abs() < 0.03,
+        "rms {rms}, formula {expected}"
+    );
 }
 
 #[test]
@@ -88,14 +102,22 @@ fn base_shear_of_the_building_plant_is_its_restoring_force() {
     masses.extend_from_slice(storeys.masses());
     let front =
         SensorFrontEnd::new(SensorSet::Building, DT, &p, 20, 5, Some(&masses), None).unwrap();
-    let SensorFrontEnd::Building(b) = front else { unreachable!() };
+    let SensorFrontEnd::Building(b) = front else {
+        unreachable!()
+    };
     let peak = run.sim.phi.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     for k in 0..run.sim.t.len() {
-        let mut ch = Channels { a_base: run.a_base[k], ..Channels::default() };
+        let mut ch = Channels {
+            a_base: run.a_base[k],
+            ..Channels::default()
+        };
         ch.a_floors[..5].copy_from_slice(&run.a_floors[k * 5..k * 5 + 5]);
         let phi = b.shear().restoring_force(&ch, run.sim.v[k]);
         // Rounding of a sum of six products of size m a: 1e-12 of the peak.
-        assert!((phi - run.sim.phi[k]).abs() <= 1e-12 * peak * 1e3, "sample {k}");
+        assert!(
+            (phi - run.sim.phi[k]).abs() <= 1e-12 * peak * 1e3,
+            "sample {k}"
+        );
     }
 }
 
@@ -111,7 +133,12 @@ fn building_filter_tracks_the_velocity() {
         let a_ground = gm.accel_at(sim.t[k]);
         let a_base = -(p.c * sim.v[k] + sim.phi[k]) / p.m;
         let s = front
-            .push(&Channels { x: sim.x[k], a_base, a_ground, ..Channels::default() })
+            .push(&Channels {
+                x: sim.x[k],
+                a_base,
+                a_ground,
+                ..Channels::default()
+            })
             .unwrap();
         worst = worst.max((s.v - sim.v[k]).abs());
     }
@@ -144,7 +171,11 @@ fn offline_baseline_correction_removes_an_accelerometer_offset() {
     // Against the truth: what a line fit cannot remove is the response's own trend,
     // 13 % of the peak rms on this synthetic record that ends in strong motion (2-5 mm of
     // 150-400 mm on the PEER records, benches/eval_sensors.py); 20 % fails a broken fit.
-    let rms = (clean.iter().zip(&sim.x).map(|(a, b)| (a - b).powi(2)).sum::<f64>()
+    let rms = (clean
+        .iter()
+        .zip(&sim.x)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
         / clean.len() as f64)
         .sqrt();
     assert!(rms < 0.2 * peak_x, "rms x error {rms} of peak {peak_x}");
@@ -157,8 +188,14 @@ fn streaming_equals_offline_for_the_causal_sets_and_the_lab_interior() {
     let sim = simulate(&gm, &p, None, DT, None).unwrap();
     let n = sim.t.len();
     let a_ground: Vec<f64> = sim.t.iter().map(|&t| gm.accel_at(t)).collect();
-    let a_base: Vec<f64> = (0..n).map(|k| -(p.c * sim.v[k] + sim.phi[k]) / p.m).collect();
-    for set in [SensorSet::Lab, SensorSet::Building, SensorSet::Accelerometers] {
+    let a_base: Vec<f64> = (0..n)
+        .map(|k| -(p.c * sim.v[k] + sim.phi[k]) / p.m)
+        .collect();
+    for set in [
+        SensorSet::Lab,
+        SensorSet::Building,
+        SensorSet::Accelerometers,
+    ] {
         let mut front = SensorFrontEnd::new(set, DT, &p, 20, 0, None, None).unwrap();
         let columns = ChannelColumns {
             x: Some(&sim.x),
@@ -182,8 +219,15 @@ fn streaming_equals_offline_for_the_causal_sets_and_the_lab_interior() {
             };
             if let Some(step) = streaming.update(&ch).unwrap() {
                 let i = k - lag;
-                assert_eq!(step.output.input.v.to_bits(), v[i].to_bits(), "{set:?} v at {i}");
-                assert_eq!(step.decision.verdict, offline.verdict[i], "{set:?} verdict at {i}");
+                assert_eq!(
+                    step.output.input.v.to_bits(),
+                    v[i].to_bits(),
+                    "{set:?} v at {i}"
+                );
+                assert_eq!(
+                    step.decision.verdict, offline.verdict[i],
+                    "{set:?} verdict at {i}"
+                );
                 decided += 1;
             }
         }
@@ -194,20 +238,39 @@ fn streaming_equals_offline_for_the_causal_sets_and_the_lab_interior() {
 #[test]
 fn a_non_finite_channel_is_a_dropout() {
     let p = IsolatorParams::default();
-    for set in [SensorSet::Lab, SensorSet::Building, SensorSet::Accelerometers] {
+    for set in [
+        SensorSet::Lab,
+        SensorSet::Building,
+        SensorSet::Accelerometers,
+    ] {
         let mut front = SensorFrontEnd::new(set, DT, &p, 20, 0, None, None).unwrap();
         let l = front.lookahead();
         let mut outputs = Vec::new();
         for k in 0..100 {
             let bad = if k == 50 { f64::NAN } else { 0.001 * k as f64 };
             let ch = match set {
-                SensorSet::Lab => Channels { x: 0.001, phi: bad, ..Channels::default() },
-                _ => Channels { x: 0.0, a_base: bad, a_ground: 0.0, ..Channels::default() },
+                SensorSet::Lab => Channels {
+                    x: 0.001,
+                    phi: bad,
+                    ..Channels::default()
+                },
+                _ => Channels {
+                    x: 0.0,
+                    a_base: bad,
+                    a_ground: 0.0,
+                    ..Channels::default()
+                },
             };
             outputs.extend(front.push(&ch));
         }
-        assert!(!outputs[50].is_finite(), "{set:?}: the sample with a NaN channel");
-        assert!(outputs[49].is_finite() && outputs[51].is_finite(), "{set:?}: its neighbours");
+        assert!(
+            !outputs[50].is_finite(),
+            "{set:?}: the sample with a NaN channel"
+        );
+        assert!(
+            outputs[49].is_finite() && outputs[51].is_finite(),
+            "{set:?}: its neighbours"
+        );
         assert_eq!(outputs.len(), 100 - l);
     }
 }
@@ -215,13 +278,25 @@ fn a_non_finite_channel_is_a_dropout() {
 #[test]
 fn channel_sets_and_masses_are_checked() {
     let p = IsolatorParams::default();
-    assert_eq!(SensorSet::from_channels(["x", "phi"]).unwrap(), (SensorSet::Lab, false));
+    assert_eq!(
+        SensorSet::from_channels(["x", "phi"]).unwrap(),
+        (SensorSet::Lab, false)
+    );
     assert_eq!(
         SensorSet::from_channels(["a_ground", "a_base", "a_floors", "x"]).unwrap(),
         (SensorSet::Building, true)
     );
-    for bad in [&["x"][..], &["x", "v"], &["x", "phi", "a_base"], &["x", "x", "phi"], &["y"]] {
-        assert!(SensorSet::from_channels(bad.iter().copied()).is_err(), "{bad:?}");
+    for bad in [
+        &["x"][..],
+        &["x", "v"],
+        &["x", "phi", "a_base"],
+        &["x", "x", "phi"],
+        &["y"],
+    ] {
+        assert!(
+            SensorSet::from_channels(bad.iter().copied()).is_err(),
+            "{bad:?}"
+        );
     }
     let within = [p.m * 0.5, p.m * 0.5 * (1.0 + 0.5e-6)];
     assert!(SensorFrontEnd::new(SensorSet::Building, DT, &p, 20, 1, Some(&within), None).is_ok());
@@ -230,7 +305,16 @@ fn channel_sets_and_masses_are_checked() {
     assert!(format!("{}", err.unwrap_err()).contains("params.m"));
     assert!(SensorFrontEnd::new(SensorSet::Building, DT, &p, 20, 2, Some(&within), None).is_err());
     let too_many = vec![1.0; MAX_FLOORS + 2];
-    assert!(SensorFrontEnd::new(SensorSet::Building, DT, &p, 20, MAX_FLOORS + 1, Some(&too_many), None).is_err());
+    assert!(SensorFrontEnd::new(
+        SensorSet::Building,
+        DT,
+        &p,
+        20,
+        MAX_FLOORS + 1,
+        Some(&too_many),
+        None
+    )
+    .is_err());
     assert!(SensorFrontEnd::new(SensorSet::Lab, DT, &p, 20, 0, None, Some(21)).is_err());
 }
 
@@ -239,7 +323,11 @@ fn a_sensor_monitor_checkpoint_resumes_bit_identically() {
     let p = IsolatorParams::default();
     let gm = synthetic_quake(8, 6.0, 0.01, 3.0);
     let sim = simulate(&gm, &p, None, DT, None).unwrap();
-    for set in [SensorSet::Lab, SensorSet::Building, SensorSet::Accelerometers] {
+    for set in [
+        SensorSet::Lab,
+        SensorSet::Building,
+        SensorSet::Accelerometers,
+    ] {
         let front = SensorFrontEnd::new(set, DT, &p, 20, 0, None, None).unwrap();
         let mut a = SensorMonitor::new(front, monitor());
         let channels = |k: usize| Channels {
@@ -257,7 +345,10 @@ fn a_sensor_monitor_checkpoint_resumes_bit_identically() {
         assert!(SensorMonitor::is_checkpoint(&bytes));
         let mut b = SensorMonitor::from_bytes(&bytes).unwrap();
         for k in half..sim.t.len() {
-            let (sa, sb) = (a.update(&channels(k)).unwrap(), b.update(&channels(k)).unwrap());
+            let (sa, sb) = (
+                a.update(&channels(k)).unwrap(),
+                b.update(&channels(k)).unwrap(),
+            );
             // Debug text, so that the NaN fields of an undetermined decision compare.
             assert_eq!(format!("{sa:?}"), format!("{sb:?}"), "{set:?} at {k}");
         }
@@ -265,4 +356,35 @@ fn a_sensor_monitor_checkpoint_resumes_bit_identically() {
         corrupted[30] ^= 1;
         assert!(SensorMonitor::from_bytes(&corrupted).is_err());
     }
+}
+
+#[test]
+fn accelerometers_streaming_drift_stays_bounded() {
+    // Ten minutes of accelerometer noise alone at 200 Hz: a plain double integration would
+    // wander sigma_a sqrt(dt) T^1.5 / sqrt(3) = 0.6 m; the high-pass keeps it at
+    // sigma_a sqrt(dt) / (2 omega_h^1.5), 63 mm rms at 0.005 Hz. 4 times that bounds the
+    // peak of a record this long with margin; a missing leak fails it tenfold.
+    use mrfault_core::sensors::accelerometers::HIGH_PASS_HZ;
+    use mrfault_core::sensors::rng::{Gaussian, SplitMix64, Xoshiro256PlusPlus};
+    let (dt, sigma) = (5e-3, 1e-2);
+    let p = IsolatorParams::default();
+    let mut front =
+        SensorFrontEnd::new(SensorSet::Accelerometers, dt, &p, 20, 0, None, None).unwrap();
+    let mut normals = Gaussian::new(Xoshiro256PlusPlus::from_splitmix(&mut SplitMix64::new(5)));
+    let mut peak = 0.0_f64;
+    for _ in 0..(600.0 / dt) as usize {
+        let ch = Channels {
+            a_base: sigma * normals.next_normal(),
+            a_ground: sigma * normals.next_normal(),
+            ..Channels::default()
+        };
+        peak = peak.max(front.push(&ch).unwrap().x.abs());
+    }
+    let omega = 2.0 * std::f64::consts::PI * HIGH_PASS_HZ;
+    // Two accelerometers: the relative acceleration's noise is sqrt(2) sigma.
+    let steady = std::f64::consts::SQRT_2 * sigma * dt.sqrt() / (2.0 * omega.powf(1.5));
+    assert!(
+        peak < 4.0 * steady,
+        "peak drift {peak} m, steady rms {steady} m"
+    );
 }

@@ -9,9 +9,10 @@
 //!   `v' = a_rel - omega_h v`, `x' = v - omega_h x`, a high-pass of corner
 //!   [`HIGH_PASS_HZ`] on each. It bounds the drift and costs phase, `2 atan(f_h / f)` on
 //!   `x` (1.4 deg at the isolator's 0.4 Hz), and it forgets a permanent offset of `x`
-//!   over `1 / omega_h` = 32 s. The bound is loose: white noise `sigma_a` at step `dt`
-//!   leaves `x` a steady error of `sigma_a sqrt(dt) / (2 omega_h^1.5)`, 28 mm at 0.01
-//!   m/s^2 and 1 kHz (reached after a few `1 / omega_h`). A corner of 0.02 Hz (3.5 mm)
+//!   over `1 / omega_h` = 32 s. The bound is loose: white noise of rms `sigma_a` on
+//!   `a_rel` at step `dt` leaves `x` a steady error of `sigma_a sqrt(dt) / (2
+//!   omega_h^1.5)`, 40 mm for two accelerometers of 0.01 m/s^2 at 1 kHz (`sigma_a =
+//!   sqrt(2) 0.01`; reached after a few `1 / omega_h`). A corner of 0.02 Hz (3.5 mm)
 //!   costs 6 deg of phase and, measured on El Centro and Loma Prieta, loses most
 //!   detections; 0.005 Hz keeps most of them (docs/sensors.md).
 //! - **Offline** ([`baseline_corrected`], the whole record, as record processing does):
