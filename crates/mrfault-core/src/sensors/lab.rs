@@ -35,7 +35,9 @@ pub fn default_lookahead(dt: f64, max: usize) -> usize {
 pub struct LabFrontEnd {
     dt: f64,
     lookahead: usize,
-    /// The last `2 lookahead + 1` samples of `x` and `Phi`, sample `k` at `k % len`.
+    /// The last `len = 2 lookahead + 1` samples of `x`, sample `k` at `k % len` and again
+    /// at `k % len + len` (a mirrored ring: every window is one contiguous slice), and of
+    /// `Phi` at `k % len`.
     x: Vec<f64>,
     phi: Vec<f64>,
     /// Samples pushed.
@@ -61,7 +63,7 @@ impl LabFrontEnd {
         Ok(Self {
             dt,
             lookahead,
-            x: vec![f64::NAN; len],
+            x: vec![f64::NAN; 2 * len],
             phi: vec![f64::NAN; len],
             pushed: 0,
             returned: 0,
@@ -73,7 +75,7 @@ impl LabFrontEnd {
         let len = 2 * self.lookahead + 1;
         self.dt == dt
             && (1..=MAX_LOOKAHEAD).contains(&self.lookahead)
-            && self.x.len() == len
+            && self.x.len() == 2 * len
             && self.phi.len() == len
             && self.returned <= self.pushed
     }
@@ -81,20 +83,35 @@ impl LabFrontEnd {
     /// The sample `i` from the window of samples `first..=last` (all held).
     #[inline]
     fn sample(&self, i: u64, first: u64, last: u64) -> Sample {
-        let len = self.x.len() as u64;
-        let at = |k: u64| (k % len) as usize;
-        let (xi, phi) = (self.x[at(i)], self.phi[at(i)]);
+        let len = self.phi.len();
+        let slot_i = (i % len as u64) as usize;
+        let (xi, phi) = (self.x[slot_i], self.phi[slot_i]);
         if !(xi.is_finite() && phi.is_finite()) {
             return DROPOUT;
         }
-        // Least-squares slope about the window's mean index, values relative to x_i.
-        let centre = 0.5 * (first + last) as f64;
-        let (mut num, mut den) = (0.0, 0.0);
-        for k in first..=last {
-            let d = k as f64 - centre;
-            num += d * (self.x[at(k)] - xi);
-            den += d * d;
+        // The window is contiguous in the mirrored ring. Least-squares slope about its
+        // mean index `centre`, values relative to x_i: sum (j - c)(x_j - x_i) / sum (j -
+        // c)^2, the denominator in closed form, the sum in four independent partial sums.
+        let start = (first % len as u64) as usize;
+        let count = (last - first) as usize + 1;
+        let window = &self.x[start..start + count];
+        let centre = 0.5 * (count - 1) as f64;
+        let mut partial = [0.0; 4];
+        let chunks = window.chunks_exact(4);
+        let rest = chunks.remainder();
+        for (c, chunk) in chunks.enumerate() {
+            for (lane, (&x, acc)) in chunk.iter().zip(&mut partial).enumerate() {
+                let d = (4 * c + lane) as f64 - centre;
+                *acc += d * (x - xi);
+            }
         }
+        let done = count - rest.len();
+        let mut num = (partial[0] + partial[1]) + (partial[2] + partial[3]);
+        for (j, &x) in rest.iter().enumerate() {
+            num += ((done + j) as f64 - centre) * (x - xi);
+        }
+        let n = count as f64;
+        let den = n * (n * n - 1.0) / 12.0;
         let v = num / (den * self.dt);
         if !v.is_finite() {
             return DROPOUT;
@@ -110,9 +127,10 @@ impl FrontEnd for LabFrontEnd {
 
     #[inline]
     fn push(&mut self, c: &Channels) -> Option<Sample> {
-        let len = self.x.len() as u64;
-        let slot = (self.pushed % len) as usize;
+        let len = self.phi.len();
+        let slot = (self.pushed % len as u64) as usize;
         self.x[slot] = c.x;
+        self.x[slot + len] = c.x;
         self.phi[slot] = c.phi;
         self.pushed += 1;
         let l = self.lookahead as u64;
