@@ -49,8 +49,10 @@ fn monitor_pass(monitor: &mut Monitor, run: &BuildingSimulation) {
 
 /// One front end's `push` over the record (channels built outside the count as in a DAQ
 /// loop, here inside: the copy is part of what a caller pays).
-#[inline(never)]
-fn front_pass(front: &mut SensorFrontEnd, run: &BuildingSimulation, floors: usize) {
+#[inline(always)]
+fn front_pass(front: &mut SensorFrontEnd, run: &BuildingSimulation, floors: usize, tag: u8) {
+    // A distinct constant per caller, so that the linker folds no two passes into one.
+    black_box(tag);
     front.reset();
     for k in 0..run.sim.t.len() {
         black_box(front.push(&channels(run, k, floors)));
@@ -59,19 +61,19 @@ fn front_pass(front: &mut SensorFrontEnd, run: &BuildingSimulation, floors: usiz
 
 #[inline(never)]
 fn lab_pass(f: &mut SensorFrontEnd, r: &BuildingSimulation) {
-    front_pass(f, r, 0)
+    front_pass(f, r, 0, 0)
 }
 #[inline(never)]
 fn building_pass(f: &mut SensorFrontEnd, r: &BuildingSimulation) {
-    front_pass(f, r, 0)
+    front_pass(f, r, 0, 1)
 }
 #[inline(never)]
 fn building5_pass(f: &mut SensorFrontEnd, r: &BuildingSimulation) {
-    front_pass(f, r, 5)
+    front_pass(f, r, 5, 2)
 }
 #[inline(never)]
 fn accelerometers_pass(f: &mut SensorFrontEnd, r: &BuildingSimulation) {
-    front_pass(f, r, 0)
+    front_pass(f, r, 0, 3)
 }
 
 fn main() {
