@@ -9,9 +9,8 @@ import pickle
 import mrfault as mf
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
-
 from reference import PAPER_PARAMS, bouc_wen_rate
+from scipy.integrate import solve_ivp
 
 #: Noise of the issue's targets: LVDT 0.1 mm, velocity 1 mm/s, load cell 1 kN,
 #: accelerometers 0.01 m/s^2 rms.
@@ -116,7 +115,8 @@ def test_default_building_has_the_stated_period_and_mass():
 def test_a_stiff_superstructure_is_the_rigid_plant(quake):
     # Storeys 100 times stiffer (fixed-base period 50 ms): the building moves nearly as
     # one mass, the paper's plant; what is left scales as (omega_iso / omega_1)^2, a few
-    # 1e-3 here, and the 5-storey default building differs by tens of %.
+    # 1e-3 here (measured 7.5e-3 of the peaks, both), and the 5-storey default building
+    # differs by tens of %.
     p = mf.IsolatorParams()
     soft = mf.Superstructure.uniform()
     stiff = mf.Superstructure(masses=soft.masses, stiffness=np.array(soft.stiffness) * 100,
@@ -124,7 +124,6 @@ def test_a_stiff_superstructure_is_the_rigid_plant(quake):
     rigid = mf.simulate(quake, duration=6.0)
     tall = mf.simulate(quake, superstructure=stiff, duration=6.0)
     peak = np.max(np.abs(rigid.x))
-    print(np.max(np.abs(tall.x - rigid.x)) / peak, np.max(np.abs(tall.a_base - rigid.a_base)) / np.max(np.abs(rigid.a_base)))
     assert np.max(np.abs(tall.x - rigid.x)) < 1e-2 * peak
     assert np.max(np.abs(tall.a_base - rigid.a_base)) < 5e-2 * np.max(np.abs(rigid.a_base))
     # Without a superstructure a_base is eq (1)'s.

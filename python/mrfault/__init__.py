@@ -61,8 +61,8 @@ from ._core import (
 from ._errors import InputError, MrFaultError, ParameterError, SimulationDiverged
 from ._verdict import Verdict
 from .evaluation import evaluate, evaluate_summary
-from .sensors import detect
 from .roc import evaluate_roc, roc_table
+from .sensors import detect
 
 __all__ = [
     "Alarm",

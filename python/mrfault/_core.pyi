@@ -34,7 +34,9 @@ __all__ = [
     "Simulation",
     "SimulationDiverged",
     "Step",
+    "Superstructure",
     "__version__",
+    "_observer_inputs",
     "_sweep",
     "_sweep_levels",
     "detect",
@@ -208,7 +210,41 @@ class Simulation:
     def u(self) -> _FloatArray | None: ...
     @property
     def damper_force(self) -> _FloatArray | None: ...
+    @property
+    def a_ground(self) -> _FloatArray: ...
+    @property
+    def a_base(self) -> _FloatArray: ...
+    @property
+    def a_floors(self) -> _FloatArray | None: ...
     def __len__(self) -> int: ...
+
+@final
+class Superstructure:
+    def __new__(
+        cls, *, masses: npt.ArrayLike, stiffness: npt.ArrayLike, damping_ratio: float = 0.05
+    ) -> Superstructure: ...
+    @staticmethod
+    def uniform(
+        *,
+        storeys: int = 5,
+        period: float = 0.5,
+        damping_ratio: float = 0.05,
+        params: IsolatorParams | None = None,
+    ) -> Superstructure: ...
+    @property
+    def masses(self) -> list[float]: ...
+    @property
+    def stiffness(self) -> list[float]: ...
+    @property
+    def damping_ratio(self) -> float: ...
+    @property
+    def damping(self) -> list[float]: ...
+    @property
+    def storeys(self) -> int: ...
+    @property
+    def fixed_base_periods(self) -> list[float]: ...
+    def detector_masses(self, params: IsolatorParams | None = None) -> list[float]: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, object]]: ...
 
 @final
 class MRDamper:
@@ -256,7 +292,14 @@ class SensorNoise:
         x_step: float = 0.0,
         v_step: float = 0.0,
         phi_step: float = 0.0,
+        a: float = 0.0,
     ) -> SensorNoise: ...
+    @property
+    def a(self) -> float: ...
+    def accelerations(
+        self, sim: Simulation
+    ) -> tuple[_FloatArray, _FloatArray, _FloatArray | None]: ...
+    def apply_accelerometer(self, values: npt.ArrayLike, index: int) -> _FloatArray: ...
     @property
     def x(self) -> float: ...
     @property
@@ -415,7 +458,12 @@ class Monitor:
         acceleration: Literal["velocity", "observer"] | None = None,
         damper: MRDamper | None = None,
         max_events: int = 1024,
+        channels: Sequence[str] | None = None,
+        masses: Sequence[float] | None = None,
+        lookahead: int | None = None,
     ) -> Monitor: ...
+    @property
+    def sensor_set(self) -> str: ...
     @property
     def lag(self) -> int: ...
     @property
@@ -438,7 +486,17 @@ class Monitor:
     def max_events(self) -> int: ...
     @property
     def discarded_events(self) -> int: ...
-    def update(self, x: float, v: float, phi: float, u: float | None = None) -> Step | None: ...
+    def update(
+        self,
+        x: float | None = None,
+        v: float | None = None,
+        phi: float | None = None,
+        u: float | None = None,
+        *,
+        a_base: float | None = None,
+        a_ground: float | None = None,
+        a_floors: Sequence[float] | None = None,
+    ) -> Step | None: ...
     def update_many(
         self,
         x: npt.ArrayLike,
@@ -532,7 +590,25 @@ def simulate(
     | npt.ArrayLike
     | None = None,
     out: Simulation | None = None,
+    superstructure: Superstructure | None = None,
 ) -> Simulation: ...
+def _observer_inputs(
+    n: int,
+    *,
+    dt: float,
+    params: IsolatorParams | None = None,
+    lag: int = 20,
+    x: npt.ArrayLike | None = None,
+    v: npt.ArrayLike | None = None,
+    phi: npt.ArrayLike | None = None,
+    a_base: npt.ArrayLike | None = None,
+    a_ground: npt.ArrayLike | None = None,
+    a_floors: npt.ArrayLike | None = None,
+    floors: int = 0,
+    masses: npt.ArrayLike | None = None,
+    lookahead: int | None = None,
+    offline: bool = True,
+) -> tuple[_FloatArray, _FloatArray, _FloatArray, str]: ...
 def detect(
     t: npt.ArrayLike,
     x: npt.ArrayLike,

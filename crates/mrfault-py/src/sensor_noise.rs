@@ -263,11 +263,7 @@ impl PySensorNoise {
         &self,
         py: Python<'py>,
         sim: &Bound<'py, PySimulation>,
-    ) -> PyResult<(
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyArray1<f64>>,
-        Option<Bound<'py, PyArray2<f64>>>,
-    )> {
+    ) -> PyResult<MeasuredAccelerations<'py>> {
         let seed = self.inner.seed;
         let noisy = |values: &Bound<'py, PyArray1<f64>>,
                      index: usize|
@@ -641,6 +637,13 @@ impl PySensorNoise {
 fn check_accelerometer(py: Python<'_>, a: f64) -> PyResult<()> {
     add_accelerometer_noise(&mut [], a, 0, 0).or_raise(py)
 }
+
+/// `(a_ground, a_base, a_floors)` measured.
+type MeasuredAccelerations<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+    Option<Bound<'py, PyArray2<f64>>>,
+);
 
 /// The float field of `settings` called `name` in the Python API (None for `seed`).
 fn float_slot<'a>(settings: &'a mut SensorNoiseSettings, name: &str) -> Option<&'a mut f64> {

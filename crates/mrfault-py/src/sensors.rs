@@ -21,6 +21,7 @@ pub(crate) fn set_of(
 }
 
 /// A front end of the set `channels` names.
+#[allow(clippy::too_many_arguments)] // the front end's construction arguments
 pub(crate) fn front_end(
     py: Python<'_>,
     set: SensorSet,
@@ -105,6 +106,14 @@ fn input(py: Python<'_>, name: &'static str, problem: String) -> PyErr {
     to_py_err(py, Error::Input { name, problem })
 }
 
+/// `(x, v, phi, set name)`.
+type ObserverInputs = (
+    Py<PyArray1<f64>>,
+    Py<PyArray1<f64>>,
+    Py<PyArray1<f64>>,
+    &'static str,
+);
+
 /// The observer's inputs ``(x, v, phi)`` from the channels given by keyword (internal:
 /// :func:`mrfault.detect` calls it for any set but the paper's).
 #[pyfunction]
@@ -126,12 +135,7 @@ pub fn _observer_inputs(
     masses: Option<&Bound<'_, PyAny>>,
     lookahead: Option<usize>,
     offline: bool,
-) -> PyResult<(
-    Py<PyArray1<f64>>,
-    Py<PyArray1<f64>>,
-    Py<PyArray1<f64>>,
-    &'static str,
-)> {
+) -> PyResult<ObserverInputs> {
     let params = params_or_default(params);
     let column = |c: Option<&Bound<'_, PyAny>>, name| c.map(|c| samples(c, name)).transpose();
     let (x, v, phi) = (column(x, "x")?, column(v, "v")?, column(phi, "phi")?);

@@ -52,6 +52,9 @@ use crate::superstructure::PySuperstructure;
 /// a_floors : numpy.ndarray or None
 ///     With a :class:`Superstructure`: the floors' absolute accelerations [m/s^2], shape
 ///     ``(len(t), storeys)``, storey 1 first; None otherwise.
+/// `(a_ground, a_base, a_floors)` of a building run.
+type Accelerations = (Py<PyArray1<f64>>, Py<PyArray1<f64>>, Py<PyArray2<f64>>);
+
 #[pyclass(module = "mrfault._core", name = "Simulation", frozen)]
 pub struct PySimulation {
     /// Time [s].
@@ -86,7 +89,7 @@ pub struct PySimulation {
     #[pyo3(get)]
     damper_force: Option<Py<PyArray1<f64>>>,
     /// `(a_ground, a_base, a_floors)` of a building run; None: derived from eq (1).
-    accelerations: Option<(Py<PyArray1<f64>>, Py<PyArray1<f64>>, Py<PyArray2<f64>>)>,
+    accelerations: Option<Accelerations>,
     /// `(m, c)` of the run, for the derived accelerations.
     mass_damping: (f64, f64),
     len: usize,
