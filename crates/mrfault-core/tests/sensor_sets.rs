@@ -388,3 +388,56 @@ fn accelerometers_streaming_drift_stays_bounded() {
         "peak drift {peak} m, steady rms {steady} m"
     );
 }
+
+#[test]
+fn lab_sliding_sums_equal_the_direct_slope() {
+    // The streaming slope slides its sums (recomputed every window); the direct sum over
+    // the window is the definition. Rounding only: 1e-9 of the peak velocity, over 2e4
+    // samples with a dropout in the middle (the sums restart after it).
+    let l = 20usize;
+    let omega = 2.0 * std::f64::consts::PI * 0.7;
+    let x: Vec<f64> = (0..20_000)
+        .map(|k| {
+            if k == 9_000 {
+                f64::NAN
+            } else {
+                0.2 * (omega * k as f64 * DT).sin() + 0.05
+            }
+        })
+        .collect();
+    let mut front = LabFrontEnd::new(DT, l).unwrap();
+    let den: f64 = (1..=l).map(|d| 2.0 * (d * d) as f64).sum();
+    let peak_v = 0.2 * omega;
+    let mut checked = 0;
+    for (k, &xk) in x.iter().enumerate() {
+        let Some(s) = front.push(&Channels {
+            x: xk,
+            phi: 1.0,
+            ..Channels::default()
+        }) else {
+            continue;
+        };
+        let i = k - l;
+        if i < l {
+            continue;
+        }
+        let window = &x[i - l..=i + l];
+        if window.iter().any(|v| !v.is_finite()) {
+            assert!(!s.v.is_finite(), "dropout expected at {i}");
+            continue;
+        }
+        let direct: f64 = window
+            .iter()
+            .enumerate()
+            .map(|(j, v)| (j as f64 - l as f64) * v)
+            .sum::<f64>()
+            / (den * DT);
+        assert!(
+            (s.v - direct).abs() < 1e-9 * peak_v,
+            "sample {i}: {} vs {direct}",
+            s.v
+        );
+        checked += 1;
+    }
+    assert!(checked > 19_000);
+}

@@ -8,6 +8,9 @@
 //! window, [`default_lookahead`]: 20 ms each side). **Bias:** the slope of a line fit
 //! over `+-T` attenuates a sinusoid of angular frequency `omega` by about
 //! `(omega T)^2 / 10`: 0.02 % at the isolator's 0.5 Hz, 0.6 % at 3 Hz, with `T = 20 ms`.
+//!
+//! **Cost.** A full window's two sums (`sum d x`, `sum x`) slide by one sample per
+//! output, recomputed every `2 L + 1` outputs and after a dropout: O(1) per sample.
 
 use serde::{Deserialize, Serialize};
 
@@ -44,6 +47,13 @@ pub struct LabFrontEnd {
     pushed: u64,
     /// Samples returned.
     returned: u64,
+    /// `[sum d x_(i+d), sum x_(i+d)]` over the full window centred on `sums_centre`
+    /// (`d = -L..=L`), slid by one sample per output and recomputed every `len` outputs
+    /// (so that rounding cannot accumulate) or after a non-finite `x` left the window.
+    sums: [f64; 2],
+    sums_centre: Option<u64>,
+    /// Index of the last non-finite `x` pushed.
+    last_bad: Option<u64>,
 }
 
 impl LabFrontEnd {
@@ -67,7 +77,57 @@ impl LabFrontEnd {
             phi: vec![f64::NAN; len],
             pushed: 0,
             returned: 0,
+            sums: [0.0; 2],
+            sums_centre: None,
+            last_bad: None,
         })
+    }
+
+    /// Sample `i`, whose full window `i - L..=i + L` is held, from the sliding sums;
+    /// `x_out` is `x_(i - L - 1)`, the value that just left the ring (NaN before the
+    /// first full window).
+    #[inline]
+    fn sample_full(&mut self, i: u64, x_out: f64) -> Sample {
+        let l = self.lookahead as u64;
+        let len = self.phi.len();
+        let slot_i = (i % len as u64) as usize;
+        let (xi, phi) = (self.x[slot_i], self.phi[slot_i]);
+        if self.last_bad.is_some_and(|b| b + l >= i) {
+            // A non-finite x in the window: a dropout, and the sums start again after it.
+            self.sums_centre = None;
+            return DROPOUT;
+        }
+        let lf = self.lookahead as f64;
+        let x_in = self.x[((i + l) % len as u64) as usize];
+        let [s, t] = self.sums;
+        self.sums = match self.sums_centre {
+            Some(c) if c + 1 == i && i % len as u64 != 0 => {
+                // S_i = S_(i-1) + L x_(i-L-1) + (L+1) x_(i+L) - T_i.
+                let t_new = t - x_out + x_in;
+                [s + lf * x_out + (lf + 1.0) * x_in - t_new, t_new]
+            }
+            _ => {
+                let start = ((i - l) % len as u64) as usize;
+                let window = &self.x[start..start + len];
+                let (mut s, mut t) = (0.0, 0.0);
+                for (j, &x) in window.iter().enumerate() {
+                    s += (j as f64 - lf) * x;
+                    t += x;
+                }
+                [s, t]
+            }
+        };
+        self.sums_centre = Some(i);
+        if !(xi.is_finite() && phi.is_finite()) {
+            return DROPOUT;
+        }
+        // sum d^2 over d = -L..=L.
+        let den = lf * (lf + 1.0) * (2.0 * lf + 1.0) / 3.0;
+        let v = self.sums[0] / (den * self.dt);
+        if !v.is_finite() {
+            return DROPOUT;
+        }
+        Sample::passive(xi, v, phi)
     }
 
     /// Whether a decoded front end fits a monitor at `dt` and its own look-ahead.
@@ -78,6 +138,8 @@ impl LabFrontEnd {
             && self.x.len() == 2 * len
             && self.phi.len() == len
             && self.returned <= self.pushed
+            && self.sums.iter().all(|v| v.is_finite())
+            && self.sums_centre.is_none_or(|c| c < self.pushed)
     }
 
     /// The sample `i` from the window of samples `first..=last` (all held).
@@ -129,9 +191,13 @@ impl FrontEnd for LabFrontEnd {
     fn push(&mut self, c: &Channels) -> Option<Sample> {
         let len = self.phi.len();
         let slot = (self.pushed % len as u64) as usize;
+        let x_out = self.x[slot];
         self.x[slot] = c.x;
         self.x[slot + len] = c.x;
         self.phi[slot] = c.phi;
+        if !c.x.is_finite() {
+            self.last_bad = Some(self.pushed);
+        }
         self.pushed += 1;
         let l = self.lookahead as u64;
         if self.pushed <= l {
@@ -139,7 +205,10 @@ impl FrontEnd for LabFrontEnd {
         }
         let i = self.pushed - 1 - l;
         self.returned += 1;
-        Some(self.sample(i, i.saturating_sub(l), self.pushed - 1))
+        if i >= l {
+            return Some(self.sample_full(i, x_out));
+        }
+        Some(self.sample(i, 0, self.pushed - 1))
     }
 
     fn drain(&mut self) -> Option<Sample> {
@@ -162,5 +231,8 @@ impl FrontEnd for LabFrontEnd {
         self.phi.fill(f64::NAN);
         self.pushed = 0;
         self.returned = 0;
+        self.sums = [0.0; 2];
+        self.sums_centre = None;
+        self.last_bad = None;
     }
 }
