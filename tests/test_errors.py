@@ -1262,7 +1262,7 @@ TYPE_ERRORS = [
     case("detect", detect(x=np.ones(10, dtype=complex)), TypeError, "`x`"),
     case("detect", detect(v=[object()] * 10), TypeError, "`v`"),
     case("detect", detect(v=[[0.0], [0.0, 1.0]] * 5), TypeError, "`v`"),  # ragged
-    case("detect", detect(phi=None), TypeError, "`phi` must be a 1-D array of real numbers"),
+    case("detect", detect(phi=None), mf.InputError, "is no sensor set"),
     case("detect", detect(dt="1e-3"), TypeError, "'dt'"),
     case("detect", detect(gains=mf.IsolatorParams()), TypeError, "'gains'"),
     case("GroundMotion", lambda: mf.GroundMotion("abc", dt=0.01), TypeError, "`accel`"),
@@ -2037,6 +2037,43 @@ SENSOR_NOISE_ERRORS = [
     case("SensorNoise", lambda: mf.SensorNoise(1e-4), TypeError, "positional"),
     case("SensorNoise", lambda: mf.SensorNoise(sigma=1.0), TypeError, "'sigma'"),
     case("SensorNoise.apply", lambda: NOISE.apply(ZEROS), TypeError, "'sim'"),
+    case("SensorNoise.accelerations", lambda: NOISE.accelerations(ZEROS), TypeError, "Simulation"),
+    case(
+        "SensorNoise.apply_accelerometer",
+        lambda: NOISE.apply_accelerometer(np.zeros((2, 5)), 0),
+        mf.InputError,
+        "`values` is invalid: must be a 1-D array",
+    ),
+    case(
+        "Superstructure",
+        lambda: mf.Superstructure(masses=[1.0, 2.0], stiffness=[1.0]),
+        mf.InputError,
+        "one stiffness per storey",
+    ),
+    case(
+        "Superstructure",
+        lambda: mf.Superstructure(masses=[1.0], stiffness=[-1.0]),
+        mf.InputError,
+        "`stiffness` is invalid: element 0 is -1, must be finite and > 0",
+    ),
+    case(
+        "Superstructure.uniform",
+        lambda: mf.Superstructure.uniform(storeys=0),
+        mf.InputError,
+        "`storeys` is invalid: is 0, must be 1 to 16",
+    ),
+    case(
+        "Superstructure.uniform",
+        lambda: mf.Superstructure.uniform(period=-1.0),
+        mf.ParameterError,
+        "`period` = -1 is invalid",
+    ),
+    case(
+        "Superstructure.detector_masses",
+        lambda: mf.Superstructure.uniform().detector_masses(params=3),
+        TypeError,
+        "IsolatorParams",
+    ),
     case("SensorNoise.apply", lambda: NOISE.apply((T, ZEROS, ZEROS, ZEROS)), TypeError, "'sim'"),
     case(
         "SensorNoise.apply_arrays",

@@ -258,6 +258,7 @@ def test_properties_and_defaults() -> None:
         "x_step": 1e-5,
         "v_step": 1e-4,
         "phi_step": 100.0,
+        "a": 0.0,
     }
     assert {name: getattr(FULL, name) for name in FULL.to_dict()} == FULL.to_dict()
     assert isinstance(FULL.seed, int) and isinstance(mf.SensorNoise(x=1).x, float)

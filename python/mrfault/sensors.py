@@ -12,10 +12,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._errors import InputError
-
-_CHANNELS = ("a_base", "a_ground", "a_floors", "masses", "lookahead")
-
+from ._errors import InputError, ParameterError
 
 def detect(
     t: Any,
@@ -24,122 +21,94 @@ def detect(
     phi: Any = None,
     u: Any = None,
     *,
+    params: Any = None,
+    gains: Any = None,
+    dt: float | None = None,
+    lag: int = 20,
+    memory: float = 0.3,
+    threshold: Any = None,
+    min_velocity: float = 0.01,
+    smoothing: float = 3.0,
+    warmup: float = 0.5,
+    confirm: float = 0.05,
+    regression: str | None = None,
+    acceleration: str | None = None,
+    damper: Any = None,
+    out: Any = None,
     a_base: Any = None,
     a_ground: Any = None,
     a_floors: Any = None,
     masses: Any = None,
     lookahead: int | None = None,
     baseline: str = "offline",
-    **options: Any,
 ) -> _core.Detection:
-    """Run the fault detector offline over a whole record, from any sensor set.
-
-    The positional call ``detect(t, x, v, phi)`` is the paper's set and runs exactly as
-    :func:`mrfault._core.detect` (bit for bit). By keyword, the other sets:
-
-    - ``detect(t, x=x, phi=phi)``: lab (LVDT and load cell), ``v`` the least-squares
-      slope of ``x`` over a centred window of ``2 lookahead + 1`` samples;
-    - ``detect(t, x=x, a_base=ab, a_ground=ag)``: building, ``Phi = -m a_base - c v``,
-      ``v`` from ``x`` fused with ``a_base - a_ground`` (complementary filter);
-    - ``detect(t, x=x, a_base=ab, a_floors=af, a_ground=ag, masses=ms)``: a building
-      with floors, ``Phi = -sum(m_i a_i) - c v``;
-    - ``detect(t, a_base=ab, a_ground=ag)`` (and floors): accelerometers only, ``x`` and
-      ``v`` integrated from the relative acceleration.
-
-    Parameters
-    ----------
-    t : array_like
-        Sample times [s], 1-D, uniform.
-    x, v, phi : array_like, optional
-        Displacement [m], velocity [m/s], restoring force [N], each of the length of `t`.
-    u : array_like, optional
-        Control input (paper's set only).
-    a_base, a_ground : array_like, optional
-        Absolute accelerations of the base slab and of the ground [m/s^2].
-    a_floors : array_like, optional
-        Absolute floor accelerations [m/s^2], shape ``(len(t), storeys)``, storey 1 first.
-    masses : array_like, optional
-        With `a_floors`: ``[base slab, storey 1, ...]`` [kg], summing to ``params.m``
-        within a relative 1e-6 (:meth:`Superstructure.detector_masses`).
-    lookahead : int, optional
-        The lab set's half-window [samples]; default 20 ms, at most `lag`.
-    baseline : {"offline", "streaming"}, default "offline"
-        The accelerometer set's drift control: baseline correction over the whole record
-        (``"offline"``), or the causal high-pass filters of the streaming
-        :class:`Monitor` (``"streaming"``).
-    **options
-        Every keyword of :func:`mrfault._core.detect` (``params``, ``lag``, ``threshold``,
-        ...).
-
-    Returns
-    -------
-    Detection
-        As :func:`mrfault._core.detect`, for the observer's ``x, v, phi``; its
-        ``sensor_set`` attribute is not set (the Detection class is the core's).
-
-    Raises
-    ------
-    InputError
-        For a combination of channels that is no set (naming what was given), a channel
-        of the wrong length or `a_floors` of the wrong shape, or `masses` that do not
-        match the floors or do not sum to ``params.m``.
-    ParameterError
-        For `lookahead` beyond `lag`, an unknown `baseline`, and as
-        :func:`mrfault._core.detect`.
-    """
+    options: dict[str, Any] = dict(
+        params=params, gains=gains, dt=dt, lag=lag, memory=memory, threshold=threshold,
+        min_velocity=min_velocity, smoothing=smoothing, warmup=warmup, confirm=confirm,
+        regression=regression, acceleration=acceleration, damper=damper, out=out,
+    )
     given = {"a_base": a_base, "a_ground": a_ground, "a_floors": a_floors, "masses": masses}
     if all(value is None for value in given.values()) and lookahead is None:
         if x is not None and v is not None and phi is not None:
             return _core.detect(t, x, v, phi, u, **options)
-    if u is not None:
-        raise InputError(
-            "input `u` is invalid: a control input goes with the paper's set (x, v, phi)",
-            "u",
-            "a control input goes with the paper's set (x, v, phi)",
-        )
+    if u is not None or damper is not None:
+        name = "u" if u is not None else "damper"
+        problem = "a control input and a damper go with the paper's set (x, v, phi)"
+        raise InputError(f"input `{name}` is invalid: {problem}", name, problem)
     if baseline not in ("offline", "streaming"):
-        raise _core_parameter_error("baseline", f"{baseline!r} is not 'offline' or 'streaming'")
+        raise ParameterError(
+            f"parameter `baseline` = {baseline!r} is invalid: 'offline' or 'streaming'",
+            "baseline", float("nan"), "'offline' or 'streaming'",
+        )
     t_arr = np.asarray(t, dtype=float)
     if t_arr.ndim != 1 or t_arr.size < 2:
-        raise InputError(
-            "input `t` is invalid: must be 1-D with at least 2 samples", "t", "1-D, >= 2 samples"
-        )
-    dt = float(options["dt"]) if options.get("dt") is not None else float(
-        (t_arr[-1] - t_arr[0]) / (t_arr.size - 1)
-    )
+        problem = f"has shape {t_arr.shape}, must be 1-D with at least 2 samples"
+        raise InputError(f"input `t` is invalid: {problem}", "t", problem)
+    step = float(dt) if dt is not None else float((t_arr[-1] - t_arr[0]) / (t_arr.size - 1))
     floors = 0
     floor_values = None
     if a_floors is not None:
         af = np.asarray(a_floors, dtype=float)
         if af.ndim != 2 or af.shape[0] != t_arr.size:
-            raise InputError(
-                f"input `a_floors` is invalid: has shape {af.shape}, must be "
-                f"(len(t), storeys) = ({t_arr.size}, storeys)",
-                "a_floors",
-                f"shape {af.shape}, must be ({t_arr.size}, storeys)",
-            )
+            problem = f"has shape {af.shape}, must be (len(t), storeys) = ({t_arr.size}, storeys)"
+            raise InputError(f"input `a_floors` is invalid: {problem}", "a_floors", problem)
         floors = af.shape[1]
         floor_values = np.ascontiguousarray(af).ravel()
     x_in, v_in, phi_in, _set = _core._observer_inputs(
-        t_arr.size,
-        dt=dt,
-        params=options.get("params"),
-        lag=options.get("lag", 20),
-        x=x,
-        v=v,
-        phi=phi,
-        a_base=a_base,
-        a_ground=a_ground,
-        a_floors=floor_values,
-        floors=floors,
-        masses=masses,
-        lookahead=lookahead,
-        offline=baseline == "offline",
+        t_arr.size, dt=step, params=params, lag=lag, x=x, v=v, phi=phi, a_base=a_base,
+        a_ground=a_ground, a_floors=floor_values, floors=floors, masses=masses,
+        lookahead=lookahead, offline=baseline == "offline",
     )
     return _core.detect(t_arr, x_in, v_in, phi_in, **options)
 
 
-def _core_parameter_error(name: str, bound: str) -> Exception:
-    from ._errors import ParameterError
+_SENSOR_PARAMETERS = """a_base, a_ground : array_like, optional
+    Sensor sets by keyword (docs/sensors.md): absolute accelerations of the base slab
+    and of the ground [m/s^2]. ``detect(t, x=x, phi=phi)`` is the lab set (``v`` the
+    least-squares slope of ``x`` over ``2 lookahead + 1`` samples);
+    ``detect(t, x=x, a_base=ab, a_ground=ag)`` the building set (``Phi = -m a_base - c
+    v``, ``v`` from ``x`` fused with ``a_base - a_ground``); ``detect(t, a_base=ab,
+    a_ground=ag)`` accelerometers only (``x``, ``v`` integrated). The positional
+    ``detect(t, x, v, phi)`` is the paper's set, unchanged bit for bit. A combination of
+    channels that is no set, or a channel of another length, is an InputError.
+a_floors : array_like, optional
+    Absolute floor accelerations [m/s^2], shape ``(len(t), storeys)``, storey 1 first:
+    the base shear ``Phi = -sum(m_i a_i) - c v``.
+masses : array_like, optional
+    With `a_floors`: ``[base slab, storey 1, ...]`` [kg], summing to ``params.m``
+    within a relative 1e-6 (:meth:`Superstructure.detector_masses`).
+lookahead : int, optional
+    The lab set's half-window [samples]; 20 ms by default, at most `lag`.
+baseline : {"offline", "streaming"}, default "offline"
+    The accelerometer set's drift control: baseline correction over the whole record,
+    or the causal high-pass filters of the streaming :class:`Monitor`.
+"""
 
-    return ParameterError(f"parameter `{name}`: {bound}", name, float("nan"), bound)
+
+def _compose_doc() -> str:
+    core = _core.detect.__doc__ or ""
+    head, sep, tail = core.partition("\nReturns\n-------")
+    return head.rstrip("\n") + "\n" + _SENSOR_PARAMETERS + "\n" + sep.lstrip("\n") + tail
+
+
+detect.__doc__ = _compose_doc()

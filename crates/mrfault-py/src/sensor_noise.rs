@@ -136,6 +136,9 @@ type TimedSignals = (Array, Array, Array, Array);
 /// x_step, v_step, phi_step : float, default 0.0
 ///     Resolution of each channel's ADC [its unit], >= 0: the measured value is the
 ///     nearest multiple of it; 0 for none.
+/// a : float, default 0.0
+///     Standard deviation of every accelerometer's white noise [m/s^2], >= 0, each
+///     accelerometer its own stream (:meth:`accelerations`).
 ///
 /// Raises
 /// ------

@@ -23,6 +23,9 @@ use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsol
 use crate::repr;
 use crate::superstructure::PySuperstructure;
 
+/// `(a_ground, a_base, a_floors)` of a building run.
+type Accelerations = (Py<PyArray1<f64>>, Py<PyArray1<f64>>, Py<PyArray2<f64>>);
+
 /// The plant's signals on the integration grid ``t[k] = k dt``, as returned by
 /// :func:`simulate`. All arrays have the same length, ``len(sim)``.
 ///
@@ -52,9 +55,6 @@ use crate::superstructure::PySuperstructure;
 /// a_floors : numpy.ndarray or None
 ///     With a :class:`Superstructure`: the floors' absolute accelerations [m/s^2], shape
 ///     ``(len(t), storeys)``, storey 1 first; None otherwise.
-/// `(a_ground, a_base, a_floors)` of a building run.
-type Accelerations = (Py<PyArray1<f64>>, Py<PyArray1<f64>>, Py<PyArray2<f64>>);
-
 #[pyclass(module = "mrfault._core", name = "Simulation", frozen)]
 pub struct PySimulation {
     /// Time [s].
@@ -330,6 +330,10 @@ real_arg!(duration_arg, "duration", optional);
 ///     ``out=``: a repeated run then allocates nothing and writes into memory that is
 ///     already mapped. The values are those of a fresh call, bit for bit. The GIL is held
 ///     while writing into it; after an error its contents are unspecified.
+/// superstructure : Superstructure, optional
+///     Storeys above the isolated base slab (docs/sensors.md): the slab's mass is
+///     ``params.m`` minus theirs, and the result's ``a_floors`` holds their absolute
+///     accelerations. Not with `out`, `damper` or `control`.
 ///
 /// Returns
 /// -------

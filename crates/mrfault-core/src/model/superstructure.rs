@@ -94,6 +94,12 @@ impl Superstructure {
     pub fn uniform(total: f64, storeys: usize, period: f64, damping_ratio: f64) -> Result<Self> {
         crate::error::check_param("period", period, |p| p > 0.0, "> 0 s")?;
         crate::error::check_param("total", total, |m| m > 0.0, "> 0 kg")?;
+        if !(1..=MAX_STOREYS).contains(&storeys) {
+            return Err(Error::Input {
+                name: "storeys",
+                problem: format!("is {storeys}, must be 1 to {MAX_STOREYS}"),
+            });
+        }
         let m_s = total / (storeys as f64 + 1.0);
         let omega = 2.0 * std::f64::consts::PI / period;
         let s = (std::f64::consts::PI / (2.0 * (2.0 * storeys as f64 + 1.0))).sin();
