@@ -14,6 +14,7 @@ import numpy as np
 from . import _core
 from ._errors import InputError, ParameterError
 
+
 def detect(
     t: Any,
     x: Any = None,
