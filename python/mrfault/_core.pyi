@@ -663,6 +663,12 @@ class Identification:
     def excitation(self) -> float: ...
     @property
     def warnings(self) -> list[str]: ...
+    @property
+    def noise_ratio(self) -> float: ...
+    @property
+    def reliable(self) -> bool: ...
+    @property
+    def choice(self) -> str: ...
 
 def identify(
     t: npt.ArrayLike,
@@ -671,7 +677,8 @@ def identify(
     phi: npt.ArrayLike,
     *,
     initial: IsolatorParams | None = None,
-    fixed: Sequence[str] = ("m", "c", "D", "A", "n"),
+    params: IsolatorParams | None = None,
+    fixed: Sequence[str] | None = None,
     prior: float | None = 0.2,
     max_iterations: int = 100,
     tolerance: float = 1e-10,

@@ -69,6 +69,7 @@ pub use detector::spline::CubicSplineDifferentiator;
 pub use detector::streaming::{Detector, DetectorOutput, DEFAULT_LAG, MAX_LAG, MIN_LAG};
 pub use error::{Error, Result};
 pub use identify::fit::{identify, predict_force, Identification, IdentifySettings, Param};
+pub use identify::subset::{identify_auto, AutoIdentification};
 pub use model::bouc_wen::DIVERGENCE_FACTOR;
 pub use model::control::ControlLaw;
 pub use model::fault::{Fault, FaultKind, Profile};

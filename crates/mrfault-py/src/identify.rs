@@ -3,8 +3,8 @@
 
 use std::ffi::CString;
 
-use mrfault_core::identify::fit::{w_from_force, DEFAULT_FIXED, DEFAULT_PRIOR};
-use mrfault_core::{identify as core_identify, predict_force as core_predict, Error};
+use mrfault_core::identify::fit::{w_from_force, DEFAULT_PRIOR};
+use mrfault_core::{identify as core_identify, identify_auto, predict_force as core_predict, Error};
 use mrfault_core::{Identification, IdentifySettings, Param};
 use numpy::PyArray1;
 use pyo3::exceptions::PyUserWarning;
@@ -46,6 +46,18 @@ use crate::params::{params_or_default, PyIsolatorParams};
 ///     Why the fit may not be trustworthy (poor excitation, ill-conditioning, poorly
 ///     determined parameters, no convergence); empty when it is. Each one was also
 ///     emitted as a ``UserWarning``.
+/// noise_ratio : float
+///     ``rms_force_error`` over the sensors' noise floor, estimated from the second
+///     differences of ``phi`` and ``x``: about 1 where the model reproduces the force to
+///     the noise; above 3 the fit warns that the hysteresis's shape differs from the
+///     model's.
+/// reliable : bool
+///     Whether `warnings` is empty: ``mrfault identify`` refuses an unreliable fit unless
+///     told ``--accept-unreliable``.
+/// choice : str
+///     Why the free parameters are these: with the default ``fixed=None``, the
+///     excitation and the subset it allowed (and any fallback to a smaller one); with an
+///     explicit `fixed`, ``"fixed by the caller"``.
 #[pyclass(module = "mrfault._core", name = "Identification", frozen)]
 pub struct PyIdentification {
     /// The identified parameters.
@@ -71,7 +83,13 @@ pub struct PyIdentification {
     /// max|w| / w0 over the record.
     #[pyo3(get)]
     excitation: f64,
+    /// rms force error over the sensors' noise floor.
+    #[pyo3(get)]
+    noise_ratio: f64,
     warnings: Vec<String>,
+    /// Why these parameters are the free ones.
+    #[pyo3(get)]
+    choice: String,
 }
 
 #[pymethods]
@@ -96,6 +114,12 @@ impl PyIdentification {
     #[getter]
     fn warnings(&self) -> Vec<String> {
         self.warnings.clone()
+    }
+
+    /// Whether the fit has no warning.
+    #[getter]
+    fn reliable(&self) -> bool {
+        self.warnings.is_empty()
     }
 
     fn __repr__(&self) -> String {
@@ -164,13 +188,21 @@ fn max_iterations_arg(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
 /// initial : IsolatorParams, optional
 ///     Starting point, and the values of the fixed parameters (the design values); the
 ///     paper's values if omitted.
-/// fixed : sequence of str, default ('m', 'c', 'D', 'A', 'n')
-///     Parameters kept at their `initial` values; the others are fitted. ``m`` and ``c``
-///     must be fixed (they do not enter eqs (2)-(3)). Bouc-Wen is over-parameterised:
-///     scaling ``w`` trades ``A``, ``beta0``, ``lam`` and ``(1 - alpha0) kappa``, and ``D``
-///     trades with ``A``, ``beta0``, ``lam`` and ``kappa``, so two of them must be fixed
-///     (``D`` and ``A`` by default); ``n`` is fixed by default because a record rarely
-///     determines it. A set that leaves the redundancy free is refused.
+/// params : IsolatorParams, optional
+///     The same as `initial` (the name :func:`detect` uses); give one of the two.
+/// fixed : sequence of str, optional
+///     By default (None) the record chooses: ``max|w| / w0`` at the design values below
+///     0.25 frees ``kappa`` alone (a weak record cannot split the hysteresis); up to 0.9
+///     it tries ``kappa, alpha0, beta0, lam``; from 0.9 (the isolator yields) it tries
+///     ``n`` free too, from several starting values. The richest subset whose fit has no
+///     warning is returned, else ``kappa`` alone; ``.choice`` says which and why.
+///     A sequence: the parameters kept at their `initial` values, the others fitted
+///     (``('m', 'c', 'D', 'A', 'n')`` was the default before). ``m`` and ``c`` must be
+///     fixed (they do not enter eqs (2)-(3)). Bouc-Wen is over-parameterised: scaling
+///     ``w`` trades ``A``, ``beta0``, ``lam`` and ``(1 - alpha0) kappa``, and ``D`` trades
+///     with ``A``, ``beta0``, ``lam`` and ``kappa``, so two of them must be fixed (``D``
+///     and ``A`` in every automatic subset). A set that leaves the redundancy free is
+///     refused.
 /// prior : float or None, default 0.2
 ///     Relative width (one sigma) of a Gaussian prior centred on `initial`, weighted by
 ///     the residual variance of a plain fit: what the record determines follows the data,
@@ -196,7 +228,7 @@ fn max_iterations_arg(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
 ///     If an array is not 1-D, holds NaN or infinity, differs in length from `t`, is too
 ///     short, `t` is not uniform, `phi` is zero throughout, or `fixed` names an unknown
 ///     parameter, frees ``m`` or ``c``, leaves the Bouc-Wen redundancy free or fixes every
-///     parameter.
+///     parameter; or both `initial` and `params` are given.
 /// ParameterError
 ///     If `initial`, `prior`, `max_iterations` or `tolerance` are out of range.
 /// SimulationDiverged
@@ -228,10 +260,10 @@ fn max_iterations_arg(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
 #[pyfunction]
 #[pyo3(
     signature = (
-        t, x, v, phi, *, initial=None, fixed=None, prior=Some(DEFAULT_PRIOR),
+        t, x, v, phi, *, initial=None, params=None, fixed=None, prior=Some(DEFAULT_PRIOR),
         max_iterations=100, tolerance=1e-10
     ),
-    text_signature = "(t, x, v, phi, *, initial=None, fixed=('m', 'c', 'D', 'A', 'n'), \
+    text_signature = "(t, x, v, phi, *, initial=None, params=None, fixed=None, \
                       prior=0.2, max_iterations=100, tolerance=1e-10)"
 )]
 #[allow(clippy::too_many_arguments)] // the four signals and five keyword options
@@ -242,18 +274,28 @@ pub fn identify(
     v: &Bound<'_, PyAny>,
     phi: &Bound<'_, PyAny>,
     initial: Option<&Bound<'_, PyIsolatorParams>>,
+    params: Option<&Bound<'_, PyIsolatorParams>>,
     fixed: Option<&Bound<'_, PyAny>>,
     #[pyo3(from_py_with = prior_arg)] prior: Option<f64>,
     #[pyo3(from_py_with = max_iterations_arg)] max_iterations: usize,
     #[pyo3(from_py_with = tolerance_arg)] tolerance: f64,
 ) -> PyResult<PyIdentification> {
-    let initial = params_or_default(initial);
+    if initial.is_some() && params.is_some() {
+        return Err(to_py_err(
+            py,
+            Error::Input {
+                name: "params",
+                problem: "and `initial` are the same argument: give one of them".into(),
+            },
+        ));
+    }
+    let initial = params_or_default(initial.or(params));
     let fixed = match fixed {
-        None => DEFAULT_FIXED.to_vec(),
-        Some(names) => parse_fixed(py, names)?,
+        None => None,
+        Some(names) => Some(parse_fixed(py, names)?),
     };
     let settings = IdentifySettings {
-        fixed,
+        fixed: fixed.clone().unwrap_or_default(),
         max_iterations,
         tolerance,
         w_init: None,
@@ -265,8 +307,13 @@ pub fn identify(
         samples(v, "v")?,
         samples(phi, "phi")?,
     );
-    let result: Identification = py
-        .detach(|| core_identify(&t, &x, &v, &phi, &initial, &settings))
+    let (result, choice): (Identification, String) = py
+        .detach(|| match fixed {
+            Some(_) => core_identify(&t, &x, &v, &phi, &initial, &settings)
+                .map(|fit| (fit, "fixed by the caller".to_owned())),
+            None => identify_auto(&t, &x, &v, &phi, &initial, &settings)
+                .map(|auto| (auto.fit, auto.choice)),
+        })
         .or_raise(py)?;
     for message in &result.warnings {
         let text = CString::new(message.replace('\0', " "))?;
@@ -287,7 +334,9 @@ pub fn identify(
         converged: result.converged,
         condition_number: result.condition_number,
         excitation: result.excitation,
+        noise_ratio: result.noise_ratio,
         warnings: result.warnings,
+        choice,
     })
 }
 

@@ -155,6 +155,35 @@ pub const INITIAL_DAMPING: f64 = 1e-9;
 /// record rounds the matrix to about 1e-14 of its largest eigenvalue.
 pub const EIGEN_CUTOFF: f64 = 1e-12;
 
+/// Largest acceptable ratio of the fit's rms force error to the sensors' noise floor
+/// ([`noise_floor`]). A model that holds leaves the noise and little more: on El Centro
+/// 1940 (180) and Loma Prieta (Corralitos 090) with the paper's isolator under the issue's
+/// sensor noise, 1.0 to 1.44 (the velocity's noise, integrated by eq 3, adds to what the
+/// floor counts). A lead-rubber bearing of exponent 10 fitted with the model's 2 leaves
+/// 9.6 to 10.7 on El Centro: the shape is wrong, and no choice of the free parameters
+/// hides it. 3 separates the two with margin on both sides.
+pub const MAX_NOISE_RATIO: f64 = 3.0;
+
+/// The sensors' noise as it reaches the force error [N]: white noise of rms `s` has
+/// second differences of rms `s sqrt(6)`, while a smooth signal's second differences are
+/// `dt^2` times its curvature (4 N for the paper's isolator at 1 kHz), so
+/// `sigma^2 = mean((Delta^2 phi)^2) / 6` estimates the load cell's noise, and the same of
+/// `x`, times the elastic stiffness `alpha0 kappa`, the LVDT's share of eq (2).
+pub fn noise_floor(x: &[f64], phi: &[f64], params: &IsolatorParams) -> f64 {
+    fn second_difference_variance(a: &[f64]) -> f64 {
+        if a.len() < 3 {
+            return 0.0;
+        }
+        let sum: f64 = a
+            .windows(3)
+            .map(|w| (w[2] - 2.0 * w[1] + w[0]).powi(2))
+            .sum();
+        sum / (6.0 * (a.len() - 2) as f64)
+    }
+    let k_e = params.elastic_stiffness();
+    (second_difference_variance(phi) + k_e * k_e * second_difference_variance(x)).sqrt()
+}
+
 /// Fewest samples a fit accepts.
 pub const MIN_SAMPLES: usize = 16;
 
@@ -225,8 +254,12 @@ pub struct Identification {
     /// `max |w| / w0` over the record for the initial (design) parameters: how far the
     /// record drives the hysteresis towards its bound (1 = fully yielded).
     pub excitation: f64,
+    /// `rms_force_error` over the sensors' [`noise_floor`]: about 1 where the model
+    /// reproduces the force to the noise; above [`MAX_NOISE_RATIO`], a warning.
+    pub noise_ratio: f64,
     /// Problems found (poor excitation, ill-conditioning, poorly determined parameters,
-    /// no convergence); empty when the fit is trustworthy.
+    /// a force error far above the noise, no convergence); empty when the fit is
+    /// trustworthy.
     pub warnings: Vec<String>,
 }
 
@@ -509,6 +542,14 @@ pub fn identify(
     let condition_number = correlation_condition(&current.data_jtj);
     let rms_force_error = (2.0 * current.data_cost / n as f64).sqrt();
     let relative_force_error = rms_force_error / peak;
+    let floor = noise_floor(x, phi, &params);
+    let noise_ratio = if floor > 0.0 {
+        rms_force_error / floor
+    } else if rms_force_error > 0.0 {
+        f64::INFINITY
+    } else {
+        0.0
+    };
 
     let mut warnings = Vec::new();
     if !converged {
@@ -517,7 +558,10 @@ pub fn identify(
              the parameters are the best found"
         ));
     }
-    if excitation < MIN_EXCITATION {
+    // kappa alone is determined by any record that moves the isolator (Phi is linear in
+    // it): weak excitation only undermines the shape and the split of kappa.
+    let shape_free = free.iter().any(|&q| q != Param::Kappa);
+    if excitation < MIN_EXCITATION && shape_free {
         let yield_x = initial.d * initial.w0() / initial.a;
         let max_x = x.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         warnings.push(format!(
@@ -528,6 +572,15 @@ pub fn identify(
              poorly determined, above all under sensor noise: calibrate on a stronger \
              record, or fit kappa alone (add alpha0, beta0 and lam to `fixed`)",
             initial.w0()
+        ));
+    }
+    if noise_ratio > MAX_NOISE_RATIO {
+        warnings.push(format!(
+            "the model does not reproduce the force to the sensors' noise: rms force error \
+             {rms_force_error:.4e} N is {noise_ratio:.2} times the noise floor \
+             {floor:.4e} N (> {MAX_NOISE_RATIO}); the hysteresis of this isolator differs \
+             from the model's shape (free `n` on a record that makes it yield), or the \
+             record is not of the healthy isolator"
         ));
     }
     if condition_number > MAX_CONDITION {
@@ -561,6 +614,7 @@ pub fn identify(
         converged,
         condition_number,
         excitation,
+        noise_ratio,
         warnings,
     })
 }

@@ -2,3 +2,4 @@
 //! (docs/identification.md).
 
 pub mod fit;
+pub mod subset;

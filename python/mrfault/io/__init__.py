@@ -25,6 +25,13 @@ The time column
     sample, the line after the gap. Within the tolerance, stamps that also pass the core's
     own check (1e-3 dt) are returned as read; others are replaced by the fitted grid.
 
+Instrumented-building and laboratory files
+    :func:`read_cosmos` (CSMIP/COSMOS V2, the CESMD's processed channels, one per file),
+    :func:`read_seismo` (K-NET/KiK-net ASCII, MiniSEED, SAC, through ObsPy: the extra
+    ``seismo``) each return a :class:`Channel` in SI; :func:`read_channels` maps files to
+    a sensor set (``x``, ``a_base``, ``a_ground``, ``a_floors``, ...) on one time grid,
+    which ``mrfault.detect(**channels)`` takes (docs/calibration-and-files.md).
+
 Every problem with a file raises :class:`mrfault.InputError` whose message reads
 ``"<file>:<line>: <what is wrong>"`` and whose ``.name`` is the file.
 """
@@ -43,9 +50,15 @@ from typing import Union as _Union
 
 import numpy as _np
 
-from ._errors import InputError
+from .._errors import InputError
 
 __all__ = [
+    "Channel",
+    "Channels",
+    "read_channel",
+    "read_channels",
+    "read_cosmos",
+    "read_seismo",
     "CORE_TIME_RTOL",
     "G_STANDARD",
     "MEASURED_COLUMNS",
@@ -568,6 +581,13 @@ def _stem(path: PathLike) -> str:
     name = _os.path.basename(_os.fspath(path))
     stem, _ = _os.path.splitext(name)
     return stem or name
+
+
+# The readers of instrumented-building files (after the text helpers they do not use).
+from .channel import Channel  # noqa: E402
+from .channels import Channels, read_channel, read_channels  # noqa: E402
+from .cosmos import read_cosmos  # noqa: E402
+from .seismo import read_seismo  # noqa: E402
 
 
 def __dir__() -> list[str]:
