@@ -29,6 +29,9 @@ CASES = {
         kappa=0.94 * NOMINAL.kappa, alpha0=1.08 * NOMINAL.alpha0, lam=1.12 * NOMINAL.lam
     ),
 }
+#: The four-parameter fit (the default before the record chose the subset): what the
+#: cross-record tests exercise, whatever the record's excitation.
+SHAPE = ("m", "c", "D", "A", "n")
 FIT_RECORD = "el_centro_1940_180"
 CHECK_RECORD = "loma_prieta_1989_corralitos_090"
 
@@ -126,9 +129,16 @@ def test_a_weak_record_warns(fit_record: mf.GroundMotion) -> None:
     weak = mf.GroundMotion(0.01 * fit_record.accel, dt=fit_record.dt, name="weak")
     sim = mf.simulate(weak, params=CASES["kappa+8%"])
     with pytest.warns(UserWarning, match="barely excites the hysteresis"):
-        ident = mf.identify(sim.t, sim.x, sim.v, sim.phi)
+        ident = mf.identify(sim.t, sim.x, sim.v, sim.phi, fixed=SHAPE)
     assert ident.excitation < 0.01
     assert any("barely excites" in w for w in ident.warnings)
+    # The default frees kappa alone there, which any motion determines: no warning.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UserWarning)
+        default = mf.identify(sim.t, sim.x, sim.v, sim.phi)
+    assert default.free == ("kappa",) and default.reliable
+    assert "barely excited" in default.choice
+    assert default.params.kappa == pytest.approx(CASES["kappa+8%"].kappa, rel=1e-6)
 
 
 def test_el_centro_is_flagged_as_marginal(fit_record: mf.GroundMotion) -> None:
@@ -136,7 +146,7 @@ def test_el_centro_is_flagged_as_marginal(fit_record: mf.GroundMotion) -> None:
     # under noise its shape parameters are poorly determined (docs/identification.md).
     sim = mf.simulate(fit_record, params=CASES["kappa+8%"])
     with pytest.warns(UserWarning, match="barely excites"):
-        ident = mf.identify(sim.t, sim.x, sim.v, sim.phi)
+        ident = mf.identify(sim.t, sim.x, sim.v, sim.phi, fixed=SHAPE)
     assert 0.2 < ident.excitation < 0.25
 
 
@@ -282,14 +292,15 @@ def test_on_a_marginal_noisy_record_fitting_kappa_alone_sizes_the_fault(
     case: str, fit_record: mf.GroundMotion, check_record: mf.GroundMotion
 ) -> None:
     # Noisy El Centro cannot split the hysteresis into alpha0 and beta0 + lam (the
-    # excitation warning says so): the default fit's fault estimate drifts (measured
-    # -0.068 and -0.059), while fitting kappa alone, as the warning advises, keeps it
-    # within the tolerance (measured -0.100 and -0.088).
+    # excitation warning says so): the four-parameter fit's fault estimate drifts
+    # (measured -0.068 and -0.059), while kappa alone, which the default now chooses
+    # there, keeps it within the tolerance (measured -0.100 and -0.088).
     truth = CASES[case]
     fit = mf.simulate(fit_record, params=truth)
-    with pytest.warns(UserWarning, match="fit kappa alone"):
-        ident = mf.identify(fit.t, *_noisy(fit, seed=2010), fixed=KAPPA_ONLY)
+    ident = mf.identify(fit.t, *_noisy(fit, seed=2010))
     assert ident.free == ("kappa",)
+    explicit = _identify(fit.t, *_noisy(fit, seed=2010), fixed=KAPPA_ONLY)
+    assert explicit.params.kappa == ident.params.kappa
     fault = mf.Fault.stiffness(delta_a=DELTA_A, start=10.0, end=20.0)
     sim = mf.simulate(check_record, params=truth, fault=fault)
     last = (sim.t >= 15.0) & (sim.t < 20.0)
@@ -310,7 +321,7 @@ def small() -> mf.Simulation:
 
 
 def test_result_fields(small: mf.Simulation) -> None:
-    ident = _identify(small.t, small.x, small.v, small.phi)
+    ident = _identify(small.t, small.x, small.v, small.phi, fixed=SHAPE)
     assert isinstance(ident.params, mf.IsolatorParams)
     assert ident.free == ("kappa", "alpha0", "beta0", "lam")
     assert set(ident.stderr) == set(ident.free)
@@ -321,10 +332,13 @@ def test_result_fields(small: mf.Simulation) -> None:
     assert isinstance(ident.iterations, int) and ident.iterations >= 1
     assert isinstance(ident.warnings, list)
     assert "Identification(" in repr(ident)
-    # The signature shows the default the function uses.
-    shown = inspect.signature(mf.identify).parameters["fixed"].default
+    assert ident.choice == "fixed by the caller"
+    assert ident.reliable == (not ident.warnings)
+    assert isinstance(ident.noise_ratio, float)
+    # The signature shows the default the function uses: None, the record chooses.
+    assert inspect.signature(mf.identify).parameters["fixed"].default is None
     names = ("m", "c", "kappa", "alpha0", "D", "A", "beta0", "lam", "n")
-    assert ident.free == tuple(n for n in names if n not in shown)
+    assert ident.free == tuple(n for n in names if n not in SHAPE)
 
 
 def test_fixed_parameters_stay(small: mf.Simulation) -> None:

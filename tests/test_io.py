@@ -317,7 +317,7 @@ def test_one_reader_in_the_package():
     # The CSV reading, _is_number and the time-grid check live in mrfault.io only.
     package = Path(mf.__file__).resolve().parent
     for path in package.rglob("*.py"):
-        if path.name == "io.py" and path.parent == package:
+        if path.name == "__init__.py" and path.parent == package / "io":
             continue
         source = path.read_text(encoding="utf-8")
         for needle in ("def _is_number", "csv.reader", "loadtxt", "np.median(steps"):
