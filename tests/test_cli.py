@@ -404,8 +404,11 @@ def test_identify_round_trip_recovers_the_plant(capsys, healthy_plant, tmp_path)
         nominal.A,
         nominal.n,
     )
-    # the summary: every fitted parameter, the force error (also relative), the warnings
+    # the summary: every fitted parameter, the force error (also relative), the warnings;
+    # the synthetic record drives the hysteresis past a quarter of its bound, not to
+    # yielding: the record chose kappa, alpha0 and the shape, and the summary says why
     assert "identified kappa, alpha0, beta0, lam" in out
+    assert "chosen: max|w|/w0 = " in out and "n at its design value" in out
     assert "% of max|Phi|" in out and "rms force error" in out
     assert "warning(s); parameters written to" in out
     assert f"kappa   = {fitted.kappa:.6g} +- " in out
@@ -417,16 +420,24 @@ def test_identify_to_stdout_and_the_design_values(capsys, healthy_plant, tmp_pat
     path, _ = healthy_plant
     design = tmp_path / "design.json"
     mf.IsolatorParams().replace(D=0.5).to_json(design)
-    code, out, err = run(capsys, "identify", path, "--initial", design, "--n", 2, "--no-prior")
+    # A design of another D and n than the plant's, on a noise-free record: no subset
+    # reproduces the force to the noise, so the fit is unreliable (exit 2, nothing
+    # written) unless accepted.
+    argv = ("identify", path, "--initial", design, "--n", 2, "--no-prior")
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and out == "" and "the model does not reproduce the force" in err
+    code, out, err = run(capsys, *argv, "--accept-unreliable")
     assert code == 0, err
     fitted = mf.IsolatorParams.from_dict(json.loads(out), strict=True)
     assert (fitted.D, fitted.n) == (0.5, 2.0)  # from the file, then the flag on top
     assert "rms force error" in err  # the summary goes to stderr when stdout holds the JSON
 
 
-def test_identify_strict_fails_on_warnings(capsys, tmp_path):
-    # A record that barely moves the isolator (max|w| far below a quarter of w0) warns
-    # "poor excitation" (mrfault.identify); --strict turns that into exit status 2.
+def test_identify_refuses_an_unreliable_fit(capsys, tmp_path):
+    # A record that barely moves the isolator (max|w| far below a quarter of w0): the
+    # default fits kappa alone, which it determines, and writes it; forcing the shape
+    # free (--fixed m,c,D,A,n) warns "poor excitation": exit 2, nothing written, unless
+    # --accept-unreliable.
     gm = mf.GroundMotion(0.05 * np.sin(np.linspace(0.0, 60.0, 2001)), dt=0.01)
     sim = mf.simulate(gm)
     path = tmp_path / "weak.csv"
@@ -434,11 +445,19 @@ def test_identify_strict_fails_on_warnings(capsys, tmp_path):
     out = tmp_path / "weak.json"
     code, stdout, err = run(capsys, "identify", path, "-o", out)
     assert code == 0, err
-    assert "warning: " in stdout
-    code, _, err = run(capsys, "identify", path, "-o", out, "--strict")
+    assert "identified kappa in" in stdout and "0 warning(s)" in stdout and out.exists()
+    out.unlink()
+    code, stdout, err = run(capsys, "identify", path, "-o", out, "--fixed", "m,c,D,A,n")
     assert code == 2
-    assert "(--strict)" in err
-    assert out.exists()  # still written
+    assert "warning: " in stdout and "barely excites" in stdout
+    assert "error: the fit is unreliable" in err
+    assert "--accept-unreliable" in err
+    assert not out.exists()  # a misleading calibration is not handed on
+    code, stdout, err = run(
+        capsys, "identify", path, "-o", out, "--fixed", "m,c,D,A,n", "--accept-unreliable"
+    )
+    assert code == 0, err
+    assert out.exists()
 
 
 def test_detect_with_identified_params(capsys, healthy_plant, tmp_path):

@@ -52,7 +52,6 @@ from ._core import (
     detect,
     detect_many,
     estimate_faults,
-    identify,
     predict_force,
     simulate,
     simulate_detect,
@@ -60,6 +59,7 @@ from ._core import (
 )
 from ._errors import InputError, MrFaultError, ParameterError, SimulationDiverged
 from ._verdict import Verdict
+from .calibration import identify
 from .evaluation import evaluate, evaluate_summary
 from .roc import evaluate_roc, roc_table
 

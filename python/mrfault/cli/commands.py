@@ -317,7 +317,10 @@ def identify(args: argparse.Namespace) -> int:
     if args.initial is not None:
         base = _from_json(mf.IsolatorParams, args.initial, "--initial", strict=False)
     initial = _params(args, base)
-    fixed = tuple(name.strip() for name in args.fixed.split(",") if name.strip())
+    if args.fixed.strip().lower() == "auto":
+        fixed = None
+    else:
+        fixed = tuple(name.strip() for name in args.fixed.split(",") if name.strip())
     prior = None if args.no_prior else args.prior
     with warnings.catch_warnings():
         # The fit's warnings are also in ident.warnings, which the summary prints.
@@ -325,16 +328,22 @@ def identify(args: argparse.Namespace) -> int:
         ident = calibration.calibrate_csv(
             args.measured, None, initial=initial, fixed=fixed, prior=prior
         )
-    if args.output == "-":
-        print(ident.params.to_json())
-        summary_out = _sys.stderr
-    else:
-        ident.params.to_json(args.output)
-        summary_out = _sys.stdout
     label = "<stdin>" if args.measured == "-" else args.measured
-    print(identify_summary(ident, label, args.output), file=summary_out)
-    if args.strict and ident.warnings:
-        note(f"error: the fit has {len(ident.warnings)} warning(s) (--strict)")
+    write = ident.reliable or args.accept_unreliable
+    summary_out = _sys.stderr if args.output == "-" else _sys.stdout
+    if write:
+        if args.output == "-":
+            print(ident.params.to_json())
+        else:
+            ident.params.to_json(args.output)
+    print(identify_summary(ident, label, args.output if write else None), file=summary_out)
+    if not write:
+        note(
+            f"error: the fit is unreliable ({len(ident.warnings)} warning(s), first: "
+            f"{ident.warnings[0]}); no parameters written: a detector calibrated on it "
+            "may miss or missize faults. Calibrate on a stronger record, fit fewer "
+            "parameters (--fixed), or pass --accept-unreliable to write them anyway"
+        )
         return EXIT_ERROR
     return EXIT_OK
 

@@ -61,9 +61,9 @@ DECISION_FLAGS = (
 #: Defaults that the signature of mrfault.detect leaves as None, as the help shows them.
 DEFAULT_TEXT = {"threshold": "0.025"}
 
-#: The parameters ``mrfault identify`` keeps at their design values by default (those of
-#: mrfault.identify).
-IDENTIFY_FIXED = "m,c,D,A,n"
+#: ``mrfault identify --fixed``'s default: the record chooses the free parameters (as
+#: mrfault.identify does with ``fixed=None``).
+IDENTIFY_FIXED = "auto"
 
 
 def _mf() -> Any:
@@ -306,8 +306,12 @@ def build_parser() -> argparse.ArgumentParser:
             "error (also relative to max|Phi|) and every warning of the fit (weak\n"
             "excitation, ill-conditioning, poorly determined parameters, no convergence)\n"
             "on standard output, or on standard error when the JSON goes to standard\n"
-            "output. A fit with warnings still writes its parameters and exits with 0;\n"
-            "with --strict it exits with 2 after writing them."
+            "output.\n\n"
+            "By default the record chooses what to fit (--fixed auto): kappa alone where\n"
+            "max|w|/w0 < 0.25 (the hysteresis is barely excited), kappa, alpha0, beta0\n"
+            "and lam up to 0.9, and n too where the isolator yields; the richest subset\n"
+            "whose fit has no warning. A fit with warnings is unreliable: it exits with\n"
+            "2, says why, and writes no parameters, unless --accept-unreliable."
         ),
         formatter_class=raw,
         allow_abbrev=False,
@@ -334,9 +338,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--fixed",
         metavar="NAMES",
         default=IDENTIFY_FIXED,
-        help="comma-separated parameters kept at their design values; m and c must be "
-        "among them, and two of D, A, beta0, lam, kappa/alpha0 (the Bouc-Wen scaling) "
-        "(default: %(default)s)",
+        help="'auto' (the record chooses, see above), or comma-separated parameters kept "
+        "at their design values; m and c must be among them, and two of D, A, beta0, lam, "
+        "kappa/alpha0 (the Bouc-Wen scaling) (default: %(default)s)",
     )
     ident.add_argument(
         "--prior",
@@ -351,9 +355,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="plain least squares, without the prior",
     )
     ident.add_argument(
+        "--accept-unreliable",
+        action="store_true",
+        help="write the parameters and exit with 0 even if the fit has warnings",
+    )
+    ident.add_argument(
         "--strict",
         action="store_true",
-        help="exit with status 2 if the fit has warnings (the JSON is still written)",
+        help="(the default now) an unreliable fit exits with status 2",
     )
     _add_param_flags(
         ident,

@@ -132,19 +132,25 @@ def print_demo_report(
         )
 
 
-def identify_summary(ident: _Any, source: str, output: str) -> str:
+def identify_summary(ident: _Any, source: str, output: _Any) -> str:
     """What ``mrfault identify`` prints: the fit (:func:`mrfault.calibration.summary`:
-    parameters, standard errors, rms and relative force error, warnings), whether it
-    converged, how far the record excited the hysteresis, and where the JSON went."""
+    parameters, standard errors, rms and relative force error, warnings), why these
+    parameters were fitted, whether it converged, how far the record excited the
+    hysteresis, and where the JSON went (``output`` None: nowhere)."""
     from mrfault import calibration
 
-    where = "standard output" if output == "-" else output
+    if output is None:
+        where = "nowhere (unreliable fit)"
+    else:
+        where = "standard output" if output == "-" else output
     status = "converged" if ident.converged else "did NOT converge"
     lines = [
         f"{PROG} identify: {source}",
         calibration.summary(ident),
+        f"chosen: {ident.choice}",
         f"fit {status}; excitation max|w|/w0 = {ident.excitation:.3g}, "
-        f"condition number {ident.condition_number:.3g}",
+        f"condition number {ident.condition_number:.3g}, "
+        f"force error {ident.noise_ratio:.3g} times the sensors' noise",
         f"{len(ident.warnings)} warning(s); parameters written to {where}",
     ]
     return "\n".join(lines)

@@ -584,10 +584,10 @@ def _stem(path: PathLike) -> str:
 
 
 # The readers of instrumented-building files (after the text helpers they do not use).
-from .channel import Channel  # noqa: E402
-from .channels import Channels, read_channel, read_channels  # noqa: E402
-from .cosmos import read_cosmos  # noqa: E402
-from .seismo import read_seismo  # noqa: E402
+from ._channel import Channel  # noqa: E402
+from ._channels import Channels, read_channel, read_channels  # noqa: E402
+from ._cosmos import read_cosmos  # noqa: E402
+from ._seismo import read_seismo  # noqa: E402
 
 
 def __dir__() -> list[str]:

@@ -1,7 +1,7 @@
 """K-NET/KiK-net ASCII, MiniSEED and SAC through ObsPy (the optional extra ``seismo``).
 
 ObsPy (``pip install mrfault[seismo]``) parses the formats; this module turns one of its
-traces into a :class:`~mrfault.io.channel.Channel` in SI units:
+traces into a :class:`mrfault.io.Channel` in SI units:
 
 - **K-NET/KiK-net ASCII** (NIED): the header's scale factor ``7845(gal)/8223790`` turns
   counts into gal, which ObsPy keeps as ``stats.calib`` in m/s^2 per count; the records
@@ -23,7 +23,7 @@ from typing import Union as _Union
 import numpy as _np
 
 from .._errors import InputError
-from .channel import QUANTITIES, Channel
+from ._channel import QUANTITIES, Channel
 
 __all__ = ["SEISMO_FORMATS", "SEISMO_UNITS", "read_seismo"]
 

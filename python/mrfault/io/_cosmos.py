@@ -35,7 +35,7 @@ from typing import Optional as _Optional
 import numpy as _np
 
 from .._errors import InputError
-from .channel import Channel
+from ._channel import Channel
 
 __all__ = ["read_cosmos", "COSMOS_UNITS"]
 

@@ -22,9 +22,9 @@ from typing import Union as _Union
 import numpy as _np
 
 from .._errors import InputError
-from .channel import Channel
-from .cosmos import read_cosmos
-from .seismo import SEISMO_FORMATS, read_seismo
+from ._channel import Channel
+from ._cosmos import read_cosmos
+from ._seismo import SEISMO_FORMATS, read_seismo
 
 __all__ = ["ROLES", "Channels", "read_channels", "read_channel"]
 
