@@ -165,3 +165,92 @@ def test_yielding_bearing_off_the_design_shape(n_plant: float) -> None:
               f"(true parameters: {true_delay:.3f} s)")  # fmt: skip
         assert alarms == 0
         assert delay <= (FOUND_WITHIN if true_delay <= FOUND_WITHIN else FOUND_LATE)
+
+
+# --------------------------------------------------------------------------------------
+# The channels a laboratory or a building has
+# --------------------------------------------------------------------------------------
+
+#: Accelerometer noise of the issue [m/s^2 rms].
+SIGMA_A = 1e-2
+#: How close kappa must come from the lab set (LVDT + load cell, v derived): the
+#: default's kappa-only fit with the issue's noise (measured 1.8e-4 off).
+KAPPA_RTOL = 1e-3
+#: How close the fitted mass must come from 3 % off (measured 1.9e-4 off).
+MASS_RTOL_FIT = 1e-3
+CHANNEL_RECORD = "loma_prieta_1989_corralitos_090"
+
+
+def _building(plant: mf.IsolatorParams, fault: mf.Fault | None = None, seed: int = 0):
+    """x, the base slab's absolute acceleration a_base = x'' + a_g and a_ground, noisy."""
+    gm = records.load(CHANNEL_RECORD)
+    sim = mf.simulate(gm, params=plant, fault=fault)
+    dt = float(sim.t[1] - sim.t[0])
+    a_ground = np.interp(sim.t, np.arange(len(gm.accel)) * gm.dt, gm.accel)
+    a_base = np.gradient(sim.v, dt) + a_ground
+    rng = np.random.default_rng(seed)
+    n = len(sim.t)
+    return (
+        sim,
+        sim.x + rng.normal(0.0, SIGMA_X, n),
+        a_base + rng.normal(0.0, SIGMA_A, n),
+        a_ground + rng.normal(0.0, SIGMA_A, n),
+    )
+
+
+def test_lab_set_derives_v() -> None:
+    paper = mf.IsolatorParams()
+    sim = mf.simulate(records.load(CHANNEL_RECORD), params=paper)
+    x, _, phi = _noisy(sim, 3)
+    ident = mf.identify(sim.t, x, phi=phi)
+    assert ident.reliable
+    assert ident.params.kappa == pytest.approx(paper.kappa, rel=KAPPA_RTOL)
+
+
+def test_building_set_absorbs_or_fits_a_mass_off_by_3_percent() -> None:
+    paper = mf.IsolatorParams()
+    wrong = paper.replace(m=1.03 * paper.m)  # the design's mass 3 % off
+    sim, x, a_base, a_ground = _building(paper, seed=1)
+    # Phi = -m a_base - c v scales with the assumed m: kappa absorbs the error ...
+    ident = mf.identify(sim.t, x, a_base=a_base, a_ground=a_ground, params=wrong)
+    assert ident.reliable and ident.params.m == wrong.m
+    assert ident.params.kappa / paper.kappa == pytest.approx(1.03, rel=KAPPA_RTOL)
+    # ... or, with kappa held, the mass is fitted.
+    fitted = mf.identify(sim.t, x, a_base=a_base, params=wrong, fit_mass=True)
+    assert fitted.params.m == pytest.approx(paper.m, rel=MASS_RTOL_FIT)
+    assert fitted.params.kappa == paper.kappa
+    # A rigid superstructure measured storey by storey is the same base shear.
+    rigid = np.column_stack([a_base, a_base])
+    shear = mf.identify(
+        sim.t, x, a_base=a_base, a_floors=rigid, masses=[2.0, 1.0, 1.0], params=wrong
+    )
+    assert shear.params.kappa == pytest.approx(ident.params.kappa, rel=1e-9)
+    # Either way the detector, fed the same Phi path, sizes a -0.1 fault within 0.01.
+    fault = mf.Fault.stiffness(delta_a=DELTA_A, start=10.0, end=20.0)
+    fsim, fx, fab, _ = _building(paper, fault, seed=2)
+    fv = fsim.v + np.random.default_rng(3).normal(0.0, SIGMA_V, len(fsim.t))
+    last = (fsim.t >= 15.0) & (fsim.t < 20.0)
+    for p in (ident.params, fitted.params):
+        phi = -p.m * fab - p.c * fv  # what the building front end computes
+        size = float(np.median(mf.detect(fsim.t, fx, fv, phi, params=p).stiffness[last]))
+        print(f"m = {p.m:.6g}, kappa = {p.kappa:.6g}: fault sized {size:+.4f}")
+        assert abs(size - DELTA_A) <= WEAK_RECORD_SIZE_TOLERANCE
+
+
+def test_channel_errors_are_named() -> None:
+    sim = mf.simulate(mf.GroundMotion(np.sin(np.linspace(0.0, 30.0, 1501)), dt=0.01))
+    with pytest.raises(mf.InputError, match="give phi .* or a_base .*, not both"):
+        mf.identify(sim.t, sim.x, sim.v, sim.phi, a_base=sim.x)
+    with pytest.raises(mf.InputError, match="no force"):
+        mf.identify(sim.t, sim.x, sim.v)
+    with pytest.raises(mf.InputError, match="fit_mass needs Phi from accelerations"):
+        mf.identify(sim.t, sim.x, sim.v, sim.phi, fit_mass=True)
+    with pytest.raises(mf.InputError, match="masses is given without a_floors"):
+        mf.identify(sim.t, sim.x, a_base=sim.x, masses=[1.0, 2.0])
+    with pytest.raises(mf.InputError, match="masses must be 3 positive numbers"):
+        mf.identify(sim.t, sim.x, a_base=sim.x, a_floors=np.zeros((len(sim.t), 2)), masses=[1.0])
+    with pytest.raises(mf.InputError, match="x .* is required"):
+        mf.identify(sim.t, phi=sim.phi)
+    with pytest.raises(mf.InputError, match="the same argument"):
+        mf.identify(sim.t, sim.x, sim.v, sim.phi, params=mf.IsolatorParams(),
+                    initial=mf.IsolatorParams())  # fmt: skip
