@@ -464,3 +464,68 @@ mod rand_distr_free {
         (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
     }
 }
+
+/// The default subset follows the record's excitation (identify/subset.rs): a weak quake
+/// frees `kappa` alone, without a warning; the synthetic PGA-4 quake, which drives `w`
+/// past a quarter of its bound without yielding, frees the shape with `n` pinned; a
+/// quake strong enough to make the isolator yield frees `n` too and recovers a plant's
+/// exponent off the design's.
+#[test]
+fn the_record_chooses_the_free_parameters() {
+    use mrfault_core::identify::subset::MIN_YIELDING;
+    use mrfault_core::identify_auto;
+    // How close the exponent must come, noise-free: the fit converges to the plant
+    // (measured below 1e-6 relative); 1e-3 leaves room for the RK4 sensitivities.
+    const N_RTOL: f64 = 1e-3;
+    let nominal = IsolatorParams::default();
+    let s = IdentifySettings::default();
+    let truth = IsolatorParams {
+        kappa: 1.08 * nominal.kappa,
+        ..nominal
+    };
+    let strong = quake(5);
+    let weak = GroundMotion::new(
+        strong.accel().iter().map(|a| 0.01 * a).collect(),
+        strong.dt(),
+        "weak",
+    )
+    .unwrap();
+    let sim = run(&weak, &truth);
+    let auto = identify_auto(&sim.t, &sim.x, &sim.v, &sim.phi, &nominal, &s).unwrap();
+    assert_eq!(auto.fit.free, vec![Param::Kappa]);
+    assert!(auto.fit.warnings.is_empty(), "{:?}", auto.fit.warnings);
+    assert!(auto.choice.contains("barely excited"), "{}", auto.choice);
+    assert!((auto.fit.params.kappa / truth.kappa - 1.0).abs() < 1e-6);
+
+    let sim = run(&strong, &truth);
+    let auto = identify_auto(&sim.t, &sim.x, &sim.v, &sim.phi, &nominal, &s).unwrap();
+    assert!(auto.fit.excitation >= MIN_EXCITATION && auto.fit.excitation < MIN_YIELDING);
+    assert_eq!(
+        auto.fit.free,
+        vec![Param::Kappa, Param::Alpha0, Param::Beta0, Param::Lam]
+    );
+
+    // Yielding: eight times the quake, and a plant whose exponent is not the design's.
+    let yielding = GroundMotion::new(
+        strong.accel().iter().map(|a| 8.0 * a).collect(),
+        strong.dt(),
+        "yielding",
+    )
+    .unwrap();
+    let plant = IsolatorParams { n: 5.0, ..nominal };
+    let design = IsolatorParams { n: 2.0, ..nominal };
+    let sim = run(&yielding, &plant);
+    let auto = identify_auto(&sim.t, &sim.x, &sim.v, &sim.phi, &design, &s).unwrap();
+    println!("{}: n = {}", auto.choice, auto.fit.params.n);
+    assert!(
+        auto.fit.excitation >= MIN_YIELDING,
+        "{}",
+        auto.fit.excitation
+    );
+    assert!(auto.fit.free.contains(&Param::N), "{:?}", auto.fit.free);
+    assert!(
+        (auto.fit.params.n / plant.n - 1.0).abs() < N_RTOL,
+        "{}",
+        auto.fit.params.n
+    );
+}

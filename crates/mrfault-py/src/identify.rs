@@ -4,7 +4,9 @@
 use std::ffi::CString;
 
 use mrfault_core::identify::fit::{w_from_force, DEFAULT_PRIOR};
-use mrfault_core::{identify as core_identify, identify_auto, predict_force as core_predict, Error};
+use mrfault_core::{
+    identify as core_identify, identify_auto, predict_force as core_predict, Error,
+};
 use mrfault_core::{Identification, IdentifySettings, Param};
 use numpy::PyArray1;
 use pyo3::exceptions::PyUserWarning;

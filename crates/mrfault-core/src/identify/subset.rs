@@ -79,7 +79,9 @@ fn tiers(excitation: f64) -> Vec<(&'static [Param], String)> {
     vec![
         (
             &SHAPE_AND_N[..],
-            format!("{e} >= {MIN_YIELDING}: the isolator yields, its shape (beta0, lam, n) is free"),
+            format!(
+                "{e} >= {MIN_YIELDING}: the isolator yields, its shape (beta0, lam, n) is free"
+            ),
         ),
         shape,
         kappa,
