@@ -51,7 +51,7 @@ use crate::params::{params_or_default, PyIsolatorParams};
 /// noise_ratio : float
 ///     ``rms_force_error`` over the sensors' noise floor, estimated from the second
 ///     differences of ``phi`` and ``x``: about 1 where the model reproduces the force to
-///     the noise; above 3 the fit warns that the hysteresis's shape differs from the
+///     the noise; above 5 the fit warns that the hysteresis's shape differs from the
 ///     model's.
 /// reliable : bool
 ///     Whether `warnings` is empty: ``mrfault identify`` refuses an unreliable fit unless

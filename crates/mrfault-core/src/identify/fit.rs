@@ -156,13 +156,15 @@ pub const INITIAL_DAMPING: f64 = 1e-9;
 pub const EIGEN_CUTOFF: f64 = 1e-12;
 
 /// Largest acceptable ratio of the fit's rms force error to the sensors' noise floor
-/// ([`noise_floor`]). A model that holds leaves the noise and little more: on El Centro
-/// 1940 (180) and Loma Prieta (Corralitos 090) with the paper's isolator under the issue's
-/// sensor noise, 1.0 to 1.44 (the velocity's noise, integrated by eq 3, adds to what the
-/// floor counts). A lead-rubber bearing of exponent 10 fitted with the model's 2 leaves
-/// 9.6 to 10.7 on El Centro: the shape is wrong, and no choice of the free parameters
-/// hides it. 3 separates the two with margin on both sides.
-pub const MAX_NOISE_RATIO: f64 = 3.0;
+/// ([`noise_floor`]). A model that holds leaves the noise and a little more: with the
+/// paper's isolator on the eight horizontal records, four noise seeds each (the issue's
+/// sensors), 1.02 to 3.2. The excess is what the floor does not count: `w(0)` inverted
+/// from one noisy sample of `Phi`, and the velocity's noise integrated by eq (3), which
+/// drift on a weakly excited record. A lead-rubber bearing of exponent 10 fitted with the
+/// model's 2 leaves 7.3 to 9.6 on the six records that make it yield: the shape is
+/// wrong, and no choice of the free parameters hides it. 5 lies between the two; an
+/// exponent of 3 against 2 (2.7 to 4.2) is not caught by this test.
+pub const MAX_NOISE_RATIO: f64 = 5.0;
 
 /// The sensors' noise as it reaches the force error [N]: white noise of rms `s` has
 /// second differences of rms `s sqrt(6)`, while a smooth signal's second differences are
