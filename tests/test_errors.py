@@ -1931,7 +1931,7 @@ IDENTIFY_ERRORS = [
     case("identify", identify(tolerance="1e-9"), TypeError, "`tolerance` must be a real number"),
     case(
         "identify",
-        identify(v=None),
+        identify(v=["a"] * 20),  # v=None derives v from x (the lab set)
         TypeError,
         "`v` must be a 1-D array of real numbers",
     ),
