@@ -1107,6 +1107,38 @@ INPUT_ERRORS = [
         "`threshold` = -1.0 is out of range: must be >= 0",
     ),
     case(
+        "io.Channel",
+        lambda: mf.io.Channel(np.zeros(4), dt=0.0, quantity="acceleration"),
+        mf.ParameterError,
+        "`dt` = 0.0 is out of range: must be finite and > 0",
+    ),
+    case(
+        "io.read_cosmos",
+        on_file(mf.io.read_cosmos, "r.v2", "t,x\n0,1\n"),
+        mf.InputError,
+        "r.v2:1: text header: the first line does not say how many text lines follow",
+    ),
+    case(
+        "io.read_seismo",
+        on_file(mf.io.read_seismo, "r.dat", "0 1 2\n"),
+        mf.InputError,
+        "cannot tell the format from the extension '.dat'",
+    ),
+    case(
+        "io.read_channel",
+        lambda: mf.io.read_channel(
+            mf.io.Channel(np.zeros(4), dt=0.01, quantity="velocity"), "acceleration"
+        ),
+        mf.InputError,
+        "holds velocity, but its sensor needs acceleration",
+    ),
+    case(
+        "io.read_channels",
+        lambda: mf.io.read_channels({"a_roof": "r.v2"}),
+        mf.InputError,
+        "unknown sensor(s) 'a_roof'",
+    ),
+    case(
         "io.read_measurements",
         on_file(mf.io.read_measurements, "m.csv", "t,x,v\n0,0,0\n"),
         mf.InputError,

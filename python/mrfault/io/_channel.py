@@ -42,6 +42,31 @@ class Channel:
     name: str = ""
     source: str = ""
 
+    def __post_init__(self) -> None:
+        from .._errors import InputError, ParameterError
+
+        data = _np.asarray(self.data, dtype=float)
+        if data.ndim != 1 or data.size == 0:
+            raise InputError(
+                f"`data` of a Channel must be a non-empty 1-D array, got shape {data.shape}",
+                "data",
+                "not a non-empty 1-D array",
+            )
+        object.__setattr__(self, "data", data)
+        if not (isinstance(self.dt, (int, float)) and _np.isfinite(self.dt) and self.dt > 0):
+            raise ParameterError(
+                f"`dt` = {self.dt!r} is out of range: must be finite and > 0",
+                "dt",
+                float(self.dt) if isinstance(self.dt, (int, float)) else float("nan"),
+                "finite and > 0",
+            )
+        if self.quantity is not None and self.quantity not in QUANTITIES:
+            raise InputError(
+                f"`quantity` = {self.quantity!r} is not one of {', '.join(QUANTITIES)} or None",
+                "quantity",
+                f"unknown quantity {self.quantity!r}",
+            )
+
     @property
     def duration(self) -> float:
         """``len(data) * dt`` [s]."""
