@@ -251,6 +251,6 @@ def test_channel_errors_are_named() -> None:
         mf.identify(sim.t, sim.x, a_base=sim.x, a_floors=np.zeros((len(sim.t), 2)), masses=[1.0])
     with pytest.raises(mf.InputError, match="x .* is required"):
         mf.identify(sim.t, phi=sim.phi)
-    with pytest.raises(mf.InputError, match="the same argument"):
+    with pytest.raises(mf.InputError, match="together with `params`"):
         mf.identify(sim.t, sim.x, sim.v, sim.phi, params=mf.IsolatorParams(),
                     initial=mf.IsolatorParams())  # fmt: skip

@@ -121,13 +121,13 @@ def identify(
     v: Any = None,
     phi: Any = None,
     *,
+    params: Optional[IsolatorParams] = None,
+    initial: Optional[IsolatorParams] = None,
     a_base: Any = None,
     a_ground: Any = None,
     a_floors: Any = None,
     masses: Optional[Sequence[float]] = None,
     fit_mass: bool = False,
-    params: Optional[IsolatorParams] = None,
-    initial: Optional[IsolatorParams] = None,
     fixed: Optional[Sequence[str]] = DEFAULT_FIXED,
     prior: Optional[float] = 0.2,
     max_iterations: int = 100,
@@ -167,9 +167,11 @@ def identify(
         ``m`` instead (such a record fixes only their ratio). By iteration: each refit
         gives ``kappa_fit``, and ``m <- m kappa_design / kappa_fit`` until the change is
         below :data:`MASS_RTOL`. The result's ``params.m`` is the fitted mass.
-    params, initial : IsolatorParams, optional
-        The design values (starting point and the fixed parameters); the same argument
-        under two names, give one.
+    params : IsolatorParams, optional
+        The design values (starting point and the fixed parameters); the paper's if
+        omitted.
+    initial : IsolatorParams, optional
+        The former name of `params`, still accepted; give one of the two.
     fixed, prior, max_iterations, tolerance
         As for :func:`mrfault._core.identify` (``fixed=None``: the record chooses).
 
@@ -195,9 +197,8 @@ def identify(
         For each of the fit's warnings.
     """
     if params is not None and initial is not None:
-        raise InputError(
-            "params and initial are the same argument: give one of them", "params", "both given"
-        )
+        problem = "given together with `params`, whose former name it is: give one"
+        raise InputError(f"`initial` is invalid: {problem}", "initial", problem)
     design = params if params is not None else initial
     if design is None:
         design = IsolatorParams()
@@ -305,7 +306,7 @@ def calibrate(
     if missing:
         raise KeyError(f"missing column(s) {', '.join(missing)}; need {', '.join(COLUMNS)}")
     t, x, v, phi = (np.asarray(columns[name], dtype=float) for name in COLUMNS)
-    ident = _identify_xvphi(t, x, v, phi, initial=initial, fixed=fixed, prior=prior)
+    ident = _identify_xvphi(t, x, v, phi, params=initial, fixed=fixed, prior=prior)
     if output is not None:
         ident.params.to_json(output)
     return ident
@@ -347,7 +348,19 @@ def calibrate_csv(
 
 
 def summary(ident: Identification) -> str:
-    """A few lines describing a fit, for the command line to print."""
+    """A few lines describing a fit, for the command line to print.
+
+    Parameters
+    ----------
+    ident : Identification
+        What :func:`mrfault.identify` returned.
+
+    Returns
+    -------
+    str
+        The fitted parameters with their standard errors, the force error and the
+        warnings, one per line.
+    """
     lines = [
         f"identified {', '.join(ident.free)} in {ident.iterations} iterations: "
         f"rms force error {ident.rms_force_error:.4g} N "
