@@ -49,7 +49,6 @@ from ._core import (
     Superstructure,
     __version__,
     detect_many,
-    identify,
     predict_force,
     simulate,
     simulate_detect,
@@ -57,6 +56,7 @@ from ._core import (
 )
 from ._errors import InputError, MrFaultError, ParameterError, SimulationDiverged
 from ._verdict import Verdict
+from .calibration import identify
 from .evaluation import evaluate, evaluate_summary
 from .roc import evaluate_roc, roc_table
 from .sensors import detect

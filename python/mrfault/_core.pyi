@@ -2541,6 +2541,15 @@ class Identification:
     @property
     def warnings(self) -> list[str]:
         """Why the fit may not be trustworthy; empty when it is."""
+    @property
+    def noise_ratio(self) -> float:
+        """rms force error over the sensors' noise floor."""
+    @property
+    def reliable(self) -> bool:
+        """Whether the fit has no warning."""
+    @property
+    def choice(self) -> str:
+        """Why these parameters are the free ones."""
 
 def identify(
     t: npt.ArrayLike,
@@ -2550,7 +2559,7 @@ def identify(
     *,
     params: IsolatorParams | None = None,
     initial: IsolatorParams | None = None,
-    fixed: Sequence[str] = ("m", "c", "D", "A", "n"),
+    fixed: Sequence[str] | None = None,
     prior: float | None = 0.2,
     max_iterations: int = 100,
     tolerance: float = 1e-10,
