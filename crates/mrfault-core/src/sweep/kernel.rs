@@ -739,9 +739,12 @@ fn decide_lanes_generic(
                 live[l] = false;
                 continue;
             }
-            let sizes = solution.determined.0[l].then(|| EstimatedSizes {
-                theta: solution.theta.map(|t| t[l]),
-                stderr: solution.stderr.map(|s| s[l]),
+            // Indexed, not `array::map`: the closures' copies cost 15 instructions a
+            // scenario-step.
+            let (theta, stderr) = (&solution.theta, &solution.stderr);
+            let sizes = solution.determined.0[l].then_some(EstimatedSizes {
+                theta: [theta[0][l], theta[1][l]],
+                stderr: [stderr[0][l], stderr[1][l]],
             });
             let d = tests[l].decide_estimated(e[l], v[l], accel[l], sizes, weight[l]);
             let change = alarms[l].update(time, &d);
