@@ -22,7 +22,10 @@ README = ROOT / "README.md"
 #: Issue 19's bound on the README.
 README_MAX_LINES = 250
 #: The suite, as the README's Quickstart states it and CI runs it.
-TEST_COMMAND = 'pip install ".[test]" && cargo test --workspace && python -m pytest'
+TEST_COMMAND = (
+    'bash scripts/install-service-test-deps.sh && pip install ".[test]" '
+    '&& cargo test --workspace && python -m pytest'
+)
 #: Python uses of the deprecated names (``mf.estimate_faults``, an import, a call).
 DEPRECATED_USE = re.compile(
     r"\b(?:mf|mrfault)\.(?:estimate_faults|FaultEstimator|FaultEstimates)\b"
