@@ -46,10 +46,9 @@ from ._core import (
     SensorNoise,
     Simulation,
     Step,
+    Superstructure,
     __version__,
-    detect,
     detect_many,
-    identify,
     predict_force,
     simulate,
     simulate_detect,
@@ -57,8 +56,10 @@ from ._core import (
 )
 from ._errors import InputError, MrFaultError, ParameterError, SimulationDiverged
 from ._verdict import Verdict
+from .calibration import identify
 from .evaluation import evaluate, evaluate_summary
 from .roc import evaluate_roc, roc_table
+from .sensors import detect
 
 __all__ = [
     "Alarm",
@@ -75,6 +76,7 @@ __all__ = [
     "ParameterError",
     "SensorNoise",
     "Simulation",
+    "Superstructure",
     "SimulationDiverged",
     "Step",
     "__version__",
