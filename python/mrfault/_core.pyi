@@ -749,6 +749,13 @@ class Simulation:
     voltage, u, damper_force : numpy.ndarray or None
         With a damper: the commanded voltage [V], the effective voltage at the damper [V]
         and its controllable force [N]; None otherwise.
+    a_ground, a_base : numpy.ndarray
+        The ground's and the isolated base slab's absolute accelerations [m/s^2]: what
+        accelerometers record (without a superstructure ``a_base = -(c v + Phi) / m``,
+        eq 1; ``a_ground = -f / m``).
+    a_floors : numpy.ndarray or None
+        With a :class:`Superstructure`: the floors' absolute accelerations [m/s^2], shape
+        ``(len(t), storeys)``, storey 1 first; None otherwise.
     """
     @property
     def t(self) -> _FloatArray:
@@ -778,17 +785,57 @@ class Simulation:
     def u(self) -> _FloatArray | None:
         """Effective voltage ``u`` at the damper [V]; None without a damper."""
     @property
-    def damper_force(self) -> _FloatArray | None: ...
+    def damper_force(self) -> _FloatArray | None:
+        """The damper's controllable force ``u (alpha_b w + c0_b v)`` [N]; None without a
+        damper.
+        """
     @property
-    def a_ground(self) -> _FloatArray: ...
+    def a_ground(self) -> _FloatArray:
+        """Absolute ground acceleration [m/s^2]."""
     @property
-    def a_base(self) -> _FloatArray: ...
+    def a_base(self) -> _FloatArray:
+        """Absolute acceleration of the isolated base slab [m/s^2]."""
     @property
-    def a_floors(self) -> _FloatArray | None: ...
+    def a_floors(self) -> _FloatArray | None:
+        """Absolute floor accelerations [m/s^2], ``(len(t), storeys)``; None without a
+        superstructure.
+        """
     def __len__(self) -> int: ...
 
 @final
 class Superstructure:
+    """The storeys above the isolated base slab: a shear building of masses on storey springs
+    and stiffness-proportional dashpots.
+
+    The isolated total stays ``params.m``: the base slab's mass is ``params.m`` minus the
+    storeys' (:func:`simulate` refuses storeys weighing ``params.m`` or more). Damping is
+    ``c_i = (2 zeta / omega_1) k_i``: `damping_ratio` at the fixed-base fundamental mode,
+    the higher modes more damped.
+
+    Parameters
+    ----------
+    masses : array_like
+        Storey masses [kg], storey 1 (above the slab) first; 1 to 16 storeys.
+    stiffness : array_like
+        Storey stiffnesses [N/m], as many; ``stiffness[0]`` joins the slab to storey 1.
+    damping_ratio : float, default 0.05
+        Damping ratio of the fixed-base fundamental mode, in ``[0, 1)``.
+
+    Raises
+    ------
+    InputError
+        If `masses` or `stiffness` is empty, longer than 16, of different lengths, or has
+        a value that is not finite and > 0.
+    ParameterError
+        If `damping_ratio` is out of range.
+
+    Examples
+    --------
+    >>> import mrfault as mf
+    >>> s = mf.Superstructure.uniform()          # the default test building
+    >>> s.storeys, round(s.fixed_base_periods[0], 6)
+    (5, 0.5)
+    """
     def __new__(
         cls, *, masses: npt.ArrayLike, stiffness: npt.ArrayLike, damping_ratio: float = 0.05
     ) -> Superstructure: ...
@@ -799,20 +846,64 @@ class Superstructure:
         period: float = 0.5,
         damping_ratio: float = 0.05,
         params: IsolatorParams | None = None,
-    ) -> Superstructure: ...
+    ) -> Superstructure:
+        """A uniform building: `storeys` equal storeys on equal springs, the slab and each
+        storey ``params.m / (storeys + 1)``, the springs giving the fixed-base fundamental
+        `period`. The defaults are the test building of docs/sensors.md.
+
+        Parameters
+        ----------
+        storeys : int, default 5
+            Storeys above the slab, 1 to 16.
+        period : float, default 0.5
+            Fixed-base fundamental period [s].
+        damping_ratio : float, default 0.05
+            Damping ratio of that mode.
+        params : IsolatorParams, optional
+            Whose ``m`` is the isolated total (the paper's if omitted).
+
+        Returns
+        -------
+        Superstructure
+
+        Raises
+        ------
+        InputError
+            If `storeys` is 0 or more than 16.
+        ParameterError
+            If `period` or `damping_ratio` is out of range.
+        """
     @property
-    def masses(self) -> list[float]: ...
+    def masses(self) -> list[float]:
+        """Storey masses [kg]."""
     @property
-    def stiffness(self) -> list[float]: ...
+    def stiffness(self) -> list[float]:
+        """Storey stiffnesses [N/m]."""
     @property
-    def damping_ratio(self) -> float: ...
+    def damping_ratio(self) -> float:
+        """Damping ratio of the fixed-base fundamental mode."""
     @property
-    def damping(self) -> list[float]: ...
+    def damping(self) -> list[float]:
+        """Storey dashpots ``c_i`` [N s/m]."""
     @property
-    def storeys(self) -> int: ...
+    def storeys(self) -> int:
+        """Storeys above the slab."""
     @property
-    def fixed_base_periods(self) -> list[float]: ...
-    def detector_masses(self, params: IsolatorParams | None = None) -> list[float]: ...
+    def fixed_base_periods(self) -> list[float]:
+        """Fixed-base natural periods [s], longest first."""
+    def detector_masses(self, params: IsolatorParams | None = None) -> list[float]:
+        """``masses`` for :func:`detect` with floor accelerations: ``[base slab, storey 1,
+        ...]``, the slab ``params.m`` minus the storeys.
+
+        Parameters
+        ----------
+        params : IsolatorParams, optional
+            Whose ``m`` is the isolated total (the paper's if omitted).
+
+        Returns
+        -------
+        list of float
+        """
     def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, object]]: ...
 
 @final
@@ -987,6 +1078,9 @@ class SensorNoise:
     x_step, v_step, phi_step : float, default 0.0
         Resolution of each channel's ADC [its unit], >= 0: the measured value is the
         nearest multiple of it; 0 for none.
+    a : float, default 0.0
+        Standard deviation of every accelerometer's white noise [m/s^2], >= 0, each
+        accelerometer its own stream (:meth:`accelerations`).
 
     Raises
     ------
@@ -1043,13 +1137,57 @@ class SensorNoise:
         a: float = 0.0,
     ) -> SensorNoise: ...
     @property
-    def a(self) -> float: ...
+    def a(self) -> float:
+        """Standard deviation of every accelerometer's noise [m/s^2]."""
     def accelerations(
         self, sim: Simulation
-    ) -> tuple[_FloatArray, _FloatArray, _FloatArray | None]: ...
-    def apply_accelerometer(self, values: npt.ArrayLike, index: int) -> _FloatArray: ...
+    ) -> tuple[_FloatArray, _FloatArray, _FloatArray | None]:
+        """The accelerations of a simulation as its accelerometers measure them: white
+        noise of standard deviation `a` on each, each accelerometer its own stream of the
+        seed (after those of ``x``, ``v``, ``phi``: the ground's, the base slab's, then
+        floor 1's, 2's, ...), so that they are independent of each other and of the other
+        channels. Each call starts from the seed.
+
+        Parameters
+        ----------
+        sim : Simulation
+            From :func:`simulate` (with a :class:`Superstructure` for floors).
+
+        Returns
+        -------
+        tuple
+            ``(a_ground, a_base, a_floors)``, new float64 arrays; `a_floors` of shape
+            ``(len(sim), storeys)`` or None without a superstructure.
+
+        Raises
+        ------
+        TypeError
+            If `sim` is not a :class:`Simulation`.
+        """
+    def apply_accelerometer(self, values: npt.ArrayLike, index: int) -> _FloatArray:
+        """One accelerometer's record measured: white noise of standard deviation `a` from
+        the stream of accelerometer `index` (0 the ground, 1 the base slab, ``1 + i`` floor
+        ``i``), as :meth:`accelerations` draws it.
+
+        Parameters
+        ----------
+        values : array_like
+            The accelerometer's true signal [m/s^2], 1-D.
+        index : int
+            The accelerometer.
+
+        Returns
+        -------
+        numpy.ndarray
+
+        Raises
+        ------
+        InputError
+            If `values` is not 1-D.
+        """
     @property
-    def x(self) -> float: ...
+    def x(self) -> float:
+        """Standard deviation of the displacement noise [m]."""
     @property
     def v(self) -> float:
         """Standard deviation of the velocity noise [m/s]."""
@@ -1504,6 +1642,19 @@ class Monitor:
     ParameterError
         For an option out of its bounds (named, with the bound).
 
+    channels : sequence of str, optional
+        The sensors each sample comes with (docs/sensors.md): ``("x", "v", "phi")`` (the
+        paper's set, the default), ``("x", "phi")`` (lab: ``v`` derived over a centred
+        window, which delays the decisions by ``lookahead`` more samples),
+        ``("x", "a_base", "a_ground")`` (building: ``Phi = -m a_base - c v``),
+        ``("a_base", "a_ground")`` (accelerometers only); add ``"a_floors"`` with
+        `masses` for a building's floors. :meth:`update` then takes them by keyword.
+    masses : sequence of float, optional
+        With ``"a_floors"``: ``[base slab, storey 1, ...]`` [kg], summing to ``params.m``
+        within a relative 1e-6.
+    lookahead : int, optional
+        The lab set's derivative half-window in samples (default 20 ms, at most `lag`).
+
     Examples
     --------
     >>> import mrfault as mf
@@ -1533,9 +1684,13 @@ class Monitor:
         lookahead: int | None = None,
     ) -> Monitor: ...
     @property
-    def sensor_set(self) -> str: ...
+    def sensor_set(self) -> str:
+        """The sensor set: ``"paper"``, ``"lab"``, ``"building"`` or ``"accelerometers"``."""
     @property
-    def lag(self) -> int: ...
+    def lag(self) -> int:
+        """Samples between an input and its decision (the detector's lag plus the sensor
+        front end's look-ahead).
+        """
     @property
     def dt(self) -> float:
         """The sampling step [s]."""
@@ -1568,7 +1723,8 @@ class Monitor:
     def max_events(self) -> int:
         """How many closed events it keeps at most."""
     @property
-    def discarded_events(self) -> int: ...
+    def discarded_events(self) -> int:
+        """How many closed events were let go to keep ``max_events``."""
     def update(
         self,
         x: float | None = None,
@@ -1579,7 +1735,37 @@ class Monitor:
         a_base: float | None = None,
         a_ground: float | None = None,
         a_floors: Sequence[float] | None = None,
-    ) -> Step | None: ...
+    ) -> Step | None:
+        """Take in one sample and decide about the sample ``lag`` steps back.
+
+        Parameters
+        ----------
+        x : float
+            Displacement [m]; a non-finite value is a dropout (bridged, flagged ``valid``).
+        v : float
+            Velocity [m/s].
+        phi : float
+            Restoring force ``Phi`` [N].
+        u : float, optional
+            Control input: with a damper its commanded voltage [V] (required); else the
+            passive isolator's, 0 if omitted.
+
+        Returns
+        -------
+        Step or None
+            The decision about the sample ``lag`` steps back (residual, fault sizes,
+            verdict, alarm), or None for the first ``lag`` samples.
+
+        Raises
+        ------
+        ParameterError
+            If the monitor has a damper and `u` is omitted.
+        InputError
+            If the monitor has a damper and `u` is not finite (nothing is taken in).
+        SimulationDiverged
+            If the detector's states leave their bounds (every later call repeats it until
+            :meth:`reset`).
+        """
     def update_many(
         self,
         x: npt.ArrayLike,
@@ -1906,7 +2092,78 @@ def simulate(
     | None = None,
     out: Simulation | None = None,
     superstructure: Superstructure | None = None,
-) -> Simulation: ...
+) -> Simulation:
+    """Simulate the base-isolated structure under a ground motion, paper eqs (1)-(8).
+
+    ::
+
+        (1)  m x'' + c x' + Phi = f(t),         f = -m a_g(t)
+        (2)  Phi = alpha0 kappa x + (1 - alpha0) D kappa w
+        (3)  w'  = (A v - beta0 |v| |w|^(n-1) w - lam v |w|^n) / D + Delta(t)
+        (7)  Delta = dA(t) v / D                (stiffness fault)
+        (8)  Delta = dA(t) v' / D               (damping fault)
+
+    The plant starts from rest and is integrated with fixed-step RK4 on the grid
+    ``t[k] = k dt``; ``a_g`` is interpolated linearly from the record at every RK4 stage and
+    is zero after the record ends. The GIL is released while integrating.
+
+    Parameters
+    ----------
+    ground_motion : GroundMotion
+        The record ``a_g`` [m/s^2].
+    params : IsolatorParams, optional
+        The plant; the paper's values if omitted.
+    fault : Fault, optional
+        The fault ``Delta(t)``; healthy (``Delta = 0``) if omitted.
+    dt : float, default 1e-3
+        Integration step [s], > 0.
+    duration : float, optional
+        Simulated time [s], >= 0; the record's duration if omitted. Beyond the record the
+        ground is at rest.
+    damper : MRDamper, optional
+        A semi-active MR damper in the isolator, (D1)-(D4) of docs/mr_damper.md; its
+        voltage follows `control`.
+    control : str or array_like, optional
+        With a damper: ``"passive-off"`` (0 V, the default), ``"passive-on"`` (``v_max``),
+        ``"semiactive"`` (Lyapunov control, Jansen & Dyke 2000), ``"clipped"`` (Dyke et al.
+        1996's clipping of a desired viscous force of damping ratio 0.3), or one commanded
+        voltage per output sample [V]; each saturated to ``[0, v_max]``.
+    out : Simulation, optional
+        An earlier result of a passive run (no damper) with as many samples as this run
+        has, whose arrays are written over in place and which is returned, as NumPy's
+        ``out=``: a repeated run then allocates nothing and writes into memory that is
+        already mapped. The values are those of a fresh call, bit for bit. The GIL is held
+        while writing into it; after an error its contents are unspecified.
+    superstructure : Superstructure, optional
+        Storeys above the isolated base slab (docs/sensors.md): the slab's mass is
+        ``params.m`` minus theirs, and the result's ``a_floors`` holds their absolute
+        accelerations. Not with `out`, `damper` or `control`.
+
+    Returns
+    -------
+    Simulation
+        ``t, x, v, w, phi, f, delta_a`` on the grid, ``floor(duration / dt) + 1`` samples
+        (`out` itself if given).
+
+    Raises
+    ------
+    ParameterError
+        If `dt` or `duration` is out of range, or a stiffness fault makes ``A + dA <= 0``.
+    InputError
+        If `out` is not a Simulation, is one of a run with a damper (or `damper` is
+        given), its length differs from this run's, or an array of it is not writeable.
+    SimulationDiverged
+        If a state becomes non-finite or ``|w|`` leaves ten times its Bouc-Wen bound (e.g.
+        a large negative damping fault); ``.time`` is when it happened.
+
+    Examples
+    --------
+    >>> import numpy as np, mrfault as mf
+    >>> gm = mf.GroundMotion(np.sin(np.linspace(0.0, 20.0, 501)), dt=0.01)
+    >>> sim = mf.simulate(gm, fault=mf.Fault.stiffness(delta_a=-0.2, start=1.0, end=3.0))
+    >>> len(sim), float(sim.t[-1])
+    (5001, 5.0)
+    """
 def _observer_inputs(
     n: int,
     *,
@@ -1923,7 +2180,10 @@ def _observer_inputs(
     masses: npt.ArrayLike | None = None,
     lookahead: int | None = None,
     offline: bool = True,
-) -> tuple[_FloatArray, _FloatArray, _FloatArray, str]: ...
+) -> tuple[_FloatArray, _FloatArray, _FloatArray, str]:
+    """The observer's inputs ``(x, v, phi)`` from the channels given by keyword (internal:
+    :func:`mrfault.detect` calls it for any set but the paper's).
+    """
 def detect(
     t: npt.ArrayLike,
     x: npt.ArrayLike,
