@@ -169,11 +169,6 @@ impl PyStep {
 ///     (``discarded_events``), so that a monitor running for years holds bounded memory.
 ///     At most 2**20. Checkpoints and pickles carry the events kept and the open one.
 ///
-/// Raises
-/// ------
-/// ParameterError
-///     For an option out of its bounds (named, with the bound).
-///
 /// channels : sequence of str, optional
 ///     The sensors each sample comes with (docs/sensors.md): ``("x", "v", "phi")`` (the
 ///     paper's set, the default), ``("x", "phi")`` (lab: ``v`` derived over a centred
@@ -186,6 +181,13 @@ impl PyStep {
 ///     within a relative 1e-6.
 /// lookahead : int, optional
 ///     The lab set's derivative half-window in samples (default 20 ms, at most `lag`).
+///
+/// Raises
+/// ------
+/// ParameterError
+///     For an option out of its bounds (named, with the bound).
+/// InputError
+///     For `channels` that are no sensor set, or `masses` that do not fit them.
 ///
 /// Examples
 /// --------
@@ -447,6 +449,14 @@ impl PyMonitor {
     /// u : float, optional
     ///     Control input: with a damper its commanded voltage [V] (required); else the
     ///     passive isolator's, 0 if omitted.
+    /// a_base, a_ground : float, optional
+    ///     Absolute accelerations of the base slab and the ground [m/s^2], for a monitor
+    ///     whose `channels` take them (by keyword: ``update(x=..., a_base=...,
+    ///     a_ground=...)``). A channel the monitor's set does not take, or one it takes
+    ///     and is not given, is an InputError naming it.
+    /// a_floors : sequence of float, optional
+    ///     The floors' absolute accelerations [m/s^2], storey 1 first, for a monitor with
+    ///     ``"a_floors"`` in its `channels`.
     ///
     /// Returns
     /// -------
