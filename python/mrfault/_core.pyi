@@ -1637,10 +1637,25 @@ class Monitor:
         (``discarded_events``), so that a monitor running for years holds bounded memory.
         At most 2**20. Checkpoints and pickles carry the events kept and the open one.
 
+    channels : sequence of str, optional
+        The sensors each sample comes with (docs/sensors.md): ``("x", "v", "phi")`` (the
+        paper's set, the default), ``("x", "phi")`` (lab: ``v`` derived over a centred
+        window, which delays the decisions by ``lookahead`` more samples),
+        ``("x", "a_base", "a_ground")`` (building: ``Phi = -m a_base - c v``),
+        ``("a_base", "a_ground")`` (accelerometers only); add ``"a_floors"`` with
+        `masses` for a building's floors. :meth:`update` then takes them by keyword.
+    masses : sequence of float, optional
+        With ``"a_floors"``: ``[base slab, storey 1, ...]`` [kg], summing to ``params.m``
+        within a relative 1e-6.
+    lookahead : int, optional
+        The lab set's derivative half-window in samples (default 20 ms, at most `lag`).
+
     Raises
     ------
     ParameterError
         For an option out of its bounds (named, with the bound).
+    InputError
+        For `channels` that are no sensor set, or `masses` that do not fit them.
 
     channels : sequence of str, optional
         The sensors each sample comes with (docs/sensors.md): ``("x", "v", "phi")`` (the
@@ -1752,6 +1767,14 @@ class Monitor:
         u : float, optional
             Control input: with a damper its commanded voltage [V] (required); else the
             passive isolator's, 0 if omitted.
+        a_base, a_ground : float, optional
+            Absolute accelerations of the base slab and the ground [m/s^2], for a monitor
+            whose `channels` take them (by keyword: ``update(x=..., a_base=...,
+            a_ground=...)``). A channel the monitor's set does not take, or one it takes
+            and is not given, is an InputError naming it.
+        a_floors : sequence of float, optional
+            The floors' absolute accelerations [m/s^2], storey 1 first, for a monitor with
+            ``"a_floors"`` in its `channels`.
 
         Returns
         -------
