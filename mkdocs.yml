@@ -65,6 +65,7 @@ nav:
       - Your sensors: sensors.md
       - Calibrating: calibrating.md
       - Calibration in depth: identification.md
+      - Calibration that cannot mislead, and files: calibration-and-files.md
       - Thresholds and false alarms: thresholds.md
       - Evaluating: evaluating.md
       - The semi-active damper: mr_damper.md

@@ -2534,6 +2534,18 @@ class Identification:
         Why the fit may not be trustworthy (poor excitation, ill-conditioning, poorly
         determined parameters, no convergence); empty when it is. Each one was also
         emitted as a ``UserWarning``.
+    noise_ratio : float
+        ``rms_force_error`` over the sensors' noise floor, estimated from the second
+        differences of ``phi`` and ``x``: about 1 where the model reproduces the force to
+        the noise; above 5 the fit warns that the hysteresis's shape differs from the
+        model's.
+    reliable : bool
+        Whether `warnings` is empty: ``mrfault identify`` refuses an unreliable fit unless
+        told ``--accept-unreliable``.
+    choice : str
+        Why the free parameters are these: with the default ``fixed=None``, the
+        excitation and the subset it allowed (and any fallback to a smaller one); with an
+        explicit `fixed`, ``"fixed by the caller"``.
     """
     @property
     def params(self) -> IsolatorParams:
@@ -2615,13 +2627,19 @@ def identify(
         paper's values if omitted. The same keyword as every other function's.
     initial : IsolatorParams, optional
         The former name of `params`, still accepted; give one of the two.
-    fixed : sequence of str, default ('m', 'c', 'D', 'A', 'n')
-        Parameters kept at their `params` values; the others are fitted. ``m`` and ``c``
-        must be fixed (they do not enter eqs (2)-(3)). Bouc-Wen is over-parameterised:
-        scaling ``w`` trades ``A``, ``beta0``, ``lam`` and ``(1 - alpha0) kappa``, and ``D``
-        trades with ``A``, ``beta0``, ``lam`` and ``kappa``, so two of them must be fixed
-        (``D`` and ``A`` by default); ``n`` is fixed by default because a record rarely
-        determines it. A set that leaves the redundancy free is refused.
+    fixed : sequence of str, optional
+        By default (None) the record chooses: ``max|w| / w0`` at the design values below
+        0.25 frees ``kappa`` alone (a weak record cannot split the hysteresis); up to 0.9
+        it tries ``kappa, alpha0, beta0, lam``; from 0.9 (the isolator yields) it tries
+        ``n`` free too, from several starting values. The richest subset whose fit has no
+        warning is returned, else ``kappa`` alone; ``.choice`` says which and why.
+        A sequence: the parameters kept at their `params` values, the others fitted
+        (``('m', 'c', 'D', 'A', 'n')`` was the default before). ``m`` and ``c`` must be
+        fixed (they do not enter eqs (2)-(3)). Bouc-Wen is over-parameterised: scaling
+        ``w`` trades ``A``, ``beta0``, ``lam`` and ``(1 - alpha0) kappa``, and ``D`` trades
+        with ``A``, ``beta0``, ``lam`` and ``kappa``, so two of them must be fixed (``D``
+        and ``A`` in every automatic subset). A set that leaves the redundancy free is
+        refused.
     prior : float or None, default 0.2
         Relative width (one sigma) of a Gaussian prior centred on `params`, weighted by
         the residual variance of a plain fit: what the record determines follows the data,
