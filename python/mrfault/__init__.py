@@ -46,8 +46,8 @@ from ._core import (
     SensorNoise,
     Simulation,
     Step,
+    Superstructure,
     __version__,
-    detect,
     detect_many,
     predict_force,
     simulate,
@@ -59,6 +59,7 @@ from ._verdict import Verdict
 from .calibration import identify
 from .evaluation import evaluate, evaluate_summary
 from .roc import evaluate_roc, roc_table
+from .sensors import detect
 
 __all__ = [
     "Alarm",
@@ -75,6 +76,7 @@ __all__ = [
     "ParameterError",
     "SensorNoise",
     "Simulation",
+    "Superstructure",
     "SimulationDiverged",
     "Step",
     "__version__",

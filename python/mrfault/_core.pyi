@@ -34,7 +34,9 @@ __all__ = [
     "Simulation",
     "SimulationDiverged",
     "Step",
+    "Superstructure",
     "__version__",
+    "_observer_inputs",
     "_sweep",
     "_sweep_levels",
     "detect",
@@ -776,11 +778,42 @@ class Simulation:
     def u(self) -> _FloatArray | None:
         """Effective voltage ``u`` at the damper [V]; None without a damper."""
     @property
-    def damper_force(self) -> _FloatArray | None:
-        """The damper's controllable force ``u (alpha_b w + c0_b v)`` [N]; None without a
-        damper.
-        """
+    def damper_force(self) -> _FloatArray | None: ...
+    @property
+    def a_ground(self) -> _FloatArray: ...
+    @property
+    def a_base(self) -> _FloatArray: ...
+    @property
+    def a_floors(self) -> _FloatArray | None: ...
     def __len__(self) -> int: ...
+
+@final
+class Superstructure:
+    def __new__(
+        cls, *, masses: npt.ArrayLike, stiffness: npt.ArrayLike, damping_ratio: float = 0.05
+    ) -> Superstructure: ...
+    @staticmethod
+    def uniform(
+        *,
+        storeys: int = 5,
+        period: float = 0.5,
+        damping_ratio: float = 0.05,
+        params: IsolatorParams | None = None,
+    ) -> Superstructure: ...
+    @property
+    def masses(self) -> list[float]: ...
+    @property
+    def stiffness(self) -> list[float]: ...
+    @property
+    def damping_ratio(self) -> float: ...
+    @property
+    def damping(self) -> list[float]: ...
+    @property
+    def storeys(self) -> int: ...
+    @property
+    def fixed_base_periods(self) -> list[float]: ...
+    def detector_masses(self, params: IsolatorParams | None = None) -> list[float]: ...
+    def __getnewargs_ex__(self) -> tuple[tuple[()], dict[str, object]]: ...
 
 @final
 class MRDamper:
@@ -1007,10 +1040,16 @@ class SensorNoise:
         x_step: float = 0.0,
         v_step: float = 0.0,
         phi_step: float = 0.0,
+        a: float = 0.0,
     ) -> SensorNoise: ...
     @property
-    def x(self) -> float:
-        """Standard deviation of the displacement noise [m]."""
+    def a(self) -> float: ...
+    def accelerations(
+        self, sim: Simulation
+    ) -> tuple[_FloatArray, _FloatArray, _FloatArray | None]: ...
+    def apply_accelerometer(self, values: npt.ArrayLike, index: int) -> _FloatArray: ...
+    @property
+    def x(self) -> float: ...
     @property
     def v(self) -> float:
         """Standard deviation of the velocity noise [m/s]."""
@@ -1489,10 +1528,14 @@ class Monitor:
         acceleration: Literal["velocity", "observer"] | None = None,
         damper: MRDamper | None = None,
         max_events: int = 1024,
+        channels: Sequence[str] | None = None,
+        masses: Sequence[float] | None = None,
+        lookahead: int | None = None,
     ) -> Monitor: ...
     @property
-    def lag(self) -> int:
-        """Samples between an input and its decision."""
+    def sensor_set(self) -> str: ...
+    @property
+    def lag(self) -> int: ...
     @property
     def dt(self) -> float:
         """The sampling step [s]."""
@@ -1522,42 +1565,24 @@ class Monitor:
         the open one if any (a new list of :class:`Alarm`).
         """
     @property
+    def thresholds(self) -> tuple[float, float]:
+        """The alarm thresholds on ``|dA|`` it decides with, ``(stiffness, damping)``."""
+    @property
     def max_events(self) -> int:
         """How many closed events it keeps at most."""
     @property
-    def discarded_events(self) -> int:
-        """How many closed events were let go to keep ``max_events``."""
-    def update(self, x: float, v: float, phi: float, u: float | None = None) -> Step | None:
-        """Take in one sample and decide about the sample ``lag`` steps back.
-
-        Parameters
-        ----------
-        x : float
-            Displacement [m]; a non-finite value is a dropout (bridged, flagged ``valid``).
-        v : float
-            Velocity [m/s].
-        phi : float
-            Restoring force ``Phi`` [N].
-        u : float, optional
-            Control input: with a damper its commanded voltage [V] (required); else the
-            passive isolator's, 0 if omitted.
-
-        Returns
-        -------
-        Step or None
-            The decision about the sample ``lag`` steps back (residual, fault sizes,
-            verdict, alarm), or None for the first ``lag`` samples.
-
-        Raises
-        ------
-        ParameterError
-            If the monitor has a damper and `u` is omitted.
-        InputError
-            If the monitor has a damper and `u` is not finite (nothing is taken in).
-        SimulationDiverged
-            If the detector's states leave their bounds (every later call repeats it until
-            :meth:`reset`).
-        """
+    def discarded_events(self) -> int: ...
+    def update(
+        self,
+        x: float | None = None,
+        v: float | None = None,
+        phi: float | None = None,
+        u: float | None = None,
+        *,
+        a_base: float | None = None,
+        a_ground: float | None = None,
+        a_floors: Sequence[float] | None = None,
+    ) -> Step | None: ...
     def update_many(
         self,
         x: npt.ArrayLike,
@@ -1883,74 +1908,25 @@ def simulate(
     | npt.ArrayLike
     | None = None,
     out: Simulation | None = None,
-) -> Simulation:
-    """Simulate the base-isolated structure under a ground motion, paper eqs (1)-(8).
-
-    ::
-
-        (1)  m x'' + c x' + Phi = f(t),         f = -m a_g(t)
-        (2)  Phi = alpha0 kappa x + (1 - alpha0) D kappa w
-        (3)  w'  = (A v - beta0 |v| |w|^(n-1) w - lam v |w|^n) / D + Delta(t)
-        (7)  Delta = dA(t) v / D                (stiffness fault)
-        (8)  Delta = dA(t) v' / D               (damping fault)
-
-    The plant starts from rest and is integrated with fixed-step RK4 on the grid
-    ``t[k] = k dt``; ``a_g`` is interpolated linearly from the record at every RK4 stage and
-    is zero after the record ends. The GIL is released while integrating.
-
-    Parameters
-    ----------
-    ground_motion : GroundMotion
-        The record ``a_g`` [m/s^2].
-    params : IsolatorParams, optional
-        The plant; the paper's values if omitted.
-    fault : Fault, optional
-        The fault ``Delta(t)``; healthy (``Delta = 0``) if omitted.
-    dt : float, default 1e-3
-        Integration step [s], > 0.
-    duration : float, optional
-        Simulated time [s], >= 0; the record's duration if omitted. Beyond the record the
-        ground is at rest.
-    damper : MRDamper, optional
-        A semi-active MR damper in the isolator, (D1)-(D4) of docs/mr_damper.md; its
-        voltage follows `control`.
-    control : str or array_like, optional
-        With a damper: ``"passive-off"`` (0 V, the default), ``"passive-on"`` (``v_max``),
-        ``"semiactive"`` (Lyapunov control, Jansen & Dyke 2000), ``"clipped"`` (Dyke et al.
-        1996's clipping of a desired viscous force of damping ratio 0.3), or one commanded
-        voltage per output sample [V]; each saturated to ``[0, v_max]``.
-    out : Simulation, optional
-        An earlier result of a passive run (no damper) with as many samples as this run
-        has, whose arrays are written over in place and which is returned, as NumPy's
-        ``out=``: a repeated run then allocates nothing and writes into memory that is
-        already mapped. The values are those of a fresh call, bit for bit. The GIL is held
-        while writing into it; after an error its contents are unspecified.
-
-    Returns
-    -------
-    Simulation
-        ``t, x, v, w, phi, f, delta_a`` on the grid, ``floor(duration / dt) + 1`` samples
-        (`out` itself if given).
-
-    Raises
-    ------
-    ParameterError
-        If `dt` or `duration` is out of range, or a stiffness fault makes ``A + dA <= 0``.
-    InputError
-        If `out` is not a Simulation, is one of a run with a damper (or `damper` is
-        given), its length differs from this run's, or an array of it is not writeable.
-    SimulationDiverged
-        If a state becomes non-finite or ``|w|`` leaves ten times its Bouc-Wen bound (e.g.
-        a large negative damping fault); ``.time`` is when it happened.
-
-    Examples
-    --------
-    >>> import numpy as np, mrfault as mf
-    >>> gm = mf.GroundMotion(np.sin(np.linspace(0.0, 20.0, 501)), dt=0.01)
-    >>> sim = mf.simulate(gm, fault=mf.Fault.stiffness(delta_a=-0.2, start=1.0, end=3.0))
-    >>> len(sim), float(sim.t[-1])
-    (5001, 5.0)
-    """
+    superstructure: Superstructure | None = None,
+) -> Simulation: ...
+def _observer_inputs(
+    n: int,
+    *,
+    dt: float,
+    params: IsolatorParams | None = None,
+    lag: int = 20,
+    x: npt.ArrayLike | None = None,
+    v: npt.ArrayLike | None = None,
+    phi: npt.ArrayLike | None = None,
+    a_base: npt.ArrayLike | None = None,
+    a_ground: npt.ArrayLike | None = None,
+    a_floors: npt.ArrayLike | None = None,
+    floors: int = 0,
+    masses: npt.ArrayLike | None = None,
+    lookahead: int | None = None,
+    offline: bool = True,
+) -> tuple[_FloatArray, _FloatArray, _FloatArray, str]: ...
 def detect(
     t: npt.ArrayLike,
     x: npt.ArrayLike,
