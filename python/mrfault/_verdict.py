@@ -18,7 +18,9 @@ class Verdict(IntEnum):
     it fall back; for :class:`mrfault.FaultEstimator`: the kind whose ``|dA|`` exceeds the
     threshold, the larger one if both do). ``COIL`` and ``STUCK_VOLTAGE`` are the MR
     damper's voltage faults, named by :func:`mrfault.detect` given a ``damper``: no
-    effective voltage whatever is commanded, or one stuck at another level.
+    effective voltage whatever is commanded, or one stuck at another level. ``FAULT``:
+    the isolator changed and the kind is not named yet (``stage="glr"`` raises it first
+    and names stiffness or damping once the data separate the two).
     """
 
     UNDETERMINED = -1
@@ -27,6 +29,7 @@ class Verdict(IntEnum):
     DAMPING = 2
     COIL = 3
     STUCK_VOLTAGE = 4
+    FAULT = 5
 
     def __str__(self) -> str:
         # ``Verdict.STIFFNESS`` on every Python version: 3.11 changed ``str()`` of an

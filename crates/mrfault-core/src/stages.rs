@@ -94,6 +94,9 @@ pub struct DecisionInput {
     pub valid: bool,
     /// Measured velocity `v` [m/s] (after dropout repair).
     pub v: f64,
+    /// Measured displacement `x` [m] (after dropout repair): the stiffness regressor of a
+    /// stage that integrates the equation instead of differentiating it.
+    pub x: f64,
     /// The observer's acceleration estimate `y_hat'` [m/s^2], eq (9).
     pub accel: f64,
     /// Bouc-Wen variable recovered from the measurements, `w_hat` [-] (eq 16).

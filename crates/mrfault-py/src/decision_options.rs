@@ -1,6 +1,6 @@
 //! The keyword options of the sequential decision stage, shared by `Monitor` and `detect`.
 
-use mrfault_core::{Acceleration, Regression, SequentialSettings};
+use mrfault_core::{Acceleration, Baseline, GlrSettings, Regression, SequentialSettings};
 use pyo3::prelude::*;
 use pyo3::types::{PyMapping, PyString};
 
@@ -20,6 +20,60 @@ pub(crate) struct DecisionOptions<'py> {
     /// `None` for the default, `"velocity"`.
     pub acceleration: Option<String>,
 }
+
+/// Which decision stage, with the GLR's own options.
+#[derive(Clone, Copy)]
+pub(crate) enum StageChoice {
+    /// Today's smoothed equation error and sequential test (`stage="sequential"`).
+    Sequential,
+    /// The window-limited GLR on the integrated equation (`stage="glr"`).
+    Glr(GlrSettings),
+}
+
+/// `stage`, `false_alarm_interval` and `baseline` as a caller wrote them, with the
+/// sequential options' `min_velocity` and `warmup`, which both stages read.
+pub(crate) fn stage_choice(
+    py: Python<'_>,
+    stage: Option<&str>,
+    false_alarm_interval: f64,
+    baseline: Option<&str>,
+    options: &DecisionOptions<'_>,
+) -> PyResult<StageChoice> {
+    let baseline = match baseline.unwrap_or("model") {
+        "model" => Baseline::Model,
+        "learned" => Baseline::Learned,
+        other => {
+            return Err(parameter_error(
+                py,
+                format!("`baseline` = {other:?} is not one of 'model', 'learned'"),
+            ))
+        }
+    };
+    match stage.unwrap_or(DEFAULT_STAGE) {
+        "sequential" => {
+            if baseline != Baseline::Model {
+                return Err(parameter_error(
+                    py,
+                    "`baseline` = 'learned' needs stage='glr' (the sequential test tests against the model only)".into(),
+                ));
+            }
+            Ok(StageChoice::Sequential)
+        }
+        "glr" => Ok(StageChoice::Glr(GlrSettings {
+            false_alarm_interval,
+            min_velocity: options.min_velocity,
+            warmup: options.warmup,
+            baseline,
+        })),
+        other => Err(parameter_error(
+            py,
+            format!("`stage` = {other:?} is not one of 'glr', 'sequential'"),
+        )),
+    }
+}
+
+/// The stage when `stage` is omitted.
+pub(crate) const DEFAULT_STAGE: &str = "sequential";
 
 impl DecisionOptions<'_> {
     /// The core's settings; the numbers' bounds are checked by the core itself.

@@ -8,7 +8,7 @@ use mrfault_core::{
     VoltageTestSettings, VoltageTrace,
 };
 
-use crate::decision_options::DecisionOptions;
+use crate::decision_options::{stage_choice, DecisionOptions, StageChoice};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyList};
@@ -436,7 +436,7 @@ impl PyDetection {
 /// >>> res.residual.shape == sim.t.shape
 /// True
 #[pyfunction]
-#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, damper=None, out=None))]
+#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, stage=None, false_alarm_interval=3.15e7, baseline=None, damper=None, out=None))]
 #[allow(clippy::too_many_arguments)] // the signals and the stages' keyword options
 pub fn detect(
     py: Python<'_>,
@@ -457,6 +457,9 @@ pub fn detect(
     confirm: f64,
     regression: Option<String>,
     acceleration: Option<String>,
+    stage: Option<String>,
+    false_alarm_interval: f64,
+    baseline: Option<String>,
     damper: Option<&Bound<'_, PyMRDamper>>,
     out: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Py<PyDetection>> {
@@ -515,7 +518,7 @@ pub fn detect(
         samples(phi, "phi")?,
     );
     let u = u.map(|u| samples(u, "u")).transpose()?;
-    let settings = DecisionOptions {
+    let options = DecisionOptions {
         memory,
         threshold,
         min_velocity,
@@ -524,8 +527,42 @@ pub fn detect(
         confirm,
         regression,
         acceleration,
+    };
+    let choice = stage_choice(
+        py,
+        stage.as_deref(),
+        false_alarm_interval,
+        baseline.as_deref(),
+        &options,
+    )?;
+    let settings = options.settings(py)?;
+    if let StageChoice::Glr(glr) = choice {
+        if damper.is_some() {
+            return Err(parameter_error(
+                py,
+                "`stage` = 'glr' does not take a `damper` yet (use stage='sequential')".into(),
+            ));
+        }
+        let step = match dt {
+            Some(dt) => mrfault_core::check_step(&t, dt),
+            None => uniform_step(&t),
+        }
+        .or_raise(py)?;
+        let monitor = Monitor::<_, _, _, mrfault_core::GlrTest>::with_stages(
+            mrfault_core::Detector::new(&params, &gains, step, lag).or_raise(py)?,
+            &glr,
+        )
+        .or_raise(py)?;
+        if let Some(out) = out {
+            out.get()
+                .overwrite(py, &monitor, &t, &x, &v, &phi, u.as_deref())?;
+            return Ok(out.unbind());
+        }
+        let detection = py
+            .detach(|| detect_with(&monitor, &t, &x, &v, &phi, u.as_deref()))
+            .or_raise(py)?;
+        return Py::new(py, PyDetection::new(py, detection)?);
     }
-    .settings(py)?;
     if let Some(out) = out {
         let step = match dt {
             Some(dt) => mrfault_core::check_step(&t, dt),

@@ -1,12 +1,13 @@
 //! `Monitor`: samples in, decisions out, for data-acquisition loops; and its `Step`.
 
 use mrfault_core::{
-    AlarmEvent, ControlledMonitor, ControlledStep, Detection, Monitor, MonitorStep, Sample,
+    AlarmEvent, BoucWenHealthyModel, ControlledMonitor, ControlledStep, CubicSplineDifferentiator,
+    Detection, Detector, GlrTest, LyapunovObserver, Monitor, MonitorStep, Sample,
     VoltageTestSettings, VoltageTrace, DEFAULT_LAG,
 };
 use pyo3::prelude::*;
 
-use crate::decision_options::DecisionOptions;
+use crate::decision_options::{stage_choice, DecisionOptions, StageChoice};
 use pyo3::types::{PyAny, PyBytes, PyList};
 
 use crate::arrays::samples;
@@ -153,6 +154,19 @@ impl PyStep {
 /// acceleration : {"velocity", "observer"}, default "velocity"
 ///     The damping regressor's ``v'``: the derivative of the smoothed measured velocity,
 ///     or the observer's ``y_hat'`` (eq 9), smoothed.
+/// stage : {"sequential", "glr"}, default "sequential"
+///     The decision stage: the smoothed equation error with its sequential test, or the
+///     window-limited GLR on the integrated equation, which needs no derivative, raises
+///     ``Verdict.FAULT`` first and names the kind when the data separate the two
+///     (docs/decision-stages.md). The GLR reads `min_velocity` and `warmup` and
+///     ignores the sequential test's other options.
+/// false_alarm_interval : float, default 3.15e7
+///     ``stage="glr"``: the mean time [s] between false alarms its thresholds guarantee
+///     at least (one year by default).
+/// baseline : {"model", "learned"}, default "model"
+///     ``stage="glr"``: test against the model, or first learn the building's own
+///     healthy sizes from the shaking seen (verdict undetermined until learned) and
+///     test for a change from them.
 /// damper : MRDamper, optional
 ///     The isolator's semi-active damper (its `params` must be the monitor's): each
 ///     sample then comes with its commanded voltage, ``update(x, v, phi, u=V)``, the
@@ -173,19 +187,24 @@ pub struct PyMonitor {
     events: Vec<AlarmEvent>,
 }
 
-/// The passive monitor, or the controlled one with a damper.
-#[allow(clippy::large_enum_variant)] // both are kilobytes, held once in the Python object
+/// The passive monitor with the GLR decision stage.
+type GlrMonitor = Monitor<LyapunovObserver, BoucWenHealthyModel, CubicSplineDifferentiator, GlrTest>;
+
+/// The passive monitor (sequential or GLR stage), or the controlled one with a damper.
+#[allow(clippy::large_enum_variant)] // all are kilobytes, held once in the Python object
 enum Engine {
     Passive(Monitor),
+    Glr(GlrMonitor),
     Controlled(ControlledMonitor),
 }
 
 impl Engine {
-    /// The passive monitor (inside the controlled one).
-    fn passive(&self) -> &Monitor {
+    /// The detector (inside whichever monitor).
+    fn detector(&self) -> &Detector {
         match self {
-            Engine::Passive(m) => m,
-            Engine::Controlled(c) => c.monitor(),
+            Engine::Passive(m) => m.detector(),
+            Engine::Glr(m) => m.detector(),
+            Engine::Controlled(c) => c.monitor().detector(),
         }
     }
 
@@ -193,6 +212,7 @@ impl Engine {
     fn open_event(&self) -> Option<&AlarmEvent> {
         match self {
             Engine::Passive(m) => m.open_event(),
+            Engine::Glr(m) => m.open_event(),
             Engine::Controlled(c) => c.open_event(),
         }
     }
@@ -221,7 +241,7 @@ fn missing_voltage(py: Python<'_>) -> PyErr {
 #[pymethods]
 impl PyMonitor {
     #[new]
-    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, damper=None))]
+    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, stage=None, false_alarm_interval=3.15e7, baseline=None, damper=None))]
     #[allow(clippy::too_many_arguments)] // the stages' keyword options
     fn new<'py>(
         py: Python<'py>,
@@ -237,6 +257,9 @@ impl PyMonitor {
         confirm: f64,
         regression: Option<String>,
         acceleration: Option<String>,
+        stage: Option<String>,
+        false_alarm_interval: f64,
+        baseline: Option<String>,
         damper: Option<&Bound<'py, PyMRDamper>>,
     ) -> PyResult<Self> {
         let params = params_or_default(params);
@@ -247,7 +270,7 @@ impl PyMonitor {
                 "`damper`: its params differ from the monitor's `params`".into(),
             ));
         }
-        let settings = DecisionOptions {
+        let options = DecisionOptions {
             memory,
             threshold,
             min_velocity,
@@ -256,14 +279,35 @@ impl PyMonitor {
             confirm,
             regression,
             acceleration,
-        }
-        .settings(py)?;
+        };
+        let choice = stage_choice(
+            py,
+            stage.as_deref(),
+            false_alarm_interval,
+            baseline.as_deref(),
+            &options,
+        )?;
+        let settings = options.settings(py)?;
         let gains = gains_or_default(gains);
-        let inner = match damper {
-            None => {
+        let inner = match (damper, choice) {
+            (None, StageChoice::Sequential) => {
                 Engine::Passive(Monitor::new(&params, &gains, dt, lag, &settings).or_raise(py)?)
             }
-            Some(d) => Engine::Controlled(
+            (None, StageChoice::Glr(glr)) => Engine::Glr(
+                Monitor::with_stages(
+                    Detector::new(&params, &gains, dt, lag).or_raise(py)?,
+                    &glr,
+                )
+                .or_raise(py)?,
+            ),
+            (Some(_), StageChoice::Glr(_)) => {
+                return Err(parameter_error(
+                    py,
+                    "`stage` = 'glr' does not take a `damper` yet (use stage='sequential')"
+                        .into(),
+                ))
+            }
+            (Some(d), StageChoice::Sequential) => Engine::Controlled(
                 ControlledMonitor::new(
                     &params,
                     &gains,
@@ -285,39 +329,39 @@ impl PyMonitor {
     /// Samples between an input and its decision.
     #[getter]
     fn lag(&self) -> usize {
-        self.inner.passive().lag()
+        self.inner.detector().lag()
     }
 
     /// The sampling step [s].
     #[getter]
     fn dt(&self) -> f64 {
-        self.inner.passive().dt()
+        self.inner.detector().dt()
     }
 
     /// RK4 steps the observer and healthy model take per sampling interval:
     /// ``ceil(max(k1, k2) dt / 0.5)``, 1 for the paper's gains at 1 kHz, 8 at 100 Hz.
     #[getter]
     fn substeps(&self) -> u32 {
-        self.inner.passive().detector().substeps()
+        self.inner.detector().substeps()
     }
 
     /// Samples taken in since construction or the last reset.
     #[getter]
     fn samples_seen(&self) -> u64 {
-        self.inner.passive().detector().samples_seen()
+        self.inner.detector().samples_seen()
     }
 
     /// Samples that arrived with a non-finite value (dropouts).
     #[getter]
     fn dropped_samples(&self) -> u64 {
-        self.inner.passive().detector().dropped_samples()
+        self.inner.detector().dropped_samples()
     }
 
     /// The model of the structure it was built with.
     #[getter]
     fn params(&self) -> PyIsolatorParams {
         PyIsolatorParams {
-            inner: *self.inner.passive().detector().params(),
+            inner: *self.inner.detector().params(),
         }
     }
 
@@ -325,7 +369,7 @@ impl PyMonitor {
     #[getter]
     fn gains(&self) -> PyDetectorGains {
         PyDetectorGains {
-            inner: *self.inner.passive().detector().gains(),
+            inner: *self.inner.detector().gains(),
         }
     }
 
@@ -333,7 +377,7 @@ impl PyMonitor {
     #[getter]
     fn damper(&self) -> Option<PyMRDamper> {
         match &self.inner {
-            Engine::Passive(_) => None,
+            Engine::Passive(_) | Engine::Glr(_) => None,
             Engine::Controlled(c) => Some(PyMRDamper {
                 inner: *c.damper(),
                 params: *c.monitor().detector().params(),
@@ -378,6 +422,13 @@ impl PyMonitor {
                 };
                 (step, None)
             }
+            Engine::Glr(m) => {
+                let u = u.unwrap_or(0.0);
+                let Some(step) = m.update(Sample { x, v, phi, u }).or_raise(py)? else {
+                    return Ok(None);
+                };
+                (step, None)
+            }
             Engine::Controlled(c) => {
                 let u = u.ok_or_else(|| missing_voltage(py))?;
                 let Some(step) = c.update(x, v, phi, u).or_raise(py)? else {
@@ -415,6 +466,10 @@ impl PyMonitor {
                 let mut run = || monitor.update_block(&x, &v, &phi, u.as_deref(), &mut out);
                 (if detach { py.detach(run) } else { run() }, None)
             }
+            Engine::Glr(monitor) => {
+                let mut run = || monitor.update_block(&x, &v, &phi, u.as_deref(), &mut out);
+                (if detach { py.detach(run) } else { run() }, None)
+            }
             Engine::Controlled(monitor) => {
                 let u = u.ok_or_else(|| missing_voltage(py))?;
                 let mut trace = VoltageTrace::default();
@@ -436,6 +491,7 @@ impl PyMonitor {
     fn reset(&mut self) {
         match &mut self.inner {
             Engine::Passive(m) => m.reset(),
+            Engine::Glr(m) => m.reset(),
             Engine::Controlled(c) => c.reset(),
         }
         self.events.clear();
@@ -443,12 +499,23 @@ impl PyMonitor {
 
     /// The monitor's complete state as bytes (a versioned, checksummed checkpoint). The
     /// list of past events is not part of it, only the open one.
-    fn to_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
+    ///
+    /// Raises
+    /// ------
+    /// ParameterError
+    ///     For a ``stage="glr"`` monitor (its checkpoint format is not written yet).
+    fn to_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
         let bytes = match &self.inner {
             Engine::Passive(m) => m.to_bytes(),
+            Engine::Glr(_) => {
+                return Err(parameter_error(
+                    py,
+                    "`stage` = 'glr': checkpoints of the GLR stage are not supported yet".into(),
+                ))
+            }
             Engine::Controlled(c) => c.to_bytes(),
         };
-        PyBytes::new(py, &bytes)
+        Ok(PyBytes::new(py, &bytes))
     }
 
     /// A monitor restored from :meth:`to_bytes` (with its damper, if it had one); it
@@ -467,21 +534,21 @@ impl PyMonitor {
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
-        let bytes = slf.borrow().to_bytes(slf.py());
+        let bytes = slf.borrow().to_bytes(slf.py())?;
         Ok((slf.get_type().getattr("from_bytes")?, (bytes,)))
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         Ok(format!(
             "Monitor(dt={}, lag={}, {}samples_seen={}, events={})",
-            repr::float(py, self.inner.passive().dt())?,
-            self.inner.passive().lag(),
+            repr::float(py, self.inner.detector().dt())?,
+            self.inner.detector().lag(),
             if matches!(self.inner, Engine::Controlled(_)) {
                 "damper=MRDamper(...), "
             } else {
                 ""
             },
-            self.inner.passive().detector().samples_seen(),
+            self.inner.detector().samples_seen(),
             self.events.len()
         ))
     }

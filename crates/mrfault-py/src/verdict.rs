@@ -7,13 +7,13 @@ use pyo3::sync::PyOnceLock;
 /// The Python module that defines the `Verdict` enum.
 const VERDICT_MODULE: &str = "mrfault._verdict";
 
-/// The six members of `mf.Verdict`, in code order `-1` to `4`, looked up once: a DAQ
+/// The seven members of `mf.Verdict`, in code order `-1` to `5`, looked up once: a DAQ
 /// loop gets its verdict without an enum lookup per sample.
-static MEMBERS: PyOnceLock<[Py<PyAny>; 6]> = PyOnceLock::new();
+static MEMBERS: PyOnceLock<[Py<PyAny>; 7]> = PyOnceLock::new();
 
 /// The `mf.Verdict` member of a core verdict.
 pub(crate) fn verdict_object(py: Python<'_>, verdict: Verdict) -> PyResult<Py<PyAny>> {
-    let members = MEMBERS.get_or_try_init(py, || -> PyResult<[Py<PyAny>; 6]> {
+    let members = MEMBERS.get_or_try_init(py, || -> PyResult<[Py<PyAny>; 7]> {
         let class = py.import(VERDICT_MODULE)?.getattr("Verdict")?;
         let member = |code: i8| class.call1((code,)).map(Bound::unbind);
         Ok([
@@ -23,6 +23,7 @@ pub(crate) fn verdict_object(py: Python<'_>, verdict: Verdict) -> PyResult<Py<Py
             member(2)?,
             member(3)?,
             member(4)?,
+            member(5)?,
         ])
     })?;
     Ok(members[(verdict.code() + 1) as usize].clone_ref(py))
@@ -33,8 +34,9 @@ pub(crate) fn verdict_object(py: Python<'_>, verdict: Verdict) -> PyResult<Py<Py
 /// Attributes
 /// ----------
 /// kind : Verdict
-///     ``Verdict.STIFFNESS``, ``Verdict.DAMPING``, ``Verdict.COIL`` or
-///     ``Verdict.STUCK_VOLTAGE``.
+///     ``Verdict.STIFFNESS``, ``Verdict.DAMPING``, ``Verdict.COIL``,
+///     ``Verdict.STUCK_VOLTAGE``, or ``Verdict.FAULT`` (a change whose kind the
+///     ``stage="glr"`` decision has not named yet).
 /// start : float
 ///     The fault's onset [s] as the decision stage estimates it: the first sample with
 ///     this verdict less the time its evidence took to accumulate, so earlier than

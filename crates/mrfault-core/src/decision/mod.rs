@@ -2,15 +2,19 @@
 //! events, and the objects a data-acquisition loop holds.
 //!
 //! The least-squares estimator on the regressors `K v / D` and `K v' / D`, the default
-//! sequential test built on it, the low-pass filters it smooths with, the alarm tracker,
+//! sequential test built on it, the low-pass filters it smooths with, the window-limited
+//! GLR on the integrated equation ([`glr`], [`integral_regression`], [`window_sums`]), the alarm tracker,
 //! the voltage test of a semi-active damper, and the [`crate::Monitor`] and
 //! [`crate::ControlledMonitor`] that put a detector and these stages together.
 
 pub mod alarm;
 pub mod controlled_monitor;
 pub mod estimator;
+pub mod glr;
+pub mod integral_regression;
 pub mod lowpass;
 pub mod monitor;
 pub mod sequential;
 pub mod verdict;
 pub mod voltage_test;
+pub mod window_sums;

@@ -174,6 +174,7 @@ where
                 residual: output.residual,
                 valid: output.valid,
                 v: output.input.v,
+                x: output.input.x,
                 accel: output.signals.y_hat_dot,
                 w_hat: output.signals.w_hat,
                 w_hat_dot: output.w_hat_dot,

@@ -20,6 +20,10 @@ pub enum Verdict {
     Coil = 3,
     /// The MR damper's voltage stuck at a level other than the commanded one.
     StuckVoltage = 4,
+    /// The isolator changed, its kind not yet named: a decision stage that detects a
+    /// change before the data separate stiffness from damping
+    /// ([`crate::decision::glr::GlrTest`]) raises this first.
+    Fault = 5,
 }
 
 impl Verdict {
@@ -28,11 +32,15 @@ impl Verdict {
     pub fn is_fault(self) -> bool {
         matches!(
             self,
-            Verdict::Stiffness | Verdict::Damping | Verdict::Coil | Verdict::StuckVoltage
+            Verdict::Stiffness
+                | Verdict::Damping
+                | Verdict::Coil
+                | Verdict::StuckVoltage
+                | Verdict::Fault
         )
     }
 
-    /// The integer code (`-1` to `4`).
+    /// The integer code (`-1` to `5`).
     #[inline]
     pub fn code(self) -> i8 {
         self as i8
@@ -47,6 +55,7 @@ impl Verdict {
             2 => Some(Verdict::Damping),
             3 => Some(Verdict::Coil),
             4 => Some(Verdict::StuckVoltage),
+            5 => Some(Verdict::Fault),
             _ => None,
         }
     }
@@ -60,6 +69,7 @@ impl Verdict {
             Verdict::Damping => "damping",
             Verdict::Coil => "coil",
             Verdict::StuckVoltage => "stuck_voltage",
+            Verdict::Fault => "fault",
         }
     }
 }

@@ -664,8 +664,8 @@ where
     let detector = &mut monitor.detector;
     let lag = detector.lag();
     let isolator = *detector.parts().pipeline.isolator();
-    // The velocity each decision sees: the measured one, or its repair.
-    let v_used: std::borrow::Cow<'_, [f64]> =
+    // The displacement and velocity each decision sees: the measured ones, or their repair.
+    let (x_used, v_used): (std::borrow::Cow<'_, [f64]>, std::borrow::Cow<'_, [f64]>) =
         if (0..n).all(|k| usable(&isolator, &inputs.sample(k))) {
             // No dropout: the ring would hand every sample over unchanged, so the pipeline
             // reads the arrays directly (the same arithmetic, bit for bit, without the
@@ -681,11 +681,15 @@ where
                 previous = input;
             }
             out.valid.fill(true);
-            std::borrow::Cow::Borrowed(inputs.v)
+            (
+                std::borrow::Cow::Borrowed(inputs.x),
+                std::borrow::Cow::Borrowed(inputs.v),
+            )
         } else {
             // The same ring and repair as streaming: sample k arrives, sample k - lag is
             // taken in; after the last arrival the waiting samples are taken in as they are.
             let mut repaired = Vec::with_capacity(n);
+            let mut repaired_x = Vec::with_capacity(n);
             for k in 0..n + lag {
                 let parts = detector.parts_mut();
                 if k < n {
@@ -708,11 +712,15 @@ where
                     .map_err(|e| at_sample(e, t[i]))?;
                 out.valid[i] = parts.window.window_is_clean(i, lag);
                 repaired.push(input.v);
+                repaired_x.push(input.x);
                 out.set_signals(i, &s);
             }
-            std::borrow::Cow::Owned(repaired)
+            (
+                std::borrow::Cow::Owned(repaired_x),
+                std::borrow::Cow::Owned(repaired),
+            )
         };
-    finish_offline(&mut monitor, &v_used, out)
+    finish_offline(&mut monitor, &x_used, &v_used, out)
 }
 
 /// The detector's divergence dated with the time of the sample it happened at.
@@ -725,11 +733,13 @@ pub(crate) fn at_sample(e: Error, time: f64) -> Error {
 }
 
 /// The offline stages after the pipeline pass: `out` holds the pipeline's signals and
-/// validity at every sample (`out.t` the times), `v_used` the velocity each decision sees.
+/// validity at every sample (`out.t` the times), `x_used` and `v_used` the displacement
+/// and velocity each decision sees.
 /// Fills in the spline's `w_hat'`, the residual (16), the decisions, the events and the
 /// dropout count.
 pub(crate) fn finish_offline<O, H, Df, Dc, V>(
     monitor: &mut Monitor<O, H, Df, Dc>,
+    x_used: &[f64],
     v_used: &[f64],
     out: DetectionColumns<'_, V>,
 ) -> Result<()>
@@ -778,7 +788,7 @@ where
         &mut out.verdict[..n],
         &mut out.alarm[..n],
     );
-    let v_used = &v_used[..n];
+    let (x_used, v_used) = (&x_used[..n], &v_used[..n]);
     let events = out.events;
     events.clear();
     for i in 0..n {
@@ -789,6 +799,7 @@ where
                 residual: residual[i],
                 valid: valid[i],
                 v: v_used[i],
+                x: x_used[i],
                 accel: y_hat_dot[i],
                 w_hat: w_hat[i],
                 w_hat_dot: w_hat_dot[i],

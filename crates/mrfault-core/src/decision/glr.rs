@@ -1,0 +1,505 @@
+//! A window-limited generalized likelihood ratio test (Willsky & Jones 1976; Basseville &
+//! Nikiforov, *Detection of Abrupt Changes*, 1993, section 2.4) on the integral form of the
+//! fault equation ([`crate::decision::integral_regression`], eq (I1)): a decision stage
+//! that needs no derivative. See docs/decision-stages.md for the equations and figures.
+//!
+//! **The test.** For an abrupt change of unknown sizes `theta = (theta_s, theta_d)` whose
+//! onset is the start of a window of `N` rows, with the level of `Y` before it unknown,
+//! the log-likelihood ratio against no change, maximised over `theta`, is
+//!
+//! ```text
+//! (G1)  S_N = (RSS_0 - RSS_1) / sigma^2 = c_y^T C^-1 c_y / sigma^2
+//! ```
+//!
+//! `C` and `c_y` the window's centred moments of the regressors and of `Y`, `sigma^2` the
+//! noise variance of `Y`. Without a change `S_N` is chi-square with 2 degrees of freedom
+//! whatever the regressors, `P(S_N > h) = exp(-h/2)`. The onsets tried are the starts of
+//! windows of 0.05, 0.1, 0.2 and 0.4 s ([`WINDOW_SECONDS`]) and the test is their
+//! maximum; an alarm `FAULT` rises when it reaches `h2`.
+//!
+//! **The threshold from a false-alarm rate.** Counting every sample and window as a test
+//! of its own (Bonferroni; the windows overlap, so the true rate is lower), the mean time
+//! between false alarms is at least `tau` when
+//!
+//! ```text
+//! (G2)  n_windows exp(-h2 / 2) / dt = 1 / tau,   h2 = 2 ln(n_windows tau / dt)
+//! ```
+//!
+//! `tau` is [`GlrSettings::false_alarm_interval`]; `sigma^2` is measured on the data as
+//! half the mean squared increment of `Y` (a fault adds `theta dX` per sample, four
+//! hundred times below the noise at 1 kHz).
+//!
+//! **Naming the kind.** Over a tenth of a second `x` and `v` are nearly parallel, so the
+//! alarm first says only that the isolator changed. From the onset the change dates
+//! (the start of the window that raised it), one growing fit takes in every row; the
+//! evidence for each kind given the other is a one-degree-of-freedom likelihood ratio,
+//!
+//! ```text
+//! (G3)  L_s = (RSS_d-only - RSS_1) / sigma^2,   L_d = (RSS_s-only - RSS_1) / sigma^2
+//! ```
+//!
+//! and a kind is named when its `L` reaches `h1` while the other's does not, `h1` the
+//! chi-square(1) level of the same per-sample rate, `P(chi2_1 > h1) = dt / tau` (Mills'
+//! bound, conservative). A named kind is revised only when the other's evidence reaches
+//! `h1` and its own falls below it.
+//!
+//! **Clearing.** Once the longest window lies after the onset, the alarm clears when the
+//! data of that window are explained worse by the alarm's sizes than by none, by `h1`
+//! (a likelihood ratio in favour of the healthy building). A new alarm then only counts
+//! windows that start after the clearing.
+//!
+//! **Sizes.** While an alarm is raised, the onset-anchored fit's sizes and standard
+//! errors (white noise of the measured `sigma^2`: the rows' noise is white, so these
+//! are the estimate's own); the event's size is the named kind's fit alone over the
+//! same rows. Otherwise the longest window's fit, when the building moves (rms `v` at
+//! least `min_velocity`).
+//!
+//! **Baseline.** [`Baseline::Model`] tests against the model (`theta = 0` is healthy);
+//! [`Baseline::Learned`] first learns the building's own healthy sizes `theta_b` from
+//! the rows it sees (the verdict is undetermined until both standard errors are at most
+//! [`BASELINE_PRECISION`]) and then tests `Y - theta_b . X`: a change from them.
+
+use serde::{Deserialize, Serialize};
+
+use crate::decision::integral_regression::{IntegralRegression, IntegralRow};
+use crate::decision::verdict::Verdict;
+use crate::decision::window_sums::{Moments, RowSums};
+use crate::error::{check_param, Result};
+use crate::model::bouc_wen::BoucWen;
+use crate::stages::{Decision, DecisionContext, DecisionInput, DecisionStage};
+
+/// The window lengths [s] whose starts are the onsets tried (eq G1): octaves from 0.05 s,
+/// so that any onset is within a factor 2 of a tried one; 0.4 s spans about half an
+/// isolated building's period, where `x` and `v` are no longer parallel.
+pub const WINDOW_SECONDS: [f64; 4] = [0.05, 0.1, 0.2, 0.4];
+
+/// Least rows in a window: its fit has three parameters (level and two sizes).
+const MIN_WINDOW_ROWS: usize = 4;
+
+/// The time constant [s] of the noise variance's running mean: long against the
+/// windows, so the threshold is steady, short against a record, so it follows the sensors.
+const NOISE_MEMORY: f64 = 10.0;
+
+/// A learned baseline's standard errors must be at most this, for both kinds: a tenth of
+/// the smallest change the field cares about (`|dA| = 0.05`), so that the baseline's own
+/// error moves a change's apparent size by at most a tenth.
+pub const BASELINE_PRECISION: f64 = 0.005;
+
+/// What "healthy" is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Baseline {
+    /// The model's: sizes zero (the default).
+    #[default]
+    Model,
+    /// The building's own healthy sizes, learned from the shaking seen first.
+    Learned,
+}
+
+/// Settings of the [`GlrTest`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GlrSettings {
+    /// The mean time [s] between false alarms the thresholds guarantee at least (eq G2),
+    /// > 1 s.
+    pub false_alarm_interval: f64,
+    /// Least rms velocity [m/s] over the longest window for sizes outside an alarm, >= 0.
+    pub min_velocity: f64,
+    /// Seconds of rows before the first verdict (the noise variance's warm-up), > 0.
+    pub warmup: f64,
+    /// Model or learned baseline.
+    pub baseline: Baseline,
+}
+
+impl Default for GlrSettings {
+    /// One false alarm in a year at most (3.15e7 s), min velocity 0.01 m/s, warm-up
+    /// 0.5 s, the model's baseline.
+    fn default() -> Self {
+        Self {
+            false_alarm_interval: 3.15e7,
+            min_velocity: 0.01,
+            warmup: 0.5,
+            baseline: Baseline::Model,
+        }
+    }
+}
+
+impl GlrSettings {
+    /// Checks the settings that do not depend on the sampling step.
+    pub fn validate(&self) -> Result<()> {
+        check_param(
+            "false_alarm_interval",
+            self.false_alarm_interval,
+            |v| v > 1.0,
+            "> 1 [s]",
+        )?;
+        check_param("min_velocity", self.min_velocity, |v| v >= 0.0, ">= 0 [m/s]")?;
+        check_param("warmup", self.warmup, |v| v > 0.0, "> 0 [s]")?;
+        Ok(())
+    }
+}
+
+/// `h2` of eq (G2): the chi-square(2) level of `n_windows` tests per sample.
+pub fn two_dof_threshold(false_alarm_interval: f64, dt: f64) -> f64 {
+    2.0 * (WINDOW_SECONDS.len() as f64 * false_alarm_interval / dt).ln()
+}
+
+/// `h1`: the chi-square(1) level exceeded with probability `p = dt / tau`, from Mills'
+/// bound `P(chi2_1 > z^2) = 2 Q(z) <= 2 phi(z) / z` (so at least as high as the exact
+/// level), solved by bisection.
+pub fn one_dof_threshold(false_alarm_interval: f64, dt: f64) -> f64 {
+    let p = (dt / false_alarm_interval).min(0.5);
+    let bound = |z: f64| 2.0 * (-0.5 * z * z).exp() / (z * (2.0 * std::f64::consts::PI).sqrt());
+    let (mut lo, mut hi) = (0.5, 40.0);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if bound(mid) > p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi * hi
+}
+
+/// The evolving state of a [`GlrTest`] besides its rows.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub(crate) struct GlrState {
+    /// Rows taken in.
+    rows: u64,
+    /// Row at which the sliding sums were last recomputed from the ring.
+    rebased: u64,
+    /// Running noise variance of `Y` and the increments it has seen.
+    sigma2: f64,
+    noise_n: f64,
+    last_y: f64,
+    /// Sliding sums per window.
+    windows: [RowSums; 4],
+    /// The alarm: 0 none, 1 the isolator changed, 2 stiffness, 3 damping.
+    alarm: u8,
+    /// Row index of the alarm's onset, and the rows since it (the anchored fit).
+    onset: u64,
+    anchored: RowSums,
+    /// Windows may only start at or after this row (after a clearing).
+    fresh_from: u64,
+    /// The learned baseline: its sums, its sizes, whether learned and when (rows).
+    learning: RowSums,
+    baseline: [f64; 2],
+    learned: bool,
+    learned_at: u64,
+}
+
+/// The window-limited GLR on the integral equation (see the module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GlrTest {
+    settings: GlrSettings,
+    dt: f64,
+    /// `h2` (eq G2) and `h1` (eq G3).
+    h2: f64,
+    h1: f64,
+    /// Window lengths in rows.
+    lengths: [usize; 4],
+    warmup_rows: u64,
+    min_xd2: f64,
+    noise_weight_floor: f64,
+    integral: IntegralRegression,
+    /// The last `max(lengths)` rows.
+    ring: Vec<IntegralRow>,
+    state: GlrState,
+}
+
+impl GlrTest {
+    /// The stage for samples `context.dt` apart from a detector with the isolator of
+    /// `context`.
+    pub fn new(settings: &GlrSettings, context: &DecisionContext) -> Result<Self> {
+        settings.validate()?;
+        let dt = context.dt;
+        let lengths = WINDOW_SECONDS.map(|s| ((s / dt).round() as usize).max(MIN_WINDOW_ROWS));
+        let longest = lengths[lengths.len() - 1];
+        let v_floor = settings.min_velocity / context.d;
+        Ok(Self {
+            settings: *settings,
+            dt,
+            h2: two_dof_threshold(settings.false_alarm_interval, dt),
+            h1: one_dof_threshold(settings.false_alarm_interval, dt),
+            lengths,
+            warmup_rows: (settings.warmup / dt).ceil() as u64,
+            min_xd2: v_floor * v_floor,
+            noise_weight_floor: dt / NOISE_MEMORY,
+            integral: IntegralRegression::new(BoucWen::new(&context.params), context.d, dt),
+            ring: vec![IntegralRow::default(); longest],
+            state: GlrState::default(),
+        })
+    }
+
+    /// Its settings.
+    pub fn settings(&self) -> &GlrSettings {
+        &self.settings
+    }
+
+    /// The thresholds `[h2, h1]` of eqs (G2) and (G3).
+    pub fn thresholds(&self) -> [f64; 2] {
+        [self.h2, self.h1]
+    }
+
+    /// The measured noise standard deviation of `Y` (NaN before any increment).
+    pub fn noise(&self) -> f64 {
+        if self.state.noise_n > 0.0 {
+            self.state.sigma2.sqrt()
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// The learned baseline `[theta_s, theta_d]` and the time [s] (from the first
+    /// sample) it was learned at, once learned.
+    pub fn baseline(&self) -> Option<([f64; 2], f64)> {
+        let s = &self.state;
+        s.learned
+            .then(|| (s.baseline, (s.learned_at + 1) as f64 * self.dt))
+    }
+
+    fn longest(&self) -> usize {
+        self.lengths[self.lengths.len() - 1]
+    }
+
+    /// The ring row of row index `i` (within the last `longest` rows).
+    #[inline(always)]
+    fn row(&self, i: u64) -> &IntegralRow {
+        &self.ring[(i % self.ring.len() as u64) as usize]
+    }
+
+    /// Takes one row into the ring, the window sums and the noise estimate.
+    #[inline(always)]
+    fn take_in(&mut self, row: IntegralRow) {
+        let k = self.state.rows;
+        let cap = self.ring.len() as u64;
+        if k > 0 {
+            let d = row.y - self.state.last_y;
+            let s = &mut self.state;
+            s.noise_n += 1.0;
+            let weight = (1.0 / s.noise_n).max(self.noise_weight_floor);
+            s.sigma2 += weight * (0.5 * d * d - s.sigma2);
+        }
+        self.state.last_y = row.y;
+        let slot = (k % cap) as usize;
+        self.ring[slot] = row;
+        if k >= self.state.rebased + cap || k == 0 {
+            // Recomputed from the ring once per ring length (amortised one pass per row):
+            // adding and removing rows would otherwise accumulate rounding.
+            self.state.rebased = k;
+            for (w, &n) in self.lengths.iter().enumerate() {
+                let mut sums = RowSums::new(row.y);
+                let first = (k + 1).saturating_sub(n as u64);
+                for i in first..=k {
+                    sums.add(self.row(i), 1.0);
+                }
+                self.state.windows[w] = sums;
+            }
+        } else {
+            for (w, &n) in self.lengths.iter().enumerate() {
+                self.state.windows[w].add(&row, 1.0);
+                if k >= n as u64 {
+                    let old = *self.row(k - n as u64);
+                    self.state.windows[w].add(&old, -1.0);
+                }
+            }
+        }
+        self.state.rows = k + 1;
+    }
+
+    /// The largest statistic (G1) over the windows that are full and fresh, with the
+    /// window's index.
+    #[inline(always)]
+    fn largest_statistic(&self) -> Option<(f64, usize)> {
+        let s = &self.state;
+        let mut best: Option<(f64, usize)> = None;
+        for (w, &n) in self.lengths.iter().enumerate() {
+            let n = n as u64;
+            if s.rows < n || s.rows - n < s.fresh_from {
+                break;
+            }
+            let m = s.windows[w].moments(s.baseline);
+            let Some(fit) = m.fit() else { continue };
+            let stat = fit.explained / s.sigma2;
+            if best.is_none_or(|(b, _)| stat > b) {
+                best = Some((stat, w));
+            }
+        }
+        best
+    }
+
+    /// The learned-baseline mode's learning: every row until both standard errors are at
+    /// most [`BASELINE_PRECISION`].
+    fn learn(&mut self, row: &IntegralRow) {
+        let s = &mut self.state;
+        if s.learning.count() == 0.0 {
+            s.learning = RowSums::new(row.y);
+        }
+        s.learning.add(row, 1.0);
+        if s.learning.count() < self.ring.len() as f64 {
+            return;
+        }
+        let m = s.learning.moments([0.0; 2]);
+        if let Some(fit) = m.fit() {
+            let se = fit.stderr(&m, s.sigma2);
+            if se[0] <= BASELINE_PRECISION && se[1] <= BASELINE_PRECISION {
+                s.baseline = fit.theta;
+                s.learned = true;
+                s.learned_at = s.rows - 1;
+            }
+        }
+    }
+
+    /// Raises an alarm dated at row `onset`: the anchored fit takes in the rows since.
+    fn raise(&mut self, onset: u64) {
+        let mut sums = RowSums::new(self.row(onset).y);
+        for i in onset..self.state.rows {
+            sums.add(self.row(i), 1.0);
+        }
+        let s = &mut self.state;
+        s.alarm = 1;
+        s.onset = onset;
+        s.anchored = sums;
+    }
+
+    /// Names (or revises) the kind from the anchored fit (eq G3), and clears the alarm
+    /// when the longest window, after the onset, favours the healthy building.
+    fn follow(&mut self, anchored: &Moments) {
+        let Some(fit) = anchored.fit() else { return };
+        let sigma2 = self.state.sigma2;
+        let evidence = [
+            (fit.explained - anchored.explained_by(1)) / sigma2,
+            (fit.explained - anchored.explained_by(0)) / sigma2,
+        ];
+        let significant = evidence.map(|l| l >= self.h1);
+        let (longest, last) = (self.longest() as u64, self.lengths.len() - 1);
+        let s = &mut self.state;
+        s.alarm = match (s.alarm, significant) {
+            (_, [true, false]) => 2,
+            (_, [false, true]) => 3,
+            // Both: the stronger (a change of both kinds, or a model error).
+            (1, [true, true]) => {
+                if evidence[0] >= evidence[1] {
+                    2
+                } else {
+                    3
+                }
+            }
+            (kind, _) => kind,
+        };
+        if s.rows - s.onset >= longest {
+            let m = s.windows[last].moments(s.baseline);
+            if m.worse_than_none(fit.theta) / sigma2 >= self.h1 {
+                s.alarm = 0;
+                s.fresh_from = s.rows;
+            }
+        }
+    }
+
+    /// The decision on the rows so far (the last one being the sample before the input).
+    fn decision(&self) -> Decision {
+        let s = &self.state;
+        let mut d = Decision::UNDETERMINED;
+        if s.alarm != 0 {
+            let m = s.anchored.moments(s.baseline);
+            if let Some(fit) = m.fit() {
+                d.stiffness = fit.theta[0];
+                d.damping = fit.theta[1];
+                d.stderr = fit.stderr(&m, s.sigma2);
+            }
+            d.verdict = match s.alarm {
+                2 => Verdict::Stiffness,
+                3 => Verdict::Damping,
+                _ => Verdict::Fault,
+            };
+            // The input is one sample after the last row; the onset is row `onset`.
+            d.since = (s.rows - s.onset) as f64 * self.dt;
+            if s.alarm >= 2 {
+                d.event_size = m.single(usize::from(s.alarm - 2), s.sigma2);
+            }
+            return d;
+        }
+        let longest = &s.windows[self.lengths.len() - 1];
+        if longest.count() as usize >= self.longest() && longest.mean_xd2() >= self.min_xd2 {
+            let m = longest.moments(s.baseline);
+            if let Some(fit) = m.fit() {
+                d.stiffness = fit.theta[0];
+                d.damping = fit.theta[1];
+                d.stderr = fit.stderr(&m, s.sigma2);
+            }
+            d.verdict = Verdict::Healthy;
+        } else if s.rows >= self.warmup_rows {
+            d.verdict = Verdict::Healthy;
+        }
+        d
+    }
+}
+
+impl DecisionStage for GlrTest {
+    type Settings = GlrSettings;
+
+    fn build(settings: &GlrSettings, context: &DecisionContext) -> Result<Self> {
+        Self::new(settings, context)
+    }
+
+    /// Every sample is taken in (a dropout's repair included: the integral needs every
+    /// step); the decision comes with the next sample, whose neighbours' mean completes
+    /// the row (see [`crate::decision::integral_regression`]).
+    #[inline]
+    fn decide(&mut self, input: &DecisionInput) -> Decision {
+        if !(input.x.is_finite() && input.v.is_finite() && input.w_hat.is_finite()) {
+            return self.decision();
+        }
+        let Some(row) = self.integral.push(input.x, input.v, input.w_hat) else {
+            return Decision::UNDETERMINED;
+        };
+        self.take_in(row);
+        if self.state.rows < self.warmup_rows {
+            return Decision::UNDETERMINED;
+        }
+        if self.settings.baseline == Baseline::Learned && !self.state.learned {
+            self.learn(&row);
+            if !self.state.learned {
+                return Decision::UNDETERMINED;
+            }
+            // Windows before the baseline was learned were part of learning it.
+            self.state.fresh_from = self.state.rows;
+        }
+        if self.state.alarm == 0 {
+            if let Some((stat, w)) = self.largest_statistic() {
+                if stat >= self.h2 {
+                    self.raise(self.state.rows - self.lengths[w] as u64);
+                }
+            }
+        } else {
+            self.state.anchored.add(&row, 1.0);
+        }
+        if self.state.alarm != 0 {
+            let m = self.state.anchored.moments(self.state.baseline);
+            self.follow(&m);
+        }
+        self.decision()
+    }
+
+    fn reset(&mut self) {
+        self.integral.reset();
+        self.ring.fill(IntegralRow::default());
+        self.state = GlrState::default();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Eq (G2) at 1 kHz and a year: `2 ln(4 * 3.15e7 / 1e-3)`.
+    #[test]
+    fn thresholds_follow_the_false_alarm_rate() {
+        let h2 = two_dof_threshold(3.15e7, 1e-3);
+        assert!((h2 - 2.0 * (1.26e11f64).ln()).abs() < 1e-9);
+        // h1: Mills' bound at the level must equal p (bisection to 1e-12 relative).
+        let h1 = one_dof_threshold(3.15e7, 1e-3);
+        let z = h1.sqrt();
+        let bound = 2.0 * (-0.5 * z * z).exp() / (z * (2.0 * std::f64::consts::PI).sqrt());
+        assert!((bound / (1e-3 / 3.15e7) - 1.0).abs() < 1e-6, "{h1} {bound}");
+    }
+}
