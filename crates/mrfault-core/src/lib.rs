@@ -56,8 +56,8 @@ pub use checkpoint::CHECKPOINT_VERSION;
 pub use decision::alarm::{AlarmChange, AlarmEvent, AlarmTracker};
 pub use decision::controlled_monitor::{ControlledMonitor, ControlledStep, VoltageStep};
 pub use decision::estimator::{estimate_faults, EstimatorSettings, FaultEstimate, FaultEstimator};
-pub use decision::monitor::{Monitor, MonitorStep};
 pub use decision::glr::{Baseline, GlrSettings, GlrTest};
+pub use decision::monitor::{Monitor, MonitorStep};
 pub use decision::sequential::{Acceleration, Regression, SequentialSettings, SequentialTest};
 pub use decision::verdict::Verdict;
 pub use decision::voltage_test::{

@@ -14,9 +14,9 @@ use common::synthetic_quake;
 use mrfault_core::{
     detect, detect_into, simulate, simulate_controlled, simulate_detect, simulate_detect_into,
     simulate_into, sweep, ControlLaw, ControlledMonitor, Detection, Detector, DetectorGains, Fault,
-    FaultKind, IsolatorParams, Monitor, MrDamper, Sample, Scoring, SensorNoise,
-    SensorNoiseSettings, SequentialSettings, Simulation, SweepScenario, SweepSetup, VoltageTest,
-    VoltageTestSettings,
+    FaultKind, GlrSettings, GlrTest, IsolatorParams, Monitor, MrDamper, Sample, Scoring,
+    SensorNoise, SensorNoiseSettings, SequentialSettings, Simulation, SweepScenario, SweepSetup,
+    VoltageTest, VoltageTestSettings,
 };
 
 struct Counting;
@@ -100,6 +100,29 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
         alarms > 0,
         "the fault must raise alarms, so that events are exercised"
     );
+    assert_eq!(count, 0);
+
+    // The GLR decision stage likewise (its ring is allocated when it is built).
+    let mut monitor = Monitor::<_, _, _, GlrTest>::with_stages(
+        Detector::new(&p, &g, 1e-3, 20).unwrap(),
+        &GlrSettings::default(),
+    )
+    .unwrap();
+    let mut alarms = 0;
+    let count = allocations_during(|| {
+        for j in 0..100_000 {
+            let k = j % sim.t.len();
+            if k == 0 {
+                monitor.reset();
+            }
+            let sample = Sample::passive(sim.x[k], sim.v[k], sim.phi[k]);
+            if let Some(step) = monitor.update(sample).unwrap() {
+                alarms += usize::from(step.change.opened);
+            }
+        }
+    });
+    eprintln!("glr monitor: {count} allocations in 1e5 steps, {alarms} alarm events");
+    assert!(alarms > 0, "the fault must raise GLR alarms too");
     assert_eq!(count, 0);
 
     // The sensor model, streaming: 10^5 samples with noise, bias and quantisation on

@@ -10,8 +10,8 @@ use mrfault_core::{
     detect_with, simulate, BoucWenHealthyModel, CubicSplineDifferentiator, Decision,
     DecisionContext, DecisionInput, DecisionStage, Detection, Detector, DetectorGains,
     Differentiator, DisturbanceObserver, EstimatorSettings, Fault, FaultEstimator, FaultKind,
-    HealthyModel, IsolatorParams, LyapunovObserver, Monitor, Sample, SequentialSettings,
-    SequentialTest, Simulation, Verdict,
+    GlrSettings, GlrTest, HealthyModel, IsolatorParams, LyapunovObserver, Monitor, Sample,
+    SequentialSettings, SequentialTest, Simulation, Verdict,
 };
 
 /// Central differences: `(y[i+1] - y[i-1]) / 2h` with a lag of one sample; one-sided at
@@ -211,6 +211,15 @@ fn every_differentiator_and_decision_agrees_streaming_and_offline() {
         );
         streaming_matches_offline(
             &paper_monitor::<_, SequentialTest>(central, &sequential),
+            &sim,
+            x,
+            central_tolerance,
+        );
+        // The GLR on the integrated equation reads no derivative: spline or central
+        // differences, it decides the same, streaming and offline.
+        let glr = GlrSettings::default();
+        streaming_matches_offline(
+            &paper_monitor::<_, GlrTest>(spline, &glr),
             &sim,
             x,
             central_tolerance,

@@ -188,7 +188,8 @@ pub struct PyMonitor {
 }
 
 /// The passive monitor with the GLR decision stage.
-type GlrMonitor = Monitor<LyapunovObserver, BoucWenHealthyModel, CubicSplineDifferentiator, GlrTest>;
+type GlrMonitor =
+    Monitor<LyapunovObserver, BoucWenHealthyModel, CubicSplineDifferentiator, GlrTest>;
 
 /// The passive monitor (sequential or GLR stage), or the controlled one with a damper.
 #[allow(clippy::large_enum_variant)] // all are kilobytes, held once in the Python object
@@ -294,17 +295,13 @@ impl PyMonitor {
                 Engine::Passive(Monitor::new(&params, &gains, dt, lag, &settings).or_raise(py)?)
             }
             (None, StageChoice::Glr(glr)) => Engine::Glr(
-                Monitor::with_stages(
-                    Detector::new(&params, &gains, dt, lag).or_raise(py)?,
-                    &glr,
-                )
-                .or_raise(py)?,
+                Monitor::with_stages(Detector::new(&params, &gains, dt, lag).or_raise(py)?, &glr)
+                    .or_raise(py)?,
             ),
             (Some(_), StageChoice::Glr(_)) => {
                 return Err(parameter_error(
                     py,
-                    "`stage` = 'glr' does not take a `damper` yet (use stage='sequential')"
-                        .into(),
+                    "`stage` = 'glr' does not take a `damper` yet (use stage='sequential')".into(),
                 ))
             }
             (Some(d), StageChoice::Sequential) => Engine::Controlled(

@@ -131,7 +131,12 @@ impl GlrSettings {
             |v| v > 1.0,
             "> 1 [s]",
         )?;
-        check_param("min_velocity", self.min_velocity, |v| v >= 0.0, ">= 0 [m/s]")?;
+        check_param(
+            "min_velocity",
+            self.min_velocity,
+            |v| v >= 0.0,
+            ">= 0 [m/s]",
+        )?;
         check_param("warmup", self.warmup, |v| v > 0.0, "> 0 [s]")?;
         Ok(())
     }
@@ -306,12 +311,11 @@ impl GlrTest {
         self.state.rows = k + 1;
     }
 
-    /// The largest statistic (G1) over the windows that are full and fresh, with the
-    /// window's index.
+    /// The largest statistic (G1) over the windows that are full and fresh.
     #[inline(always)]
-    fn largest_statistic(&self) -> Option<(f64, usize)> {
+    fn largest_statistic(&self) -> Option<f64> {
         let s = &self.state;
-        let mut best: Option<(f64, usize)> = None;
+        let mut best: Option<f64> = None;
         for (w, &n) in self.lengths.iter().enumerate() {
             let n = n as u64;
             if s.rows < n || s.rows - n < s.fresh_from {
@@ -320,8 +324,8 @@ impl GlrTest {
             let m = s.windows[w].moments(s.baseline);
             let Some(fit) = m.fit() else { continue };
             let stat = fit.explained / s.sigma2;
-            if best.is_none_or(|(b, _)| stat > b) {
-                best = Some((stat, w));
+            if best.is_none_or(|b| stat > b) {
+                best = Some(stat);
             }
         }
         best
@@ -349,8 +353,9 @@ impl GlrTest {
         }
     }
 
-    /// Raises an alarm dated at row `onset`: the anchored fit takes in the rows since.
-    fn raise(&mut self, onset: u64) {
+    /// Raises an alarm: dates its onset (eq G4) and starts the anchored fit there.
+    fn raise(&mut self) {
+        let onset = self.onset_estimate();
         let mut sums = RowSums::new(self.row(onset).y);
         for i in onset..self.state.rows {
             sums.add(self.row(i), 1.0);
@@ -359,6 +364,67 @@ impl GlrTest {
         s.alarm = 1;
         s.onset = onset;
         s.anchored = sums;
+    }
+
+    /// The onset of maximum likelihood over the ring's rows (eq G4): for each candidate
+    /// row `j`, the regressors are `X_i - X_j` from `j` on and zero before it (the change
+    /// starts there, the level of `Y` is free), and the onset is the `j` whose fit
+    /// explains most. One backward pass of suffix sums, once per alarm.
+    fn onset_estimate(&self) -> u64 {
+        let k = self.state.rows;
+        let first = k
+            .saturating_sub(self.ring.len() as u64)
+            .max(self.state.fresh_from);
+        let m = (k - first) as f64;
+        let [b0, b1] = self.state.baseline;
+        let last = self.row(k - 1);
+        let y_ref = last.y - b0 * last.xs - b1 * last.xd;
+        let relative = |r: &IntegralRow| r.y - b0 * r.xs - b1 * r.xd - y_ref;
+        let sy_all: f64 = (first..k).map(|i| relative(self.row(i))).sum();
+        // Suffix sums from j to k - 1: n, s, d, y, ss, sd, dd, sy, dy.
+        let mut t = [0.0f64; 9];
+        let (mut best, mut best_j) = (f64::NEG_INFINITY, first);
+        for j in (first..k).rev() {
+            let r = self.row(j);
+            let y = relative(r);
+            t[0] += 1.0;
+            t[1] += r.xs;
+            t[2] += r.xd;
+            t[3] += y;
+            t[4] += r.xs * r.xs;
+            t[5] += r.xs * r.xd;
+            t[6] += r.xd * r.xd;
+            t[7] += r.xs * y;
+            t[8] += r.xd * y;
+            if t[0] < MIN_WINDOW_ROWS as f64 {
+                continue;
+            }
+            let (a, b, n) = (r.xs, r.xd, t[0]);
+            // Sums of g = X - X_j over i >= j, their products and with y.
+            let gs = t[1] - n * a;
+            let gd = t[2] - n * b;
+            let gss = t[4] - 2.0 * a * t[1] + n * a * a;
+            let gsd = t[5] - a * t[2] - b * t[1] + n * a * b;
+            let gdd = t[6] - 2.0 * b * t[2] + n * b * b;
+            let gsy = t[7] - a * t[3];
+            let gdy = t[8] - b * t[3];
+            // Centred over the whole stretch (the intercept).
+            let c = [gss - gs * gs / m, gsd - gs * gd / m, gdd - gd * gd / m];
+            let cy = [gsy - gs * sy_all / m, gdy - gd * sy_all / m];
+            let moments = Moments {
+                yy: 0.0,
+                y: cy,
+                c,
+                n: m,
+            };
+            if let Some(fit) = moments.fit() {
+                if fit.explained > best {
+                    best = fit.explained;
+                    best_j = j;
+                }
+            }
+        }
+        best_j
     }
 
     /// Names (or revises) the kind from the anchored fit (eq G3), and clears the alarm
@@ -388,7 +454,10 @@ impl GlrTest {
         };
         if s.rows - s.onset >= longest {
             let m = s.windows[last].moments(s.baseline);
-            if m.worse_than_none(fit.theta) / sigma2 >= self.h1 {
+            // Healthy is better than the alarm's sizes by h1, and the window alone shows
+            // no change (G1 below h2).
+            let change = m.fit().map_or(0.0, |f| f.explained / sigma2);
+            if m.worse_than_none(fit.theta) / sigma2 >= self.h1 && change < self.h2 {
                 s.alarm = 0;
                 s.fresh_from = s.rows;
             }
@@ -465,9 +534,9 @@ impl DecisionStage for GlrTest {
             self.state.fresh_from = self.state.rows;
         }
         if self.state.alarm == 0 {
-            if let Some((stat, w)) = self.largest_statistic() {
+            if let Some(stat) = self.largest_statistic() {
                 if stat >= self.h2 {
-                    self.raise(self.state.rows - self.lengths[w] as u64);
+                    self.raise();
                 }
             }
         } else {

@@ -87,10 +87,8 @@ impl RowSums {
         let [b0, b1] = baseline;
         // y' = y - b0 s - b1 d, centred.
         let cy = [ys - b0 * c[0] - b1 * c[1], yd - b0 * c[1] - b1 * c[2]];
-        let yy = yy - 2.0 * (b0 * ys + b1 * yd)
-            + b0 * b0 * c[0]
-            + 2.0 * b0 * b1 * c[1]
-            + b1 * b1 * c[2];
+        let yy =
+            yy - 2.0 * (b0 * ys + b1 * yd) + b0 * b0 * c[0] + 2.0 * b0 * b1 * c[1] + b1 * b1 * c[2];
         Moments {
             yy,
             y: cy,
