@@ -399,6 +399,9 @@ class Monitor:
         confirm: float = 0.05,
         regression: Literal["equation-error", "paper"] | None = None,
         acceleration: Literal["velocity", "observer"] | None = None,
+        stage: Literal["sequential", "glr"] | None = None,
+        false_alarm_interval: float = 3.15e7,
+        baseline: Literal["model", "learned"] | None = None,
         damper: MRDamper | None = None,
     ) -> Monitor: ...
     @property
@@ -533,6 +536,9 @@ def detect(
     confirm: float = 0.05,
     regression: Literal["equation-error", "paper"] | None = None,
     acceleration: Literal["velocity", "observer"] | None = None,
+    stage: Literal["sequential", "glr"] | None = None,
+    false_alarm_interval: float = 3.15e7,
+    baseline: Literal["model", "learned"] | None = None,
     damper: MRDamper | None = None,
     out: Detection | None = None,
 ) -> Detection: ...

@@ -386,6 +386,19 @@ impl PyDetection {
 /// acceleration : {"velocity", "observer"}, default "velocity"
 ///     The damping regressor's ``v'``: the derivative of the smoothed measured velocity,
 ///     or the observer's ``y_hat'`` (eq 9), smoothed.
+/// stage : {"sequential", "glr"}, default "sequential"
+///     The decision stage: the smoothed equation error with its sequential test, or the
+///     window-limited GLR on the integrated equation, which needs no derivative, raises
+///     ``Verdict.FAULT`` first and names the kind when the data separate the two
+///     (docs/decision-stages.md). The GLR reads `min_velocity` and `warmup` and ignores
+///     the sequential test's other options; it takes no `damper`.
+/// false_alarm_interval : float, default 3.15e7
+///     ``stage="glr"``: the mean time [s] between false alarms its thresholds guarantee
+///     at least (one year by default), > 1.
+/// baseline : {"model", "learned"}, default "model"
+///     ``stage="glr"``: test against the model, or first learn the building's own
+///     healthy sizes from the shaking seen (verdict undetermined until learned) and test
+///     for a change of more than 0.01 from them.
 /// damper : MRDamper, optional
 ///     The isolator's semi-active damper: `u` is then the commanded voltage [V] (required,
 ///     e.g. ``sim.voltage``); the detector rebuilds the effective voltage through the
@@ -417,7 +430,9 @@ impl PyDetection {
 ///     writeable, or shares memory with an input.
 /// ParameterError
 ///     If `params`, `gains`, `lag` or the estimator's settings are out of range, or `dt`
-///     is not finite and positive.
+///     is not finite and positive; if `stage` or `baseline` is not one of its names,
+///     ``baseline="learned"`` is given without ``stage="glr"``, or ``stage="glr"`` with a
+///     `damper`.
 /// SimulationDiverged
 ///     If the observer or healthy model leaves its bounds (gains too large for the step).
 /// TypeError

@@ -38,7 +38,8 @@
 //! (G3)  L_s = (RSS_d-only - RSS_1) / sigma^2,   L_d = (RSS_s-only - RSS_1) / sigma^2
 //! ```
 //!
-//! and a kind is named when its `L` reaches `h1` while the other's does not, `h1` the
+//! and a kind is named when its `L` reaches `h1` while the other's does not, over at least
+//! the shortest window's rows, `h1` the
 //! chi-square(1) level of the same per-sample rate, `P(chi2_1 > h1) = dt / tau` (Mills'
 //! bound, conservative). A named kind is revised only when the other's evidence reaches
 //! `h1` and its own falls below it.
@@ -50,14 +51,26 @@
 //!
 //! **Sizes.** While an alarm is raised, the onset-anchored fit's sizes and standard
 //! errors (white noise of the measured `sigma^2`: the rows' noise is white, so these
-//! are the estimate's own); the event's size is the named kind's fit alone over the
-//! same rows. Otherwise the longest window's fit, when the building moves (rms `v` at
+//! are the estimate's own), frozen at the last row the 0.1 s window was explained
+//! better by them than by half of them (so that the rows after a fault's end, while the
+//! alarm waits to clear, do not dilute them: the longest window's test let in 0.2 s of
+//! them, 2.5 % of an 8 s fault's size); the event's size is its
+//! kind's. (The named kind's fit alone was 2.5 % low on a -0.05 stiffness fault: the
+//! other regressor absorbs what the model misses.) Otherwise the longest window's fit, when the building moves (rms `v` at
 //! least `min_velocity`).
 //!
 //! **Baseline.** [`Baseline::Model`] tests against the model (`theta = 0` is healthy);
 //! [`Baseline::Learned`] first learns the building's own healthy sizes `theta_b` from
 //! the rows it sees (the verdict is undetermined until both standard errors are at most
-//! [`BASELINE_PRECISION`]) and then tests `Y - theta_b . X`: a change from them.
+//! [`BASELINE_PRECISION`]) and then tests `Y - theta_b . X` for a change of more than
+//! [`LEARNED_INDIFFERENCE`] from them: (G1) with `RSS_0` the best fit inside that box
+//! (the statistic is then at most chi-square(2) for every change inside it, so `h2`
+//! keeps its meaning).
+//!
+//! **Onset.** When the alarm rises, the onset is re-estimated by maximum likelihood over
+//! the last 0.4 s of rows: for each candidate row `j` the regressors are `X_i - X_j` from
+//! `j` on and zero before (G4), the `Y` level free; the `j` whose fit explains most is
+//! the onset and the anchored fit starts there.
 
 use serde::{Deserialize, Serialize};
 
@@ -84,6 +97,13 @@ const NOISE_MEMORY: f64 = 10.0;
 /// the smallest change the field cares about (`|dA| = 0.05`), so that the baseline's own
 /// error moves a change's apparent size by at most a tenth.
 pub const BASELINE_PRECISION: f64 = 0.005;
+
+/// The indifference zone of the learned baseline's test: changes of at most this in
+/// either size are no alarm (Basseville & Nikiforov's GLR with a minimum magnitude of
+/// change): twice [`BASELINE_PRECISION`], so that a baseline off by up to two of its
+/// admitted standard errors, or a model error that drifts that much with the amplitude,
+/// is not taken for a change.
+pub const LEARNED_INDIFFERENCE: f64 = 2.0 * BASELINE_PRECISION;
 
 /// What "healthy" is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -183,6 +203,10 @@ pub(crate) struct GlrState {
     /// Row index of the alarm's onset, and the rows since it (the anchored fit).
     onset: u64,
     anchored: RowSums,
+    /// The anchored sums as they were at the last row the 0.1 s window still supported
+    /// the alarm's sizes: the event's size, free of the rows after the fault
+    /// ended.
+    supported: RowSums,
     /// Windows may only start at or after this row (after a clearing).
     fresh_from: u64,
     /// The learned baseline: its sums, its sizes, whether learned and when (rows).
@@ -203,6 +227,8 @@ pub struct GlrTest {
     /// Window lengths in rows.
     lengths: [usize; 4],
     warmup_rows: u64,
+    /// The indifference zone of the test (0 against the model).
+    indifference: f64,
     min_xd2: f64,
     noise_weight_floor: f64,
     integral: IntegralRegression,
@@ -227,6 +253,10 @@ impl GlrTest {
             h1: one_dof_threshold(settings.false_alarm_interval, dt),
             lengths,
             warmup_rows: (settings.warmup / dt).ceil() as u64,
+            indifference: match settings.baseline {
+                Baseline::Model => 0.0,
+                Baseline::Learned => LEARNED_INDIFFERENCE,
+            },
             min_xd2: v_floor * v_floor,
             noise_weight_floor: dt / NOISE_MEMORY,
             integral: IntegralRegression::new(BoucWen::new(&context.params), context.d, dt),
@@ -323,7 +353,11 @@ impl GlrTest {
             }
             let m = s.windows[w].moments(s.baseline);
             let Some(fit) = m.fit() else { continue };
-            let stat = fit.explained / s.sigma2;
+            let stat = if self.indifference > 0.0 {
+                fit.beyond(&m, self.indifference)
+            } else {
+                fit.explained
+            } / s.sigma2;
             if best.is_none_or(|b| stat > b) {
                 best = Some(stat);
             }
@@ -364,6 +398,7 @@ impl GlrTest {
         s.alarm = 1;
         s.onset = onset;
         s.anchored = sums;
+        s.supported = sums;
     }
 
     /// The onset of maximum likelihood over the ring's rows (eq G4): for each candidate
@@ -436,7 +471,12 @@ impl GlrTest {
             (fit.explained - anchored.explained_by(1)) / sigma2,
             (fit.explained - anchored.explained_by(0)) / sigma2,
         ];
-        let significant = evidence.map(|l| l >= self.h1);
+        // No name from fewer rows than the shortest window: over a few rows the two
+        // regressors are parallel, and a few samples' error in the onset's date leaks
+        // into the other kind (damping faults were first named stiffness 7-15 ms after
+        // the onset on four of six records).
+        let span = anchored.n >= self.lengths[0] as f64;
+        let significant = evidence.map(|l| span && l >= self.h1);
         let (longest, last) = (self.longest() as u64, self.lengths.len() - 1);
         let s = &mut self.state;
         s.alarm = match (s.alarm, significant) {
@@ -457,10 +497,21 @@ impl GlrTest {
             // Healthy is better than the alarm's sizes by h1, and the window alone shows
             // no change (G1 below h2).
             let change = m.fit().map_or(0.0, |f| f.explained / sigma2);
-            if m.worse_than_none(fit.theta) / sigma2 >= self.h1 && change < self.h2 {
+            let against = m.worse_than_none(fit.theta) / sigma2;
+            // The sizes still hold when the 0.1 s window is explained better by them
+            // than by half of them: past a fault's end, at most a quarter of that window
+            // (25 ms) can be after it.
+            let recent = s.windows[1].moments(s.baseline);
+            let half = [0.5 * fit.theta[0], 0.5 * fit.theta[1]];
+            if recent.worse_than_none(fit.theta) <= recent.worse_than_none(half) {
+                s.supported = s.anchored;
+            }
+            if against >= self.h1 && change < self.h2 {
                 s.alarm = 0;
                 s.fresh_from = s.rows;
             }
+        } else {
+            s.supported = s.anchored;
         }
     }
 
@@ -469,7 +520,7 @@ impl GlrTest {
         let s = &self.state;
         let mut d = Decision::UNDETERMINED;
         if s.alarm != 0 {
-            let m = s.anchored.moments(s.baseline);
+            let m = s.supported.moments(s.baseline);
             if let Some(fit) = m.fit() {
                 d.stiffness = fit.theta[0];
                 d.damping = fit.theta[1];
@@ -482,9 +533,6 @@ impl GlrTest {
             };
             // The input is one sample after the last row; the onset is row `onset`.
             d.since = (s.rows - s.onset) as f64 * self.dt;
-            if s.alarm >= 2 {
-                d.event_size = m.single(usize::from(s.alarm - 2), s.sigma2);
-            }
             return d;
         }
         let longest = &s.windows[self.lengths.len() - 1];

@@ -129,14 +129,6 @@ impl Moments {
         }
     }
 
-    /// Regressor `k`'s size alone and its standard error for white noise of variance
-    /// `sigma2`.
-    #[inline(always)]
-    pub fn single(&self, k: usize, sigma2: f64) -> [f64; 2] {
-        let ckk = if k == 0 { self.c[0] } else { self.c[2] };
-        [self.y[k] / ckk, (sigma2 / ckk).sqrt()]
-    }
-
     /// `RSS(theta) - RSS(0)`: how much worse the sizes `theta` explain the window than
     /// none (negative: better).
     #[inline(always)]
@@ -150,6 +142,33 @@ impl Moments {
 }
 
 impl Fit {
+    /// `min (theta_hat - theta_0)^T C (theta_hat - theta_0)` over the box
+    /// `|theta_0| <= rho` (both sizes): the GLR's explained sum of squares against "no
+    /// change larger than `rho`" (an indifference zone), 0 inside the box. The quadratic
+    /// is convex, so outside the box its minimum lies on an edge: each edge's 1-D
+    /// minimum, clamped to the edge.
+    #[inline(always)]
+    pub fn beyond(&self, m: &Moments, rho: f64) -> f64 {
+        let [ts, td] = self.theta;
+        if ts.abs() <= rho && td.abs() <= rho {
+            return 0.0;
+        }
+        let c = m.c;
+        let q = |a: f64, b: f64| c[0] * a * a + 2.0 * c[1] * a * b + c[2] * b * b;
+        let mut best = f64::INFINITY;
+        for edge in [-rho, rho] {
+            // theta_0s = edge, theta_0d free: b* = -c_sd a / c_dd.
+            let a = ts - edge;
+            let t0d = (td + c[1] * a / c[2]).clamp(-rho, rho);
+            best = best.min(q(a, td - t0d));
+            // theta_0d = edge, theta_0s free.
+            let b = td - edge;
+            let t0s = (ts + c[1] * b / c[0]).clamp(-rho, rho);
+            best = best.min(q(ts - t0s, b));
+        }
+        best
+    }
+
     /// Standard errors of the sizes for white noise of variance `sigma2`: `sigma2 C^-1`.
     #[inline(always)]
     pub fn stderr(&self, m: &Moments, sigma2: f64) -> [f64; 2] {
