@@ -70,7 +70,7 @@
 //! **Onset.** When the alarm rises, the onset is re-estimated by maximum likelihood over
 //! the last 0.4 s of rows: for each candidate row `j` the regressors are `X_i - X_j` from
 //! `j` on and zero before (G4), the `Y` level free; the `j` whose fit explains most is
-//! the onset and the anchored fit starts there.
+//! the onset, and the anchored fit starts [`ONSET_GUARD`] after it.
 
 use serde::{Deserialize, Serialize};
 
@@ -88,6 +88,13 @@ pub const WINDOW_SECONDS: [f64; 4] = [0.05, 0.1, 0.2, 0.4];
 
 /// Least rows in a window: its fit has three parameters (level and two sizes).
 const MIN_WINDOW_ROWS: usize = 4;
+
+/// Seconds after the dated onset (G4) whose rows the anchored fit leaves out: half the
+/// shortest window. The onset trades off against a large stiffness size over a few rows
+/// (the two regressors nearly parallel), and was dated up to 20 ms early on the records
+/// (damping faults at 200 Hz); rows from before the true onset in the anchored fit then
+/// named a damping fault stiffness (sizes of 2 to 20) for up to 0.2 s.
+pub const ONSET_GUARD: f64 = 0.5 * WINDOW_SECONDS[0];
 
 /// The time constant [s] of the noise variance's running mean: long against the
 /// windows, so the threshold is steady, short against a record, so it follows the sensors.
@@ -227,6 +234,8 @@ pub struct GlrTest {
     /// Window lengths in rows.
     lengths: [usize; 4],
     warmup_rows: u64,
+    /// Rows after the dated onset that the anchored fit leaves out ([`ONSET_GUARD`]).
+    guard_rows: u64,
     /// The indifference zone of the test (0 against the model).
     indifference: f64,
     min_xd2: f64,
@@ -253,6 +262,7 @@ impl GlrTest {
             h1: one_dof_threshold(settings.false_alarm_interval, dt),
             lengths,
             warmup_rows: (settings.warmup / dt).ceil() as u64,
+            guard_rows: (ONSET_GUARD / dt).round() as u64,
             indifference: match settings.baseline {
                 Baseline::Model => 0.0,
                 Baseline::Learned => LEARNED_INDIFFERENCE,
@@ -390,8 +400,9 @@ impl GlrTest {
     /// Raises an alarm: dates its onset (eq G4) and starts the anchored fit there.
     fn raise(&mut self) {
         let onset = self.onset_estimate();
-        let mut sums = RowSums::new(self.row(onset).y);
-        for i in onset..self.state.rows {
+        let start = onset + self.guard_rows;
+        let mut sums = RowSums::new(self.row(self.state.rows - 1).y);
+        for i in start..self.state.rows {
             sums.add(self.row(i), 1.0);
         }
         let s = &mut self.state;
@@ -587,7 +598,7 @@ impl DecisionStage for GlrTest {
                     self.raise();
                 }
             }
-        } else {
+        } else if self.state.rows > self.state.onset + self.guard_rows {
             self.state.anchored.add(&row, 1.0);
         }
         if self.state.alarm != 0 {
