@@ -23,7 +23,7 @@ import numpy as np  # noqa: E402
 from eval_decision import RECORDS, VERTICAL, measured, score  # noqa: E402
 from mrfault.evaluation import arias_quarter  # noqa: E402
 
-GLR_INTERVALS = (1.0, 10.0, 1e2, 1e3, 1e5, 3.15e7)
+GLR_INTERVALS = (2.0, 10.0, 1e2, 1e3, 1e5, 3.15e7)
 SEQUENTIAL_THRESHOLDS = (0.008, 0.01, 0.015, 0.02, 0.025, 0.035)
 
 
