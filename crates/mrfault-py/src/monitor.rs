@@ -2,8 +2,8 @@
 
 use mrfault_core::{
     AlarmEvent, BoucWenHealthyModel, ControlledMonitor, ControlledStep, CubicSplineDifferentiator,
-    Detection, Detector, GlrTest, LyapunovObserver, Monitor, MonitorStep, Sample,
-    VoltageTestSettings, VoltageTrace, DEFAULT_LAG,
+    Detection, Detector, EventLog, GlrTest, LyapunovObserver, Monitor, MonitorStep, Sample,
+    VoltageTestSettings, VoltageTrace, DEFAULT_EVENT_CAPACITY, DEFAULT_LAG,
 };
 use pyo3::prelude::*;
 
@@ -20,6 +20,7 @@ use crate::verdict::{alarm_list, verdict_object};
 
 // The signature below spells the default lag out so that it shows in `help()`.
 const _: () = assert!(DEFAULT_LAG == 20);
+const _: () = assert!(DEFAULT_EVENT_CAPACITY == 1024);
 
 /// Blocks at least this long run without the GIL (shorter ones are not worth the switch).
 const DETACH_MIN_SAMPLES: usize = 1024;
@@ -159,20 +160,29 @@ impl PyStep {
 ///     window-limited GLR on the integrated equation, which needs no derivative, raises
 ///     ``Verdict.FAULT`` first and names the kind when the data separate the two
 ///     (docs/decision-stages.md). The GLR reads `min_velocity` and `warmup` and
-///     ignores the sequential test's other options.
+///     ignores the sequential test's other options; it takes no `damper`.
 /// false_alarm_interval : float, default 3.15e7
 ///     ``stage="glr"``: the mean time [s] between false alarms its thresholds guarantee
-///     at least (one year by default).
+///     at least (one year by default), > 1.
 /// baseline : {"model", "learned"}, default "model"
 ///     ``stage="glr"``: test against the model, or first learn the building's own
 ///     healthy sizes from the shaking seen (verdict undetermined until learned) and
-///     test for a change from them.
+///     test for a change of more than 0.01 from them.
 /// damper : MRDamper, optional
 ///     The isolator's semi-active damper (its `params` must be the monitor's): each
 ///     sample then comes with its commanded voltage, ``update(x, v, phi, u=V)``, the
 ///     detector runs on the equivalent passive force, and the voltage test's coil
 ///     (``Verdict.COIL``) and stuck-voltage (``Verdict.STUCK_VOLTAGE``) verdicts are merged
 ///     with the bearing's on the same sample (docs/mr_damper.md, "Streaming").
+/// max_events : int, default 1024
+///     Closed alarm events kept, the most recent; older ones are let go and counted
+///     (``discarded_events``), so that a monitor running for years holds bounded memory.
+///     At most 2**20. Checkpoints and pickles carry the events kept and the open one.
+///
+/// Raises
+/// ------
+/// ParameterError
+///     For an option out of its bounds (named, with the bound).
 ///
 /// Examples
 /// --------
@@ -183,21 +193,19 @@ impl PyStep {
 #[pyclass(module = "mrfault._core", name = "Monitor")]
 pub struct PyMonitor {
     inner: Engine,
-    /// Every alarm event so far, in time order; the last may be open.
-    events: Vec<AlarmEvent>,
 }
 
-/// The passive monitor with the GLR decision stage.
-type GlrMonitor =
-    Monitor<LyapunovObserver, BoucWenHealthyModel, CubicSplineDifferentiator, GlrTest>;
-
-/// The passive monitor (sequential or GLR stage), or the controlled one with a damper.
-#[allow(clippy::large_enum_variant)] // all are kilobytes, held once in the Python object
+/// The passive monitor, or the controlled one with a damper.
+#[allow(clippy::large_enum_variant)] // both are kilobytes, held once in the Python object
 enum Engine {
     Passive(Monitor),
     Glr(GlrMonitor),
     Controlled(ControlledMonitor),
 }
+
+/// The passive monitor with the GLR decision stage.
+type GlrMonitor =
+    Monitor<LyapunovObserver, BoucWenHealthyModel, CubicSplineDifferentiator, GlrTest>;
 
 impl Engine {
     /// The detector (inside whichever monitor).
@@ -217,16 +225,13 @@ impl Engine {
             Engine::Controlled(c) => c.open_event(),
         }
     }
-}
 
-impl PyMonitor {
-    /// Brings the event list up to date after one step.
-    fn record(&mut self, step: &MonitorStep) {
-        if let Some(closed) = step.change.closed {
-            mrfault_core::decision::alarm::record_event(&mut self.events, closed);
-        }
-        if let Some(open) = self.inner.open_event() {
-            mrfault_core::decision::alarm::record_event(&mut self.events, *open);
+    /// The (merged) closed events kept.
+    fn closed_events(&self) -> &EventLog {
+        match self {
+            Engine::Passive(m) => m.closed_events(),
+            Engine::Glr(m) => m.closed_events(),
+            Engine::Controlled(c) => c.closed_events(),
         }
     }
 }
@@ -242,7 +247,7 @@ fn missing_voltage(py: Python<'_>) -> PyErr {
 #[pymethods]
 impl PyMonitor {
     #[new]
-    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, stage=None, false_alarm_interval=3.15e7, baseline=None, damper=None))]
+    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, stage=None, false_alarm_interval=3.15e7, baseline=None, damper=None, max_events=1024))]
     #[allow(clippy::too_many_arguments)] // the stages' keyword options
     fn new<'py>(
         py: Python<'py>,
@@ -262,6 +267,7 @@ impl PyMonitor {
         false_alarm_interval: f64,
         baseline: Option<String>,
         damper: Option<&Bound<'py, PyMRDamper>>,
+        max_events: usize,
     ) -> PyResult<Self> {
         let params = params_or_default(params);
         let damper = damper.map(|d| *d.get());
@@ -291,11 +297,15 @@ impl PyMonitor {
         let settings = options.settings(py)?;
         let gains = gains_or_default(gains);
         let inner = match (damper, choice) {
-            (None, StageChoice::Sequential) => {
-                Engine::Passive(Monitor::new(&params, &gains, dt, lag, &settings).or_raise(py)?)
-            }
+            (None, StageChoice::Sequential) => Engine::Passive(
+                Monitor::new(&params, &gains, dt, lag, &settings)
+                    .and_then(|m| m.with_event_capacity(max_events))
+                    .or_raise(py)?,
+            ),
             (None, StageChoice::Glr(glr)) => Engine::Glr(
-                Monitor::with_stages(Detector::new(&params, &gains, dt, lag).or_raise(py)?, &glr)
+                Detector::new(&params, &gains, dt, lag)
+                    .and_then(|d| GlrMonitor::with_stages(d, &glr))
+                    .and_then(|m| m.with_event_capacity(max_events))
                     .or_raise(py)?,
             ),
             (Some(_), StageChoice::Glr(_)) => {
@@ -314,13 +324,11 @@ impl PyMonitor {
                     &d.inner,
                     &VoltageTestSettings::default(),
                 )
+                .and_then(|m| m.with_event_capacity(max_events))
                 .or_raise(py)?,
             ),
         };
-        Ok(Self {
-            inner,
-            events: Vec::new(),
-        })
+        Ok(Self { inner })
     }
 
     /// Samples between an input and its decision.
@@ -382,10 +390,24 @@ impl PyMonitor {
         }
     }
 
-    /// Every alarm event so far (a new list of :class:`Alarm`; the last may be open).
+    /// The alarm events, oldest first: the most recent ``max_events`` closed ones, then
+    /// the open one if any (a new list of :class:`Alarm`).
     #[getter]
     fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        PyList::new(py, alarm_list(py, &self.events)?)
+        let events = self.inner.closed_events().iter();
+        PyList::new(py, alarm_list(py, events.chain(self.inner.open_event()))?)
+    }
+
+    /// How many closed events it keeps at most.
+    #[getter]
+    fn max_events(&self) -> usize {
+        self.inner.closed_events().capacity()
+    }
+
+    /// How many closed events were let go to keep ``max_events``.
+    #[getter]
+    fn discarded_events(&self) -> u64 {
+        self.inner.closed_events().let_go()
     }
 
     /// Take in one sample: displacement `x` [m], velocity `v` [m/s], restoring force `phi`
@@ -434,9 +456,6 @@ impl PyMonitor {
                 (step.step, Some(step))
             }
         };
-        if step.change.closed.is_some() || step.change.opened || step.alarm() {
-            self.record(&step);
-        }
         Ok(Some(PyStep::of(py, &step, voltage.as_ref())?))
     }
 
@@ -474,9 +493,6 @@ impl PyMonitor {
                 (if detach { py.detach(run) } else { run() }, Some(trace))
             }
         };
-        for event in &out.events {
-            mrfault_core::decision::alarm::record_event(&mut self.events, *event);
-        }
         result.or_raise(py)?;
         match trace {
             Some(trace) => PyDetection::controlled(py, out, trace),
@@ -491,11 +507,10 @@ impl PyMonitor {
             Engine::Glr(m) => m.reset(),
             Engine::Controlled(c) => c.reset(),
         }
-        self.events.clear();
     }
 
-    /// The monitor's complete state as bytes (a versioned, checksummed checkpoint). The
-    /// list of past events is not part of it, only the open one.
+    /// The monitor's complete state as bytes (a versioned, checksummed checkpoint),
+    /// with the closed events kept and the open one.
     ///
     /// Raises
     /// ------
@@ -515,8 +530,14 @@ impl PyMonitor {
         Ok(PyBytes::new(py, &bytes))
     }
 
-    /// A monitor restored from :meth:`to_bytes` (with its damper, if it had one); it
-    /// continues bit-identically.
+    /// A monitor restored from :meth:`to_bytes` (with its damper, if it had one, and its
+    /// events); it continues bit-identically. A checkpoint of the previous format version
+    /// (6) is migrated: its state and open event are kept (it held no closed events).
+    ///
+    /// Raises
+    /// ------
+    /// InputError
+    ///     For a foreign, truncated, corrupted or older-version byte string.
     #[staticmethod]
     fn from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
         let inner = if ControlledMonitor::is_checkpoint(data) {
@@ -524,8 +545,7 @@ impl PyMonitor {
         } else {
             Engine::Passive(Monitor::from_bytes(data).or_raise(py)?)
         };
-        let events = inner.open_event().copied().into_iter().collect();
-        Ok(Self { inner, events })
+        Ok(Self { inner })
     }
 
     fn __reduce__<'py>(
@@ -546,7 +566,7 @@ impl PyMonitor {
                 ""
             },
             self.inner.detector().samples_seen(),
-            self.events.len()
+            self.inner.closed_events().len() + usize::from(self.inner.open_event().is_some())
         ))
     }
 }

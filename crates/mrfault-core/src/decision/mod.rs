@@ -3,13 +3,15 @@
 //!
 //! The least-squares estimator on the regressors `K v / D` and `K v' / D`, the default
 //! sequential test built on it, the low-pass filters it smooths with, the window-limited
-//! GLR on the integrated equation ([`glr`], [`integral_regression`], [`window_sums`]), the alarm tracker,
+//! GLR on the integrated equation ([`glr`], [`integral_regression`], [`window_sums`]),
+//! the alarm tracker and the bounded log of closed events,
 //! the voltage test of a semi-active damper, and the [`crate::Monitor`] and
 //! [`crate::ControlledMonitor`] that put a detector and these stages together.
 
 pub mod alarm;
 pub mod controlled_monitor;
 pub mod estimator;
+pub mod event_log;
 pub mod glr;
 pub mod integral_regression;
 pub mod lowpass;
