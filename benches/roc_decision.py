@@ -29,7 +29,7 @@ SEQUENTIAL_THRESHOLDS = (0.008, 0.01, 0.015, 0.02, 0.025, 0.035)
 
 def point(options, sims, rates, healthy_seeds, seeds):
     delays, false, hours = [], 0, 0.0
-    for (name, kind, delta_a, t0), sim in sims.items():
+    for (_name, kind, delta_a, t0), sim in sims.items():
         for every in rates:
             for seed in (healthy_seeds if kind is None else seeds):
                 data = measured(sim, every, seed)

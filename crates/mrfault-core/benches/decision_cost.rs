@@ -69,7 +69,10 @@ fn main() {
     let n = inputs.len();
     let seq_ns = median_ns(RUNS, n, || sequential_pass(&mut sequential, &inputs));
     let glr_ns = median_ns(RUNS, n, || glr_pass(&mut glr, &inputs));
-    println!("samples per pass: {n}, passes: {RUNS} each (+ callgrind: divide by {})", RUNS * n);
+    println!(
+        "samples per pass: {n}, passes: {RUNS} each (+ callgrind: divide by {})",
+        RUNS * n
+    );
     println!("sequential: {seq_ns:.1} ns/sample");
     println!("glr:        {glr_ns:.1} ns/sample");
     println!("ratio glr / sequential: {:.2}", glr_ns / seq_ns);

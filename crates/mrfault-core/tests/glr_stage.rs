@@ -91,7 +91,7 @@ fn healthy_noisy_runs_raise_nothing() {
                 "quake {quake} every {every}: {:?}",
                 det.events
             );
-            assert!(det.verdict.iter().any(|&v| v == Verdict::Healthy));
+            assert!(det.verdict.contains(&Verdict::Healthy));
         }
     }
 }
