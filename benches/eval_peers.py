@@ -56,7 +56,9 @@ FAULTS = (
 )
 DURATION = 10.0  # fault window [s], mf.evaluate's default
 PEER_TIMING_SAMPLES = 1000
-DETECTORS = ("mrfault", "ukf4", "ukf2")
+# "mrfault glr": the same samples through mf.detect(stage="glr") (docs/decision-stages.md).
+DETECTORS = ("mrfault", "mrfault glr", "ukf4", "ukf2")
+PEERS = ("ukf4", "ukf2")
 
 
 def _scenarios(records, r, seeds, rates, record_seconds):
@@ -112,7 +114,10 @@ def run_record(records, r, seeds, rates, record_seconds):
         t, x, v, phi = sensors.measure(sim, every=ev.SIMULATION_RATE // rate)
         dt = float(t[1] - t[0])
         score = (t0, DURATION, kind, delta_a, 3.0, 0.5, ev._DEFAULT_WARMUP)
-        results = {"mrfault": (mf.detect(t, x, v, phi), None)}
+        results = {
+            "mrfault": (mf.detect(t, x, v, phi), None),
+            "mrfault glr": (mf.detect(t, x, v, phi, stage="glr"), None),
+        }
         est4 = PlantUKF(dt=dt, noise=ev.DEFAULT_NOISE).run(
             t, x, v, phi, np.asarray(gm.accel), gm.dt
         )
@@ -293,7 +298,7 @@ def print_readings(frames, args) -> None:
     """What the peers make of a damping fault: their median dA_hat (a stiffness reading)."""
     for rate in args.rates:
         parts = []
-        for name in DETECTORS[1:]:
+        for name in PEERS:
             frame = frames[name]
             for delta_a in sorted({d for k, d in FAULTS if k == "damping"}):
                 pick = (
