@@ -19,6 +19,8 @@ PROMPT = 0.10
 # The kind must be named within this [s] (issue 21's target for |dA| = 0.05 at 1 kHz).
 NAMED_WITHIN = 0.20
 LAG = 20
+# A change from a learned baseline must be raised within the issue's 0.5 s.
+PROMPT_RELATIVE = 0.5
 
 
 @pytest.fixture(scope="module")
@@ -93,8 +95,8 @@ def test_bad_options_are_refused():
         mf.Monitor(stage="glr", baseline="earlier")
     with pytest.raises(mf.ParameterError, match="false_alarm_interval"):
         mf.Monitor(stage="glr", false_alarm_interval=0.5)
-    with pytest.raises(mf.ParameterError, match="checkpoint"):
-        mf.Monitor(stage="glr").to_bytes()
+    with pytest.raises(mf.ParameterError, match="damper"):
+        mf.Monitor(stage="glr", damper=mf.MRDamper())
 
 
 def test_a_learned_baseline_absorbs_a_kappa_error(record):
@@ -109,3 +111,52 @@ def test_a_learned_baseline_absorbs_a_kappa_error(record):
     assert absolute.events, "a 3 % kappa error must show against the model"
     relative = mf.detect(*data, params=model, stage="glr", baseline="learned")
     assert relative.events == []
+
+
+def test_a_checkpoint_continues_bit_identically(record):
+    gm, t0 = record
+    fault = mf.Fault.damping(delta_a=0.05, start=t0, end=t0 + 5.0)
+    sim = mf.simulate(gm, fault=fault, dt=1e-3)
+    t, x, v, phi = noisy(sim, 6)
+    half = len(t) // 2
+    whole = mf.Monitor(stage="glr")
+    expected = whole.update_many(x, v, phi)
+    first = mf.Monitor(stage="glr")
+    a = first.update_many(x[:half], v[:half], phi[:half])
+    restored = mf.Monitor.from_bytes(first.to_bytes())
+    b = restored.update_many(x[half:], v[half:], phi[half:])
+    got = np.concatenate([np.asarray(a.stiffness), np.asarray(b.stiffness)])
+    assert np.array_equal(got, np.asarray(expected.stiffness), equal_nan=True)
+    assert [e.kind for e in restored.events] == [e.kind for e in whole.events]
+
+
+def test_a_learned_baseline_is_carried_to_the_next_earthquake(record):
+    """Learned on one healthy record with a model 3 % off, carried by checkpoint to
+    another record: no alarm there when healthy, a -0.05 stiffness fault found."""
+    gm, _ = record
+    other = records.load("loma_prieta_1989_corralitos_000")
+    t0 = mf.evaluation.arias_quarter(np.asarray(other.accel), other.dt)
+    device = mf.IsolatorParams()
+    model = device.replace(kappa=device.kappa * 1.03)
+    first = mf.Monitor(params=model, stage="glr", baseline="learned")
+    assert first.learned_baseline is None
+    first.update_many(*noisy(mf.simulate(gm, params=device, dt=1e-3), 7)[1:])
+    learned = first.learned_baseline
+    assert learned is not None and learned[2] > 0.0
+    saved = first.to_bytes()
+    for fault, expect_alarm in [
+        (None, False),
+        (mf.Fault.stiffness(delta_a=-0.05, start=t0, end=t0 + 10.0), True),
+    ]:
+        mon = mf.Monitor.from_bytes(saved)
+        mon.reset(keep_baseline=True)
+        assert mon.learned_baseline[:2] == learned[:2]
+        sim = mf.simulate(other, params=device, fault=fault, dt=1e-3)
+        res = mon.update_many(*noisy(sim, 8)[1:])
+        t = np.asarray(res.t)
+        raised = [e.raised for e in mon.events]
+        if expect_alarm:
+            assert raised and t0 <= raised[0] <= t0 + PROMPT_RELATIVE
+        else:
+            assert raised == []
+        assert len(t) > 0

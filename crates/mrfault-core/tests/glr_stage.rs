@@ -194,3 +194,44 @@ fn a_learned_baseline_absorbs_a_constant_model_error() {
     assert!(at < 10.0);
     assert!(det.events.is_empty(), "relative: {:?}", det.events);
 }
+
+/// A GLR monitor's checkpoint, taken mid-fault, continues bit-identically; a corrupted
+/// one is refused; a sequential monitor's checkpoint is not a GLR one.
+#[test]
+fn a_glr_checkpoint_continues_bit_identically() {
+    let p = IsolatorParams::default();
+    let gm = synthetic_quake(5, 20.0, 0.01, 3.0);
+    let fault = Fault::step(FaultKind::Stiffness, -0.1, ONSET, ONSET + 6.0).unwrap();
+    let sim = simulate(&gm, &p, Some(&fault), 1e-3, None).unwrap();
+    let m = noisy(&sim, 31, 1);
+    let samples = |range: std::ops::Range<usize>| {
+        range.map(|k| mrfault_core::Sample::passive(m.x[k], m.v[k], m.phi[k]))
+    };
+    let mut whole = monitor(1e-3, Baseline::Model);
+    let expected: Vec<_> = samples(0..m.t.len())
+        .filter_map(|s| whole.update(s).unwrap())
+        .collect();
+    let cut = ((ONSET + 0.05) / 1e-3) as usize;
+    let mut first = monitor(1e-3, Baseline::Model);
+    let mut got: Vec<_> = samples(0..cut)
+        .filter_map(|s| first.update(s).unwrap())
+        .collect();
+    let bytes = first.to_bytes();
+    let mut restored = GlrMonitor::from_glr_bytes(&bytes).unwrap();
+    got.extend(samples(cut..m.t.len()).filter_map(|s| restored.update(s).unwrap()));
+    // Bit for bit (NaN sizes included): compared as their debug prints.
+    assert_eq!(format!("{got:?}"), format!("{expected:?}"));
+    let mut corrupted = bytes.clone();
+    corrupted[40] ^= 1;
+    assert!(GlrMonitor::from_glr_bytes(&corrupted).is_err());
+    let sequential = Monitor::new(
+        &p,
+        &DetectorGains::default(),
+        1e-3,
+        20,
+        &mrfault_core::SequentialSettings::default(),
+    )
+    .unwrap();
+    assert!(!GlrMonitor::is_glr_checkpoint(&sequential.to_bytes()));
+    assert!(GlrMonitor::from_glr_bytes(&sequential.to_bytes()).is_err());
+}

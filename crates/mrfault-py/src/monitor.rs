@@ -501,33 +501,46 @@ impl PyMonitor {
     }
 
     /// Back to the freshly constructed state (events forgotten too).
-    fn reset(&mut self) {
+    ///
+    /// Parameters
+    /// ----------
+    /// keep_baseline : bool, default False
+    ///     With ``stage="glr", baseline="learned"``: keep the learned baseline, so that
+    ///     the next record (the next earthquake) is tested against it from its first
+    ///     rows on (the monitor may have been restored from a checkpoint of the earlier
+    ///     one). Ignored by the other stages.
+    #[pyo3(signature = (keep_baseline=false))]
+    fn reset(&mut self, keep_baseline: bool) {
         match &mut self.inner {
             Engine::Passive(m) => m.reset(),
+            Engine::Glr(m) if keep_baseline => m.start_record(),
             Engine::Glr(m) => m.reset(),
             Engine::Controlled(c) => c.reset(),
         }
     }
 
+    /// ``stage="glr", baseline="learned"``: the learned healthy sizes and when they were
+    /// learned, ``(stiffness, damping, t)`` (``t`` in seconds of the record they were
+    /// learned on, 0 when carried over by ``reset(keep_baseline=True)``), or None while
+    /// learning and for the other stages.
+    #[getter]
+    fn learned_baseline(&self) -> Option<(f64, f64, f64)> {
+        match &self.inner {
+            Engine::Glr(m) => m.decision_stage().baseline().map(|([s, d], t)| (s, d, t)),
+            _ => None,
+        }
+    }
+
     /// The monitor's complete state as bytes (a versioned, checksummed checkpoint),
-    /// with the closed events kept and the open one.
-    ///
-    /// Raises
-    /// ------
-    /// ParameterError
-    ///     For a ``stage="glr"`` monitor (its checkpoint format is not written yet).
-    fn to_bytes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+    /// with the closed events kept and the open one (and, with ``stage="glr"``, its
+    /// learned baseline).
+    fn to_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
         let bytes = match &self.inner {
             Engine::Passive(m) => m.to_bytes(),
-            Engine::Glr(_) => {
-                return Err(parameter_error(
-                    py,
-                    "`stage` = 'glr': checkpoints of the GLR stage are not supported yet".into(),
-                ))
-            }
+            Engine::Glr(m) => m.to_bytes(),
             Engine::Controlled(c) => c.to_bytes(),
         };
-        Ok(PyBytes::new(py, &bytes))
+        PyBytes::new(py, &bytes)
     }
 
     /// A monitor restored from :meth:`to_bytes` (with its damper, if it had one, and its
@@ -540,7 +553,9 @@ impl PyMonitor {
     ///     For a foreign, truncated, corrupted or older-version byte string.
     #[staticmethod]
     fn from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
-        let inner = if ControlledMonitor::is_checkpoint(data) {
+        let inner = if GlrMonitor::is_glr_checkpoint(data) {
+            Engine::Glr(GlrMonitor::from_glr_bytes(data).or_raise(py)?)
+        } else if ControlledMonitor::is_checkpoint(data) {
             Engine::Controlled(ControlledMonitor::from_bytes(data).or_raise(py)?)
         } else {
             Engine::Passive(Monitor::from_bytes(data).or_raise(py)?)
@@ -551,7 +566,7 @@ impl PyMonitor {
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyBytes>,))> {
-        let bytes = slf.borrow().to_bytes(slf.py())?;
+        let bytes = slf.borrow().to_bytes(slf.py());
         Ok((slf.get_type().getattr("from_bytes")?, (bytes,)))
     }
 

@@ -24,6 +24,7 @@ mod v6;
 use crate::decision::alarm::AlarmTracker;
 use crate::decision::controlled_monitor::{ControlledMonitor, MergeState, VoltageStep};
 use crate::decision::event_log::{EventLog, EventLogSnapshot};
+use crate::decision::glr::{GlrSettings, GlrSnapshot, GlrTest};
 use crate::decision::monitor::Monitor;
 use crate::decision::sequential::{SequentialSettings, SequentialSnapshot};
 use crate::decision::voltage_test::{VoltageState, VoltageTestSettings};
@@ -48,6 +49,8 @@ const CHECKSUM_LEN: usize = 8;
 const DETECTOR_KIND: u32 = 1;
 const MONITOR_KIND: u32 = 2;
 const CONTROLLED_KIND: u32 = 3;
+/// A monitor with the GLR decision stage (new in version 7, so it has no migration).
+const GLR_MONITOR_KIND: u32 = 4;
 
 /// A detector's checkpoint payload.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -67,6 +70,17 @@ struct MonitorPayload {
     detector: DetectorPayload,
     settings: SequentialSettings,
     decision: SequentialSnapshot,
+    alarms: AlarmTracker,
+    events: EventLogSnapshot,
+}
+
+/// A GLR monitor's checkpoint payload: its detector's, the GLR stage (with its learned
+/// baseline) and the alarms.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct GlrMonitorPayload {
+    detector: DetectorPayload,
+    settings: GlrSettings,
+    decision: GlrSnapshot,
     alarms: AlarmTracker,
     events: EventLogSnapshot,
 }
@@ -106,6 +120,7 @@ fn kind_name(kind: u32) -> &'static str {
         DETECTOR_KIND => "a detector",
         MONITOR_KIND => "a monitor",
         CONTROLLED_KIND => "a controlled monitor",
+        GLR_MONITOR_KIND => "a GLR monitor",
         _ => "an unknown kind of",
     }
 }
@@ -276,6 +291,62 @@ impl Monitor {
             PREVIOUS_VERSION => v6::monitor(payload)?.restore(),
             _ => decode::<MonitorPayload>(payload)?.restore(),
         }
+    }
+}
+
+/// The passive monitor with the GLR decision stage.
+type GlrMonitor = Monitor<
+    crate::detector::observer::LyapunovObserver,
+    crate::detector::healthy::BoucWenHealthyModel,
+    crate::detector::spline::CubicSplineDifferentiator,
+    GlrTest,
+>;
+
+impl GlrMonitor {
+    /// Whether `bytes` announce a GLR monitor's checkpoint (its kind field; the rest is
+    /// checked by [`Self::from_glr_bytes`]). (Named apart from [`Monitor::from_bytes`]:
+    /// associated functions of two instantiations of one type would be ambiguous.)
+    pub fn is_glr_checkpoint(bytes: &[u8]) -> bool {
+        bytes.len() >= HEADER_LEN
+            && &bytes[..8] == MAGIC
+            && bytes[12..16] == GLR_MONITOR_KIND.to_le_bytes()
+    }
+
+    /// The monitor's complete state as bytes, its learned baseline included.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let payload = GlrMonitorPayload {
+            detector: DetectorPayload::of(&self.detector),
+            settings: *self.decision.settings(),
+            decision: self.decision.snapshot(),
+            alarms: self.alarms,
+            events: self.events.snapshot(),
+        };
+        seal(GLR_MONITOR_KIND, &payload)
+    }
+
+    /// A GLR monitor restored from [`Self::to_bytes`]; it continues bit-identically.
+    ///
+    /// Errors as [`Detector::from_bytes`].
+    pub fn from_glr_bytes(bytes: &[u8]) -> Result<Self> {
+        let (version, payload) = open(bytes, GLR_MONITOR_KIND)?;
+        if version == PREVIOUS_VERSION {
+            return Err(corrupt(
+                "is a version-6 GLR checkpoint, which never existed",
+            ));
+        }
+        let payload = decode::<GlrMonitorPayload>(payload)?;
+        let detector = payload.detector.restore()?;
+        let mut monitor = GlrMonitor::with_stages(detector, &payload.settings)?;
+        if !payload.decision.is_finite() {
+            return Err(corrupt("holds a non-finite state value"));
+        }
+        monitor
+            .decision
+            .restore(&payload.decision)
+            .map_err(corrupt)?;
+        monitor.alarms = payload.alarms;
+        monitor.events = EventLog::restore(&payload.events).map_err(corrupt)?;
+        Ok(monitor)
     }
 }
 

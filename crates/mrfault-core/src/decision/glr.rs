@@ -74,7 +74,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::decision::integral_regression::{IntegralRegression, IntegralRow};
+use crate::decision::integral_regression::{IntegralRegression, IntegralRow, IntegralState};
 use crate::decision::verdict::Verdict;
 use crate::decision::window_sums::{Moments, RowSums};
 use crate::error::{check_param, Result};
@@ -298,8 +298,14 @@ impl GlrTest {
     /// sample) it was learned at, once learned.
     pub fn baseline(&self) -> Option<([f64; 2], f64)> {
         let s = &self.state;
-        s.learned
-            .then(|| (s.baseline, (s.learned_at + 1) as f64 * self.dt))
+        s.learned.then(|| {
+            let at = if s.learned_at == 0 {
+                0.0
+            } else {
+                (s.learned_at + 1) as f64 * self.dt
+            };
+            (s.baseline, at)
+        })
     }
 
     fn longest(&self) -> usize {
@@ -612,6 +618,100 @@ impl DecisionStage for GlrTest {
         self.integral.reset();
         self.ring.fill(IntegralRow::default());
         self.state = GlrState::default();
+    }
+}
+
+/// Everything a checkpoint keeps of a [`GlrTest`] (its learned baseline included).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub(crate) struct GlrSnapshot {
+    pub(crate) integral: IntegralState,
+    pub(crate) ring: Vec<IntegralRow>,
+    pub(crate) state: GlrState,
+}
+
+impl GlrSnapshot {
+    /// Whether every stored number is finite and the alarm code known (a corrupted
+    /// checkpoint is refused).
+    pub(crate) fn is_finite(&self) -> bool {
+        let i = &self.integral;
+        let s = &self.state;
+        let sums = s
+            .windows
+            .iter()
+            .chain([&s.anchored, &s.supported, &s.learning])
+            .all(|w| w.s.iter().chain([&w.y_ref]).all(|v| v.is_finite()));
+        [
+            i.integral,
+            i.last_rate,
+            i.last_y,
+            s.sigma2,
+            s.noise_n,
+            s.last_y,
+        ]
+        .iter()
+        .chain(&i.x)
+        .chain(&i.v)
+        .chain(&s.baseline)
+        .all(|v| v.is_finite())
+            && self
+                .ring
+                .iter()
+                .all(|r| r.y.is_finite() && r.xs.is_finite() && r.xd.is_finite())
+            && sums
+            && s.alarm <= 3
+    }
+}
+
+impl GlrTest {
+    pub(crate) fn snapshot(&self) -> GlrSnapshot {
+        GlrSnapshot {
+            integral: self.integral.state,
+            ring: self.ring.clone(),
+            state: self.state,
+        }
+    }
+
+    /// Restores a snapshot of a stage with the same settings and step; `Err` names what
+    /// does not fit.
+    pub(crate) fn restore(&mut self, snapshot: &GlrSnapshot) -> std::result::Result<(), String> {
+        if snapshot.ring.len() != self.ring.len() {
+            return Err("holds a GLR ring of the wrong length".into());
+        }
+        self.integral.state = snapshot.integral;
+        self.ring.copy_from_slice(&snapshot.ring);
+        self.state = snapshot.state;
+        Ok(())
+    }
+
+    /// Back to the freshly built state, but keeping a learned baseline: for the next
+    /// record (the next earthquake) of the same building, which is then tested against
+    /// what the earlier shaking taught from its first rows on.
+    pub fn reset_keeping_baseline(&mut self) {
+        let kept = self.state;
+        self.reset();
+        if kept.learned {
+            let s = &mut self.state;
+            s.learned = true;
+            s.baseline = kept.baseline;
+            s.learned_at = 0;
+            s.learning = kept.learning;
+        }
+    }
+}
+
+impl<O, H, Df> crate::Monitor<O, H, Df, GlrTest>
+where
+    O: crate::DisturbanceObserver,
+    H: crate::HealthyModel,
+    Df: crate::Differentiator,
+{
+    /// Starts a new record (the next earthquake): detector, alarms and events as freshly
+    /// built, the GLR stage's learned baseline kept ([`GlrTest::reset_keeping_baseline`]).
+    pub fn start_record(&mut self) {
+        self.detector.reset();
+        self.decision.reset_keeping_baseline();
+        self.alarms.reset();
+        self.events.clear();
     }
 }
 
