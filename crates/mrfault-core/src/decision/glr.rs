@@ -62,7 +62,9 @@
 //! **Baseline.** [`Baseline::Model`] tests against the model (`theta = 0` is healthy);
 //! [`Baseline::Learned`] first learns the building's own healthy sizes `theta_b` from
 //! the rows it sees (the verdict is undetermined until both standard errors are at most
-//! [`BASELINE_PRECISION`]) and then tests `Y - theta_b . X` for a change of more than
+//! `LEARNED_INDIFFERENCE / sqrt(h1)`: the baseline's own error then leaves the zone no
+//! more often than the test's level allows; a first version with 0.005 learned from the
+//! first weak shaking and raised false alarms and onsets 0.4 s early) and then tests `Y - theta_b . X` for a change of more than
 //! [`LEARNED_INDIFFERENCE`] from them: (G1) with `RSS_0` the best fit inside that box
 //! (the statistic is then at most chi-square(2) for every change inside it, so `h2`
 //! keeps its meaning).
@@ -100,17 +102,11 @@ pub const ONSET_GUARD: f64 = 0.5 * WINDOW_SECONDS[0];
 /// windows, so the threshold is steady, short against a record, so it follows the sensors.
 const NOISE_MEMORY: f64 = 10.0;
 
-/// A learned baseline's standard errors must be at most this, for both kinds: a tenth of
-/// the smallest change the field cares about (`|dA| = 0.05`), so that the baseline's own
-/// error moves a change's apparent size by at most a tenth.
-pub const BASELINE_PRECISION: f64 = 0.005;
-
 /// The indifference zone of the learned baseline's test: changes of at most this in
 /// either size are no alarm (Basseville & Nikiforov's GLR with a minimum magnitude of
-/// change): twice [`BASELINE_PRECISION`], so that a baseline off by up to two of its
-/// admitted standard errors, or a model error that drifts that much with the amplitude,
-/// is not taken for a change.
-pub const LEARNED_INDIFFERENCE: f64 = 2.0 * BASELINE_PRECISION;
+/// change): a fifth of the smallest change the field cares about (`|dA| = 0.05`), room
+/// for a model error that drifts with the amplitude (0.0035 with `kappa` 3 % off).
+pub const LEARNED_INDIFFERENCE: f64 = 0.01;
 
 /// What "healthy" is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -238,6 +234,9 @@ pub struct GlrTest {
     guard_rows: u64,
     /// The indifference zone of the test (0 against the model).
     indifference: f64,
+    /// The standard error a learned baseline must reach: `LEARNED_INDIFFERENCE /
+    /// sqrt(h1)`.
+    baseline_precision: f64,
     min_xd2: f64,
     noise_weight_floor: f64,
     integral: IntegralRegression,
@@ -260,6 +259,8 @@ impl GlrTest {
             dt,
             h2: two_dof_threshold(settings.false_alarm_interval, dt),
             h1: one_dof_threshold(settings.false_alarm_interval, dt),
+            baseline_precision: LEARNED_INDIFFERENCE
+                / one_dof_threshold(settings.false_alarm_interval, dt).sqrt(),
             lengths,
             warmup_rows: (settings.warmup / dt).ceil() as u64,
             guard_rows: (ONSET_GUARD / dt).round() as u64,
@@ -382,7 +383,7 @@ impl GlrTest {
     }
 
     /// The learned-baseline mode's learning: every row until both standard errors are at
-    /// most [`BASELINE_PRECISION`].
+    /// most `baseline_precision`.
     fn learn(&mut self, row: &IntegralRow) {
         let s = &mut self.state;
         if s.learning.count() == 0.0 {
@@ -395,7 +396,7 @@ impl GlrTest {
         let m = s.learning.moments([0.0; 2]);
         if let Some(fit) = m.fit() {
             let se = fit.stderr(&m, s.sigma2);
-            if se[0] <= BASELINE_PRECISION && se[1] <= BASELINE_PRECISION {
+            if se[0] <= self.baseline_precision && se[1] <= self.baseline_precision {
                 s.baseline = fit.theta;
                 s.learned = true;
                 s.learned_at = s.rows - 1;
