@@ -1459,6 +1459,12 @@ MONITOR_ERRORS = [
     ),
     case("Monitor.update", lambda: mf.Monitor().update("x", 0.0, 0.0), TypeError, "'x'"),
     case(
+        "Monitor.reset",
+        lambda: mf.Monitor(stage="glr").reset(keep_baseline="yes"),
+        TypeError,
+        "keep_baseline",
+    ),
+    case(
         "Monitor.from_bytes",
         lambda: mf.Monitor.from_bytes(CHECKPOINT),
         mf.InputError,

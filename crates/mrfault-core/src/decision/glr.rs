@@ -519,9 +519,14 @@ impl GlrTest {
             // The sizes still hold when the 0.1 s window is explained better by them
             // than by half of them: past a fault's end, at most a quarter of that window
             // (25 ms) can be after it.
+            // And only while the longest window itself shows the change (G1 at least
+            // h2): in quiet shaking after a fault's end both explain the noise alike,
+            // and the sizes took in 0.7 s of fault-free rows (-0.045 for -0.05).
             let recent = s.windows[1].moments(s.baseline);
             let half = [0.5 * fit.theta[0], 0.5 * fit.theta[1]];
-            if recent.worse_than_none(fit.theta) <= recent.worse_than_none(half) {
+            if recent.worse_than_none(fit.theta) <= recent.worse_than_none(half)
+                && change >= self.h2
+            {
                 s.supported = s.anchored;
             }
             if against >= self.h1 && change < self.h2 {
