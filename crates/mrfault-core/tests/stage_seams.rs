@@ -215,14 +215,21 @@ fn every_differentiator_and_decision_agrees_streaming_and_offline() {
             x,
             central_tolerance,
         );
-        // The GLR on the integrated equation reads no derivative: spline or central
-        // differences, it decides the same, streaming and offline.
+        // The GLR on the integrated equation reads no derivative; behind central
+        // differences (exact residuals both ways) its verdicts must agree exactly, and
+        // behind the spline to the residual's truncation.
         let glr = GlrSettings::default();
+        streaming_matches_offline(
+            &paper_monitor::<_, GlrTest>(central, &glr),
+            &sim,
+            x,
+            central_tolerance,
+        );
         streaming_matches_offline(
             &paper_monitor::<_, GlrTest>(spline, &glr),
             &sim,
             x,
-            central_tolerance,
+            spline_tolerance,
         );
         streaming_matches_offline(
             &paper_monitor::<_, ResidualEnergy>(spline, &2.0),
