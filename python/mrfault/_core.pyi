@@ -1692,6 +1692,9 @@ class Monitor:
         confirm: float = 0.05,
         regression: Literal["equation-error", "paper"] | None = None,
         acceleration: Literal["velocity", "observer"] | None = None,
+        stage: Literal["sequential", "glr"] | None = None,
+        false_alarm_interval: float = 3.15e7,
+        baseline: Literal["model", "learned"] | None = None,
         damper: MRDamper | None = None,
         max_events: int = 1024,
         channels: Sequence[str] | None = None,
@@ -1735,14 +1738,17 @@ class Monitor:
         the open one if any (a new list of :class:`Alarm`).
         """
     @property
-    def thresholds(self) -> tuple[float, float]:
-        """The alarm thresholds on ``|dA|`` it decides with, ``(stiffness, damping)``."""
+    def thresholds(self) -> tuple[float, float] | None:
+        """The alarm thresholds."""
     @property
     def max_events(self) -> int:
         """How many closed events it keeps at most."""
     @property
     def discarded_events(self) -> int:
         """How many closed events were let go to keep ``max_events``."""
+    @property
+    def learned_baseline(self) -> tuple[float, float, float] | None:
+        """The learned baseline."""
     def update(
         self,
         x: float | None = None,
@@ -1829,7 +1835,7 @@ class Monitor:
         TypeError
             If an array is not numeric.
         """
-    def reset(self) -> None:
+    def reset(self, keep_baseline: bool = False) -> None:
         """Back to the freshly constructed state (events forgotten too)."""
     def to_bytes(self) -> bytes:
         """The monitor's complete state as bytes (a versioned, checksummed checkpoint), with
@@ -2229,6 +2235,9 @@ def detect(
     confirm: float = 0.05,
     regression: Literal["equation-error", "paper"] | None = None,
     acceleration: Literal["velocity", "observer"] | None = None,
+    stage: Literal["sequential", "glr"] | None = None,
+    false_alarm_interval: float = 3.15e7,
+    baseline: Literal["model", "learned"] | None = None,
     damper: MRDamper | None = None,
     out: Detection | None = None,
 ) -> Detection:

@@ -16,7 +16,9 @@ class Verdict(IntEnum):
     test has confirmed the estimated ``|dA|`` above the kind's threshold and not yet seen
     it fall back). ``COIL`` and ``STUCK_VOLTAGE`` are the MR
     damper's voltage faults, named by :func:`mrfault.detect` given a ``damper``: no
-    effective voltage whatever is commanded, or one stuck at another level.
+    effective voltage whatever is commanded, or one stuck at another level. ``FAULT``:
+    the isolator changed and the kind is not named yet (``stage="glr"`` raises it first
+    and names stiffness or damping once the data separate the two).
     """
 
     UNDETERMINED = -1
@@ -25,6 +27,7 @@ class Verdict(IntEnum):
     DAMPING = 2
     COIL = 3
     STUCK_VOLTAGE = 4
+    FAULT = 5
 
     def __str__(self) -> str:
         # ``Verdict.STIFFNESS`` on every Python version: 3.11 changed ``str()`` of an

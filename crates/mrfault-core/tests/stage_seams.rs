@@ -10,8 +10,8 @@ use mrfault_core::{
     detect_with, simulate, BoucWenHealthyModel, CubicSplineDifferentiator, Decision,
     DecisionContext, DecisionInput, DecisionStage, Detection, Detector, DetectorGains,
     Differentiator, DisturbanceObserver, EstimatorSettings, Fault, FaultEstimator, FaultKind,
-    HealthyModel, IsolatorParams, LyapunovObserver, Monitor, Sample, SequentialSettings,
-    SequentialTest, Simulation, Verdict,
+    GlrSettings, GlrTest, HealthyModel, IsolatorParams, LyapunovObserver, Monitor, Sample,
+    SequentialSettings, SequentialTest, Simulation, Verdict,
 };
 
 /// Central differences: `(y[i+1] - y[i-1]) / 2h` with a lag of one sample; one-sided at
@@ -214,6 +214,22 @@ fn every_differentiator_and_decision_agrees_streaming_and_offline() {
             &sim,
             x,
             central_tolerance,
+        );
+        // The GLR on the integrated equation reads no derivative; behind central
+        // differences (exact residuals both ways) its verdicts must agree exactly, and
+        // behind the spline to the residual's truncation.
+        let glr = GlrSettings::default();
+        streaming_matches_offline(
+            &paper_monitor::<_, GlrTest>(central, &glr),
+            &sim,
+            x,
+            central_tolerance,
+        );
+        streaming_matches_offline(
+            &paper_monitor::<_, GlrTest>(spline, &glr),
+            &sim,
+            x,
+            spline_tolerance,
         );
         streaming_matches_offline(
             &paper_monitor::<_, ResidualEnergy>(spline, &2.0),

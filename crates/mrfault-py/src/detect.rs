@@ -8,7 +8,7 @@ use mrfault_core::{
     VoltageTestSettings, VoltageTrace,
 };
 
-use crate::decision_options::DecisionOptions;
+use crate::decision_options::{stage_choice, DecisionOptions, StageChoice};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyList};
@@ -379,6 +379,19 @@ fn sampling_step(t: &[f64], dt: Option<f64>) -> Result<f64, mrfault_core::Error>
 /// acceleration : {"velocity", "observer"}, default "velocity"
 ///     The damping regressor's ``v'``: the derivative of the smoothed measured velocity,
 ///     or the observer's ``y_hat'`` (eq 9), smoothed.
+/// stage : {"sequential", "glr"}, default "sequential"
+///     The decision stage: the smoothed equation error with its sequential test, or the
+///     window-limited GLR on the integrated equation, which needs no derivative, raises
+///     ``Verdict.FAULT`` first and names the kind when the data separate the two
+///     (docs/decision-stages.md). The GLR reads `min_velocity` and `warmup` and ignores
+///     the sequential test's other options; it takes no `damper`.
+/// false_alarm_interval : float, default 3.15e7
+///     ``stage="glr"``: the mean time [s] between false alarms its thresholds guarantee
+///     at least (one year by default), > 1.
+/// baseline : {"model", "learned"}, default "model"
+///     ``stage="glr"``: test against the model, or first learn the building's own
+///     healthy sizes from the shaking seen (verdict undetermined until learned) and test
+///     for a change of more than 0.01 from them.
 /// damper : MRDamper, optional
 ///     The isolator's semi-active damper: `u` is then the commanded voltage [V] (required,
 ///     e.g. ``sim.voltage``); the detector rebuilds the effective voltage through the
@@ -410,7 +423,9 @@ fn sampling_step(t: &[f64], dt: Option<f64>) -> Result<f64, mrfault_core::Error>
 ///     writeable, or shares memory with an input.
 /// ParameterError
 ///     If `params`, `gains`, `lag` or the estimator's settings are out of range, or `dt`
-///     is not finite and positive.
+///     is not finite and positive; if `stage` or `baseline` is not one of its names,
+///     ``baseline="learned"`` is given without ``stage="glr"``, or ``stage="glr"`` with a
+///     `damper`.
 /// SimulationDiverged
 ///     If the observer or healthy model leaves its bounds (gains too large for the step).
 /// TypeError
@@ -429,7 +444,7 @@ fn sampling_step(t: &[f64], dt: Option<f64>) -> Result<f64, mrfault_core::Error>
 /// >>> res.residual.shape == sim.t.shape
 /// True
 #[pyfunction]
-#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, damper=None, out=None))]
+#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, stage=None, false_alarm_interval=3.15e7, baseline=None, damper=None, out=None))]
 #[allow(clippy::too_many_arguments)] // the signals and the stages' keyword options
 pub fn detect(
     py: Python<'_>,
@@ -450,6 +465,9 @@ pub fn detect(
     confirm: f64,
     regression: Option<String>,
     acceleration: Option<String>,
+    stage: Option<String>,
+    false_alarm_interval: f64,
+    baseline: Option<String>,
     damper: Option<&Bound<'_, PyMRDamper>>,
     out: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Py<PyDetection>> {
@@ -508,7 +526,7 @@ pub fn detect(
         samples(phi, "phi")?,
     );
     let u = u.map(|u| samples(u, "u")).transpose()?;
-    let settings = DecisionOptions {
+    let options = DecisionOptions {
         memory,
         threshold,
         min_velocity,
@@ -517,8 +535,42 @@ pub fn detect(
         confirm,
         regression,
         acceleration,
+    };
+    let choice = stage_choice(
+        py,
+        stage.as_deref(),
+        false_alarm_interval,
+        baseline.as_deref(),
+        &options,
+    )?;
+    let settings = options.settings(py)?;
+    if let StageChoice::Glr(glr) = choice {
+        if damper.is_some() {
+            return Err(parameter_error(
+                py,
+                "`stage` = 'glr' does not take a `damper` yet (use stage='sequential')".into(),
+            ));
+        }
+        let step = match dt {
+            Some(dt) => mrfault_core::check_step(&t, dt),
+            None => uniform_step(&t),
+        }
+        .or_raise(py)?;
+        let monitor = Monitor::<_, _, _, mrfault_core::GlrTest>::with_stages(
+            mrfault_core::Detector::new(&params, &gains, step, lag).or_raise(py)?,
+            &glr,
+        )
+        .or_raise(py)?;
+        if let Some(out) = out {
+            out.get()
+                .overwrite(py, &monitor, &t, &x, &v, &phi, u.as_deref())?;
+            return Ok(out.unbind());
+        }
+        let detection = py
+            .detach(|| detect_with(&monitor, &t, &x, &v, &phi, u.as_deref()))
+            .or_raise(py)?;
+        return Py::new(py, PyDetection::new(py, detection)?);
     }
-    .settings(py)?;
     if let Some(out) = out {
         let step = sampling_step(&t, dt).or_raise(py)?;
         let monitor = Monitor::new(&params, &gains, step, lag, &settings).or_raise(py)?;

@@ -1,12 +1,13 @@
 //! `Monitor`: samples in, decisions out, for data-acquisition loops; and its `Step`.
 
 use mrfault_core::{
-    AlarmEvent, ControlledMonitor, ControlledStep, Detection, EventLog, Monitor, MonitorStep,
-    Sample, VoltageTestSettings, VoltageTrace, DEFAULT_EVENT_CAPACITY, DEFAULT_LAG,
+    AlarmEvent, BoucWenHealthyModel, ControlledMonitor, ControlledStep, CubicSplineDifferentiator,
+    Detection, Detector, EventLog, GlrTest, LyapunovObserver, Monitor, MonitorStep, Sample,
+    VoltageTestSettings, VoltageTrace, DEFAULT_EVENT_CAPACITY, DEFAULT_LAG,
 };
 use pyo3::prelude::*;
 
-use crate::decision_options::DecisionOptions;
+use crate::decision_options::{stage_choice, DecisionOptions, StageChoice};
 use crate::sensors::{channels_of, front_end};
 use mrfault_core::sensors::front_end::{FrontEnd, SensorSet};
 use mrfault_core::sensors::monitor::SensorMonitor;
@@ -158,6 +159,19 @@ impl PyStep {
 /// acceleration : {"velocity", "observer"}, default "velocity"
 ///     The damping regressor's ``v'``: the derivative of the smoothed measured velocity,
 ///     or the observer's ``y_hat'`` (eq 9), smoothed.
+/// stage : {"sequential", "glr"}, default "sequential"
+///     The decision stage: the smoothed equation error with its sequential test, or the
+///     window-limited GLR on the integrated equation, which needs no derivative, raises
+///     ``Verdict.FAULT`` first and names the kind when the data separate the two
+///     (docs/decision-stages.md). The GLR reads `min_velocity` and `warmup` and
+///     ignores the sequential test's other options; it takes no `damper`.
+/// false_alarm_interval : float, default 3.15e7
+///     ``stage="glr"``: the mean time [s] between false alarms its thresholds guarantee
+///     at least (one year by default), > 1.
+/// baseline : {"model", "learned"}, default "model"
+///     ``stage="glr"``: test against the model, or first learn the building's own
+///     healthy sizes from the shaking seen (verdict undetermined until learned) and
+///     test for a change of more than 0.01 from them.
 /// damper : MRDamper, optional
 ///     The isolator's semi-active damper (its `params` must be the monitor's): each
 ///     sample then comes with its commanded voltage, ``update(x, v, phi, u=V)``, the
@@ -206,15 +220,21 @@ pub struct PyMonitor {
 #[allow(clippy::large_enum_variant)] // both are kilobytes, held once in the Python object
 enum Engine {
     Passive(Monitor),
+    Glr(GlrMonitor),
     Controlled(ControlledMonitor),
 }
 
+/// The passive monitor with the GLR decision stage.
+type GlrMonitor =
+    Monitor<LyapunovObserver, BoucWenHealthyModel, CubicSplineDifferentiator, GlrTest>;
+
 impl Engine {
-    /// The passive monitor (inside the controlled one).
-    fn passive(&self) -> &Monitor {
+    /// The detector (inside whichever monitor).
+    fn detector(&self) -> &Detector {
         match self {
-            Engine::Passive(m) => m,
-            Engine::Controlled(c) => c.monitor(),
+            Engine::Passive(m) => m.detector(),
+            Engine::Glr(m) => m.detector(),
+            Engine::Controlled(c) => c.monitor().detector(),
         }
     }
 
@@ -222,6 +242,7 @@ impl Engine {
     fn open_event(&self) -> Option<&AlarmEvent> {
         match self {
             Engine::Passive(m) => m.open_event(),
+            Engine::Glr(m) => m.open_event(),
             Engine::Controlled(c) => c.open_event(),
         }
     }
@@ -230,6 +251,7 @@ impl Engine {
     fn closed_events(&self) -> &EventLog {
         match self {
             Engine::Passive(m) => m.closed_events(),
+            Engine::Glr(m) => m.closed_events(),
             Engine::Controlled(c) => c.closed_events(),
         }
     }
@@ -246,7 +268,7 @@ fn missing_voltage(py: Python<'_>) -> PyErr {
 #[pymethods]
 impl PyMonitor {
     #[new]
-    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, damper=None, max_events=1024, channels=None, masses=None, lookahead=None))]
+    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, stage=None, false_alarm_interval=3.15e7, baseline=None, damper=None, max_events=1024, channels=None, masses=None, lookahead=None))]
     #[allow(clippy::too_many_arguments)] // the stages' keyword options
     fn new<'py>(
         py: Python<'py>,
@@ -262,6 +284,9 @@ impl PyMonitor {
         confirm: f64,
         regression: Option<String>,
         acceleration: Option<String>,
+        stage: Option<String>,
+        false_alarm_interval: f64,
+        baseline: Option<String>,
         damper: Option<&Bound<'py, PyMRDamper>>,
         max_events: usize,
         channels: Option<Vec<String>>,
@@ -315,7 +340,7 @@ impl PyMonitor {
                 "`damper`: its params differ from the monitor's `params`".into(),
             ));
         }
-        let settings = DecisionOptions {
+        let options = DecisionOptions {
             memory,
             threshold,
             min_velocity,
@@ -324,16 +349,44 @@ impl PyMonitor {
             confirm,
             regression,
             acceleration,
+        };
+        let choice = stage_choice(
+            py,
+            stage.as_deref(),
+            false_alarm_interval,
+            baseline.as_deref(),
+            &options,
+        )?;
+        if front.is_some() && matches!(choice, StageChoice::Glr(_)) {
+            // The sensor-set checkpoint (kind 4) holds a sequential monitor's payload.
+            return Err(parameter_error(
+                py,
+                "`channels`: stage='glr' takes the paper's set (x, v, phi) only, for now \
+                 (use stage='sequential' with other sensor sets)"
+                    .into(),
+            ));
         }
-        .settings(py)?;
+        let settings = options.settings(py)?;
         let gains = gains_or_default(gains);
-        let inner = match damper {
-            None => Engine::Passive(
+        let inner = match (damper, choice) {
+            (None, StageChoice::Sequential) => Engine::Passive(
                 Monitor::new(&params, &gains, dt, lag, &settings)
                     .and_then(|m| m.with_event_capacity(max_events))
                     .or_raise(py)?,
             ),
-            Some(d) => Engine::Controlled(
+            (None, StageChoice::Glr(glr)) => Engine::Glr(
+                Detector::new(&params, &gains, dt, lag)
+                    .and_then(|d| GlrMonitor::with_stages(d, &glr))
+                    .and_then(|m| m.with_event_capacity(max_events))
+                    .or_raise(py)?,
+            ),
+            (Some(_), StageChoice::Glr(_)) => {
+                return Err(parameter_error(
+                    py,
+                    "`stage` = 'glr' does not take a `damper` yet (use stage='sequential')".into(),
+                ))
+            }
+            (Some(d), StageChoice::Sequential) => Engine::Controlled(
                 ControlledMonitor::new(
                     &params,
                     &gains,
@@ -354,7 +407,7 @@ impl PyMonitor {
     /// front end's look-ahead).
     #[getter]
     fn lag(&self) -> usize {
-        self.inner.passive().lag() + self.front.as_ref().map_or(0, FrontEnd::lookahead)
+        self.inner.detector().lag() + self.front.as_ref().map_or(0, FrontEnd::lookahead)
     }
 
     /// The sensor set: ``"paper"``, ``"lab"``, ``"building"`` or ``"accelerometers"``.
@@ -366,33 +419,33 @@ impl PyMonitor {
     /// The sampling step [s].
     #[getter]
     fn dt(&self) -> f64 {
-        self.inner.passive().dt()
+        self.inner.detector().dt()
     }
 
     /// RK4 steps the observer and healthy model take per sampling interval:
     /// ``ceil(max(k1, k2) dt / 0.5)``, 1 for the paper's gains at 1 kHz, 8 at 100 Hz.
     #[getter]
     fn substeps(&self) -> u32 {
-        self.inner.passive().detector().substeps()
+        self.inner.detector().substeps()
     }
 
     /// Samples taken in since construction or the last reset.
     #[getter]
     fn samples_seen(&self) -> u64 {
-        self.inner.passive().detector().samples_seen()
+        self.inner.detector().samples_seen()
     }
 
     /// Samples that arrived with a non-finite value (dropouts).
     #[getter]
     fn dropped_samples(&self) -> u64 {
-        self.inner.passive().detector().dropped_samples()
+        self.inner.detector().dropped_samples()
     }
 
     /// The model of the structure it was built with.
     #[getter]
     fn params(&self) -> PyIsolatorParams {
         PyIsolatorParams {
-            inner: *self.inner.passive().detector().params(),
+            inner: *self.inner.detector().params(),
         }
     }
 
@@ -400,7 +453,7 @@ impl PyMonitor {
     #[getter]
     fn gains(&self) -> PyDetectorGains {
         PyDetectorGains {
-            inner: *self.inner.passive().detector().gains(),
+            inner: *self.inner.detector().gains(),
         }
     }
 
@@ -408,7 +461,7 @@ impl PyMonitor {
     #[getter]
     fn damper(&self) -> Option<PyMRDamper> {
         match &self.inner {
-            Engine::Passive(_) => None,
+            Engine::Passive(_) | Engine::Glr(_) => None,
             Engine::Controlled(c) => Some(PyMRDamper {
                 inner: *c.damper(),
                 params: *c.monitor().detector().params(),
@@ -424,11 +477,17 @@ impl PyMonitor {
         PyList::new(py, alarm_list(py, events.chain(self.inner.open_event()))?)
     }
 
-    /// The alarm thresholds on ``|dA|`` it decides with, ``(stiffness, damping)``.
+    /// The alarm thresholds on ``|dA|`` it decides with, ``(stiffness, damping)``; None
+    /// with ``stage="glr"``, whose threshold is on a likelihood ratio, not on a size.
     #[getter]
-    fn thresholds(&self) -> (f64, f64) {
-        let [k, c] = self.inner.passive().decision_stage().settings().thresholds;
-        (k, c)
+    fn thresholds(&self) -> Option<(f64, f64)> {
+        let settings = match &self.inner {
+            Engine::Passive(m) => m.decision_stage().settings(),
+            Engine::Controlled(c) => c.monitor().decision_stage().settings(),
+            Engine::Glr(_) => return None,
+        };
+        let [k, c] = settings.thresholds;
+        Some((k, c))
     }
 
     /// How many closed events it keeps at most.
@@ -539,6 +598,13 @@ impl PyMonitor {
                 };
                 (step, None)
             }
+            Engine::Glr(m) => {
+                let u = u.unwrap_or(0.0);
+                let Some(step) = m.update(Sample { x, v, phi, u }).or_raise(py)? else {
+                    return Ok(None);
+                };
+                (step, None)
+            }
             Engine::Controlled(c) => {
                 let u = u.ok_or_else(|| missing_voltage(py))?;
                 let Some(step) = c.update(x, v, phi, u).or_raise(py)? else {
@@ -607,6 +673,10 @@ impl PyMonitor {
                 let mut run = || monitor.update_block(&x, &v, &phi, u.as_deref(), &mut out);
                 (if detach { py.detach(run) } else { run() }, None)
             }
+            Engine::Glr(monitor) => {
+                let mut run = || monitor.update_block(&x, &v, &phi, u.as_deref(), &mut out);
+                (if detach { py.detach(run) } else { run() }, None)
+            }
             Engine::Controlled(monitor) => {
                 let u = u.ok_or_else(|| missing_voltage(py))?;
                 let mut trace = VoltageTrace::default();
@@ -622,18 +692,42 @@ impl PyMonitor {
     }
 
     /// Back to the freshly constructed state (events forgotten too).
-    fn reset(&mut self) {
+    ///
+    /// Parameters
+    /// ----------
+    /// keep_baseline : bool, default False
+    ///     With ``stage="glr", baseline="learned"``: keep the learned baseline, so that
+    ///     the next record (the next earthquake) is tested against it from its first
+    ///     rows on (the monitor may have been restored from a checkpoint of the earlier
+    ///     one). Ignored by the other stages.
+    #[pyo3(signature = (keep_baseline=false))]
+    fn reset(&mut self, keep_baseline: bool) {
         if let Some(front) = &mut self.front {
             front.reset();
         }
         match &mut self.inner {
             Engine::Passive(m) => m.reset(),
+            Engine::Glr(m) if keep_baseline => m.start_record(),
+            Engine::Glr(m) => m.reset(),
             Engine::Controlled(c) => c.reset(),
         }
     }
 
+    /// ``stage="glr", baseline="learned"``: the learned healthy sizes and when they were
+    /// learned, ``(stiffness, damping, t)`` (``t`` in seconds of the record they were
+    /// learned on, 0 when carried over by ``reset(keep_baseline=True)``), or None while
+    /// learning and for the other stages.
+    #[getter]
+    fn learned_baseline(&self) -> Option<(f64, f64, f64)> {
+        match &self.inner {
+            Engine::Glr(m) => m.decision_stage().baseline().map(|([s, d], t)| (s, d, t)),
+            _ => None,
+        }
+    }
+
     /// The monitor's complete state as bytes (a versioned, checksummed checkpoint), with
-    /// the closed events kept and the open one.
+    /// the closed events kept and the open one (and, with ``stage="glr"``, its learned
+    /// baseline).
     ///
     /// Returns
     /// -------
@@ -644,6 +738,7 @@ impl PyMonitor {
         let bytes = match (&self.inner, &self.front) {
             (Engine::Passive(m), Some(front)) => SensorMonitor::checkpoint(m, front),
             (Engine::Passive(m), None) => m.to_bytes(),
+            (Engine::Glr(m), _) => m.to_bytes(),
             (Engine::Controlled(c), _) => c.to_bytes(),
         };
         PyBytes::new(py, &bytes)
@@ -671,7 +766,12 @@ impl PyMonitor {
     ///     If the stored settings are invalid.
     #[staticmethod]
     fn from_bytes(py: Python<'_>, data: &[u8]) -> PyResult<Self> {
-        let (inner, front) = if ControlledMonitor::is_checkpoint(data) {
+        let (inner, front) = if GlrMonitor::is_glr_checkpoint(data) {
+            (
+                Engine::Glr(GlrMonitor::from_glr_bytes(data).or_raise(py)?),
+                None,
+            )
+        } else if ControlledMonitor::is_checkpoint(data) {
             (
                 Engine::Controlled(ControlledMonitor::from_bytes(data).or_raise(py)?),
                 None,
@@ -698,14 +798,14 @@ impl PyMonitor {
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         Ok(format!(
             "Monitor(dt={}, lag={}, {}samples_seen={}, events={})",
-            repr::float(py, self.inner.passive().dt())?,
-            self.inner.passive().lag(),
+            repr::float(py, self.inner.detector().dt())?,
+            self.inner.detector().lag(),
             if matches!(self.inner, Engine::Controlled(_)) {
                 "damper=MRDamper(...), "
             } else {
                 ""
             },
-            self.inner.passive().detector().samples_seen(),
+            self.inner.detector().samples_seen(),
             self.inner.closed_events().len() + usize::from(self.inner.open_event().is_some())
         ))
     }

@@ -760,6 +760,7 @@ mod tests {
                         residual: gains.k_residual * fault + 0.1 * noise.next(),
                         valid: true,
                         v,
+                        x: 0.0,
                         accel,
                         w_hat: w[l],
                         w_hat_dot: w_dot + 0.05 * noise.next(),
