@@ -1467,8 +1467,9 @@ class Alarm:
     Attributes
     ----------
     kind : Verdict
-        ``Verdict.STIFFNESS``, ``Verdict.DAMPING``, ``Verdict.COIL`` or
-        ``Verdict.STUCK_VOLTAGE``.
+        ``Verdict.STIFFNESS``, ``Verdict.DAMPING``, ``Verdict.COIL``,
+        ``Verdict.STUCK_VOLTAGE``, or ``Verdict.FAULT`` (a change whose kind the
+        ``stage="glr"`` decision has not named yet).
     start : float
         The fault's onset [s] as the decision stage estimates it: the first sample with
         this verdict less the time its evidence took to accumulate, so earlier than
@@ -1626,6 +1627,19 @@ class Monitor:
     acceleration : {"velocity", "observer"}, default "velocity"
         The damping regressor's ``v'``: the derivative of the smoothed measured velocity,
         or the observer's ``y_hat'`` (eq 9), smoothed.
+    stage : {"sequential", "glr"}, default "sequential"
+        The decision stage: the smoothed equation error with its sequential test, or the
+        window-limited GLR on the integrated equation, which needs no derivative, raises
+        ``Verdict.FAULT`` first and names the kind when the data separate the two
+        (docs/decision-stages.md). The GLR reads `min_velocity` and `warmup` and
+        ignores the sequential test's other options; it takes no `damper`.
+    false_alarm_interval : float, default 3.15e7
+        ``stage="glr"``: the mean time [s] between false alarms its thresholds guarantee
+        at least (one year by default), > 1.
+    baseline : {"model", "learned"}, default "model"
+        ``stage="glr"``: test against the model, or first learn the building's own
+        healthy sizes from the shaking seen (verdict undetermined until learned) and
+        test for a change of more than 0.01 from them.
     damper : MRDamper, optional
         The isolator's semi-active damper (its `params` must be the monitor's): each
         sample then comes with its commanded voltage, ``update(x, v, phi, u=V)``, the
@@ -1656,19 +1670,6 @@ class Monitor:
         For an option out of its bounds (named, with the bound).
     InputError
         For `channels` that are no sensor set, or `masses` that do not fit them.
-
-    channels : sequence of str, optional
-        The sensors each sample comes with (docs/sensors.md): ``("x", "v", "phi")`` (the
-        paper's set, the default), ``("x", "phi")`` (lab: ``v`` derived over a centred
-        window, which delays the decisions by ``lookahead`` more samples),
-        ``("x", "a_base", "a_ground")`` (building: ``Phi = -m a_base - c v``),
-        ``("a_base", "a_ground")`` (accelerometers only); add ``"a_floors"`` with
-        `masses` for a building's floors. :meth:`update` then takes them by keyword.
-    masses : sequence of float, optional
-        With ``"a_floors"``: ``[base slab, storey 1, ...]`` [kg], summing to ``params.m``
-        within a relative 1e-6.
-    lookahead : int, optional
-        The lab set's derivative half-window in samples (default 20 ms, at most `lag`).
 
     Examples
     --------
@@ -1739,7 +1740,9 @@ class Monitor:
         """
     @property
     def thresholds(self) -> tuple[float, float] | None:
-        """The alarm thresholds."""
+        """The alarm thresholds on ``|dA|`` it decides with, ``(stiffness, damping)``; None
+        with ``stage="glr"``, whose threshold is on a likelihood ratio, not on a size.
+        """
     @property
     def max_events(self) -> int:
         """How many closed events it keeps at most."""
@@ -1748,7 +1751,11 @@ class Monitor:
         """How many closed events were let go to keep ``max_events``."""
     @property
     def learned_baseline(self) -> tuple[float, float, float] | None:
-        """The learned baseline."""
+        """``stage="glr", baseline="learned"``: the learned healthy sizes and when they were
+        learned, ``(stiffness, damping, t)`` (``t`` in seconds of the record they were
+        learned on, 0 when carried over by ``reset(keep_baseline=True)``), or None while
+        learning and for the other stages.
+        """
     def update(
         self,
         x: float | None = None,
@@ -1836,10 +1843,20 @@ class Monitor:
             If an array is not numeric.
         """
     def reset(self, keep_baseline: bool = False) -> None:
-        """Back to the freshly constructed state (events forgotten too)."""
+        """Back to the freshly constructed state (events forgotten too).
+
+        Parameters
+        ----------
+        keep_baseline : bool, default False
+            With ``stage="glr", baseline="learned"``: keep the learned baseline, so that
+            the next record (the next earthquake) is tested against it from its first
+            rows on (the monitor may have been restored from a checkpoint of the earlier
+            one). Ignored by the other stages.
+        """
     def to_bytes(self) -> bytes:
         """The monitor's complete state as bytes (a versioned, checksummed checkpoint), with
-        the closed events kept and the open one.
+        the closed events kept and the open one (and, with ``stage="glr"``, its learned
+        baseline).
 
         Returns
         -------
@@ -2312,6 +2329,19 @@ def detect(
     acceleration : {"velocity", "observer"}, default "velocity"
         The damping regressor's ``v'``: the derivative of the smoothed measured velocity,
         or the observer's ``y_hat'`` (eq 9), smoothed.
+    stage : {"sequential", "glr"}, default "sequential"
+        The decision stage: the smoothed equation error with its sequential test, or the
+        window-limited GLR on the integrated equation, which needs no derivative, raises
+        ``Verdict.FAULT`` first and names the kind when the data separate the two
+        (docs/decision-stages.md). The GLR reads `min_velocity` and `warmup` and ignores
+        the sequential test's other options; it takes no `damper`.
+    false_alarm_interval : float, default 3.15e7
+        ``stage="glr"``: the mean time [s] between false alarms its thresholds guarantee
+        at least (one year by default), > 1.
+    baseline : {"model", "learned"}, default "model"
+        ``stage="glr"``: test against the model, or first learn the building's own
+        healthy sizes from the shaking seen (verdict undetermined until learned) and test
+        for a change of more than 0.01 from them.
     damper : MRDamper, optional
         The isolator's semi-active damper: `u` is then the commanded voltage [V] (required,
         e.g. ``sim.voltage``); the detector rebuilds the effective voltage through the
@@ -2343,7 +2373,9 @@ def detect(
         writeable, or shares memory with an input.
     ParameterError
         If `params`, `gains`, `lag` or the estimator's settings are out of range, or `dt`
-        is not finite and positive.
+        is not finite and positive; if `stage` or `baseline` is not one of its names,
+        ``baseline="learned"`` is given without ``stage="glr"``, or ``stage="glr"`` with a
+        `damper`.
     SimulationDiverged
         If the observer or healthy model leaves its bounds (gains too large for the step).
     TypeError
