@@ -67,6 +67,7 @@ nav:
       - Calibration in depth: identification.md
       - Calibration that cannot mislead, and files: calibration-and-files.md
       - Thresholds and false alarms: thresholds.md
+      - Decision stages (sequential, GLR): decision-stages.md
       - Evaluating: evaluating.md
       - The semi-active damper: mr_damper.md
       - Running it for years: running-for-years.md

@@ -78,7 +78,7 @@ def detect_set(name: str, t, meas: dict, masses) -> object:
         return mf.detect(t, a_base=meas["a_base"], a_ground=meas["a_ground"])
     if name == "accel_streaming":
         return mf.detect(
-            t, a_base=meas["a_base"], a_ground=meas["a_ground"], baseline="streaming"
+            t, a_base=meas["a_base"], a_ground=meas["a_ground"], drift="streaming"
         )
     raise ValueError(name)
 

@@ -145,15 +145,21 @@ def mqtt_throughput(tmp: str, rows: np.ndarray) -> None:
             "sys.stdin.read(); c.loop_stop()\n"
         )
         pub = subprocess.Popen([sys.executable, "-c", publisher], stdin=subprocess.PIPE)
-        start = time.perf_counter()
+        launched = time.perf_counter()
+        # Timed from the first decided sample on: the publisher's own start-up (a Python
+        # process importing paho and loading its messages) is not the service's cost.
+        wait_samples(runner, 1)
+        start, first = time.perf_counter(), runner.status()["samples"]
         wait_samples(runner, len(rows))
-        wall = time.perf_counter() - start
+        end = time.perf_counter()
+        wall, whole = end - start, end - launched
         pub.communicate(b"")
         stop.set()
         thread.join()
         print(
-            f"  MQTT:  {len(rows) / wall:10.0f} samples/s ({wall:.2f} s, "
-            f"messages of {block} samples, QoS 1)"
+            f"  MQTT:  {(len(rows) - first) / wall:10.0f} samples/s ({wall:.2f} s after the "
+            f"first {first} samples; {len(rows) / whole:.0f} samples/s counting the "
+            f"publisher's start-up), messages of {block} samples, QoS 1"
         )
     finally:
         broker.terminate()

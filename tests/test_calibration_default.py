@@ -34,8 +34,9 @@ DELTA_A, WEAK_RECORD_SIZE_TOLERANCE = -0.1, 0.01
 FOUND_WITHIN = 0.5
 #: Where the detector with the plant's true parameters is itself slower than FOUND_WITHIN
 #: (Loma Prieta, Corralitos 000: 0.531 s and 0.544 s from the fault's start), the
-#: calibration cannot be blamed; there the fault must still be found within this [s].
-FOUND_LATE = 1.0
+#: calibration cannot be blamed for that delay; it may add at most this much to it [s]
+#: (a tenth of the issue's 0.5 s budget; measured: 6 and 11 ms).
+CALIBRATION_DELAY_MARGIN = 0.05
 #: Seeds of the noise of the commissioning record and of the check runs.
 FIT_SEEDS = (2010, 2011, 2012)
 
@@ -164,7 +165,7 @@ def test_yielding_bearing_off_the_design_shape(n_plant: float) -> None:
         print(f"  {record}: {alarms} false alarms, found after {delay:.3f} s "
               f"(true parameters: {true_delay:.3f} s)")  # fmt: skip
         assert alarms == 0
-        assert delay <= (FOUND_WITHIN if true_delay <= FOUND_WITHIN else FOUND_LATE)
+        assert delay <= max(FOUND_WITHIN, true_delay + CALIBRATION_DELAY_MARGIN)
 
 
 # --------------------------------------------------------------------------------------

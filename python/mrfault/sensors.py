@@ -34,6 +34,9 @@ def detect(
     confirm: float = 0.05,
     regression: str | None = None,
     acceleration: str | None = None,
+    stage: str | None = None,
+    false_alarm_interval: float = 3.15e7,
+    baseline: str | None = None,
     damper: Any = None,
     out: Any = None,
     a_base: Any = None,
@@ -41,12 +44,13 @@ def detect(
     a_floors: Any = None,
     masses: Any = None,
     lookahead: int | None = None,
-    baseline: str = "offline",
+    drift: str = "offline",
 ) -> _core.Detection:
     options: dict[str, Any] = dict(
         params=params, gains=gains, dt=dt, lag=lag, memory=memory, threshold=threshold,
         min_velocity=min_velocity, smoothing=smoothing, warmup=warmup, confirm=confirm,
-        regression=regression, acceleration=acceleration, damper=damper, out=out,
+        regression=regression, acceleration=acceleration, stage=stage,
+        false_alarm_interval=false_alarm_interval, baseline=baseline, damper=damper, out=out,
     )
     given = {"a_base": a_base, "a_ground": a_ground, "a_floors": a_floors, "masses": masses}
     if all(value is None for value in given.values()) and lookahead is None:
@@ -56,10 +60,10 @@ def detect(
         name = "u" if u is not None else "damper"
         problem = "a control input and a damper go with the paper's set (x, v, phi)"
         raise InputError(f"input `{name}` is invalid: {problem}", name, problem)
-    if baseline not in ("offline", "streaming"):
+    if drift not in ("offline", "streaming"):
         raise ParameterError(
-            f"parameter `baseline` = {baseline!r} is invalid: 'offline' or 'streaming'",
-            "baseline", float("nan"), "'offline' or 'streaming'",
+            f"parameter `drift` = {drift!r} is invalid: 'offline' or 'streaming'",
+            "drift", float("nan"), "'offline' or 'streaming'",
         )
     t_arr = np.asarray(t, dtype=float)
     if t_arr.ndim != 1 or t_arr.size < 2:
@@ -78,7 +82,7 @@ def detect(
     x_in, v_in, phi_in, _set = _core._observer_inputs(
         t_arr.size, dt=step, params=params, lag=lag, x=x, v=v, phi=phi, a_base=a_base,
         a_ground=a_ground, a_floors=floor_values, floors=floors, masses=masses,
-        lookahead=lookahead, offline=baseline == "offline",
+        lookahead=lookahead, offline=drift == "offline",
     )
     return _core.detect(t_arr, x_in, v_in, phi_in, **options)
 
@@ -100,7 +104,7 @@ masses : array_like, optional
     within a relative 1e-6 (:meth:`Superstructure.detector_masses`).
 lookahead : int, optional
     The lab set's half-window [samples]; 20 ms by default, at most `lag`.
-baseline : {"offline", "streaming"}, default "offline"
+drift : {"offline", "streaming"}, default "offline"
     The accelerometer set's drift control: baseline correction over the whole record,
     or the causal high-pass filters of the streaming :class:`Monitor`.
 """
