@@ -1743,6 +1743,26 @@ class Monitor:
         """The alarm thresholds on ``|dA|`` it decides with, ``(stiffness, damping)``; None
         with ``stage="glr"``, whose threshold is on a likelihood ratio, not on a size.
         """
+    def set_thresholds(self, threshold: _Threshold) -> None:
+        """Change the alarm thresholds in place, from the next sample on: the detector, the
+        decision stage's state and an open alarm go on (nothing warms up again); a
+        checkpoint taken afterwards holds the new thresholds.
+
+        Parameters
+        ----------
+        threshold : float or (float, float) or mapping
+            As the constructor's `threshold`: one number for both kinds, a pair
+            ``(stiffness, damping)``, or a mapping with those keys (a calibration's
+            ``thresholds``).
+
+        Raises
+        ------
+        ParameterError
+            For a threshold that is not finite and > 0 (named; the thresholds are then
+            unchanged), or with ``stage="glr"``, whose threshold is on a likelihood ratio.
+        TypeError
+            For a `threshold` of none of those forms.
+        """
     @property
     def max_events(self) -> int:
         """How many closed events it keeps at most."""

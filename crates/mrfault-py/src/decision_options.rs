@@ -96,7 +96,7 @@ impl DecisionOptions<'_> {
 
 /// `threshold`: one number for both kinds, a pair `(stiffness, damping)`, or a mapping
 /// with the keys `"stiffness"` and `"damping"` (as a calibration's `thresholds`).
-fn thresholds(obj: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
+pub(crate) fn thresholds(obj: &Bound<'_, PyAny>) -> PyResult<[f64; 2]> {
     const EXPECTED: &str =
         "a real number, a pair (stiffness, damping) or a mapping with keys 'stiffness' and 'damping'";
     if let Ok(value) = obj.extract::<f64>() {

@@ -490,6 +490,38 @@ impl PyMonitor {
         Some((k, c))
     }
 
+    /// Change the alarm thresholds in place, from the next sample on: the detector, the
+    /// decision stage's state and an open alarm go on (nothing warms up again); a
+    /// checkpoint taken afterwards holds the new thresholds.
+    ///
+    /// Parameters
+    /// ----------
+    /// threshold : float or (float, float) or mapping
+    ///     As the constructor's `threshold`: one number for both kinds, a pair
+    ///     ``(stiffness, damping)``, or a mapping with those keys (a calibration's
+    ///     ``thresholds``).
+    ///
+    /// Raises
+    /// ------
+    /// ParameterError
+    ///     For a threshold that is not finite and > 0 (named; the thresholds are then
+    ///     unchanged), or with ``stage="glr"``, whose threshold is on a likelihood ratio.
+    /// TypeError
+    ///     For a `threshold` of none of those forms.
+    fn set_thresholds(&mut self, py: Python<'_>, threshold: &Bound<'_, PyAny>) -> PyResult<()> {
+        let new = crate::decision_options::thresholds(threshold)?;
+        match &mut self.inner {
+            Engine::Passive(m) => m.set_thresholds(new).or_raise(py),
+            Engine::Controlled(c) => c.set_thresholds(new).or_raise(py),
+            Engine::Glr(_) => Err(parameter_error(
+                py,
+                "`threshold`: stage='glr' decides on a likelihood ratio, it has no size \
+                 thresholds to set"
+                    .into(),
+            )),
+        }
+    }
+
     /// How many closed events it keeps at most.
     #[getter]
     fn max_events(&self) -> usize {

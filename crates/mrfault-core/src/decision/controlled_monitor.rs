@@ -180,6 +180,14 @@ impl ControlledMonitor {
         &self.monitor
     }
 
+    /// The passive monitor's alarm thresholds changed in place
+    /// ([`Monitor::set_thresholds`]); the voltage test and the merged events go on.
+    ///
+    /// Errors: `Parameter` naming the threshold that is not finite and > 0.
+    pub fn set_thresholds(&mut self, thresholds: [f64; 2]) -> Result<()> {
+        self.monitor.set_thresholds(thresholds)
+    }
+
     /// The damper.
     pub fn damper(&self) -> &MrDamper {
         &self.damper

@@ -267,6 +267,11 @@ impl FaultEstimator {
         &self.settings
     }
 
+    /// The verdict's threshold from now on (checked by the caller: finite and > 0).
+    pub(crate) fn set_threshold(&mut self, threshold: f64) {
+        self.settings.threshold = threshold;
+    }
+
     /// Everything that evolves.
     pub(crate) fn snapshot(&self) -> EstimatorSnapshot {
         EstimatorSnapshot {

@@ -63,6 +63,17 @@ impl Monitor {
     }
 }
 
+impl<O, H, Df> Monitor<O, H, Df, SequentialTest> {
+    /// The sequential test's alarm thresholds `[stiffness, damping]` changed in place
+    /// ([`SequentialTest::set_thresholds`]): the detector, the test's state and the open
+    /// alarm go on; a checkpoint taken afterwards holds the new thresholds.
+    ///
+    /// Errors: `Parameter` naming the threshold that is not finite and > 0.
+    pub fn set_thresholds(&mut self, thresholds: [f64; 2]) -> Result<()> {
+        self.decision.set_thresholds(thresholds)
+    }
+}
+
 impl<O, H, Df, Dc> Monitor<O, H, Df, Dc>
 where
     O: DisturbanceObserver,

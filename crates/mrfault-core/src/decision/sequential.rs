@@ -352,6 +352,22 @@ impl SequentialTest {
         &self.settings
     }
 
+    /// Decides with the alarm thresholds `[stiffness, damping]` from the next sample on,
+    /// keeping every state: the filters, the least squares, the CUSUM and a raised alarm
+    /// (an operator changing a threshold during an aftershock keeps the open alarm). The
+    /// CUSUM, in units of the thresholds, goes on with the new ones.
+    ///
+    /// Errors: `Parameter` naming `threshold (stiffness)` or `threshold (damping)`
+    /// when it is not finite and > 0; the thresholds are unchanged then.
+    pub fn set_thresholds(&mut self, thresholds: [f64; 2]) -> Result<()> {
+        check_param("threshold (stiffness)", thresholds[0], |v| v > 0.0, "> 0")?;
+        check_param("threshold (damping)", thresholds[1], |v| v > 0.0, "> 0")?;
+        self.settings.thresholds = thresholds;
+        // The estimator's own verdict uses the stiffness threshold (as `new` builds it).
+        self.estimator.set_threshold(thresholds[0]);
+        Ok(())
+    }
+
     /// Its linear part (the smoothing and the forgetting least squares) from rest in the
     /// number type `T`, for the sweep kernel's lanes: the kernel runs these in lanes and
     /// [`SequentialTest::decide_estimated`] per lane.
