@@ -6,13 +6,19 @@ scripts/install-service-test-deps.sh must have installed it; a skip elsewhere).
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
+import socket
 import sqlite3
 import subprocess
 import sys
+import threading
 import time
+import urllib.error
+import urllib.request
 from pathlib import Path
+from typing import Any
 
 import mrfault as mf
 import numpy as np
@@ -128,3 +134,133 @@ def require_module(name: str) -> None:
         if os.environ.get("CI") == "true":
             pytest.fail(message)
         pytest.skip(message)
+
+
+#: Lines per write and pause of :class:`Service`'s feeder: 100 samples every 20 ms, 5
+#: times real time at 1 kHz, so the 4 s before the first fault's alarm take about a second.
+CHUNK, PAUSE = 100, 0.02
+
+
+def free_port() -> int:
+    """A TCP port free on localhost now."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def get(url: str, token: str | None = None, context: Any = None) -> tuple[int, bytes]:
+    """``GET url``: the status and the body (also of an error status)."""
+    request = urllib.request.Request(url)
+    if token:
+        request.add_header("Authorization", f"Bearer {token}")
+    try:
+        with urllib.request.urlopen(request, timeout=5, context=context) as reply:
+            return reply.status, reply.read()
+    except urllib.error.HTTPError as exc:
+        return exc.code, exc.read()
+
+
+def wait_for(predicate: Any, timeout: float, what: str) -> None:
+    """Poll `predicate` until true (an OSError or ValueError counts as not yet)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            if predicate():
+                return
+        except (OSError, ValueError):
+            pass
+        time.sleep(0.05)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+class Service:
+    """``mrfault monitor --http`` on `tmp`/m.sqlite, fed `lines` by a thread at a DAQ's
+    pace once ``thread`` is started (``go`` pauses and resumes it)."""
+
+    def __init__(self, tmp: Path, lines: list[str], *extra: str) -> None:
+        self.port = free_port()
+        self.url = f"http://127.0.0.1:{self.port}"
+        self.db = tmp / "m.sqlite"
+        self.proc = subprocess.Popen(
+            service_command(self.db, "--http", f"127.0.0.1:{self.port}", *extra),
+            stdin=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+        )
+        self.lines = lines
+        self.fed = 0
+        self.go = threading.Event()
+        self.go.set()
+        self.thread = threading.Thread(target=self._feed, daemon=True)
+
+    def _feed(self) -> None:
+        for i in range(0, len(self.lines), CHUNK):
+            self.go.wait()
+            self.write(self.lines[i : i + CHUNK])
+            self.fed = i + CHUNK
+            time.sleep(PAUSE)
+
+    def write(self, lines: list[str]) -> None:
+        """Send `lines` now."""
+        assert self.proc.stdin is not None
+        self.proc.stdin.write(("\n".join(lines) + "\n").encode())
+        self.proc.stdin.flush()
+
+    def health(self) -> dict[str, Any]:
+        _, body = get(self.url + "/healthz")
+        return json.loads(body)
+
+    def close(self) -> bytes:
+        """Feed the rest, end stdin, wait; returns the service's log."""
+        self.go.set()
+        if not self.thread.is_alive() and self.fed == 0:
+            self.thread.start()
+        self.thread.join(60)
+        assert self.proc.stdin is not None
+        self.proc.stdin.close()
+        self.proc.wait(60)
+        assert self.proc.stderr is not None
+        return self.proc.stderr.read()
+
+
+def chromium_browser(size: tuple[int, int] = (1400, 900)) -> Any:
+    """Headless Debian chromium driven by Selenium through the system chromedriver
+    (required: a failure in CI, a skip elsewhere)."""
+    require_module("selenium")
+    chromium = require_tool("chromium")
+    driver_path = require_tool("chromedriver")
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service as DriverService
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = chromium
+    for flag in (
+        "--headless=new",
+        "--no-sandbox",
+        "--disable-dev-shm-usage",
+        f"--window-size={size[0]},{size[1]}",
+    ):
+        options.add_argument(flag)
+    return webdriver.Chrome(service=DriverService(driver_path), options=options)
+
+
+def badge_text(browser: Any) -> str:
+    """The text of the dashboard's first state badge."""
+    from selenium.webdriver.common.by import By
+
+    return str(browser.find_element(By.CSS_SELECTOR, ".badge").text)
+
+
+def race_to_the_alarm(service: Service, browser: Any, timeout: float = 60.0) -> float:
+    """Start feeding `service` and return how long after the service's ``/healthz`` said
+    "alarm" the page's badge did (seconds; both polled every 20 ms)."""
+    decided = shown = None
+    deadline = time.monotonic() + timeout
+    while (decided is None or shown is None) and time.monotonic() < deadline:
+        now = time.monotonic()
+        if decided is None and service.health()["monitors"][0]["state"] == "alarm":
+            decided = now
+        if shown is None and badge_text(browser).startswith("ALARM"):
+            shown = now
+        time.sleep(0.02)
+    assert decided is not None and shown is not None, f"no alarm within {timeout} s"
+    return shown - decided

@@ -197,3 +197,98 @@ def test_the_command_line_refuses_a_bad_configuration(tmp_path: Path) -> None:
     assert done.returncode == 2
     assert b"mrfault: error: monitor:" in done.stderr and b"`dt` = -1.0" in done.stderr
     assert not (tmp_path / "m.sqlite").exists()
+
+
+#: The outage test's settings: max_gap 1 s, and an outage of 3 s cut out of the first
+#: quake's alarm (its fault is on [4, 9) s), 10 samples past t = 6 s so that the sample
+#: at 6.000 s (a 10 Hz trend row) is among the last `lag` before it.
+MAX_GAP, OUTAGE_FROM, OUTAGE_TO = 1.0, 6010, 9010
+
+
+def test_an_outage_longer_than_max_gap_restarts_the_monitor_and_loses_nothing(
+    tmp_path: Path, rows: np.ndarray, caplog: pytest.LogCaptureFixture
+) -> None:
+    kept = np.concatenate([rows[:OUTAGE_FROM], rows[OUTAGE_TO:]])
+    cfg = MonitorConfig(max_gap=MAX_GAP)
+    db = tmp_path / "m.sqlite"
+    whole = MonitorRunner(cfg, Store(tmp_path / "whole.sqlite"))
+    whole.run(
+        StdinSource(io.BytesIO(("\n".join(lines_of(rows)) + "\n").encode())), threading.Event()
+    )
+    runner = MonitorRunner(cfg, Store(db))
+    with caplog.at_level("WARNING", logger="mrfault.service"):
+        runner.run(
+            StdinSource(io.BytesIO(("\n".join(lines_of(kept)) + "\n").encode())), threading.Event()
+        )
+    t_from, t_to = rows[OUTAGE_FROM, 0], rows[OUTAGE_TO, 0]
+    status = runner.status()
+    assert status["outages"] == 1
+    assert status["last_outage"] == {
+        "t_from": t_from,
+        "t_to": t_to,
+        "seconds": t_to - t_from,
+        "missing": OUTAGE_TO - OUTAGE_FROM,
+    }
+    lag = runner.monitor.lag
+    # Every sample taken in, and the `lag` dropouts that decided the last ones before it.
+    assert status["samples"] == len(kept) + lag and status["gap_samples"] == lag
+    assert "an outage of 3.000 s" in caplog.text and "alarm close" in caplog.text
+    with sqlite3.connect(db) as con:
+        assert con.execute("SELECT t_from, t_to, missing FROM gaps").fetchall() == [
+            (t_from, t_to, OUTAGE_TO - OUTAGE_FROM)
+        ]
+        trend = dict(con.execute("SELECT t, x FROM trend").fetchall())
+    # The samples before the outage were decided (6.000 s is 10 before its start) ...
+    assert trend[rows[6000, 0]] == rows[6000, 1]
+    # ... and after it the clock is the stream's own: a trend row's time carries its x
+    # (the 10 Hz rows are counted from the restart, at 9.010 s).
+    assert trend[rows[OUTAGE_TO + 3000, 0]] == rows[OUTAGE_TO + 3000, 1]
+    # The alarm open when the data stopped is closed at the outage's start; it began as
+    # the uninterrupted run's first alarm (the same samples before it).
+    events = events_table(db)
+    first = events_table(tmp_path / "whole.sqlite")[0]
+    assert events[0][3:5] == first[3:5] and events[0][5] == t_from
+    assert all(e[5] is not None for e in events)
+    assert all(e[3] > t_to for e in events[1:])  # any later alarm is after it
+    # A restart replayed from the start over the outage: the same events, one outage.
+    again = MonitorRunner(cfg, Store(db))
+    again.run(
+        StdinSource(io.BytesIO(("\n".join(lines_of(kept)) + "\n").encode())), threading.Event()
+    )
+    assert events_table(db) == events
+    assert again.status()["outages"] == 1 and again.status()["samples"] == len(kept) + lag
+
+
+def test_a_database_without_the_sensor_column_is_migrated(tmp_path: Path) -> None:
+    db = tmp_path / "old.sqlite"
+    with sqlite3.connect(db) as con:  # the first service's layout
+        con.execute(
+            "CREATE TABLE events (monitor TEXT NOT NULL, kind TEXT NOT NULL, start REAL NOT NULL, "
+            'raised REAL NOT NULL, "end" REAL, delta_a REAL, ci_low REAL, ci_high REAL, '
+            "PRIMARY KEY (monitor, start))"
+        )
+        con.execute(
+            "INSERT INTO events VALUES ('default', 'stiffness', 1.0, 1.5, 2.0, -0.2, -0.3, -0.1)"
+        )
+    store = Store(db)
+    (old,) = store.events()
+    assert old["sensor"] is None and old["kind"] == "stiffness" and old["end"] == 2.0
+    runner = MonitorRunner(MonitorConfig(), store)
+    runner.t0 = 100.0
+
+    class SensorAlarm:  # an Alarm of a sensor set (Alarm.sensor, issue 19)
+        sensor = "phi"
+
+        def to_dict(self) -> dict[str, object]:
+            nan = float("nan")
+            return {"kind": "sensor", "start": 1.0, "raised": 1.1, "end": None,
+                    "delta_a": nan, "ci_low": nan, "ci_high": nan}  # fmt: skip
+
+    row = runner._row(SensorAlarm())
+    assert row["sensor"] == "phi" and row["start"] == 101.0 and row["delta_a"] is None
+    store.write_block("default", [row], [])
+    assert [(e["sensor"], e["kind"]) for e in store.events()] == [
+        ("phi", "sensor"),
+        (None, "stiffness"),
+    ]
+    assert Store(db).events()[0]["sensor"] == "phi"  # opened again: nothing to migrate

@@ -129,3 +129,42 @@ def test_a_report_after_the_earthquake(tmp_path: Path, rows: np.ndarray) -> None
     assert f"| peak displacement | {peak:.4f} m | {peak / 0.3:.0%} of 0.300 m" in text
     assert "| stiffness |" in text and "![displacement]" in text
     assert (tmp_path / "reports" / Path(report["path"]).name.replace(".md", ".svg")).is_file()
+
+
+@pytest.mark.parametrize(
+    ("reloaded", "same_table"),
+    [((0.025, 0.025), True), ((0.03, 0.035), False)],
+    ids=["same-values", "new-values"],
+)
+def test_a_reload_during_an_alarm_keeps_it_open_and_the_state(
+    tmp_path: Path, rows: np.ndarray, reloaded: tuple[float, float], same_table: bool
+) -> None:
+    thresholds = tmp_path / "thresholds.json"
+    thresholds.write_text(json.dumps({"stiffness": 0.025, "damping": 0.025}))
+    cfg = MonitorConfig(thresholds=str(thresholds))
+    reference = tmp_path / "reference.sqlite"
+    feed(MonitorRunner(cfg, Store(reference)), rows)
+    (event,) = events_table(reference)
+    # Half a second into the alarm (its `raised`, in the stream's clock T0 + index * dt).
+    split = round((event[4] - rows[0, 0]) / 1e-3) + 500
+    db = tmp_path / "m.sqlite"
+    runner = MonitorRunner(cfg, Store(db))
+    feed(runner, rows[:split])
+    assert runner.state() == "alarm"
+    open_before, samples = runner.open_event, runner.status()["samples"]
+    thresholds.write_text(json.dumps({"stiffness": reloaded[0], "damping": reloaded[1]}))
+    os.utime(thresholds, ns=(time.time_ns(), time.time_ns() + 1_000_000))
+    assert runner.reload_thresholds()
+    assert runner.monitor.thresholds == reloaded
+    # Nothing rebuilt: the same open alarm, the same clock, no warm-up.
+    assert runner.open_event == open_before and runner.state() == "alarm"
+    assert runner.status()["samples"] == samples
+    feed(runner, rows[split:])
+    (after,) = events_table(db)  # one event across the reload, not one cut in two
+    assert after[3:5] == event[3:5] and after[5] is not None  # its start and raised
+    if same_table:  # the same thresholds: exactly the uninterrupted run
+        assert events_table(db) == events_table(reference)
+    # A restart after the file changed again takes the file's, not the checkpoint's.
+    thresholds.write_text(json.dumps({"stiffness": 0.04, "damping": 0.045}))
+    restarted = MonitorRunner(cfg, Store(db))
+    assert restarted.resumed_after is not None and restarted.monitor.thresholds == (0.04, 0.045)

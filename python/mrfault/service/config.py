@@ -26,6 +26,7 @@ from __future__ import annotations
 import ipaddress
 import json
 import math
+import ssl
 import sys
 from dataclasses import dataclass, field, fields
 from pathlib import Path
@@ -182,6 +183,17 @@ class ServiceConfig:
                 )
         if (self.tls_cert is None) != (self.tls_key is None):
             raise ConfigError("TLS needs both `tls_cert` and `tls_key`")
+        if self.tls_cert is not None and self.tls_key is not None:
+            for key in ("tls_cert", "tls_key"):
+                if not Path(getattr(self, key)).is_file():
+                    raise ConfigError(f"`{key}` file {getattr(self, key)!r} does not exist")
+            try:  # loaded once here, so that a bad pair is refused before anything runs
+                ssl.SSLContext(ssl.PROTOCOL_TLS_SERVER).load_cert_chain(self.tls_cert, self.tls_key)
+            except (ssl.SSLError, OSError) as exc:
+                raise ConfigError(
+                    f"`tls_cert` {self.tls_cert!r} and `tls_key` {self.tls_key!r}: not a "
+                    f"certificate and its key in PEM ({exc})"
+                ) from None
 
 
 def http_address(spec: str) -> tuple[str, int]:

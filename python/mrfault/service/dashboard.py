@@ -6,7 +6,13 @@ drawn on canvases by a few lines of script), fed by the server-sent events of
 Per monitor: its state at a glance (healthy, an alarm with its kind and size, or no
 data), the age of its last sample, the measured channels ``x, v, phi`` of the last
 minute, the smoothed residual, both estimates against their thresholds, and the alarm
-timeline from the database; the post-earthquake reports are linked below.
+timeline from the database (with the sensor a sensor fault names), its outages; the
+post-earthquake reports are linked below.
+
+Memory: the page holds one minute of trend rows per monitor (trimmed by time, and never
+more than ``MAX_ROWS``), the newest 200 events and 20 report names, each replaced when
+the stream sends new ones; nothing else accumulates (``benches/dashboard_soak.py``
+measures its heap after forced garbage collections).
 """
 
 from __future__ import annotations
@@ -32,6 +38,8 @@ header h1 { font-size: 18px; margin: 0; }
 .chart h3 { font-size: 12px; margin: 2px 6px; font-weight: 600; color: #555; }
 canvas { width: 100%; height: 130px; display: block; }
 .timeline canvas { height: 60px; }
+.recent { font-size: 12px; color: #333; margin: 4px 6px; }
+.recent td { padding: 0 10px 0 0; }
 #reports { margin: 12px 18px; font-size: 13px; }
 </style>
 </head>
@@ -44,7 +52,10 @@ canvas { width: 100%; height: 130px; display: block; }
 const token = new URLSearchParams(location.search).get("token");
 const q = token ? "?token=" + encodeURIComponent(token) : "";
 const WINDOW = 60;  // seconds of traces shown
+const MAX_ROWS = 6000;  // trend rows kept per monitor at most (a minute at 100 Hz)
 const traces = {};  // monitor -> rows [t, x, v, phi, smoothed, stiffness, damping, verdict]
+let events = [];  // the newest events, replaced when the stream sends them
+let reportsShown = null;
 const COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c"];
 
 function card(name) {
@@ -62,7 +73,8 @@ function card(name) {
       <div class="chart"><h3>stiffness dA vs threshold</h3><canvas data-k="stiffness"></canvas></div>
       <div class="chart"><h3>damping dA vs threshold</h3><canvas data-k="damping"></canvas></div>
     </div>
-    <div class="chart timeline"><h3>alarm timeline (database)</h3><canvas data-k="timeline"></canvas></div>`;
+    <div class="chart timeline"><h3>alarm timeline (database)</h3><canvas data-k="timeline"></canvas>
+      <table class="recent" data-k="recent"></table></div>`;
   document.getElementById("monitors").appendChild(el);
   return el;
 }
@@ -119,21 +131,39 @@ function timeline(canvas, events, tEnd) {
     g.fillStyle = e.kind === "stiffness" ? "#c62828" : e.kind === "damping" ? "#6a1b9a" : "#ef6c00";
     g.fillRect(X(e.start), 8, Math.max(2, X(end) - X(e.start)), 22);
     g.fillStyle = "#222";
-    g.fillText(`${e.kind} ${e.delta_a === null ? "" : e.delta_a.toFixed(3)}`, X(e.start), 42);
+    g.fillText(`${e.kind}${e.sensor ? " (" + e.sensor + ")" : ""} ${e.delta_a === null ? "" : e.delta_a.toFixed(3)}`, X(e.start), 42);
   }
+}
+
+function recent(table, list) {
+  // The newest events as text, with the sensor a sensor fault names.
+  const text = v => v === null ? "open" : v.toFixed(3);
+  table.replaceChildren(...list.slice(0, 5).map(e => {
+    const tr = document.createElement("tr");
+    for (const cell of [e.kind, e.sensor ? "sensor " + e.sensor : "", "start " + e.start.toFixed(3),
+                        "end " + text(e.end), "dA " + (e.delta_a === null ? "-" : e.delta_a.toFixed(3))]) {
+      const td = document.createElement("td"); td.textContent = cell; tr.appendChild(td);
+    }
+    return tr;
+  }));
 }
 
 function update(state) {
   document.getElementById("clock").textContent = new Date(state.time * 1000).toLocaleTimeString();
+  const newEvents = state.events !== null;
+  if (newEvents) events = state.events;
   for (const m of state.monitors) {
     const el = card(m.name);
-    const rows = (traces[m.name] = (traces[m.name] || []).concat(state.traces[m.name] || []));
+    const rows = (traces[m.name] = traces[m.name] || []);
+    for (const r of state.traces[m.name] || []) rows.push(r);
     const tEnd = rows.length ? rows[rows.length - 1][0] : 0;
-    while (rows.length && rows[0][0] < tEnd - WINDOW) rows.shift();
+    let drop = 0;
+    while (drop < rows.length && (rows[drop][0] < tEnd - WINDOW || rows.length - drop > MAX_ROWS)) drop++;
+    if (drop) rows.splice(0, drop);
     const badge = part(el, "badge");
     if (m.state === "alarm" && m.alarm) {
       badge.className = "badge alarm";
-      badge.textContent = `ALARM: ${m.alarm.kind} dA = ${m.alarm.delta_a === null ? "?" : m.alarm.delta_a.toFixed(3)}`;
+      badge.textContent = `ALARM: ${m.alarm.kind}${m.alarm.sensor ? " (sensor " + m.alarm.sensor + ")" : ""} dA = ${m.alarm.delta_a === null ? "?" : m.alarm.delta_a.toFixed(3)}`;
     } else if (m.state === "no data") {
       badge.className = "badge nodata"; badge.textContent = "NO DATA";
     } else {
@@ -141,9 +171,11 @@ function update(state) {
     }
     const age = m.last_sample_age === null ? "never" : m.last_sample_age.toFixed(1) + " s ago";
     const resumed = m.resumed_after ? ` | resumed after t = ${m.resumed_after.t.toFixed(3)} s` : "";
+    const o = m.last_outage;
+    const outages = m.outages ? ` | ${m.outages} outage${m.outages > 1 ? "s" : ""} (last: ${o.seconds.toFixed(1)} s without data before t = ${o.t_to.toFixed(3)} s)` : "";
     part(el, "facts").textContent =
       `last sample ${age} (t = ${m.last_t === null ? "-" : m.last_t.toFixed(3)} s) | ${m.samples} samples | ` +
-      `${m.dropped} dropped | ${m.bad_lines} bad lines${resumed}`;
+      `${m.dropped} dropped | ${m.bad_lines} bad lines${resumed}${outages}`;
     const t = rows.map(r => r[0]);
     const col = k => rows.map(r => r[k]);
     plot(part(el, "x"), t, [col(1)], [], tEnd);
@@ -153,12 +185,16 @@ function update(state) {
     const th = m.thresholds || {};
     plot(part(el, "stiffness"), t, [col(5)], th.stiffness ? [th.stiffness] : [], tEnd);
     plot(part(el, "damping"), t, [col(6)], th.damping ? [th.damping] : [], tEnd);
-    timeline(part(el, "timeline"), state.events.filter(e => e.monitor === m.name), tEnd);
+    const mine = events.filter(e => e.monitor === m.name);
+    timeline(part(el, "timeline"), mine, tEnd);
+    if (newEvents) recent(part(el, "recent"), mine);
   }
-  const reports = state.reports || [];
-  document.getElementById("reports").innerHTML = reports.length
-    ? "<b>Earthquake reports:</b> " + reports.map(r => `<a href="/reports/${r}${q}">${r}</a>`).join(", ")
-    : "";
+  if (state.reports !== null) {
+    const reports = state.reports;
+    document.getElementById("reports").innerHTML = reports.length
+      ? "<b>Earthquake reports:</b> " + reports.map(r => `<a href="/reports/${r}${q}">${r}</a>`).join(", ")
+      : "";
+  }
 }
 
 function connect() {

@@ -14,7 +14,9 @@ to install; TLS from the ``ssl`` module): the dashboard and its data, health, me
     JSON list of the ``events`` rows, newest first (``?monitor=NAME``, ``?limit=N``).
 ``GET /api/state``, ``GET /api/stream``
     The monitors' status and recent trend rows, once or as server-sent events (every
-    0.25 s, so an alarm shows within a second of its decision).
+    0.25 s, so an alarm shows within a second of its decision). The stream sends each
+    trend row once, and the events and the reports (the newest 200 and 20) only when they
+    changed: the page keeps a bounded window of them, whatever the run's length.
 ``GET /reports/NAME``
     A post-earthquake report or its figure.
 
@@ -38,6 +40,7 @@ from urllib.parse import parse_qs, urlparse
 
 from .config import ServiceConfig, http_address
 from .dashboard import PAGE
+from .store import RECENT_REPORTS
 
 if TYPE_CHECKING:
     from .runner import MonitorRunner
@@ -49,6 +52,8 @@ log = logging.getLogger("mrfault.service")
 
 #: Seconds between server-sent updates of the dashboard.
 STREAM_EVERY = 0.25
+#: Events on the dashboard's timeline at most (the newest).
+RECENT_EVENTS = 200
 
 
 def _json(value: Any) -> bytes:
@@ -122,6 +127,12 @@ def _metrics(runners: list[MonitorRunner]) -> str:
         [(label(r), int(s["alarm"] is not None)) for r, s in statuses],
     )
     metric(
+        "outages_total",
+        "counter",
+        "Gaps longer than max_gap: the Monitor restarted after each.",
+        [(label(r), s["outages"]) for r, s in statuses],
+    )
+    metric(
         "last_sample_age_seconds",
         "gauge",
         "Seconds since the last sample arrived.",
@@ -180,7 +191,7 @@ def serve(cfg: ServiceConfig, runners: list[MonitorRunner], store: Store) -> Thr
                 limit = int(query.get("limit", ["1000"])[0])
                 self._send(200, _json(store.events(monitor, limit)), "application/json")
             elif path == "/api/state":
-                self._send(200, _json(self._live(since={})), "application/json")
+                self._send(200, _json(self._live({}, {})), "application/json")
             elif path == "/api/reports":
                 self._send(200, _json(store.reports()), "application/json")
             elif path.startswith("/reports/"):
@@ -190,7 +201,9 @@ def serve(cfg: ServiceConfig, runners: list[MonitorRunner], store: Store) -> Thr
             else:
                 self._send(404, b'{"error": "not found"}', "application/json")
 
-        def _live(self, since: dict[str, float]) -> dict[str, Any]:
+        def _live(self, since: dict[str, float], sent: dict[str, Any]) -> dict[str, Any]:
+            """The state, the trend rows after `since` (per monitor, moved on), and the
+            events and reports unless they equal what `sent` holds (then None)."""
             state = self._state()
             traces = {}
             for name, r in by_name.items():
@@ -201,8 +214,12 @@ def serve(cfg: ServiceConfig, runners: list[MonitorRunner], store: Store) -> Thr
                 if traces[name]:
                     since[name] = traces[name][-1][0]
             state["traces"] = traces
-            state["events"] = store.events(limit=200)
-            state["reports"] = [Path(p["path"]).name for p in store.reports()]
+            for key, value in (
+                ("events", store.events(limit=RECENT_EVENTS)),
+                ("reports", [Path(p["path"]).name for p in store.reports(limit=RECENT_REPORTS)]),
+            ):
+                state[key] = None if sent.get(key) == value else value
+                sent[key] = value
             return state
 
         def _stream(self) -> None:
@@ -211,9 +228,10 @@ def serve(cfg: ServiceConfig, runners: list[MonitorRunner], store: Store) -> Thr
             self.send_header("Cache-Control", "no-store")
             self.end_headers()
             since: dict[str, float] = {}
+            sent: dict[str, Any] = {}
             try:
                 while True:
-                    self.wfile.write(b"data: " + _json(self._live(since)) + b"\n\n")
+                    self.wfile.write(b"data: " + _json(self._live(since, sent)) + b"\n\n")
                     self.wfile.flush()
                     time.sleep(STREAM_EVERY)
             except (BrokenPipeError, ConnectionResetError, ssl.SSLError, OSError):

@@ -5,9 +5,20 @@ HTTP side.
 **Time.** Each sample's time stamp (or sequence number) places it on the monitor's grid,
 ``index = round((t - t0) / dt)`` with ``t0`` the first sample's time. A missing index is a
 gap, filled with dropouts (the Monitor bridges them and flags the residual invalid) up to
-``max_gap`` seconds; a longer gap re-bases the clock. A sample whose index is not after
-the last one taken in is skipped: a replay (counted) when it is not after the checkpoint
-the service resumed from, else time going backwards (logged, counted).
+``max_gap`` seconds. A sample whose index is not after the last one taken in is skipped:
+a replay (counted) when it is not after the checkpoint the service resumed from, else
+time going backwards (logged, counted).
+
+**Outages.** A gap longer than ``max_gap`` is an outage: what the detector holds (its
+observer, healthy model and filters) describes the building as it was before it, so
+bridging it would only feed the decision stage stale states. The samples before it are
+decided (the Monitor is pushed on by ``lag`` dropouts), an alarm still open is closed at
+the first sample the monitor did not see (the outage's start; the hook is told), the
+Monitor restarts (``reset(keep_baseline=True)``: its thresholds and a learned baseline
+stay) and its clock restarts at the first sample after the outage, so that events keep
+the stream's own time. The outage is logged, counted, written to the ``gaps`` table and
+shown in ``/healthz``, ``/metrics`` and on the dashboard; the events before it are in the
+database.
 
 **Restart.** The Monitor's checkpoint is written every ``checkpoint_every`` seconds with
 the time of the last sample it holds; a restart on the same database resumes from it and
@@ -117,6 +128,12 @@ class MonitorRunner:
         self.last_arrival: float | None = None  # wall clock
         self.last_t: float | None = None
         self.passed_resume = False
+        # Samples the Monitor took in before its last restart at an outage (its own count
+        # restarts there): the service's count is this plus ``samples_seen``.
+        self.samples_before = 0
+        self.dropped_before = 0
+        self._block_start = 0
+        self._values: list[Any] = []
         self._last_checkpoint = time.monotonic()
         self._last_heartbeat = 0.0
         self._tail = np.empty((0, 3))
@@ -141,7 +158,21 @@ class MonitorRunner:
                 )
             self.t0 = checkpoint.t0
             self.last_t = checkpoint.last_t
+            self.samples_before = checkpoint.samples - int(self.monitor.samples_seen)
             self.resumed_after = {"t": checkpoint.last_t, "samples": checkpoint.samples}
+            if self.thresholds is not None and self.monitor.thresholds != (
+                self.thresholds["stiffness"],
+                self.thresholds["damping"],
+            ):
+                # The file changed while the service was down: it is what the operator wants.
+                log.info(
+                    "%s: thresholds from %s, not the checkpoint's %s: %s",
+                    self.name,
+                    cfg.thresholds,
+                    self.monitor.thresholds,
+                    self.thresholds,
+                )
+                self.monitor.set_thresholds(self.thresholds)
             events = self.monitor.events
             if events and events[-1].end is None:
                 self.open_event = self._row(events[-1])
@@ -153,6 +184,7 @@ class MonitorRunner:
                 store.path,
             )
         self.known = store.known_events(cfg.name)
+        self.gaps = store.gaps(cfg.name)
 
     # -- the Monitor ------------------------------------------------------------------
 
@@ -172,8 +204,9 @@ class MonitorRunner:
             return None
 
     def reload_thresholds(self) -> bool:
-        """Read the thresholds file again if it changed; the Monitor is rebuilt with them
-        (its estimator warms up again) and its clock goes on. Returns whether it did."""
+        """Read the thresholds file again if it changed and set them in the Monitor in
+        place (``Monitor.set_thresholds``): its state, its clock and an open alarm go on,
+        nothing warms up again. Returns whether it did."""
         stamp = self._stamp()
         if stamp is None or stamp == self._thresholds_stamp:
             return False
@@ -185,12 +218,13 @@ class MonitorRunner:
             self.counts["thresholds refused"] += 1
             return False
         with self.lock:
-            if self.t0 is not None:
-                self.t0 += self.monitor.samples_seen * self.dt
+            try:
+                self.monitor.set_thresholds(new)
+            except self.mf.ParameterError as exc:
+                log.warning("%s: thresholds not reloaded: %s", self.name, exc)
+                self.counts["thresholds refused"] += 1
+                return False
             self.thresholds = new
-            self.monitor = self._new_monitor()
-            self._tail = np.empty((0, 3))
-            self.open_event = None
         self.counts["thresholds reloaded"] += 1
         log.info("%s: thresholds reloaded from %s: %s", self.name, self.cfg.thresholds, new)
         return True
@@ -199,26 +233,28 @@ class MonitorRunner:
 
     def process(self, batches: list[Batch]) -> None:
         """Take in the lines of `batches`: parse, place on the grid, decide, persist."""
-        values: list[tuple[float, float, float]] = []
         with self.lock:
-            first_index = self.monitor.samples_seen
-            self._placed = 0  # samples placed in this block so far
+            # The block's values so far, from the Monitor's sample `_block_start` on (an
+            # outage decides them and starts a new block).
+            self._block_start = self.monitor.samples_seen
+            self._values = []
+            self._placed = 0
             for batch in batches:
-                if self._fast(batch, first_index, values):
+                if self._fast(batch):
                     continue
                 for text, where in batch.lines:
                     row = self.parser.parse(text, where)
                     if row is None or isinstance(row, BadLine):
                         continue
-                    self._place(row, first_index, values)
+                    self._place(row)
             self.last_arrival = time.time()
-            if values:
-                self._decide(values, first_index)
+            if self._values:
+                self._decide(self._values, self._block_start)
         done = time.perf_counter()
         for batch in batches:
             self.latencies.append((done - batch.arrived, len(batch.lines)))
 
-    def _fast(self, batch: Batch, first_index: int, values: list[Any]) -> bool:
+    def _fast(self, batch: Batch) -> bool:
         """The common case at full speed: a batch of well-formed value lines that follow
         the last sample without a gap, parsed and placed by numpy at once. Returns False
         (nothing taken) for anything else, which the line-by-line path then handles."""
@@ -236,20 +272,21 @@ class MonitorRunner:
         clock = table[:, columns[self.parser.clock]]
         if self.parser.clock == "seq":
             clock = clock * self.dt
-        next_index = first_index + self._placed
+        next_index = self._block_start + self._placed
         k = np.rint((clock - self.t0) / self.dt)
         if not (k[0] == next_index and np.all(np.diff(k) == 1)):
             return False
-        values.append(table[:, [columns["x"], columns["v"], columns["phi"]]])
+        self._values.append(table[:, [columns["x"], columns["v"], columns["phi"]]])
         self._placed += n
         self.last_t = float(clock[-1])
         self.passed_resume = True
         return True
 
-    def _place(self, row: Row, first_index: int, values: list[tuple[float, float, float]]) -> None:
+    def _place(self, row: Row) -> None:
         if self.t0 is None:
             self.t0 = row.t
-        next_index = first_index + self._placed
+        values = self._values
+        next_index = self._block_start + self._placed
         k = round((row.t - self.t0) / self.dt)
         if k < next_index:
             if (
@@ -265,31 +302,71 @@ class MonitorRunner:
             return
         self.passed_resume = True
         gap = k - next_index
-        if gap:
-            bridged = min(gap, round(self.cfg.max_gap / self.dt))
-            values.extend([(math.nan, math.nan, math.nan)] * bridged)
-            self._placed += bridged
-            self.counts["gap samples"] += bridged
-            if bridged < gap:
-                self.t0 += (gap - bridged) * self.dt
-                self.counts["clock re-based"] += 1
-                log.warning(
-                    "%s: a gap of %.3f s at t = %r s: %d samples bridged, the clock re-based",
-                    self.name,
-                    gap * self.dt,
-                    row.t,
-                    bridged,
-                )
-            else:
-                log.info(
-                    "%s: a gap of %d samples before t = %r s, bridged as dropouts",
-                    self.name,
-                    gap,
-                    row.t,
-                )
+        if gap > round(self.cfg.max_gap / self.dt):
+            self._outage(row, gap)
+            values = self._values
+        elif gap:
+            values.extend([(math.nan, math.nan, math.nan)] * gap)
+            self._placed += gap
+            self.counts["gap samples"] += gap
+            log.info(
+                "%s: a gap of %d samples before t = %r s, bridged as dropouts",
+                self.name,
+                gap,
+                row.t,
+            )
         values.append((row.x, row.v, row.phi))
         self._placed += 1
         self.last_t = row.t
+
+    def _outage(self, row: Row, gap: int) -> None:
+        """A gap of `gap` samples before `row`, longer than ``max_gap``: decide what came
+        before, close an open alarm at the outage's start, restart the Monitor and its
+        clock at `row` (see the module docs)."""
+        assert self.t0 is not None
+        lag = int(self.monitor.lag)
+        # `lag` dropouts push the samples before the outage through to their decisions.
+        self._values.extend([(math.nan, math.nan, math.nan)] * lag)
+        self._placed += lag
+        self.counts["gap samples"] += lag
+        self._decide(self._values, self._block_start)
+        seen = self._block_start + self._placed - lag  # real and bridged samples before it
+        t_from = self.t0 + seen * self.dt  # the first sample the monitor did not see
+        if self.open_event is not None:
+            closed = {**self.open_event, "end": t_from}
+            self.known[closed["start"]] = (closed["kind"], t_from)
+            self.store.write_block(self.name, [closed], [])
+            if self.hook is not None:
+                self.hook.fire(closed, "close")
+            log.warning(
+                "%s: alarm close (at the outage's start, t = %r s): %s", self.name, t_from, closed
+            )
+            self.open_event = None
+        if self.report is not None:
+            self.report.flush()
+        self.samples_before += int(self.monitor.samples_seen)
+        self.dropped_before += int(self.monitor.dropped_samples)
+        self.monitor.reset(keep_baseline=True)
+        self._tail = np.empty((0, 3))
+        self.t0 = row.t
+        self._block_start, self._values, self._placed = 0, [], 0
+        missing = gap
+        gap_row = {"t_from": t_from, "t_to": row.t, "seconds": row.t - t_from, "missing": missing}
+        self.store.add_gap(self.name, t_from, row.t, missing)
+        self.gaps = {"count": self.gaps["count"] + 1, "last": gap_row}
+        self.counts["outages"] += 1
+        log.warning(
+            "%s: an outage of %.3f s (no sample from t = %r s to t = %r s, %d samples, more "
+            "than max_gap = %g s): the samples before it decided, the Monitor restarted "
+            "at t = %r s (it warms up again)",
+            self.name,
+            row.t - t_from,
+            t_from,
+            row.t,
+            missing,
+            self.cfg.max_gap,
+            row.t,
+        )
 
     def _decide(self, values: list[tuple[float, float, float]], first_index: int) -> None:
         block = np.concatenate([np.asarray(v, dtype=float).reshape(-1, 3) for v in _runs(values)])
@@ -361,7 +438,8 @@ class MonitorRunner:
         t0 = self.t0 or 0.0
         return {
             "monitor": self.name,
-            "sensor": None,
+            # The sensor a sensor fault names (`Alarm.sensor`), None for the others.
+            "sensor": getattr(event, "sensor", None),
             "kind": d["kind"],
             "start": t0 + d["start"],
             "raised": t0 + d["raised"],
@@ -372,11 +450,14 @@ class MonitorRunner:
         }
 
     def checkpoint(self) -> Checkpoint | None:
-        """The Monitor's checkpoint now (None before the first sample)."""
+        """The Monitor's checkpoint now (None before the first sample): ``t0`` is the
+        time of its first sample since its last restart, ``samples`` the service's count."""
         n = self.monitor.samples_seen
         if self.t0 is None or n == 0:
             return None
-        return Checkpoint(self.t0, self.t0 + (n - 1) * self.dt, n, self.monitor.to_bytes())
+        return Checkpoint(
+            self.t0, self.t0 + (n - 1) * self.dt, self.samples_before + n, self.monitor.to_bytes()
+        )
 
     # -- housekeeping -----------------------------------------------------------------
 
@@ -437,11 +518,13 @@ class MonitorRunner:
             "name": self.name,
             "state": self.state(),
             "alarm": self.open_event,
-            "samples": int(self.monitor.samples_seen),
+            "samples": self.samples_before + int(self.monitor.samples_seen),
             "last_t": self.last_t,
             "last_sample_age": age,
             "resumed_after": self.resumed_after,
-            "dropped": int(self.monitor.dropped_samples),
+            "dropped": self.dropped_before + int(self.monitor.dropped_samples),
+            "outages": self.gaps["count"],
+            "last_outage": self.gaps["last"],
             "gap_samples": self.counts["gap samples"],
             "replayed_skipped": self.counts["replayed samples skipped"],
             "bad_lines": sum(bad.values()),

@@ -6,7 +6,9 @@ Tables:
     One row per alarm event: ``monitor``, ``sensor`` (NULL for the paper's sensor set),
     ``kind``, ``start``, ``raised``, ``end`` (NULL while open), ``delta_a``, ``ci_low``,
     ``ci_high``; times in the stream's own clock [s]. Keyed by ``(monitor, start)``: a
-    replay writes the same rows again, and a closed row is never reopened.
+    replay writes the same rows again, and a closed row is never reopened. A database
+    written before the ``sensor`` column existed gains it on opening (``ALTER TABLE``;
+    its rows' sensor is NULL).
 ``trend``
     The decimated trend (10 Hz by default): ``t``, the channels ``x, v, phi``, the
     ``smoothed_residual``, the estimates ``stiffness, damping`` and the ``verdict`` code.
@@ -18,6 +20,10 @@ Tables:
     resumes from.
 ``reports``
     The post-earthquake reports written, with their file.
+``gaps``
+    The outages: gaps in the stream longer than the monitor's ``max_gap``, from the first
+    sample missing (``t_from``) to the first after (``t_to``), with the count of samples
+    missing. Keyed by ``(monitor, t_from)``, so a replay does not count one twice.
 
 A block of samples is written in one transaction (its events, trend rows and, when due,
 the checkpoint), so a crash leaves the database at a block's end.
@@ -84,7 +90,14 @@ CREATE TABLE IF NOT EXISTS checkpoints (
 CREATE TABLE IF NOT EXISTS reports (
     monitor TEXT NOT NULL, t_start REAL, t_end REAL, path TEXT NOT NULL, wall REAL NOT NULL
 );
+CREATE TABLE IF NOT EXISTS gaps (
+    monitor TEXT NOT NULL, t_from REAL NOT NULL, t_to REAL NOT NULL, missing INTEGER NOT NULL,
+    wall REAL NOT NULL, PRIMARY KEY (monitor, t_from)
+);
 """
+
+#: Reports listed to the dashboard at most (the newest; the table keeps them all).
+RECENT_REPORTS = 20
 
 
 @dataclass(frozen=True)
@@ -103,6 +116,14 @@ def _real(value: float | None) -> float | None:
     return None if value is None or math.isnan(value) else value
 
 
+def _migrate(db: sqlite3.Connection) -> None:
+    """Bring a database of an earlier layout up to this one (the ``events`` table of the
+    first service had no ``sensor`` column)."""
+    columns = {row[1] for row in db.execute("PRAGMA table_info(events)")}
+    if "sensor" not in columns:
+        db.execute("ALTER TABLE events ADD COLUMN sensor TEXT")
+
+
 class Store:
     """The service's database: one connection for the writer, one per reader thread.
 
@@ -118,6 +139,7 @@ class Store:
         self._write_lock = threading.Lock()
         db = self._connection()
         db.executescript(SCHEMA)
+        _migrate(db)
         db.commit()
 
     def _connection(self) -> sqlite3.Connection:
@@ -220,6 +242,30 @@ class Store:
                     (monitor, t_start, t_end, path, time.time()),
                 )
 
+    def add_gap(self, monitor: str, t_from: float, t_to: float, missing: int) -> None:
+        """Record an outage (once: a replay of it is ignored)."""
+        with self._write_lock:
+            db = self._connection()
+            with db:
+                db.execute(
+                    "INSERT OR IGNORE INTO gaps VALUES (?, ?, ?, ?, ?)",
+                    (monitor, t_from, t_to, missing, time.time()),
+                )
+
+    def gaps(self, monitor: str) -> dict[str, Any]:
+        """How many outages `monitor` had and the last one (``t_from``, ``t_to``,
+        ``seconds``, ``missing``), or None."""
+        db = self._connection()
+        (count,) = db.execute("SELECT count(*) FROM gaps WHERE monitor = ?", (monitor,)).fetchone()
+        row = db.execute(
+            "SELECT t_from, t_to, missing FROM gaps WHERE monitor = ? ORDER BY t_from DESC",
+            (monitor,),
+        ).fetchone()
+        last = None
+        if row is not None:
+            last = {"t_from": row[0], "t_to": row[1], "seconds": row[1] - row[0], "missing": row[2]}
+        return {"count": int(count), "last": last}
+
     def events(self, monitor: str | None = None, limit: int = 1000) -> list[dict[str, Any]]:
         """The stored events, newest first, as dicts of :data:`EVENT_COLUMNS`."""
         sql = (
@@ -245,12 +291,12 @@ class Store:
             .fetchall()
         )
 
-    def reports(self, monitor: str | None = None) -> list[dict[str, Any]]:
-        """The reports written, newest first."""
+    def reports(self, monitor: str | None = None, limit: int = -1) -> list[dict[str, Any]]:
+        """The reports written, newest first (at most `limit`; all if negative)."""
         sql = "SELECT monitor, t_start, t_end, path, wall FROM reports"
         args: tuple[Any, ...] = ()
         if monitor is not None:
             sql += " WHERE monitor = ?"
             args = (monitor,)
-        rows = self._connection().execute(sql + " ORDER BY wall DESC", args)
+        rows = self._connection().execute(sql + " ORDER BY wall DESC LIMIT ?", (*args, limit))
         return [dict(zip(("monitor", "t_start", "t_end", "path", "wall"), r)) for r in rows]
