@@ -11,7 +11,11 @@ headless chromium (Selenium, the system chromedriver), and once a second measure
 - how current it is: the time of the newest sample the page shows against the newest the
   service holds (/healthz);
 - whether each alarm the service raised was shown (the badge) and how late;
-- the page's JavaScript heap, at the start and at the end.
+- the page's JavaScript heap: every `--heap-every` seconds after a forced garbage
+  collection (Chrome DevTools Protocol ``HeapProfiler.collectGarbage``, then
+  ``Runtime.getHeapUsage``), with the trend rows and DOM nodes the page holds, so that
+  what it keeps is told apart from garbage not yet collected (``performance.memory``
+  before the collection, as the first version of this bench read it).
 
     python benches/dashboard_soak.py                   # 60 min of stream at 10x: 6 min
     python benches/dashboard_soak.py --minutes 10      # a shorter check
@@ -91,6 +95,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--minutes", type=float, default=60.0, help="stream length [min]")
     parser.add_argument("--speed", type=float, default=10.0, help="times real time")
+    parser.add_argument(
+        "--heap-every", type=float, default=30.0, help="seconds between heap samples"
+    )
     args = parser.parse_args()
 
     from selenium import webdriver
@@ -124,7 +131,19 @@ def main() -> None:
                     time.sleep(0.1)
             browser.get(url + "/")
             heap = "return performance.memory ? performance.memory.usedJSHeapSize : -1"
+            held = (
+                "return [Object.values(traces).reduce((n, r) => n + r.length, 0), "
+                "events.length, document.getElementsByTagName('*').length]"
+            )
+
+            def heap_sample(wall: float) -> tuple[float, float, float, list[int]]:
+                before = browser.execute_script(heap)
+                browser.execute_cdp_cmd("HeapProfiler.collectGarbage", {})
+                used = browser.execute_cdp_cmd("Runtime.getHeapUsage", {})["usedSize"]
+                return wall, before / 1e6, used / 1e6, browser.execute_script(held)
+
             heap_start = browser.execute_script(heap)
+            heaps = [heap_sample(0.0)]
             writer = threading.Thread(target=feed, args=(proc, base, samples, args.speed))
             writer.start()
             print(
@@ -136,6 +155,7 @@ def main() -> None:
             late: list[float] = []
             service_alarm_at = None
             page_alarm = False
+            started = time.monotonic()
             while writer.is_alive():
                 tick = time.monotonic()
                 t_js = time.perf_counter()
@@ -157,8 +177,11 @@ def main() -> None:
                     service_alarm_at = None
                 if not badge.startswith("ALARM"):
                     page_alarm = False
+                if time.monotonic() - started >= args.heap_every * len(heaps):
+                    heaps.append(heap_sample(time.monotonic() - started))
                 time.sleep(max(0.0, 1.0 - (time.monotonic() - tick)))
             heap_end = browser.execute_script(heap)
+            heaps.append(heap_sample(time.monotonic() - started))
         finally:
             browser.quit()
             proc.wait(120)
@@ -171,7 +194,13 @@ def main() -> None:
     print(f"  alarms seen by the 1 s probe: service {raised}, page {shown}; shown after the "
           f"service's state changed [s]: max {max(late) if late else float('nan'):.2f} "
           f"(the probe's 1 s period bounds the resolution)")  # fmt: skip
-    print(f"  JS heap: {heap_start / 1e6:.1f} MB at the start, {heap_end / 1e6:.1f} MB at the end")
+    print(f"  JS heap before any collection: {heap_start / 1e6:.1f} MB at the start, "
+          f"{heap_end / 1e6:.1f} MB at the end")  # fmt: skip
+    print("  JS heap [MB] at wall time [s] (stream time = speed x wall): before -> after a "
+          "forced GC; trend rows, events, DOM nodes held")  # fmt: skip
+    for wall, before, after, (rows, events, nodes) in heaps:
+        print(f"    {wall:6.0f} s: {before:5.1f} -> {after:5.2f} MB; {rows} rows, {events} events, "
+              f"{nodes} nodes")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -155,8 +155,11 @@ def test_bad_input_is_counted_and_logged_and_the_service_goes_on(
     assert status["samples"] == 6000  # the gap's samples are taken in as dropouts
     assert status["dropped"] == 10
     text = caplog.text
-    assert "line 1001 (byte" in text and "malformed line" in text
-    assert "non-numeric value" in text and "time going backwards" in text
+    # Each logged with its line and byte offset (the lines before it are all there).
+    for line_no, reason in ((1001, "malformed line"), (2001, "non-numeric value"),
+                            (3001, "time going backwards")):  # fmt: skip
+        offset = sum(len(line) + 1 for line in bad[: line_no - 1])
+        assert f"line {line_no} (byte {offset}): {reason}" in text, (reason, text)
 
 
 def test_a_quiet_source_says_no_data(tmp_path: Path, rows: np.ndarray) -> None:
@@ -292,3 +295,39 @@ def test_a_database_without_the_sensor_column_is_migrated(tmp_path: Path) -> Non
         (None, "stiffness"),
     ]
     assert Store(db).events()[0]["sensor"] == "phi"  # opened again: nothing to migrate
+
+
+def test_a_crash_after_an_outage_replayed_does_not_close_its_alarm_twice(
+    tmp_path: Path, rows: np.ndarray
+) -> None:
+    kept = np.concatenate([rows[:OUTAGE_FROM], rows[OUTAGE_TO:]])
+    cfg = MonitorConfig(max_gap=MAX_GAP)
+    db = tmp_path / "m.sqlite"
+
+    def run(part: np.ndarray, hook: object = None) -> MonitorRunner:
+        runner = MonitorRunner(cfg, Store(db), hook)  # type: ignore[arg-type]
+        data = ("\n".join(lines_of(part)) + "\n").encode()
+        runner.run(StdinSource(io.BytesIO(data)), threading.Event())
+        return runner
+
+    assert run(kept[:5000]).open_event is not None  # a checkpoint with the alarm open
+    with sqlite3.connect(db) as con:
+        before = con.execute("SELECT * FROM checkpoints").fetchall()
+    run(kept)  # through the outage: the alarm closed at its start, a later checkpoint
+    events = events_table(db)
+    # A crash after the outage, before any checkpoint after it: the older one is the last.
+    with sqlite3.connect(db) as con:
+        con.execute("DELETE FROM checkpoints")
+        con.executemany("INSERT INTO checkpoints VALUES (?, ?, ?, ?, ?, ?)", before)
+
+    class Recorder:
+        calls: list[tuple[float, str]] = []
+
+        def fire(self, row: dict[str, object], change: str) -> None:
+            self.calls.append((row["start"], change))  # type: ignore[arg-type]
+
+    hook = Recorder()
+    again = run(kept, hook)
+    assert events_table(db) == events and again.status()["outages"] == 1
+    first_start = events[0][3]
+    assert all(start != first_start for start, _ in hook.calls), hook.calls

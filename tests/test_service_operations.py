@@ -168,3 +168,84 @@ def test_a_reload_during_an_alarm_keeps_it_open_and_the_state(
     thresholds.write_text(json.dumps({"stiffness": 0.04, "damping": 0.045}))
     restarted = MonitorRunner(cfg, Store(db))
     assert restarted.resumed_after is not None and restarted.monitor.thresholds == (0.04, 0.045)
+
+
+def test_two_monitors_in_one_service_from_toml_one_on_a_sequence_clock(
+    tmp_path: Path, rows: np.ndarray
+) -> None:
+    """Two isolator groups of one building, each from its own TCP DAQ: one with time
+    stamps, one with sample numbers (``seq``, time ``seq * dt``); the service runs both,
+    each event row carries its monitor's name, each writes heartbeats."""
+    import signal
+    import socket
+    import sqlite3
+    import subprocess
+
+    from service_support import T0, service_command
+
+    reference = tmp_path / "reference.sqlite"
+    feed(MonitorRunner(MonitorConfig(), Store(reference)), rows)
+    expected = events_table(reference)
+    servers = {name: socket.create_server(("127.0.0.1", 0)) for name in ("north", "south")}
+    seq = np.rint((rows[:, 0]) / 1e-3).astype(np.int64)  # T0 / dt + k
+    texts = {
+        "north": "\n".join(lines_of(rows)) + "\n",
+        "south": "seq,x,v,phi\n"
+        + "".join(f"{n},{r[1]!r},{r[2]!r},{r[3]!r}\n" for n, r in zip(seq, rows.tolist())),
+    }
+    config = tmp_path / "service.toml"
+    config.write_text(
+        "".join(
+            f'[[monitor]]\nname = "{name}"\ninput = "tcp://127.0.0.1:{s.getsockname()[1]}"\n'
+            for name, s in servers.items()
+        )
+    )
+    db = tmp_path / "building.sqlite"
+    command = [c for c in service_command(db) if c not in ("--checkpoint-every", "0.05")]
+    proc = subprocess.Popen([*command, "--config", str(config)], stderr=subprocess.PIPE)
+
+    def serve(name: str) -> None:
+        conn, _ = servers[name].accept()
+        with conn:
+            conn.sendall(texts[name].encode())
+            time.sleep(30)  # held open: a live DAQ does not hang up
+
+    threads = [threading.Thread(target=serve, args=(n,), daemon=True) for n in servers]
+    for thread in threads:
+        thread.start()
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            time.sleep(0.2)
+            try:  # both monitors' last trend rows (10 Hz, decided `lag` samples late)
+                with sqlite3.connect(db, timeout=1) as con:
+                    names = con.execute(
+                        "SELECT DISTINCT monitor FROM trend WHERE t >= ?", (rows[-200, 0],)
+                    ).fetchall()
+            except sqlite3.OperationalError:
+                continue
+            if sorted(names) == [("north",), ("south",)]:
+                break
+        else:
+            raise AssertionError("the service did not take in both streams")
+    finally:
+        proc.send_signal(signal.SIGTERM)  # a clean stop: last checkpoints
+        proc.wait(60)
+        for s in servers.values():
+            s.close()
+    assert proc.returncode == 0, proc.stderr.read() if proc.stderr else b""
+    table = events_table(db)
+    north = [r[1:] for r in table if r[0] == "north"]
+    south = [r[1:] for r in table if r[0] == "south"]
+    assert north == [r[1:] for r in expected]
+    # The sample-number clock places each sample at seq * dt: the same events, their
+    # times within a rounding of T0 + k dt.
+    assert [r[1] for r in south] == [r[2] for r in expected]
+    np.testing.assert_allclose(
+        [r[2:4] for r in south], [r[3:5] for r in expected], rtol=0, atol=1e-9 * T0
+    )
+    with sqlite3.connect(db) as con:
+        beats = con.execute("SELECT DISTINCT monitor FROM heartbeats").fetchall()
+        checkpoints = dict(con.execute("SELECT monitor, samples FROM checkpoints").fetchall())
+    assert sorted(beats) == [("north",), ("south",)]
+    assert checkpoints == {"north": len(rows), "south": len(rows)}

@@ -64,7 +64,10 @@ def until(predicate: object, timeout: float, what: str) -> None:
 
 
 def test_a_tcp_stream_that_drops_and_comes_back(
-    tmp_path: Path, rows: np.ndarray, from_stdin: list[tuple[object, ...]]
+    tmp_path: Path,
+    rows: np.ndarray,
+    from_stdin: list[tuple[object, ...]],
+    caplog: pytest.LogCaptureFixture,
 ) -> None:
     server = socket.create_server(("127.0.0.1", 0))
     port = server.getsockname()[1]
@@ -74,6 +77,7 @@ def test_a_tcp_stream_that_drops_and_comes_back(
     source = TcpSource("127.0.0.1", port)
     stop = threading.Event()
     thread = threading.Thread(target=runner.run, args=(source, stop))
+    caplog.set_level("INFO", logger="mrfault.service")
     thread.start()
     half = len(rows) // 2
     for part in (rows[:half], rows[half:]):
@@ -87,6 +91,10 @@ def test_a_tcp_stream_that_drops_and_comes_back(
     thread.join(30)
     server.close()
     assert source.events["disconnected"] >= 1 and source.events["reconnected"] >= 1
+    # The disconnection is logged with where the stream had got to.
+    first = lines_of(rows[:half])
+    where = f"disconnected (connection 1, after line {len(first)}, byte "
+    assert where + f"{sum(len(line) + 1 for line in first)})" in caplog.text, caplog.text
     assert runner.status()["bad_lines"] == 0
     assert events_of(tmp_path / "m.sqlite") == from_stdin
 

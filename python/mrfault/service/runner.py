@@ -334,13 +334,18 @@ class MonitorRunner:
         t_from = self.t0 + seen * self.dt  # the first sample the monitor did not see
         if self.open_event is not None:
             closed = {**self.open_event, "end": t_from}
-            self.known[closed["start"]] = (closed["kind"], t_from)
-            self.store.write_block(self.name, [closed], [])
-            if self.hook is not None:
-                self.hook.fire(closed, "close")
-            log.warning(
-                "%s: alarm close (at the outage's start, t = %r s): %s", self.name, t_from, closed
-            )
+            known = self.known.get(closed["start"])
+            if known is None or known[1] is None:  # not closed already (by a run replayed)
+                self.known[closed["start"]] = (closed["kind"], t_from)
+                self.store.write_block(self.name, [closed], [])
+                if self.hook is not None:
+                    self.hook.fire(closed, "close")
+                log.warning(
+                    "%s: alarm close (at the outage's start, t = %r s): %s",
+                    self.name,
+                    t_from,
+                    closed,
+                )
             self.open_event = None
         if self.report is not None:
             self.report.flush()
@@ -351,10 +356,8 @@ class MonitorRunner:
         self.t0 = row.t
         self._block_start, self._values, self._placed = 0, [], 0
         missing = gap
-        gap_row = {"t_from": t_from, "t_to": row.t, "seconds": row.t - t_from, "missing": missing}
-        self.store.add_gap(self.name, t_from, row.t, missing)
-        self.gaps = {"count": self.gaps["count"] + 1, "last": gap_row}
-        self.counts["outages"] += 1
+        self.store.add_gap(self.name, t_from, row.t, missing)  # once, replayed or not
+        self.gaps = self.store.gaps(self.name)
         log.warning(
             "%s: an outage of %.3f s (no sample from t = %r s to t = %r s, %d samples, more "
             "than max_gap = %g s): the samples before it decided, the Monitor restarted "

@@ -106,8 +106,10 @@ class Source:
 
     def _read_stream(self, stream: Any, label: str) -> None:
         """Read `stream` (``read1``/``recv``-like `stream` callable returning bytes) to its
-        end, in batches of whole lines; a partial last line waits for the rest."""
+        end, in batches of whole lines; a partial last line waits for the rest. Where it
+        got to (lines, bytes) is kept in ``self.position`` for the log of a disconnection."""
         line_no, offset, rest = 0, 0, b""
+        self.position = (0, 0)
         while not self._stop.is_set():
             chunk = stream(READ_SIZE)
             if not chunk:
@@ -123,6 +125,7 @@ class Source:
                     (raw.decode("utf-8", "replace"), f"{label}line {line_no} (byte {offset})")
                 )
                 offset += len(raw) + 1
+            self.position = (line_no, offset)
             if lines:
                 self._put(Batch(lines, arrived))
         if rest.strip():
@@ -182,7 +185,14 @@ class TcpSource(Source):
                 except OSError as exc:
                     log.warning("%s: connection %d failed: %s", self.name, connection, exc)
             if not self._stop.is_set():
-                log.warning("%s: disconnected (connection %d)", self.name, connection)
+                lines, offset = self.position
+                log.warning(
+                    "%s: disconnected (connection %d, after line %d, byte %d); reconnecting",
+                    self.name,
+                    connection,
+                    lines,
+                    offset,
+                )
                 self.events["disconnected"] += 1
 
 
