@@ -56,7 +56,8 @@ class LiveDaq:
     is, the samples of that time are gone (a live source)."""
 
     def __init__(self, base: np.ndarray) -> None:
-        self.base = base
+        self.t0 = float(base[0, 0])
+        self.base = base.tolist()  # plain floats, whose repr is the shortest round trip
         self.server = socket.create_server(("127.0.0.1", 0))
         self.port = self.server.getsockname()[1]
         self.start = time.perf_counter()
@@ -82,8 +83,8 @@ class LiveDaq:
                     while not self.stop.is_set():
                         n = len(self.base)
                         text = "".join(
-                            f"{float(self.base[0, 0] + j * DT)!r},{self.base[j % n, 1]!r},"
-                            f"{self.base[j % n, 2]!r},{self.base[j % n, 3]!r}\n"
+                            f"{self.t0 + j * DT!r},{self.base[j % n][1]!r},"
+                            f"{self.base[j % n][2]!r},{self.base[j % n][3]!r}\n"
                             for j in range(k, k + BLOCK)
                         )
                         conn.sendall(text.encode())

@@ -249,3 +249,64 @@ def test_two_monitors_in_one_service_from_toml_one_on_a_sequence_clock(
         checkpoints = dict(con.execute("SELECT monitor, samples FROM checkpoints").fetchall())
     assert sorted(beats) == [("north",), ("south",)]
     assert checkpoints == {"north": len(rows), "south": len(rows)}
+
+
+def test_the_hook_is_told_of_a_revision_of_the_kind(tmp_path: Path) -> None:
+    """An open alarm whose kind the decision stage revises (stiffness, then damping as
+    evidence accrues) is one row, revised in place, and the hook gets open, revise,
+    close. The Monitor is a stand-in here that reports those event changes: a real
+    revision needs a fault of both kinds at once."""
+
+    class Decided:  # no sample decided, only the events that changed
+        t = smoothed_residual = stiffness = damping = verdict = np.empty(0)
+
+        def __init__(self, events: list[object]) -> None:
+            self.events = events
+
+        def __len__(self) -> int:
+            return 0
+
+    class Revising:
+        lag, samples_seen, thresholds = 0, 0, (0.025, 0.025)
+        dropped_samples = discarded_events = 0
+
+        def __init__(self) -> None:
+            self.events = [
+                [_alarm("stiffness", None)],
+                [_alarm("damping", None)],
+                [_alarm("damping", 3.0)],
+            ]
+
+        def update_many(self, x: np.ndarray, v: np.ndarray, phi: np.ndarray) -> object:
+            self.samples_seen += len(x)
+            return Decided(self.events.pop(0))
+
+        def to_bytes(self) -> bytes:
+            return b""
+
+    class Recorder:
+        calls: list[tuple[str, str]] = []
+
+        def fire(self, row: dict[str, object], change: str) -> None:
+            self.calls.append((change, str(row["kind"])))
+
+    hook = Recorder()
+    db = tmp_path / "m.sqlite"
+    runner = MonitorRunner(MonitorConfig(), Store(db), hook)  # type: ignore[arg-type]
+    runner.monitor = Revising()
+    runner.t0 = 100.0
+    for _ in range(3):
+        runner._values = [(0.0, 0.0, 0.0)]
+        runner._decide(runner._values, 0)
+    assert hook.calls == [("open", "stiffness"), ("revise", "damping"), ("close", "damping")]
+    (row,) = events_table(db)
+    assert row[2:6] == ("damping", 101.0, 101.5, 103.0)
+
+
+def _alarm(kind: str, end: float | None) -> object:
+    from types import SimpleNamespace
+
+    nan = float("nan")
+    fields = {"kind": kind, "start": 1.0, "raised": 1.5, "end": end,
+              "delta_a": -0.2, "ci_low": nan, "ci_high": nan}  # fmt: skip
+    return SimpleNamespace(**fields, to_dict=lambda: fields)

@@ -594,6 +594,7 @@ def monitor(args: argparse.Namespace) -> int:
                         thresholds=args.thresholds,
                         checkpoint_every=args.checkpoint_every,
                         quiet_after=args.quiet_after,
+                        max_gap=args.max_gap,
                         trend_rate=args.trend_rate,
                         design_displacement=args.design_displacement,
                         moat_gap=args.moat_gap,

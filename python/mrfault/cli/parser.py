@@ -586,6 +586,14 @@ def _add_monitor(sub: Any, raw: Any) -> None:
         help="seconds without data before 'no data' (default: %(default)s)",
     )
     mon.add_argument(
+        "--max-gap",
+        type=float,
+        default=60.0,
+        metavar="S",
+        help="longest gap bridged with dropouts; a longer one is an outage and restarts "
+        "the Monitor (default: %(default)s)",
+    )
+    mon.add_argument(
         "--trend-rate",
         type=float,
         default=10.0,

@@ -65,7 +65,8 @@ class MonitorConfig:
     quiet_after : float
         Seconds without a sample before the state says "no data".
     max_gap : float
-        Longest gap [s] bridged with dropouts; a longer one re-bases the clock.
+        Longest gap [s] bridged with dropouts; a longer one is an outage: the samples
+        before it decided, an open alarm closed at its start, the Monitor restarted.
     design_displacement, moat_gap : float or None
         For the post-earthquake report [m].
     report_trigger : float
