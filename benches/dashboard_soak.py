@@ -19,6 +19,11 @@ headless chromium (Selenium, the system chromedriver), and once a second measure
 
     python benches/dashboard_soak.py                   # 60 min of stream at 10x: 6 min
     python benches/dashboard_soak.py --minutes 10      # a shorter check
+
+After the stream, a control (``--control`` seconds each, 0 to skip): the page left alone
+(it still gets its server-sent updates), then probed four times a second as above; the
+heap after a forced collection before and after each tells what the page itself keeps
+from what the probes (Selenium's calls into the page) leave in it.
 """
 
 from __future__ import annotations
@@ -97,6 +102,9 @@ def main() -> None:
     parser.add_argument("--speed", type=float, default=10.0, help="times real time")
     parser.add_argument(
         "--heap-every", type=float, default=30.0, help="seconds between heap samples"
+    )
+    parser.add_argument(
+        "--control", type=float, default=90.0, help="seconds of each control phase"
     )
     args = parser.parse_args()
 
@@ -182,6 +190,19 @@ def main() -> None:
                 time.sleep(max(0.0, 1.0 - (time.monotonic() - tick)))
             heap_end = browser.execute_script(heap)
             heaps.append(heap_sample(time.monotonic() - started))
+            control = []
+            if args.control > 0:
+                control.append(("stream ended", heap_sample(0.0)[2]))
+                time.sleep(args.control)
+                control.append((f"{args.control:g} s left alone", heap_sample(0.0)[2]))
+                probes, t_probe = 0, time.monotonic()
+                while time.monotonic() - t_probe < args.control:
+                    browser.execute_script("return 1")
+                    _ = browser.find_element(By.TAG_NAME, "body").text
+                    _ = browser.find_element(By.CSS_SELECTOR, ".badge").text
+                    probes += 1
+                    time.sleep(0.25)
+                control.append((f"{probes} probes", heap_sample(0.0)[2]))
         finally:
             browser.quit()
             proc.wait(120)
@@ -201,6 +222,9 @@ def main() -> None:
     for wall, before, after, (rows, events, nodes) in heaps:
         print(f"    {wall:6.0f} s: {before:5.1f} -> {after:5.2f} MB; {rows} rows, {events} events, "
               f"{nodes} nodes")  # fmt: skip
+    if control:
+        print("  control, JS heap after a forced GC [MB]: " + ", then ".join(
+            f"{after:.3f} ({what})" for what, after in control))  # fmt: skip
 
 
 if __name__ == "__main__":
