@@ -1445,6 +1445,18 @@ MONITOR_ERRORS = [
     ),
     case("Monitor.update", lambda: mf.Monitor().update("x", 0.0, 0.0), TypeError, "'x'"),
     case(
+        "Monitor.set_thresholds",
+        lambda: mf.Monitor().set_thresholds((0.03, -1.0)),
+        mf.ParameterError,
+        "`threshold (damping)` = -1",
+    ),
+    case(
+        "Monitor.set_thresholds",
+        lambda: mf.Monitor().set_thresholds("0.03"),
+        TypeError,
+        "`threshold` must be",
+    ),
+    case(
         "Monitor.reset",
         lambda: mf.Monitor(stage="glr").reset(keep_baseline="yes"),
         TypeError,
