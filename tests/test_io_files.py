@@ -52,6 +52,7 @@ def _write_cosmos(
     rh_dt: float | None = None,
     approx: float | None = None,
     velocity_cm: np.ndarray | None = None,
+    length: float | None = None,
 ) -> Path:
     """A CSMIP/COSMOS V2 file (format v01.20): 13 text lines, 100 integer and 100 real
     header values, one comment, then the acceleration (and velocity) sections."""
@@ -61,7 +62,9 @@ def _write_cosmos(
         year, month, day, hour, minute, second = _utc(start)
         ih[39], ih[41], ih[42], ih[43], ih[44] = year, month, day, hour, minute
         rh[29] = second
-    rh[61] = dt if rh_dt is None else rh_dt
+    # Real header, time-history parameters: Rh(62) the interval [ms], Rh(63) npts * dt [s].
+    rh[61] = dt * 1e3 if rh_dt is None else rh_dt
+    rh[62] = len(accel_cm) * dt if length is None else length
     n = len(accel_cm)
     text = [
         "Corrected acceleration    (Format v01.20 with 13 text lines) Src: test",
@@ -129,6 +132,22 @@ def test_cosmos_round_trip(tmp_path: Path) -> None:
     np.testing.assert_allclose(v.data, vel * 1e-2, rtol=0, atol=COSMOS_QUANTUM_SI * 1.01)
 
 
+def test_cosmos_sampling_interval_is_in_milliseconds(tmp_path: Path) -> None:
+    # The format's real header holds the interval in ms (Rh(62)) and the length in s
+    # (Rh(63)): a 200 Hz file says 5.0 and 10.0 there, and reads at dt = 5 ms.
+    accel = _signal(2000)
+    path = _write_cosmos(tmp_path / "ms.v2", accel, 0.005)
+    real = path.read_text().splitlines()
+    first = _line_of(path, "Real-header values follow")
+    values = " ".join(real[first : first + 17]).split()
+    assert float(values[61]) == 5.0 and float(values[62]) == 10.0
+    assert mf.io.read_cosmos(path).dt == pytest.approx(0.005, rel=1e-12)
+    # The same file with the interval written in seconds (the reader's old reading) is
+    # refused, not read 1000 times too fast.
+    with pytest.raises(mf.InputError, match=r"Rh\(63\)"):
+        mf.io.read_cosmos(_write_cosmos(tmp_path / "s.v2", accel, 0.005, rh_dt=0.005))
+
+
 def test_cosmos_touching_negative_fields(tmp_path: Path) -> None:
     # F10.5 of -123.45678 fills all ten columns: two such values touch ("-123.45678-234...").
     accel = np.array([-123.45678, -234.56789, 345.6789, -456.78901] * 4)
@@ -180,6 +199,10 @@ def test_cosmos_errors_name_file_line_and_field(tmp_path: Path) -> None:
     # A sampling interval that contradicts the duration the data line states.
     path = _write_cosmos(tmp_path / "dt.v2", accel, 0.01, approx=30.0)
     with pytest.raises(mf.InputError, match="approx secs"):
+        mf.io.read_cosmos(path)
+    # A series length Rh(63) that is not npts * Rh(62).
+    path = _write_cosmos(tmp_path / "len.v2", accel, 0.01, length=2.0)
+    with pytest.raises(mf.InputError, match=r"Rh\(63\).*100 points x Rh\(62\) = 10 ms"):
         mf.io.read_cosmos(path)
     # Not a COSMOS file at all.
     other = tmp_path / "other.v2"

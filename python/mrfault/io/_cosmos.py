@@ -17,11 +17,24 @@ of blocks, each introduced by a line that says how long it is:
    units=cm/sec2 (04), Format=(8F10.5)``, its values in that Fortran format (fixed-width
    fields, so a negative value may touch the one before), and ``End-of-data for ...``.
 
-What is read from the headers: the sampling interval ``Rh(62)`` (seconds; checked
-against the data line's "approx ... secs"), the start time from ``Ih(40)`` (year),
-``Ih(42)`` (month), ``Ih(43)`` (day), ``Ih(44)`` (hour), ``Ih(45)`` (minute) and
-``Rh(30)`` (seconds, UTC), and the station and channel from the text header's fifth
-line. The data line's ``units=`` text gives the unit, converted to SI.
+What is read from the headers: the sampling interval ``Rh(62)``, in **milliseconds**
+(checked against the series length ``Rh(63)``, ``npts * dt`` in seconds, and the data
+line's "approx ... secs"), the start time from ``Ih(40)`` (year), ``Ih(42)`` (month),
+``Ih(43)`` (day), ``Ih(44)`` (hour), ``Ih(45)`` (minute) and ``Rh(30)`` (seconds, UTC),
+and the station and channel from the text header's fifth line. The data line's
+``units=`` text gives the unit, converted to SI.
+
+Those positions were checked against the format's published description (the COSMOS
+tables of the integer and real headers, also served by the CESMD as COSMOS_Tables.pdf):
+in the real header's record parameters, ``Rh(30)`` is the record start time's seconds
+(UTC) and ``Rh(34)`` the original (raw) sampling interval in seconds; in its time-history
+parameters, ``Rh(62)`` is the sampling interval in milliseconds and ``Rh(63)`` the length
+of the series, defined as the number of points times the interval, in seconds. The
+USGS's gmprocess implements the table the same way in its COSMOS reader (which divides
+``Rh(62)`` by 1000) and its writer (which stores the interval times 1000 there, the
+length in ``Rh(63)`` and the seconds in ``Rh(30)``). An earlier version of this
+reader took ``Rh(62)`` as seconds, which would have read a CESMD file at 1000 times its
+sampling interval (refused by the "approx secs" check, not misread).
 """
 
 from __future__ import annotations
@@ -61,8 +74,13 @@ COSMOS_UNITS = {
 #: format rounds the duration to whole seconds.
 APPROX_DURATION_SLACK = 1.0
 
-#: Indices (1-based, as the format numbers them) of the header values read.
-RH_DT, RH_SECOND = 62, 30
+#: Indices (1-based, as the format numbers them) of the header values read: ``Rh(62)``
+#: the sampling interval [ms], ``Rh(63)`` the series length ``npts * dt`` [s], ``Rh(30)``
+#: the start time's seconds.
+RH_DT, RH_LENGTH, RH_SECOND = 62, 63, 30
+
+#: ``Rh(62)`` is in milliseconds: the factor to seconds.
+RH_DT_TO_SECONDS = 1e-3
 IH_YEAR, IH_MONTH, IH_DAY, IH_HOUR, IH_MINUTE = 40, 42, 43, 44, 45
 
 _TEXT_LINES_RE = _re.compile(r"with\s+(\d+)\s+text\s+lines", _re.IGNORECASE)
@@ -263,7 +281,11 @@ def read_cosmos(path, quantity: str = "acceleration", *, dt: _Optional[float] = 
         )
     data, _ = _values(lines, line_no + 1, npts, layout, label, field)
 
-    step = rh[RH_DT - 1] if len(rh) >= RH_DT and _known(rh[RH_DT - 1]) else None
+    step = (
+        rh[RH_DT - 1] * RH_DT_TO_SECONDS
+        if len(rh) >= RH_DT and _known(rh[RH_DT - 1])
+        else None
+    )
     if dt is not None:
         if not (_math.isfinite(dt) and dt > 0):
             raise InputError(f"dt must be finite and > 0, got {dt!r}", "dt", "not > 0")
@@ -272,7 +294,7 @@ def read_cosmos(path, quantity: str = "acceleration", *, dt: _Optional[float] = 
                 label,
                 n_text + 1,
                 f"real header Rh({RH_DT})",
-                f"the sampling interval {step:g} s differs from dt={dt:g}",
+                f"the sampling interval {step * 1e3:g} ms differs from dt={dt:g} s",
             )
         step = dt
     if step is None:
@@ -283,7 +305,18 @@ def read_cosmos(path, quantity: str = "acceleration", *, dt: _Optional[float] = 
             "the sampling interval is missing (null): pass dt=",
         )
     if not step > 0:
-        raise _fail(label, n_text + 1, f"real header Rh({RH_DT})", f"sampling interval {step:g} s")
+        raise _fail(
+            label, n_text + 1, f"real header Rh({RH_DT})", f"sampling interval {step * 1e3:g} ms"
+        )
+    length = rh[RH_LENGTH - 1] if len(rh) >= RH_LENGTH else -999.0
+    if _known(length) and dt is None and abs(length - npts * step) > step:
+        raise _fail(
+            label,
+            n_text + 1,
+            f"real header Rh({RH_LENGTH})",
+            f"the series length {length:g} s is not {npts} points x Rh({RH_DT}) = "
+            f"{step * 1e3:g} ms ({npts * step:g} s)",
+        )
     approx = found.group(3)
     if approx is not None and abs(float(approx) - npts * step) > APPROX_DURATION_SLACK + step:
         raise _fail(
