@@ -217,13 +217,16 @@ def test_building_set_absorbs_or_fits_a_mass_off_by_3_percent() -> None:
     assert ident.reliable and ident.params.m == wrong.m
     assert ident.params.kappa / paper.kappa == pytest.approx(1.03, rel=KAPPA_RTOL)
     # ... or, with kappa held, the mass is fitted.
-    fitted = mf.identify(sim.t, x, a_base=a_base, params=wrong, fit_mass=True)
+    fitted = mf.identify(
+        sim.t, x, a_base=a_base, a_ground=a_ground, params=wrong, fit_mass=True
+    )
     assert fitted.params.m == pytest.approx(paper.m, rel=MASS_RTOL_FIT)
     assert fitted.params.kappa == paper.kappa
     # A rigid superstructure measured storey by storey is the same base shear.
     rigid = np.column_stack([a_base, a_base])
     shear = mf.identify(
-        sim.t, x, a_base=a_base, a_floors=rigid, masses=[2.0, 1.0, 1.0], params=wrong
+        sim.t, x, a_base=a_base, a_ground=a_ground, a_floors=rigid, masses=[2.0, 1.0, 1.0],
+        params=wrong,
     )
     assert shear.params.kappa == pytest.approx(ident.params.kappa, rel=1e-9)
     # Either way the detector, fed the same Phi path, sizes a -0.1 fault within 0.01.

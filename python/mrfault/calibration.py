@@ -4,7 +4,10 @@
 the paper's ``x, v, phi``; a laboratory's ``x, phi`` (``v`` derived from ``x``); a
 building's ``x, a_base, a_ground`` (``Phi = -m a_base - c v``, the paper's eq (1) for the
 single isolated mass; with ``a_floors`` and ``masses``, the base shear
-``Phi = -sum(m_i a_i) - c v``). Where ``Phi`` comes from accelerations it can fit the mass
+``Phi = -sum(m_i a_i) - c v``); accelerometers only, ``a_base, a_ground``. Every set but
+the paper's goes through the core's sensor front end (``crates/mrfault-core/src/sensors/``,
+offline), the code :func:`mrfault.detect` runs: calibration sees the ``x, v, Phi`` that
+detection sees. Where ``Phi`` comes from accelerations it can fit the mass
 instead of ``kappa`` (``fit_mass=True``): from such a record only their ratio is
 identifiable (eq 2 scales with ``kappa``, ``m a_base`` with ``m``).
 
@@ -32,8 +35,8 @@ from ._errors import InputError
 __all__ = [
     "COLUMNS",
     "DEFAULT_FIXED",
-    "DERIVATIVE_WINDOW",
     "MASS_RTOL",
+    "SENSOR_CHANNELS",
     "calibrate",
     "calibrate_csv",
     "identify",
@@ -46,13 +49,6 @@ PathLike = Union[str, "os.PathLike[str]"]
 #: parameters from how far it excites the hysteresis (``Identification.choice``).
 DEFAULT_FIXED = None
 
-#: Width [s] of the centred least-squares slope that derives ``v`` from ``x`` offline (a
-#: laboratory's LVDT without a velocity sensor): 20 ms, a 25th of the shortest period that
-#: matters to an isolator (0.5 s), so its bias on a 2 Hz sine is ``(2 pi f)^2 w^2 / 24``
-#: or 0.03 %; the LVDT's white noise of rms ``s`` becomes ``s sqrt(12 / (N^3 dt^2))`` (N
-#: samples in the window), 3.5 mm/s at 1 kHz for 0.1 mm.
-DERIVATIVE_WINDOW = 0.02
-
 #: Mass fitting stops when an iteration changes the mass by less than this (relative);
 #: each iteration refits, and ``c v`` (1 % of Phi) makes the fixed point inexact, so a few
 #: iterations suffice.
@@ -62,29 +58,11 @@ MASS_RTOL = 1e-9
 MASS_ITERATIONS = 20
 
 
-def _derived_velocity(t: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """``v`` from ``x`` by the centred least-squares slope over :data:`DERIVATIVE_WINDOW`
-    (zero phase, offline), one-sided at the ends."""
-    dt = float(t[1] - t[0])
-    half = max(2, int(round(DERIVATIVE_WINDOW / dt / 2)))
-    k = np.arange(-half, half + 1, dtype=float)
-    kernel = k / (dt * np.sum(k * k))
-    padded = np.concatenate([np.full(half, x[0]), x, np.full(half, x[-1])])
-    v = np.convolve(padded, kernel[::-1], mode="valid")
-    v[:half] = np.gradient(x, dt)[:half]
-    v[-half:] = np.gradient(x, dt)[-half:]
-    return v
-
-
-def _base_shear(
-    p: IsolatorParams,
-    v: np.ndarray,
-    a_base: np.ndarray,
-    a_floors: Optional[np.ndarray],
-    masses: Optional[Sequence[float]],
-    m: float,
-) -> np.ndarray:
-    """``Phi = -m a_base - c v``, or ``-sum(m_i a_i) - c v`` with the storeys."""
+def _masses_for(
+    a_floors: Optional[np.ndarray], masses: Optional[Sequence[float]], m: float
+) -> Optional[np.ndarray]:
+    """``masses`` rescaled to sum to ``m`` (fitting the mass scales every storey alike),
+    after checking that they go with ``a_floors``."""
     if a_floors is None:
         if masses is not None:
             raise InputError(
@@ -93,10 +71,7 @@ def _base_shear(
                 "masses",
                 "without a_floors",
             )
-        return -m * a_base - p.c * v
-    floors = np.asarray(a_floors, dtype=float)
-    if floors.ndim == 1:
-        floors = floors[:, None]
+        return None
     if masses is None:
         raise InputError(
             "a_floors needs masses = [base slab, storey 1, ...] summing to params.m",
@@ -104,15 +79,41 @@ def _base_shear(
             "missing",
         )
     ms = np.asarray(masses, dtype=float)
-    if ms.shape != (floors.shape[1] + 1,) or not np.all(ms > 0) or not np.all(np.isfinite(ms)):
+    storeys = a_floors.shape[1]
+    if ms.shape != (storeys + 1,) or not np.all(ms > 0) or not np.all(np.isfinite(ms)):
         raise InputError(
-            f"masses must be {floors.shape[1] + 1} positive numbers (base slab and one per "
+            f"masses must be {storeys + 1} positive numbers (base slab and one per "
             f"column of a_floors), got {ms.tolist()}",
             "masses",
             "wrong length or not > 0",
         )
-    ms = ms * (m / ms.sum())  # fitting the mass scales every storey alike
-    return -(ms[0] * a_base + floors @ ms[1:]) - p.c * v
+    return ms * (m / ms.sum())
+
+
+def _front_end_inputs(
+    t: np.ndarray, design: IsolatorParams, channels: dict, a_floors, masses, m: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(x, v, Phi)`` through the core's sensor front end, offline: the same code
+    :func:`mrfault.detect` runs, so that calibration and detection see one ``Phi``."""
+    from . import _core
+
+    if t.ndim != 1 or t.size < 5:
+        raise InputError(
+            f"t must be 1-D with at least 5 samples, got shape {t.shape}", "t", "shape"
+        )
+    floors = 0 if a_floors is None else a_floors.shape[1]
+    flat = None if a_floors is None else np.ascontiguousarray(a_floors).ravel()
+    x, v, phi, _set = _core._observer_inputs(
+        t.size,
+        dt=float((t[-1] - t[0]) / (t.size - 1)),
+        params=design.replace(m=m),
+        a_floors=flat,
+        floors=floors,
+        masses=_masses_for(a_floors, masses, m),
+        offline=True,
+        **channels,
+    )
+    return x, v, phi
 
 
 def identify(
@@ -137,17 +138,21 @@ def identify(
 
     The fit itself is that of :func:`mrfault._core.identify` (eqs (2)-(3), Levenberg-
     Marquardt on the force error, ``fixed=None``: the record chooses the free parameters);
-    this function first turns the channels into ``x, v, Phi``.
+    this function first turns the channels into ``x, v, Phi`` through the core's sensor
+    front end, offline, as :func:`mrfault.detect` does (docs/sensors.md), so that the
+    calibration and the detector see the same ``v`` and ``Phi``.
 
     Parameters
     ----------
     t : array_like
         Sample times [s], uniform.
-    x : array_like
-        Displacement across the isolation plane [m] (required).
+    x : array_like, optional
+        Displacement across the isolation plane [m]; required except for the
+        accelerometers-only set (`a_base` and `a_ground`), which integrates it.
     v : array_like, optional
-        Velocity [m/s]; if omitted, derived from `x` offline by a centred slope over
-        :data:`DERIVATIVE_WINDOW` (zero phase).
+        Velocity [m/s], the paper's set; if omitted, the front end derives it: the lab
+        set's least-squares slope of `x` over +-20 ms, the building set's fusion of `x`
+        with ``a_base - a_ground``.
     phi : array_like, optional
         Restoring force from a load cell [N]. If omitted, `a_base` is required and
         ``Phi = -m a_base - c v`` (eq 1), or with `a_floors` and `masses` the base shear
@@ -155,8 +160,8 @@ def identify(
     a_base : array_like, optional
         Absolute acceleration of the isolated mass (the base slab) [m/s^2].
     a_ground : array_like, optional
-        Ground acceleration [m/s^2]: accepted for the building sets; the calibration does
-        not need it (eq 2 involves the isolator's own motion only).
+        Ground acceleration [m/s^2]: the building and accelerometer sets need it (their
+        ``v`` comes from the relative acceleration ``a_base - a_ground``).
     a_floors : array_like, optional
         ``(n, storeys)`` absolute accelerations of the storeys above the base [m/s^2].
     masses : sequence of float, optional
@@ -184,10 +189,11 @@ def identify(
     Raises
     ------
     InputError
-        If `x` is missing, neither `phi` nor `a_base` is given, both are, `fit_mass`
-        without accelerations, `masses` without `a_floors` or of the wrong length, both
-        `params` and `initial`, or the arrays are refused by the fit (lengths, NaN, a
-        non-uniform `t`).
+        If `x` is missing (and the set is not accelerometers only), neither `phi` nor
+        `a_base` is given, both are, the channels are no sensor set (as for
+        :func:`mrfault.detect`), `fit_mass` without accelerations, `masses` without
+        `a_floors` or of the wrong length, both `params` and `initial`, or the arrays are
+        refused by the front end or the fit (lengths, NaN, a non-uniform `t`).
     ParameterError
         For out-of-range parameters or settings (see :func:`mrfault._core.identify`).
 
@@ -202,10 +208,12 @@ def identify(
     design = params if params is not None else initial
     if design is None:
         design = IsolatorParams()
-    if x is None:
+    accelerometers_only = x is None and a_base is not None and phi is None
+    if x is None and not accelerometers_only:
         raise InputError(
             "x (the displacement across the isolation plane) is required: the isolator's "
-            "model, eq (2), is a function of it",
+            "model, eq (2), is a function of it (without x, give a_base and a_ground: "
+            "the accelerometers-only set)",
             "x",
             "missing",
         )
@@ -213,18 +221,6 @@ def identify(
     if v is not None and phi is not None and a_base is None and not fit_mass:
         # The paper's set: straight to the fit, which checks and names the arrays.
         return _identify_xvphi(t, x, v, phi, initial=design, **options)
-    t = np.asarray(t, dtype=float)
-    x = np.asarray(x, dtype=float)
-    if v is None:
-        if t.ndim != 1 or x.shape != t.shape or len(t) < 5:
-            raise InputError(
-                f"x must be 1-D of the length of t (at least 5 samples) to derive v, got "
-                f"shapes {x.shape} and {t.shape}",
-                "x",
-                "shape",
-            )
-        v = _derived_velocity(t, x)
-    v = np.asarray(v, dtype=float)
     from_accelerations = phi is None
     if phi is not None and a_base is not None:
         raise InputError(
@@ -247,14 +243,23 @@ def identify(
             "fit_mass",
             "without a_base",
         )
-    if not from_accelerations:
-        return _identify_xvphi(t, x, v, np.asarray(phi, dtype=float), initial=design, **options)
-    a_base = np.asarray(a_base, dtype=float)
+    t = np.asarray(t, dtype=float)
+    floors = None
+    if a_floors is not None:
+        floors = np.asarray(a_floors, dtype=float)
+        if floors.ndim == 1:
+            floors = floors[:, None]
+    channels = {
+        name: value
+        for name, value in (("x", x), ("v", v), ("phi", phi), ("a_base", a_base),
+                            ("a_ground", a_ground))
+        if value is not None
+    }
     m = design.m
     for _ in range(MASS_ITERATIONS if fit_mass else 1):
         start = design.replace(m=m)
-        phi_m = _base_shear(start, v, a_base, a_floors, masses, m)
-        ident = _identify_xvphi(t, x, v, phi_m, initial=start, **options)
+        x_in, v_in, phi_in = _front_end_inputs(t, design, channels, floors, masses, m)
+        ident = _identify_xvphi(t, x_in, v_in, phi_in, initial=start, **options)
         if not fit_mass:
             break
         new_m = m * design.kappa / ident.params.kappa
@@ -264,12 +269,17 @@ def identify(
             break
     if fit_mass:
         start = design.replace(m=m)
-        phi_m = _base_shear(start, v, a_base, a_floors, masses, m)
-        ident = _identify_xvphi(t, x, v, phi_m, initial=start, **options)
+        x_in, v_in, phi_in = _front_end_inputs(t, design, channels, floors, masses, m)
+        ident = _identify_xvphi(t, x_in, v_in, phi_in, initial=start, **options)
     return ident
 
-#: The columns a measurement file must hold, in SI units: t [s], x [m], v [m/s], phi [N].
+#: The paper's set's columns, in SI units: t [s], x [m], v [m/s], phi [N].
 COLUMNS = ("t", "x", "v", "phi")
+
+#: The channels of any sensor set (docs/sensors.md) that :func:`calibrate` takes from a
+#: measurement besides ``t``: the set is the combination present, as for
+#: :func:`mrfault.detect`.
+SENSOR_CHANNELS = ("x", "v", "phi", "a_base", "a_ground", "a_floors")
 
 
 def calibrate(
@@ -279,14 +289,18 @@ def calibrate(
     initial: Optional[IsolatorParams] = None,
     fixed: Optional[Sequence[str]] = DEFAULT_FIXED,
     prior: Optional[float] = 0.2,
+    masses: Optional[Sequence[float]] = None,
+    fit_mass: bool = False,
 ) -> Identification:
     """Identify the isolator from measured columns and optionally write the parameters.
 
     Parameters
     ----------
     columns : Mapping[str, array_like]
-        ``t`` [s], ``x`` [m], ``v`` [m/s] and ``phi`` [N] of a healthy record (other keys
-        are ignored).
+        ``t`` [s] and the channels of one sensor set of a healthy record
+        (:data:`SENSOR_CHANNELS`: the paper's ``x, v, phi``; a lab's ``x, phi``; a
+        building's ``x, a_base, a_ground`` and ``a_floors``; accelerometers only,
+        ``a_base, a_ground``), SI units; other keys are ignored.
     output : str or os.PathLike, optional
         JSON file for the identified parameters (:meth:`IsolatorParams.to_json`).
     initial : IsolatorParams, optional
@@ -296,17 +310,30 @@ def calibrate(
         chooses (see :func:`mrfault.identify`).
     prior : float or None
         Relative width of the prior around the design values (see :func:`mrfault.identify`).
+    masses, fit_mass
+        With accelerations, as for :func:`identify`.
 
     Returns
     -------
     Identification
         The fit; its ``warnings`` were also emitted as ``UserWarning``.
+
+    Raises
+    ------
+    InputError
+        If ``t`` is missing or the channels are no sensor set (see :func:`identify`).
     """
-    missing = [name for name in COLUMNS if name not in columns]
-    if missing:
-        raise KeyError(f"missing column(s) {', '.join(missing)}; need {', '.join(COLUMNS)}")
-    t, x, v, phi = (np.asarray(columns[name], dtype=float) for name in COLUMNS)
-    ident = _identify_xvphi(t, x, v, phi, params=initial, fixed=fixed, prior=prior)
+    if "t" not in columns:
+        raise InputError("missing column t (the sample times)", "t", "missing")
+    given = {name: columns[name] for name in SENSOR_CHANNELS if name in columns}
+    if set(given) == {"x", "v", "phi"}:
+        t, x, v, phi = (np.asarray(columns[name], dtype=float) for name in COLUMNS)
+        ident = _identify_xvphi(t, x, v, phi, params=initial, fixed=fixed, prior=prior)
+    else:
+        ident = identify(
+            columns["t"], params=initial, masses=masses, fit_mass=fit_mass, fixed=fixed,
+            prior=prior, **given,
+        )
     if output is not None:
         ident.params.to_json(output)
     return ident
@@ -320,31 +347,48 @@ def calibrate_csv(
     fixed: Optional[Sequence[str]] = DEFAULT_FIXED,
     prior: Optional[float] = 0.2,
     read: Optional[Callable[[PathLike], Mapping[str, Any]]] = None,
+    masses: Optional[Sequence[float]] = None,
+    fit_mass: bool = False,
 ) -> Identification:
     """Read a healthy measurement CSV, identify the isolator and write its parameters.
 
     Parameters
     ----------
     source : str or os.PathLike
-        The CSV file (``'-'``: standard input) with a header naming ``t, x, v, phi``.
+        The CSV file (``'-'``: standard input) with a header naming ``t`` and the
+        columns of one sensor set (``x, v, phi``; ``x, phi``; ``x, a_base, a_ground``
+        with ``a_floor_1, a_floor_2, ...``; ``a_base, a_ground``).
     output : str or os.PathLike, optional
         JSON file for the identified parameters.
     initial, fixed, prior
         As for :func:`calibrate`.
     read : callable, optional
         The reader, ``read(source) -> {name: array}``; by default
-        :func:`mrfault.io.read_measurements`, which converts the units given in the header
-        (``x [mm]``, ``phi [kN]``, ...) to SI and checks that the time is uniform.
+        :func:`mrfault.io.read_measurements` asked for ``t`` and any sensor set's
+        columns, which converts the units given in the header (``x [mm]``, ``phi [kN]``,
+        ``a_base [g]``, ...) to SI and checks that the time is uniform.
+    masses, fit_mass
+        As for :func:`identify` (`masses` goes with floor columns).
 
     Returns
     -------
     Identification
+
+    Raises
+    ------
+    InputError
+        For a file the reader refuses, or columns that are no sensor set.
     """
     if read is None:
-        from .io import read_measurements
+        from .io import SENSOR_COLUMNS, read_measurements
 
-        read = read_measurements
-    return calibrate(read(source), output, initial=initial, fixed=fixed, prior=prior)
+        def read(path: PathLike) -> Mapping[str, Any]:
+            return read_measurements(path, optional=SENSOR_COLUMNS, required=("t",))
+
+    return calibrate(
+        read(source), output, initial=initial, fixed=fixed, prior=prior, masses=masses,
+        fit_mass=fit_mass,
+    )
 
 
 def summary(ident: Identification) -> str:

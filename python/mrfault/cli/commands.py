@@ -308,6 +308,16 @@ def simulate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _masses(text: str | None) -> list[float] | None:
+    """``--masses 26e3,26e3,...`` -> the list, or a CliError naming the bad entry."""
+    if text is None:
+        return None
+    try:
+        return [float(item) for item in text.split(",") if item.strip()]
+    except ValueError:
+        raise CliError(f"--masses must be comma-separated numbers [kg], got {text!r}") from None
+
+
 def identify(args: argparse.Namespace) -> int:
     """``mrfault identify``: calibrate the isolator on a healthy CSV, write its JSON."""
     import warnings
@@ -328,7 +338,8 @@ def identify(args: argparse.Namespace) -> int:
         # The fit's warnings are also in ident.warnings, which the summary prints.
         warnings.simplefilter("ignore", UserWarning)
         ident = calibration.calibrate_csv(
-            args.measured, None, initial=initial, fixed=fixed, prior=prior
+            args.measured, None, initial=initial, fixed=fixed, prior=prior,
+            masses=_masses(args.masses), fit_mass=args.fit_mass,
         )
     label = "<stdin>" if args.measured == "-" else args.measured
     write = ident.reliable or args.accept_unreliable

@@ -305,8 +305,13 @@ def build_parser() -> argparse.ArgumentParser:
             "eqs (2)-(3) to a record of the healthy isolator, by Levenberg-Marquardt on the\n"
             "force error, and write them as a JSON object {name: value} holding every\n"
             "parameter (IsolatorParams.to_json), for 'mrfault detect --params'.\n\n"
-            "HEALTHY.csv: as for 'mrfault detect' (columns t, x, v, phi; units in the\n"
-            "header converted to SI; uniform time; at least 16 samples). The design\n"
+            "HEALTHY.csv: a header naming t and the columns of one sensor set, as\n"
+            "mf.identify takes them (docs/sensors.md): t, x, v, phi (the paper's);\n"
+            "t, x, phi (a laboratory: v derived from x); t, x, a_base, a_ground (a\n"
+            "building; floors as a_floor_1, a_floor_2, ... with --masses); t, a_base,\n"
+            "a_ground (accelerometers only). Units in the header are converted to SI\n"
+            "(x [mm], phi [kN], a_base [g], ...); uniform time; at least 16 samples.\n"
+            "Every set but the paper's goes through the detector's own front end. The design\n"
             "values are the starting point and the values of the fixed parameters: the\n"
             "paper's, or --initial FILE, then any parameter flag on top of them.\n\n"
             "Prints the fitted parameters with their standard errors, the rms force\n"
@@ -326,7 +331,18 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument(
         "measured",
         metavar="HEALTHY.csv",
-        help="CSV with columns t, x, v, phi of the healthy isolator ('-' for standard input)",
+        help="CSV with t and one sensor set's columns of the healthy isolator ('-' for "
+        "standard input)",
+    )
+    ident.add_argument(
+        "--masses",
+        metavar="M0,M1,...",
+        help="with floor columns a_floor_k: [base slab, storey 1, ...] masses [kg]",
+    )
+    ident.add_argument(
+        "--fit-mass",
+        action="store_true",
+        help="with accelerations: fit the mass m, kappa held at its design value",
     )
     ident.add_argument(
         "-o",

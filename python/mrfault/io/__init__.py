@@ -62,6 +62,7 @@ __all__ = [
     "CORE_TIME_RTOL",
     "G_STANDARD",
     "MEASURED_COLUMNS",
+    "SENSOR_COLUMNS",
     "TIME_RTOL",
     "UNITS",
     "read_measurements",
@@ -127,8 +128,17 @@ _QUANTITY = {
     "x": "length",
     "v": "velocity",
     "phi": "force",
+    "a_base": "acceleration",
+    "a_ground": "acceleration",
     "delta_a": "dimensionless",
 }
+
+#: The columns of any sensor set (docs/sensors.md) a measurement file may hold besides
+#: ``t``; floors as ``a_floor_1``, ``a_floor_2``, ... (storey 1 first), returned stacked
+#: as ``a_floors`` of shape ``(n, storeys)``.
+SENSOR_COLUMNS: tuple[str, ...] = ("x", "v", "phi", "a_base", "a_ground", "a_floors")
+
+_FLOOR_RE = _re.compile(r"a_floor_([1-9][0-9]*)")
 
 #: Per quantity, how its units are spelled in messages (the keys of UNITS, as written).
 _SPELLED = {
@@ -336,7 +346,9 @@ def uniform_grid(
 
 
 def read_measurements(
-    source: PathLike, optional: _Iterable[str] = ("delta_a",)
+    source: PathLike,
+    optional: _Iterable[str] = ("delta_a",),
+    required: _Sequence[str] = MEASURED_COLUMNS,
 ) -> dict[str, _np.ndarray]:
     """Read the columns ``t, x, v, phi`` (and any of ``optional`` present) of a CSV file.
 
@@ -346,7 +358,13 @@ def read_measurements(
         The file, or ``"-"`` for standard input. Comma-separated, a header row first (see
         the module notes for names and units), lines starting with ``#`` skipped.
     optional : iterable of str, default ("delta_a",)
-        Further columns to return when the header has them.
+        Further columns to return when the header has them; ``"a_floors"`` takes the
+        columns ``a_floor_1, a_floor_2, ...`` (storey 1 first, numbered without a gap)
+        and returns them as one ``(n, storeys)`` array.
+    required : sequence of str, default ("t", "x", "v", "phi")
+        The columns the file must have (:data:`MEASURED_COLUMNS`, the paper's set); a
+        calibration on any sensor set asks for ``("t",)`` and takes
+        :data:`SENSOR_COLUMNS` as `optional`.
 
     Returns
     -------
@@ -365,39 +383,48 @@ def read_measurements(
     """
     label = _label(source)
     rows = _content_lines(_read_text(source))
-    wanted = tuple(MEASURED_COLUMNS) + tuple(c for c in optional if c not in MEASURED_COLUMNS)
+    required = tuple(required)
+    optional = tuple(optional)
+    wanted = required + tuple(c for c in optional if c not in required)
+    floors_wanted = "a_floors" in wanted
     if not rows:
-        raise _fail(
-            label, 1, f"empty file, expected a header row naming {', '.join(MEASURED_COLUMNS)}"
-        )
+        raise _fail(label, 1, f"empty file, expected a header row naming {', '.join(required)}")
     header_line, header_text = rows[0]
     header = _csv_fields(header_text, label, header_line)
     if all(_is_number(cell) for cell in header):
         raise _fail(
             label,
             header_line,
-            f"no header row; the first line must name the columns {', '.join(MEASURED_COLUMNS)}",
+            f"no header row; the first line must name the columns {', '.join(required)}",
         )
     index: dict[str, int] = {}
     factor: dict[str, float] = {}
     for i, cell in enumerate(header):
         name, unit = _split_cell(cell)
-        if name not in wanted:
+        is_floor = floors_wanted and _FLOOR_RE.fullmatch(name) is not None
+        if name not in wanted and not is_floor:
             continue
         if name in index:
             raise _fail(label, header_line, f"column {name!r} appears twice in the header")
         index[name] = i
-        factor[name] = unit_factor(
-            _QUANTITY.get(name, "dimensionless"), unit, f"{label}:{header_line}", cell.strip()
-        )
-    missing = [name for name in MEASURED_COLUMNS if name not in index]
+        quantity = "acceleration" if is_floor else _QUANTITY.get(name, "dimensionless")
+        factor[name] = unit_factor(quantity, unit, f"{label}:{header_line}", cell.strip())
+    missing = [name for name in required if name not in index]
     if missing:
         found = ", ".join(repr(c.strip()) for c in header)
         raise _fail(
             label,
             header_line,
             f"missing column(s) {', '.join(missing)}; the header must name "
-            f"{', '.join(MEASURED_COLUMNS)} (found: {found})",
+            f"{', '.join(required)} (found: {found})",
+        )
+    storeys = sorted(int(m.group(1)) for c in index if (m := _FLOOR_RE.fullmatch(c)))
+    if storeys != list(range(1, len(storeys) + 1)):
+        raise _fail(
+            label,
+            header_line,
+            f"floor columns a_floor_{', a_floor_'.join(map(str, storeys))}: they must be "
+            "numbered 1, 2, ... without a gap (storey 1 first)",
         )
     data = rows[1:]
     if not data:
@@ -406,6 +433,8 @@ def read_measurements(
     lines = [number for number, _ in data]
     out = {name: table[:, i] * factor[name] for i, name in enumerate(index)}
     out["t"], _ = uniform_grid(out["t"], lines, label)
+    if storeys:
+        out["a_floors"] = _np.column_stack([out.pop(f"a_floor_{k}") for k in storeys])
     return out
 
 
