@@ -299,3 +299,38 @@ def test_channel_errors_are_typed(quake):
         mf.Superstructure(masses=[1.0, 2.0], stiffness=[1.0])
     with pytest.raises(mf.ParameterError, match="superstructure"):
         mf.simulate(quake, superstructure=mf.Superstructure(masses=[2e5], stiffness=[1e7]))
+
+
+#: The channels each set takes, as docs/sensors.md lists them (the floors aside).
+SET_CHANNELS = {
+    "paper": ("x", "v", "phi"),
+    "lab": ("x", "phi"),
+    "building": ("x", "a_base", "a_ground"),
+    "accelerometers": ("a_base", "a_ground"),
+}
+SCALAR_CHANNELS = ("x", "v", "phi", "a_base", "a_ground")
+
+
+@pytest.mark.parametrize(("name", "given"), [(n, True) for n in sorted(SET_CHANNELS)]
+                         + [("paper", False)])
+def test_update_takes_exactly_the_channels_the_set_was_built_from(name, given):
+    # The constructor's choice of set and update's per-sample check read one table
+    # (SensorSet::takes): every channel of the set is needed, every other one refused,
+    # by name, and nothing is taken in by a refused call. The paper's set without
+    # `channels` is the monitor's fast path, checked alike.
+    taken = SET_CHANNELS[name]
+    mon = mf.Monitor(dt=1e-3, channels=taken if given else None)
+    assert mon.sensor_set == name
+    full = {c: 0.0 for c in taken}
+    for missing in taken:
+        with pytest.raises(mf.InputError, match=f"`{missing}`.*is missing"):
+            mon.update(**{c: 0.0 for c in taken if c != missing})
+    for extra in set(SCALAR_CHANNELS) - set(taken):
+        with pytest.raises(mf.InputError, match=f"`{extra}`.*not a channel of"):
+            mon.update(**full, **{extra: 0.0})
+    with pytest.raises(mf.InputError, match="`a_floors`"):
+        mon.update(**full, a_floors=[0.0])
+    with pytest.raises(TypeError):
+        mon.update(**full, a_floors=0.0)
+    assert mon.samples_seen == 0
+    assert mon.update(**full) is None  # taken in: warming up

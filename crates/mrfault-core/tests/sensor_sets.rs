@@ -9,7 +9,7 @@ use common::synthetic_quake;
 use mrfault_core::model::superstructure::Superstructure;
 use mrfault_core::offline::simulate_building::simulate_building;
 use mrfault_core::sensors::accelerometers::baseline_corrected;
-use mrfault_core::sensors::front_end::{Channels, FrontEnd, SensorSet, MAX_FLOORS};
+use mrfault_core::sensors::front_end::{Channel, Channels, FrontEnd, SensorSet, MAX_FLOORS};
 use mrfault_core::sensors::lab::LabFrontEnd;
 use mrfault_core::sensors::monitor::SensorMonitor;
 use mrfault_core::sensors::offline::{observer_inputs, ChannelColumns};
@@ -273,6 +273,73 @@ fn a_non_finite_channel_is_a_dropout() {
         );
         assert_eq!(outputs.len(), 100 - l);
     }
+}
+
+/// The channel combination `bits` (bit `i` for `Channel::ALL[i]`) as names.
+fn combination(bits: u32) -> Vec<&'static str> {
+    Channel::ALL
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| bits >> i & 1 == 1)
+        .map(|(_, c)| c.name())
+        .collect()
+}
+
+#[test]
+fn the_sets_are_read_from_one_table() {
+    // `SensorSet::takes` is the table `from_channels` (the monitor's constructor and
+    // detect) and the bindings' per-sample check both read: every set is found from the
+    // channels it takes, with and without its optional ones, and no combination of
+    // channels names two sets.
+    for (i, c) in Channel::ALL.iter().enumerate() {
+        assert_eq!(*c as usize, i, "Channel::ALL is in declaration order");
+    }
+    for set in SensorSet::ALL {
+        let needed = Channel::ALL
+            .iter()
+            .filter(|c| set.takes(**c) && !c.optional());
+        let names: Vec<&str> = needed.map(|c| c.name()).collect();
+        assert_eq!(
+            SensorSet::from_channels(names.iter().copied()).unwrap(),
+            (set, false)
+        );
+        let with_floors = names.iter().copied().chain(["a_floors"]);
+        let floors = SensorSet::from_channels(with_floors);
+        assert_eq!(
+            floors.ok(),
+            set.takes(Channel::AFloors).then_some((set, true))
+        );
+    }
+    for bits in 0..1u32 << Channel::ALL.len() {
+        let names = combination(bits);
+        let sets = SensorSet::ALL
+            .iter()
+            .filter(|s| {
+                Channel::ALL.iter().enumerate().all(|(i, c)| {
+                    let given = bits >> i & 1 == 1;
+                    given == s.takes(*c) || (c.optional() && !given)
+                })
+            })
+            .count();
+        assert!(sets <= 1, "{names:?} names {sets} sets");
+        assert_eq!(
+            SensorSet::from_channels(names.iter().copied()).is_ok(),
+            sets == 1,
+            "{names:?}"
+        );
+    }
+    // The refusal lists the sets as docs/sensors.md does.
+    let Err(mrfault_core::Error::Input { problem, .. }) = SensorSet::from_channels(["x"]) else {
+        panic!("[x] is no set");
+    };
+    assert!(
+        problem.ends_with(
+            "the sets are (x, v, phi) [paper], (x, phi) [lab], (x, a_base, \
+             a_ground[, a_floors]) [building] and (a_base, a_ground[, a_floors]) \
+             [accelerometers]"
+        ),
+        "{problem}"
+    );
 }
 
 #[test]

@@ -554,18 +554,7 @@ impl PyMonitor {
     ) -> PyResult<Option<PyStep>> {
         let sample = match &self.front {
             Some(front) => {
-                let channels = channels_of(
-                    py,
-                    front,
-                    [
-                        ("x", x),
-                        ("v", v),
-                        ("phi", phi),
-                        ("a_base", a_base),
-                        ("a_ground", a_ground),
-                    ],
-                    a_floors,
-                )?;
+                let channels = channels_of(py, front, [x, v, phi, a_base, a_ground], a_floors)?;
                 let front = self.front.as_mut().expect("checked above");
                 match front.push(&channels) {
                     Some(sample) => sample,
@@ -574,18 +563,7 @@ impl PyMonitor {
             }
             None => {
                 let paper = SensorFrontEnd::Paper(mrfault_core::sensors::paper::PaperFrontEnd);
-                let channels = channels_of(
-                    py,
-                    &paper,
-                    [
-                        ("x", x),
-                        ("v", v),
-                        ("phi", phi),
-                        ("a_base", a_base),
-                        ("a_ground", a_ground),
-                    ],
-                    a_floors,
-                )?;
+                let channels = channels_of(py, &paper, [x, v, phi, a_base, a_ground], a_floors)?;
                 Sample::passive(channels.x, channels.v, channels.phi)
             }
         };

@@ -1,7 +1,7 @@
 //! The sensor front ends for the bindings: channels by keyword to the observer's
 //! `x, v, Phi` (offline), and the channel checks the streaming `Monitor` shares.
 
-use mrfault_core::sensors::front_end::{Channels, SensorSet};
+use mrfault_core::sensors::front_end::{Channel, Channels, SensorSet};
 use mrfault_core::sensors::offline::{observer_inputs, ChannelColumns};
 use mrfault_core::sensors::sets::SensorFrontEnd;
 use mrfault_core::{Error, IsolatorParams};
@@ -36,23 +36,18 @@ pub(crate) fn front_end(
 }
 
 /// One sample's channels for `front`, refusing a missing channel or one the set does not
-/// take (naming it).
+/// take (naming it). `values` are `x, v, phi, a_base, a_ground`, as in [`Channel::ALL`].
 pub(crate) fn channels_of(
     py: Python<'_>,
     front: &SensorFrontEnd,
-    values: [(&'static str, Option<f64>); 5],
+    values: [Option<f64>; 5],
     a_floors: Option<Vec<f64>>,
 ) -> PyResult<Channels> {
     let set = front.set();
-    let takes = |name: &str| match set {
-        SensorSet::Paper => matches!(name, "x" | "v" | "phi"),
-        SensorSet::Lab => matches!(name, "x" | "phi"),
-        SensorSet::Building => matches!(name, "x" | "a_base" | "a_ground"),
-        SensorSet::Accelerometers => matches!(name, "a_base" | "a_ground"),
-    };
     let mut out = [f64::NAN; 5];
-    for (slot, (name, value)) in out.iter_mut().zip(values) {
-        match (takes(name), value) {
+    for ((slot, channel), value) in out.iter_mut().zip(Channel::ALL).zip(values) {
+        let name = channel.name();
+        match (set.takes(channel), value) {
             (true, Some(v)) => *slot = v,
             (true, None) => {
                 return Err(input(

@@ -96,20 +96,109 @@ pub enum SensorSet {
     Accelerometers,
 }
 
+/// A channel a sample can carry, by its name in the Python API.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Channel {
+    /// `x`: isolator displacement.
+    X,
+    /// `v`: isolator velocity.
+    V,
+    /// `phi`: isolator restoring force.
+    Phi,
+    /// `a_base`: absolute acceleration of the base slab.
+    ABase,
+    /// `a_ground`: absolute acceleration of the ground.
+    AGround,
+    /// `a_floors`: absolute accelerations of the floors above the slab.
+    AFloors,
+}
+
+impl Channel {
+    /// Every channel, in the order of the Python API's keywords (and of [`Channels`]).
+    pub const ALL: [Self; 6] = [
+        Self::X,
+        Self::V,
+        Self::Phi,
+        Self::ABase,
+        Self::AGround,
+        Self::AFloors,
+    ];
+
+    /// Its name as the Python API spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::X => "x",
+            Self::V => "v",
+            Self::Phi => "phi",
+            Self::ABase => "a_base",
+            Self::AGround => "a_ground",
+            Self::AFloors => "a_floors",
+        }
+    }
+
+    /// Whether a set that takes it can do without it (the floors: a building may have
+    /// accelerometers on its base slab only).
+    pub fn optional(self) -> bool {
+        self == Self::AFloors
+    }
+}
+
 impl SensorSet {
+    /// Every set, in the order the docs list them.
+    pub const ALL: [Self; 4] = [Self::Paper, Self::Lab, Self::Building, Self::Accelerometers];
+
+    /// Whether it takes `channel`: the one table of which channels each set reads (a
+    /// set needs every channel it takes but the [`Channel::optional`] ones).
+    pub fn takes(self, channel: Channel) -> bool {
+        use Channel::{ABase, AFloors, AGround, Phi, V, X};
+        match self {
+            Self::Paper => matches!(channel, X | V | Phi),
+            Self::Lab => matches!(channel, X | Phi),
+            Self::Building => matches!(channel, X | ABase | AGround | AFloors),
+            Self::Accelerometers => matches!(channel, ABase | AGround | AFloors),
+        }
+    }
+
+    /// Whether exactly these channels (`given[i]` for [`Channel::ALL`]`[i]`) are one of
+    /// its combinations.
+    fn accepts(self, given: [bool; 6]) -> bool {
+        Channel::ALL.iter().zip(given).all(|(&c, g)| {
+            if c.optional() {
+                !g || self.takes(c)
+            } else {
+                g == self.takes(c)
+            }
+        })
+    }
+
+    /// Its channels as the docs write them: `(x, a_base, a_ground[, a_floors])`.
+    fn channel_list(self) -> String {
+        let mut list = String::from("(");
+        for c in Channel::ALL.into_iter().filter(|&c| self.takes(c)) {
+            let sep = if list.len() > 1 { ", " } else { "" };
+            if c.optional() {
+                list += &format!("[{sep}{}]", c.name());
+            } else {
+                list += &format!("{sep}{}", c.name());
+            }
+        }
+        list + ")"
+    }
+
     /// The set a list of channel names makes, the names as in the Python API (`x`, `v`,
-    /// `phi`, `a_base`, `a_ground`, `a_floors`); the order does not matter.
+    /// `phi`, `a_base`, `a_ground`, `a_floors`); the order does not matter. The second
+    /// value says whether the floors are given.
     ///
     /// Errors: `Input` naming `channels` for an unknown name, a repeated one, or a
     /// combination that is no set (saying which channels each set takes).
     pub fn from_channels<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<(Self, bool)> {
         let mut has = [false; 6];
-        const NAMES: [&str; 6] = ["x", "v", "phi", "a_base", "a_ground", "a_floors"];
+        let all_names = Channel::ALL.map(Channel::name);
         for name in names {
-            let Some(i) = NAMES.iter().position(|n| *n == name) else {
+            let Some(i) = all_names.iter().position(|n| *n == name) else {
                 return Err(Error::Input {
                     name: "channels",
-                    problem: format!("unknown channel {name:?}; the channels are {NAMES:?}"),
+                    problem: format!("unknown channel {name:?}; the channels are {all_names:?}"),
                 });
             };
             if has[i] {
@@ -120,29 +209,27 @@ impl SensorSet {
             }
             has[i] = true;
         }
-        let [x, v, phi, a_base, a_ground, floors] = has;
-        let set = match (x, v, phi, a_base, a_ground) {
-            (true, true, true, false, false) if !floors => Self::Paper,
-            (true, false, true, false, false) if !floors => Self::Lab,
-            (true, false, false, true, true) => Self::Building,
-            (false, false, false, true, true) => Self::Accelerometers,
-            _ => {
-                let given: Vec<&str> = NAMES
-                    .iter()
-                    .zip(has)
-                    .filter_map(|(n, h)| h.then_some(*n))
-                    .collect();
-                return Err(Error::Input {
-                    name: "channels",
-                    problem: format!(
-                        "{given:?} is no sensor set; the sets are (x, v, phi) [paper], \
-                         (x, phi) [lab], (x, a_base, a_ground[, a_floors]) [building] and \
-                         (a_base, a_ground[, a_floors]) [accelerometers]"
-                    ),
-                });
-            }
-        };
-        Ok((set, floors))
+        let floors = has[Channel::AFloors as usize];
+        if let Some(set) = Self::ALL.into_iter().find(|s| s.accepts(has)) {
+            return Ok((set, floors));
+        }
+        let given: Vec<&str> = all_names
+            .iter()
+            .zip(has)
+            .filter_map(|(n, h)| h.then_some(*n))
+            .collect();
+        let sets: Vec<String> = Self::ALL
+            .iter()
+            .map(|s| format!("{} [{}]", s.channel_list(), s.name()))
+            .collect();
+        let (last, rest) = sets.split_last().expect("at least one set");
+        Err(Error::Input {
+            name: "channels",
+            problem: format!(
+                "{given:?} is no sensor set; the sets are {} and {last}",
+                rest.join(", ")
+            ),
+        })
     }
 
     /// Its name as the Python API and the docs spell it.
