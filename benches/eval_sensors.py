@@ -16,7 +16,7 @@ plant), ``building5`` (x, a_base, a_floors, a_ground, masses; 5-storey plant),
 baseline correction / causal high-pass).
 
 Prints, per set and rate: faults found within 0.5 s (1 s for the accelerometer sets) of
-dA >= 0.05 of both kinds, false alarm events and healthy hours, and the median absolute
+dA >= 0.05 (0.1 for the accelerometer sets, the issue's targets) of both kinds, false alarm events and healthy hours, and the median absolute
 size error; and the base-only force error ``rms(-m a_base - c v - Phi) / rms(Phi)`` on
 the 5-storey building. ``--quick``: two records, one seed, 1 kHz.
 """
@@ -59,6 +59,10 @@ NOISE = {"x": 1e-4, "v": 1e-3, "phi": 1e3, "a": 1e-2}
 #: Detection-delay targets of the issue's table [s].
 TARGET_DELAY = {"accel_offline": 1.0, "accel_streaming": 1.0}
 DEFAULT_DELAY = 0.5
+#: Smallest |dA| of the issue's detection target per set: 0.1 for the accelerometer
+#: sets (their threshold is 0.05), 0.05 for the others.
+TARGET_MIN_SIZE = {"accel_offline": 0.1, "accel_streaming": 0.1}
+DEFAULT_MIN_SIZE = 0.05
 
 
 def detect_set(name: str, t, meas: dict, masses) -> object:
@@ -142,7 +146,8 @@ def summarise(rows: list[dict]) -> None:
             sel = [r for r in rows if r["set"] == name and r["rate"] == rate]
             if not sel:
                 continue
-            faulty = [r for r in sel if r["kind"] is not None and abs(r["delta_a"]) >= 0.05]
+            least = TARGET_MIN_SIZE.get(name, DEFAULT_MIN_SIZE)
+            faulty = [r for r in sel if r["kind"] is not None and abs(r["delta_a"]) >= least]
             limit = TARGET_DELAY.get(name, DEFAULT_DELAY)
             found = [r for r in faulty if r["detected"] and r["delay"] <= limit]
             delays = [r["delay"] for r in faulty if r["detected"]]

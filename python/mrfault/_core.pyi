@@ -35,6 +35,10 @@ __all__ = [
     "SimulationDiverged",
     "Step",
     "Superstructure",
+    "ACCELEROMETER_MIN_VELOCITY",
+    "ACCELEROMETER_STREAMING_MIN_VELOCITY",
+    "ACCELEROMETER_THRESHOLD",
+    "LAB_MIN_VELOCITY",
     "__version__",
     "_observer_inputs",
     "_sweep",
@@ -50,6 +54,14 @@ __all__ = [
 ]
 
 __version__: str
+#: The accelerometers-only set's default alarm threshold on |dA| (both kinds).
+ACCELEROMETER_THRESHOLD: float
+#: The accelerometers-only set's default min_velocity [m/s], offline.
+ACCELEROMETER_MIN_VELOCITY: float
+#: The accelerometers-only set's default min_velocity [m/s], streaming (the Monitor's).
+ACCELEROMETER_STREAMING_MIN_VELOCITY: float
+#: The lab set's (x, phi) default min_velocity [m/s].
+LAB_MIN_VELOCITY: float
 
 _FloatArray: TypeAlias = npt.NDArray[np.float64]
 _BoolArray: TypeAlias = npt.NDArray[np.bool_]
@@ -1687,7 +1699,7 @@ class Monitor:
         lag: int = 20,
         memory: float = 0.3,
         threshold: _Threshold | None = None,
-        min_velocity: float = 0.01,
+        min_velocity: float | None = None,
         smoothing: float = 3.0,
         warmup: float = 0.5,
         confirm: float = 0.05,

@@ -28,7 +28,7 @@ def detect(
     lag: int = 20,
     memory: float = 0.3,
     threshold: Any = None,
-    min_velocity: float = 0.01,
+    min_velocity: float | None = None,
     smoothing: float = 3.0,
     warmup: float = 0.5,
     confirm: float = 0.05,
@@ -52,6 +52,8 @@ def detect(
         regression=regression, acceleration=acceleration, stage=stage,
         false_alarm_interval=false_alarm_interval, baseline=baseline, damper=damper, out=out,
     )
+    if min_velocity is None:
+        del options["min_velocity"]  # the core's default, 0.01 m/s
     given = {"a_base": a_base, "a_ground": a_ground, "a_floors": a_floors, "masses": masses}
     if all(value is None for value in given.values()) and lookahead is None:
         if x is not None and v is not None and phi is not None:
@@ -84,6 +86,19 @@ def detect(
         a_ground=a_ground, a_floors=floor_values, floors=floors, masses=masses,
         lookahead=lookahead, offline=drift == "offline",
     )
+    # The derived sets' own defaults, for the noise of their derived v and x
+    # (sensors/lab.rs, sensors/accelerometers.rs); the Monitor applies the same.
+    if _set == "accelerometers":
+        if threshold is None:
+            options["threshold"] = _core.ACCELEROMETER_THRESHOLD
+        if min_velocity is None:
+            options["min_velocity"] = (
+                _core.ACCELEROMETER_MIN_VELOCITY
+                if drift == "offline"
+                else _core.ACCELEROMETER_STREAMING_MIN_VELOCITY
+            )
+    elif _set == "lab" and min_velocity is None:
+        options["min_velocity"] = _core.LAB_MIN_VELOCITY
     return _core.detect(t_arr, x_in, v_in, phi_in, **options)
 
 
@@ -105,8 +120,15 @@ masses : array_like, optional
 lookahead : int, optional
     The lab set's half-window [samples]; 20 ms by default, at most `lag`.
 drift : {"offline", "streaming"}, default "offline"
-    The accelerometer set's drift control: baseline correction over the whole record,
-    or the causal high-pass filters of the streaming :class:`Monitor`.
+    The accelerometer set's drift control: baseline correction over the whole record
+    (the least-squares line of ``v``, then the leaky integration of ``x``), or the
+    causal high-pass filters of the streaming :class:`Monitor`. Where `threshold` and
+    `min_velocity` are not given, the derived sets decide with their own defaults
+    (docs/sensors.md says why): accelerometers only 0.05 and 0.04 m/s offline, 0.05
+    and 0.05 m/s streaming; the lab set 0.025 and 0.03 m/s; the others the paper's,
+    0.025 and 0.01 m/s (``mrfault._core.ACCELEROMETER_THRESHOLD``,
+    ``ACCELEROMETER_MIN_VELOCITY``, ``ACCELEROMETER_STREAMING_MIN_VELOCITY``,
+    ``LAB_MIN_VELOCITY``).
 """
 
 

@@ -168,9 +168,12 @@ fn offline_baseline_correction_removes_an_accelerometer_offset() {
     for (a, b) in clean.iter().zip(&offset) {
         assert!((a - b).abs() < 1e-9 * peak_x);
     }
-    // Against the truth: what a line fit cannot remove is the response's own trend,
-    // 13 % of the peak rms on this synthetic record that ends in strong motion (2-5 mm of
-    // 150-400 mm on the PEER records, benches/eval_sensors.py); 20 % fails a broken fit.
+    // Against the truth: what the correction distorts is the response's own slow trend
+    // (the line of v, and the leak of x at 0.005 Hz), 21.5 % of the peak rms on this
+    // noise-free synthetic record that ends in strong motion. The former whole-record
+    // line of x gave 13 % here but 70 mm of error before a fault that left the bearing
+    // displaced (docs/sensors.md); on the PEER records with noise the x error is 7-9 mm
+    // of 90-400 mm peaks (benches/eval_sensors.py). 25 % fails a broken integrator.
     let rms = (clean
         .iter()
         .zip(&sim.x)
@@ -178,7 +181,7 @@ fn offline_baseline_correction_removes_an_accelerometer_offset() {
         .sum::<f64>()
         / clean.len() as f64)
         .sqrt();
-    assert!(rms < 0.2 * peak_x, "rms x error {rms} of peak {peak_x}");
+    assert!(rms < 0.25 * peak_x, "rms x error {rms} of peak {peak_x}");
 }
 
 #[test]

@@ -56,6 +56,23 @@ mod verdict;
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // The derived sets' decision defaults, for mrfault.detect (sensors.py).
+    m.add(
+        "ACCELEROMETER_THRESHOLD",
+        mrfault_core::sensors::accelerometers::ACCELEROMETER_THRESHOLD,
+    )?;
+    m.add(
+        "ACCELEROMETER_MIN_VELOCITY",
+        mrfault_core::sensors::accelerometers::ACCELEROMETER_MIN_VELOCITY,
+    )?;
+    m.add(
+        "ACCELEROMETER_STREAMING_MIN_VELOCITY",
+        mrfault_core::sensors::accelerometers::ACCELEROMETER_STREAMING_MIN_VELOCITY,
+    )?;
+    m.add(
+        "LAB_MIN_VELOCITY",
+        mrfault_core::sensors::lab::LAB_MIN_VELOCITY,
+    )?;
     m.add_class::<params::PyIsolatorParams>()?;
     m.add_class::<params::PyDetectorGains>()?;
     m.add_class::<ground_motion::PyGroundMotion>()?;

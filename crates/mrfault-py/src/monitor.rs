@@ -9,10 +9,15 @@ use pyo3::prelude::*;
 
 use crate::decision_options::{stage_choice, DecisionOptions, StageChoice};
 use crate::sensors::{channels_of, front_end};
+use mrfault_core::decision::sequential::SequentialSettings;
+use mrfault_core::sensors::accelerometers::{
+    ACCELEROMETER_STREAMING_MIN_VELOCITY, ACCELEROMETER_THRESHOLD,
+};
 use mrfault_core::sensors::front_end::{FrontEnd, SensorSet};
+use mrfault_core::sensors::lab::LAB_MIN_VELOCITY;
 use mrfault_core::sensors::monitor::SensorMonitor;
 use mrfault_core::sensors::sets::SensorFrontEnd;
-use pyo3::types::{PyAny, PyBytes, PyList};
+use pyo3::types::{PyAny, PyBytes, PyFloat, PyList};
 
 use crate::arrays::samples;
 use crate::damper::PyMRDamper;
@@ -139,12 +144,15 @@ impl PyStep {
 ///     Samples between an input and its decision, in ``[3, 50]``.
 /// memory : float, default 0.3
 ///     Forgetting time constant [s] of the fault-size least squares.
-/// threshold : float or (float, float) or mapping, default 0.025
+/// threshold : float or (float, float) or mapping, optional
 ///     Alarm threshold on ``|dA|``: one number for both kinds, a pair
 ///     ``(stiffness, damping)``, or a mapping with those keys (``calibrate``'s
-///     ``thresholds``).
-/// min_velocity : float, default 0.01
-///     Least rms velocity [m/s] over the memory for any estimate.
+///     ``thresholds``). Default 0.025; 0.05 for the accelerometers-only `channels`
+///     (their integrated ``x`` carries millimetres of slow error, docs/sensors.md).
+/// min_velocity : float, optional
+///     Least rms velocity [m/s] over the memory for any estimate. Default 0.01; 0.03
+///     for the lab `channels` (``x, phi``: ``v`` derived), 0.05 for accelerometers
+///     only.
 /// smoothing : float, default 3.0
 ///     Cut-off [Hz] of the low-pass applied alike to the regressed signal and its
 ///     regressors (below the Nyquist rate ``1/(2 dt)``).
@@ -268,7 +276,7 @@ fn missing_voltage(py: Python<'_>) -> PyErr {
 #[pymethods]
 impl PyMonitor {
     #[new]
-    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, stage=None, false_alarm_interval=3.15e7, baseline=None, damper=None, max_events=1024, channels=None, masses=None, lookahead=None))]
+    #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=None, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, stage=None, false_alarm_interval=3.15e7, baseline=None, damper=None, max_events=1024, channels=None, masses=None, lookahead=None))]
     #[allow(clippy::too_many_arguments)] // the stages' keyword options
     fn new<'py>(
         py: Python<'py>,
@@ -278,7 +286,7 @@ impl PyMonitor {
         lag: usize,
         memory: f64,
         threshold: Option<Bound<'py, PyAny>>,
-        min_velocity: f64,
+        min_velocity: Option<f64>,
         smoothing: f64,
         warmup: f64,
         confirm: f64,
@@ -340,6 +348,19 @@ impl PyMonitor {
                 "`damper`: its params differ from the monitor's `params`".into(),
             ));
         }
+        // The derived sets' own decision defaults (the noise of their derived v and x:
+        // sensors/lab.rs, sensors/accelerometers.rs); the others keep the paper's.
+        let (threshold, min_velocity) = match front.as_ref().map(SensorFrontEnd::set) {
+            Some(SensorSet::Accelerometers) => (
+                threshold.or_else(|| Some(PyFloat::new(py, ACCELEROMETER_THRESHOLD).into_any())),
+                min_velocity.unwrap_or(ACCELEROMETER_STREAMING_MIN_VELOCITY),
+            ),
+            Some(SensorSet::Lab) => (threshold, min_velocity.unwrap_or(LAB_MIN_VELOCITY)),
+            _ => (
+                threshold,
+                min_velocity.unwrap_or(SequentialSettings::default().min_velocity),
+            ),
+        };
         let options = DecisionOptions {
             memory,
             threshold,

@@ -16,8 +16,18 @@
 //!   costs 6 deg of phase and, measured on El Centro and Loma Prieta, loses most
 //!   detections; 0.005 Hz keeps most of them (docs/sensors.md).
 //! - **Offline** ([`baseline_corrected`], the whole record, as record processing does):
-//!   trapezoidal integration, then the least-squares line removed from `v` (an offset or
-//!   a slow tilt of the accelerometers) and from `x`.
+//!   trapezoidal integration, the least-squares line removed from `v` (an offset or a
+//!   slow tilt of the accelerometers: exact for an offset), then `x` by the streaming
+//!   leaky integrator of that `v` (corner [`HIGH_PASS_HZ`]). `x` is not fitted over the
+//!   whole record, because an isolator's true `x` is not free of a trend: a bearing
+//!   left displaced (a fault of +0.2 damping on San Fernando 164 ends 70 mm off centre)
+//!   made the old whole-record line of `x` wrong by 70 mm *before* the fault, and raised
+//!   false alarms there (3 of 108 faulty runs, before the onset).
+//!
+//! The integrated `x` keeps millimetres of slow error (5-9 mm rms on the PEER records at
+//! 0.01 m/s^2 per accelerometer), which the stiffness test reads as a change of
+//! `alpha0 kappa x` where the motion is small; the decision stage of this set therefore
+//! uses [`ACCELEROMETER_THRESHOLD`] and [`ACCELEROMETER_MIN_VELOCITY`] by default.
 //!
 //! What each costs in detection is measured in `benches/eval_sensors.py`
 //! (docs/sensors.md).
@@ -30,6 +40,29 @@ use crate::sensors::front_end::{all_finite, Channels, FrontEnd, DROPOUT};
 
 /// Corner of the streaming high-pass filters [Hz].
 pub const HIGH_PASS_HZ: f64 = 0.005;
+
+/// The accelerometer set's default alarm threshold on `|dA|`, both kinds: twice the
+/// paper set's 0.025. Its target is faults of 0.1 and above (issue 20), and the healthy
+/// size estimates of the integrated `x` reached 0.03-0.05 in weak shaking (measured,
+/// `benches/eval_sensors.py`: with 0.025, 43-104 false alarm events in 1.19 healthy
+/// hours per rate; with this and [`ACCELEROMETER_MIN_VELOCITY`], none). Half the
+/// smallest targeted fault, so a fault of 0.1 still stands at twice the threshold.
+pub const ACCELEROMETER_THRESHOLD: f64 = 0.05;
+
+/// The accelerometer set's default `min_velocity` [m/s]: four times the paper set's
+/// 0.01, so the excitation floor of an anchored fit is 0.2 m/s rms smoothed velocity at
+/// 200 Hz (0.09 m/s at 1 kHz) instead of 0.05. The error of the integrated `x` is
+/// millimetres whatever the shaking, so its share of `x` (and the size bias it causes)
+/// falls as the motion grows: the false alarms of this set came at 0.08-0.2 m/s rms
+/// (measured, docs/sensors.md); faults raised at the Arias-quarter onset came at more.
+pub const ACCELEROMETER_MIN_VELOCITY: f64 = 0.04;
+
+/// The streaming accelerometer set's default `min_velocity` [m/s] (the `Monitor`'s, and
+/// `detect(drift="streaming")`'s): its leaky integrators leave `x` 13-25 mm of slow
+/// error, more than the offline form's 7-9 mm, and 0.04 left one false alarm in 1.19
+/// healthy hours at 200 Hz (San Fernando 254, seed 10, at 0.22 m/s rms); 0.05 none, at
+/// both rates (measured, `benches/eval_sensors.py`).
+pub const ACCELEROMETER_STREAMING_MIN_VELOCITY: f64 = 0.05;
 
 /// Causal integration of the relative acceleration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -129,8 +162,10 @@ impl FrontEnd for AccelerometerFrontEnd {
 
 /// Offline: `x` and `v` from the whole record of `a_rel` at step `dt`, into `x` and `v`
 /// (same length): trapezoidal integration from rest, the least-squares line of `v`
-/// removed, integrated again, the least-squares line of `x` removed. Non-finite samples
-/// of `a_rel` are bridged linearly for the integration and come out NaN (dropouts).
+/// removed, then `x` from that `v` by the streaming front end's leaky trapezoid
+/// (`x' = v - omega_h x`, corner [`HIGH_PASS_HZ`], from `x = 0`). Non-finite samples of
+/// `a_rel` are bridged (the last finite value held) for the integration and come out NaN
+/// (dropouts).
 pub fn baseline_corrected(dt: f64, a_rel: &[f64], x: &mut [f64], v: &mut [f64]) {
     let n = a_rel.len();
     assert!(x.len() == n && v.len() == n, "columns of one length");
@@ -150,11 +185,12 @@ pub fn baseline_corrected(dt: f64, a_rel: &[f64], x: &mut [f64], v: &mut [f64]) 
         prev_a = a;
     }
     remove_line(v);
+    // The same leak as the streaming integrator's, so that both forms treat x alike.
+    let leak = 1.0 - 2.0 * std::f64::consts::PI * HIGH_PASS_HZ * dt;
     x[0] = 0.0;
     for i in 1..n {
-        x[i] = x[i - 1] + 0.5 * dt * (v[i - 1] + v[i]);
+        x[i] = leak * x[i - 1] + 0.5 * dt * (v[i - 1] + v[i]);
     }
-    remove_line(x);
     for i in 0..n {
         if !a_rel[i].is_finite() {
             x[i] = f64::NAN;

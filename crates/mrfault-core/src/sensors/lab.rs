@@ -21,6 +21,16 @@ use crate::sensors::front_end::{Channels, FrontEnd, DROPOUT, MAX_LOOKAHEAD};
 /// Half-width of the default derivative window [s].
 pub const DEFAULT_HALF_WINDOW: f64 = 0.02;
 
+/// The lab set's default `min_velocity` [m/s]: three times the paper set's 0.01, so an
+/// anchored fit needs 0.15 m/s rms smoothed velocity at 200 Hz (0.067 m/s at 1 kHz).
+/// The derived `v` carries 1.3-2.6 mm/s of noise (1 kHz-200 Hz, an LVDT of 0.1 mm),
+/// up to 2.6 times a velocity sensor's 1 mm/s, and the one false alarm of this set in
+/// 1.19 healthy hours at 200 Hz came at 0.11 m/s rms (El Centro 270, seed 8, a
+/// stiffness size of 0.02 named by a short anchored fit). Measured
+/// (`benches/eval_sensors.py`): 0.02 keeps it, 0.03 removes it and finds 102 of 108
+/// faults within 0.5 s at 200 Hz (101 with 0.01), 105 at 1 kHz (106).
+pub const LAB_MIN_VELOCITY: f64 = 0.03;
+
 /// The default look-ahead at step `dt`: `round(DEFAULT_HALF_WINDOW / dt)`, at least 1
 /// and at most `max` (the detector's lag).
 pub fn default_lookahead(dt: f64, max: usize) -> usize {
