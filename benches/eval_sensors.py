@@ -16,9 +16,10 @@ plant), ``building5`` (x, a_base, a_floors, a_ground, masses; 5-storey plant),
 baseline correction / causal high-pass).
 
 Prints, per set and rate: faults found within 0.5 s (1 s for the accelerometer sets) of
-dA >= 0.05 (0.1 for the accelerometer sets, the issue's targets) of both kinds, false alarm events and healthy hours, and the median absolute
-size error; and the base-only force error ``rms(-m a_base - c v - Phi) / rms(Phi)`` on
-the 5-storey building. ``--quick``: two records, one seed, 1 kHz.
+dA >= 0.05 (0.1 for the accelerometer sets, the issue's targets) of both kinds, false
+alarm events and healthy hours, and the median absolute size error; and the base-only
+force error ``rms(-m a_base - c v - Phi) / rms(Phi)`` on the 5-storey building.
+``--quick``: two records, one seed, 1 kHz.
 """
 
 from __future__ import annotations

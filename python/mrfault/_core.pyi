@@ -1619,12 +1619,15 @@ class Monitor:
         Samples between an input and its decision, in ``[3, 50]``.
     memory : float, default 0.3
         Forgetting time constant [s] of the fault-size least squares.
-    threshold : float or (float, float) or mapping, default 0.025
+    threshold : float or (float, float) or mapping, optional
         Alarm threshold on ``|dA|``: one number for both kinds, a pair
         ``(stiffness, damping)``, or a mapping with those keys (``calibrate``'s
-        ``thresholds``).
-    min_velocity : float, default 0.01
-        Least rms velocity [m/s] over the memory for any estimate.
+        ``thresholds``). Default 0.025; 0.05 for the accelerometers-only `channels`
+        (their integrated ``x`` carries millimetres of slow error, docs/sensors.md).
+    min_velocity : float, optional
+        Least rms velocity [m/s] over the memory for any estimate. Default 0.01; 0.03
+        for the lab `channels` (``x, phi``: ``v`` derived), 0.05 for accelerometers
+        only.
     smoothing : float, default 3.0
         Cut-off [Hz] of the low-pass applied alike to the regressed signal and its
         regressors (below the Nyquist rate ``1/(2 dt)``).

@@ -59,7 +59,9 @@ DECISION_FLAGS = (
 )
 
 #: Defaults that the signature of mrfault.detect leaves as None, as the help shows them.
-DEFAULT_TEXT = {"threshold": "0.025"}
+#: (mf.detect leaves min_velocity None so that each sensor set picks its own; the
+#: command line's detect reads the paper's set, whose default is 0.01.)
+DEFAULT_TEXT = {"threshold": "0.025", "min_velocity": "0.01"}
 
 #: ``mrfault identify --fixed``'s default: the record chooses the free parameters (as
 #: mrfault.identify does with ``fixed=None``).
