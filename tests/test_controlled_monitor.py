@@ -123,6 +123,20 @@ def test_update_equals_update_many_and_a_pickle_continues(runs) -> None:
     assert [e.kind for e in mon.events] == [mf.Verdict.COIL]
 
 
+def test_the_decisions_only_block_keeps_the_voltages(runs) -> None:
+    # update_many(signals=False) under control: the same verdicts, sizes, voltages and
+    # merged events as the full block, the observer's signals left empty.
+    sim = runs["coil"][0]
+    full, light = mf.Monitor(damper=DAMPER), mf.Monitor(damper=DAMPER)
+    a = full.update_many(sim.x, sim.v, sim.phi, u=sim.voltage)
+    b = light.update_many(sim.x, sim.v, sim.phi, u=sim.voltage, signals=False)
+    for column in ["t", "residual", "valid", "stiffness", "damping", "verdict", "alarm", "u",
+                   "u_hat", "u_expected"]:
+        np.testing.assert_array_equal(getattr(b, column), getattr(a, column), err_msg=column)
+    assert b.f_hat.shape == (0,) and len(b) == len(a)
+    assert b.events == a.events and [e.kind for e in b.events] == [mf.Verdict.COIL]
+
+
 def test_passive_steps_have_no_voltage_and_bytes_name_their_kind() -> None:
     mon = mf.Monitor()
     for _ in range(LAG):

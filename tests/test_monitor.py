@@ -87,6 +87,35 @@ def test_update_update_many_and_detect_agree(sim: mf.Simulation, dropouts: bool)
         np.testing.assert_allclose([e.start for e in events], [e.start for e in offline.events])
 
 
+#: The columns ``update_many(signals=False)`` keeps, and the signals it leaves empty.
+DECISION_COLUMNS = ("t", "residual", "smoothed_residual", "valid", "stiffness", "damping",
+                    "verdict", "alarm")
+SIGNAL_COLUMNS = ("f_hat", "y_hat", "y_hat_dot", "x_h", "y_h", "w_h", "w_hat", "w_hat_dot",
+                  "w_h_dot")
+
+
+@pytest.mark.parametrize("dropouts", [False, True], ids=["clean", "dropouts"])
+def test_the_decisions_only_block_decides_the_same(sim: mf.Simulation, dropouts: bool) -> None:
+    # The lighter block result of a DAQ loop: the same decisions and events, bit for bit,
+    # block after block (odd block lengths, so that blocks end inside the warm-up, inside
+    # the dropout burst and inside the alarm), with the signals' arrays left empty.
+    x = gappy(sim.x) if dropouts else sim.x
+    full, light = mf.Monitor(), mf.Monitor()
+    for start in range(0, len(x), 977):
+        block = slice(start, start + 977)
+        a = full.update_many(x[block], sim.v[block], sim.phi[block])
+        b = light.update_many(x[block], sim.v[block], sim.phi[block], signals=False)
+        assert len(b) == len(a) == len(b.t)
+        for name in DECISION_COLUMNS:
+            np.testing.assert_array_equal(getattr(b, name), getattr(a, name), err_msg=name)
+        for name in SIGNAL_COLUMNS:
+            assert getattr(a, name).shape == (len(a),)
+            assert getattr(b, name).shape == (0,), name
+        assert b.events == a.events and b.dropped == a.dropped
+    assert full.events == light.events and len(light.events) >= 1
+    assert light.to_bytes() == full.to_bytes()  # the same state after the blocks
+
+
 def test_the_fault_is_one_alarm_of_the_right_kind_and_size(sim: mf.Simulation) -> None:
     res = mf.detect(sim.t, sim.x, sim.v, sim.phi)
     delta_a, start, end = FAULT

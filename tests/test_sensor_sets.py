@@ -330,7 +330,35 @@ def test_update_takes_exactly_the_channels_the_set_was_built_from(name, given):
             mon.update(**full, **{extra: 0.0})
     with pytest.raises(mf.InputError, match="`a_floors`"):
         mon.update(**full, a_floors=[0.0])
-    with pytest.raises(TypeError):
-        mon.update(**full, a_floors=0.0)
     assert mon.samples_seen == 0
     assert mon.update(**full) is None  # taken in: warming up
+
+
+def test_floor_accelerations_come_as_any_sequence_of_their_count():
+    # a_floors is read straight into the front end's fixed array (no list per sample):
+    # a list, a tuple and an array give the same decisions; a wrong count, a non-number
+    # or a non-sequence is refused by name and nothing is taken in.
+    masses = [1e5, 5.6e4]  # base slab + one storey: the paper's m = 1.56e5 kg
+    make = lambda: mf.Monitor(dt=1e-3, channels=("x", "a_base", "a_ground", "a_floors"),  # noqa: E731
+                              masses=masses)
+    rng = np.random.default_rng(7)
+    rows = rng.normal(size=(200, 4))
+    outputs = []
+    for kind in (list, tuple, np.asarray):
+        mon = make()
+        steps = [mon.update(x=r[0] * 1e-3, a_base=r[1], a_ground=r[2], a_floors=kind([r[3]]))
+                 for r in rows]
+        outputs.append([(s.residual, s.stiffness) for s in steps if s is not None])
+    assert len(outputs[0]) == 200 - 20
+    for other in outputs[1:]:
+        np.testing.assert_array_equal(np.array(other), np.array(outputs[0]))
+    mon = make()
+    with pytest.raises(mf.InputError, match="`a_floors`.*has 2 values.*1 floors"):
+        mon.update(x=0.0, a_base=0.0, a_ground=0.0, a_floors=[0.0, 0.0])
+    with pytest.raises(mf.InputError, match="`a_floors`.*is missing"):
+        mon.update(x=0.0, a_base=0.0, a_ground=0.0)
+    with pytest.raises(TypeError, match="a_floors"):
+        mon.update(x=0.0, a_base=0.0, a_ground=0.0, a_floors=["high"])
+    with pytest.raises(TypeError):
+        mon.update(x=0.0, a_base=0.0, a_ground=0.0, a_floors=0.5)
+    assert mon.samples_seen == 0

@@ -1811,6 +1811,8 @@ class Monitor:
         v: npt.ArrayLike,
         phi: npt.ArrayLike,
         u: npt.ArrayLike | None = None,
+        *,
+        signals: bool = True,
     ) -> Detection:
         """Take in a block of samples, as many calls of :meth:`update` would, bit for bit.
 
@@ -1822,6 +1824,14 @@ class Monitor:
         u : array_like, optional
             With a damper the commanded voltages [V] (required); else the control input,
             zero if omitted.
+        signals : bool, default True
+            Whether the result carries the observer's and healthy model's signals
+            (``f_hat``, ``y_hat``, ``y_hat_dot``, ``x_h``, ``y_h``, ``w_h``, ``w_hat``,
+            ``w_hat_dot``, ``w_h_dot``). False leaves those arrays empty and keeps what a
+            data-acquisition loop acts on (``t``, ``residual``, ``smoothed_residual``,
+            ``valid``, ``stiffness``, ``damping``, ``verdict``, ``alarm``, the events and,
+            with a damper, the voltages): the same decisions, bit for bit, with a fifth of
+            the memory traffic per sample (BENCHMARKS.md, "Monitor.update_many").
 
         Returns
         -------
@@ -1829,7 +1839,8 @@ class Monitor:
             The samples decided now (``lag`` fewer than given on a fresh monitor;
             ``res.t`` are their times from the first sample), with the estimates, verdicts
             and the events that changed in the block; with a damper also ``u``, ``u_hat``
-            and ``u_expected``.
+            and ``u_expected``. ``len(res)`` counts the samples decided, also when
+            ``signals=False`` leaves the signals' arrays empty.
 
         Raises
         ------

@@ -59,7 +59,7 @@ pub use decision::controlled_monitor::{ControlledMonitor, ControlledStep, Voltag
 pub use decision::estimator::{estimate_faults, EstimatorSettings, FaultEstimate, FaultEstimator};
 pub use decision::event_log::{EventLog, DEFAULT_EVENT_CAPACITY, MAX_EVENT_CAPACITY};
 pub use decision::glr::{Baseline, GlrSettings, GlrTest};
-pub use decision::monitor::{Monitor, MonitorStep};
+pub use decision::monitor::{BlockColumns, Monitor, MonitorStep};
 pub use decision::sequential::{Acceleration, Regression, SequentialSettings, SequentialTest};
 pub use decision::verdict::Verdict;
 pub use decision::voltage_test::{

@@ -1,9 +1,9 @@
 //! `Monitor`: samples in, decisions out, for data-acquisition loops; and its `Step`.
 
 use mrfault_core::{
-    AlarmEvent, BoucWenHealthyModel, ControlledMonitor, ControlledStep, CubicSplineDifferentiator,
-    Detection, Detector, EventLog, GlrTest, LyapunovObserver, Monitor, MonitorStep, Sample,
-    VoltageTestSettings, VoltageTrace, DEFAULT_EVENT_CAPACITY, DEFAULT_LAG,
+    AlarmEvent, BlockColumns, BoucWenHealthyModel, ControlledMonitor, ControlledStep,
+    CubicSplineDifferentiator, Detection, Detector, EventLog, GlrTest, LyapunovObserver, Monitor,
+    MonitorStep, Sample, VoltageTestSettings, VoltageTrace, DEFAULT_EVENT_CAPACITY, DEFAULT_LAG,
 };
 use pyo3::prelude::*;
 
@@ -550,21 +550,24 @@ impl PyMonitor {
         u: Option<f64>,
         a_base: Option<f64>,
         a_ground: Option<f64>,
-        a_floors: Option<Vec<f64>>,
+        a_floors: Option<Bound<'_, PyAny>>,
     ) -> PyResult<Option<PyStep>> {
-        let sample = match &self.front {
-            Some(front) => {
-                let channels = channels_of(py, front, [x, v, phi, a_base, a_ground], a_floors)?;
-                let front = self.front.as_mut().expect("checked above");
+        let values = [x, v, phi, a_base, a_ground];
+        let sample = match (&mut self.front, values, &a_floors) {
+            // The paper's set, the common path: no front end, no channel table.
+            (None, [Some(x), Some(v), Some(phi), None, None], None) => Sample::passive(x, v, phi),
+            (None, _, _) => {
+                // A channel missing or one the paper's set does not take: the error names it.
+                let paper = SensorFrontEnd::Paper(mrfault_core::sensors::paper::PaperFrontEnd);
+                let channels = channels_of(py, &paper, values, a_floors.as_ref())?;
+                Sample::passive(channels.x, channels.v, channels.phi)
+            }
+            (Some(front), _, _) => {
+                let channels = channels_of(py, front, values, a_floors.as_ref())?;
                 match front.push(&channels) {
                     Some(sample) => sample,
                     None => return Ok(None),
                 }
-            }
-            None => {
-                let paper = SensorFrontEnd::Paper(mrfault_core::sensors::paper::PaperFrontEnd);
-                let channels = channels_of(py, &paper, [x, v, phi, a_base, a_ground], a_floors)?;
-                Sample::passive(channels.x, channels.v, channels.phi)
             }
         };
         let (x, v, phi) = (sample.x, sample.v, sample.phi);
@@ -604,6 +607,14 @@ impl PyMonitor {
     /// u : array_like, optional
     ///     With a damper the commanded voltages [V] (required); else the control input,
     ///     zero if omitted.
+    /// signals : bool, default True
+    ///     Whether the result carries the observer's and healthy model's signals
+    ///     (``f_hat``, ``y_hat``, ``y_hat_dot``, ``x_h``, ``y_h``, ``w_h``, ``w_hat``,
+    ///     ``w_hat_dot``, ``w_h_dot``). False leaves those arrays empty and keeps what a
+    ///     data-acquisition loop acts on (``t``, ``residual``, ``smoothed_residual``,
+    ///     ``valid``, ``stiffness``, ``damping``, ``verdict``, ``alarm``, the events and,
+    ///     with a damper, the voltages): the same decisions, bit for bit, with a fifth of
+    ///     the memory traffic per sample (BENCHMARKS.md, "Monitor.update_many").
     ///
     /// Returns
     /// -------
@@ -611,7 +622,8 @@ impl PyMonitor {
     ///     The samples decided now (``lag`` fewer than given on a fresh monitor;
     ///     ``res.t`` are their times from the first sample), with the estimates, verdicts
     ///     and the events that changed in the block; with a damper also ``u``, ``u_hat``
-    ///     and ``u_expected``.
+    ///     and ``u_expected``. ``len(res)`` counts the samples decided, also when
+    ///     ``signals=False`` leaves the signals' arrays empty.
     ///
     /// Raises
     /// ------
@@ -623,7 +635,7 @@ impl PyMonitor {
     ///     If the detector's states leave their bounds.
     /// TypeError
     ///     If an array is not numeric.
-    #[pyo3(signature = (x, v, phi, u=None))]
+    #[pyo3(signature = (x, v, phi, u=None, *, signals=true))]
     fn update_many(
         &mut self,
         py: Python<'_>,
@@ -631,6 +643,7 @@ impl PyMonitor {
         v: &Bound<'_, PyAny>,
         phi: &Bound<'_, PyAny>,
         u: Option<&Bound<'_, PyAny>>,
+        signals: bool,
     ) -> PyResult<PyDetection> {
         if let Some(front) = &self.front {
             return Err(parameter_error(
@@ -644,21 +657,29 @@ impl PyMonitor {
         }
         let (x, v, phi) = (samples(x, "x")?, samples(v, "v")?, samples(phi, "phi")?);
         let u = u.map(|u| samples(u, "u")).transpose()?;
-        let mut out = Detection::with_capacity(x.len());
+        let columns = if signals {
+            BlockColumns::All
+        } else {
+            BlockColumns::Decisions
+        };
+        let mut out = Detection::for_block(x.len(), columns);
         let detach = x.len() >= DETACH_MIN_SAMPLES;
         let (result, trace) = match &mut self.inner {
             Engine::Passive(monitor) => {
-                let mut run = || monitor.update_block(&x, &v, &phi, u.as_deref(), &mut out);
+                let u = u.as_deref();
+                let mut run = || monitor.update_block_with(&x, &v, &phi, u, &mut out, columns);
                 (if detach { py.detach(run) } else { run() }, None)
             }
             Engine::Glr(monitor) => {
-                let mut run = || monitor.update_block(&x, &v, &phi, u.as_deref(), &mut out);
+                let u = u.as_deref();
+                let mut run = || monitor.update_block_with(&x, &v, &phi, u, &mut out, columns);
                 (if detach { py.detach(run) } else { run() }, None)
             }
             Engine::Controlled(monitor) => {
                 let u = u.ok_or_else(|| missing_voltage(py))?;
                 let mut trace = VoltageTrace::default();
-                let mut run = || monitor.update_block(&x, &v, &phi, &u, &mut out, &mut trace);
+                let mut run =
+                    || monitor.update_block_with(&x, &v, &phi, &u, &mut out, &mut trace, columns);
                 (if detach { py.detach(run) } else { run() }, Some(trace))
             }
         };

@@ -9,7 +9,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use crate::arrays::{samples, to_numpy};
-use crate::errors::{to_py_err, OrRaise};
+use crate::errors::{real, to_py_err, OrRaise};
 use crate::params::{params_or_default, PyIsolatorParams};
 
 /// The set named by which channels are given, and whether floors are.
@@ -36,12 +36,14 @@ pub(crate) fn front_end(
 }
 
 /// One sample's channels for `front`, refusing a missing channel or one the set does not
-/// take (naming it). `values` are `x, v, phi, a_base, a_ground`, as in [`Channel::ALL`].
+/// take (naming it). `values` are `x, v, phi, a_base, a_ground`, as in [`Channel::ALL`];
+/// `a_floors` any sequence of floats, read straight into the fixed array of [`Channels`]
+/// (no allocation per sample).
 pub(crate) fn channels_of(
     py: Python<'_>,
     front: &SensorFrontEnd,
     values: [Option<f64>; 5],
-    a_floors: Option<Vec<f64>>,
+    a_floors: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Channels> {
     let set = front.set();
     let mut out = [f64::NAN; 5];
@@ -85,14 +87,19 @@ pub(crate) fn channels_of(
                 format!("is missing: {floors} floors"),
             ))
         }
-        (n, Some(f)) if f.len() != n => {
-            return Err(input(
-                py,
-                "a_floors",
-                format!("has {} values, this monitor has {n} floors", f.len()),
-            ))
+        (n, Some(f)) => {
+            let given = f.len()?;
+            if given != n {
+                return Err(input(
+                    py,
+                    "a_floors",
+                    format!("has {given} values, this monitor has {n} floors"),
+                ));
+            }
+            for (slot, value) in ch.a_floors[..n].iter_mut().zip(f.try_iter()?) {
+                *slot = real(&value?, "a_floors")?;
+            }
         }
-        (n, Some(f)) => ch.a_floors[..n].copy_from_slice(&f),
     }
     Ok(ch)
 }

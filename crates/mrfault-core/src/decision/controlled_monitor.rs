@@ -33,7 +33,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::decision::alarm::{AlarmEvent, AlarmTracker};
 use crate::decision::event_log::EventLog;
-use crate::decision::monitor::{Monitor, MonitorStep};
+use crate::decision::monitor::{BlockColumns, Monitor, MonitorStep};
 use crate::decision::sequential::SequentialSettings;
 use crate::decision::verdict::Verdict;
 use crate::decision::voltage_test::{
@@ -333,6 +333,22 @@ impl ControlledMonitor {
         out: &mut crate::Detection,
         trace: &mut VoltageTrace,
     ) -> Result<()> {
+        self.update_block_with(x, v, phi, commanded, out, trace, BlockColumns::All)
+    }
+
+    /// [`ControlledMonitor::update_block`] filling only the `columns` chosen of `out`
+    /// (the voltages of `trace` always); the decisions and events are the same.
+    #[allow(clippy::too_many_arguments)] // the block's columns, its outputs and the choice
+    pub fn update_block_with(
+        &mut self,
+        x: &[f64],
+        v: &[f64],
+        phi: &[f64],
+        commanded: &[f64],
+        out: &mut crate::Detection,
+        trace: &mut VoltageTrace,
+        columns: BlockColumns,
+    ) -> Result<()> {
         let n = x.len();
         for (name, len) in [("v", v.len()), ("phi", phi.len()), ("u", commanded.len())] {
             if len != n {
@@ -346,7 +362,7 @@ impl ControlledMonitor {
         let result = (|| {
             for j in 0..n {
                 if let Some(c) = self.update(x[j], v[j], phi[j], commanded[j])? {
-                    out.push_step(&c.step);
+                    out.push_step(&c.step, columns);
                     out.push_events(&c.step, self.merge.alarms.open());
                     trace.u.push(c.voltage.u);
                     trace.u_hat.push(c.voltage.u_hat);

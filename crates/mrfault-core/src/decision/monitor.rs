@@ -36,6 +36,20 @@ impl MonitorStep {
     }
 }
 
+/// Which columns a streaming monitor's block result ([`Monitor::update_block_with`])
+/// fills.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BlockColumns {
+    /// Every column of a [`crate::Detection`].
+    #[default]
+    All,
+    /// What a data-acquisition loop acts on: `t`, `residual`, `smoothed_residual`,
+    /// `valid`, the sizes, `verdict`, `alarm` (and the events); the observer's and healthy
+    /// model's signals (`f_hat` to `w_h_dot`) stay empty. A fifth of the columns' memory
+    /// traffic, which is what a block result costs beyond the decisions themselves.
+    Decisions,
+}
+
 /// Detector + decision stage + alarm events, generic over every stage.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Monitor<
@@ -153,6 +167,20 @@ where
         u: Option<&[f64]>,
         out: &mut crate::Detection,
     ) -> Result<()> {
+        self.update_block_with(x, v, phi, u, out, BlockColumns::All)
+    }
+
+    /// [`Monitor::update_block`] filling only the `columns` chosen of `out` (the others
+    /// are left as they are); the decisions and events are the same.
+    pub fn update_block_with(
+        &mut self,
+        x: &[f64],
+        v: &[f64],
+        phi: &[f64],
+        u: Option<&[f64]>,
+        out: &mut crate::Detection,
+        columns: BlockColumns,
+    ) -> Result<()> {
         let n = x.len();
         let u_len = u.map_or(n, <[f64]>::len);
         for (name, len) in [("v", v.len()), ("phi", phi.len()), ("u", u_len)] {
@@ -173,7 +201,7 @@ where
                     u: u.map_or(0.0, |u| u[j]),
                 };
                 if let Some(step) = self.update(sample)? {
-                    out.push_step(&step);
+                    out.push_step(&step, columns);
                     out.push_events(&step, self.alarms.open());
                 }
             }

@@ -9,7 +9,7 @@
 
 use crate::decision::alarm::{record_event, AlarmEvent};
 use crate::decision::monitor::Monitor;
-use crate::decision::monitor::MonitorStep;
+use crate::decision::monitor::{BlockColumns, MonitorStep};
 use crate::decision::sequential::SequentialSettings;
 use crate::decision::verdict::Verdict;
 use crate::detector::spline::DEFAULT_LAG;
@@ -74,22 +74,26 @@ pub struct Detection {
 }
 
 impl Detection {
-    /// Appends one decided sample to every column; its events through
-    /// [`Detection::push_events`].
+    /// Appends one decided sample: its time, residual, validity and decision, and with
+    /// [`BlockColumns::All`] the observer's and healthy model's signals too (with
+    /// [`BlockColumns::Decisions`] those columns are left as they are: empty in a block
+    /// result). Its events go through [`Detection::push_events`].
     #[inline(always)]
-    pub(crate) fn push_step(&mut self, step: &MonitorStep) {
+    pub(crate) fn push_step(&mut self, step: &MonitorStep, columns: BlockColumns) {
         let o = &step.output;
-        let s = &o.signals;
         self.t.push(o.time);
-        self.f_hat.push(s.f_hat);
-        self.y_hat.push(s.y_hat);
-        self.y_hat_dot.push(s.y_hat_dot);
-        self.x_h.push(s.x_h);
-        self.y_h.push(s.y_h);
-        self.w_h.push(s.w_h);
-        self.w_hat.push(s.w_hat);
-        self.w_hat_dot.push(o.w_hat_dot);
-        self.w_h_dot.push(s.w_h_dot);
+        if columns == BlockColumns::All {
+            let s = &o.signals;
+            self.f_hat.push(s.f_hat);
+            self.y_hat.push(s.y_hat);
+            self.y_hat_dot.push(s.y_hat_dot);
+            self.x_h.push(s.x_h);
+            self.y_h.push(s.y_h);
+            self.w_h.push(s.w_h);
+            self.w_hat.push(s.w_hat);
+            self.w_hat_dot.push(o.w_hat_dot);
+            self.w_h_dot.push(s.w_h_dot);
+        }
         self.residual.push(o.residual);
         self.valid.push(o.valid);
         self.push_decision(step);
@@ -150,6 +154,27 @@ impl Detection {
             alarm: Vec::with_capacity(n),
             events: Vec::with_capacity(EVENTS_RESERVED),
             dropped: 0,
+        }
+    }
+
+    /// Empty columns with room for a block of `n` samples in the `columns` a monitor's
+    /// block fills ([`crate::Monitor::update_block_with`]), none in the others.
+    pub fn for_block(n: usize, columns: BlockColumns) -> Self {
+        if columns == BlockColumns::All {
+            return Self::with_capacity(n);
+        }
+        let column = || Vec::with_capacity(n);
+        Self {
+            t: column(),
+            residual: column(),
+            smoothed_residual: column(),
+            valid: Vec::with_capacity(n),
+            stiffness: column(),
+            damping: column(),
+            verdict: Vec::with_capacity(n),
+            alarm: Vec::with_capacity(n),
+            events: Vec::with_capacity(EVENTS_RESERVED),
+            ..Self::default()
         }
     }
 }
