@@ -362,3 +362,31 @@ def test_floor_accelerations_come_as_any_sequence_of_their_count():
     with pytest.raises(TypeError):
         mon.update(x=0.0, a_base=0.0, a_ground=0.0, a_floors=0.5)
     assert mon.samples_seen == 0
+
+
+def test_detect_forwards_every_option_of_the_compiled_detect(quake):
+    # mf.detect declares only the sensor sets' keywords and forwards the others to
+    # _core.detect: its signature (help, the docs) still lists every one with the
+    # compiled default, a misspelt one is refused by name on either path, and an option
+    # reaches the core on the sensor sets' path too.
+    import inspect
+    import pydoc
+
+    core = inspect.signature(mf._core.detect).parameters
+    shown = inspect.signature(mf.detect).parameters
+    options = [n for n, p in core.items() if p.kind is p.KEYWORD_ONLY]
+    assert {"memory", "stage", "baseline", "damper", "out"} <= set(options)
+    for name in options:
+        assert shown[name].kind is shown[name].KEYWORD_ONLY
+        assert shown[name].default == core[name].default, name
+    assert list(shown)[-6:] == ["a_base", "a_ground", "a_floors", "masses", "lookahead",
+                                "drift"]
+    text = pydoc.render_doc(mf.detect, renderer=pydoc.plaintext)
+    assert "memory=0.3" in text and "drift: 'str' = 'offline'" in text
+    sim, m = _scenario(quake, None, 0.0)
+    for channels in ({"x": m["x"], "v": m["v"], "phi": m["phi"]}, {"x": m["x"], "phi": m["phi"]}):
+        with pytest.raises(TypeError, match="memroy"):
+            mf.detect(sim.t, memroy=1.0, **channels)
+    lab = mf.detect(sim.t, x=m["x"], phi=m["phi"])
+    longer = mf.detect(sim.t, x=m["x"], phi=m["phi"], memory=0.6)
+    assert not np.array_equal(lab.stiffness, longer.stiffness, equal_nan=True)

@@ -7,12 +7,19 @@ detector. docs/sensors.md says which set to use for what and what each costs.
 
 from __future__ import annotations
 
+import inspect
 from typing import Any
 
 import numpy as np
 
 from . import _core
 from ._errors import InputError, ParameterError
+
+#: ``_core.detect``'s keyword options (params, gains, dt, lag, the decision stage's, damper,
+#: out) with their defaults: forwarded as they are, so that a new option of the compiled
+#: function needs nothing here.
+_CORE_PARAMETERS = inspect.signature(_core.detect).parameters
+_CORE_OPTIONS = {name: p for name, p in _CORE_PARAMETERS.items() if p.kind is p.KEYWORD_ONLY}
 
 
 def detect(
@@ -22,36 +29,19 @@ def detect(
     phi: Any = None,
     u: Any = None,
     *,
-    params: Any = None,
-    gains: Any = None,
-    dt: float | None = None,
-    lag: int = 20,
-    memory: float = 0.3,
-    threshold: Any = None,
-    min_velocity: float = 0.01,
-    smoothing: float = 3.0,
-    warmup: float = 0.5,
-    confirm: float = 0.05,
-    regression: str | None = None,
-    acceleration: str | None = None,
-    stage: str | None = None,
-    false_alarm_interval: float = 3.15e7,
-    baseline: str | None = None,
-    damper: Any = None,
-    out: Any = None,
     a_base: Any = None,
     a_ground: Any = None,
     a_floors: Any = None,
     masses: Any = None,
     lookahead: int | None = None,
     drift: str = "offline",
+    **options: Any,
 ) -> _core.Detection:
-    options: dict[str, Any] = dict(
-        params=params, gains=gains, dt=dt, lag=lag, memory=memory, threshold=threshold,
-        min_velocity=min_velocity, smoothing=smoothing, warmup=warmup, confirm=confirm,
-        regression=regression, acceleration=acceleration, stage=stage,
-        false_alarm_interval=false_alarm_interval, baseline=baseline, damper=damper, out=out,
-    )
+    unknown = sorted(set(options) - set(_CORE_OPTIONS))
+    if unknown:
+        raise TypeError(f"detect() got an unexpected keyword argument {unknown[0]!r}")
+    option = {name: p.default for name, p in _CORE_OPTIONS.items()} | options
+    params, dt, lag, damper = (option[k] for k in ("params", "dt", "lag", "damper"))
     given = {"a_base": a_base, "a_ground": a_ground, "a_floors": a_floors, "masses": masses}
     if all(value is None for value in given.values()) and lookahead is None:
         if x is not None and v is not None and phi is not None:
@@ -116,4 +106,17 @@ def _compose_doc() -> str:
     return head.rstrip("\n") + "\n" + _SENSOR_PARAMETERS + "\n" + sep.lstrip("\n") + tail
 
 
+def _compose_signature() -> inspect.Signature:
+    """The signature ``help(mf.detect)`` shows: the positional channels, every keyword
+    option of ``_core.detect`` with its default, then the sensor sets' keywords."""
+    own = inspect.signature(detect).parameters
+    positional = [p for p in own.values() if p.kind is p.POSITIONAL_OR_KEYWORD]
+    sensors = [p for p in own.values() if p.kind is p.KEYWORD_ONLY]
+    return inspect.Signature(
+        positional + list(_CORE_OPTIONS.values()) + sensors,
+        return_annotation=inspect.signature(detect).return_annotation,
+    )
+
+
 detect.__doc__ = _compose_doc()
+detect.__signature__ = _compose_signature()  # type: ignore[attr-defined]
