@@ -26,7 +26,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::sample::Sample;
 use crate::sensors::base_shear::BaseShear;
-use crate::sensors::front_end::{all_finite, Channels, FrontEnd, DROPOUT};
+use crate::sensors::front_end::{Channels, FrontEnd, DROPOUT};
+use crate::sensors::integration::Integration;
 
 /// Corner of the streaming high-pass filters [Hz].
 pub const HIGH_PASS_HZ: f64 = 0.005;
@@ -39,9 +40,7 @@ pub struct AccelerometerFrontEnd {
     /// `1 - omega_h dt`.
     leak: f64,
     /// `[x_hat, v_hat]` and the last finite `a_rel`.
-    state: [f64; 2],
-    a_prev: f64,
-    started: bool,
+    held: Integration,
 }
 
 impl AccelerometerFrontEnd {
@@ -51,9 +50,7 @@ impl AccelerometerFrontEnd {
             dt,
             shear,
             leak: 1.0 - 2.0 * std::f64::consts::PI * HIGH_PASS_HZ * dt,
-            state: [0.0; 2],
-            a_prev: 0.0,
-            started: false,
+            held: Integration::default(),
         }
     }
 }
@@ -66,10 +63,7 @@ impl AccelerometerFrontEnd {
 
     /// Whether a decoded front end fits a monitor at `dt` and is a state it can reach.
     pub(crate) fn is_consistent(&self, dt: f64) -> bool {
-        self.dt == dt
-            && self.shear.is_consistent()
-            && self.state.iter().all(|v| v.is_finite())
-            && self.a_prev.is_finite()
+        self.held.is_consistent(self.dt, &self.shear, dt)
     }
 }
 
@@ -80,20 +74,14 @@ impl FrontEnd for AccelerometerFrontEnd {
 
     #[inline]
     fn push(&mut self, c: &Channels) -> Option<Sample> {
-        let a_rel = c.a_base - c.a_ground;
-        let ok = a_rel.is_finite() && all_finite(&c.a_floors[..self.shear.floors]);
-        let a = if a_rel.is_finite() {
-            a_rel
-        } else {
-            self.a_prev
-        };
-        if !self.started {
+        let (a, ok) = self.held.relative_acceleration(c, self.shear.floors);
+        if !self.held.started {
             if !ok {
                 return Some(DROPOUT);
             }
-            self.state = [0.0; 2];
-            self.a_prev = a;
-            self.started = true;
+            self.held.state = [0.0; 2];
+            self.held.a_prev = a;
+            self.held.started = true;
             return Some(Sample::passive(
                 0.0,
                 0.0,
@@ -101,11 +89,11 @@ impl FrontEnd for AccelerometerFrontEnd {
             ));
         }
         let dt = self.dt;
-        let [x, v] = self.state;
-        let v_new = self.leak * v + 0.5 * dt * (self.a_prev + a);
+        let [x, v] = self.held.state;
+        let v_new = self.leak * v + 0.5 * dt * (self.held.a_prev + a);
         let x_new = self.leak * x + 0.5 * dt * (v + v_new);
-        self.state = [x_new, v_new];
-        self.a_prev = a;
+        self.held.state = [x_new, v_new];
+        self.held.a_prev = a;
         if !ok {
             return Some(DROPOUT);
         }
@@ -121,9 +109,7 @@ impl FrontEnd for AccelerometerFrontEnd {
     }
 
     fn reset(&mut self) {
-        self.state = [0.0; 2];
-        self.a_prev = 0.0;
-        self.started = false;
+        self.held = Integration::default();
     }
 }
 

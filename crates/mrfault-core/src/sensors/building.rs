@@ -17,7 +17,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::sample::Sample;
 use crate::sensors::base_shear::BaseShear;
-use crate::sensors::front_end::{all_finite, Channels, FrontEnd, DROPOUT};
+use crate::sensors::front_end::{Channels, FrontEnd, DROPOUT};
+use crate::sensors::integration::Integration;
 
 /// Crossover of the complementary filter [Hz].
 pub const CROSSOVER_HZ: f64 = 1.0;
@@ -33,10 +34,8 @@ pub struct BuildingFrontEnd {
     /// Correction gains per sample: `l1 dt`, `l2 dt`.
     g1: f64,
     g2: f64,
-    /// The filter's state `[x_hat, v_hat]` and the last finite `a_rel`.
-    state: [f64; 2],
-    a_prev: f64,
-    started: bool,
+    /// `[x_hat, v_hat]` and the last finite `a_rel`.
+    held: Integration,
 }
 
 impl BuildingFrontEnd {
@@ -49,9 +48,7 @@ impl BuildingFrontEnd {
             shear,
             g1: 2.0 * CROSSOVER_DAMPING * omega * dt,
             g2: omega * omega * dt,
-            state: [0.0; 2],
-            a_prev: 0.0,
-            started: false,
+            held: Integration::default(),
         }
     }
 
@@ -62,10 +59,7 @@ impl BuildingFrontEnd {
 
     /// Whether a decoded front end fits a monitor at `dt` and is a state it can reach.
     pub(crate) fn is_consistent(&self, dt: f64) -> bool {
-        self.dt == dt
-            && self.shear.is_consistent()
-            && self.state.iter().all(|v| v.is_finite())
-            && self.a_prev.is_finite()
+        self.held.is_consistent(self.dt, &self.shear, dt)
     }
 }
 
@@ -76,23 +70,16 @@ impl FrontEnd for BuildingFrontEnd {
 
     #[inline]
     fn push(&mut self, c: &Channels) -> Option<Sample> {
-        let a_rel = c.a_base - c.a_ground;
-        let floors_ok = all_finite(&c.a_floors[..self.shear.floors]);
-        let a_ok = a_rel.is_finite() && floors_ok;
-        let a = if a_rel.is_finite() {
-            a_rel
-        } else {
-            self.a_prev
-        };
+        let (a, a_ok) = self.held.relative_acceleration(c, self.shear.floors);
         let dt = self.dt;
-        if !self.started {
+        if !self.held.started {
             if !(c.x.is_finite() && a_ok) {
                 return Some(DROPOUT);
             }
             // At rest at the first good sample.
-            self.state = [c.x, 0.0];
-            self.a_prev = a;
-            self.started = true;
+            self.held.state = [c.x, 0.0];
+            self.held.a_prev = a;
+            self.held.started = true;
             return Some(Sample::passive(
                 c.x,
                 0.0,
@@ -101,16 +88,16 @@ impl FrontEnd for BuildingFrontEnd {
         }
         // Predict over the step with a_rel linear in between (trapezoid in v, its exact
         // integral in x), then correct towards the measured x.
-        let [x_hat, v_hat] = self.state;
-        let mut x_new = x_hat + dt * v_hat + dt * dt / 6.0 * (2.0 * self.a_prev + a);
-        let mut v_new = v_hat + 0.5 * dt * (self.a_prev + a);
+        let [x_hat, v_hat] = self.held.state;
+        let mut x_new = x_hat + dt * v_hat + dt * dt / 6.0 * (2.0 * self.held.a_prev + a);
+        let mut v_new = v_hat + 0.5 * dt * (self.held.a_prev + a);
         if c.x.is_finite() {
             let e = c.x - x_new;
             x_new += self.g1 * e;
             v_new += self.g2 * e;
         }
-        self.state = [x_new, v_new];
-        self.a_prev = a;
+        self.held.state = [x_new, v_new];
+        self.held.a_prev = a;
         if !(c.x.is_finite() && a_ok) {
             return Some(DROPOUT);
         }
@@ -123,8 +110,6 @@ impl FrontEnd for BuildingFrontEnd {
     }
 
     fn reset(&mut self) {
-        self.state = [0.0; 2];
-        self.a_prev = 0.0;
-        self.started = false;
+        self.held = Integration::default();
     }
 }

@@ -7,6 +7,7 @@ pub mod accelerometers;
 pub mod base_shear;
 pub mod building;
 pub mod front_end;
+mod integration;
 pub mod lab;
 pub mod monitor;
 pub mod noise;
