@@ -32,7 +32,7 @@ pub(crate) enum StageChoice {
 
 /// `stage`, `false_alarm_interval` and `baseline` as a caller wrote them, with the
 /// sequential options' `min_velocity` and `warmup`, which both stages read.
-pub(crate) fn stage_choice(
+fn stage_choice(
     py: Python<'_>,
     stage: Option<&str>,
     false_alarm_interval: f64,
@@ -143,3 +143,105 @@ fn acceleration(py: Python<'_>, name: &str) -> PyResult<Acceleration> {
         )),
     }
 }
+
+/// `stage`, `false_alarm_interval` and `baseline` exactly as a caller wrote them.
+pub(crate) struct StageOptions {
+    /// `None` for [`DEFAULT_STAGE`].
+    pub stage: Option<String>,
+    pub false_alarm_interval: f64,
+    /// `None` for `"model"`.
+    pub baseline: Option<String>,
+}
+
+impl StageOptions {
+    /// The stage chosen, reading the sequential `options` both stages share.
+    pub fn choice(&self, py: Python<'_>, options: &DecisionOptions<'_>) -> PyResult<StageChoice> {
+        stage_choice(
+            py,
+            self.stage.as_deref(),
+            self.false_alarm_interval,
+            self.baseline.as_deref(),
+            options,
+        )
+    }
+}
+
+/// A `#[pyfunction]` with the decision stage's keyword options, stated once here.
+///
+/// PyO3 reads a function's keywords from its own `#[pyo3(signature = ...)]` and its own
+/// parameter list and has no way to group several into one argument, so each function
+/// taking the options would repeat eleven of each. This macro writes both: the caller
+/// gives the signature's and the parameters' head and tail, and the names of the
+/// bindings its body receives (a [`DecisionOptions`], and with `staged` a
+/// [`StageOptions`]). `sequential` adds the sequential test's eight options
+/// (`memory` ... `acceleration`), `staged` those and the stage's three (`stage`,
+/// `false_alarm_interval`, `baseline`).
+///
+/// Not for methods: `#[pymethods]` refuses macro items (its error: "macros cannot be
+/// used as items in `#[pymethods]` impl blocks"), so `Monitor.__new__`, alone in its
+/// `impl` block's signature, spells the keywords out and builds the same two structs.
+macro_rules! with_decision_options {
+    (
+        $(#[$attr:meta])*
+        signature = ($($head:tt)*) + $kind:ident $(+ ($($tail:tt)*))?;
+        $vis:vis fn $name:ident($($params:tt)*) + $options:ident $(, $stage:ident)?
+            $(+ ($($tail_params:tt)*))? -> $ret:ty $body:block
+    ) => {
+        $crate::decision_options::with_decision_options!(@$kind
+            [$(#[$attr])*] [$($head)*] [$($($tail)*)?]
+            [$vis fn $name] [$($params)*] [$options $(, $stage)?] [$($($tail_params)*)?]
+            [$ret] $body
+        );
+    };
+    (@sequential [$(#[$attr:meta])*] [$($head:tt)*] [$($tail:tt)*] [$vis:vis fn $name:ident]
+        [$($params:tt)*] [$options:ident] [$($tail_params:tt)*] [$ret:ty] $body:block
+    ) => {
+        $(#[$attr])*
+        #[pyo3(signature = ($($head)*, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, $($tail)*))]
+        $vis fn $name(
+            $($params)*,
+            memory: f64,
+            threshold: Option<Bound<'_, PyAny>>,
+            min_velocity: f64,
+            smoothing: f64,
+            warmup: f64,
+            confirm: f64,
+            regression: Option<String>,
+            acceleration: Option<String>,
+            $($tail_params)*
+        ) -> $ret {
+            let $options = $crate::decision_options::DecisionOptions {
+                memory,
+                threshold,
+                min_velocity,
+                smoothing,
+                warmup,
+                confirm,
+                regression,
+                acceleration,
+            };
+            $body
+        }
+    };
+    (@staged [$(#[$attr:meta])*] [$($head:tt)*] [$($tail:tt)*] [$vis:vis fn $name:ident]
+        [$($params:tt)*] [$options:ident, $stage:ident] [$($tail_params:tt)*] [$ret:ty]
+        $body:block
+    ) => {
+        // The sequential options, then the stage's three, bound before the caller's body.
+        $crate::decision_options::with_decision_options!(@sequential [$(#[$attr])*]
+            [$($head)*] [stage=None, false_alarm_interval=3.15e7, baseline=None, $($tail)*]
+            [$vis fn $name] [$($params)*] [$options]
+            [stage: Option<String>, false_alarm_interval: f64, baseline: Option<String>,
+                $($tail_params)*]
+            [$ret] {
+                let $stage = $crate::decision_options::StageOptions {
+                    stage,
+                    false_alarm_interval,
+                    baseline,
+                };
+                $body
+            }
+        );
+    };
+}
+pub(crate) use with_decision_options;

@@ -8,7 +8,7 @@ use mrfault_core::{
     VoltageTestSettings, VoltageTrace,
 };
 
-use crate::decision_options::{stage_choice, DecisionOptions, StageChoice};
+use crate::decision_options::{with_decision_options, StageChoice};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyList};
@@ -308,6 +308,7 @@ fn sampling_step(t: &[f64], dt: Option<f64>) -> Result<f64, mrfault_core::Error>
     }
 }
 
+with_decision_options! {
 /// Run the paper's fault detector offline over sampled measurements ``x, v, Phi``.
 ///
 /// ::
@@ -444,8 +445,9 @@ fn sampling_step(t: &[f64], dt: Option<f64>) -> Result<f64, mrfault_core::Error>
 /// >>> res.residual.shape == sim.t.shape
 /// True
 #[pyfunction]
-#[pyo3(signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, stage=None, false_alarm_interval=3.15e7, baseline=None, damper=None, out=None))]
 #[allow(clippy::too_many_arguments)] // the signals and the stages' keyword options
+signature = (t, x, v, phi, u=None, *, params=None, gains=None, dt=None, lag=20) + staged
+    + (damper=None, out=None);
 pub fn detect(
     py: Python<'_>,
     t: &Bound<'_, PyAny>,
@@ -456,18 +458,8 @@ pub fn detect(
     params: Option<&Bound<'_, PyIsolatorParams>>,
     gains: Option<&Bound<'_, PyDetectorGains>>,
     dt: Option<f64>,
-    lag: usize,
-    memory: f64,
-    threshold: Option<Bound<'_, PyAny>>,
-    min_velocity: f64,
-    smoothing: f64,
-    warmup: f64,
-    confirm: f64,
-    regression: Option<String>,
-    acceleration: Option<String>,
-    stage: Option<String>,
-    false_alarm_interval: f64,
-    baseline: Option<String>,
+    lag: usize
+) + options, stage + (
     damper: Option<&Bound<'_, PyMRDamper>>,
     out: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Py<PyDetection>> {
@@ -526,23 +518,7 @@ pub fn detect(
         samples(phi, "phi")?,
     );
     let u = u.map(|u| samples(u, "u")).transpose()?;
-    let options = DecisionOptions {
-        memory,
-        threshold,
-        min_velocity,
-        smoothing,
-        warmup,
-        confirm,
-        regression,
-        acceleration,
-    };
-    let choice = stage_choice(
-        py,
-        stage.as_deref(),
-        false_alarm_interval,
-        baseline.as_deref(),
-        &options,
-    )?;
+    let choice = stage.choice(py, &options)?;
     let settings = options.settings(py)?;
     if let StageChoice::Glr(glr) = choice {
         if damper.is_some() {
@@ -604,4 +580,5 @@ pub fn detect(
         (d, None) => PyDetection::new(py, d)?,
     };
     Py::new(py, result)
+}
 }

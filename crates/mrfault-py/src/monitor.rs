@@ -7,7 +7,7 @@ use mrfault_core::{
 };
 use pyo3::prelude::*;
 
-use crate::decision_options::{stage_choice, DecisionOptions, StageChoice};
+use crate::decision_options::{DecisionOptions, StageChoice, StageOptions};
 use crate::sensors::{channels_of, front_end};
 use mrfault_core::sensors::front_end::{FrontEnd, SensorSet};
 use mrfault_core::sensors::monitor::SensorMonitor;
@@ -269,6 +269,8 @@ fn missing_voltage(py: Python<'_>) -> PyErr {
 impl PyMonitor {
     #[new]
     #[pyo3(signature = (*, params=None, gains=None, dt=1e-3, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None, stage=None, false_alarm_interval=3.15e7, baseline=None, damper=None, max_events=1024, channels=None, masses=None, lookahead=None))]
+    // The keywords are spelt out here: `#[pymethods]` takes no macro items, so
+    // `with_decision_options!` (decision_options.rs) cannot write them.
     #[allow(clippy::too_many_arguments)] // the stages' keyword options
     fn new<'py>(
         py: Python<'py>,
@@ -350,13 +352,12 @@ impl PyMonitor {
             regression,
             acceleration,
         };
-        let choice = stage_choice(
-            py,
-            stage.as_deref(),
+        let stage = StageOptions {
+            stage,
             false_alarm_interval,
-            baseline.as_deref(),
-            &options,
-        )?;
+            baseline,
+        };
+        let choice = stage.choice(py, &options)?;
         if front.is_some() && matches!(choice, StageChoice::Glr(_)) {
             // The sensor-set checkpoint (kind 4) holds a sequential monitor's payload.
             return Err(parameter_error(

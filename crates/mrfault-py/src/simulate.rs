@@ -13,7 +13,7 @@ use pyo3::prelude::*;
 use crate::arrays::samples;
 use crate::arrays::to_numpy;
 use crate::damper::PyMRDamper;
-use crate::decision_options::DecisionOptions;
+use crate::decision_options::with_decision_options;
 use crate::detect::PyDetection;
 use crate::errors::{parameter_error, real_arg, to_py_err, OrRaise};
 use crate::fault::PyFault;
@@ -488,6 +488,7 @@ fn control_law(
     Ok(ControlLaw::Record(samples(control, "control")?))
 }
 
+with_decision_options! {
 /// Simulate the structure and run the offline detector on it, one trajectory in one pass.
 ///
 /// The same as ``sim = simulate(ground_motion, ...)`` followed by
@@ -539,8 +540,9 @@ fn control_law(
 /// >>> len(sim) == len(res)
 /// True
 #[pyfunction]
-#[pyo3(signature = (ground_motion, *, params=None, gains=None, fault=None, dt=1e-3, duration=None, lag=20, memory=0.3, threshold=None, min_velocity=0.01, smoothing=3.0, warmup=0.5, confirm=0.05, regression=None, acceleration=None))]
 #[allow(clippy::too_many_arguments)] // the plant's and the decision stage's keyword options
+signature = (ground_motion, *, params=None, gains=None, fault=None, dt=1e-3, duration=None, lag=20)
+    + sequential;
 pub fn simulate_detect(
     py: Python<'_>,
     ground_motion: &Bound<'_, PyGroundMotion>,
@@ -549,16 +551,8 @@ pub fn simulate_detect(
     fault: Option<&Bound<'_, PyFault>>,
     #[pyo3(from_py_with = dt_arg)] dt: f64,
     #[pyo3(from_py_with = duration_arg)] duration: Option<f64>,
-    lag: usize,
-    memory: f64,
-    threshold: Option<Bound<'_, PyAny>>,
-    min_velocity: f64,
-    smoothing: f64,
-    warmup: f64,
-    confirm: f64,
-    regression: Option<String>,
-    acceleration: Option<String>,
-) -> PyResult<(PySimulation, PyDetection)> {
+    lag: usize
+) + options -> PyResult<(PySimulation, PyDetection)> {
     let params = params_or_default(params);
     let gains = gains_or_default(gains);
     let ground = &ground_motion.get().inner;
@@ -571,17 +565,7 @@ pub fn simulate_detect(
                 .into(),
         ));
     }
-    let settings = DecisionOptions {
-        memory,
-        threshold,
-        min_velocity,
-        smoothing,
-        warmup,
-        confirm,
-        regression,
-        acceleration,
-    }
-    .settings(py)?;
+    let settings = options.settings(py)?;
     let (sim, det) = py
         .detach(|| {
             simulate_detect_with(ground, &params, fault, dt, duration, |step| {
@@ -593,4 +577,5 @@ pub fn simulate_detect(
         PySimulation::new(py, sim, &params),
         PyDetection::new(py, det)?,
     ))
+}
 }

@@ -44,3 +44,76 @@ impl Integration {
             && self.a_prev.is_finite()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use serde::{Deserialize, Serialize};
+
+    use crate::sensors::accelerometers::AccelerometerFrontEnd;
+    use crate::sensors::base_shear::BaseShear;
+    use crate::sensors::building::BuildingFrontEnd;
+    use crate::sensors::front_end::{Channels, FrontEnd};
+
+    /// The building front end's fields as checkpoint format 7 first stored them, flat.
+    #[derive(Serialize, Deserialize)]
+    struct FlatBuilding {
+        dt: f64,
+        shear: BaseShear,
+        g1: f64,
+        g2: f64,
+        state: [f64; 2],
+        a_prev: f64,
+        started: bool,
+    }
+
+    /// The accelerometer front end's, likewise.
+    #[derive(Serialize, Deserialize)]
+    struct FlatAccelerometers {
+        dt: f64,
+        shear: BaseShear,
+        leak: f64,
+        state: [f64; 2],
+        a_prev: f64,
+        started: bool,
+    }
+
+    /// `value` encoded as the checkpoint encodes it (bincode), decoded as `Flat` and
+    /// encoded again: the bytes and the decoded flat value.
+    fn through<Flat: Serialize + for<'a> Deserialize<'a>>(
+        value: &impl Serialize,
+    ) -> (Vec<u8>, Vec<u8>, Flat) {
+        let bytes = bincode::serialize(value).unwrap();
+        let flat: Flat = bincode::deserialize(&bytes).unwrap();
+        let again = bincode::serialize(&flat).unwrap();
+        (bytes, again, flat)
+    }
+
+    #[test]
+    fn the_shared_state_keeps_the_checkpoint_bytes() {
+        // After a few samples (no field at its default), each front end's bytes decode as
+        // the flat layout and encode back to the same bytes, with the held a_rel where
+        // the flat layout had it.
+        let shear = BaseShear::new(1.56e5, 2.0e4, None).unwrap();
+        let mut building = BuildingFrontEnd::new(1e-3, shear);
+        let mut accelerometers = AccelerometerFrontEnd::new(1e-3, shear);
+        for k in 0..5 {
+            let c = Channels {
+                x: 1e-3 * f64::from(k),
+                a_base: 0.3 * f64::from(k),
+                a_ground: 0.1,
+                ..Channels::default()
+            };
+            building.push(&c);
+            accelerometers.push(&c);
+        }
+        let last_a_rel = 0.3 * 4.0 - 0.1;
+        let (bytes, again, flat) = through::<FlatBuilding>(&building);
+        assert_eq!(bytes, again);
+        assert!(flat.started && flat.a_prev == last_a_rel && flat.state[1] != 0.0);
+        assert!(flat.g1 > 0.0 && flat.dt == 1e-3 && flat.shear == shear);
+        let (bytes, again, flat) = through::<FlatAccelerometers>(&accelerometers);
+        assert_eq!(bytes, again);
+        assert!(flat.started && flat.a_prev == last_a_rel && flat.state[1] != 0.0);
+        assert!(flat.leak < 1.0 && flat.dt == 1e-3 && flat.shear == shear);
+    }
+}
