@@ -39,6 +39,7 @@ plugins:
             allow_inspection: false
             extensions:
               - scripts/griffe_site.py:StubOverloads
+              - scripts/griffe_site.py:ForwardedDetect
               - scripts/griffe_site.py:SphinxRoles
             docstring_style: numpy
             # A class's Parameters are its constructor's, which the stubs declare as

@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import ast
 import re
 from typing import Any
 
@@ -104,3 +105,42 @@ def _rewrite(obj: Any, seen: set[int]) -> None:
             overload.docstring.value = markdown(overload.docstring.value)
     for member in obj.members.values():
         _rewrite(member, seen)
+
+
+class ForwardedDetect(griffe.Extension):
+    """Show ``mrfault.detect`` as ``help()`` does.
+
+    ``python/mrfault/sensors.py``'s ``detect`` declares only the sensor sets' keywords and
+    forwards the rest as ``**options`` to ``_core.detect``; at import it takes that
+    function's signature and docstring (``_compose_signature``, ``_compose_doc``). The
+    site reads the code statically, so the same composition is made here from the stub:
+    the stub's keyword options in place of ``**options``, and its docstring with the
+    module's ``_SENSOR_PARAMETERS`` before ``Returns``.
+    """
+
+    def on_package(self, *, pkg: griffe.Module, **kwargs: Any) -> None:
+        """Compose ``mrfault.sensors.detect`` once the package is loaded.
+
+        Parameters
+        ----------
+        pkg : griffe.Module
+            The package.
+        **kwargs : Any
+            The hook's other arguments (the loader).
+        """
+        if pkg.name != "mrfault":
+            return
+        sensors, core = pkg["sensors"], pkg["_core"]
+        wrapper, compiled = sensors.members["detect"], core.members["detect"]
+        kinds = griffe.ParameterKind
+        own = [p for p in wrapper.parameters if p.kind is not kinds.var_keyword]
+        positional = [p for p in own if p.kind is not kinds.keyword_only]
+        sensor_keywords = [p for p in own if p.kind is kinds.keyword_only]
+        options = [p for p in compiled.parameters if p.kind is kinds.keyword_only]
+        wrapper.parameters = griffe.Parameters(*positional, *options, *sensor_keywords)
+        extra = ast.literal_eval(str(sensors.members["_SENSOR_PARAMETERS"].value))
+        head, sep, tail = compiled.docstring.value.partition("\nReturns\n-------")
+        wrapper.docstring = griffe.Docstring(
+            head.rstrip("\n") + "\n" + extra + "\n" + sep.lstrip("\n") + tail,
+            parent=wrapper,
+        )
