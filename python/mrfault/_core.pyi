@@ -35,6 +35,10 @@ __all__ = [
     "SimulationDiverged",
     "Step",
     "Superstructure",
+    "ACCELEROMETER_MIN_VELOCITY",
+    "ACCELEROMETER_STREAMING_MIN_VELOCITY",
+    "ACCELEROMETER_THRESHOLD",
+    "LAB_MIN_VELOCITY",
     "__version__",
     "_observer_inputs",
     "_sweep",
@@ -50,6 +54,14 @@ __all__ = [
 ]
 
 __version__: str
+#: The accelerometers-only set's default alarm threshold on |dA| (both kinds).
+ACCELEROMETER_THRESHOLD: float
+#: The accelerometers-only set's default min_velocity [m/s], offline.
+ACCELEROMETER_MIN_VELOCITY: float
+#: The accelerometers-only set's default min_velocity [m/s], streaming (the Monitor's).
+ACCELEROMETER_STREAMING_MIN_VELOCITY: float
+#: The lab set's (x, phi) default min_velocity [m/s].
+LAB_MIN_VELOCITY: float
 
 _FloatArray: TypeAlias = npt.NDArray[np.float64]
 _BoolArray: TypeAlias = npt.NDArray[np.bool_]
@@ -1607,12 +1619,15 @@ class Monitor:
         Samples between an input and its decision, in ``[3, 50]``.
     memory : float, default 0.3
         Forgetting time constant [s] of the fault-size least squares.
-    threshold : float or (float, float) or mapping, default 0.025
+    threshold : float or (float, float) or mapping, optional
         Alarm threshold on ``|dA|``: one number for both kinds, a pair
         ``(stiffness, damping)``, or a mapping with those keys (``calibrate``'s
-        ``thresholds``).
-    min_velocity : float, default 0.01
-        Least rms velocity [m/s] over the memory for any estimate.
+        ``thresholds``). Default 0.025; 0.05 for the accelerometers-only `channels`
+        (their integrated ``x`` carries millimetres of slow error, docs/sensors.md).
+    min_velocity : float, optional
+        Least rms velocity [m/s] over the memory for any estimate. Default 0.01; 0.03
+        for the lab `channels` (``x, phi``: ``v`` derived), 0.05 for accelerometers
+        only.
     smoothing : float, default 3.0
         Cut-off [Hz] of the low-pass applied alike to the regressed signal and its
         regressors (below the Nyquist rate ``1/(2 dt)``).
@@ -1687,7 +1702,7 @@ class Monitor:
         lag: int = 20,
         memory: float = 0.3,
         threshold: _Threshold | None = None,
-        min_velocity: float = 0.01,
+        min_velocity: float | None = None,
         smoothing: float = 3.0,
         warmup: float = 0.5,
         confirm: float = 0.05,
@@ -1831,6 +1846,8 @@ class Monitor:
         v: npt.ArrayLike,
         phi: npt.ArrayLike,
         u: npt.ArrayLike | None = None,
+        *,
+        signals: bool = True,
     ) -> Detection:
         """Take in a block of samples, as many calls of :meth:`update` would, bit for bit.
 
@@ -1842,6 +1859,14 @@ class Monitor:
         u : array_like, optional
             With a damper the commanded voltages [V] (required); else the control input,
             zero if omitted.
+        signals : bool, default True
+            Whether the result carries the observer's and healthy model's signals
+            (``f_hat``, ``y_hat``, ``y_hat_dot``, ``x_h``, ``y_h``, ``w_h``, ``w_hat``,
+            ``w_hat_dot``, ``w_h_dot``). False leaves those arrays empty and keeps what a
+            data-acquisition loop acts on (``t``, ``residual``, ``smoothed_residual``,
+            ``valid``, ``stiffness``, ``damping``, ``verdict``, ``alarm``, the events and,
+            with a damper, the voltages): the same decisions, bit for bit, with a fifth of
+            the memory traffic per sample (BENCHMARKS.md, "Monitor.update_many").
 
         Returns
         -------
@@ -1849,7 +1874,8 @@ class Monitor:
             The samples decided now (``lag`` fewer than given on a fresh monitor;
             ``res.t`` are their times from the first sample), with the estimates, verdicts
             and the events that changed in the block; with a damper also ``u``, ``u_hat``
-            and ``u_expected``.
+            and ``u_expected``. ``len(res)`` counts the samples decided, also when
+            ``signals=False`` leaves the signals' arrays empty.
 
         Raises
         ------
