@@ -140,9 +140,10 @@ impl Decision {
         smoothed: f64::NAN,
     };
 
-    /// Whether the verdict is a fault.
+    /// Whether the verdict raises an alarm (an isolator's fault, or a sensor's where a
+    /// redundant sensor set merges its verdicts in).
     pub fn alarm(&self) -> bool {
-        self.verdict.is_fault()
+        self.verdict.is_alarm()
     }
 }
 

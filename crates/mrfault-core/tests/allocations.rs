@@ -437,4 +437,39 @@ fn every_sensor_set_steps_without_allocating() {
         );
         assert_eq!(count, 0, "{} set allocates", set.name());
     }
+
+    // The redundant set (load cell and accelerometers, with its sensor test), through a
+    // load-cell gain change that raises and keeps a sensor alarm.
+    use mrfault_core::sensors::redundant::{RedundantFrontEnd, RedundantMonitor};
+    let front = RedundantFrontEnd::new(1e-3, &p, Some(&masses), 3.15e7).unwrap();
+    let monitor = Monitor::new(&p, &g, 1e-3, 20, &SequentialSettings::default()).unwrap();
+    let mut redundant = RedundantMonitor::new(front, monitor);
+    let n = run.sim.t.len();
+    let mut sensor_alarms = 0usize;
+    let count = allocations_during(|| {
+        for j in 0..100_000 {
+            let k = j % n;
+            if k == 0 {
+                redundant.reset();
+            }
+            let gain = if run.sim.t[k] > 6.0 { 1.05 } else { 1.0 };
+            let mut ch = Channels {
+                x: run.sim.x[k],
+                phi: gain * run.sim.phi[k],
+                a_base: run.a_base[k],
+                a_ground: run.a_ground[k],
+                ..Channels::default()
+            };
+            ch.a_floors[..5].copy_from_slice(&run.a_floors[k * 5..k * 5 + 5]);
+            if let Some(step) = redundant.update(&ch).unwrap() {
+                sensor_alarms +=
+                    usize::from(step.decision.verdict == mrfault_core::Verdict::Sensor);
+            }
+        }
+    });
+    eprintln!(
+        "redundant set: {count} allocations in 1e5 samples ({sensor_alarms} sensor-alarm samples)"
+    );
+    assert!(sensor_alarms > 0, "the gain change raised no sensor alarm");
+    assert_eq!(count, 0, "the redundant set allocates");
 }

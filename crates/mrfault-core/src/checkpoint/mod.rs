@@ -5,7 +5,7 @@
 //!
 //! Envelope (little-endian): magic `b"MRFAULT\0"`, format version `u32`, kind `u32`
 //! (`1` detector, `2` monitor, `3` controlled monitor, `4` monitor behind a sensor front
-//! end), payload length `u32`, payload, FNV-1a 64-bit checksum `u64`
+//! end, `5` GLR monitor, `6` monitor behind the redundant set's front end), payload length `u32`, payload, FNV-1a 64-bit checksum `u64`
 //! of everything before it. The payload is [`bincode`] (fixed-width little-endian
 //! integers) of a struct that derives serde: the construction arguments (from which every
 //! derived constant is rebuilt) followed by what evolves. Loading checks the envelope,
@@ -36,6 +36,7 @@ use crate::error::{Error, Result};
 use crate::model::mr_damper::MrDamper;
 use crate::model::params::{DetectorGains, IsolatorParams};
 use crate::sensors::monitor::SensorMonitor;
+use crate::sensors::redundant::{RedundantFrontEnd, RedundantMonitor, RedundantSnapshot};
 use crate::sensors::sets::SensorFrontEnd;
 
 const MAGIC: &[u8; 8] = b"MRFAULT\0";
@@ -58,6 +59,10 @@ const CONTROLLED_KIND: u32 = 3;
 const SENSOR_KIND: u32 = 4;
 /// A monitor with the GLR decision stage (new in version 7, so it has no migration).
 const GLR_MONITOR_KIND: u32 = 5;
+/// A [`RedundantMonitor`]: the monitor's payload, then the redundant front end with its
+/// sensor test and sensor alarms, then the sensor state of the samples awaiting their
+/// decision (new in version 7, so it has no migration).
+const REDUNDANT_KIND: u32 = 6;
 
 /// A detector's checkpoint payload.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -113,6 +118,14 @@ struct SensorPayload {
     front: SensorFrontEnd,
 }
 
+/// A redundant-set monitor's payload.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct RedundantPayload {
+    monitor: MonitorPayload,
+    front: RedundantSnapshot,
+    ring: Vec<bool>,
+}
+
 /// FNV-1a, 64 bit: small, dependency-free, and catches any corrupted byte.
 fn fnv1a(bytes: &[u8]) -> u64 {
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
@@ -137,6 +150,7 @@ fn kind_name(kind: u32) -> &'static str {
         CONTROLLED_KIND => "a controlled monitor",
         SENSOR_KIND => "a sensor-set monitor",
         GLR_MONITOR_KIND => "a GLR monitor",
+        REDUNDANT_KIND => "a redundant-set monitor",
         _ => "an unknown kind of",
     }
 }
@@ -461,5 +475,55 @@ impl SensorMonitor {
             .check_restored(monitor.dt())
             .map_err(corrupt)?;
         Ok(SensorMonitor::new(payload.front, monitor))
+    }
+}
+
+impl RedundantMonitor {
+    /// Whether `bytes` announce a redundant-set monitor's checkpoint (its kind field; the
+    /// rest is checked by [`RedundantMonitor::from_bytes`]).
+    pub fn is_checkpoint(bytes: &[u8]) -> bool {
+        bytes.len() >= HEADER_LEN
+            && &bytes[..8] == MAGIC
+            && bytes[12..16] == REDUNDANT_KIND.to_le_bytes()
+    }
+
+    /// Its complete state as bytes: the monitor, the front end with its sensor test and
+    /// sensor alarms, the sensor state of the samples awaiting their decision.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        seal(
+            REDUNDANT_KIND,
+            &RedundantPayload {
+                monitor: MonitorPayload::of(&self.monitor),
+                front: self.front.snapshot(),
+                ring: self.ring.to_vec(),
+            },
+        )
+    }
+
+    /// A redundant-set monitor restored from [`RedundantMonitor::to_bytes`]; it continues
+    /// bit-identically.
+    ///
+    /// Errors as [`Detector::from_bytes`], and `Input` naming `checkpoint` for a front end
+    /// or sensor test whose state does not fit its settings or the monitor's.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
+        let payload = match open(bytes, REDUNDANT_KIND)? {
+            (PREVIOUS_VERSION, _) => {
+                return Err(corrupt(format!(
+                    "is a version-{PREVIOUS_VERSION} redundant-set checkpoint, a kind that \
+                     version did not have"
+                )))
+            }
+            (_, payload) => decode::<RedundantPayload>(payload)?,
+        };
+        let monitor = payload.monitor.restore()?;
+        let front =
+            RedundantFrontEnd::restore(&payload.front, monitor.detector().params(), monitor.dt())
+                .map_err(corrupt)?;
+        let mut restored = RedundantMonitor::new(front, monitor);
+        if payload.ring.len() != restored.ring.len() {
+            return Err(corrupt("holds a sensor ring of the wrong length"));
+        }
+        restored.ring.copy_from_slice(&payload.ring);
+        Ok(restored)
     }
 }

@@ -24,10 +24,15 @@ pub enum Verdict {
     /// change before the data separate stiffness from damping
     /// ([`crate::decision::glr::GlrTest`]) raises this first.
     Fault = 5,
+    /// A sensor's gain changed, not the isolator: named by the redundant set's sensor
+    /// test (a load cell and accelerometers both measuring the force,
+    /// [`crate::sensors::force_paths`]); the alarm says which channel.
+    Sensor = 6,
 }
 
 impl Verdict {
-    /// Whether the verdict names a fault.
+    /// Whether the verdict names a fault of the isolator or its damper (not
+    /// [`Verdict::Sensor`]: a sensor's fault is no isolator event).
     #[inline]
     pub fn is_fault(self) -> bool {
         matches!(
@@ -40,7 +45,13 @@ impl Verdict {
         )
     }
 
-    /// The integer code (`-1` to `5`).
+    /// Whether the verdict raises an alarm: a fault of the isolator or of a sensor.
+    #[inline]
+    pub fn is_alarm(self) -> bool {
+        self.is_fault() || self == Verdict::Sensor
+    }
+
+    /// The integer code (`-1` to `6`).
     #[inline]
     pub fn code(self) -> i8 {
         self as i8
@@ -56,6 +67,7 @@ impl Verdict {
             3 => Some(Verdict::Coil),
             4 => Some(Verdict::StuckVoltage),
             5 => Some(Verdict::Fault),
+            6 => Some(Verdict::Sensor),
             _ => None,
         }
     }
@@ -70,6 +82,7 @@ impl Verdict {
             Verdict::Coil => "coil",
             Verdict::StuckVoltage => "stuck_voltage",
             Verdict::Fault => "fault",
+            Verdict::Sensor => "sensor",
         }
     }
 }

@@ -1,0 +1,475 @@
+//! The redundant set `x, phi, a_base, a_ground` (and floors with masses): a load cell and
+//! accelerometers both measure the isolator's force. The front end feeds the detector the
+//! building set's `x` and fused `v` ([`super::building`]) and the force of the path the
+//! sensor test ([`super::force_paths`]) trusts: the load cell's, unless the test names the
+//! load cell faulty, then the accelerations'. The sensor alarms it raises are its own
+//! events ([`SensorAlarm`]); the isolator's come from the monitor behind it.
+//!
+//! **How the two kinds of alarm coexist.** A sensor alarm and an isolator alarm are
+//! separate events, each opened and closed by its own test, and both may be open at once.
+//! While a sensor alarm is open the isolator is judged on the other path (single-fault
+//! assumption: the named sensor is the only faulty one), so an isolator fault during a
+//! sensor alarm is still found. The per-sample verdict names the isolator's fault when
+//! there is one, else [`Verdict::Sensor`] while a sensor alarm is open at that sample,
+//! else the isolator's verdict ([`merged_verdict`]).
+//!
+//! Causal: the front end looks no sample ahead, so the verdict on a sample combines the
+//! monitor's decision on it (`lag` samples later) with the sensor test's state at it.
+
+use std::collections::VecDeque;
+
+use serde::{Deserialize, Serialize};
+
+use crate::decision::alarm::AlarmEvent;
+use crate::decision::event_log::{DEFAULT_EVENT_CAPACITY, MAX_EVENT_CAPACITY};
+use crate::decision::monitor::{Monitor, MonitorStep};
+use crate::decision::verdict::Verdict;
+use crate::detector::spline::MAX_LAG;
+use crate::error::{Error, Result};
+use crate::model::params::IsolatorParams;
+use crate::sample::Sample;
+use crate::sensors::base_shear::BaseShear;
+use crate::sensors::building::BuildingFrontEnd;
+use crate::sensors::force_paths::{ForcePathState, ForcePathTest, PathDecision, SensorChannel};
+use crate::sensors::front_end::{Channels, FrontEnd, DROPOUT};
+use crate::sensors::offline::ChannelColumns;
+
+/// Two-sided 95 % quantile of the normal distribution, for the gain's interval.
+const Z_95: f64 = 1.959_963_984_540_054;
+
+/// One sensor alarm: the channel named and the event (kind [`Verdict::Sensor`], `delta_a`
+/// the named path's relative gain change estimate, `ci` its 95 % interval).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SensorAlarm {
+    /// The sensor named.
+    pub channel: SensorChannel,
+    /// The event; `start` is `raised` (the test dates no onset).
+    pub event: AlarmEvent,
+}
+
+/// The verdict on a sample: the isolator's fault if it names one, else
+/// [`Verdict::Sensor`] while a sensor alarm is open at the sample, else the isolator's.
+#[inline(always)]
+pub fn merged_verdict(isolator: Verdict, sensor_open: bool) -> Verdict {
+    if sensor_open && !isolator.is_fault() {
+        Verdict::Sensor
+    } else {
+        isolator
+    }
+}
+
+/// The front end of the redundant set, with its sensor test and sensor alarms.
+#[derive(Debug, PartialEq)]
+pub struct RedundantFrontEnd {
+    building: BuildingFrontEnd,
+    test: ForcePathTest,
+    dt: f64,
+    index: u64,
+    open: Option<SensorAlarm>,
+    closed: VecDeque<SensorAlarm>,
+    capacity: usize,
+    let_go: u64,
+}
+
+impl Clone for RedundantFrontEnd {
+    // Keep the whole ring, so that the copy does not allocate while it records.
+    fn clone(&self) -> Self {
+        let mut closed = VecDeque::with_capacity(self.capacity);
+        closed.extend(self.closed.iter().copied());
+        Self {
+            building: self.building.clone(),
+            closed,
+            ..*self
+        }
+    }
+}
+
+/// A [`RedundantFrontEnd`] as a checkpoint stores it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RedundantSnapshot {
+    /// The building front end (`x`, `v`, the acceleration path), settings and state.
+    pub building: BuildingFrontEnd,
+    /// The sensor test's false-alarm interval [s].
+    pub false_alarm_interval: f64,
+    /// The sensor test's state.
+    pub test: ForcePathState,
+    /// Samples taken in.
+    pub index: u64,
+    /// The open sensor alarm.
+    pub open: Option<SensorAlarm>,
+    /// Closed sensor alarms kept, oldest first, their capacity and how many were let go.
+    pub closed: Vec<SensorAlarm>,
+    /// How many closed alarms are kept.
+    pub capacity: u64,
+    /// How many older ones were let go.
+    pub let_go: u64,
+}
+
+impl RedundantFrontEnd {
+    /// The front end at step `dt` for a detector of `params`: `masses` as the building
+    /// set's ([`BaseShear::new`]; `None`: the paper's single mass), the sensor test's
+    /// false alarms at most once per `false_alarm_interval` seconds.
+    ///
+    /// Errors: `Input` naming `masses` (see [`BaseShear::new`]); `Parameter` naming
+    /// `false_alarm_interval` unless finite and above `dt`.
+    pub fn new(
+        dt: f64,
+        params: &IsolatorParams,
+        masses: Option<&[f64]>,
+        false_alarm_interval: f64,
+    ) -> Result<Self> {
+        if !(false_alarm_interval.is_finite() && false_alarm_interval > dt) {
+            return Err(Error::Parameter {
+                name: "false_alarm_interval",
+                value: false_alarm_interval,
+                bound: format!("finite and above the step dt = {dt} s"),
+            });
+        }
+        let shear = BaseShear::new(params.m, params.c, masses)?;
+        Ok(Self {
+            building: BuildingFrontEnd::new(dt, shear),
+            test: ForcePathTest::new(params, dt, false_alarm_interval),
+            dt,
+            index: 0,
+            open: None,
+            closed: VecDeque::with_capacity(DEFAULT_EVENT_CAPACITY),
+            capacity: DEFAULT_EVENT_CAPACITY,
+            let_go: 0,
+        })
+    }
+
+    /// Floor accelerometers it reads.
+    pub fn floors(&self) -> usize {
+        self.building.shear().floors
+    }
+
+    /// The sensor test.
+    pub fn test(&self) -> &ForcePathTest {
+        &self.test
+    }
+
+    /// The open sensor alarm.
+    pub fn open_alarm(&self) -> Option<&SensorAlarm> {
+        self.open.as_ref()
+    }
+
+    /// The closed sensor alarms kept, oldest first.
+    pub fn closed_alarms(&self) -> impl ExactSizeIterator<Item = &SensorAlarm> + '_ {
+        self.closed.iter()
+    }
+
+    /// How many closed sensor alarms were let go to keep the capacity.
+    pub fn let_go(&self) -> u64 {
+        self.let_go
+    }
+
+    /// Whether a sensor alarm is open now.
+    pub fn sensor_open(&self) -> bool {
+        self.open.is_some()
+    }
+
+    /// The same front end keeping `capacity` closed sensor alarms (the monitor's
+    /// `max_events`); any it held are forgotten.
+    ///
+    /// Errors: `Parameter` naming `max_events` above [`MAX_EVENT_CAPACITY`].
+    pub fn with_event_capacity(mut self, capacity: usize) -> Result<Self> {
+        if capacity > MAX_EVENT_CAPACITY {
+            return Err(Error::Parameter {
+                name: "max_events",
+                value: capacity as f64,
+                bound: format!("at most {MAX_EVENT_CAPACITY}"),
+            });
+        }
+        self.closed = VecDeque::with_capacity(capacity);
+        self.capacity = capacity;
+        self.let_go = 0;
+        Ok(self)
+    }
+
+    fn record(&mut self, alarm: SensorAlarm) {
+        if self.capacity == 0 {
+            self.let_go += 1;
+            return;
+        }
+        if self.closed.len() == self.capacity {
+            self.closed.pop_front();
+            self.let_go += 1;
+        }
+        self.closed.push_back(alarm);
+    }
+
+    /// The open alarm's event brought to the test's latest estimate.
+    fn sized(event: AlarmEvent, d: &PathDecision) -> AlarmEvent {
+        if !d.gain.is_finite() {
+            return event;
+        }
+        AlarmEvent {
+            delta_a: d.gain,
+            ci: (d.gain - Z_95 * d.stderr, d.gain + Z_95 * d.stderr),
+            ..event
+        }
+    }
+
+    fn follow(&mut self, time: f64, d: &PathDecision) {
+        if d.cleared {
+            if let Some(open) = self.open.take() {
+                self.record(SensorAlarm {
+                    event: AlarmEvent {
+                        end: Some(time),
+                        ..open.event
+                    },
+                    ..open
+                });
+            }
+        }
+        if let (true, Some(channel)) = (d.raised, d.faulty) {
+            let event = AlarmEvent {
+                kind: Verdict::Sensor,
+                start: time,
+                raised: time,
+                end: None,
+                delta_a: f64::NAN,
+                ci: (f64::NAN, f64::NAN),
+            };
+            self.open = Some(SensorAlarm {
+                channel,
+                event: Self::sized(event, d),
+            });
+        } else if let Some(open) = &mut self.open {
+            open.event = Self::sized(open.event, d);
+        }
+    }
+
+    /// The front end as a checkpoint stores it.
+    pub fn snapshot(&self) -> RedundantSnapshot {
+        RedundantSnapshot {
+            building: self.building.clone(),
+            false_alarm_interval: self.test.settings().2,
+            test: *self.test.state(),
+            index: self.index,
+            open: self.open,
+            closed: self.closed.iter().copied().collect(),
+            capacity: self.capacity as u64,
+            let_go: self.let_go,
+        }
+    }
+
+    /// The front end a checkpoint describes, for a monitor of `params` at `dt`, checked;
+    /// else what is wrong.
+    pub fn restore(
+        snapshot: &RedundantSnapshot,
+        params: &IsolatorParams,
+        dt: f64,
+    ) -> std::result::Result<Self, String> {
+        let bad = || "holds a redundant front end inconsistent with its settings".to_string();
+        if !snapshot.building.is_consistent(dt) {
+            return Err(bad());
+        }
+        let interval = snapshot.false_alarm_interval;
+        if !(interval.is_finite() && interval > dt) {
+            return Err(bad());
+        }
+        let capacity = usize::try_from(snapshot.capacity)
+            .ok()
+            .filter(|&c| c <= MAX_EVENT_CAPACITY && snapshot.closed.len() <= c)
+            .ok_or_else(bad)?;
+        let test = ForcePathTest::new(params, dt, interval)
+            .with_state(snapshot.test)
+            .ok_or_else(bad)?;
+        let alarm_ok = |a: &SensorAlarm| {
+            a.event.kind == Verdict::Sensor
+                && a.event.start.is_finite()
+                && a.event.raised.is_finite()
+        };
+        let open_ok = snapshot
+            .open
+            .as_ref()
+            .is_none_or(|a| alarm_ok(a) && a.event.end.is_none());
+        let closed_ok = snapshot
+            .closed
+            .iter()
+            .all(|a| alarm_ok(a) && a.event.end.is_some());
+        if !(open_ok && closed_ok && snapshot.open.is_some() == test.state().faulty.is_some()) {
+            return Err(bad());
+        }
+        let mut closed = VecDeque::with_capacity(capacity);
+        closed.extend(snapshot.closed.iter().copied());
+        Ok(Self {
+            building: snapshot.building.clone(),
+            test,
+            dt,
+            index: snapshot.index,
+            open: snapshot.open,
+            closed,
+            capacity,
+            let_go: snapshot.let_go,
+        })
+    }
+}
+
+impl FrontEnd for RedundantFrontEnd {
+    fn lookahead(&self) -> usize {
+        0
+    }
+
+    #[inline]
+    fn push(&mut self, c: &Channels) -> Option<Sample> {
+        let time = self.index as f64 * self.dt;
+        self.index += 1;
+        // x, the fused v and the acceleration path's force (DROPOUT if x or an
+        // acceleration is not finite).
+        let from_accelerations = self.building.push(c).unwrap_or(DROPOUT);
+        let decision = self.test.update(
+            from_accelerations.x,
+            from_accelerations.v,
+            c.phi,
+            from_accelerations.phi,
+        );
+        self.follow(time, &decision);
+        if !(from_accelerations.is_finite() && c.phi.is_finite()) {
+            return Some(DROPOUT);
+        }
+        let phi = match decision.faulty {
+            Some(SensorChannel::Phi) => from_accelerations.phi,
+            _ => c.phi,
+        };
+        Some(Sample::passive(
+            from_accelerations.x,
+            from_accelerations.v,
+            phi,
+        ))
+    }
+
+    fn drain(&mut self) -> Option<Sample> {
+        None
+    }
+
+    fn reset(&mut self) {
+        self.building.reset();
+        self.test.reset();
+        self.index = 0;
+        self.open = None;
+        self.closed.clear();
+        self.let_go = 0;
+    }
+}
+
+/// Samples whose sensor state the monitor remembers until their decision: more than the
+/// longest lag.
+const RING: usize = MAX_LAG + 1;
+
+/// The redundant front end before a [`Monitor`], the verdicts merged
+/// ([`merged_verdict`]); checkpoint kind 6.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RedundantMonitor {
+    /// The front end and its sensor test.
+    pub front: RedundantFrontEnd,
+    /// The isolator's monitor.
+    pub monitor: Monitor,
+    /// Whether a sensor alarm was open at each of the last [`RING`] samples.
+    pub(crate) ring: [bool; RING],
+}
+
+impl RedundantMonitor {
+    /// `monitor` fed by `front`.
+    pub fn new(front: RedundantFrontEnd, monitor: Monitor) -> Self {
+        Self {
+            front,
+            monitor,
+            ring: [false; RING],
+        }
+    }
+
+    /// Samples between an input and its decision.
+    pub fn lag(&self) -> usize {
+        self.monitor.lag()
+    }
+
+    /// Takes in one sample's channels; returns what is decided about the sample `lag()`
+    /// back (its verdict merged), or `None` while warming up. Errors as
+    /// [`Monitor::update`].
+    #[inline]
+    pub fn update(&mut self, channels: &Channels) -> Result<Option<MonitorStep>> {
+        let index = self.front.index as usize;
+        let Some(sample) = self.front.push(channels) else {
+            return Ok(None);
+        };
+        self.ring[index % RING] = self.front.sensor_open();
+        let Some(mut step) = self.monitor.update(sample)? else {
+            return Ok(None);
+        };
+        let open = self.ring[step.output.index as usize % RING];
+        step.decision.verdict = merged_verdict(step.decision.verdict, open);
+        Ok(Some(step))
+    }
+
+    /// Back to the freshly constructed state.
+    pub fn reset(&mut self) {
+        self.front.reset();
+        self.monitor.reset();
+        self.ring = [false; RING];
+    }
+}
+
+/// What the redundant front end makes of a whole record: the detector's inputs, whether
+/// a sensor alarm was open at each sample, and the sensor alarms (the last may be open).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RedundantInputs {
+    /// `x`, `v`, the trusted path's `Phi`.
+    pub observer: [Vec<f64>; 3],
+    /// Whether a sensor alarm was open at each sample.
+    pub sensor_open: Vec<bool>,
+    /// The sensor alarms in time order (closed ones, then the open one).
+    pub alarms: Vec<SensorAlarm>,
+}
+
+/// The record `columns` of `n` samples through `front` (reset first, and after): the same
+/// code, sample by sample, as the streaming [`RedundantMonitor`].
+///
+/// Errors: `Input` naming a column of the wrong length, or one the set needs and lacks.
+pub fn redundant_inputs(
+    front: &mut RedundantFrontEnd,
+    columns: &ChannelColumns<'_>,
+    n: usize,
+) -> Result<RedundantInputs> {
+    let floors = front.floors();
+    columns.check(n, floors)?;
+    for (name, c) in [
+        ("x", columns.x),
+        ("phi", columns.phi),
+        ("a_base", columns.a_base),
+        ("a_ground", columns.a_ground),
+    ] {
+        if c.is_none() {
+            return Err(Error::Input {
+                name,
+                problem: "is missing: the redundant set takes it".into(),
+            });
+        }
+    }
+    front.reset();
+    let mut out = RedundantInputs {
+        observer: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+        sensor_open: vec![false; n],
+        alarms: Vec::new(),
+    };
+    let mut closed_before = 0;
+    for i in 0..n {
+        let s = front.push(&columns.at(i, floors)).unwrap_or(DROPOUT);
+        out.observer[0][i] = s.x;
+        out.observer[1][i] = s.v;
+        out.observer[2][i] = s.phi;
+        out.sensor_open[i] = front.sensor_open();
+        // Every closed alarm, even beyond the ring's capacity.
+        let closed = front.closed.len() as u64 + front.let_go;
+        if closed > closed_before {
+            if let Some(last) = front.closed.back() {
+                out.alarms.push(*last);
+            }
+            closed_before = closed;
+        }
+    }
+    out.alarms.extend(front.open);
+    front.reset();
+    Ok(out)
+}
