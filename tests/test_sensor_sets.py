@@ -307,6 +307,7 @@ SET_CHANNELS = {
     "lab": ("x", "phi"),
     "building": ("x", "a_base", "a_ground"),
     "accelerometers": ("a_base", "a_ground"),
+    "redundant": ("x", "phi", "a_base", "a_ground"),
 }
 SCALAR_CHANNELS = ("x", "v", "phi", "a_base", "a_ground")
 

@@ -36,7 +36,9 @@ __all__ = [
     "Step",
     "Superstructure",
     "__version__",
+    "_merge_sensor_alarms",
     "_observer_inputs",
+    "_redundant_inputs",
     "_sweep",
     "_sweep_levels",
     "detect",
@@ -1497,6 +1499,7 @@ class Alarm:
         end: float | None,
         delta_a: float,
         ci: tuple[float, float],
+        sensor: str | None = None,
     ) -> Alarm: ...
     def to_dict(self) -> dict[str, str | float | None]:
         """The event as a plain dict, the columns of the service's ``events`` table:
@@ -1530,6 +1533,9 @@ class Alarm:
     @property
     def ci(self) -> tuple[float, float]:
         """The size's 95 % interval."""
+    @property
+    def sensor(self) -> str | None:
+        """The channel a ``SENSOR`` alarm names, None for the isolator's alarms."""
 
 @final
 class Step:
@@ -2213,6 +2219,25 @@ def simulate(
     >>> len(sim), float(sim.t[-1])
     (5001, 5.0)
     """
+def _merge_sensor_alarms(
+    res: Detection, sensor_open: Sequence[bool], alarms: Sequence[Alarm]
+) -> Detection:
+    """x"""
+def _redundant_inputs(
+    n: int,
+    *,
+    dt: float,
+    params: IsolatorParams | None = None,
+    x: npt.ArrayLike,
+    phi: npt.ArrayLike,
+    a_base: npt.ArrayLike,
+    a_ground: npt.ArrayLike,
+    a_floors: npt.ArrayLike | None = None,
+    floors: int = 0,
+    masses: npt.ArrayLike | None = None,
+    false_alarm_interval: float = 3.15e7,
+) -> tuple[_FloatArray, _FloatArray, _FloatArray, npt.NDArray[np.bool_], list[Alarm]]:
+    """x"""
 def _observer_inputs(
     n: int,
     *,

@@ -18,7 +18,10 @@ class Verdict(IntEnum):
     damper's voltage faults, named by :func:`mrfault.detect` given a ``damper``: no
     effective voltage whatever is commanded, or one stuck at another level. ``FAULT``:
     the isolator changed and the kind is not named yet (``stage="glr"`` raises it first
-    and names stiffness or damping once the data separate the two).
+    and names stiffness or damping once the data separate the two). ``SENSOR``: a sensor's
+    gain changed, not the isolator (the redundant set ``x, phi, a_base, a_ground``; the
+    alarm's ``sensor`` names the channel, docs/sensors.md); an isolator fault at the same
+    sample takes precedence in the verdict, and each has its own alarm event.
     """
 
     UNDETERMINED = -1
@@ -28,6 +31,7 @@ class Verdict(IntEnum):
     COIL = 3
     STUCK_VOLTAGE = 4
     FAULT = 5
+    SENSOR = 6
 
     def __str__(self) -> str:
         # ``Verdict.STIFFNESS`` on every Python version: 3.11 changed ``str()`` of an

@@ -97,9 +97,12 @@ COLUMNS = (
     "false_alarm_samples",
     "delta_a_error",
     "residual_rms_ratio",
+    "sensor_alarm_events",
+    "sensor",
 )
 
 _VERDICT_CODE = {"stiffness": 1, "damping": 2}  # mf.Verdict.STIFFNESS, DAMPING
+_SENSOR_CODE = 6  # mf.Verdict.SENSOR: a sensor's fault, scored apart from the isolator's
 
 #: detect's warm-up [s] when not given: the residual rms "before" starts after it.
 _DEFAULT_WARMUP = float(inspect.signature(detect).parameters["warmup"].default)
@@ -357,11 +360,18 @@ def _score(
 ) -> dict[str, Any]:
     t = np.asarray(res.t)
     verdict = np.asarray(res.verdict)
-    alarm = np.asarray(res.alarm)
+    # SENSOR (a redundant set naming a sensor's gain change) is scored apart: it is
+    # neither an isolator detection nor an isolator false alarm.
+    sensor = verdict == _SENSOR_CODE
+    alarm = np.asarray(res.alarm) & ~sensor
     dt = float(t[1] - t[0])
-    events = list(res.events)
+    sensor_events = [e for e in res.events if int(e.kind) == _SENSOR_CODE]
+    events = [e for e in res.events if int(e.kind) != _SENSOR_CODE]
     before = t < t0
-    out: dict[str, Any] = {}
+    out: dict[str, Any] = {
+        "sensor_alarm_events": len(sensor_events),
+        "sensor": sensor_events[0].sensor if sensor_events else None,
+    }
     if kind is None:
         out["false_alarm_events"] = len(events)
         out["false_alarm_samples"] = int(alarm.sum())
@@ -382,7 +392,7 @@ def _score(
         return out
     code = _VERDICT_CODE[kind]
     after = (t >= t0) & (t <= t0 + window)
-    alarmed = np.flatnonzero(after & (verdict >= 1))
+    alarmed = np.flatnonzero(after & (verdict >= 1) & ~sensor)
     out["kind_right"] = bool(alarmed.size) and int(verdict[alarmed[0]]) == code
     later = [e for e in events if t0 <= e.raised <= t0 + window]
     out["event_kind_right"] = bool(later) and int(later[0].kind) == code
@@ -471,6 +481,8 @@ def _run_chunk(job: dict[str, Any]) -> list[dict[str, Any]]:
                          dt=1.0 / SIMULATION_RATE, **options)
         for (row, _), values in zip(fused, metrics):
             row.update(zip(_KERNEL_COLUMNS, values[:-1]))
+            # The kernel runs the paper's set, which has no redundancy to name a sensor.
+            row.update(sensor_alarm_events=0, sensor=None)
             rows.append(row)
     return rows
 
@@ -589,7 +601,10 @@ def evaluate(
         noise (index in ``noise``), noise_seed (the seed the sensors used), rate [Hz],
         mismatch (index), seconds (measured length), detected, delay [s], kind_right,
         event_kind_right (None when healthy), false_alarm_events, false_alarm_samples,
-        delta_a_error, residual_rms_ratio. See the module's docstring for the rules.
+        delta_a_error, residual_rms_ratio, sensor_alarm_events and sensor (the
+        ``Verdict.SENSOR`` alarms and the channel the first names: scored apart from
+        the isolator's, none on the paper's set). See the module's docstring for the
+        rules.
 
     Raises
     ------

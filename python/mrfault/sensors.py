@@ -79,6 +79,18 @@ def detect(
             raise InputError(f"input `a_floors` is invalid: {problem}", "a_floors", problem)
         floors = af.shape[1]
         floor_values = np.ascontiguousarray(af).ravel()
+    if v is None and all(c is not None for c in (x, phi, a_base, a_ground)):
+        # The redundant set: the load cell and the accelerations both give the force.
+        if lookahead is not None:
+            problem = "the redundant set looks no sample ahead"
+            raise InputError(f"input `lookahead` is invalid: {problem}", "lookahead", problem)
+        x_in, v_in, phi_in, sensor_open, alarms = _core._redundant_inputs(
+            t_arr.size, dt=step, params=params, x=x, phi=phi, a_base=a_base,
+            a_ground=a_ground, a_floors=floor_values, floors=floors, masses=masses,
+            false_alarm_interval=false_alarm_interval,
+        )
+        res = _core.detect(t_arr, x_in, v_in, phi_in, **options)
+        return _core._merge_sensor_alarms(res, sensor_open, alarms)
     x_in, v_in, phi_in, _set = _core._observer_inputs(
         t_arr.size, dt=step, params=params, lag=lag, x=x, v=v, phi=phi, a_base=a_base,
         a_ground=a_ground, a_floors=floor_values, floors=floors, masses=masses,
@@ -94,8 +106,12 @@ _SENSOR_PARAMETERS = """a_base, a_ground : array_like, optional
     ``detect(t, x=x, a_base=ab, a_ground=ag)`` the building set (``Phi = -m a_base - c
     v``, ``v`` from ``x`` fused with ``a_base - a_ground``); ``detect(t, a_base=ab,
     a_ground=ag)`` accelerometers only (``x``, ``v`` integrated). The positional
-    ``detect(t, x, v, phi)`` is the paper's set, unchanged bit for bit. A combination of
-    channels that is no set, or a channel of another length, is an InputError.
+    ``detect(t, x, v, phi)`` is the paper's set, unchanged bit for bit.
+    ``detect(t, x=x, phi=phi, a_base=ab, a_ground=ag)`` is the redundant set: the load
+    cell and the accelerations both give the force, and a gain change of either is
+    named ``Verdict.SENSOR`` with ``alarm.sensor`` the channel (docs/sensors.md, "Sensor
+    faults"). A combination of channels that is no set, or a channel of another length,
+    is an InputError.
 a_floors : array_like, optional
     Absolute floor accelerations [m/s^2], shape ``(len(t), storeys)``, storey 1 first:
     the base shear ``Phi = -sum(m_i a_i) - c v``.

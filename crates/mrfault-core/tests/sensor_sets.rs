@@ -335,8 +335,8 @@ fn the_sets_are_read_from_one_table() {
     assert!(
         problem.ends_with(
             "the sets are (x, v, phi) [paper], (x, phi) [lab], (x, a_base, \
-             a_ground[, a_floors]) [building] and (a_base, a_ground[, a_floors]) \
-             [accelerometers]"
+             a_ground[, a_floors]) [building], (a_base, a_ground[, a_floors]) \
+             [accelerometers] and (x, phi, a_base, a_ground[, a_floors]) [redundant]"
         ),
         "{problem}"
     );

@@ -605,3 +605,56 @@ pub fn detect(
     };
     Py::new(py, result)
 }
+
+/// The redundant set's sensor alarms merged into a detection of its trusted path
+/// (internal: :func:`mrfault.detect`): each sample's verdict by the core's rule (the
+/// isolator's fault if named, else ``SENSOR`` while a sensor alarm is open at it), its
+/// ``alarm`` with it, and the sensor alarms among the events in the order they were
+/// raised. Writes into `res`'s own arrays and list and returns it.
+#[pyfunction]
+pub fn _merge_sensor_alarms<'py>(
+    py: Python<'py>,
+    res: Bound<'py, PyDetection>,
+    sensor_open: Vec<bool>,
+    alarms: Vec<Bound<'py, crate::verdict::PyAlarm>>,
+) -> PyResult<Bound<'py, PyDetection>> {
+    use mrfault_core::sensors::redundant::merged_verdict;
+    use mrfault_core::Verdict;
+    use numpy::PyArrayMethods;
+    let d = res.get();
+    if sensor_open.len() != d.len {
+        return Err(crate::errors::to_py_err(
+            py,
+            mrfault_core::Error::Input {
+                name: "sensor_open",
+                problem: format!("has {} values, the detection {}", sensor_open.len(), d.len),
+            },
+        ));
+    }
+    {
+        let verdict = d.verdict.bind(py);
+        let alarm = d.alarm.bind(py);
+        let mut verdict = verdict.readwrite();
+        let mut alarm = alarm.readwrite();
+        let (verdict, alarm) = (verdict.as_slice_mut()?, alarm.as_slice_mut()?);
+        for ((code, flag), open) in verdict.iter_mut().zip(alarm.iter_mut()).zip(&sensor_open) {
+            let isolator = Verdict::from_code(*code).unwrap_or_default();
+            let merged = merged_verdict(isolator, *open);
+            *code = merged.code();
+            *flag = merged.is_alarm();
+        }
+    }
+    let events = d.events.bind(py);
+    let mut all: Vec<Bound<'py, PyAny>> = events.iter().collect();
+    all.extend(alarms.into_iter().map(Bound::into_any));
+    let raised = |a: &Bound<'py, PyAny>| -> f64 {
+        a.cast::<crate::verdict::PyAlarm>()
+            .map_or(f64::NAN, |a| a.get().raised_at())
+    };
+    all.sort_by(|a, b| raised(a).total_cmp(&raised(b)));
+    events.del_slice(0, events.len())?;
+    for a in all {
+        events.append(a)?;
+    }
+    Ok(res)
+}

@@ -8,9 +8,10 @@ use mrfault_core::{
 use pyo3::prelude::*;
 
 use crate::decision_options::{stage_choice, DecisionOptions, StageChoice};
-use crate::sensors::{channels_of, front_end};
+use crate::sensors::{channels_of, front_end, set_channels_of};
 use mrfault_core::sensors::front_end::{FrontEnd, SensorSet};
 use mrfault_core::sensors::monitor::SensorMonitor;
+use mrfault_core::sensors::redundant::{RedundantFrontEnd, RedundantMonitor};
 use mrfault_core::sensors::sets::SensorFrontEnd;
 use pyo3::types::{PyAny, PyBytes, PyList};
 
@@ -20,7 +21,7 @@ use crate::detect::PyDetection;
 use crate::errors::{parameter_error, OrRaise};
 use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
 use crate::repr;
-use crate::verdict::{alarm_list, verdict_object};
+use crate::verdict::{alarm_list, verdict_object, PyAlarm};
 
 // The signature below spells the default lag out so that it shows in `help()`.
 const _: () = assert!(DEFAULT_LAG == 20);
@@ -222,6 +223,8 @@ enum Engine {
     Passive(Monitor),
     Glr(GlrMonitor),
     Controlled(ControlledMonitor),
+    /// The redundant set (load cell and accelerometers) with its sensor test.
+    Redundant(RedundantMonitor),
 }
 
 /// The passive monitor with the GLR decision stage.
@@ -235,6 +238,7 @@ impl Engine {
             Engine::Passive(m) => m.detector(),
             Engine::Glr(m) => m.detector(),
             Engine::Controlled(c) => c.monitor().detector(),
+            Engine::Redundant(r) => r.monitor.detector(),
         }
     }
 
@@ -244,6 +248,7 @@ impl Engine {
             Engine::Passive(m) => m.open_event(),
             Engine::Glr(m) => m.open_event(),
             Engine::Controlled(c) => c.open_event(),
+            Engine::Redundant(r) => r.monitor.open_event(),
         }
     }
 
@@ -253,6 +258,7 @@ impl Engine {
             Engine::Passive(m) => m.closed_events(),
             Engine::Glr(m) => m.closed_events(),
             Engine::Controlled(c) => c.closed_events(),
+            Engine::Redundant(r) => r.monitor.closed_events(),
         }
     }
 }
@@ -305,6 +311,54 @@ impl PyMonitor {
             Some(names) => {
                 let (set, floors) =
                     SensorSet::from_channels(names.iter().map(String::as_str)).or_raise(py)?;
+                if set == SensorSet::Redundant {
+                    if damper.is_some() || lookahead.is_some() || stage.as_deref() == Some("glr") {
+                        return Err(parameter_error(
+                            py,
+                            "`channels`: the redundant set takes the sequential stage, no \
+                             damper and no lookahead"
+                                .into(),
+                        ));
+                    }
+                    if floors != masses.is_some() {
+                        return Err(crate::errors::to_py_err(
+                            py,
+                            mrfault_core::Error::Input {
+                                name: "masses",
+                                problem: "floor accelerations need masses = [base slab, \
+                                          storey 1, ...], and masses need a_floors"
+                                    .into(),
+                            },
+                        ));
+                    }
+                    let options = DecisionOptions {
+                        memory,
+                        threshold,
+                        min_velocity,
+                        smoothing,
+                        warmup,
+                        confirm,
+                        regression,
+                        acceleration,
+                    };
+                    let settings = options.settings(py)?;
+                    let gains = gains_or_default(gains);
+                    let front = RedundantFrontEnd::new(
+                        dt,
+                        &params,
+                        masses.as_deref(),
+                        false_alarm_interval,
+                    )
+                    .and_then(|f| f.with_event_capacity(max_events))
+                    .or_raise(py)?;
+                    let monitor = Monitor::new(&params, &gains, dt, lag, &settings)
+                        .and_then(|m| m.with_event_capacity(max_events))
+                        .or_raise(py)?;
+                    return Ok(Self {
+                        inner: Engine::Redundant(RedundantMonitor::new(front, monitor)),
+                        front: None,
+                    });
+                }
                 if set == SensorSet::Paper {
                     None
                 } else {
@@ -407,12 +461,18 @@ impl PyMonitor {
     /// front end's look-ahead).
     #[getter]
     fn lag(&self) -> usize {
+        if let Engine::Redundant(r) = &self.inner {
+            return r.lag();
+        }
         self.inner.detector().lag() + self.front.as_ref().map_or(0, FrontEnd::lookahead)
     }
 
     /// The sensor set: ``"paper"``, ``"lab"``, ``"building"`` or ``"accelerometers"``.
     #[getter]
     fn sensor_set(&self) -> &'static str {
+        if matches!(self.inner, Engine::Redundant(_)) {
+            return SensorSet::Redundant.name();
+        }
         self.front.as_ref().map_or("paper", |f| f.set().name())
     }
 
@@ -461,7 +521,7 @@ impl PyMonitor {
     #[getter]
     fn damper(&self) -> Option<PyMRDamper> {
         match &self.inner {
-            Engine::Passive(_) | Engine::Glr(_) => None,
+            Engine::Passive(_) | Engine::Glr(_) | Engine::Redundant(_) => None,
             Engine::Controlled(c) => Some(PyMRDamper {
                 inner: *c.damper(),
                 params: *c.monitor().detector().params(),
@@ -474,7 +534,14 @@ impl PyMonitor {
     #[getter]
     fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let events = self.inner.closed_events().iter();
-        PyList::new(py, alarm_list(py, events.chain(self.inner.open_event()))?)
+        let mut list = alarm_list(py, events.chain(self.inner.open_event()))?;
+        if let Engine::Redundant(r) = &self.inner {
+            for a in r.front.closed_alarms().chain(r.front.open_alarm()) {
+                list.push(PyAlarm::of_sensor(py, a)?);
+            }
+            list.sort_by(|a, b| a.raised_at().total_cmp(&b.raised_at()));
+        }
+        PyList::new(py, list)
     }
 
     /// The alarm thresholds on ``|dA|`` it decides with, ``(stiffness, damping)``; None
@@ -483,6 +550,7 @@ impl PyMonitor {
     fn thresholds(&self) -> Option<(f64, f64)> {
         let settings = match &self.inner {
             Engine::Passive(m) => m.decision_stage().settings(),
+            Engine::Redundant(r) => r.monitor.decision_stage().settings(),
             Engine::Controlled(c) => c.monitor().decision_stage().settings(),
             Engine::Glr(_) => return None,
         };
@@ -499,7 +567,11 @@ impl PyMonitor {
     /// How many closed events were let go to keep ``max_events``.
     #[getter]
     fn discarded_events(&self) -> u64 {
-        self.inner.closed_events().let_go()
+        let sensor = match &self.inner {
+            Engine::Redundant(r) => r.front.let_go(),
+            _ => 0,
+        };
+        self.inner.closed_events().let_go() + sensor
     }
 
     /// Take in one sample and decide about the sample ``lag`` steps back.
@@ -552,6 +624,25 @@ impl PyMonitor {
         a_ground: Option<f64>,
         a_floors: Option<Vec<f64>>,
     ) -> PyResult<Option<PyStep>> {
+        if let Engine::Redundant(r) = &mut self.inner {
+            let channels = set_channels_of(
+                py,
+                SensorSet::Redundant,
+                r.front.floors(),
+                [x, v, phi, a_base, a_ground],
+                a_floors,
+            )?;
+            if u.is_some() {
+                return Err(parameter_error(
+                    py,
+                    "`u`: the redundant set has no control input".into(),
+                ));
+            }
+            let Some(step) = r.update(&channels).or_raise(py)? else {
+                return Ok(None);
+            };
+            return Ok(Some(PyStep::of(py, &step, None)?));
+        }
         let sample = match &self.front {
             Some(front) => {
                 let channels = channels_of(py, front, [x, v, phi, a_base, a_ground], a_floors)?;
@@ -590,6 +681,7 @@ impl PyMonitor {
                 };
                 (step.step, Some(step))
             }
+            Engine::Redundant(_) => unreachable!("decided above"),
         };
         Ok(Some(PyStep::of(py, &step, voltage.as_ref())?))
     }
@@ -632,6 +724,14 @@ impl PyMonitor {
         phi: &Bound<'_, PyAny>,
         u: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyDetection> {
+        if matches!(self.inner, Engine::Redundant(_)) {
+            return Err(parameter_error(
+                py,
+                "update_many takes the paper's set (x, v, phi); this monitor's is the \
+                 redundant set: feed it sample by sample with update(...)"
+                    .into(),
+            ));
+        }
         if let Some(front) = &self.front {
             return Err(parameter_error(
                 py,
@@ -661,6 +761,7 @@ impl PyMonitor {
                 let mut run = || monitor.update_block(&x, &v, &phi, &u, &mut out, &mut trace);
                 (if detach { py.detach(run) } else { run() }, Some(trace))
             }
+            Engine::Redundant(_) => unreachable!("refused above"),
         };
         result.or_raise(py)?;
         match trace {
@@ -688,6 +789,7 @@ impl PyMonitor {
             Engine::Glr(m) if keep_baseline => m.start_record(),
             Engine::Glr(m) => m.reset(),
             Engine::Controlled(c) => c.reset(),
+            Engine::Redundant(r) => r.reset(),
         }
     }
 
@@ -718,6 +820,7 @@ impl PyMonitor {
             (Engine::Passive(m), None) => m.to_bytes(),
             (Engine::Glr(m), _) => m.to_bytes(),
             (Engine::Controlled(c), _) => c.to_bytes(),
+            (Engine::Redundant(r), _) => r.to_bytes(),
         };
         PyBytes::new(py, &bytes)
     }
@@ -752,6 +855,11 @@ impl PyMonitor {
         } else if ControlledMonitor::is_checkpoint(data) {
             (
                 Engine::Controlled(ControlledMonitor::from_bytes(data).or_raise(py)?),
+                None,
+            )
+        } else if RedundantMonitor::is_checkpoint(data) {
+            (
+                Engine::Redundant(RedundantMonitor::from_bytes(data).or_raise(py)?),
                 None,
             )
         } else if SensorMonitor::is_checkpoint(data) {

@@ -11,6 +11,8 @@ use pyo3::prelude::*;
 use crate::arrays::{samples, to_numpy};
 use crate::errors::{to_py_err, OrRaise};
 use crate::params::{params_or_default, PyIsolatorParams};
+use crate::verdict::PyAlarm;
+use mrfault_core::sensors::redundant::{redundant_inputs, RedundantFrontEnd};
 
 /// The set named by which channels are given, and whether floors are.
 pub(crate) fn set_of(
@@ -43,7 +45,17 @@ pub(crate) fn channels_of(
     values: [Option<f64>; 5],
     a_floors: Option<Vec<f64>>,
 ) -> PyResult<Channels> {
-    let set = front.set();
+    set_channels_of(py, front.set(), front.floors(), values, a_floors)
+}
+
+/// [`channels_of`] for the set `set` with `floors` floors.
+pub(crate) fn set_channels_of(
+    py: Python<'_>,
+    set: SensorSet,
+    floors: usize,
+    values: [Option<f64>; 5],
+    a_floors: Option<Vec<f64>>,
+) -> PyResult<Channels> {
     let mut out = [f64::NAN; 5];
     for ((slot, channel), value) in out.iter_mut().zip(Channel::ALL).zip(values) {
         let name = channel.name();
@@ -66,7 +78,6 @@ pub(crate) fn channels_of(
             (false, None) => {}
         }
     }
-    let floors = front.floors();
     let mut ch = Channels {
         x: out[0],
         v: out[1],
@@ -174,5 +185,80 @@ pub fn _observer_inputs(
         to_numpy(py, v),
         to_numpy(py, phi),
         set.name(),
+    ))
+}
+
+/// `(x, v, phi, sensor_open, alarms)` of the redundant set.
+type RedundantColumns = (
+    Py<PyArray1<f64>>,
+    Py<PyArray1<f64>>,
+    Py<PyArray1<f64>>,
+    Py<PyArray1<bool>>,
+    Vec<PyAlarm>,
+);
+
+/// The redundant set's detector inputs over a record (internal: :func:`mrfault.detect`
+/// given ``x, phi, a_base, a_ground``): ``x``, the fused ``v``, the trusted path's
+/// ``phi``, whether a sensor alarm was open at each sample, and the sensor alarms.
+#[pyfunction]
+#[pyo3(signature = (n, *, dt, params=None, x, phi, a_base, a_ground, a_floors=None, floors=0, masses=None, false_alarm_interval=3.15e7))]
+#[allow(clippy::too_many_arguments)]
+pub fn _redundant_inputs(
+    py: Python<'_>,
+    n: usize,
+    dt: f64,
+    params: Option<&Bound<'_, PyIsolatorParams>>,
+    x: &Bound<'_, PyAny>,
+    phi: &Bound<'_, PyAny>,
+    a_base: &Bound<'_, PyAny>,
+    a_ground: &Bound<'_, PyAny>,
+    a_floors: Option<&Bound<'_, PyAny>>,
+    floors: usize,
+    masses: Option<&Bound<'_, PyAny>>,
+    false_alarm_interval: f64,
+) -> PyResult<RedundantColumns> {
+    let params = params_or_default(params);
+    let (x, phi) = (samples(x, "x")?, samples(phi, "phi")?);
+    let (a_base, a_ground) = (samples(a_base, "a_base")?, samples(a_ground, "a_ground")?);
+    let a_floors = a_floors.map(|c| samples(c, "a_floors")).transpose()?;
+    let masses = masses.map(|c| samples(c, "masses")).transpose()?;
+    if masses.is_some() != (floors > 0) || masses.as_ref().is_some_and(|m| m.len() != floors + 1) {
+        return Err(input(
+            py,
+            "masses",
+            format!(
+                "{} for {floors} floor(s): floor accelerations need masses = [base slab, \
+                 storey 1, ...], one more than the floors",
+                masses
+                    .as_ref()
+                    .map_or("none given".to_string(), |m| format!("{} given", m.len()))
+            ),
+        ));
+    }
+    let mut front = RedundantFrontEnd::new(dt, &params, masses.as_deref(), false_alarm_interval)
+        .or_raise(py)?;
+    let columns = ChannelColumns {
+        x: Some(&x),
+        phi: Some(&phi),
+        a_base: Some(&a_base),
+        a_ground: Some(&a_ground),
+        a_floors: a_floors.as_deref(),
+        ..ChannelColumns::default()
+    };
+    let out = py
+        .detach(|| redundant_inputs(&mut front, &columns, n))
+        .or_raise(py)?;
+    let alarms = out
+        .alarms
+        .iter()
+        .map(|a| PyAlarm::of_sensor(py, a))
+        .collect::<PyResult<Vec<_>>>()?;
+    let [x, v, phi] = out.observer;
+    Ok((
+        to_numpy(py, x),
+        to_numpy(py, v),
+        to_numpy(py, phi),
+        PyArray1::from_vec(py, out.sensor_open).unbind(),
+        alarms,
     ))
 }

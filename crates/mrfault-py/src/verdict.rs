@@ -1,5 +1,6 @@
 //! `mf.Verdict` members and `Alarm` events on the Python side.
 
+use mrfault_core::sensors::redundant::SensorAlarm;
 use mrfault_core::{AlarmEvent, Verdict};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -10,13 +11,13 @@ use crate::errors::parameter_error;
 /// The Python module that defines the `Verdict` enum.
 const VERDICT_MODULE: &str = "mrfault._verdict";
 
-/// The seven members of `mf.Verdict`, in code order `-1` to `5`, looked up once: a DAQ
+/// The eight members of `mf.Verdict`, in code order `-1` to `6`, looked up once: a DAQ
 /// loop gets its verdict without an enum lookup per sample.
-static MEMBERS: PyOnceLock<[Py<PyAny>; 7]> = PyOnceLock::new();
+static MEMBERS: PyOnceLock<[Py<PyAny>; 8]> = PyOnceLock::new();
 
 /// The `mf.Verdict` member of a core verdict.
 pub(crate) fn verdict_object(py: Python<'_>, verdict: Verdict) -> PyResult<Py<PyAny>> {
-    let members = MEMBERS.get_or_try_init(py, || -> PyResult<[Py<PyAny>; 7]> {
+    let members = MEMBERS.get_or_try_init(py, || -> PyResult<[Py<PyAny>; 8]> {
         let class = py.import(VERDICT_MODULE)?.getattr("Verdict")?;
         let member = |code: i8| class.call1((code,)).map(Bound::unbind);
         Ok([
@@ -27,6 +28,7 @@ pub(crate) fn verdict_object(py: Python<'_>, verdict: Verdict) -> PyResult<Py<Py
             member(3)?,
             member(4)?,
             member(5)?,
+            member(6)?,
         ])
     })?;
     Ok(members[(verdict.code() + 1) as usize].clone_ref(py))
@@ -50,18 +52,24 @@ pub(crate) fn verdict_object(py: Python<'_>, verdict: Verdict) -> PyResult<Py<Py
 /// end : float or None
 ///     Time [s] of the first sample without it; None while the alarm is open.
 /// delta_a : float
-///     Estimated fault size ``dA`` of this kind at the event's last alarm sample.
+///     Estimated fault size ``dA`` of this kind at the event's last alarm sample; for a
+///     ``SENSOR`` alarm the named sensor's relative gain change (0.02: reads 2 % high).
 /// ci : tuple of float
 ///     ``delta_a -+ 1.96`` standard errors of the least-squares estimate (computed as if
 ///     the residual's misfit were white, so narrower than the truth).
+/// sensor : str or None
+///     The channel a ``SENSOR`` alarm names (``"phi"``: the load cell, ``"a_base"``: the
+///     base accelerometer, or with floors the acceleration path); None for the
+///     isolator's alarms.
 ///
 /// Alarms pickle, and compare equal when every field is (a NaN size equals a NaN size:
-/// two copies of one event are equal). ``Alarm(kind, start, raised, end, delta_a, ci)``
-/// builds one from its fields (for a restored list, or a test).
+/// two copies of one event are equal). ``Alarm(kind, start, raised, end, delta_a, ci,
+/// sensor=None)`` builds one from its fields (for a restored list, or a test).
 #[pyclass(module = "mrfault._core", name = "Alarm", frozen)]
 pub struct PyAlarm {
     event: AlarmEvent,
     kind: Py<PyAny>,
+    sensor: Option<&'static str>,
 }
 
 impl PyAlarm {
@@ -69,7 +77,21 @@ impl PyAlarm {
         Ok(Self {
             event: *e,
             kind: verdict_object(py, e.kind)?,
+            sensor: None,
         })
+    }
+
+    /// The Python object of a sensor alarm.
+    pub(crate) fn of_sensor(py: Python<'_>, a: &SensorAlarm) -> PyResult<Self> {
+        Ok(Self {
+            sensor: Some(a.channel.name()),
+            ..Self::new(py, &a.event)?
+        })
+    }
+
+    /// When it was raised (for merging lists in time order).
+    pub(crate) fn raised_at(&self) -> f64 {
+        self.event.raised
     }
 }
 
@@ -81,8 +103,19 @@ pub(crate) fn alarm_list<'a>(
     events.into_iter().map(|e| PyAlarm::new(py, e)).collect()
 }
 
-/// An alarm's constructor arguments: kind code, start, raised, end, size, interval.
-type AlarmFields = (i8, f64, f64, Option<f64>, f64, (f64, f64));
+/// An alarm's constructor arguments: kind code, start, raised, end, size, interval, sensor.
+type AlarmFields = (
+    i8,
+    f64,
+    f64,
+    Option<f64>,
+    f64,
+    (f64, f64),
+    Option<&'static str>,
+);
+
+/// The channels a sensor alarm can name.
+const SENSOR_NAMES: [&str; 2] = ["phi", "a_base"];
 
 /// Equal, or both NaN: the same event's undetermined size.
 fn same(a: f64, b: f64) -> bool {
@@ -92,7 +125,8 @@ fn same(a: f64, b: f64) -> bool {
 #[pymethods]
 impl PyAlarm {
     #[new]
-    #[pyo3(signature = (kind, start, raised, end, delta_a, ci))]
+    #[pyo3(signature = (kind, start, raised, end, delta_a, ci, sensor=None))]
+    #[allow(clippy::too_many_arguments)] // the event's fields
     fn py_new(
         py: Python<'_>,
         kind: i8,
@@ -101,12 +135,37 @@ impl PyAlarm {
         end: Option<f64>,
         delta_a: f64,
         ci: (f64, f64),
+        sensor: Option<String>,
     ) -> PyResult<Self> {
-        let Some(kind) = Verdict::from_code(kind).filter(|k| k.is_fault()) else {
+        let Some(kind) = Verdict::from_code(kind).filter(|k| k.is_alarm()) else {
             return Err(parameter_error(
                 py,
-                format!("`kind` = {kind}: must be a Verdict naming a fault (1 to 4)"),
+                format!("`kind` = {kind}: must be a Verdict naming a fault (1 to 6)"),
             ));
+        };
+        let sensor = match (kind, sensor.as_deref()) {
+            (Verdict::Sensor, Some(name)) => match SENSOR_NAMES.iter().find(|n| **n == name) {
+                Some(n) => Some(*n),
+                None => {
+                    return Err(parameter_error(
+                        py,
+                        format!("`sensor` = {name:?}: must be one of {SENSOR_NAMES:?}"),
+                    ))
+                }
+            },
+            (Verdict::Sensor, None) => {
+                return Err(parameter_error(
+                    py,
+                    "`sensor`: a SENSOR alarm names its channel".into(),
+                ))
+            }
+            (_, Some(name)) => {
+                return Err(parameter_error(
+                    py,
+                    format!("`sensor` = {name:?}: only a SENSOR alarm names a sensor"),
+                ))
+            }
+            (_, None) => None,
         };
         for (name, value) in [("start", start), ("raised", raised)] {
             if !value.is_finite() {
@@ -122,17 +181,26 @@ impl PyAlarm {
                 format!("`end` = {e}: must be finite and at least `raised` ({raised})"),
             ));
         }
-        PyAlarm::new(
-            py,
-            &AlarmEvent {
-                kind,
-                start,
-                raised,
-                end,
-                delta_a,
-                ci,
-            },
-        )
+        Ok(PyAlarm {
+            sensor,
+            ..PyAlarm::new(
+                py,
+                &AlarmEvent {
+                    kind,
+                    start,
+                    raised,
+                    end,
+                    delta_a,
+                    ci,
+                },
+            )?
+        })
+    }
+
+    /// The channel a ``SENSOR`` alarm names, None for the isolator's alarms.
+    #[getter]
+    fn sensor(&self) -> Option<&'static str> {
+        self.sensor
     }
 
     /// The fault's kind.
@@ -173,7 +241,8 @@ impl PyAlarm {
 
     /// The event as a plain dict, the columns of the service's ``events`` table:
     /// ``kind`` (lower-case name, ``"stiffness"``, ...), ``start``, ``raised``, ``end``
-    /// (None while open), ``delta_a``, ``ci_low``, ``ci_high``.
+    /// (None while open), ``delta_a``, ``ci_low``, ``ci_high``, ``sensor`` (the channel
+    /// of a ``SENSOR`` alarm, else None).
     ///
     /// Returns
     /// -------
@@ -189,6 +258,7 @@ impl PyAlarm {
         d.set_item("delta_a", e.delta_a)?;
         d.set_item("ci_low", e.ci.0)?;
         d.set_item("ci_high", e.ci.1)?;
+        d.set_item("sensor", self.sensor)?;
         Ok(d)
     }
 
@@ -197,7 +267,8 @@ impl PyAlarm {
             return false;
         };
         let (a, b) = (&self.event, &other.get().event);
-        a.kind == b.kind
+        self.sensor == other.get().sensor
+            && a.kind == b.kind
             && same(a.start, b.start)
             && same(a.raised, b.raised)
             && a.end.is_some() == b.end.is_some()
@@ -211,7 +282,15 @@ impl PyAlarm {
         let e = slf.get().event;
         Ok((
             slf.get_type().into_any(),
-            (e.kind.code(), e.start, e.raised, e.end, e.delta_a, e.ci),
+            (
+                e.kind.code(),
+                e.start,
+                e.raised,
+                e.end,
+                e.delta_a,
+                e.ci,
+                slf.get().sensor,
+            ),
         ))
     }
 
@@ -219,8 +298,11 @@ impl PyAlarm {
         let kind = self.kind.bind(py).str()?;
         let e = &self.event;
         let end = e.end.map_or("None".to_string(), |e| format!("{e}"));
+        let sensor = self
+            .sensor
+            .map_or(String::new(), |s| format!(", sensor={s:?}"));
         Ok(format!(
-            "Alarm(kind={kind}, start={}, raised={}, end={end}, delta_a={:.4}, ci=({:.4}, {:.4}))",
+            "Alarm(kind={kind}, start={}, raised={}, end={end}, delta_a={:.4}, ci=({:.4}, {:.4}){sensor})",
             e.start, e.raised, e.delta_a, e.ci.0, e.ci.1
         ))
     }

@@ -94,6 +94,10 @@ pub enum SensorSet {
     /// `a_base, a_ground` (and floors): `x` and `v` integrated from the relative
     /// acceleration with drift-controlling high-pass filters.
     Accelerometers,
+    /// `x, phi, a_base, a_ground` (and floors with masses): a load cell and accelerometers
+    /// both measure the force, so a sensor's gain change can be told from the isolator's
+    /// ([`crate::sensors::redundant`]).
+    Redundant,
 }
 
 /// A channel a sample can carry, by its name in the Python API.
@@ -145,7 +149,13 @@ impl Channel {
 
 impl SensorSet {
     /// Every set, in the order the docs list them.
-    pub const ALL: [Self; 4] = [Self::Paper, Self::Lab, Self::Building, Self::Accelerometers];
+    pub const ALL: [Self; 5] = [
+        Self::Paper,
+        Self::Lab,
+        Self::Building,
+        Self::Accelerometers,
+        Self::Redundant,
+    ];
 
     /// Whether it takes `channel`: the one table of which channels each set reads (a
     /// set needs every channel it takes but the [`Channel::optional`] ones).
@@ -156,6 +166,7 @@ impl SensorSet {
             Self::Lab => matches!(channel, X | Phi),
             Self::Building => matches!(channel, X | ABase | AGround | AFloors),
             Self::Accelerometers => matches!(channel, ABase | AGround | AFloors),
+            Self::Redundant => matches!(channel, X | Phi | ABase | AGround | AFloors),
         }
     }
 
@@ -239,6 +250,7 @@ impl SensorSet {
             Self::Lab => "lab",
             Self::Building => "building",
             Self::Accelerometers => "accelerometers",
+            Self::Redundant => "redundant",
         }
     }
 }

@@ -44,7 +44,10 @@ impl SensorFrontEnd {
         masses: Option<&[f64]>,
         lookahead: Option<usize>,
     ) -> Result<Self> {
-        let accelerations = matches!(set, SensorSet::Building | SensorSet::Accelerometers);
+        let accelerations = matches!(
+            set,
+            SensorSet::Building | SensorSet::Accelerometers | SensorSet::Redundant
+        );
         if !accelerations && (floors > 0 || masses.is_some()) {
             return Err(Error::Input {
                 name: "masses",
@@ -80,6 +83,14 @@ impl SensorFrontEnd {
             });
         }
         Ok(match set {
+            SensorSet::Redundant => {
+                return Err(Error::Input {
+                    name: "channels",
+                    problem: "the redundant set has its own front end and monitor \
+                              (sensors::redundant), with its sensor test"
+                        .into(),
+                })
+            }
             SensorSet::Paper => Self::Paper(PaperFrontEnd),
             SensorSet::Lab => {
                 let l = lookahead.unwrap_or_else(|| default_lookahead(dt, lag));
