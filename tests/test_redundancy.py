@@ -50,14 +50,7 @@ def _sensor(events):
     return [e for e in events if e.kind == mf.Verdict.SENSOR]
 
 
-#: Known gap: a base-accelerometer gain also reaches the fused velocity (the building
-#: set's complementary filter integrates ``a_base - a_ground``), which the isolator's test
-#: then reads as a stiffness change (-0.018 on El Centro at +2 %): named a_base, but an
-#: isolator alarm follows. docs/sensors.md says so.
-_VELOCITY_GAP = pytest.mark.xfail(reason="a_base gain reaches the fused v", strict=False)
-
-
-@pytest.mark.parametrize("channel", ["phi", pytest.param("a_base", marks=_VELOCITY_GAP)])
+@pytest.mark.parametrize("channel", ["phi", "a_base"])
 @pytest.mark.parametrize("g", [0.02, -0.02])
 def test_a_gain_change_is_named_its_channel_never_the_isolator(quake, channel, g):
     t, m, onset = _measure(quake, gain=(channel, g), seed=1)

@@ -2228,6 +2228,7 @@ def _redundant_inputs(
     *,
     dt: float,
     params: IsolatorParams | None = None,
+    lag: int = 20,
     x: npt.ArrayLike,
     phi: npt.ArrayLike,
     a_base: npt.ArrayLike,

@@ -85,7 +85,7 @@ def detect(
             problem = "the redundant set looks no sample ahead"
             raise InputError(f"input `lookahead` is invalid: {problem}", "lookahead", problem)
         x_in, v_in, phi_in, sensor_open, alarms = _core._redundant_inputs(
-            t_arr.size, dt=step, params=params, x=x, phi=phi, a_base=a_base,
+            t_arr.size, dt=step, params=params, lag=lag, x=x, phi=phi, a_base=a_base,
             a_ground=a_ground, a_floors=floor_values, floors=floors, masses=masses,
             false_alarm_interval=false_alarm_interval,
         )

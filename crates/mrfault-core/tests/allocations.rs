@@ -441,7 +441,7 @@ fn every_sensor_set_steps_without_allocating() {
     // The redundant set (load cell and accelerometers, with its sensor test), through a
     // load-cell gain change that raises and keeps a sensor alarm.
     use mrfault_core::sensors::redundant::{RedundantFrontEnd, RedundantMonitor};
-    let front = RedundantFrontEnd::new(1e-3, &p, Some(&masses), 3.15e7).unwrap();
+    let front = RedundantFrontEnd::new(1e-3, &p, 20, Some(&masses), 3.15e7).unwrap();
     let monitor = Monitor::new(&p, &g, 1e-3, 20, &SequentialSettings::default()).unwrap();
     let mut redundant = RedundantMonitor::new(front, monitor);
     let n = run.sim.t.len();

@@ -60,7 +60,7 @@ fn channels(sim: &Simulation, p: &IsolatorParams, change: Change, seed: u64) -> 
 }
 
 fn monitor(p: &IsolatorParams) -> RedundantMonitor {
-    let front = RedundantFrontEnd::new(DT, p, None, YEAR).unwrap();
+    let front = RedundantFrontEnd::new(DT, p, 20, None, YEAR).unwrap();
     let monitor = Monitor::new(
         p,
         &DetectorGains::default(),
@@ -231,7 +231,7 @@ fn offline_inputs_equal_the_streaming_front_end() {
         a_ground: Some(&ag),
         ..ChannelColumns::default()
     };
-    let mut front = RedundantFrontEnd::new(DT, &p, None, YEAR).unwrap();
+    let mut front = RedundantFrontEnd::new(DT, &p, 20, None, YEAR).unwrap();
     let offline = redundant_inputs(&mut front, &columns, ch.len()).unwrap();
     let (_, end) = run(&ch, &p);
     let streamed: Vec<(SensorChannel, f64)> = offline
@@ -241,10 +241,14 @@ fn offline_inputs_equal_the_streaming_front_end() {
         .collect();
     assert_eq!(streamed, sensor_alarms(&end));
     use mrfault_core::sensors::front_end::FrontEnd;
-    let mut again = RedundantFrontEnd::new(DT, &p, None, YEAR).unwrap();
-    for (k, c) in ch.iter().enumerate() {
-        let s = again.push(c).unwrap();
-        assert_eq!(s.phi.to_bits(), offline.observer[2][k].to_bits());
-        assert_eq!(again.sensor_open(), offline.sensor_open[k]);
+    let mut again = RedundantFrontEnd::new(DT, &p, 20, None, YEAR).unwrap();
+    let mut k = 0;
+    for c in &ch {
+        if let Some(s) = again.push(c) {
+            assert_eq!(s.phi.to_bits(), offline.observer[2][k].to_bits());
+            assert_eq!(again.sensor_open(), offline.sensor_open[k]);
+            k += 1;
+        }
     }
+    assert_eq!(k, ch.len() - again.lookahead());
 }

@@ -346,6 +346,7 @@ impl PyMonitor {
                     let front = RedundantFrontEnd::new(
                         dt,
                         &params,
+                        lag,
                         masses.as_deref(),
                         false_alarm_interval,
                     )

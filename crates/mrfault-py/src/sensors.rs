@@ -201,13 +201,14 @@ type RedundantColumns = (
 /// given ``x, phi, a_base, a_ground``): ``x``, the fused ``v``, the trusted path's
 /// ``phi``, whether a sensor alarm was open at each sample, and the sensor alarms.
 #[pyfunction]
-#[pyo3(signature = (n, *, dt, params=None, x, phi, a_base, a_ground, a_floors=None, floors=0, masses=None, false_alarm_interval=3.15e7))]
+#[pyo3(signature = (n, *, dt, params=None, lag=20, x, phi, a_base, a_ground, a_floors=None, floors=0, masses=None, false_alarm_interval=3.15e7))]
 #[allow(clippy::too_many_arguments)]
 pub fn _redundant_inputs(
     py: Python<'_>,
     n: usize,
     dt: f64,
     params: Option<&Bound<'_, PyIsolatorParams>>,
+    lag: usize,
     x: &Bound<'_, PyAny>,
     phi: &Bound<'_, PyAny>,
     a_base: &Bound<'_, PyAny>,
@@ -235,8 +236,9 @@ pub fn _redundant_inputs(
             ),
         ));
     }
-    let mut front = RedundantFrontEnd::new(dt, &params, masses.as_deref(), false_alarm_interval)
-        .or_raise(py)?;
+    let mut front =
+        RedundantFrontEnd::new(dt, &params, lag, masses.as_deref(), false_alarm_interval)
+            .or_raise(py)?;
     let columns = ChannelColumns {
         x: Some(&x),
         phi: Some(&phi),

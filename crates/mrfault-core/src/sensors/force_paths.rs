@@ -36,8 +36,16 @@
 //! the mean time between false alarms is at least `tau`.
 //!
 //! **Naming the sensor (P3).** The sensor that disagrees with the model and with the
-//! other path is the faulty one: at the alarm the path with the larger `|g|` is named
-//! (`phi` for the load cell, `a_base` for the accelerations). When both paths agree with
+//! other path is the faulty one. From the sample where `z^2` reaches `h1` on, the test
+//! fits each path's gain to the samples since (unweighted sums anchored there, as the
+//! GLR stage anchors its fit at an onset) and compares its change from the commissioned
+//! gain, `|g - g_0|` (`g_0` each path's running mean over [`NOISE_MEMORY`] while no
+//! alarm is open): the alarm rises, naming `phi` (the load cell) or `a_base` (the
+//! accelerations), when one path's change exceeds the other's by `sqrt(h1)` standard
+//! errors of the difference. A disagreement that names no sensor within one period is
+//! dropped (it is not one sensor's gain). Naming at the first sample with `|g|` of the
+//! forgetting sums named the wrong path in one seed of four: 7 ms after the change the
+//! sums held too little of it against the model's own misfit. When both paths agree with
 //! each other but not with the model, `z^2` stays low and the isolator's own test (the
 //! monitor behind) names it: an isolator fault moves `Phi_L` and `Phi_A` together.
 //!
@@ -95,8 +103,8 @@ pub struct PathDecision {
     pub raised: bool,
     /// Whether the alarm cleared at this sample.
     pub cleared: bool,
-    /// The named (or, without an alarm, the larger) path's relative gain estimate and its
-    /// standard error (NaN until decided).
+    /// The named (or, without an alarm, the larger) path's relative gain change from its
+    /// commissioned gain (NaN until decided).
     pub gain: f64,
     /// Standard error of `gain`.
     pub stderr: f64,
@@ -121,6 +129,15 @@ pub struct ForcePathState {
     pub faulty: Option<SensorChannel>,
     /// The gain estimate when the alarm rose.
     pub raised_gain: f64,
+    /// The commissioned gains `g_0` of the two paths (running means while no alarm is
+    /// open) and how many samples they averaged.
+    pub base: [f64; 2],
+    /// Samples in `base`.
+    pub base_samples: u64,
+    /// Samples since the paths began to disagree, while no sensor is named yet.
+    pub pending: Option<u64>,
+    /// Since then: `sum Phi_M^2`, `sum e_L Phi_M`, `sum e_A Phi_M`.
+    pub anchored: [f64; 3],
 }
 
 impl ForcePathState {
@@ -133,6 +150,10 @@ impl ForcePathState {
         increments: 0,
         faulty: None,
         raised_gain: f64::NAN,
+        base: [0.0; 2],
+        base_samples: 0,
+        pending: None,
+        anchored: [0.0; 3],
     };
 
     fn is_consistent(&self) -> bool {
@@ -145,6 +166,9 @@ impl ForcePathState {
             && self.noise >= 0.0
             && !self.d_prev.is_infinite()
             && (self.faulty.is_none() || self.raised_gain.is_finite())
+            && self.base.iter().all(|b| b.is_finite())
+            && self.anchored.iter().all(|a| a.is_finite())
+            && !(self.pending.is_some() && self.faulty.is_some())
     }
 }
 
@@ -162,6 +186,8 @@ pub struct ForcePathTest {
     /// Weight of a new increment once the noise estimate has warmed up, `dt / NOISE_MEMORY`.
     noise_weight: f64,
     warmup_increments: u64,
+    /// Samples a disagreement has to name a sensor: one period, the forgetting time.
+    naming_samples: u64,
     state: ForcePathState,
 }
 
@@ -179,6 +205,7 @@ impl ForcePathTest {
             h1: one_dof_threshold(false_alarm_interval, dt),
             noise_weight: dt / NOISE_MEMORY,
             warmup_increments: (NOISE_WARMUP / dt).ceil() as u64,
+            naming_samples: (period / dt).ceil() as u64,
             state: ForcePathState::FRESH,
         }
     }
@@ -264,25 +291,71 @@ impl ForcePathTest {
         };
         let (gain_l, gain_a) = self.gains();
         let se = self.difference_stderr();
+        let level = self.h1.sqrt();
         let s = &mut self.state;
-        match s.faulty {
-            None if z2 >= self.h1 => {
-                let named = if gain_l.abs() >= gain_a.abs() {
-                    SensorChannel::Phi
-                } else {
-                    SensorChannel::ABase
-                };
-                s.faulty = Some(named);
-                s.raised_gain = gain_l - gain_a;
-                self.decision(true, false)
+        let [base_l, base_a] = s.base;
+        match (s.faulty, s.pending) {
+            (None, None) if z2 >= self.h1 => {
+                // The paths disagree: name a sensor from the samples from here on.
+                s.pending = Some(0);
+                s.anchored = [0.0; 3];
+                self.decision(false, false)
             }
-            Some(_) if z2 < self.h1 && se <= s.raised_gain.abs() / (2.0 * self.h1.sqrt()) => {
+            (None, Some(n)) => {
+                let [pp, lp, ap] = s.anchored;
+                s.anchored = [
+                    pp + phi_m * phi_m,
+                    lp + (phi_load - phi_m) * phi_m,
+                    ap + (phi_accel - phi_m) * phi_m,
+                ];
+                s.pending = Some(n + 1);
+                let [pp, lp, ap] = s.anchored;
+                let (change_l, change_a) = ((lp / pp - base_l).abs(), (ap / pp - base_a).abs());
+                // (P3): one path's change exceeds the other's by the test's own level.
+                let margin = level * (s.noise / pp).sqrt();
+                let named = if change_l - change_a >= margin {
+                    Some(SensorChannel::Phi)
+                } else if change_a - change_l >= margin {
+                    Some(SensorChannel::ABase)
+                } else {
+                    None
+                };
+                match named {
+                    Some(channel) => {
+                        s.faulty = Some(channel);
+                        s.pending = None;
+                        s.raised_gain = lp / pp - ap / pp;
+                        self.decision(true, false)
+                    }
+                    None if n + 1 >= self.naming_samples => {
+                        // A period's data named no sensor: not a single sensor's change.
+                        s.pending = None;
+                        self.decision(false, false)
+                    }
+                    None => self.decision(false, false),
+                }
+            }
+            (Some(_), _) if z2 < self.h1 && se <= s.raised_gain.abs() / (2.0 * level) => {
                 s.faulty = None;
                 s.raised_gain = f64::NAN;
                 self.decision(false, true)
             }
+            (None, None) => {
+                // Commissioned gains: the plain mean at first, then a running mean.
+                s.base_samples += 1;
+                let weight = (1.0 / s.base_samples as f64).max(self.noise_weight);
+                s.base[0] += weight * (gain_l - base_l);
+                s.base[1] += weight * (gain_a - base_a);
+                self.decision(false, false)
+            }
             _ => self.decision(false, false),
         }
+    }
+
+    /// Samples since the paths began to disagree while a sensor is being named (`None`
+    /// otherwise).
+    pub fn naming_for(&self) -> Option<u64> {
+        self.state.pending
     }
 
     /// `z^2` of (P2), or `None` before the noise estimate has warmed up or while the
@@ -305,6 +378,13 @@ impl ForcePathTest {
         (lp / pp, ap / pp)
     }
 
+    /// `(g_L - g_0L, g_A - g_0A)`: each path's change from its commissioned gain.
+    #[inline(always)]
+    fn changes(&self) -> (f64, f64) {
+        let (gain_l, gain_a) = self.gains();
+        (gain_l - self.state.base[0], gain_a - self.state.base[1])
+    }
+
     /// The standard error of `g_L - g_A`.
     #[inline(always)]
     fn difference_stderr(&self) -> f64 {
@@ -315,7 +395,7 @@ impl ForcePathTest {
     #[inline(always)]
     fn decision(&self, raised: bool, cleared: bool) -> PathDecision {
         let decided = self.statistic().is_some();
-        let (gain_l, gain_a) = self.gains();
+        let (gain_l, gain_a) = self.changes();
         let gain = match self.state.faulty {
             Some(SensorChannel::Phi) => gain_l,
             Some(SensorChannel::ABase) => gain_a,

@@ -1,8 +1,11 @@
 //! The redundant set `x, phi, a_base, a_ground` (and floors with masses): a load cell and
 //! accelerometers both measure the isolator's force. The front end feeds the detector the
-//! building set's `x` and fused `v` ([`super::building`]) and the force of the path the
-//! sensor test ([`super::force_paths`]) trusts: the load cell's, unless the test names the
-//! load cell faulty, then the accelerations'. The sensor alarms it raises are its own
+//! lab set's `v` (the least-squares slope of `x`, [`super::lab`]: from the LVDT alone,
+//! so that neither force sensor's fault reaches it; the building set's fusion with
+//! `a_base - a_ground` carried a base accelerometer's 2 % gain into `v` and raised a
+//! stiffness alarm of -0.018 on El Centro) and the force of the path the sensor test
+//! ([`super::force_paths`]) trusts: the load cell's, unless the test names the load cell
+//! faulty, then the accelerations' (`-sum(m_i a_i) - c v`, [`super::base_shear`]). The sensor alarms it raises are its own
 //! events ([`SensorAlarm`]); the isolator's come from the monitor behind it.
 //!
 //! **How the two kinds of alarm coexist.** A sensor alarm and an isolator alarm are
@@ -13,8 +16,9 @@
 //! there is one, else [`Verdict::Sensor`] while a sensor alarm is open at that sample,
 //! else the isolator's verdict ([`merged_verdict`]).
 //!
-//! Causal: the front end looks no sample ahead, so the verdict on a sample combines the
-//! monitor's decision on it (`lag` samples later) with the sensor test's state at it.
+//! Causal within the lag: the front end looks the lab slope's `L` samples ahead (at most
+//! the detector's lag), so the verdict on a sample combines the monitor's decision on it
+//! (`lag + L` samples later) with the sensor test's state at it.
 
 use std::collections::VecDeque;
 
@@ -29,9 +33,9 @@ use crate::error::{Error, Result};
 use crate::model::params::IsolatorParams;
 use crate::sample::Sample;
 use crate::sensors::base_shear::BaseShear;
-use crate::sensors::building::BuildingFrontEnd;
 use crate::sensors::force_paths::{ForcePathState, ForcePathTest, PathDecision, SensorChannel};
 use crate::sensors::front_end::{Channels, FrontEnd, DROPOUT};
+use crate::sensors::lab::{default_lookahead, LabFrontEnd};
 use crate::sensors::offline::ChannelColumns;
 
 /// Two-sided 95 % quantile of the normal distribution, for the gain's interval.
@@ -61,7 +65,11 @@ pub fn merged_verdict(isolator: Verdict, sensor_open: bool) -> Verdict {
 /// The front end of the redundant set, with its sensor test and sensor alarms.
 #[derive(Debug, PartialEq)]
 pub struct RedundantFrontEnd {
-    building: BuildingFrontEnd,
+    /// The slope of `x` with the load cell's force carried along, and with the inertia
+    /// `sum m_i a_i` carried along (the same `x`, so the same `v`).
+    load: LabFrontEnd,
+    inertia: LabFrontEnd,
+    shear: BaseShear,
     test: ForcePathTest,
     dt: f64,
     index: u64,
@@ -77,7 +85,8 @@ impl Clone for RedundantFrontEnd {
         let mut closed = VecDeque::with_capacity(self.capacity);
         closed.extend(self.closed.iter().copied());
         Self {
-            building: self.building.clone(),
+            load: self.load.clone(),
+            inertia: self.inertia.clone(),
             closed,
             ..*self
         }
@@ -87,8 +96,12 @@ impl Clone for RedundantFrontEnd {
 /// A [`RedundantFrontEnd`] as a checkpoint stores it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RedundantSnapshot {
-    /// The building front end (`x`, `v`, the acceleration path), settings and state.
-    pub building: BuildingFrontEnd,
+    /// The slope of `x` carrying the load cell's force, settings and state.
+    pub load: LabFrontEnd,
+    /// The slope of `x` carrying the inertia `sum m_i a_i`.
+    pub inertia: LabFrontEnd,
+    /// The masses and damping of the acceleration path.
+    pub shear: BaseShear,
     /// The sensor test's false-alarm interval [s].
     pub false_alarm_interval: f64,
     /// The sensor test's state.
@@ -106,15 +119,17 @@ pub struct RedundantSnapshot {
 }
 
 impl RedundantFrontEnd {
-    /// The front end at step `dt` for a detector of `params`: `masses` as the building
-    /// set's ([`BaseShear::new`]; `None`: the paper's single mass), the sensor test's
-    /// false alarms at most once per `false_alarm_interval` seconds.
+    /// The front end at step `dt` for a detector of `params` and lag `lag`: `masses` as
+    /// the building set's ([`BaseShear::new`]; `None`: the paper's single mass), the
+    /// lab slope's default half-window ([`default_lookahead`], at most `lag`), the sensor
+    /// test's false alarms at most once per `false_alarm_interval` seconds.
     ///
     /// Errors: `Input` naming `masses` (see [`BaseShear::new`]); `Parameter` naming
     /// `false_alarm_interval` unless finite and above `dt`.
     pub fn new(
         dt: f64,
         params: &IsolatorParams,
+        lag: usize,
         masses: Option<&[f64]>,
         false_alarm_interval: f64,
     ) -> Result<Self> {
@@ -126,8 +141,11 @@ impl RedundantFrontEnd {
             });
         }
         let shear = BaseShear::new(params.m, params.c, masses)?;
+        let lab = LabFrontEnd::new(dt, default_lookahead(dt, lag))?;
         Ok(Self {
-            building: BuildingFrontEnd::new(dt, shear),
+            load: lab.clone(),
+            inertia: lab,
+            shear,
             test: ForcePathTest::new(params, dt, false_alarm_interval),
             dt,
             index: 0,
@@ -140,7 +158,7 @@ impl RedundantFrontEnd {
 
     /// Floor accelerometers it reads.
     pub fn floors(&self) -> usize {
-        self.building.shear().floors
+        self.shear.floors
     }
 
     /// The sensor test.
@@ -243,7 +261,9 @@ impl RedundantFrontEnd {
     /// The front end as a checkpoint stores it.
     pub fn snapshot(&self) -> RedundantSnapshot {
         RedundantSnapshot {
-            building: self.building.clone(),
+            load: self.load.clone(),
+            inertia: self.inertia.clone(),
+            shear: self.shear,
             false_alarm_interval: self.test.settings().2,
             test: *self.test.state(),
             index: self.index,
@@ -262,7 +282,11 @@ impl RedundantFrontEnd {
         dt: f64,
     ) -> std::result::Result<Self, String> {
         let bad = || "holds a redundant front end inconsistent with its settings".to_string();
-        if !snapshot.building.is_consistent(dt) {
+        if !(snapshot.load.is_consistent(dt)
+            && snapshot.inertia.is_consistent(dt)
+            && snapshot.load.lookahead() == snapshot.inertia.lookahead()
+            && snapshot.shear.is_consistent())
+        {
             return Err(bad());
         }
         let interval = snapshot.false_alarm_interval;
@@ -295,7 +319,9 @@ impl RedundantFrontEnd {
         let mut closed = VecDeque::with_capacity(capacity);
         closed.extend(snapshot.closed.iter().copied());
         Ok(Self {
-            building: snapshot.building.clone(),
+            load: snapshot.load.clone(),
+            inertia: snapshot.inertia.clone(),
+            shear: snapshot.shear,
             test,
             dt,
             index: snapshot.index,
@@ -307,45 +333,56 @@ impl RedundantFrontEnd {
     }
 }
 
+impl RedundantFrontEnd {
+    /// The sample `lookahead` back from the two slopes: the sensor test on it, its alarm
+    /// events, and the detector's input with the trusted force.
+    #[inline(always)]
+    fn emit(&mut self, load: Sample, inertia: Sample) -> Sample {
+        let time = self.index as f64 * self.dt;
+        self.index += 1;
+        // The inertia's slope is the load cell's: the same x, the same window.
+        let phi_accel = -inertia.phi - self.shear.c * load.v;
+        let decision = self.test.update(load.x, load.v, load.phi, phi_accel);
+        self.follow(time, &decision);
+        if !(load.is_finite() && phi_accel.is_finite()) {
+            return DROPOUT;
+        }
+        let phi = match decision.faulty {
+            Some(SensorChannel::Phi) => phi_accel,
+            _ => load.phi,
+        };
+        Sample::passive(load.x, load.v, phi)
+    }
+}
+
 impl FrontEnd for RedundantFrontEnd {
     fn lookahead(&self) -> usize {
-        0
+        self.load.lookahead()
     }
 
     #[inline]
     fn push(&mut self, c: &Channels) -> Option<Sample> {
-        let time = self.index as f64 * self.dt;
-        self.index += 1;
-        // x, the fused v and the acceleration path's force (DROPOUT if x or an
-        // acceleration is not finite).
-        let from_accelerations = self.building.push(c).unwrap_or(DROPOUT);
-        let decision = self.test.update(
-            from_accelerations.x,
-            from_accelerations.v,
-            c.phi,
-            from_accelerations.phi,
-        );
-        self.follow(time, &decision);
-        if !(from_accelerations.is_finite() && c.phi.is_finite()) {
-            return Some(DROPOUT);
-        }
-        let phi = match decision.faulty {
-            Some(SensorChannel::Phi) => from_accelerations.phi,
-            _ => c.phi,
+        let floors_ok = super::front_end::all_finite(&c.a_floors[..self.shear.floors]);
+        let inertia = if floors_ok && c.a_ground.is_finite() {
+            self.shear.inertia(c)
+        } else {
+            f64::NAN
         };
-        Some(Sample::passive(
-            from_accelerations.x,
-            from_accelerations.v,
-            phi,
-        ))
+        // Both slopes take every sample (in step: the same x, the same window).
+        let carried = self.inertia.push(&Channels { phi: inertia, ..*c });
+        let load = self.load.push(c)?;
+        Some(self.emit(load, carried.unwrap_or(DROPOUT)))
     }
 
     fn drain(&mut self) -> Option<Sample> {
-        None
+        let load = self.load.drain()?;
+        let carried = self.inertia.drain().unwrap_or(DROPOUT);
+        Some(self.emit(load, carried))
     }
 
     fn reset(&mut self) {
-        self.building.reset();
+        self.load.reset();
+        self.inertia.reset();
         self.test.reset();
         self.index = 0;
         self.open = None;
@@ -382,7 +419,7 @@ impl RedundantMonitor {
 
     /// Samples between an input and its decision.
     pub fn lag(&self) -> usize {
-        self.monitor.lag()
+        self.monitor.lag() + self.front.lookahead()
     }
 
     /// Takes in one sample's channels; returns what is decided about the sample `lag()`
@@ -390,10 +427,11 @@ impl RedundantMonitor {
     /// [`Monitor::update`].
     #[inline]
     pub fn update(&mut self, channels: &Channels) -> Result<Option<MonitorStep>> {
-        let index = self.front.index as usize;
         let Some(sample) = self.front.push(channels) else {
             return Ok(None);
         };
+        // The sample emitted is number index - 1 (the monitor counts it from 0 as well).
+        let index = (self.front.index - 1) as usize;
         self.ring[index % RING] = self.front.sensor_open();
         let Some(mut step) = self.monitor.update(sample)? else {
             return Ok(None);
@@ -454,12 +492,15 @@ pub fn redundant_inputs(
         alarms: Vec::new(),
     };
     let mut closed_before = 0;
-    for i in 0..n {
-        let s = front.push(&columns.at(i, floors)).unwrap_or(DROPOUT);
-        out.observer[0][i] = s.x;
-        out.observer[1][i] = s.v;
-        out.observer[2][i] = s.phi;
-        out.sensor_open[i] = front.sensor_open();
+    let mut k = 0;
+    let mut store = |front: &RedundantFrontEnd, s: Sample, out: &mut RedundantInputs| {
+        if k < n {
+            out.observer[0][k] = s.x;
+            out.observer[1][k] = s.v;
+            out.observer[2][k] = s.phi;
+            out.sensor_open[k] = front.sensor_open();
+        }
+        k += 1;
         // Every closed alarm, even beyond the ring's capacity.
         let closed = front.closed.len() as u64 + front.let_go;
         if closed > closed_before {
@@ -468,6 +509,14 @@ pub fn redundant_inputs(
             }
             closed_before = closed;
         }
+    };
+    for i in 0..n {
+        if let Some(s) = front.push(&columns.at(i, floors)) {
+            store(front, s, &mut out);
+        }
+    }
+    while let Some(s) = front.drain() {
+        store(front, s, &mut out);
     }
     out.alarms.extend(front.open);
     front.reset();
