@@ -14,7 +14,6 @@ import pickle
 import mrfault as mf
 import numpy as np
 import pytest
-
 from mrfault import evaluation as ev
 
 NOISE = {"x": 1e-4, "phi": 1e3, "a": 1e-2}

@@ -15,6 +15,7 @@ use std::hint::black_box;
 use mrfault_core::model::superstructure::Superstructure;
 use mrfault_core::offline::simulate_building::{simulate_building, BuildingSimulation};
 use mrfault_core::sensors::front_end::{Channels, FrontEnd, SensorSet};
+use mrfault_core::sensors::redundant::RedundantFrontEnd;
 use mrfault_core::sensors::sets::SensorFrontEnd;
 use mrfault_core::{DetectorGains, IsolatorParams, Monitor, Sample, SequentialSettings};
 
@@ -76,6 +77,15 @@ fn accelerometers_pass(f: &mut SensorFrontEnd, r: &BuildingSimulation) {
     front_pass(f, r, 0, 3)
 }
 
+/// The redundant set's front end (two slopes of `x` and the sensor test) over the record.
+#[inline(never)]
+fn redundant_pass(f: &mut RedundantFrontEnd, r: &BuildingSimulation) {
+    f.reset();
+    for k in 0..r.sim.t.len() {
+        black_box(f.push(&channels(r, k, 0)));
+    }
+}
+
 fn main() {
     let p = IsolatorParams::default();
     let g = DetectorGains::default();
@@ -92,6 +102,7 @@ fn main() {
     let mut building = new(SensorSet::Building, 0, None);
     let mut building5 = new(SensorSet::Building, 5, Some(&masses));
     let mut accelerometers = new(SensorSet::Accelerometers, 0, None);
+    let mut redundant = RedundantFrontEnd::new(1e-3, &p, 20, None, 3.15e7).unwrap();
     let n = run.sim.t.len();
     let per = |ns: f64| ns;
     let base = per(median_ns(RUNS, n, || monitor_pass(&mut monitor, &run)));
@@ -114,6 +125,10 @@ fn main() {
             per(median_ns(RUNS, n, || {
                 accelerometers_pass(&mut accelerometers, &run)
             })),
+        ),
+        (
+            "redundant (x, phi, a_b, a_g)",
+            per(median_ns(RUNS, n, || redundant_pass(&mut redundant, &run))),
         ),
     ] {
         println!(
