@@ -1382,7 +1382,8 @@ class Detection:
         Estimated fault sizes ``dA`` [-] of the decision stage (NaN while undetermined).
     verdict : numpy.ndarray of int8
         Verdict codes (``mf.Verdict(res.verdict[i])``): -1 undetermined, 0 healthy,
-        1 stiffness, 2 damping (with a damper also 3 coil, 4 stuck voltage).
+        1 stiffness, 2 damping (with a damper also 3 coil, 4 stuck voltage; with
+        ``stage="glr"`` 5 fault; with the redundant set 6 sensor).
     alarm : numpy.ndarray of bool
         Whether the verdict names a fault.
     events : list of Alarm
@@ -1482,14 +1483,19 @@ class Alarm:
     end : float or None
         Time [s] of the first sample without it; None while the alarm is open.
     delta_a : float
-        Estimated fault size ``dA`` of this kind at the event's last alarm sample.
+        Estimated fault size ``dA`` of this kind at the event's last alarm sample; for a
+        ``SENSOR`` alarm the named sensor's relative gain change (0.02: reads 2 % high).
     ci : tuple of float
         ``delta_a -+ 1.96`` standard errors of the least-squares estimate (computed as if
         the residual's misfit were white, so narrower than the truth).
+    sensor : str or None
+        The channel a ``SENSOR`` alarm names (``"phi"``: the load cell, ``"a_base"``: the
+        base accelerometer, or with floors the acceleration path); None for the
+        isolator's alarms.
 
     Alarms pickle, and compare equal when every field is (a NaN size equals a NaN size:
-    two copies of one event are equal). ``Alarm(kind, start, raised, end, delta_a, ci)``
-    builds one from its fields (for a restored list, or a test).
+    two copies of one event are equal). ``Alarm(kind, start, raised, end, delta_a, ci,
+    sensor=None)`` builds one from its fields (for a restored list, or a test).
     """
     def __new__(
         cls,
@@ -1504,7 +1510,8 @@ class Alarm:
     def to_dict(self) -> dict[str, str | float | None]:
         """The event as a plain dict, the columns of the service's ``events`` table:
         ``kind`` (lower-case name, ``"stiffness"``, ...), ``start``, ``raised``, ``end``
-        (None while open), ``delta_a``, ``ci_low``, ``ci_high``.
+        (None while open), ``delta_a``, ``ci_low``, ``ci_high``, ``sensor`` (the channel
+        of a ``SENSOR`` alarm, else None).
 
         Returns
         -------
@@ -2222,7 +2229,12 @@ def simulate(
 def _merge_sensor_alarms(
     res: Detection, sensor_open: Sequence[bool], alarms: Sequence[Alarm]
 ) -> Detection:
-    """x"""
+    """The redundant set's sensor alarms merged into a detection of its trusted path
+    (internal: :func:`mrfault.detect`): each sample's verdict by the core's rule (the
+    isolator's fault if named, else ``SENSOR`` while a sensor alarm is open at it), its
+    ``alarm`` with it, and the sensor alarms among the events in the order they were
+    raised. Writes into `res`'s own arrays and list and returns it.
+    """
 def _redundant_inputs(
     n: int,
     *,
@@ -2238,7 +2250,11 @@ def _redundant_inputs(
     masses: npt.ArrayLike | None = None,
     false_alarm_interval: float = 3.15e7,
 ) -> tuple[_FloatArray, _FloatArray, _FloatArray, npt.NDArray[np.bool_], list[Alarm]]:
-    """x"""
+    """The redundant set's detector inputs over a record (internal: :func:`mrfault.detect`
+    given ``x, phi, a_base, a_ground``): ``x``, ``v`` (the least-squares slope of ``x``),
+    the trusted path's ``phi``, whether a sensor alarm was open at each sample, and the
+    sensor alarms.
+    """
 def _observer_inputs(
     n: int,
     *,

@@ -59,7 +59,8 @@ use crate::verdict::alarm_list;
 ///     Estimated fault sizes ``dA`` [-] of the decision stage (NaN while undetermined).
 /// verdict : numpy.ndarray of int8
 ///     Verdict codes (``mf.Verdict(res.verdict[i])``): -1 undetermined, 0 healthy,
-///     1 stiffness, 2 damping (with a damper also 3 coil, 4 stuck voltage).
+///     1 stiffness, 2 damping (with a damper also 3 coil, 4 stuck voltage; with
+///     ``stage="glr"`` 5 fault; with the redundant set 6 sensor).
 /// alarm : numpy.ndarray of bool
 ///     Whether the verdict names a fault.
 /// events : list of Alarm

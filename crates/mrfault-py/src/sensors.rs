@@ -198,8 +198,9 @@ type RedundantColumns = (
 );
 
 /// The redundant set's detector inputs over a record (internal: :func:`mrfault.detect`
-/// given ``x, phi, a_base, a_ground``): ``x``, the fused ``v``, the trusted path's
-/// ``phi``, whether a sensor alarm was open at each sample, and the sensor alarms.
+/// given ``x, phi, a_base, a_ground``): ``x``, ``v`` (the least-squares slope of ``x``),
+/// the trusted path's ``phi``, whether a sensor alarm was open at each sample, and the
+/// sensor alarms.
 #[pyfunction]
 #[pyo3(signature = (n, *, dt, params=None, lag=20, x, phi, a_base, a_ground, a_floors=None, floors=0, masses=None, false_alarm_interval=3.15e7))]
 #[allow(clippy::too_many_arguments)]
