@@ -110,6 +110,7 @@ def test_an_alarm_pickles_compares_by_value_and_has_a_dict(sim: Stream) -> None:
         "delta_a": first.delta_a,
         "ci_low": first.ci[0],
         "ci_high": first.ci[1],
+        "sensor": None,  # an isolator's alarm names no sensor
     }
     # A NaN size equals a NaN size (an event whose size was never determined).
     nan = mf.Alarm(mf.Verdict.DAMPING, 1.0, 1.5, None, math.nan, (math.nan, math.nan))
