@@ -40,7 +40,9 @@ __all__ = [
     "ACCELEROMETER_THRESHOLD",
     "LAB_MIN_VELOCITY",
     "__version__",
+    "_merge_sensor_alarms",
     "_observer_inputs",
+    "_redundant_inputs",
     "_sweep",
     "_sweep_levels",
     "detect",
@@ -1392,7 +1394,8 @@ class Detection:
         Estimated fault sizes ``dA`` [-] of the decision stage (NaN while undetermined).
     verdict : numpy.ndarray of int8
         Verdict codes (``mf.Verdict(res.verdict[i])``): -1 undetermined, 0 healthy,
-        1 stiffness, 2 damping (with a damper also 3 coil, 4 stuck voltage).
+        1 stiffness, 2 damping (with a damper also 3 coil, 4 stuck voltage; with
+        ``stage="glr"`` 5 fault; with the redundant set 6 sensor).
     alarm : numpy.ndarray of bool
         Whether the verdict names a fault.
     events : list of Alarm
@@ -1492,14 +1495,19 @@ class Alarm:
     end : float or None
         Time [s] of the first sample without it; None while the alarm is open.
     delta_a : float
-        Estimated fault size ``dA`` of this kind at the event's last alarm sample.
+        Estimated fault size ``dA`` of this kind at the event's last alarm sample; for a
+        ``SENSOR`` alarm the named sensor's relative gain change (0.02: reads 2 % high).
     ci : tuple of float
         ``delta_a -+ 1.96`` standard errors of the least-squares estimate (computed as if
         the residual's misfit were white, so narrower than the truth).
+    sensor : str or None
+        The channel a ``SENSOR`` alarm names (``"phi"``: the load cell, ``"a_base"``: the
+        base accelerometer, or with floors the acceleration path); None for the
+        isolator's alarms.
 
     Alarms pickle, and compare equal when every field is (a NaN size equals a NaN size:
-    two copies of one event are equal). ``Alarm(kind, start, raised, end, delta_a, ci)``
-    builds one from its fields (for a restored list, or a test).
+    two copies of one event are equal). ``Alarm(kind, start, raised, end, delta_a, ci,
+    sensor=None)`` builds one from its fields (for a restored list, or a test).
     """
     def __new__(
         cls,
@@ -1509,11 +1517,13 @@ class Alarm:
         end: float | None,
         delta_a: float,
         ci: tuple[float, float],
+        sensor: str | None = None,
     ) -> Alarm: ...
     def to_dict(self) -> dict[str, str | float | None]:
         """The event as a plain dict, the columns of the service's ``events`` table:
         ``kind`` (lower-case name, ``"stiffness"``, ...), ``start``, ``raised``, ``end``
-        (None while open), ``delta_a``, ``ci_low``, ``ci_high``.
+        (None while open), ``delta_a``, ``ci_low``, ``ci_high``, ``sensor`` (the channel
+        of a ``SENSOR`` alarm, else None).
 
         Returns
         -------
@@ -1542,6 +1552,9 @@ class Alarm:
     @property
     def ci(self) -> tuple[float, float]:
         """The size's 95 % interval."""
+    @property
+    def sensor(self) -> str | None:
+        """The channel a ``SENSOR`` alarm names, None for the isolator's alarms."""
 
 @final
 class Step:
@@ -2258,6 +2271,35 @@ def simulate(
     >>> sim = mf.simulate(gm, fault=mf.Fault.stiffness(delta_a=-0.2, start=1.0, end=3.0))
     >>> len(sim), float(sim.t[-1])
     (5001, 5.0)
+    """
+def _merge_sensor_alarms(
+    res: Detection, sensor_open: Sequence[bool], alarms: Sequence[Alarm]
+) -> Detection:
+    """The redundant set's sensor alarms merged into a detection of its trusted path
+    (internal: :func:`mrfault.detect`): each sample's verdict by the core's rule (the
+    isolator's fault if named, else ``SENSOR`` while a sensor alarm is open at it), its
+    ``alarm`` with it, and the sensor alarms among the events in the order they were
+    raised. Writes into `res`'s own arrays and list and returns it.
+    """
+def _redundant_inputs(
+    n: int,
+    *,
+    dt: float,
+    params: IsolatorParams | None = None,
+    lag: int = 20,
+    x: npt.ArrayLike,
+    phi: npt.ArrayLike,
+    a_base: npt.ArrayLike,
+    a_ground: npt.ArrayLike,
+    a_floors: npt.ArrayLike | None = None,
+    floors: int = 0,
+    masses: npt.ArrayLike | None = None,
+    false_alarm_interval: float = 3.15e7,
+) -> tuple[_FloatArray, _FloatArray, _FloatArray, npt.NDArray[np.bool_], list[Alarm]]:
+    """The redundant set's detector inputs over a record (internal: :func:`mrfault.detect`
+    given ``x, phi, a_base, a_ground``): ``x``, ``v`` (the least-squares slope of ``x``),
+    the trusted path's ``phi``, whether a sensor alarm was open at each sample, and the
+    sensor alarms.
     """
 def _observer_inputs(
     n: int,

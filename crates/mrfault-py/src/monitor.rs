@@ -8,7 +8,7 @@ use mrfault_core::{
 use pyo3::prelude::*;
 
 use crate::decision_options::{DecisionOptions, StageChoice, StageOptions};
-use crate::sensors::{channels_of, front_end};
+use crate::sensors::{channels_of, front_end, set_channels_of};
 use mrfault_core::decision::sequential::SequentialSettings;
 use mrfault_core::sensors::accelerometers::{
     ACCELEROMETER_STREAMING_MIN_VELOCITY, ACCELEROMETER_THRESHOLD,
@@ -16,6 +16,7 @@ use mrfault_core::sensors::accelerometers::{
 use mrfault_core::sensors::front_end::{FrontEnd, SensorSet};
 use mrfault_core::sensors::lab::LAB_MIN_VELOCITY;
 use mrfault_core::sensors::monitor::SensorMonitor;
+use mrfault_core::sensors::redundant::{RedundantFrontEnd, RedundantMonitor};
 use mrfault_core::sensors::sets::SensorFrontEnd;
 use pyo3::types::{PyAny, PyBytes, PyFloat, PyList};
 
@@ -25,7 +26,7 @@ use crate::detect::PyDetection;
 use crate::errors::{parameter_error, OrRaise};
 use crate::params::{gains_or_default, params_or_default, PyDetectorGains, PyIsolatorParams};
 use crate::repr;
-use crate::verdict::{alarm_list, verdict_object};
+use crate::verdict::{alarm_list, verdict_object, PyAlarm};
 
 // The signature below spells the default lag out so that it shows in `help()`.
 const _: () = assert!(DEFAULT_LAG == 20);
@@ -230,6 +231,8 @@ enum Engine {
     Passive(Monitor),
     Glr(GlrMonitor),
     Controlled(ControlledMonitor),
+    /// The redundant set (load cell and accelerometers) with its sensor test.
+    Redundant(RedundantMonitor),
 }
 
 /// The passive monitor with the GLR decision stage.
@@ -243,6 +246,7 @@ impl Engine {
             Engine::Passive(m) => m.detector(),
             Engine::Glr(m) => m.detector(),
             Engine::Controlled(c) => c.monitor().detector(),
+            Engine::Redundant(r) => r.monitor.detector(),
         }
     }
 
@@ -252,6 +256,7 @@ impl Engine {
             Engine::Passive(m) => m.open_event(),
             Engine::Glr(m) => m.open_event(),
             Engine::Controlled(c) => c.open_event(),
+            Engine::Redundant(r) => r.monitor.open_event(),
         }
     }
 
@@ -261,6 +266,7 @@ impl Engine {
             Engine::Passive(m) => m.closed_events(),
             Engine::Glr(m) => m.closed_events(),
             Engine::Controlled(c) => c.closed_events(),
+            Engine::Redundant(r) => r.monitor.closed_events(),
         }
     }
 }
@@ -315,6 +321,56 @@ impl PyMonitor {
             Some(names) => {
                 let (set, floors) =
                     SensorSet::from_channels(names.iter().map(String::as_str)).or_raise(py)?;
+                if set == SensorSet::Redundant {
+                    if damper.is_some() || lookahead.is_some() || stage.as_deref() == Some("glr") {
+                        return Err(parameter_error(
+                            py,
+                            "`channels`: the redundant set takes the sequential stage, no \
+                             damper and no lookahead"
+                                .into(),
+                        ));
+                    }
+                    if floors != masses.is_some() {
+                        return Err(crate::errors::to_py_err(
+                            py,
+                            mrfault_core::Error::Input {
+                                name: "masses",
+                                problem: "floor accelerations need masses = [base slab, \
+                                          storey 1, ...], and masses need a_floors"
+                                    .into(),
+                            },
+                        ));
+                    }
+                    let options = DecisionOptions {
+                        memory,
+                        threshold,
+                        min_velocity: min_velocity
+                            .unwrap_or(SequentialSettings::default().min_velocity),
+                        smoothing,
+                        warmup,
+                        confirm,
+                        regression,
+                        acceleration,
+                    };
+                    let settings = options.settings(py)?;
+                    let gains = gains_or_default(gains);
+                    let front = RedundantFrontEnd::new(
+                        dt,
+                        &params,
+                        lag,
+                        masses.as_deref(),
+                        false_alarm_interval,
+                    )
+                    .and_then(|f| f.with_event_capacity(max_events))
+                    .or_raise(py)?;
+                    let monitor = Monitor::new(&params, &gains, dt, lag, &settings)
+                        .and_then(|m| m.with_event_capacity(max_events))
+                        .or_raise(py)?;
+                    return Ok(Self {
+                        inner: Engine::Redundant(RedundantMonitor::new(front, monitor)),
+                        front: None,
+                    });
+                }
                 if set == SensorSet::Paper {
                     None
                 } else {
@@ -429,12 +485,18 @@ impl PyMonitor {
     /// front end's look-ahead).
     #[getter]
     fn lag(&self) -> usize {
+        if let Engine::Redundant(r) = &self.inner {
+            return r.lag();
+        }
         self.inner.detector().lag() + self.front.as_ref().map_or(0, FrontEnd::lookahead)
     }
 
     /// The sensor set: ``"paper"``, ``"lab"``, ``"building"`` or ``"accelerometers"``.
     #[getter]
     fn sensor_set(&self) -> &'static str {
+        if matches!(self.inner, Engine::Redundant(_)) {
+            return SensorSet::Redundant.name();
+        }
         self.front.as_ref().map_or("paper", |f| f.set().name())
     }
 
@@ -483,7 +545,7 @@ impl PyMonitor {
     #[getter]
     fn damper(&self) -> Option<PyMRDamper> {
         match &self.inner {
-            Engine::Passive(_) | Engine::Glr(_) => None,
+            Engine::Passive(_) | Engine::Glr(_) | Engine::Redundant(_) => None,
             Engine::Controlled(c) => Some(PyMRDamper {
                 inner: *c.damper(),
                 params: *c.monitor().detector().params(),
@@ -496,7 +558,14 @@ impl PyMonitor {
     #[getter]
     fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let events = self.inner.closed_events().iter();
-        PyList::new(py, alarm_list(py, events.chain(self.inner.open_event()))?)
+        let mut list = alarm_list(py, events.chain(self.inner.open_event()))?;
+        if let Engine::Redundant(r) = &self.inner {
+            for a in r.front.closed_alarms().chain(r.front.open_alarm()) {
+                list.push(PyAlarm::of_sensor(py, a)?);
+            }
+            list.sort_by(|a, b| a.raised_at().total_cmp(&b.raised_at()));
+        }
+        PyList::new(py, list)
     }
 
     /// The alarm thresholds on ``|dA|`` it decides with, ``(stiffness, damping)``; None
@@ -505,6 +574,7 @@ impl PyMonitor {
     fn thresholds(&self) -> Option<(f64, f64)> {
         let settings = match &self.inner {
             Engine::Passive(m) => m.decision_stage().settings(),
+            Engine::Redundant(r) => r.monitor.decision_stage().settings(),
             Engine::Controlled(c) => c.monitor().decision_stage().settings(),
             Engine::Glr(_) => return None,
         };
@@ -535,6 +605,7 @@ impl PyMonitor {
         match &mut self.inner {
             Engine::Passive(m) => m.set_thresholds(new).or_raise(py),
             Engine::Controlled(c) => c.set_thresholds(new).or_raise(py),
+            Engine::Redundant(r) => r.monitor.set_thresholds(new).or_raise(py),
             Engine::Glr(_) => Err(parameter_error(
                 py,
                 "`threshold`: stage='glr' decides on a likelihood ratio, it has no size \
@@ -553,7 +624,11 @@ impl PyMonitor {
     /// How many closed events were let go to keep ``max_events``.
     #[getter]
     fn discarded_events(&self) -> u64 {
-        self.inner.closed_events().let_go()
+        let sensor = match &self.inner {
+            Engine::Redundant(r) => r.front.let_go(),
+            _ => 0,
+        };
+        self.inner.closed_events().let_go() + sensor
     }
 
     /// Take in one sample and decide about the sample ``lag`` steps back.
@@ -606,6 +681,25 @@ impl PyMonitor {
         a_ground: Option<f64>,
         a_floors: Option<Bound<'_, PyAny>>,
     ) -> PyResult<Option<PyStep>> {
+        if let Engine::Redundant(r) = &mut self.inner {
+            let channels = set_channels_of(
+                py,
+                SensorSet::Redundant,
+                r.front.floors(),
+                [x, v, phi, a_base, a_ground],
+                a_floors.as_ref(),
+            )?;
+            if u.is_some() {
+                return Err(parameter_error(
+                    py,
+                    "`u`: the redundant set has no control input".into(),
+                ));
+            }
+            let Some(step) = r.update(&channels).or_raise(py)? else {
+                return Ok(None);
+            };
+            return Ok(Some(PyStep::of(py, &step, None)?));
+        }
         let values = [x, v, phi, a_base, a_ground];
         let sample = match (&mut self.front, values, &a_floors) {
             // The paper's set, the common path: no front end, no channel table.
@@ -647,6 +741,7 @@ impl PyMonitor {
                 };
                 (step.step, Some(step))
             }
+            Engine::Redundant(_) => unreachable!("decided above"),
         };
         Ok(Some(PyStep::of(py, &step, voltage.as_ref())?))
     }
@@ -699,6 +794,14 @@ impl PyMonitor {
         u: Option<&Bound<'_, PyAny>>,
         signals: bool,
     ) -> PyResult<PyDetection> {
+        if matches!(self.inner, Engine::Redundant(_)) {
+            return Err(parameter_error(
+                py,
+                "update_many takes the paper's set (x, v, phi); this monitor's is the \
+                 redundant set: feed it sample by sample with update(...)"
+                    .into(),
+            ));
+        }
         if let Some(front) = &self.front {
             return Err(parameter_error(
                 py,
@@ -736,6 +839,7 @@ impl PyMonitor {
                     || monitor.update_block_with(&x, &v, &phi, &u, &mut out, &mut trace, columns);
                 (if detach { py.detach(run) } else { run() }, Some(trace))
             }
+            Engine::Redundant(_) => unreachable!("refused above"),
         };
         result.or_raise(py)?;
         match trace {
@@ -763,6 +867,7 @@ impl PyMonitor {
             Engine::Glr(m) if keep_baseline => m.start_record(),
             Engine::Glr(m) => m.reset(),
             Engine::Controlled(c) => c.reset(),
+            Engine::Redundant(r) => r.reset(),
         }
     }
 
@@ -793,6 +898,7 @@ impl PyMonitor {
             (Engine::Passive(m), None) => m.to_bytes(),
             (Engine::Glr(m), _) => m.to_bytes(),
             (Engine::Controlled(c), _) => c.to_bytes(),
+            (Engine::Redundant(r), _) => r.to_bytes(),
         };
         PyBytes::new(py, &bytes)
     }
@@ -827,6 +933,11 @@ impl PyMonitor {
         } else if ControlledMonitor::is_checkpoint(data) {
             (
                 Engine::Controlled(ControlledMonitor::from_bytes(data).or_raise(py)?),
+                None,
+            )
+        } else if RedundantMonitor::is_checkpoint(data) {
+            (
+                Engine::Redundant(RedundantMonitor::from_bytes(data).or_raise(py)?),
                 None,
             )
         } else if SensorMonitor::is_checkpoint(data) {
