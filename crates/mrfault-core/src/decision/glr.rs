@@ -78,7 +78,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::decision::integral_regression::{IntegralRegression, IntegralRow, IntegralState};
 use crate::decision::verdict::Verdict;
-use crate::decision::window_sums::{Moments, RowSums};
+use crate::decision::window_sums::{Fit, Moments, RowSums};
 use crate::error::{check_param, Result};
 use crate::model::bouc_wen::BoucWen;
 use crate::stages::{Decision, DecisionContext, DecisionInput, DecisionStage};
@@ -188,6 +188,9 @@ pub fn one_dof_threshold(false_alarm_interval: f64, dt: f64) -> f64 {
     hi * hi
 }
 
+/// A window's moments and its fit (`None`: collinear).
+type LongestFit = (Moments, Option<Fit>);
+
 /// The evolving state of a [`GlrTest`] besides its rows.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub(crate) struct GlrState {
@@ -242,6 +245,9 @@ pub struct GlrTest {
     integral: IntegralRegression,
     /// The last `max(lengths)` rows.
     ring: Vec<IntegralRow>,
+    /// Their terms ([`RowSums::terms`]) measured from the windows' common `y_ref`:
+    /// derived from `ring`, computed once per row instead of once per window.
+    terms: Vec<[f64; 10]>,
     state: GlrState,
 }
 
@@ -272,6 +278,7 @@ impl GlrTest {
             noise_weight_floor: dt / NOISE_MEMORY,
             integral: IntegralRegression::new(BoucWen::new(&context.params), context.d, dt),
             ring: vec![IntegralRow::default(); longest],
+            terms: vec![[0.0; 10]; longest],
             state: GlrState::default(),
         })
     }
@@ -323,7 +330,7 @@ impl GlrTest {
     #[inline(always)]
     fn take_in(&mut self, row: IntegralRow) {
         let k = self.state.rows;
-        let cap = self.ring.len() as u64;
+        let cap = self.ring.len();
         if k > 0 {
             let d = row.y - self.state.last_y;
             let s = &mut self.state;
@@ -332,44 +339,65 @@ impl GlrTest {
             s.sigma2 += weight * (0.5 * d * d - s.sigma2);
         }
         self.state.last_y = row.y;
-        let slot = (k % cap) as usize;
+        let slot = (k % cap as u64) as usize;
         self.ring[slot] = row;
-        if k >= self.state.rebased + cap || k == 0 {
+        if k >= self.state.rebased + cap as u64 || k == 0 {
             // Recomputed from the ring once per ring length (amortised one pass per row):
             // adding and removing rows would otherwise accumulate rounding.
             self.state.rebased = k;
+            self.rebase_terms(row.y);
             for (w, &n) in self.lengths.iter().enumerate() {
                 let mut sums = RowSums::new(row.y);
                 let first = (k + 1).saturating_sub(n as u64);
                 for i in first..=k {
-                    sums.add(self.row(i), 1.0);
+                    sums.add_terms(&self.terms[(i % cap as u64) as usize]);
                 }
                 self.state.windows[w] = sums;
             }
         } else {
+            let terms = RowSums::terms(&row, self.state.windows[0].y_ref);
             for (w, &n) in self.lengths.iter().enumerate() {
-                self.state.windows[w].add(&row, 1.0);
                 if k >= n as u64 {
-                    let old = *self.row(k - n as u64);
-                    self.state.windows[w].add(&old, -1.0);
+                    // The slot of row k - n, without a division. For the longest window
+                    // it is this row's own slot, so its terms are stored after.
+                    let old = if slot >= n { slot - n } else { slot + cap - n };
+                    self.state.windows[w].slide(&terms, &self.terms[old]);
+                } else {
+                    self.state.windows[w].add_terms(&terms);
                 }
             }
+            self.terms[slot] = terms;
         }
         self.state.rows = k + 1;
     }
 
-    /// The largest statistic (G1) over the windows that are full and fresh.
+    /// Recomputes the terms of the ring's rows measured from `y_ref`.
+    fn rebase_terms(&mut self, y_ref: f64) {
+        for (t, r) in self.terms.iter_mut().zip(&self.ring) {
+            *t = RowSums::terms(r, y_ref);
+        }
+    }
+
+    /// The largest statistic (G1) over the windows that are full and fresh, and the
+    /// longest window's moments and fit when they were computed (the sizes outside an
+    /// alarm are that fit's: computed once).
     #[inline(always)]
-    fn largest_statistic(&self) -> Option<f64> {
+    fn largest_statistic(&self) -> (Option<f64>, Option<LongestFit>) {
         let s = &self.state;
+        let last = self.lengths.len() - 1;
         let mut best: Option<f64> = None;
+        let mut longest = None;
         for (w, &n) in self.lengths.iter().enumerate() {
             let n = n as u64;
             if s.rows < n || s.rows - n < s.fresh_from {
                 break;
             }
             let m = s.windows[w].moments(s.baseline);
-            let Some(fit) = m.fit() else { continue };
+            let fit = m.fit();
+            if w == last {
+                longest = Some((m, fit));
+            }
+            let Some(fit) = fit else { continue };
             let stat = if self.indifference > 0.0 {
                 fit.beyond(&m, self.indifference)
             } else {
@@ -379,7 +407,7 @@ impl GlrTest {
                 best = Some(stat);
             }
         }
-        best
+        (best, longest)
     }
 
     /// The learned-baseline mode's learning: every row until both standard errors are at
@@ -389,7 +417,7 @@ impl GlrTest {
         if s.learning.count() == 0.0 {
             s.learning = RowSums::new(row.y);
         }
-        s.learning.add(row, 1.0);
+        s.learning.add(row);
         if s.learning.count() < self.ring.len() as f64 {
             return;
         }
@@ -410,7 +438,7 @@ impl GlrTest {
         let start = onset + self.guard_rows;
         let mut sums = RowSums::new(self.row(self.state.rows - 1).y);
         for i in start..self.state.rows {
-            sums.add(self.row(i), 1.0);
+            sums.add(self.row(i));
         }
         let s = &mut self.state;
         s.alarm = 1;
@@ -538,8 +566,10 @@ impl GlrTest {
         }
     }
 
-    /// The decision on the rows so far (the last one being the sample before the input).
-    fn decision(&self) -> Decision {
+    /// The decision on the rows so far (the last one being the sample before the input);
+    /// `longest`, the longest window's moments and fit if already computed for this row.
+    #[inline(always)]
+    fn decision(&self, longest_fit: Option<LongestFit>) -> Decision {
         let s = &self.state;
         let mut d = Decision::UNDETERMINED;
         if s.alarm != 0 {
@@ -560,8 +590,11 @@ impl GlrTest {
         }
         let longest = &s.windows[self.lengths.len() - 1];
         if longest.count() as usize >= self.longest() && longest.mean_xd2() >= self.min_xd2 {
-            let m = longest.moments(s.baseline);
-            if let Some(fit) = m.fit() {
+            let (m, fit) = longest_fit.unwrap_or_else(|| {
+                let m = longest.moments(s.baseline);
+                (m, m.fit())
+            });
+            if let Some(fit) = fit {
                 d.stiffness = fit.theta[0];
                 d.damping = fit.theta[1];
                 d.stderr = fit.stderr(&m, s.sigma2);
@@ -587,7 +620,7 @@ impl DecisionStage for GlrTest {
     #[inline]
     fn decide(&mut self, input: &DecisionInput) -> Decision {
         if !(input.x.is_finite() && input.v.is_finite() && input.w_hat.is_finite()) {
-            return self.decision();
+            return self.decision(None);
         }
         let Some(row) = self.integral.push(input.x, input.v, input.w_hat) else {
             return Decision::UNDETERMINED;
@@ -604,25 +637,27 @@ impl DecisionStage for GlrTest {
             // Windows before the baseline was learned were part of learning it.
             self.state.fresh_from = self.state.rows;
         }
+        let mut longest = None;
         if self.state.alarm == 0 {
-            if let Some(stat) = self.largest_statistic() {
-                if stat >= self.h2 {
-                    self.raise();
-                }
+            let (stat, fit) = self.largest_statistic();
+            longest = fit;
+            if stat.is_some_and(|stat| stat >= self.h2) {
+                self.raise();
             }
         } else if self.state.rows > self.state.onset + self.guard_rows {
-            self.state.anchored.add(&row, 1.0);
+            self.state.anchored.add(&row);
         }
         if self.state.alarm != 0 {
             let m = self.state.anchored.moments(self.state.baseline);
             self.follow(&m);
         }
-        self.decision()
+        self.decision(longest)
     }
 
     fn reset(&mut self) {
         self.integral.reset();
         self.ring.fill(IntegralRow::default());
+        self.terms.fill([0.0; 10]);
         self.state = GlrState::default();
     }
 }
@@ -686,6 +721,7 @@ impl GlrTest {
         self.integral.state = snapshot.integral;
         self.ring.copy_from_slice(&snapshot.ring);
         self.state = snapshot.state;
+        self.rebase_terms(self.state.windows[0].y_ref);
         Ok(())
     }
 
@@ -735,5 +771,58 @@ mod tests {
         let z = h1.sqrt();
         let bound = 2.0 * (-0.5 * z * z).exp() / (z * (2.0 * std::f64::consts::PI).sqrt());
         assert!((bound / (1e-3 / 3.15e7) - 1.0).abs() < 1e-6, "{h1} {bound}");
+    }
+}
+
+#[cfg(test)]
+mod sliding_sums {
+    use super::*;
+    use crate::sensors::rng::{Gaussian, SplitMix64, Xoshiro256PlusPlus};
+
+    /// After any number of rows, every window's sliding sums equal the same window summed
+    /// afresh from the last `n` rows (the longest window once removed its newest row
+    /// instead of its oldest, and so only moved at the once-per-ring recomputation).
+    #[test]
+    fn every_window_holds_exactly_its_last_rows() {
+        let p = crate::IsolatorParams::default();
+        let context = DecisionContext {
+            dt: 1e-3,
+            k_residual: 1.0,
+            d: p.d,
+            params: p,
+        };
+        let mut glr = GlrTest::new(&GlrSettings::default(), &context).unwrap();
+        let mut noise = Gaussian::new(Xoshiro256PlusPlus::from_splitmix(&mut SplitMix64::new(7)));
+        let mut rows = Vec::new();
+        // Rows past two ring lengths and a half, so that both paths (sliding and
+        // recomputed) have run, and checked at a row between recomputations.
+        for k in 0..1000 {
+            let t = k as f64 * 1e-3;
+            let row = IntegralRow {
+                y: 0.3 + 1e-3 * noise.next_normal(),
+                xs: (3.0 * t).sin(),
+                xd: 3.0 * (3.0 * t).cos(),
+            };
+            glr.take_in(row);
+            rows.push(row);
+        }
+        // Rounding of ~400 additions of O(1) terms, far below any real difference of one
+        // row (a row's terms are O(1e-2) or more).
+        const ROUNDING: f64 = 1e-9;
+        for (w, &n) in glr.lengths.iter().enumerate() {
+            let sums = glr.state.windows[w];
+            let mut fresh = RowSums::new(sums.y_ref);
+            for r in &rows[rows.len() - n..] {
+                fresh.add(r);
+            }
+            for j in 0..10 {
+                assert!(
+                    (sums.s[j] - fresh.s[j]).abs() <= ROUNDING * (1.0 + fresh.s[j].abs()),
+                    "window {n}: term {j} is {} where its rows give {}",
+                    sums.s[j],
+                    fresh.s[j]
+                );
+            }
+        }
     }
 }

@@ -44,22 +44,37 @@ impl RowSums {
         }
     }
 
-    /// Adds (`sign = 1`) or removes (`sign = -1`) one row.
+    /// One row's terms `[1, y, s, d, yy, ys, yd, ss, sd, dd]`, `y` measured from `y_ref`:
+    /// computed once per row and kept, so that each window adds and removes them
+    /// without recomputing the products (the same bits as computing them per window).
     #[inline(always)]
-    pub fn add(&mut self, row: &IntegralRow, sign: f64) {
-        let y = row.y - self.y_ref;
+    pub fn terms(row: &IntegralRow, y_ref: f64) -> [f64; 10] {
+        let y = row.y - y_ref;
         let (s, d) = (row.xs, row.xd);
-        let t = &mut self.s;
-        t[0] += sign;
-        t[1] += sign * y;
-        t[2] += sign * s;
-        t[3] += sign * d;
-        t[4] += sign * y * y;
-        t[5] += sign * y * s;
-        t[6] += sign * y * d;
-        t[7] += sign * s * s;
-        t[8] += sign * s * d;
-        t[9] += sign * d * d;
+        [1.0, y, s, d, y * y, y * s, y * d, s * s, s * d, d * d]
+    }
+
+    /// Adds one row.
+    #[inline(always)]
+    pub fn add(&mut self, row: &IntegralRow) {
+        self.add_terms(&Self::terms(row, self.y_ref));
+    }
+
+    /// Adds one row's [`terms`](Self::terms) (measured from this sum's `y_ref`).
+    #[inline(always)]
+    pub fn add_terms(&mut self, terms: &[f64; 10]) {
+        for (t, p) in self.s.iter_mut().zip(terms) {
+            *t += p;
+        }
+    }
+
+    /// Adds one row's terms and removes another's, `(t + added) - removed` per sum (one
+    /// pass over the sums, the row added first).
+    #[inline(always)]
+    pub fn slide(&mut self, added: &[f64; 10], removed: &[f64; 10]) {
+        for j in 0..10 {
+            self.s[j] = (self.s[j] + added[j]) - removed[j];
+        }
     }
 
     /// Samples in.
@@ -85,6 +100,15 @@ impl RowSums {
         let yd = t[6] - my * t[3];
         let c = [t[7] - ms * t[2], t[8] - ms * t[3], t[9] - md * t[3]];
         let [b0, b1] = baseline;
+        if b0 == 0.0 && b1 == 0.0 {
+            // The model's baseline: nothing to remove (the terms below would be zeros).
+            return Moments {
+                yy,
+                y: [ys, yd],
+                c,
+                n: t[0],
+            };
+        }
         // y' = y - b0 s - b1 d, centred.
         let cy = [ys - b0 * c[0] - b1 * c[1], yd - b0 * c[1] - b1 * c[2]];
         let yy =
