@@ -5,8 +5,8 @@ residuals bit-identical to the unsplit stream (also inside the warm-up lag and i
 dropout gap); corrupted, truncated, foreign or other-version bytes raise ``InputError``
 naming ``checkpoint`` and never load.
 
-The byte layout (crates/mrfault-core/src/checkpoint/, version 7; a detector's payload is
-the same in version 6, which is read too): magic ``MRFAULT\\0``,
+The byte layout (crates/mrfault-core/src/checkpoint/, version 8; a detector's payload is
+the same in versions 6 and 7, which are read too): magic ``MRFAULT\\0``,
 format version u32, kind u32 (1 detector, 2 monitor, 3 monitor with a damper), payload
 length u32, payload (bincode of the serde state: parameters, gains, dt, lag, the
 pipeline's states, the input rings, the counters), FNV-1a 64-bit checksum u64 of
@@ -46,7 +46,7 @@ SHORT_GAP = (1500, 1505)
 #: Checkpoints inside the gaps, at their first sample and at their last.
 GAP_SPLITS = [1000, 1010, 1029, 1502]
 
-# Byte offsets of version 7 (see the module docstring and checkpoint/mod.rs).
+# Byte offsets of version 8 (see the module docstring and checkpoint/mod.rs).
 VERSION_AT = 8
 KIND_AT = 12
 PAYLOAD_AT = 20
@@ -228,7 +228,7 @@ def test_a_checkpoint_round_trips_to_the_same_bytes(checkpoint: bytes) -> None:
     assert mf.Detector.from_bytes(checkpoint).to_bytes() == checkpoint
     assert resealed(checkpoint) == checkpoint  # the test's FNV-1a is the core's
     assert checkpoint[:8] == b"MRFAULT\0"
-    assert struct.unpack_from("<II", checkpoint, VERSION_AT) == (7, 1)  # version, detector
+    assert struct.unpack_from("<II", checkpoint, VERSION_AT) == (8, 1)  # version, detector
     assert struct.unpack_from("<Q", checkpoint, LAG_AT) == (LAG,)
 
 
@@ -280,15 +280,15 @@ def test_foreign_bytes_are_refused(checkpoint: bytes) -> None:
     assert_refused(b"MRFAULT\0" + bytes(n - 8))  # zeros: version 0
 
 
-@pytest.mark.parametrize("version", [0, 1, 2, 3, 4, 5, 8, 2**31, 2**32 - 1])
+@pytest.mark.parametrize("version", [0, 1, 2, 3, 4, 5, 9, 2**31, 2**32 - 1])
 def test_other_versions_are_refused(checkpoint: bytes, version: int) -> None:
     # Resealed, so that the version check itself must object, not the checksum; version 1
     # is mrfault 0.1's hand-laid-out format, 2 the one before the sequential decision stage,
     # 3 the one before the anchored fit's velocity sum, 4 the one before the controlled
     # monitor (the same detector payload, refused all the same: versions are not guessed at),
-    # 5 the one before the alarm events' raised time; 6 is migrated (test below), 8 is
-    # a later build's.
-    fragment = f"has format version {version}, this build reads versions 6 and 7"
+    # 5 the one before the alarm events' raised time; 6 is migrated (test below), 7 is read
+    # (its GLR monitors migrated: tests/test_glr.py), 9 is a later build's.
+    fragment = f"has format version {version}, this build reads versions 6 to 8"
     assert_refused(patched(checkpoint, VERSION_AT, "<I", version), fragment)
     unsealed = bytearray(checkpoint)
     struct.pack_into("<I", unsealed, VERSION_AT, version)
@@ -299,6 +299,13 @@ def test_a_version_6_detector_checkpoint_is_read(checkpoint: bytes) -> None:
     # A detector's payload did not change from version 6 to 7: the same bytes under
     # version 6 load to the same detector.
     old = patched(checkpoint, VERSION_AT, "<I", 6)
+    assert mf.Detector.from_bytes(old).to_bytes() == checkpoint
+
+
+def test_a_version_7_detector_checkpoint_is_read(checkpoint: bytes) -> None:
+    # Version 8 changed only the GLR monitor's payload: a detector's version-7 bytes load to
+    # the same detector.
+    old = patched(checkpoint, VERSION_AT, "<I", 7)
     assert mf.Detector.from_bytes(old).to_bytes() == checkpoint
 
 
@@ -347,3 +354,42 @@ def test_a_diverged_detectors_checkpoint_stays_diverged(stream: dict[str, np.nda
     with pytest.raises(mf.SimulationDiverged) as again:
         restored.update(0.0, 0.0, 0.0)
     assert again.value.time == info.value.time
+
+
+#: A GLR monitor's checkpoint in format version 7 (kind 5), written by mrfault at main
+#: 06b0ef4 (`mf.Monitor(dt=1e-3, stage="glr", lag=3)`, then `to_bytes()`) after the first
+#: 8000 samples of ``glr_v7_inputs()``: mid-fault, stiffness named, its first event closed.
+GLR_V7 = Path(__file__).parent / "data" / "glr_monitor_v7.bin"
+GLR_V7_SAMPLES = 8000
+#: The fault the checkpoint is in, and issue 21's size error target.
+GLR_V7_DELTA_A, GLR_SIZE_ERROR = -0.05, 0.003
+
+
+def glr_v7_inputs():
+    """The samples the version-7 GLR checkpoint was written from."""
+    sim = mf.simulate(el_centro_like(), fault=mf.Fault.stiffness(delta_a=GLR_V7_DELTA_A, start=6.0))
+    return mf.SensorNoise(x=1e-4, v=1e-3, phi=1e3, seed=3).apply(sim)
+
+
+def test_a_version_7_glr_checkpoint_is_migrated() -> None:
+    # Version 8 keeps the GLR's prefix sums instead of its windows' sums (checkpoint/v7.rs):
+    # real version-7 bytes load, keep their events, and go on deciding the fault they are in.
+    data = GLR_V7.read_bytes()
+    assert struct.unpack_from("<II", data, VERSION_AT) == (7, 5)
+    mon = mf.Monitor.from_bytes(data)
+    events = list(mon.events)
+    assert len(events) == 2 and events[0].end is not None and events[1].end is None
+    assert all(e.kind == mf.Verdict.STIFFNESS for e in events)
+    x, v, phi = (np.asarray(a)[GLR_V7_SAMPLES : GLR_V7_SAMPLES + 4000] for a in glr_v7_inputs())
+    res = mon.update_many(x, v, phi)
+    assert (np.asarray(res.verdict) == int(mf.Verdict.STIFFNESS)).all()
+    assert np.abs(np.asarray(res.stiffness) - GLR_V7_DELTA_A).max() <= GLR_SIZE_ERROR
+    # Saved again, it is version 8 and continues bit-identically.
+    again = mf.Monitor.from_bytes(mon.to_bytes())
+    assert struct.unpack_from("<I", mon.to_bytes(), VERSION_AT) == (8,)
+    x, v, phi = (np.asarray(a)[GLR_V7_SAMPLES + 4000 :] for a in glr_v7_inputs())
+    assert np.array_equal(
+        np.asarray(again.update_many(x, v, phi).stiffness),
+        np.asarray(mon.update_many(x, v, phi).stiffness),
+        equal_nan=True,
+    )

@@ -797,7 +797,7 @@ INPUT_ERRORS = [
         "Detector.from_bytes",
         lambda: mf.Detector.from_bytes(checkpoint_with(8, (1).to_bytes(4, "little"))),
         mf.InputError,
-        "`checkpoint` is invalid: has format version 1, this build reads versions 6 and 7",
+        "`checkpoint` is invalid: has format version 1, this build reads versions 6 to 8",
     ),
     case(
         "Detector.from_bytes",

@@ -17,7 +17,9 @@ Scoring (the rules of ``benches/eval_noise.py``):
   ``[t0, t0 + duration)``;
 - detected: the first sample within ``window`` s after the onset whose verdict names the
   fault's kind begins a run of that verdict at least ``sustained`` s long (only that first
-  run is tried); delay: from the onset to that sample (NaN if undetected);
+  run is tried); delay: from the onset to when a streaming :class:`mrfault.Monitor`
+  returns that sample, its time plus the monitor's lag (``lag`` samples, 20 unless given
+  in the decision options), NaN if undetected;
 - kind_right: the first alarm sample after the onset (within ``window``) names the fault's
   kind; event_kind_right: the first alarm event *raised* in that window has its kind (its
   final kind, after any revision);
@@ -103,6 +105,10 @@ _VERDICT_CODE = {"stiffness": 1, "damping": 2}  # mf.Verdict.STIFFNESS, DAMPING
 
 #: detect's warm-up [s] when not given: the residual rms "before" starts after it.
 _DEFAULT_WARMUP = float(inspect.signature(detect).parameters["warmup"].default)
+
+#: detect's lag [samples] when not given: a streaming Monitor returns each sample's
+#: decision this many samples after it, so the delay counts it.
+_DEFAULT_LAG = int(inspect.signature(detect).parameters["lag"].default)
 
 
 def _require_pandas() -> Any:
@@ -422,6 +428,7 @@ def _run_chunk(job: dict[str, Any]) -> list[dict[str, Any]]:
     model = IsolatorParams.from_dict(job["params"]) if job["params"] is not None else None
     options = job["options"]
     warmup = float(options.get("warmup", _DEFAULT_WARMUP))
+    lag = int(options.get("lag", _DEFAULT_LAG))
     kernel = _USE_KERNEL
     rows = []
     fused: list[tuple[dict[str, Any], tuple[Any, ...]]] = []
@@ -464,6 +471,7 @@ def _run_chunk(job: dict[str, Any]) -> list[dict[str, Any]]:
                 _score(res, t0, job["duration"], kind, delta_a, job["window"],
                        job["sustained"], warmup)
             )
+            row["delay"] += lag / run["rate"]
             row["order"] = run["order"]
             rows.append(row)
     if fused:
@@ -471,6 +479,7 @@ def _run_chunk(job: dict[str, Any]) -> list[dict[str, Any]]:
                          dt=1.0 / SIMULATION_RATE, **options)
         for (row, _), values in zip(fused, metrics):
             row.update(zip(_KERNEL_COLUMNS, values[:-1]))
+            row["delay"] += lag / SIMULATION_RATE
             rows.append(row)
     return rows
 

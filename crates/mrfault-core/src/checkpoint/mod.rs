@@ -12,15 +12,18 @@
 //! decodes, and re-validates everything, so a corrupted, truncated, foreign or
 //! unknown-version checkpoint is an error, never garbage.
 //!
-//! **Versions.** Version 7 is the current one; a version-6 checkpoint (mrfault 0.1 after
+//! **Versions.** Version 8 is the current one. A version-7 checkpoint is read as it is,
+//! except a GLR monitor's (kind 5), which is migrated ([`v7`]: version 8 keeps the GLR's
+//! prefix sums instead of its windows' sums); a version-6 checkpoint (mrfault 0.1 after
 //! session 6) is migrated on load ([`v6`]): a service upgraded in place keeps its open
-//! event and its learned state. Older ones are refused. Adding a field to version 7
+//! event and its learned state. Older ones are refused. Adding a field to version 8
 //! (before it ships) means appending it to its payload struct below and giving it its
-//! value for a migrated checkpoint in [`v6`]'s `migrate` functions.
+//! value for a migrated checkpoint in [`v6`]'s and [`v7`]'s `migrate` functions.
 
 use serde::{Deserialize, Serialize};
 
 mod v6;
+mod v7;
 
 use crate::decision::alarm::AlarmTracker;
 use crate::decision::controlled_monitor::{ControlledMonitor, MergeState, VoltageStep};
@@ -44,8 +47,11 @@ const MAGIC: &[u8; 8] = b"MRFAULT\0";
 /// 4 added the anchored fit's velocity sum to the sequential test, 5 the controlled
 /// monitor (kind 3; the detector's and monitor's payloads are version 4's), 6 the alarm
 /// events' raised time, 7 the closed events (a bounded [`EventLog`]) and the sensor-set
-/// monitor (kind 4: a monitor's payload and its sensor front end).
-pub const CHECKPOINT_VERSION: u32 = 7;
+/// monitor (kind 4: a monitor's payload and its sensor front end) and the GLR monitor
+/// (kind 5), 8 the GLR's prefix sums (kinds 1-4 unchanged from 7).
+pub const CHECKPOINT_VERSION: u32 = 8;
+/// The version [`v7`] migrates (a GLR monitor's; the other kinds' payloads are version 8's).
+const VERSION_7: u32 = 7;
 /// The version [`v6`] migrates.
 const PREVIOUS_VERSION: u32 = 6;
 const HEADER_LEN: usize = 8 + 4 + 4 + 4;
@@ -169,10 +175,10 @@ fn open(bytes: &[u8], kind: u32) -> Result<(u32, &[u8])> {
     }
     let word = |at: usize| u32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes"));
     let version = word(8);
-    if version != CHECKPOINT_VERSION && version != PREVIOUS_VERSION {
+    if ![PREVIOUS_VERSION, VERSION_7, CHECKPOINT_VERSION].contains(&version) {
         return Err(corrupt(format!(
             "has format version {version}, this build reads versions {PREVIOUS_VERSION} \
-             and {CHECKPOINT_VERSION} (older checkpoints do not carry over: start a fresh \
+             to {CHECKPOINT_VERSION} (older checkpoints do not carry over: start a fresh \
              detector)"
         )));
     }
@@ -261,7 +267,7 @@ impl Detector {
     /// Errors: `Input` naming `checkpoint` for a foreign, truncated, corrupted or
     /// other-version byte string; `Parameter` if the stored parameters are invalid.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
-        // A detector's payload is the same in versions 6 and 7.
+        // A detector's payload is the same in versions 6 to 8.
         let (_, payload) = open(bytes, DETECTOR_KIND)?;
         decode::<DetectorPayload>(payload)?.restore()
     }
@@ -350,7 +356,11 @@ impl GlrMonitor {
                 "is a version-6 GLR checkpoint, which never existed",
             ));
         }
-        let payload = decode::<GlrMonitorPayload>(payload)?;
+        let payload = if version == VERSION_7 {
+            v7::glr_monitor(payload)?
+        } else {
+            decode::<GlrMonitorPayload>(payload)?
+        };
         let detector = payload.detector.restore()?;
         let mut monitor = GlrMonitor::with_stages(detector, &payload.settings)?;
         if !payload.decision.is_finite() {

@@ -88,6 +88,16 @@ use crate::stages::{Decision, DecisionContext, DecisionInput, DecisionStage};
 /// isolated building's period, where `x` and `v` are no longer parallel.
 pub const WINDOW_SECONDS: [f64; 4] = [0.05, 0.1, 0.2, 0.4];
 
+/// The onsets a window of `n` rows tries are `n * ONSET_SPACING` rows apart (at least
+/// one): its statistic is evaluated every that many rows. A window moves by one row per
+/// row, so its statistic changes slowly; onsets 2 % of its length apart keep every onset
+/// within 1 % of its length of a tried one, far inside the factor 2 between the windows
+/// themselves (eq G1's octave grid), and delay a detection by that window by at most 2 %
+/// of its length (8 ms for 0.4 s at 1 kHz; no spacing at 200 Hz, where the shortest
+/// window has 10 rows). The sizes outside an alarm, the longest window's fit, are
+/// refreshed at its own tests and held between them.
+pub const ONSET_SPACING: f64 = 0.02;
+
 /// Least rows in a window: its fit has three parameters (level and two sizes).
 const MIN_WINDOW_ROWS: usize = 4;
 
@@ -188,6 +198,30 @@ pub fn one_dof_threshold(false_alarm_interval: f64, dt: f64) -> f64 {
     hi * hi
 }
 
+/// The prefix sums of the terms ([`RowSums::terms`], from `y_ref`) of a ring's rows
+/// after `rows` rows, from its oldest row `origin` on (the slot before `origin` holds
+/// zeros): the recomputation once per ring length, and a version-7 checkpoint's migration.
+pub(crate) fn fill_prefix(prefix: &mut [[f64; 10]], ring: &[IntegralRow], rows: u64, y_ref: f64) {
+    let cap = ring.len() as u64;
+    let slots = prefix.len() as u64;
+    let origin = rows.saturating_sub(cap);
+    let mut p = [0.0; 10];
+    if origin > 0 {
+        prefix[((origin - 1) % slots) as usize] = p;
+    }
+    // Slots of row `origin` in the ring and in the prefix sums, then stepped.
+    let (mut at, mut to) = ((origin % cap) as usize, (origin % slots) as usize);
+    for _ in origin..rows {
+        let terms = RowSums::terms(&ring[at], y_ref);
+        for (p, t) in p.iter_mut().zip(&terms) {
+            *p += t;
+        }
+        prefix[to] = p;
+        at = if at + 1 == ring.len() { 0 } else { at + 1 };
+        to = if to + 1 == prefix.len() { 0 } else { to + 1 };
+    }
+}
+
 /// A window's moments and its fit (`None`: collinear).
 type LongestFit = (Moments, Option<Fit>);
 
@@ -195,31 +229,37 @@ type LongestFit = (Moments, Option<Fit>);
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub(crate) struct GlrState {
     /// Rows taken in.
-    rows: u64,
-    /// Row at which the sliding sums were last recomputed from the ring.
-    rebased: u64,
+    pub(crate) rows: u64,
+    /// Row at which the prefix sums were last recomputed from the ring.
+    pub(crate) rebased: u64,
     /// Running noise variance of `Y` and the increments it has seen.
-    sigma2: f64,
-    noise_n: f64,
-    last_y: f64,
-    /// Sliding sums per window.
-    windows: [RowSums; 4],
+    pub(crate) sigma2: f64,
+    pub(crate) noise_n: f64,
+    pub(crate) last_y: f64,
+    /// The `y_ref` of the prefix sums ([`RowSums::terms`]).
+    pub(crate) y_ref: f64,
     /// The alarm: 0 none, 1 the isolator changed, 2 stiffness, 3 damping.
-    alarm: u8,
+    pub(crate) alarm: u8,
     /// Row index of the alarm's onset, and the rows since it (the anchored fit).
-    onset: u64,
-    anchored: RowSums,
+    pub(crate) onset: u64,
+    pub(crate) anchored: RowSums,
     /// The anchored sums as they were at the last row the 0.1 s window still supported
     /// the alarm's sizes: the event's size, free of the rows after the fault
     /// ended.
-    supported: RowSums,
+    pub(crate) supported: RowSums,
     /// Windows may only start at or after this row (after a clearing).
-    fresh_from: u64,
+    pub(crate) fresh_from: u64,
     /// The learned baseline: its sums, its sizes, whether learned and when (rows).
-    learning: RowSums,
-    baseline: [f64; 2],
-    learned: bool,
-    learned_at: u64,
+    pub(crate) learning: RowSums,
+    pub(crate) baseline: [f64; 2],
+    pub(crate) learned: bool,
+    pub(crate) learned_at: u64,
+    /// The sizes outside an alarm (`[theta_s, theta_d, se_s, se_d]`), refreshed at the
+    /// longest window's tests; whether the building moved enough for them; whether they
+    /// are set (not after an alarm's rise or clearing, or a reset).
+    pub(crate) held: [f64; 4],
+    pub(crate) held_moving: bool,
+    pub(crate) held_valid: bool,
 }
 
 /// The window-limited GLR on the integral equation (see the module docs).
@@ -232,6 +272,10 @@ pub struct GlrTest {
     h1: f64,
     /// Window lengths in rows.
     lengths: [usize; 4],
+    /// Rows between a window's tests ([`ONSET_SPACING`]).
+    steps: [u64; 4],
+    /// The prefix slot of the last row (derived from the row count).
+    head: usize,
     warmup_rows: u64,
     /// Rows after the dated onset that the anchored fit leaves out ([`ONSET_GUARD`]).
     guard_rows: u64,
@@ -245,9 +289,11 @@ pub struct GlrTest {
     integral: IntegralRegression,
     /// The last `max(lengths)` rows.
     ring: Vec<IntegralRow>,
-    /// Their terms ([`RowSums::terms`]) measured from the windows' common `y_ref`:
-    /// derived from `ring`, computed once per row instead of once per window.
-    terms: Vec<[f64; 10]>,
+    /// Prefix sums of the rows' terms ([`RowSums::terms`], from `y_ref`) since the last
+    /// recomputation, one more than the ring (row `k - longest` is still needed): each
+    /// window's sums are a difference of two of them, so a row costs one addition of
+    /// terms, not two per window.
+    prefix: Vec<[f64; 10]>,
     state: GlrState,
 }
 
@@ -268,6 +314,8 @@ impl GlrTest {
             baseline_precision: LEARNED_INDIFFERENCE
                 / one_dof_threshold(settings.false_alarm_interval, dt).sqrt(),
             lengths,
+            steps: lengths.map(|n| ((n as f64 * ONSET_SPACING).floor() as u64).max(1)),
+            head: 0,
             warmup_rows: (settings.warmup / dt).ceil() as u64,
             guard_rows: (ONSET_GUARD / dt).round() as u64,
             indifference: match settings.baseline {
@@ -278,7 +326,7 @@ impl GlrTest {
             noise_weight_floor: dt / NOISE_MEMORY,
             integral: IntegralRegression::new(BoucWen::new(&context.params), context.d, dt),
             ring: vec![IntegralRow::default(); longest],
-            terms: vec![[0.0; 10]; longest],
+            prefix: vec![[0.0; 10]; longest + 1],
             state: GlrState::default(),
         })
     }
@@ -339,43 +387,60 @@ impl GlrTest {
             s.sigma2 += weight * (0.5 * d * d - s.sigma2);
         }
         self.state.last_y = row.y;
-        let slot = (k % cap as u64) as usize;
-        self.ring[slot] = row;
-        if k >= self.state.rebased + cap as u64 || k == 0 {
-            // Recomputed from the ring once per ring length (amortised one pass per row):
-            // adding and removing rows would otherwise accumulate rounding.
-            self.state.rebased = k;
-            self.rebase_terms(row.y);
-            for (w, &n) in self.lengths.iter().enumerate() {
-                let mut sums = RowSums::new(row.y);
-                let first = (k + 1).saturating_sub(n as u64);
-                for i in first..=k {
-                    sums.add_terms(&self.terms[(i % cap as u64) as usize]);
-                }
-                self.state.windows[w] = sums;
-            }
-        } else {
-            let terms = RowSums::terms(&row, self.state.windows[0].y_ref);
-            for (w, &n) in self.lengths.iter().enumerate() {
-                if k >= n as u64 {
-                    // The slot of row k - n, without a division. For the longest window
-                    // it is this row's own slot, so its terms are stored after.
-                    let old = if slot >= n { slot - n } else { slot + cap - n };
-                    self.state.windows[w].slide(&terms, &self.terms[old]);
-                } else {
-                    self.state.windows[w].add_terms(&terms);
-                }
-            }
-            self.terms[slot] = terms;
-        }
+        self.ring[(k % cap as u64) as usize] = row;
         self.state.rows = k + 1;
+        if k >= self.state.rebased + cap as u64 || k == 0 {
+            // Recomputed from the ring once per ring length (amortised one pass per row),
+            // so that the prefix sums stay the size of a ring's rows.
+            self.state.rebased = k;
+            self.state.y_ref = row.y;
+            self.rebuild_prefix();
+        } else {
+            let slots = self.prefix.len();
+            let slot = (k % slots as u64) as usize;
+            let before = if slot == 0 { slots - 1 } else { slot - 1 };
+            let terms = RowSums::terms(&row, self.state.y_ref);
+            let mut p = self.prefix[before];
+            for (p, t) in p.iter_mut().zip(&terms) {
+                *p += t;
+            }
+            self.prefix[slot] = p;
+        }
+        self.head = (k % self.prefix.len() as u64) as usize;
     }
 
-    /// Recomputes the terms of the ring's rows measured from `y_ref`.
-    fn rebase_terms(&mut self, y_ref: f64) {
-        for (t, r) in self.terms.iter_mut().zip(&self.ring) {
-            *t = RowSums::terms(r, y_ref);
+    /// The prefix sums recomputed from the ring ([`fill_prefix`]).
+    fn rebuild_prefix(&mut self) {
+        fill_prefix(
+            &mut self.prefix,
+            &self.ring,
+            self.state.rows,
+            self.state.y_ref,
+        );
+    }
+
+    /// Window `w`'s sums at the last row: the prefix sum there less the one `n` rows
+    /// before (all rows when fewer than `n`).
+    #[inline(always)]
+    fn window(&self, w: usize) -> RowSums {
+        let n = self.lengths[w];
+        let k = self.state.rows - 1;
+        let slots = self.prefix.len();
+        let slot = self.head;
+        let mut sums = RowSums::new(self.state.y_ref);
+        sums.s = self.prefix[slot];
+        if k >= n as u64 {
+            // The slot of row k - n, without a division.
+            let old = if slot >= n {
+                slot - n
+            } else {
+                slot + slots - n
+            };
+            for (s, p) in sums.s.iter_mut().zip(&self.prefix[old]) {
+                *s -= p;
+            }
         }
+        sums
     }
 
     /// The largest statistic (G1) over the windows that are full and fresh, and the
@@ -392,7 +457,10 @@ impl GlrTest {
             if s.rows < n || s.rows - n < s.fresh_from {
                 break;
             }
-            let m = s.windows[w].moments(s.baseline);
+            if s.rows % self.steps[w] != 0 {
+                continue;
+            }
+            let m = self.window(w).moments(s.baseline);
             let fit = m.fit();
             if w == last {
                 longest = Some((m, fit));
@@ -442,6 +510,7 @@ impl GlrTest {
         }
         let s = &mut self.state;
         s.alarm = 1;
+        s.held_valid = false;
         s.onset = onset;
         s.anchored = sums;
         s.supported = sums;
@@ -524,6 +593,9 @@ impl GlrTest {
         let span = anchored.n >= self.lengths[0] as f64;
         let significant = evidence.map(|l| span && l >= self.h1);
         let (longest, last) = (self.longest() as u64, self.lengths.len() - 1);
+        // The longest window and the 0.1 s one, once the longest lies after the onset.
+        let after_onset = (self.state.rows - self.state.onset >= longest)
+            .then(|| (self.window(last), self.window(1)));
         let s = &mut self.state;
         s.alarm = match (s.alarm, significant) {
             (_, [true, false]) => 2,
@@ -538,8 +610,8 @@ impl GlrTest {
             }
             (kind, _) => kind,
         };
-        if s.rows - s.onset >= longest {
-            let m = s.windows[last].moments(s.baseline);
+        if let Some((longest_window, recent_window)) = after_onset {
+            let m = longest_window.moments(s.baseline);
             // Healthy is better than the alarm's sizes by h1, and the window alone shows
             // no change (G1 below h2).
             let change = m.fit().map_or(0.0, |f| f.explained / sigma2);
@@ -550,7 +622,7 @@ impl GlrTest {
             // And only while the longest window itself shows the change (G1 at least
             // h2): in quiet shaking after a fault's end both explain the noise alike,
             // and the sizes took in 0.7 s of fault-free rows (-0.045 for -0.05).
-            let recent = s.windows[1].moments(s.baseline);
+            let recent = recent_window.moments(s.baseline);
             let half = [0.5 * fit.theta[0], 0.5 * fit.theta[1]];
             if recent.worse_than_none(fit.theta) <= recent.worse_than_none(half)
                 && change >= self.h2
@@ -559,6 +631,7 @@ impl GlrTest {
             }
             if against >= self.h1 && change < self.h2 {
                 s.alarm = 0;
+                s.held_valid = false;
                 s.fresh_from = s.rows;
             }
         } else {
@@ -566,10 +639,9 @@ impl GlrTest {
         }
     }
 
-    /// The decision on the rows so far (the last one being the sample before the input);
-    /// `longest`, the longest window's moments and fit if already computed for this row.
+    /// The decision on the rows so far (the last one being the sample before the input).
     #[inline(always)]
-    fn decision(&self, longest_fit: Option<LongestFit>) -> Decision {
+    fn decision(&self) -> Decision {
         let s = &self.state;
         let mut d = Decision::UNDETERMINED;
         if s.alarm != 0 {
@@ -588,22 +660,40 @@ impl GlrTest {
             d.since = (s.rows - s.onset) as f64 * self.dt;
             return d;
         }
-        let longest = &s.windows[self.lengths.len() - 1];
-        if longest.count() as usize >= self.longest() && longest.mean_xd2() >= self.min_xd2 {
-            let (m, fit) = longest_fit.unwrap_or_else(|| {
-                let m = longest.moments(s.baseline);
-                (m, m.fit())
-            });
-            if let Some(fit) = fit {
-                d.stiffness = fit.theta[0];
-                d.damping = fit.theta[1];
-                d.stderr = fit.stderr(&m, s.sigma2);
-            }
+        if s.held_valid && s.held_moving {
+            [d.stiffness, d.damping, d.stderr[0], d.stderr[1]] = s.held;
             d.verdict = Verdict::Healthy;
         } else if s.rows >= self.warmup_rows {
             d.verdict = Verdict::Healthy;
         }
         d
+    }
+
+    /// Refreshes the sizes outside an alarm from the longest window's fit (`longest`, if
+    /// already computed for this row) at its tests, or when none are held.
+    #[inline(always)]
+    fn hold_sizes(&mut self, longest_fit: Option<LongestFit>) {
+        let last = self.lengths.len() - 1;
+        if self.state.held_valid && self.state.rows % self.steps[last] != 0 {
+            return;
+        }
+        let longest = self.window(last);
+        let moving =
+            longest.count() as usize >= self.longest() && longest.mean_xd2() >= self.min_xd2;
+        let s = &mut self.state;
+        s.held_valid = true;
+        s.held_moving = moving;
+        s.held = [f64::NAN; 4];
+        if s.held_moving {
+            let (m, fit) = longest_fit.unwrap_or_else(|| {
+                let m = longest.moments(s.baseline);
+                (m, m.fit())
+            });
+            if let Some(fit) = fit {
+                let se = fit.stderr(&m, s.sigma2);
+                s.held = [fit.theta[0], fit.theta[1], se[0], se[1]];
+            }
+        }
     }
 }
 
@@ -620,7 +710,7 @@ impl DecisionStage for GlrTest {
     #[inline]
     fn decide(&mut self, input: &DecisionInput) -> Decision {
         if !(input.x.is_finite() && input.v.is_finite() && input.w_hat.is_finite()) {
-            return self.decision(None);
+            return self.decision();
         }
         let Some(row) = self.integral.push(input.x, input.v, input.w_hat) else {
             return Decision::UNDETERMINED;
@@ -651,13 +741,17 @@ impl DecisionStage for GlrTest {
             let m = self.state.anchored.moments(self.state.baseline);
             self.follow(&m);
         }
-        self.decision(longest)
+        if self.state.alarm == 0 {
+            self.hold_sizes(longest);
+        }
+        self.decision()
     }
 
     fn reset(&mut self) {
         self.integral.reset();
         self.ring.fill(IntegralRow::default());
-        self.terms.fill([0.0; 10]);
+        self.prefix.fill([0.0; 10]);
+        self.head = 0;
         self.state = GlrState::default();
     }
 }
@@ -667,6 +761,8 @@ impl DecisionStage for GlrTest {
 pub(crate) struct GlrSnapshot {
     pub(crate) integral: IntegralState,
     pub(crate) ring: Vec<IntegralRow>,
+    /// The prefix sums (new in format version 8; version 7 kept the windows' sums).
+    pub(crate) prefix: Vec<[f64; 10]>,
     pub(crate) state: GlrState,
 }
 
@@ -676,11 +772,10 @@ impl GlrSnapshot {
     pub(crate) fn is_finite(&self) -> bool {
         let i = &self.integral;
         let s = &self.state;
-        let sums = s
-            .windows
+        let sums = [&s.anchored, &s.supported, &s.learning]
             .iter()
-            .chain([&s.anchored, &s.supported, &s.learning])
-            .all(|w| w.s.iter().chain([&w.y_ref]).all(|v| v.is_finite()));
+            .all(|w| w.s.iter().chain([&w.y_ref]).all(|v| v.is_finite()))
+            && self.prefix.iter().flatten().all(|v| v.is_finite());
         [
             i.integral,
             i.last_rate,
@@ -688,6 +783,7 @@ impl GlrSnapshot {
             s.sigma2,
             s.noise_n,
             s.last_y,
+            s.y_ref,
         ]
         .iter()
         .chain(&i.x)
@@ -708,6 +804,7 @@ impl GlrTest {
         GlrSnapshot {
             integral: self.integral.state,
             ring: self.ring.clone(),
+            prefix: self.prefix.clone(),
             state: self.state,
         }
     }
@@ -715,13 +812,15 @@ impl GlrTest {
     /// Restores a snapshot of a stage with the same settings and step; `Err` names what
     /// does not fit.
     pub(crate) fn restore(&mut self, snapshot: &GlrSnapshot) -> std::result::Result<(), String> {
-        if snapshot.ring.len() != self.ring.len() {
+        if snapshot.ring.len() != self.ring.len() || snapshot.prefix.len() != self.prefix.len() {
             return Err("holds a GLR ring of the wrong length".into());
         }
         self.integral.state = snapshot.integral;
         self.ring.copy_from_slice(&snapshot.ring);
+        self.prefix.copy_from_slice(&snapshot.prefix);
         self.state = snapshot.state;
-        self.rebase_terms(self.state.windows[0].y_ref);
+        self.head = (self.state.rows.saturating_sub(1) % self.prefix.len() as u64) as usize;
+
         Ok(())
     }
 
@@ -810,7 +909,7 @@ mod sliding_sums {
         // row (a row's terms are O(1e-2) or more).
         const ROUNDING: f64 = 1e-9;
         for (w, &n) in glr.lengths.iter().enumerate() {
-            let sums = glr.state.windows[w];
+            let sums = glr.window(w);
             let mut fresh = RowSums::new(sums.y_ref);
             for r in &rows[rows.len() - n..] {
                 fresh.add(r);
