@@ -179,3 +179,22 @@ def test_a_learned_baseline_is_carried_to_the_next_earthquake(record):
         else:
             assert raised == []
         assert len(t) > 0
+
+
+def test_a_closed_events_size_is_the_faults():
+    """The event of a 10 s fault closes with the fault's size, within issue 21's size
+    error (once, on El Centro 270 with stiffness
+    -0.05, the closed event reported -0.0449 where the columns read -0.0500: the 0.4 s
+    window, which the size's freezing reads, only moved once per ring length; then a
+    damping fault's 0.0494, the freezing decided by noise in weak shaking)."""
+    gm = records.load(RECORD)
+    t0 = mf.evaluation.arias_quarter(np.asarray(gm.accel), gm.dt)
+    for kind, size in (("stiffness", -0.05), ("damping", 0.05)):
+        fault = getattr(mf.Fault, kind)(delta_a=size, start=t0, end=t0 + 10.0)
+        sim = mf.simulate(gm, fault=fault, dt=1e-3)
+        for seed in (1, 2, 3):
+            res = mf.detect(*noisy(sim, seed), stage="glr")
+            closed = [e for e in res.events if e.end is not None and e.raised >= t0]
+            assert closed, (kind, seed)
+            event = closed[0]
+            assert abs(event.delta_a - size) <= SIZE_ERROR, (kind, seed, event)

@@ -622,11 +622,15 @@ impl GlrTest {
             // And only while the longest window itself shows the change (G1 at least
             // h2): in quiet shaking after a fault's end both explain the noise alike,
             // and the sizes took in 0.7 s of fault-free rows (-0.045 for -0.05).
+            // Better by a likelihood ratio of at least h1 (the level that names a kind):
+            // in weak shaking after a fault's end the two explain the 0.1 s window alike,
+            // and a comparison decided by the noise let in 0.1-0.3 s of fault-free rows
+            // (0.0494 for a damping fault of 0.05, El Centro 270).
             let recent = recent_window.moments(s.baseline);
             let half = [0.5 * fit.theta[0], 0.5 * fit.theta[1]];
-            if recent.worse_than_none(fit.theta) <= recent.worse_than_none(half)
-                && change >= self.h2
-            {
+            let favours =
+                (recent.worse_than_none(half) - recent.worse_than_none(fit.theta)) / sigma2;
+            if favours >= self.h1 && change >= self.h2 {
                 s.supported = s.anchored;
             }
             if against >= self.h1 && change < self.h2 {

@@ -1,0 +1,91 @@
+"""The GLR stage's false-alarm rate in the tail, measured at lowered thresholds and
+extrapolated to the default (not a timed test; ``python benches/glr_tail.py``, from
+``benches/``; ``--seeds`` healthy seeds per record).
+
+Healthy noisy runs (the records of benches/eval_decision.py with the vertical components,
+noise of 0.1 mm / 1 mm/s / 1 kN, start-up included) are decided with
+``false_alarm_interval`` lowered so that the thresholds ``h2`` (eq G2 of
+docs/decision-stages.md) lie between about 18 and 40, where false alarms are frequent
+enough to count. Without a change the statistic is chi-square(2) per window, so its
+exceedance rate falls as ``exp(-h / 2)``; a rate of alarms (clusters of exceedances) of an
+extreme-value form ``rate(h) = C exp(-h / (2 kappa))`` is fitted by Poisson maximum
+likelihood (``kappa = 1`` is the chi-square law; a larger ``kappa`` a heavier tail), and
+extrapolated to the default threshold for the mean time between false alarms there. The
+Bonferroni bound (G2) promises at most ``1 / false_alarm_interval``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import mrfault as mf
+import numpy as np
+from eval_decision import RECORDS, VERTICAL, measured
+from mrfault.evaluation import arias_quarter  # noqa: F401  (the protocol's module)
+
+#: Lowered settings [s]: h2 = 2 ln(4 tau / dt) from 18 to 40 at 1 kHz.
+INTERVALS = (2.0, 10.0, 1e2, 1e3, 1e4, 1e5)
+DEFAULT_INTERVAL = 3.15e7
+WINDOWS = 4
+
+
+def h2(tau: float, dt: float) -> float:
+    return 2.0 * math.log(WINDOWS * tau / dt)
+
+
+def fit_tail(hs, counts, seconds):
+    """Poisson maximum likelihood of ``log rate = a - b h``: (a, b) by Newton steps."""
+    hs, counts = np.asarray(hs, float), np.asarray(counts, float)
+    a, b = math.log(max(counts.sum(), 1.0) / (seconds * len(hs))), 0.25
+    for _ in range(100):
+        mu = seconds * np.exp(a - b * hs)
+        grad = np.array([np.sum(counts - mu), np.sum(-(counts - mu) * hs)])
+        hess = np.array([[np.sum(mu), -np.sum(mu * hs)], [-np.sum(mu * hs), np.sum(mu * hs**2)]])
+        step = np.linalg.solve(hess, grad)
+        a, b = a + step[0], b + step[1]
+        if np.abs(step).max() < 1e-10:
+            break
+    return a, b
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=10)
+    args = parser.parse_args()
+    started = time.perf_counter()
+    sims = [mf.simulate(mf.records.load(name), dt=1e-3) for name in RECORDS + VERTICAL]
+    for every in (1, 5):
+        dt = 1e-3 * every
+        counts, seconds = [], 0.0
+        runs = [measured(sim, every, seed) for sim in sims for seed in range(1, 1 + args.seeds)]
+        seconds = sum(float(r[0][-1] - r[0][0]) for r in runs)
+        for tau in INTERVALS:
+            counts.append(sum(len(mf.detect(*r, stage="glr", false_alarm_interval=tau).events)
+                              for r in runs))
+        hs = [h2(tau, dt) for tau in INTERVALS]
+        # The fit on the points that are in the tail: h above 25 (tau >= 100 s at 1 kHz),
+        # where alarms no longer overlap (each alarm lasts at least the 0.4 s window).
+        tail = [i for i, h in enumerate(hs) if h >= 25.0]
+        a, b = fit_tail([hs[i] for i in tail], [counts[i] for i in tail], seconds)
+        kappa = 1.0 / (2.0 * b)
+        h_default = h2(DEFAULT_INTERVAL, dt)
+        rate = math.exp(a - b * h_default)
+        print(f"## {1000 // every} Hz: {seconds / 3600:.2f} h of healthy shaking per setting\n")
+        print("| false_alarm_interval [s] | h2 | false alarms | measured mean time between "
+              "[s] | Bonferroni bound [s] | fitted tail [s] |")
+        print("|---|---|---|---|---|---|")
+        for tau, h, c in zip(INTERVALS, hs, counts):
+            measured_mtbfa = f"{seconds / c:.0f}" if c else f">= {seconds:.0f}"
+            print(f"| {tau:g} | {h:.1f} | {c} | {measured_mtbfa} | {tau:g} "
+                  f"| {1.0 / math.exp(a - b * h):.3g} |")
+        print(f"\ntail: rate(h) = exp({a:.2f} - h / {1.0 / b:.2f}) per s, kappa = {kappa:.2f} "
+              f"(chi-square: 1); at the default (tau = {DEFAULT_INTERVAL:g} s, "
+              f"h2 = {h_default:.1f}): mean time between false alarms {1.0 / rate:.3g} s "
+              f"= {1.0 / rate / 3600:.3g} h\n")
+    print(f"({time.perf_counter() - started:.0f} s)")
+
+
+if __name__ == "__main__":
+    main()
