@@ -36,18 +36,17 @@ def h2(tau: float, dt: float) -> float:
 
 
 def fit_tail(hs, counts, seconds):
-    """Poisson maximum likelihood of ``log rate = a - b h``: (a, b) by Newton steps."""
+    """Poisson maximum likelihood of ``log rate = a - b h``: for each slope ``b`` the
+    level ``a`` is closed-form; ``b`` on a fine grid (a profile likelihood)."""
     hs, counts = np.asarray(hs, float), np.asarray(counts, float)
-    a, b = math.log(max(counts.sum(), 1.0) / (seconds * len(hs))), 0.25
-    for _ in range(100):
+    best = (-np.inf, 0.0, 0.0)
+    for b in np.linspace(0.01, 1.0, 9901):
+        a = math.log(max(counts.sum(), 1e-300) / (seconds * np.exp(-b * hs).sum()))
         mu = seconds * np.exp(a - b * hs)
-        grad = np.array([np.sum(counts - mu), np.sum(-(counts - mu) * hs)])
-        hess = np.array([[np.sum(mu), -np.sum(mu * hs)], [-np.sum(mu * hs), np.sum(mu * hs**2)]])
-        step = np.linalg.solve(hess, grad)
-        a, b = a + step[0], b + step[1]
-        if np.abs(step).max() < 1e-10:
-            break
-    return a, b
+        loglik = float(np.sum(counts * np.log(mu) - mu))
+        if loglik > best[0]:
+            best = (loglik, a, b)
+    return best[1], best[2]
 
 
 def main() -> None:
