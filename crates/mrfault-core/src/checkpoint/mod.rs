@@ -62,7 +62,7 @@ const CONTROLLED_KIND: u32 = 3;
 /// A [`SensorMonitor`]: the monitor's payload, then its front end's state (new with the
 /// sensor sets, in the version that brought them; the other kinds' payloads unchanged).
 const SENSOR_KIND: u32 = 4;
-/// A monitor with the GLR decision stage (new in version 7, so it has no migration).
+/// A monitor with the GLR decision stage (new in version 7; its version-7 payload is migrated by [`v7`]).
 const GLR_MONITOR_KIND: u32 = 5;
 
 /// A detector's checkpoint payload.

@@ -201,9 +201,9 @@ mod tests {
             !migrated.closed_events().is_empty(),
             "the open event closes later"
         );
-        // And the migrated monitor's own checkpoint is version 7, with its events.
+        // And the migrated monitor's own checkpoint is the current version, with its events.
         let bytes = migrated.to_bytes();
-        assert_eq!(bytes[8..12], 7u32.to_le_bytes());
+        assert_eq!(bytes[8..12], crate::CHECKPOINT_VERSION.to_le_bytes());
         let again = Monitor::from_bytes(&bytes).unwrap();
         assert_eq!(again.closed_events(), migrated.closed_events());
         assert_eq!(again.to_bytes(), bytes);
