@@ -49,7 +49,8 @@ const MAGIC: &[u8; 8] = b"MRFAULT\0";
 /// monitor (kind 3; the detector's and monitor's payloads are version 4's), 6 the alarm
 /// events' raised time, 7 the closed events (a bounded [`EventLog`]) and the sensor-set
 /// monitor (kind 4: a monitor's payload and its sensor front end) and the GLR monitor
-/// (kind 5), 8 the GLR's prefix sums (kinds 1-4 unchanged from 7).
+/// (kind 5), 8 the GLR's prefix sums (kinds 1-4 unchanged from 7) and the redundant-set
+/// monitor (kind 6).
 pub const CHECKPOINT_VERSION: u32 = 8;
 /// The version [`v7`] migrates (a GLR monitor's; the other kinds' payloads are version 8's).
 const VERSION_7: u32 = 7;
@@ -67,7 +68,7 @@ const SENSOR_KIND: u32 = 4;
 const GLR_MONITOR_KIND: u32 = 5;
 /// A [`RedundantMonitor`]: the monitor's payload, then the redundant front end with its
 /// sensor test and sensor alarms, then the sensor state of the samples awaiting their
-/// decision (new in version 7, so it has no migration).
+/// decision (new in version 8, so it has no migration).
 const REDUNDANT_KIND: u32 = 6;
 
 /// A detector's checkpoint payload.
@@ -517,9 +518,9 @@ impl RedundantMonitor {
     /// or sensor test whose state does not fit its settings or the monitor's.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
         let payload = match open(bytes, REDUNDANT_KIND)? {
-            (PREVIOUS_VERSION, _) => {
+            (version @ (PREVIOUS_VERSION | VERSION_7), _) => {
                 return Err(corrupt(format!(
-                    "is a version-{PREVIOUS_VERSION} redundant-set checkpoint, a kind that \
+                    "is a version-{version} redundant-set checkpoint, a kind that \
                      version did not have"
                 )))
             }
