@@ -14,7 +14,7 @@
 //! it picks its backend when it is compiled, not at run time.
 
 use std::fmt::Debug;
-use std::ops::{Add, BitAnd, Div, Index, IndexMut, Mul, Neg, Sub};
+use std::ops::{Add, BitAnd, BitOr, BitXor, Div, Index, IndexMut, Mul, Neg, Not, Shl, Shr, Sub};
 
 /// Scenarios per lane group: one AVX-512 register of `f64`, two of AVX2.
 pub const LANES: usize = 8;
@@ -50,6 +50,8 @@ pub trait Real:
     fn max(self, other: Self) -> Self;
     /// Square root.
     fn sqrt(self) -> Self;
+    /// `f64::round_ties_even` per lane (one instruction from SSE4.1 on).
+    fn round_ties_even(self) -> Self;
     /// `f64::powi` per lane (a library call: see [`crate::model::bouc_wen`]).
     fn powi(self, k: i32) -> Self;
     /// `f64::powf` per lane (a library call).
@@ -92,6 +94,10 @@ impl Real for f64 {
     #[inline(always)]
     fn sqrt(self) -> Self {
         f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn round_ties_even(self) -> Self {
+        f64::round_ties_even(self)
     }
     #[inline(always)]
     fn powi(self, k: i32) -> Self {
@@ -235,6 +241,10 @@ impl Real for F64x8 {
         each!(F64x8, |l| self.0[l].sqrt())
     }
     #[inline(always)]
+    fn round_ties_even(self) -> Self {
+        each!(F64x8, |l| self.0[l].round_ties_even())
+    }
+    #[inline(always)]
     fn powi(self, k: i32) -> Self {
         each!(F64x8, |l| self.0[l].powi(k))
     }
@@ -272,6 +282,119 @@ impl Real for F64x8 {
     }
 }
 
+/// The integer operations of the noise generator and of the conversion of its words to
+/// floats ([`crate::sensors::rng`]): `u64`, or eight of them ([`U64x8`]), so that the
+/// scalar streams and the sweep's eight lane streams run one definition.
+pub trait Word:
+    Copy
+    + BitAnd<Output = Self>
+    + BitOr<Output = Self>
+    + BitXor<Output = Self>
+    + Not<Output = Self>
+    + Shl<u32, Output = Self>
+    + Shr<u32, Output = Self>
+{
+    /// The floats of the same width.
+    type Float: Real;
+    /// `x` in every lane.
+    fn splat_word(x: u64) -> Self;
+    /// `u64::wrapping_add` per lane.
+    fn wrapping_add(self, other: Self) -> Self;
+    /// `u64::rotate_left` per lane.
+    fn rotate_left(self, k: u32) -> Self;
+    /// `f64::from_bits` per lane.
+    fn float_from_bits(self) -> Self::Float;
+}
+
+impl Word for u64 {
+    type Float = f64;
+    #[inline(always)]
+    fn splat_word(x: u64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn wrapping_add(self, other: Self) -> Self {
+        u64::wrapping_add(self, other)
+    }
+    #[inline(always)]
+    fn rotate_left(self, k: u32) -> Self {
+        u64::rotate_left(self, k)
+    }
+    #[inline(always)]
+    fn float_from_bits(self) -> f64 {
+        f64::from_bits(self)
+    }
+}
+
+/// Eight `u64`, one per scenario (the lane streams' generator state).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[repr(C, align(64))]
+pub struct U64x8(pub [u64; LANES]);
+
+macro_rules! word_binop {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl $trait for U64x8 {
+            type Output = U64x8;
+            #[inline(always)]
+            fn $method(self, o: U64x8) -> U64x8 {
+                each!(U64x8, |l| self.0[l] $op o.0[l])
+            }
+        }
+    };
+}
+
+word_binop!(BitAnd, bitand, &);
+word_binop!(BitOr, bitor, |);
+word_binop!(BitXor, bitxor, ^);
+
+impl Not for U64x8 {
+    type Output = U64x8;
+    #[inline(always)]
+    fn not(self) -> U64x8 {
+        each!(U64x8, |l| !self.0[l])
+    }
+}
+
+impl Shl<u32> for U64x8 {
+    type Output = U64x8;
+    #[inline(always)]
+    fn shl(self, k: u32) -> U64x8 {
+        each!(U64x8, |l| self.0[l] << k)
+    }
+}
+
+impl Shr<u32> for U64x8 {
+    type Output = U64x8;
+    #[inline(always)]
+    fn shr(self, k: u32) -> U64x8 {
+        each!(U64x8, |l| self.0[l] >> k)
+    }
+}
+
+impl Word for U64x8 {
+    type Float = F64x8;
+    #[inline(always)]
+    fn splat_word(x: u64) -> Self {
+        U64x8([x; LANES])
+    }
+    #[inline(always)]
+    fn wrapping_add(self, o: Self) -> Self {
+        each!(U64x8, |l| self.0[l].wrapping_add(o.0[l]))
+    }
+    #[inline(always)]
+    fn rotate_left(self, k: u32) -> Self {
+        // Two shifts and an or, with the right shift's count hidden from the optimiser:
+        // seen as a rotation, it is costed as AVX2's missing 64-bit rotate instruction and
+        // left in scalar registers, lane by lane.
+        let right = std::hint::black_box(64 - k);
+        each!(U64x8, |l| (self.0[l] << k) | (self.0[l] >> right))
+    }
+    #[inline(always)]
+    fn float_from_bits(self) -> F64x8 {
+        each!(F64x8, |l| f64::from_bits(self.0[l]))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -301,7 +424,19 @@ mod tests {
             assert_eq!(bits(Real::max(a, b))[l], x.max(y).to_bits());
             assert_eq!(bits(Real::sqrt(a.abs()))[l], x.abs().sqrt().to_bits());
             assert_eq!(bits(a.powi(3))[l], x.powi(3).to_bits());
+            assert_eq!(
+                bits((a * 0.5).round_ties_even())[l],
+                (x * 0.5).round_ties_even().to_bits()
+            );
             assert_eq!(a.gt(b).0[l], x > y);
+            let (p, q) = (U64x8(a.0.map(f64::to_bits)), U64x8(b.0.map(f64::to_bits)));
+            let (i, j) = (x.to_bits(), y.to_bits());
+            assert_eq!(p.wrapping_add(q).0[l], i.wrapping_add(j));
+            assert_eq!(Word::rotate_left(p, 23).0[l], i.rotate_left(23));
+            assert_eq!(
+                (!p ^ (q << 17) | (p >> 11) & q).0[l],
+                !i ^ (j << 17) | (i >> 11) & j
+            );
             assert_eq!(a.ne(b).0[l], x != y);
             assert_eq!(a.is_finite().0[l], x.is_finite());
             assert_eq!(

@@ -27,8 +27,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_param, Error, Result};
+use crate::lane::Real;
 use crate::offline::simulate::Simulation;
-use crate::sensors::rng::{Gaussian, NormalSource, SplitMix64, Xoshiro256PlusPlus};
+use crate::sensors::rng::{Gaussian, SplitMix64, Xoshiro256PlusPlus};
 
 /// How one signal is measured: noise, bias and resolution, in the signal's unit.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -53,18 +54,13 @@ impl ChannelNoise {
     /// `value` as this channel measures it, taking the next normal from `noise` when
     /// `sigma > 0` (and only then, so that a noiseless channel is a pure pass-through).
     #[inline(always)]
-    pub(crate) fn measure(&self, value: f64, noise: &mut impl NormalSource) -> f64 {
-        let mut y = value;
-        if self.sigma > 0.0 {
-            y += self.sigma * noise.next_normal();
-        }
-        if self.bias != 0.0 {
-            y += self.bias;
-        }
-        if self.step > 0.0 {
-            y = quantise(y, self.step);
-        }
-        y
+    pub(crate) fn measure(&self, value: f64, noise: &mut Gaussian) -> f64 {
+        let normal = if self.sigma > 0.0 {
+            noise.next_normal()
+        } else {
+            0.0
+        };
+        measured(value, normal, self.sigma, self.bias, self.step)
     }
 
     /// Whether [`Self::measure`] returns its value unchanged (none of its three steps
@@ -93,19 +89,32 @@ impl ChannelNoise {
     }
 }
 
+/// The module's equation, `q round((s + sigma n + b) / q)`, for one sample `value` and its
+/// standard normal `normal`, each step taken only where it applies (`sigma > 0`,
+/// `b != 0`, `q > 0`), so that a pass-through channel returns `value`'s bits. Over
+/// [`Real`]: the scalar [`ChannelNoise::measure`] and the sweep kernel's eight lanes
+/// (each its own settings) run this one definition, as selects.
+#[inline(always)]
+pub(crate) fn measured<R: Real>(value: R, normal: R, sigma: R, bias: R, step: R) -> R {
+    let zero = R::splat(0.0);
+    let y = R::select(sigma.gt(zero), value + sigma * normal, value);
+    let y = R::select(bias.ne(zero), y + bias, y);
+    R::select(step.gt(zero), quantise(y, step), y)
+}
+
 /// `y` rounded to the nearest multiple of `step` (ties to even). Where `|y| / step`
 /// reaches `2^52`, every float near `y` is already closer to `y` than `step / 2` allows
 /// to resolve, and `y` is returned as it is (this also keeps an overflowing `y / step`
 /// from turning a finite value into infinity); NaN and infinities pass.
-#[inline]
-fn quantise(y: f64, step: f64) -> f64 {
+#[inline(always)]
+fn quantise<R: Real>(y: R, step: R) -> R {
     const EXACT_INTEGERS: f64 = 4_503_599_627_370_496.0; // 2^52
     let ratio = y / step;
-    if ratio.abs() < EXACT_INTEGERS {
-        ratio.round_ties_even() * step
-    } else {
-        y
-    }
+    R::select(
+        ratio.abs().lt(R::splat(EXACT_INTEGERS)),
+        ratio.round_ties_even() * step,
+        y,
+    )
 }
 
 /// The sensors of `x` [m], `v` [m/s] and `Phi` [N], and the seed of their noise.
@@ -311,6 +320,7 @@ mod tests {
 
     #[test]
     fn quantise_rounds_to_the_nearest_multiple_ties_to_even() {
+        let quantise = quantise::<f64>;
         assert_eq!(quantise(0.26, 0.5), 0.5);
         assert_eq!(quantise(0.24, 0.5), 0.0);
         assert_eq!(quantise(0.25, 0.5), 0.0); // tie: 0.5 -> 0 (even)

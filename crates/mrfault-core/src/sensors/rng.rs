@@ -17,6 +17,8 @@
 //! last bit may differ between glibc, macOS and Windows, so [`ln`] here is computed from
 //! those basic operations alone.
 
+use crate::lane::{Real, Word};
+
 /// SplitMix64: a Weyl sequence (`state += golden gamma`) through a bijective 64-bit mixer.
 /// Consecutive outputs are distinct and never all zero, which is what seeding
 /// [`Xoshiro256PlusPlus`] needs.
@@ -72,29 +74,75 @@ impl Xoshiro256PlusPlus {
         Self { s }
     }
 
-    /// The next 64 random bits.
-    #[inline]
-    pub fn next_u64(&mut self) -> u64 {
-        let [s0, s1, s2, s3] = self.s;
+    /// The state, for the sweep kernel's lane streams ([`crate::sweep::lane_noise`]).
+    pub(crate) fn state(&self) -> [u64; 4] {
+        self.s
+    }
+
+    /// One step of the generator from state `s`: the next state and the output. The one
+    /// definition of xoshiro256++, for [`Self::next_u64`] and the sweep's eight lane
+    /// streams side by side ([`Word`]).
+    #[inline(always)]
+    pub(crate) fn step<W: Word>(s: [W; 4]) -> ([W; 4], W) {
+        let [s0, s1, s2, s3] = s;
         let out = s0.wrapping_add(s3).rotate_left(23).wrapping_add(s0);
         let t = s1 << 17;
         let s2 = s2 ^ s0;
         let s3 = s3 ^ s1;
         let s1 = s1 ^ s2;
         let s0 = s0 ^ s3;
-        self.s = [s0, s1, s2 ^ t, s3.rotate_left(45)];
+        ([s0, s1, s2 ^ t, s3.rotate_left(45)], out)
+    }
+
+    /// The next 64 random bits.
+    #[inline]
+    pub fn next_u64(&mut self) -> u64 {
+        let (next, out) = Self::step(self.s);
+        self.s = next;
         out
     }
 
-    /// A uniform deviate on `(-1, 1)` in steps of `2^-52`: the top 53 bits as an integer
-    /// `k`, then `(k - 2^52) 2^-52`, exact in f64 (no rounding anywhere). `-1` itself can
-    /// come out; the polar method rejects it with the rest of the square's corners.
+    /// A uniform deviate on `(-1, 1)` in steps of `2^-52` ([`symmetric_unit`] of the next
+    /// word).
     #[inline]
     pub(crate) fn symmetric_unit(&mut self) -> f64 {
-        const HALF: i64 = 1 << 52;
-        let k = (self.next_u64() >> 11) as i64;
-        (k - HALF) as f64 * f64::EPSILON // EPSILON = 2^-52
+        symmetric_unit(self.next_u64())
     }
+}
+
+/// The uniform deviate of the word `bits` on `(-1, 1)` in steps of `2^-52`: its top 53 bits
+/// as an integer `k`, then `(k - 2^52) 2^-52`, exact in f64 (no rounding anywhere). `-1`
+/// itself can come out; the polar method rejects it with the rest of the square's corners.
+///
+/// `k` is converted by its two halves, each through the bits of a float (`2^52 + lo` and
+/// `2^84 + hi 2^32` are floats whose mantissa is the half): `(hi 2^32 - 2^52) + lo` is
+/// then exact, as each partial result is an integer below `2^53` in magnitude. This is
+/// `(k - 2^52) as f64` without an integer-to-float instruction, which AVX2 lacks for 64-bit
+/// integers, so the sweep's lane streams run it in vector registers.
+#[inline(always)]
+pub(crate) fn symmetric_unit<W: Word>(bits: W) -> W::Float {
+    const LOW: u64 = 0x4330_0000_0000_0000; // 2^52
+    const HIGH: u64 = 0x4530_0000_0000_0000; // 2^84
+    const TWO_52: f64 = f64::from_bits(LOW);
+    const TWO_84_PLUS_52: f64 = f64::from_bits(HIGH | 1 << 20); // 2^84 + 2^20 2^32
+    let k = bits >> 11;
+    let hi = (W::splat_word(HIGH) | (k >> 32)).float_from_bits() - TWO_84_PLUS_52; // hi 2^32 - 2^52
+    let lo = (W::splat_word(LOW) | (k & W::splat_word(0xffff_ffff))).float_from_bits() - TWO_52; // lo
+    (hi + lo) * f64::EPSILON // EPSILON = 2^-52
+}
+
+/// Whether the polar method keeps the point with `s = u^2 + w^2`: inside the unit disc and
+/// not its centre (then `s >= 2^-104`, so [`ln`] stays on normal numbers).
+#[inline(always)]
+pub(crate) fn polar_accepts<R: Real>(s: R) -> R::Mask {
+    s.lt(R::splat(1.0)) & s.gt(R::splat(0.0))
+}
+
+/// The polar method's factor `f = sqrt(-2 ln s / s)`: the point `(u, w)` gives the normals
+/// `u f, w f`.
+#[inline(always)]
+pub(crate) fn polar_factor(s: f64) -> f64 {
+    (-2.0 * ln(s) / s).sqrt()
 }
 
 /// Standard normal deviates by Marsaglia's polar method (Marsaglia & Bray 1964): a point
@@ -124,27 +172,12 @@ impl Gaussian {
             let u = self.rng.symmetric_unit();
             let w = self.rng.symmetric_unit();
             let s = u * u + w * w;
-            // s >= 2^-104 whenever it is non-zero: ln stays on normal numbers.
-            if s < 1.0 && s > 0.0 {
-                let f = (-2.0 * ln(s) / s).sqrt();
+            if polar_accepts(s) {
+                let f = polar_factor(s);
                 self.spare = Some(w * f);
                 return u * f;
             }
         }
-    }
-}
-
-/// A stream of standard normal deviates: [`Gaussian`], or the same stream drawn ahead in
-/// blocks ([`crate::sweep::normal_blocks::NormalBlocks`]).
-pub(crate) trait NormalSource {
-    /// The stream's next deviate.
-    fn next_normal(&mut self) -> f64;
-}
-
-impl NormalSource for Gaussian {
-    #[inline(always)]
-    fn next_normal(&mut self) -> f64 {
-        Gaussian::next_normal(self)
     }
 }
 
@@ -231,6 +264,31 @@ mod tests {
             10_450_023_813_501_588_000,
         ] {
             assert_eq!(g.next_u64(), want);
+        }
+    }
+
+    #[test]
+    fn symmetric_unit_is_the_integer_conversion() {
+        // The two halves' conversion against `(k - 2^52) as f64 2^-52` on the edges of
+        // k (0, 2^52 - 1, 2^52, 2^52 + 1, 2^53 - 1, a carry across the halves) and on
+        // random words.
+        let reference = |bits: u64| ((bits >> 11) as i64 - (1 << 52)) as f64 * f64::EPSILON;
+        let mut g = Xoshiro256PlusPlus::from_state([11, 12, 13, 14]);
+        let edges = [
+            0,
+            (1 << 52) - 1,
+            1 << 52,
+            (1 << 52) + 1,
+            (1 << 53) - 1,
+            0xffff_ffff,
+        ]
+        .map(|k: u64| k << 11);
+        for bits in edges.into_iter().chain((0..100_000).map(|_| g.next_u64())) {
+            assert_eq!(
+                symmetric_unit(bits).to_bits(),
+                reference(bits).to_bits(),
+                "{bits:#x}"
+            );
         }
     }
 

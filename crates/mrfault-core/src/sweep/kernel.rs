@@ -10,9 +10,9 @@
 //! [`crate::FaultEstimator`], all written over [`crate::lane::Real`]):
 //!
 //! 1. **Fused pass, in SIMD lanes.** Per sample: the plant's RK4 step (eqs 4-8), the
-//!    restoring force (2), the sensors (each lane its own noise streams, drawn ahead in
-//!    blocks whose logarithms run in SIMD, [`crate::sweep::normal_blocks`]; skipped when every
-//!    lane measures exactly), `w_hat` and the
+//!    restoring force (2), the sensors (each lane its own noise streams, the eight lanes'
+//!    generators stepped side by side in chunks, [`crate::sweep::lane_noise`]; skipped when
+//!    every lane measures exactly), `w_hat` and the
 //!    observer and healthy model's RK4 step (9)-(15). Kept are the four signals the
 //!    decision stage reads (`w_hat` per lane, contiguous for its spline; `w_h'`, `y_hat'`
 //!    and the measured `v` per sample in lanes: 32 bytes per scenario-sample in place of
@@ -58,7 +58,7 @@ use crate::detector::pipeline::PaperPipeline;
 use crate::detector::spline::CubicSplineDifferentiator;
 use crate::detector::streaming::Detector;
 use crate::error::{Error, Result};
-use crate::lane::{F64x8, Mask8, Real, LANES};
+use crate::lane::{F64x8, Mask8, Real, U64x8, LANES};
 use crate::model::bouc_wen::DIVERGENCE_FACTOR;
 use crate::model::fault::{Fault, FaultKind, Profile};
 use crate::model::ground_motion::GroundMotion;
@@ -70,7 +70,9 @@ use crate::sample::Measured;
 use crate::sensors::noise::{SensorNoise, SensorNoiseSettings};
 use crate::stages::{DecisionStage, Differentiator};
 use crate::sweep::lane_health::LaneHealth;
-use crate::sweep::normal_blocks::BlockSensorNoise;
+#[cfg(target_arch = "x86_64")]
+use crate::sweep::lane_noise::avx2::Avx2Words;
+use crate::sweep::lane_noise::{LaneNoise, CHUNK};
 use crate::sweep::scenario_metrics::{MetricsAccumulator, ScenarioMetrics, Scoring};
 
 /// What every scenario of a sweep shares: the record, the detector and its rate.
@@ -402,7 +404,7 @@ fn run_group(
                 .and_then(Option::as_ref)
                 .unwrap_or_else(|| fits[lead].as_ref().expect("lead fits"))
         };
-        let lanes = GroupLanes::new(setup, &std::array::from_fn(pick));
+        let lanes = GroupLanes::new(setup, &std::array::from_fn(pick), dispatch);
         if let Some(mut lanes) = lanes {
             BUFFERS.with(|cell| {
                 let buffers = &mut *cell.borrow_mut();
@@ -436,11 +438,13 @@ struct GroupLanes {
     stiffness: Mask8,
     w_limit: F64x8,
     substeps: u64,
-    noise: [BlockSensorNoise; LANES],
+    noise: LaneNoise,
+    /// [`LaneNoise::refill`] built for the pass's dispatch level.
+    refill: fn(&mut LaneNoise),
 }
 
 impl GroupLanes {
-    fn new(setup: &SweepSetup<'_>, s: &[&LaneScenario; LANES]) -> Option<Self> {
+    fn new(setup: &SweepSetup<'_>, s: &[&LaneScenario; LANES], dispatch: Dispatch) -> Option<Self> {
         let observer = LyapunovObserver::new(&setup.model, &setup.gains);
         let healthy = BoucWenHealthyModel::new(&setup.model);
         Some(Self {
@@ -451,7 +455,8 @@ impl GroupLanes {
             stiffness: Mask8(s.map(|s| s.stiffness)),
             w_limit: F64x8(s.map(|s| s.w_limit)),
             substeps: s[0].substeps,
-            noise: s.map(|s| BlockSensorNoise::new(&s.noise)),
+            noise: LaneNoise::new(s.map(|s| &s.noise)),
+            refill: noise_refill(dispatch),
         })
     }
 
@@ -480,6 +485,32 @@ impl GroupLanes {
             stiffness_delta: F64x8::select(self.stiffness, da, zero),
             damping_delta: F64x8::select(self.stiffness, zero, da),
         }
+    }
+}
+
+/// The sensors' chunk refill at `dispatch`'s level, out of the pass (in it, LLVM kept the
+/// generators' state in scalar registers).
+fn noise_refill(dispatch: Dispatch) -> fn(&mut LaneNoise) {
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn refill_avx2(noise: &mut LaneNoise) {
+        noise.refill::<Avx2Words>();
+    }
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    unsafe fn refill_avx512(noise: &mut LaneNoise) {
+        noise.refill::<Avx2Words>();
+    }
+    match dispatch {
+        Dispatch::Baseline => |noise| noise.refill::<U64x8>(),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `sweep_with` only passes a level `Dispatch::available` detected.
+        Dispatch::Avx2 => |noise| unsafe { refill_avx2(noise) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above (AVX-512F implies AVX2).
+        Dispatch::Avx512 => |noise| unsafe { refill_avx512(noise) },
+        #[cfg(not(target_arch = "x86_64"))]
+        _ => |noise| noise.refill::<U64x8>(),
     }
 }
 
@@ -552,7 +583,7 @@ fn fused_pass_generic(
     let mut previous = Measured::<F64x8>::default();
     let mut w_limit = F64x8::splat(DIVERGENCE_FACTOR * grid_w_bound(setup));
     let mut health = LaneHealth::default();
-    let exact = g.noise.iter().all(BlockSensorNoise::is_exact);
+    let exact = g.noise.is_exact();
     let n = g.substeps as f64;
     for k in 0..len {
         let phi = g.plant.restoring_force(&y);
@@ -563,12 +594,12 @@ fn fused_pass_generic(
                 phi,
             }
         } else {
-            let mut measured = Measured::<F64x8>::default();
-            for l in 0..LANES {
-                let (x, v, p) = g.noise[l].sample(y[0][l], y[1][l], phi[l]);
-                (measured.x[l], measured.v[l], measured.phi[l]) = (x, v, p);
+            let at = k % CHUNK;
+            if at == 0 {
+                (g.refill)(&mut g.noise);
             }
-            measured
+            let [x, v, phi] = g.noise.sample(at, [y[0], y[1], phi]);
+            Measured { x, v, phi }
         };
         let w_hat = g.pipeline.w_hat(&measured);
         health.require_finite(&[phi, measured.x, measured.v, measured.phi, w_hat]);

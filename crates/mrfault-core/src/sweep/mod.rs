@@ -7,5 +7,5 @@
 
 pub mod kernel;
 pub(crate) mod lane_health;
-pub(crate) mod normal_blocks;
+pub(crate) mod lane_noise;
 pub mod scenario_metrics;
