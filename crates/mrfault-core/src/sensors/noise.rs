@@ -60,7 +60,12 @@ impl ChannelNoise {
         } else {
             0.0
         };
-        measured(value, normal, self.sigma, self.bias, self.step)
+        measured(
+            value,
+            normal,
+            [self.sigma, self.bias, self.step],
+            Steps::of(self),
+        )
     }
 
     /// Whether [`Self::measure`] returns its value unchanged (none of its three steps
@@ -93,13 +98,57 @@ impl ChannelNoise {
 /// standard normal `normal`, each step taken only where it applies (`sigma > 0`,
 /// `b != 0`, `q > 0`), so that a pass-through channel returns `value`'s bits. Over
 /// [`Real`]: the scalar [`ChannelNoise::measure`] and the sweep kernel's eight lanes
-/// (each its own settings) run this one definition, as selects.
+/// (each its own settings) run this one definition, as selects. `steps` says which of the
+/// three steps may apply in some lane ([`Steps`]); a step that applies in none is skipped,
+/// which is what its select would give.
 #[inline(always)]
-pub(crate) fn measured<R: Real>(value: R, normal: R, sigma: R, bias: R, step: R) -> R {
+pub(crate) fn measured<R: Real>(value: R, normal: R, channel: [R; 3], steps: Steps) -> R {
+    let [sigma, bias, step] = channel;
     let zero = R::splat(0.0);
-    let y = R::select(sigma.gt(zero), value + sigma * normal, value);
-    let y = R::select(bias.ne(zero), y + bias, y);
-    R::select(step.gt(zero), quantise(y, step), y)
+    let mut y = value;
+    if steps.noisy {
+        y = R::select(sigma.gt(zero), y + sigma * normal, y);
+    }
+    if steps.biased {
+        y = R::select(bias.ne(zero), y + bias, y);
+    }
+    if steps.quantised {
+        y = R::select(step.gt(zero), quantise(y, step), y);
+    }
+    y
+}
+
+/// Which of [`measured`]'s three steps apply in some lane: the scalar channel's own
+/// conditions, or the union over the sweep's lanes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Steps {
+    /// Some `sigma > 0`.
+    pub(crate) noisy: bool,
+    /// Some `bias != 0`.
+    pub(crate) biased: bool,
+    /// Some `step > 0`.
+    pub(crate) quantised: bool,
+}
+
+impl Steps {
+    /// The steps that apply to `channel`.
+    #[inline(always)]
+    pub(crate) fn of(channel: &ChannelNoise) -> Self {
+        Self {
+            noisy: channel.sigma > 0.0,
+            biased: channel.bias != 0.0,
+            quantised: channel.step > 0.0,
+        }
+    }
+
+    /// The steps that apply to either.
+    pub(crate) fn union(self, other: Self) -> Self {
+        Self {
+            noisy: self.noisy | other.noisy,
+            biased: self.biased | other.biased,
+            quantised: self.quantised | other.quantised,
+        }
+    }
 }
 
 /// `y` rounded to the nearest multiple of `step` (ties to even). Where `|y| / step`

@@ -23,7 +23,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::lane::{F64x8, U64x8, Word, LANES};
-use crate::sensors::noise::{measured, ChannelNoise, SensorNoise};
+use crate::sensors::noise::{measured, ChannelNoise, SensorNoise, Steps};
 use crate::sensors::rng::{polar_accepts, polar_factor, symmetric_unit, Xoshiro256PlusPlus};
 
 /// Samples per chunk: one deviate per sample and noisy channel.
@@ -122,6 +122,8 @@ impl LaneStreams {
 pub(crate) struct LaneNoise {
     /// `sigma`, bias and step of `x`, `v`, `Phi` in lanes.
     channels: [[F64x8; 3]; 3],
+    /// The measurement steps that apply to each channel in some lane.
+    steps: [Steps; 3],
     streams: [LaneStreams; 3],
     /// Whether a channel is noisy in some lane (else its stream is never drawn).
     drawn: [bool; 3],
@@ -145,16 +147,25 @@ impl LaneNoise {
             ]
         };
         let channels = [channel(|s| s.x), channel(|s| s.v), channel(|s| s.phi)];
+        let steps = |pick: fn(&crate::SensorNoiseSettings) -> ChannelNoise| {
+            settings
+                .iter()
+                .map(|s| Steps::of(&pick(s)))
+                .reduce(Steps::union)
+                .expect("eight lanes")
+        };
+        let steps = [steps(|s| s.x), steps(|s| s.v), steps(|s| s.phi)];
         let generators = settings.map(|s| SensorNoise::generators(s.seed));
         let exact = settings
             .iter()
             .all(|s| [s.x, s.v, s.phi].iter().all(ChannelNoise::is_exact));
         Self {
             channels,
+            steps,
             streams: std::array::from_fn(|c| {
                 LaneStreams::new(std::array::from_fn(|l| generators[l][c].clone()))
             }),
-            drawn: std::array::from_fn(|c| channels[c][0].0.iter().any(|&s| s > 0.0)),
+            drawn: steps.map(|s| s.noisy),
             exact,
             normals: Box::new([[F64x8::default(); 3]; CHUNK]),
             points: Box::new(Points {
@@ -197,10 +208,7 @@ impl LaneNoise {
     #[inline(always)]
     pub(crate) fn sample(&self, at: usize, signals: [F64x8; 3]) -> [F64x8; 3] {
         let z = &self.normals[at];
-        let channel = |c: usize| {
-            let [sigma, bias, step] = self.channels[c];
-            measured(signals[c], z[c], sigma, bias, step)
-        };
+        let channel = |c: usize| measured(signals[c], z[c], self.channels[c], self.steps[c]);
         // Not `array::from_fn`: it stayed an out-of-line call.
         [channel(0), channel(1), channel(2)]
     }
