@@ -1,7 +1,7 @@
 //! The sensor front ends for the bindings: channels by keyword to the observer's
 //! `x, v, Phi` (offline), and the channel checks the streaming `Monitor` shares.
 
-use mrfault_core::sensors::front_end::{Channels, SensorSet};
+use mrfault_core::sensors::front_end::{Channel, Channels, SensorSet};
 use mrfault_core::sensors::offline::{observer_inputs, ChannelColumns};
 use mrfault_core::sensors::sets::SensorFrontEnd;
 use mrfault_core::{Error, IsolatorParams};
@@ -9,7 +9,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 
 use crate::arrays::{samples, to_numpy};
-use crate::errors::{to_py_err, OrRaise};
+use crate::errors::{real, to_py_err, OrRaise};
 use crate::params::{params_or_default, PyIsolatorParams};
 
 /// The set named by which channels are given, and whether floors are.
@@ -36,23 +36,20 @@ pub(crate) fn front_end(
 }
 
 /// One sample's channels for `front`, refusing a missing channel or one the set does not
-/// take (naming it).
+/// take (naming it). `values` are `x, v, phi, a_base, a_ground`, as in [`Channel::ALL`];
+/// `a_floors` any sequence of floats, read straight into the fixed array of [`Channels`]
+/// (no allocation per sample).
 pub(crate) fn channels_of(
     py: Python<'_>,
     front: &SensorFrontEnd,
-    values: [(&'static str, Option<f64>); 5],
-    a_floors: Option<Vec<f64>>,
+    values: [Option<f64>; 5],
+    a_floors: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Channels> {
     let set = front.set();
-    let takes = |name: &str| match set {
-        SensorSet::Paper => matches!(name, "x" | "v" | "phi"),
-        SensorSet::Lab => matches!(name, "x" | "phi"),
-        SensorSet::Building => matches!(name, "x" | "a_base" | "a_ground"),
-        SensorSet::Accelerometers => matches!(name, "a_base" | "a_ground"),
-    };
     let mut out = [f64::NAN; 5];
-    for (slot, (name, value)) in out.iter_mut().zip(values) {
-        match (takes(name), value) {
+    for ((slot, channel), value) in out.iter_mut().zip(Channel::ALL).zip(values) {
+        let name = channel.name();
+        match (set.takes(channel), value) {
             (true, Some(v)) => *slot = v,
             (true, None) => {
                 return Err(input(
@@ -90,14 +87,19 @@ pub(crate) fn channels_of(
                 format!("is missing: {floors} floors"),
             ))
         }
-        (n, Some(f)) if f.len() != n => {
-            return Err(input(
-                py,
-                "a_floors",
-                format!("has {} values, this monitor has {n} floors", f.len()),
-            ))
+        (n, Some(f)) => {
+            let given = f.len()?;
+            if given != n {
+                return Err(input(
+                    py,
+                    "a_floors",
+                    format!("has {given} values, this monitor has {n} floors"),
+                ));
+            }
+            for (slot, value) in ch.a_floors[..n].iter_mut().zip(f.try_iter()?) {
+                *slot = real(&value?, "a_floors")?;
+            }
         }
-        (n, Some(f)) => ch.a_floors[..n].copy_from_slice(&f),
     }
     Ok(ch)
 }
