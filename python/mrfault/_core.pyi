@@ -1827,23 +1827,35 @@ class Monitor:
         """
     def update_many(
         self,
-        x: npt.ArrayLike,
-        v: npt.ArrayLike,
-        phi: npt.ArrayLike,
+        x: npt.ArrayLike | None = None,
+        v: npt.ArrayLike | None = None,
+        phi: npt.ArrayLike | None = None,
         u: npt.ArrayLike | None = None,
         *,
+        a_base: npt.ArrayLike | None = None,
+        a_ground: npt.ArrayLike | None = None,
+        a_floors: npt.ArrayLike | None = None,
         signals: bool = True,
     ) -> Detection:
         """Take in a block of samples, as many calls of :meth:`update` would, bit for bit.
 
         Parameters
         ----------
-        x, v, phi : array_like
+        x, v, phi : array_like, optional
             Displacements [m], velocities [m/s] and restoring forces [N], 1-D, of one
-            length; non-finite values are dropouts.
+            length; non-finite values are dropouts. The paper's set takes all three
+            (positionally or by keyword); another sensor set the ones its `channels` name,
+            by keyword.
         u : array_like, optional
             With a damper the commanded voltages [V] (required); else the control input,
             zero if omitted.
+        a_base, a_ground : array_like, optional
+            Absolute accelerations of the base slab and the ground [m/s^2], 1-D, for a
+            monitor whose `channels` take them (``update_many(x=..., a_base=...,
+            a_ground=...)``).
+        a_floors : array_like, optional
+            The floors' absolute accelerations [m/s^2], 2-D, samples x floors (storey 1
+            first), for a monitor with ``"a_floors"`` in its `channels`.
         signals : bool, default True
             Whether the result carries the observer's and healthy model's signals
             (``f_hat``, ``y_hat``, ``y_hat_dot``, ``x_h``, ``y_h``, ``w_h``, ``w_hat``,
@@ -1865,7 +1877,9 @@ class Monitor:
         Raises
         ------
         InputError
-            If the arrays are not 1-D or differ in length.
+            If the arrays are not 1-D (``a_floors`` not samples x floors) or differ in
+            length, or for a channel the monitor's set does not take or one it takes and
+            is not given (named; nothing is taken in).
         ParameterError
             If the monitor has a damper and `u` is omitted.
         SimulationDiverged

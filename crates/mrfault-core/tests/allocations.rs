@@ -436,5 +436,29 @@ fn every_sensor_set_steps_without_allocating() {
             set.name()
         );
         assert_eq!(count, 0, "{} set allocates", set.name());
+
+        // The block form (`Monitor.update_many` of a sensor set): the buffers are the
+        // caller's, made before counting; pushing the record through allocates nothing.
+        use mrfault_core::sensors::monitor::push_block;
+        use mrfault_core::sensors::offline::ChannelColumns;
+        let columns = ChannelColumns {
+            x: Some(&run.sim.x),
+            v: Some(&run.sim.v),
+            phi: Some(&run.sim.phi),
+            a_base: Some(&run.a_base),
+            a_ground: Some(&run.a_ground),
+            a_floors: (floors > 0).then_some(&run.a_floors[..]),
+        };
+        let (mut x, mut v, mut phi) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        sensors.reset();
+        let count = allocations_during(|| {
+            let made = push_block(&mut sensors.front, &columns, n, [&mut x, &mut v, &mut phi]);
+            std::hint::black_box(made.unwrap());
+        });
+        eprintln!(
+            "{} set ({floors} floors), push_block: {count} allocations",
+            set.name()
+        );
+        assert_eq!(count, 0, "{} set's push_block allocates", set.name());
     }
 }

@@ -142,6 +142,36 @@ pub(crate) fn to_readonly_numpy(py: Python<'_>, values: &[f64]) -> PyResult<Py<P
     Ok(array.unbind())
 }
 
+/// The rows of a 2-D array-like `obj` (samples x `floors`), row-major as float64, the
+/// argument called `name` (a building's `a_floors`, one row per sample).
+///
+/// Errors: `InputError` if it is not 2-D with `floors` columns; `TypeError` as [`samples`].
+pub(crate) fn floor_rows(
+    obj: &Bound<'_, PyAny>,
+    name: &'static str,
+    floors: usize,
+) -> PyResult<Vec<f64>> {
+    let py = obj.py();
+    let array = ASARRAY
+        .import(py, "numpy", "asarray")?
+        .call1((obj,))
+        .map_err(|e| with_cause(py, type_error(name, EXPECTED, "an object"), e))?;
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+    if shape.len() != 2 || shape[1] != floors {
+        return Err(to_py_err(
+            py,
+            Error::Input {
+                name,
+                problem: format!(
+                    "must be a 2-D array of samples x {floors} floors, got shape {}",
+                    shape_repr(&shape)
+                ),
+            },
+        ));
+    }
+    samples(&array.call_method1("reshape", (-1,))?, name)
+}
+
 #[cfg(test)]
 mod tests {
     use super::shape_repr;

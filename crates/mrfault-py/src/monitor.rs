@@ -9,12 +9,14 @@ use pyo3::prelude::*;
 
 use crate::decision_options::{DecisionOptions, StageChoice, StageOptions};
 use crate::sensors::{channels_of, front_end};
-use mrfault_core::sensors::front_end::{FrontEnd, SensorSet};
+use mrfault_core::sensors::front_end::{Channel, FrontEnd, SensorSet};
+use mrfault_core::sensors::monitor::push_block;
 use mrfault_core::sensors::monitor::SensorMonitor;
+use mrfault_core::sensors::offline::ChannelColumns;
 use mrfault_core::sensors::sets::SensorFrontEnd;
 use pyo3::types::{PyAny, PyBytes, PyList};
 
-use crate::arrays::samples;
+use crate::arrays::{floor_rows, samples};
 use crate::damper::PyMRDamper;
 use crate::detect::PyDetection;
 use crate::errors::{parameter_error, OrRaise};
@@ -634,12 +636,21 @@ impl PyMonitor {
     ///
     /// Parameters
     /// ----------
-    /// x, v, phi : array_like
+    /// x, v, phi : array_like, optional
     ///     Displacements [m], velocities [m/s] and restoring forces [N], 1-D, of one
-    ///     length; non-finite values are dropouts.
+    ///     length; non-finite values are dropouts. The paper's set takes all three
+    ///     (positionally or by keyword); another sensor set the ones its `channels` name,
+    ///     by keyword.
     /// u : array_like, optional
     ///     With a damper the commanded voltages [V] (required); else the control input,
     ///     zero if omitted.
+    /// a_base, a_ground : array_like, optional
+    ///     Absolute accelerations of the base slab and the ground [m/s^2], 1-D, for a
+    ///     monitor whose `channels` take them (``update_many(x=..., a_base=...,
+    ///     a_ground=...)``).
+    /// a_floors : array_like, optional
+    ///     The floors' absolute accelerations [m/s^2], 2-D, samples x floors (storey 1
+    ///     first), for a monitor with ``"a_floors"`` in its `channels`.
     /// signals : bool, default True
     ///     Whether the result carries the observer's and healthy model's signals
     ///     (``f_hat``, ``y_hat``, ``y_hat_dot``, ``x_h``, ``y_h``, ``w_h``, ``w_hat``,
@@ -661,40 +672,51 @@ impl PyMonitor {
     /// Raises
     /// ------
     /// InputError
-    ///     If the arrays are not 1-D or differ in length.
+    ///     If the arrays are not 1-D (``a_floors`` not samples x floors) or differ in
+    ///     length, or for a channel the monitor's set does not take or one it takes and
+    ///     is not given (named; nothing is taken in).
     /// ParameterError
     ///     If the monitor has a damper and `u` is omitted.
     /// SimulationDiverged
     ///     If the detector's states leave their bounds.
     /// TypeError
     ///     If an array is not numeric.
-    #[pyo3(signature = (x, v, phi, u=None, *, signals=true))]
+    #[pyo3(signature = (x=None, v=None, phi=None, u=None, *, a_base=None, a_ground=None, a_floors=None, signals=true))]
+    #[allow(clippy::too_many_arguments)] // one keyword per channel
     fn update_many(
         &mut self,
         py: Python<'_>,
-        x: &Bound<'_, PyAny>,
-        v: &Bound<'_, PyAny>,
-        phi: &Bound<'_, PyAny>,
+        x: Option<&Bound<'_, PyAny>>,
+        v: Option<&Bound<'_, PyAny>>,
+        phi: Option<&Bound<'_, PyAny>>,
         u: Option<&Bound<'_, PyAny>>,
+        a_base: Option<&Bound<'_, PyAny>>,
+        a_ground: Option<&Bound<'_, PyAny>>,
+        a_floors: Option<&Bound<'_, PyAny>>,
         signals: bool,
     ) -> PyResult<PyDetection> {
-        if let Some(front) = &self.front {
-            return Err(parameter_error(
-                py,
-                format!(
-                    "update_many takes the paper's set (x, v, phi); this monitor's is the {} \
-                     set: feed it sample by sample with update(...)",
-                    front.set().name()
-                ),
-            ));
-        }
-        let (x, v, phi) = (samples(x, "x")?, samples(v, "v")?, samples(phi, "phi")?);
-        let u = u.map(|u| samples(u, "u")).transpose()?;
         let columns = if signals {
             BlockColumns::All
         } else {
             BlockColumns::Decisions
         };
+        let given = [x, v, phi, a_base, a_ground];
+        if self.front.is_some() {
+            return self.update_many_sensors(py, given, a_floors, u, columns);
+        }
+        let (Some(x), Some(v), Some(phi), None, None, None) =
+            (x, v, phi, a_base, a_ground, a_floors)
+        else {
+            // A channel missing or one the paper's set does not take: the error names it.
+            let paper = SensorFrontEnd::Paper(mrfault_core::sensors::paper::PaperFrontEnd);
+            return Err(block_channels(py, &paper, given, a_floors)
+                .err()
+                .unwrap_or_else(|| {
+                    parameter_error(py, "update_many: the paper's set takes x, v, phi".into())
+                }));
+        };
+        let (x, v, phi) = (samples(x, "x")?, samples(v, "v")?, samples(phi, "phi")?);
+        let u = u.map(|u| samples(u, "u")).transpose()?;
         let mut out = Detection::for_block(x.len(), columns);
         let detach = x.len() >= DETACH_MIN_SAMPLES;
         let (result, trace) = match &mut self.inner {
@@ -841,4 +863,117 @@ impl PyMonitor {
             self.inner.closed_events().len() + usize::from(self.inner.open_event().is_some())
         ))
     }
+}
+
+impl PyMonitor {
+    /// `update_many` of a sensor-set monitor: the channels through the front end into
+    /// buffers made once for the block (none per sample), then the monitor's block path.
+    /// `u[i]` goes with the observer's sample that input `i` makes, as `update` pairs them.
+    fn update_many_sensors(
+        &mut self,
+        py: Python<'_>,
+        given: [Option<&Bound<'_, PyAny>>; 5],
+        a_floors: Option<&Bound<'_, PyAny>>,
+        u: Option<&Bound<'_, PyAny>>,
+        columns: BlockColumns,
+    ) -> PyResult<PyDetection> {
+        let (Some(front), Engine::Passive(monitor)) = (&mut self.front, &mut self.inner) else {
+            // A sensor set is refused at construction with a damper or stage='glr'.
+            unreachable!("a sensor-set Monitor is a sequential passive one");
+        };
+        let [x, v, phi, a_base, a_ground, a_floors] = block_channels(py, front, given, a_floors)?;
+        let n = [&x, &v, &phi, &a_base, &a_ground]
+            .into_iter()
+            .flatten()
+            .map(Vec::len)
+            .next()
+            .unwrap_or(0);
+        let u = u.map(|u| samples(u, "u")).transpose()?;
+        if let Some(u) = &u {
+            if u.len() != n {
+                return Err(crate::errors::to_py_err(
+                    py,
+                    mrfault_core::Error::Input {
+                        name: "u",
+                        problem: format!("has {} values, must have {n} ({n} samples)", u.len()),
+                    },
+                ));
+            }
+        }
+        let channels = ChannelColumns {
+            x: x.as_deref(),
+            v: v.as_deref(),
+            phi: phi.as_deref(),
+            a_base: a_base.as_deref(),
+            a_ground: a_ground.as_deref(),
+            a_floors: a_floors.as_deref(),
+        };
+        let mut out = Detection::for_block(n, columns);
+        let (mut sx, mut sv, mut sphi) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut run = || -> mrfault_core::Result<()> {
+            let made = push_block(front, &channels, n, [&mut sx, &mut sv, &mut sphi])?;
+            // The front end makes no sample for its first `lookahead` inputs since a
+            // reset, then one per input: the samples made are the block's last `made`.
+            let u = u.as_deref().map(|u| &u[n - made..]);
+            let (x, v, phi) = (&sx[..made], &sv[..made], &sphi[..made]);
+            monitor.update_block_with(x, v, phi, u, &mut out, columns)
+        };
+        let result = if n >= DETACH_MIN_SAMPLES {
+            py.detach(run)
+        } else {
+            run()
+        };
+        result.or_raise(py)?;
+        PyDetection::new(py, out)
+    }
+}
+
+/// A block's channels for `front`, refusing a missing channel or one the set does not
+/// take (naming it, from [`SensorSet::takes`]). `given` are `x, v, phi, a_base, a_ground`
+/// as in [`Channel::ALL`]; `a_floors` 2-D, samples x floors, returned row-major.
+fn block_channels(
+    py: Python<'_>,
+    front: &SensorFrontEnd,
+    given: [Option<&Bound<'_, PyAny>>; 5],
+    a_floors: Option<&Bound<'_, PyAny>>,
+) -> PyResult<[Option<Vec<f64>>; 6]> {
+    let set = front.set();
+    let refuse = |name: &'static str, problem: String| {
+        crate::errors::to_py_err(py, mrfault_core::Error::Input { name, problem })
+    };
+    let mut out: [Option<Vec<f64>>; 6] = Default::default();
+    for ((slot, channel), value) in out.iter_mut().zip(Channel::ALL).zip(given) {
+        let name = channel.name();
+        match (set.takes(channel), value) {
+            (true, Some(c)) => *slot = Some(samples(c, name)?),
+            (true, None) => {
+                return Err(refuse(
+                    name,
+                    format!("is missing: the {} set takes it", set.name()),
+                ))
+            }
+            (false, Some(_)) => {
+                return Err(refuse(
+                    name,
+                    format!("is not a channel of this monitor's {} set", set.name()),
+                ))
+            }
+            (false, None) => {}
+        }
+    }
+    out[5] = match (front.floors(), a_floors) {
+        (0, None) => None,
+        (0, Some(_)) => {
+            return Err(refuse(
+                "a_floors",
+                format!(
+                    "is not a channel of this monitor's {} set (it has no floors)",
+                    set.name()
+                ),
+            ))
+        }
+        (n, None) => return Err(refuse("a_floors", format!("is missing: {n} floors"))),
+        (n, Some(f)) => Some(floor_rows(f, "a_floors", n)?),
+    };
+    Ok(out)
 }

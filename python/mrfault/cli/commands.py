@@ -592,6 +592,8 @@ def monitor(args: argparse.Namespace) -> int:
                         lag=args.lag,
                         params=args.params,
                         thresholds=args.thresholds,
+                        channels=args.channels,
+                        masses=args.masses,
                         checkpoint_every=args.checkpoint_every,
                         quiet_after=args.quiet_after,
                         max_gap=args.max_gap,

@@ -555,6 +555,17 @@ def _add_monitor(sub: Any, raw: Any) -> None:
     )
     mon.add_argument("--params", metavar="FILE", help="IsolatorParams JSON (mrfault identify)")
     mon.add_argument(
+        "--channels",
+        metavar="LIST",
+        help="the sensor set, e.g. x,phi or x,a_base,a_ground (default: the header's)",
+    )
+    mon.add_argument(
+        "--masses",
+        metavar="KG,KG,...",
+        type=lambda s: [float(m) for m in s.split(",")],
+        help="base slab, storey 1, ... [kg], for a_floor1.. columns (building, accelerometers)",
+    )
+    mon.add_argument(
         "--thresholds",
         metavar="FILE",
         help='JSON {"stiffness": h, "damping": h} (mf.thresholds.calibrate), reloaded on change',

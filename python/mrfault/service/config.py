@@ -17,6 +17,8 @@ A TOML file::
     thresholds = "north-thresholds.json"   # {"stiffness": .., "damping": ..}, reloaded
     design_displacement = 0.30     # [m], for the post-earthquake report
     moat_gap = 0.45                # [m]
+    channels = "x,a_base,a_ground" # optional: the sensor set (else the first header's)
+    masses = [2.0e5, 1.0e5, 1.0e5] # [kg] base slab, storey 1, ...: with a_floor1.. columns
 
 (``tomllib`` on Python 3.11+, the ``tomli`` package before: ``mrfault[service]``.)
 """
@@ -71,6 +73,15 @@ class MonitorConfig:
         For the post-earthquake report [m].
     report_trigger : float
         Peak |v| [m/s] that makes a stretch of shaking an earthquake worth a report.
+    channels : str or None
+        The sensor set, its channels comma-separated as a header names them without the
+        clock (``"x,phi"``, ``"x,a_base,a_ground"``, ...; docs/sensors.md); a header
+        naming another set is then refused. None: the first header's set (the paper's
+        until one arrives).
+    masses : list of float or None
+        ``[base slab, storey 1, ...]`` [kg], summing to the model's ``m``: the building
+        and accelerometer sets' floors, whose headers then name ``a_floor1`` up to
+        ``a_floorN`` with ``N = len(masses) - 1``.
     """
 
     name: str = "default"
@@ -86,6 +97,8 @@ class MonitorConfig:
     design_displacement: float | None = None
     moat_gap: float | None = None
     report_trigger: float = 0.05
+    channels: str | None = None
+    masses: list[float] | None = None
 
     def check(self) -> None:
         """Refuse a bad setting, naming it (``ConfigError``)."""
@@ -118,6 +131,25 @@ class MonitorConfig:
                 raise ConfigError(f"{where}: `{key}` file {path!r} does not exist")
         if self.thresholds is not None:
             read_thresholds(self.thresholds)
+        if self.masses is not None and not (
+            isinstance(self.masses, list)
+            and len(self.masses) >= 2
+            and all(isinstance(m, (int, float)) and math.isfinite(m) and m > 0 for m in self.masses)
+        ):
+            raise ConfigError(
+                f"{where}: `masses` = {self.masses!r}, must be a list of at least 2 finite "
+                "masses > 0 [kg] (base slab, storey 1, ...)"
+            )
+        if self.channels is not None:
+            # The stated set built once now, so that a bad one stops the start.
+            from .sensor_sets import configured, new_monitor
+
+            try:
+                stated = configured(self)
+                if stated is not None:
+                    new_monitor(self, *stated)
+            except ValueError as exc:
+                raise ConfigError(f"{where}: {exc}") from None
         from .sources import make_source
 
         try:

@@ -4,8 +4,8 @@ drawn on canvases by a few lines of script), fed by the server-sent events of
 ``/api/stream``.
 
 Per monitor: its state at a glance (healthy, an alarm with its kind and size, or no
-data), the age of its last sample, the measured channels ``x, v, phi`` of the last
-minute, the smoothed residual, both estimates against their thresholds, and the alarm
+data), the age of its last sample, the measured channels of the last minute (those of
+its sensor set among ``x, v, phi, a_base, a_ground``; the floors are not drawn), the smoothed residual, both estimates against their thresholds, and the alarm
 timeline from the database (with the sensor a sensor fault names), its outages; the
 post-earthquake reports are linked below.
 
@@ -53,7 +53,8 @@ const token = new URLSearchParams(location.search).get("token");
 const q = token ? "?token=" + encodeURIComponent(token) : "";
 const WINDOW = 60;  // seconds of traces shown
 const MAX_ROWS = 6000;  // trend rows kept per monitor at most (a minute at 100 Hz)
-const traces = {};  // monitor -> rows [t, x, v, phi, smoothed, stiffness, damping, verdict]
+const traces = {};  // monitor -> rows [t, x, v, phi, smoothed, stiffness, damping, verdict, a_base, a_ground]
+const MEASURED = {x: 1, v: 2, phi: 3, a_base: 8, a_ground: 9};  // channel -> its column in a row
 let events = [];  // the newest events, replaced when the stream sends them
 let reportsShown = null;
 const COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c"];
@@ -69,6 +70,8 @@ function card(name) {
       <div class="chart"><h3>x [m]</h3><canvas data-k="x"></canvas></div>
       <div class="chart"><h3>v [m/s]</h3><canvas data-k="v"></canvas></div>
       <div class="chart"><h3>phi [N]</h3><canvas data-k="phi"></canvas></div>
+      <div class="chart" hidden><h3>a_base [m/s^2]</h3><canvas data-k="a_base"></canvas></div>
+      <div class="chart" hidden><h3>a_ground [m/s^2]</h3><canvas data-k="a_ground"></canvas></div>
       <div class="chart"><h3>smoothed residual [1/s]</h3><canvas data-k="smoothed"></canvas></div>
       <div class="chart"><h3>stiffness dA vs threshold</h3><canvas data-k="stiffness"></canvas></div>
       <div class="chart"><h3>damping dA vs threshold</h3><canvas data-k="damping"></canvas></div>
@@ -178,9 +181,13 @@ function update(state) {
       `${m.dropped} dropped | ${m.bad_lines} bad lines${resumed}${outages}`;
     const t = rows.map(r => r[0]);
     const col = k => rows.map(r => r[k]);
-    plot(part(el, "x"), t, [col(1)], [], tEnd);
-    plot(part(el, "v"), t, [col(2)], [], tEnd);
-    plot(part(el, "phi"), t, [col(3)], [], tEnd);
+    // The channels the monitor's sensor set measures, each on its chart; the others hidden.
+    const measured = m.channels || ["x", "v", "phi"];
+    for (const [k, c] of Object.entries(MEASURED)) {
+      const chart = part(el, k), shown = measured.includes(k);
+      chart.parentElement.hidden = !shown;
+      if (shown) plot(chart, t, [col(c)], [], tEnd);
+    }
     plot(part(el, "smoothed"), t, [col(4)], [], tEnd);
     const th = m.thresholds || {};
     plot(part(el, "stiffness"), t, [col(5)], th.stiffness ? [th.stiffness] : [], tEnd);

@@ -43,7 +43,8 @@ import numpy as np
 
 from .config import MonitorConfig, ServiceConfig, read_thresholds
 from .hooks import Hook
-from .samples import BadLine, LineParser, Row
+from .samples import CHANNELS, FLOOR, BadLine, LineParser, Row
+from .sensor_sets import configured, new_monitor
 from .sources import Batch, Source, make_source
 from .store import Checkpoint, Store
 
@@ -84,6 +85,21 @@ def _finite_or_none(value: float | None) -> float | None:
     return None if value is None or not math.isfinite(value) else float(value)
 
 
+#: The measured channels the trend keeps (``x, v, phi`` then, at the row's end, the
+#: accelerations; the floors are not kept), None where the monitor's set has none.
+TREND_CHANNELS = ("x", "v", "phi", "a_base", "a_ground")
+
+
+def _by_keyword(channels: tuple[str, ...], block: np.ndarray) -> dict[str, np.ndarray]:
+    """``Monitor.update_many``'s keywords for a block whose columns are `channels` (the
+    floors, ``a_floor1 ..``, as one 2-D ``a_floors``)."""
+    floors = [i for i, c in enumerate(channels) if c.startswith(FLOOR)]
+    out = {c: block[:, i] for i, c in enumerate(channels) if i not in floors}
+    if floors:
+        out["a_floors"] = block[:, floors]
+    return out
+
+
 class MonitorRunner:
     """One monitor's state: the Monitor, its clock, counters and recent trend.
 
@@ -117,7 +133,7 @@ class MonitorRunner:
         self.decimation = max(1, round(1.0 / (cfg.trend_rate * cfg.dt)))
         self.thresholds = read_thresholds(cfg.thresholds) if cfg.thresholds else None
         self._thresholds_stamp = self._stamp()
-        self.parser = LineParser(cfg.dt, cfg.name)
+        self.parser = LineParser(cfg.dt, cfg.name, accept=self._accept)
         # Held while the Monitor is in use: update_many runs without the GIL, and a
         # status read from the HTTP thread must wait for it.
         self.lock = threading.RLock()
@@ -129,15 +145,20 @@ class MonitorRunner:
         self.last_t: float | None = None
         self.passed_resume = False
         # Samples the Monitor took in before its last restart at an outage (its own count
-        # restarts there): the service's count is this plus ``samples_seen``.
+        # restarts there): the service's count is this plus ``_taken``.
         self.samples_before = 0
         self.dropped_before = 0
         self._block_start = 0
         self._values: list[Any] = []
         self._last_checkpoint = time.monotonic()
         self._last_heartbeat = 0.0
-        self._tail = np.empty((0, 3))
+        self._tail = np.empty((0, len(CHANNELS)))
         self._placed = 0
+        # Samples given to the Monitor since its last restart: its `samples_seen` plus
+        # those its sensor front end still holds (the lab set's look-ahead).
+        self._taken = 0
+        # The header's set last taken (a header repeated needs no new check).
+        self._accepted: tuple[tuple[str, ...], int] | None = None
         self.report = None
         if reports is not None:
             from .report import QuakeReporter
@@ -158,7 +179,8 @@ class MonitorRunner:
                 )
             self.t0 = checkpoint.t0
             self.last_t = checkpoint.last_t
-            self.samples_before = checkpoint.samples - int(self.monitor.samples_seen)
+            self._taken = round((checkpoint.last_t - checkpoint.t0) / cfg.dt) + 1
+            self.samples_before = checkpoint.samples - self._taken
             self.resumed_after = {"t": checkpoint.last_t, "samples": checkpoint.samples}
             if self.thresholds is not None and self.monitor.thresholds != (
                 self.thresholds["stiffness"],
@@ -189,12 +211,42 @@ class MonitorRunner:
     # -- the Monitor ------------------------------------------------------------------
 
     def _new_monitor(self) -> Any:
-        mf = self.mf
-        params = None
-        if self.cfg.params is not None:
-            params = mf.IsolatorParams.from_json(self.cfg.params, strict=True)
-        return mf.Monitor(
-            params=params, dt=self.cfg.dt, lag=self.cfg.lag, threshold=self.thresholds
+        """The configuration's set, or the paper's until a header names one."""
+        stated = configured(self.cfg)
+        if stated is None:
+            return new_monitor(self.cfg, thresholds=self.thresholds)
+        return new_monitor(self.cfg, *stated, thresholds=self.thresholds)
+
+    def _accept(self, measured: tuple[str, ...], floors: int) -> str | None:
+        """Whether this monitor takes the set a header names (None), else why not. A
+        fresh monitor whose configuration states no set takes the first header's."""
+        if (measured, floors) == self._accepted:
+            return None  # the header of every MQTT message, every TCP reconnection
+        channels = (*measured, *(f"{FLOOR}{i + 1}" for i in range(floors)))
+        try:
+            # An empty block: the Monitor's own check of the channels (and the floors'
+            # count), which takes nothing in.
+            empty = np.empty((0, len(channels)))
+            self.monitor.update_many(signals=False, **_by_keyword(channels, empty))
+        except self.mf.InputError as exc:
+            refused = str(exc)
+        else:
+            self._accepted = (measured, floors)
+            return None
+        try:
+            probe = new_monitor(self.cfg, measured, floors, self.thresholds)
+        except ValueError as exc:
+            return str(exc)  # no set: the message lists them
+        fresh = self.t0 is None and self.resumed_after is None and self._taken == 0
+        if fresh and self.cfg.channels is None:
+            log.info("%s: the %s sensor set (%s)", self.name, probe.sensor_set, measured)
+            self.monitor = probe
+            self._tail = np.empty((0, len(channels)))
+            self._accepted = (measured, floors)
+            return None
+        return (
+            f"the header names the {probe.sensor_set} set, this monitor runs the "
+            f"{self.monitor.sensor_set} set (its checkpoint or `channels`): {refused}"
         )
 
     def _stamp(self) -> float | None:
@@ -236,7 +288,7 @@ class MonitorRunner:
         with self.lock:
             # The block's values so far, from the Monitor's sample `_block_start` on (an
             # outage decides them and starts a new block).
-            self._block_start = self.monitor.samples_seen
+            self._block_start = self._taken
             self._values = []
             self._placed = 0
             for batch in batches:
@@ -276,7 +328,7 @@ class MonitorRunner:
         k = np.rint((clock - self.t0) / self.dt)
         if not (k[0] == next_index and np.all(np.diff(k) == 1)):
             return False
-        self._values.append(table[:, [columns["x"], columns["v"], columns["phi"]]])
+        self._values.append(table[:, [columns[c] for c in self.parser.channels]])
         self._placed += n
         self.last_t = float(clock[-1])
         self.passed_resume = True
@@ -306,7 +358,7 @@ class MonitorRunner:
             self._outage(row, gap)
             values = self._values
         elif gap:
-            values.extend([(math.nan, math.nan, math.nan)] * gap)
+            values.extend([(math.nan,) * len(row.values)] * gap)
             self._placed += gap
             self.counts["gap samples"] += gap
             log.info(
@@ -315,7 +367,7 @@ class MonitorRunner:
                 gap,
                 row.t,
             )
-        values.append((row.x, row.v, row.phi))
+        values.append(row.values)
         self._placed += 1
         self.last_t = row.t
 
@@ -326,7 +378,7 @@ class MonitorRunner:
         assert self.t0 is not None
         lag = int(self.monitor.lag)
         # `lag` dropouts push the samples before the outage through to their decisions.
-        self._values.extend([(math.nan, math.nan, math.nan)] * lag)
+        self._values.extend([(math.nan,) * len(self.parser.channels)] * lag)
         self._placed += lag
         self.counts["gap samples"] += lag
         self._decide(self._values, self._block_start)
@@ -349,10 +401,11 @@ class MonitorRunner:
             self.open_event = None
         if self.report is not None:
             self.report.flush()
-        self.samples_before += int(self.monitor.samples_seen)
+        self.samples_before += self._taken
         self.dropped_before += int(self.monitor.dropped_samples)
         self.monitor.reset(keep_baseline=True)
-        self._tail = np.empty((0, 3))
+        self._taken = 0
+        self._tail = np.empty((0, len(self.parser.channels)))
         self.t0 = row.t
         self._block_start, self._values, self._placed = 0, [], 0
         missing = gap
@@ -371,22 +424,40 @@ class MonitorRunner:
             row.t,
         )
 
-    def _decide(self, values: list[tuple[float, float, float]], first_index: int) -> None:
-        block = np.concatenate([np.asarray(v, dtype=float).reshape(-1, 3) for v in _runs(values)])
-        res = self.monitor.update_many(block[:, 0], block[:, 1], block[:, 2])
+    def _decide(self, values: list[tuple[float, ...]], first_index: int) -> None:
+        channels = self.parser.channels
+        width = len(channels)
+        block = np.concatenate(
+            [np.asarray(v, dtype=float).reshape(-1, width) for v in _runs(values)]
+        )
+        if channels == CHANNELS:
+            # The paper's set, the common path: positional, as fast as before.
+            res = self.monitor.update_many(block[:, 0], block[:, 1], block[:, 2])
+        else:
+            res = self.monitor.update_many(**_by_keyword(channels, block))
+        self._taken += len(block)
         assert self.t0 is not None
         t0 = self.t0
-        # The inputs of the decided samples: the tail of earlier blocks, then this one.
+        # The inputs of the decided samples: the tail of earlier blocks, then this one
+        # (none after a restart, whose first header set the width).
+        if self._tail.shape[1] != width:
+            self._tail = np.empty((0, width))
         inputs = np.concatenate([self._tail, block])
         inputs_start = first_index - len(self._tail)
         self._tail = inputs[-self.monitor.lag :] if self.monitor.lag else inputs[:0]
         trend: list[tuple[Any, ...]] = []
+        # Where each trend channel is in a row of `inputs` (None: the set has none).
+        at = [channels.index(c) if c in channels else None for c in TREND_CHANNELS]
+        nan_row = (math.nan,) * len(at)
         if len(res):
             index = np.rint(res.t / self.dt).astype(np.int64)
             keep = np.nonzero(index % self.decimation == 0)[0]
             for i in keep:
                 j = index[i] - inputs_start
-                x, v, phi = inputs[j] if 0 <= j < len(inputs) else (math.nan,) * 3
+                got = inputs[j] if 0 <= j < len(inputs) else None
+                x, v, phi, a_base, a_ground = (
+                    nan_row if got is None else [math.nan if k is None else got[k] for k in at]
+                )
                 row = (
                     self.name,
                     t0 + float(res.t[i]),
@@ -397,10 +468,13 @@ class MonitorRunner:
                     _finite_or_none(res.stiffness[i]),
                     _finite_or_none(res.damping[i]),
                     int(res.verdict[i]),
+                    _finite_or_none(a_base),
+                    _finite_or_none(a_ground),
                 )
                 trend.append(row)
                 self.recent.append(row[1:])
-            if self.report is not None:
+            if self.report is not None and channels == CHANNELS:
+                # The report reads x and the measured v (the paper's set; see its docs).
                 self.report.observe(t0 + res.t, inputs, index - inputs_start)
         changes = []
         rows = []
@@ -455,8 +529,8 @@ class MonitorRunner:
     def checkpoint(self) -> Checkpoint | None:
         """The Monitor's checkpoint now (None before the first sample): ``t0`` is the
         time of its first sample since its last restart, ``samples`` the service's count."""
-        n = self.monitor.samples_seen
-        if self.t0 is None or n == 0:
+        n = self._taken
+        if self.t0 is None or self.monitor.samples_seen == 0:
             return None
         return Checkpoint(
             self.t0, self.t0 + (n - 1) * self.dt, self.samples_before + n, self.monitor.to_bytes()
@@ -521,7 +595,9 @@ class MonitorRunner:
             "name": self.name,
             "state": self.state(),
             "alarm": self.open_event,
-            "samples": self.samples_before + int(self.monitor.samples_seen),
+            "samples": self.samples_before + self._taken,
+            "sensor_set": self.monitor.sensor_set,
+            "channels": list(self.parser.channels),
             "last_t": self.last_t,
             "last_sample_age": age,
             "resumed_after": self.resumed_after,

@@ -11,7 +11,10 @@ Tables:
     its rows' sensor is NULL).
 ``trend``
     The decimated trend (10 Hz by default): ``t``, the channels ``x, v, phi``, the
-    ``smoothed_residual``, the estimates ``stiffness, damping`` and the ``verdict`` code.
+    ``smoothed_residual``, the estimates ``stiffness, damping``, the ``verdict`` code,
+    and the accelerations ``a_base, a_ground``; a channel the monitor's sensor set does
+    not measure is NULL (a database of the paper's set only gains the last two on
+    opening).
 ``heartbeats``
     Every few seconds: wall time, samples taken in, last time stamp, state, counters.
 ``checkpoints``
@@ -65,7 +68,12 @@ TREND_COLUMNS = (
     "stiffness",
     "damping",
     "verdict",
+    "a_base",
+    "a_ground",
 )
+
+#: One trend row, every column.
+_INSERT_TREND = f"INSERT OR REPLACE INTO trend VALUES ({', '.join('?' * len(TREND_COLUMNS))})"
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS events (
@@ -77,6 +85,7 @@ CREATE TABLE IF NOT EXISTS events (
 CREATE TABLE IF NOT EXISTS trend (
     monitor TEXT NOT NULL, t REAL NOT NULL, x REAL, v REAL, phi REAL,
     smoothed_residual REAL, stiffness REAL, damping REAL, verdict INTEGER,
+    a_base REAL, a_ground REAL,
     PRIMARY KEY (monitor, t)
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS heartbeats (
@@ -118,10 +127,15 @@ def _real(value: float | None) -> float | None:
 
 def _migrate(db: sqlite3.Connection) -> None:
     """Bring a database of an earlier layout up to this one (the ``events`` table of the
-    first service had no ``sensor`` column)."""
+    first service had no ``sensor`` column, the ``trend`` of the paper's set only no
+    accelerations)."""
     columns = {row[1] for row in db.execute("PRAGMA table_info(events)")}
     if "sensor" not in columns:
         db.execute("ALTER TABLE events ADD COLUMN sensor TEXT")
+    trend = {row[1] for row in db.execute("PRAGMA table_info(trend)")}
+    for name in ("a_base", "a_ground"):
+        if name not in trend:
+            db.execute(f"ALTER TABLE trend ADD COLUMN {name} REAL")
 
 
 class Store:
@@ -204,9 +218,7 @@ class Store:
                         ),
                     )
                 if trend:
-                    db.executemany(
-                        "INSERT OR REPLACE INTO trend VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)", trend
-                    )
+                    db.executemany(_INSERT_TREND, trend)
                 if checkpoint is not None:
                     db.execute(
                         "INSERT OR REPLACE INTO checkpoints VALUES (?, ?, ?, ?, ?, ?)",

@@ -5,7 +5,34 @@
 use crate::decision::monitor::{Monitor, MonitorStep};
 use crate::error::Result;
 use crate::sensors::front_end::{Channels, FrontEnd};
+use crate::sensors::offline::ChannelColumns;
 use crate::sensors::sets::SensorFrontEnd;
+
+/// A block of `n` samples' channels through a streaming `front` (not reset: it goes on
+/// from the samples it holds), as `n` calls of [`FrontEnd::push`]: the observer's samples
+/// it makes are written to the start of `x, v, phi` (each at least `n` long), and their
+/// number returned (fewer than `n` while its look-ahead fills). Nothing is allocated, so
+/// a monitor's `update_many` costs one set of buffers per block, none per sample.
+///
+/// Errors: `Input` naming a column whose length is not `n` (`n x floors` for `a_floors`),
+/// before any sample is taken in.
+pub fn push_block(
+    front: &mut SensorFrontEnd,
+    columns: &ChannelColumns<'_>,
+    n: usize,
+    [x, v, phi]: [&mut [f64]; 3],
+) -> Result<usize> {
+    let floors = front.floors();
+    columns.check(n, floors)?;
+    let mut made = 0;
+    for i in 0..n {
+        if let Some(s) = front.push(&columns.at(i, floors)) {
+            (x[made], v[made], phi[made]) = (s.x, s.v, s.phi);
+            made += 1;
+        }
+    }
+    Ok(made)
+}
 
 /// Front end + monitor.
 #[derive(Debug, Clone, PartialEq)]

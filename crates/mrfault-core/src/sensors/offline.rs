@@ -29,7 +29,7 @@ pub struct ChannelColumns<'a> {
 impl ChannelColumns<'_> {
     /// The channels of sample `i` (`floors` floors).
     #[inline]
-    fn at(&self, i: usize, floors: usize) -> Channels {
+    pub fn at(&self, i: usize, floors: usize) -> Channels {
         let get = |c: Option<&[f64]>| c.map_or(f64::NAN, |c| c[i]);
         let mut ch = Channels {
             x: get(self.x),
