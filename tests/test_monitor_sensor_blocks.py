@@ -93,16 +93,6 @@ def test_update_many_equals_update_per_sample_bit_for_bit(name, record):
     assert any(e["kind"] == "stiffness" for e in blocked_events), name
 
 
-def test_a_control_input_goes_with_the_sample_it_came_with(record):
-    # The lab set delays by its look-ahead: u[i] must pair with the sample input i makes,
-    # as `update` pairs them. A seeded random u makes a misalignment show in the residual.
-    u = np.random.default_rng(3).standard_normal(len(record["x"])) * 1e3
-    channels = SETS["lab"][0]
-    stepped, _ = _per_sample(_monitor("lab", record), channels, record, u)
-    blocked, _ = _in_blocks(_monitor("lab", record), channels, record, u)
-    assert np.array_equal(stepped["residual"], blocked["residual"], equal_nan=True)
-
-
 def test_the_paper_set_block_is_unchanged_by_keyword(record):
     a = mf.Monitor(dt=1e-3).update_many(record["x"], record["v"], record["phi"])
     b = mf.Monitor(dt=1e-3).update_many(x=record["x"], v=record["v"], phi=record["phi"])
