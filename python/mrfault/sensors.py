@@ -77,7 +77,7 @@ def detect(
         x_in, v_in, phi_in, sensor_open, alarms = _core._redundant_inputs(
             t_arr.size, dt=step, params=params, lag=lag, x=x, phi=phi, a_base=a_base,
             a_ground=a_ground, a_floors=floor_values, floors=floors, masses=masses,
-            false_alarm_interval=false_alarm_interval,
+            false_alarm_interval=option["false_alarm_interval"],
         )
         res = _core.detect(t_arr, x_in, v_in, phi_in, **options)
         return _core._merge_sensor_alarms(res, sensor_open, alarms)
