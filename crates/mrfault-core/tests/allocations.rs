@@ -496,4 +496,40 @@ fn every_sensor_set_steps_without_allocating() {
     );
     assert!(sensor_alarms > 0, "the gain change raised no sensor alarm");
     assert_eq!(count, 0, "the redundant set allocates");
+
+    // Its block form (`Monitor.update_many` of the redundant set): the outputs made
+    // before counting with room for the record, the same gain change; none per sample.
+    use mrfault_core::decision::monitor::BlockColumns;
+    use mrfault_core::sensors::offline::ChannelColumns;
+    use mrfault_core::Detection;
+    let phi: Vec<f64> = (run.sim.t.iter().zip(&run.sim.phi))
+        .map(|(&t, &f)| if t > 6.0 { 1.05 * f } else { f })
+        .collect();
+    let columns = ChannelColumns {
+        x: Some(&run.sim.x),
+        phi: Some(&phi),
+        a_base: Some(&run.a_base),
+        a_ground: Some(&run.a_ground),
+        a_floors: Some(&run.a_floors),
+        ..ChannelColumns::default()
+    };
+    let mut out = Detection::for_block(n, BlockColumns::Decisions);
+    let mut alarms = Vec::with_capacity(16);
+    redundant.reset();
+    let count = allocations_during(|| {
+        let result = redundant.update_block_with(
+            &columns,
+            n,
+            &mut out,
+            &mut alarms,
+            BlockColumns::Decisions,
+        );
+        result.unwrap();
+    });
+    eprintln!(
+        "redundant set, update_block_with: {count} allocations for {n} samples ({} sensor alarms)",
+        alarms.len()
+    );
+    assert!(!alarms.is_empty(), "the block raised no sensor alarm");
+    assert_eq!(count, 0, "the redundant set's block path allocates");
 }

@@ -171,6 +171,32 @@ impl PyDetection {
         })
     }
 
+    /// Adds the redundant set's sensor alarms to its events, in the order
+    /// `Monitor.events` lists them: by the time raised, the isolator's first at a tie.
+    pub(crate) fn merge_sensor_alarms(
+        &self,
+        py: Python<'_>,
+        alarms: &[mrfault_core::sensors::redundant::SensorAlarm],
+    ) -> PyResult<()> {
+        use crate::verdict::PyAlarm;
+        let events = self.events.bind(py);
+        let mut all: Vec<Bound<'_, PyAny>> = events.iter().collect();
+        for a in alarms {
+            all.push(Bound::new(py, PyAlarm::of_sensor(py, a)?)?.into_any());
+        }
+        let raised = |a: &Bound<'_, PyAny>| -> f64 {
+            a.cast::<PyAlarm>()
+                .map_or(f64::NAN, |a| a.get().raised_at())
+        };
+        // A stable sort: at a tie the isolator's event (listed first) stays first.
+        all.sort_by(|a, b| raised(a).total_cmp(&raised(b)));
+        events.del_slice(0, events.len())?;
+        for a in all {
+            events.append(a)?;
+        }
+        Ok(())
+    }
+
     /// The Python object of a detection under control, with its voltages.
     pub(crate) fn controlled(py: Python<'_>, d: Detection, trace: VoltageTrace) -> PyResult<Self> {
         Ok(Self {

@@ -811,20 +811,21 @@ impl PyMonitor {
         a_floors: Option<&Bound<'_, PyAny>>,
         signals: bool,
     ) -> PyResult<PyDetection> {
-        if matches!(self.inner, Engine::Redundant(_)) {
-            return Err(parameter_error(
-                py,
-                "update_many does not take the redundant set yet: feed it sample by sample \
-                 with update(...)"
-                    .into(),
-            ));
-        }
         let columns = if signals {
             BlockColumns::All
         } else {
             BlockColumns::Decisions
         };
         let given = [x, v, phi, a_base, a_ground];
+        if matches!(self.inner, Engine::Redundant(_)) {
+            if u.is_some() {
+                return Err(parameter_error(
+                    py,
+                    "`u`: the redundant set has no control input".into(),
+                ));
+            }
+            return self.update_many_redundant(py, given, a_floors, columns);
+        }
         if self.front.is_some() {
             return self.update_many_sensors(py, given, a_floors, u, columns);
         }
@@ -832,8 +833,7 @@ impl PyMonitor {
             (x, v, phi, a_base, a_ground, a_floors)
         else {
             // A channel missing or one the paper's set does not take: the error names it.
-            let paper = SensorFrontEnd::Paper(mrfault_core::sensors::paper::PaperFrontEnd);
-            return Err(block_channels(py, &paper, given, a_floors)
+            return Err(block_channels(py, SensorSet::Paper, 0, given, a_floors)
                 .err()
                 .unwrap_or_else(|| {
                     parameter_error(py, "update_many: the paper's set takes x, v, phi".into())
@@ -1013,7 +1013,8 @@ impl PyMonitor {
             // A sensor set is refused at construction with a damper or stage='glr'.
             unreachable!("a sensor-set Monitor is a sequential passive one");
         };
-        let [x, v, phi, a_base, a_ground, a_floors] = block_channels(py, front, given, a_floors)?;
+        let [x, v, phi, a_base, a_ground, a_floors] =
+            block_channels(py, front.set(), front.floors(), given, a_floors)?;
         let n = [&x, &v, &phi, &a_base, &a_ground]
             .into_iter()
             .flatten()
@@ -1060,16 +1061,66 @@ impl PyMonitor {
     }
 }
 
-/// A block's channels for `front`, refusing a missing channel or one the set does not
+impl PyMonitor {
+    /// `update_many` of the redundant set: the channels through its front end, sensor
+    /// test and monitor in the core's block path; the block's events are the isolator's
+    /// and the sensor alarms merged in the order :attr:`events` lists them (by the time
+    /// raised, the isolator's first at a tie).
+    fn update_many_redundant(
+        &mut self,
+        py: Python<'_>,
+        given: [Option<&Bound<'_, PyAny>>; 5],
+        a_floors: Option<&Bound<'_, PyAny>>,
+        columns: BlockColumns,
+    ) -> PyResult<PyDetection> {
+        let Engine::Redundant(monitor) = &mut self.inner else {
+            unreachable!("called for the redundant set only");
+        };
+        let floors = monitor.front.floors();
+        let [x, v, phi, a_base, a_ground, a_floors] =
+            block_channels(py, SensorSet::Redundant, floors, given, a_floors)?;
+        let n = [&x, &v, &phi, &a_base, &a_ground]
+            .into_iter()
+            .flatten()
+            .map(Vec::len)
+            .next()
+            .unwrap_or(0);
+        let channels = ChannelColumns {
+            x: x.as_deref(),
+            v: v.as_deref(),
+            phi: phi.as_deref(),
+            a_base: a_base.as_deref(),
+            a_ground: a_ground.as_deref(),
+            a_floors: a_floors.as_deref(),
+        };
+        let mut out = Detection::for_block(n, columns);
+        let mut sensor_alarms = Vec::new();
+        let mut run =
+            || monitor.update_block_with(&channels, n, &mut out, &mut sensor_alarms, columns);
+        let result = if n >= DETACH_MIN_SAMPLES {
+            py.detach(run)
+        } else {
+            run()
+        };
+        result.or_raise(py)?;
+        let res = PyDetection::new(py, out)?;
+        if !sensor_alarms.is_empty() {
+            res.merge_sensor_alarms(py, &sensor_alarms)?;
+        }
+        Ok(res)
+    }
+}
+
+/// A block's channels for a monitor of `set` with `floors` floors, refusing a missing channel or one the set does not
 /// take (naming it, from [`SensorSet::takes`]). `given` are `x, v, phi, a_base, a_ground`
 /// as in [`Channel::ALL`]; `a_floors` 2-D, samples x floors, returned row-major.
 fn block_channels(
     py: Python<'_>,
-    front: &SensorFrontEnd,
+    set: SensorSet,
+    floors: usize,
     given: [Option<&Bound<'_, PyAny>>; 5],
     a_floors: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<[Option<Vec<f64>>; 6]> {
-    let set = front.set();
     let refuse = |name: &'static str, problem: String| {
         crate::errors::to_py_err(py, mrfault_core::Error::Input { name, problem })
     };
@@ -1093,7 +1144,7 @@ fn block_channels(
             (false, None) => {}
         }
     }
-    out[5] = match (front.floors(), a_floors) {
+    out[5] = match (floors, a_floors) {
         (0, None) => None,
         (0, Some(_)) => {
             return Err(refuse(

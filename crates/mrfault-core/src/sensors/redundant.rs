@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::decision::alarm::AlarmEvent;
 use crate::decision::event_log::{DEFAULT_EVENT_CAPACITY, MAX_EVENT_CAPACITY};
-use crate::decision::monitor::{Monitor, MonitorStep};
+use crate::decision::monitor::{BlockColumns, Monitor, MonitorStep};
 use crate::decision::verdict::Verdict;
 use crate::detector::spline::MAX_LAG;
 use crate::error::{Error, Result};
@@ -441,12 +441,123 @@ impl RedundantMonitor {
         Ok(Some(step))
     }
 
+    /// Feeds a block of `n` samples' channels (`channels`: `x, phi, a_base, a_ground`,
+    /// and `a_floors` with floors), as `n` calls of [`Self::update`]: each sample decided
+    /// is appended to the `columns` chosen of `out`, the isolator's events that changed to
+    /// `out.events` (as [`Monitor::update_block_with`]) and the sensor alarms that changed
+    /// to `sensor_alarms` (opened as they stood when raised, closed, and the open one as
+    /// it stands at the block's end; an alarm already there with the same onset is
+    /// replaced). Stops at the first error, with `out` holding every sample decided before
+    /// it. Nothing is allocated per sample beyond the outputs' growth.
+    ///
+    /// Errors: `Input` naming a column of the wrong length, or one the set takes and is
+    /// not given, before any sample is taken in; then as [`Monitor::update`].
+    pub fn update_block_with(
+        &mut self,
+        channels: &ChannelColumns<'_>,
+        n: usize,
+        out: &mut crate::Detection,
+        sensor_alarms: &mut Vec<SensorAlarm>,
+        columns: BlockColumns,
+    ) -> Result<()> {
+        let floors = self.front.floors();
+        channels.check(n, floors)?;
+        require_channels(channels)?;
+        let dropped_before = self.monitor.detector().dropped_samples();
+        let result = (|| {
+            for i in 0..n {
+                let open_before = self.front.open;
+                let closed_before = self.front.closed.len() as u64 + self.front.let_go;
+                let step = self.update(&channels.at(i, floors))?;
+                self.push_sensor_changes(open_before, closed_before, sensor_alarms);
+                if let Some(step) = step {
+                    out.push_step(&step, columns);
+                    out.push_events(&step, self.monitor.open_event());
+                }
+            }
+            Ok(())
+        })();
+        if let Some(open) = self.monitor.open_event() {
+            crate::decision::alarm::record_event(&mut out.events, *open);
+        }
+        if let Some(open) = self.front.open {
+            record_sensor_alarm(sensor_alarms, open);
+        }
+        out.dropped += self.monitor.detector().dropped_samples() - dropped_before;
+        result
+    }
+
+    /// The sensor alarms one sample closed or opened, given the open one and the closed
+    /// count before it.
+    #[inline(always)]
+    fn push_sensor_changes(
+        &self,
+        open_before: Option<SensorAlarm>,
+        closed_before: u64,
+        sensor_alarms: &mut Vec<SensorAlarm>,
+    ) {
+        let front = &self.front;
+        if front.closed.len() as u64 + front.let_go > closed_before {
+            // The alarm open before closed at this sample (kept in the ring unless its
+            // capacity is 0, when it is rebuilt as `follow` closed it).
+            let closed = match (front.capacity, front.closed.back(), open_before) {
+                (c, Some(last), _) if c > 0 => Some(*last),
+                (_, _, Some(open)) => Some(SensorAlarm {
+                    event: AlarmEvent {
+                        end: Some((front.index - 1) as f64 * front.dt),
+                        ..open.event
+                    },
+                    ..open
+                }),
+                _ => None,
+            };
+            if let Some(closed) = closed {
+                record_sensor_alarm(sensor_alarms, closed);
+            }
+        }
+        if let Some(open) = front.open {
+            let new = open_before.is_none_or(|b| b.event.start != open.event.start);
+            if new {
+                record_sensor_alarm(sensor_alarms, open);
+            }
+        }
+    }
+
     /// Back to the freshly constructed state.
     pub fn reset(&mut self) {
         self.front.reset();
         self.monitor.reset();
         self.ring = [false; RING];
     }
+}
+
+/// Appends `alarm` to `alarms`, or replaces the last one if it is the same alarm (the
+/// same onset and sensor), as [`crate::decision::alarm::record_event`] does for events.
+fn record_sensor_alarm(alarms: &mut Vec<SensorAlarm>, alarm: SensorAlarm) {
+    match alarms.last_mut() {
+        Some(last) if last.channel == alarm.channel && last.event.start == alarm.event.start => {
+            *last = alarm;
+        }
+        _ => alarms.push(alarm),
+    }
+}
+
+/// `Err(Input)` naming the first channel the redundant set takes that `columns` lacks.
+fn require_channels(columns: &ChannelColumns<'_>) -> Result<()> {
+    for (name, c) in [
+        ("x", columns.x),
+        ("phi", columns.phi),
+        ("a_base", columns.a_base),
+        ("a_ground", columns.a_ground),
+    ] {
+        if c.is_none() {
+            return Err(Error::Input {
+                name,
+                problem: "is missing: the redundant set takes it".into(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// What the redundant front end makes of a whole record: the detector's inputs, whether
@@ -472,19 +583,7 @@ pub fn redundant_inputs(
 ) -> Result<RedundantInputs> {
     let floors = front.floors();
     columns.check(n, floors)?;
-    for (name, c) in [
-        ("x", columns.x),
-        ("phi", columns.phi),
-        ("a_base", columns.a_base),
-        ("a_ground", columns.a_ground),
-    ] {
-        if c.is_none() {
-            return Err(Error::Input {
-                name,
-                problem: "is missing: the redundant set takes it".into(),
-            });
-        }
-    }
+    require_channels(columns)?;
     front.reset();
     let mut out = RedundantInputs {
         observer: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
