@@ -1873,10 +1873,12 @@ class Monitor:
             Displacements [m], velocities [m/s] and restoring forces [N], 1-D, of one
             length; non-finite values are dropouts. The paper's set takes all three
             (positionally or by keyword); another sensor set the ones its `channels` name,
-            by keyword.
+            by keyword (the redundant set ``x, phi, a_base, a_ground``: its sensor alarms
+            come among the events, each with its ``sensor``, in the order of
+            :attr:`events`).
         u : array_like, optional
             With a damper the commanded voltages [V] (required); else the control input,
-            zero if omitted.
+            zero if omitted; the redundant set takes none (a ParameterError).
         a_base, a_ground : array_like, optional
             Absolute accelerations of the base slab and the ground [m/s^2], 1-D, for a
             monitor whose `channels` take them (``update_many(x=..., a_base=...,
@@ -1909,7 +1911,8 @@ class Monitor:
             length, or for a channel the monitor's set does not take or one it takes and
             is not given (named; nothing is taken in).
         ParameterError
-            If the monitor has a damper and `u` is omitted.
+            If the monitor has a damper and `u` is omitted, or `u` is given to the
+            redundant set.
         SimulationDiverged
             If the detector's states leave their bounds.
         TypeError

@@ -531,5 +531,12 @@ fn every_sensor_set_steps_without_allocating() {
         alarms.len()
     );
     assert!(!alarms.is_empty(), "the block raised no sensor alarm");
+    // The block's sensor alarms are the front end's own (none was let go here).
+    assert_eq!(redundant.front.let_go(), 0);
+    let kept: Vec<_> = (redundant.front.closed_alarms())
+        .chain(redundant.front.open_alarm())
+        .copied()
+        .collect();
+    assert_eq!(alarms, kept);
     assert_eq!(count, 0, "the redundant set's block path allocates");
 }
