@@ -756,10 +756,12 @@ impl PyMonitor {
     ///     Displacements [m], velocities [m/s] and restoring forces [N], 1-D, of one
     ///     length; non-finite values are dropouts. The paper's set takes all three
     ///     (positionally or by keyword); another sensor set the ones its `channels` name,
-    ///     by keyword.
+    ///     by keyword (the redundant set ``x, phi, a_base, a_ground``: its sensor alarms
+    ///     come among the events, each with its ``sensor``, in the order of
+    ///     :attr:`events`).
     /// u : array_like, optional
     ///     With a damper the commanded voltages [V] (required); else the control input,
-    ///     zero if omitted.
+    ///     zero if omitted; the redundant set takes none (a ParameterError).
     /// a_base, a_ground : array_like, optional
     ///     Absolute accelerations of the base slab and the ground [m/s^2], 1-D, for a
     ///     monitor whose `channels` take them (``update_many(x=..., a_base=...,
@@ -792,7 +794,8 @@ impl PyMonitor {
     ///     length, or for a channel the monitor's set does not take or one it takes and
     ///     is not given (named; nothing is taken in).
     /// ParameterError
-    ///     If the monitor has a damper and `u` is omitted.
+    ///     If the monitor has a damper and `u` is omitted, or `u` is given to the
+    ///     redundant set.
     /// SimulationDiverged
     ///     If the detector's states leave their bounds.
     /// TypeError
@@ -811,20 +814,21 @@ impl PyMonitor {
         a_floors: Option<&Bound<'_, PyAny>>,
         signals: bool,
     ) -> PyResult<PyDetection> {
-        if matches!(self.inner, Engine::Redundant(_)) {
-            return Err(parameter_error(
-                py,
-                "update_many does not take the redundant set yet: feed it sample by sample \
-                 with update(...)"
-                    .into(),
-            ));
-        }
         let columns = if signals {
             BlockColumns::All
         } else {
             BlockColumns::Decisions
         };
         let given = [x, v, phi, a_base, a_ground];
+        if matches!(self.inner, Engine::Redundant(_)) {
+            if u.is_some() {
+                return Err(parameter_error(
+                    py,
+                    "`u`: the redundant set has no control input".into(),
+                ));
+            }
+            return self.update_many_redundant(py, given, a_floors, columns);
+        }
         if self.front.is_some() {
             return self.update_many_sensors(py, given, a_floors, u, columns);
         }
@@ -832,8 +836,7 @@ impl PyMonitor {
             (x, v, phi, a_base, a_ground, a_floors)
         else {
             // A channel missing or one the paper's set does not take: the error names it.
-            let paper = SensorFrontEnd::Paper(mrfault_core::sensors::paper::PaperFrontEnd);
-            return Err(block_channels(py, &paper, given, a_floors)
+            return Err(block_channels(py, SensorSet::Paper, 0, given, a_floors)
                 .err()
                 .unwrap_or_else(|| {
                     parameter_error(py, "update_many: the paper's set takes x, v, phi".into())
@@ -1013,7 +1016,8 @@ impl PyMonitor {
             // A sensor set is refused at construction with a damper or stage='glr'.
             unreachable!("a sensor-set Monitor is a sequential passive one");
         };
-        let [x, v, phi, a_base, a_ground, a_floors] = block_channels(py, front, given, a_floors)?;
+        let [x, v, phi, a_base, a_ground, a_floors] =
+            block_channels(py, front.set(), front.floors(), given, a_floors)?;
         let n = [&x, &v, &phi, &a_base, &a_ground]
             .into_iter()
             .flatten()
@@ -1060,16 +1064,66 @@ impl PyMonitor {
     }
 }
 
-/// A block's channels for `front`, refusing a missing channel or one the set does not
+impl PyMonitor {
+    /// `update_many` of the redundant set: the channels through its front end, sensor
+    /// test and monitor in the core's block path; the block's events are the isolator's
+    /// and the sensor alarms merged in the order :attr:`events` lists them (by the time
+    /// raised, the isolator's first at a tie).
+    fn update_many_redundant(
+        &mut self,
+        py: Python<'_>,
+        given: [Option<&Bound<'_, PyAny>>; 5],
+        a_floors: Option<&Bound<'_, PyAny>>,
+        columns: BlockColumns,
+    ) -> PyResult<PyDetection> {
+        let Engine::Redundant(monitor) = &mut self.inner else {
+            unreachable!("called for the redundant set only");
+        };
+        let floors = monitor.front.floors();
+        let [x, v, phi, a_base, a_ground, a_floors] =
+            block_channels(py, SensorSet::Redundant, floors, given, a_floors)?;
+        let n = [&x, &v, &phi, &a_base, &a_ground]
+            .into_iter()
+            .flatten()
+            .map(Vec::len)
+            .next()
+            .unwrap_or(0);
+        let channels = ChannelColumns {
+            x: x.as_deref(),
+            v: v.as_deref(),
+            phi: phi.as_deref(),
+            a_base: a_base.as_deref(),
+            a_ground: a_ground.as_deref(),
+            a_floors: a_floors.as_deref(),
+        };
+        let mut out = Detection::for_block(n, columns);
+        let mut sensor_alarms = Vec::new();
+        let mut run =
+            || monitor.update_block_with(&channels, n, &mut out, &mut sensor_alarms, columns);
+        let result = if n >= DETACH_MIN_SAMPLES {
+            py.detach(run)
+        } else {
+            run()
+        };
+        result.or_raise(py)?;
+        let res = PyDetection::new(py, out)?;
+        if !sensor_alarms.is_empty() {
+            res.merge_sensor_alarms(py, &sensor_alarms)?;
+        }
+        Ok(res)
+    }
+}
+
+/// A block's channels for a monitor of `set` with `floors` floors, refusing a missing channel or one the set does not
 /// take (naming it, from [`SensorSet::takes`]). `given` are `x, v, phi, a_base, a_ground`
 /// as in [`Channel::ALL`]; `a_floors` 2-D, samples x floors, returned row-major.
 fn block_channels(
     py: Python<'_>,
-    front: &SensorFrontEnd,
+    set: SensorSet,
+    floors: usize,
     given: [Option<&Bound<'_, PyAny>>; 5],
     a_floors: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<[Option<Vec<f64>>; 6]> {
-    let set = front.set();
     let refuse = |name: &'static str, problem: String| {
         crate::errors::to_py_err(py, mrfault_core::Error::Input { name, problem })
     };
@@ -1093,7 +1147,7 @@ fn block_channels(
             (false, None) => {}
         }
     }
-    out[5] = match (front.floors(), a_floors) {
+    out[5] = match (floors, a_floors) {
         (0, None) => None,
         (0, Some(_)) => {
             return Err(refuse(
