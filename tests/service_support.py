@@ -244,10 +244,12 @@ def chromium_browser(size: tuple[int, int] = (1400, 900)) -> Any:
 
 
 def badge_text(browser: Any) -> str:
-    """The text of the dashboard's first state badge."""
+    """The text of the dashboard's first state badge ("" until the page has drawn its
+    first monitor: the badges are made on the stream's first message)."""
     from selenium.webdriver.common.by import By
 
-    return str(browser.find_element(By.CSS_SELECTOR, ".badge").text)
+    badges = browser.find_elements(By.CSS_SELECTOR, ".badge")
+    return str(badges[0].text) if badges else ""
 
 
 def race_to_the_alarm(service: Service, browser: Any, timeout: float = 60.0) -> float:
