@@ -95,27 +95,11 @@ def test_weak_record_default_sizes_the_fault(seed: int) -> None:
 # The yielding bearing
 # --------------------------------------------------------------------------------------
 
-G = 9.80665
-M = mf.IsolatorParams().m  # the paper's isolated mass [kg]
-YIELD_DISPLACEMENT, QD_OVER_W, POST_YIELD_PERIOD = 0.015, 0.11, 2.5
-
 
 def lead_rubber(n: float) -> mf.IsolatorParams:
-    """The bearing in the paper's Bouc-Wen parameters.
-
-    With ``A = 1`` and ``beta0 = lam = 1/2`` the bound is ``w0 = 1`` for every ``n``, so:
-    the post-yield stiffness ``kd = alpha0 kappa = m (2 pi / Td)^2``; the characteristic
-    strength ``Qd = (1 - alpha0) kappa D w0 = 0.11 m g``; the yield displacement
-    ``D w0 / A = D = 1.5 cm``, so ``(1 - alpha0) kappa = Qd / D``. Then ``kappa`` is the
-    pre-yield stiffness (12.2 MN/m, 12.4 times ``kd``) and ``alpha0 = kd / kappa``
-    (0.081); ``n`` sets only how sharp the knee is.
-    """
-    kd = M * (2.0 * np.pi / POST_YIELD_PERIOD) ** 2
-    kh = QD_OVER_W * M * G / YIELD_DISPLACEMENT
-    return mf.IsolatorParams(
-        m=M, kappa=kd + kh, alpha0=kd / (kd + kh), D=YIELD_DISPLACEMENT, A=1.0,
-        beta0=0.5, lam=0.5, n=n,
-    )  # fmt: skip
+    """The yielding bearing of the issue: yield displacement 1.5 cm, ``Qd/W`` 0.11, post-yield
+    period 2.5 s (``mf.bearings.lead_rubber_bearing``'s defaults), exponent ``n``."""
+    return mf.bearings.lead_rubber_bearing(n)
 
 
 COMMISSIONING = "loma_prieta_1989_corralitos_090"
@@ -217,15 +201,18 @@ def test_building_set_absorbs_or_fits_a_mass_off_by_3_percent() -> None:
     assert ident.reliable and ident.params.m == wrong.m
     assert ident.params.kappa / paper.kappa == pytest.approx(1.03, rel=KAPPA_RTOL)
     # ... or, with kappa held, the mass is fitted.
-    fitted = mf.identify(
-        sim.t, x, a_base=a_base, a_ground=a_ground, params=wrong, fit_mass=True
-    )
+    fitted = mf.identify(sim.t, x, a_base=a_base, a_ground=a_ground, params=wrong, fit_mass=True)
     assert fitted.params.m == pytest.approx(paper.m, rel=MASS_RTOL_FIT)
     assert fitted.params.kappa == paper.kappa
     # A rigid superstructure measured storey by storey is the same base shear.
     rigid = np.column_stack([a_base, a_base])
     shear = mf.identify(
-        sim.t, x, a_base=a_base, a_ground=a_ground, a_floors=rigid, masses=[2.0, 1.0, 1.0],
+        sim.t,
+        x,
+        a_base=a_base,
+        a_ground=a_ground,
+        a_floors=rigid,
+        masses=[2.0, 1.0, 1.0],
         params=wrong,
     )
     assert shear.params.kappa == pytest.approx(ident.params.kappa, rel=1e-9)

@@ -35,6 +35,7 @@ STUBS = ROOT / "python" / "mrfault" / "_core.pyi"
 MODULES = [
     "mrfault",
     "mrfault.records",
+    "mrfault.bearings",
     "mrfault.io",
     "mrfault.plot",
     "mrfault.cli",

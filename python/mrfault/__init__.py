@@ -31,7 +31,7 @@ All arrays are 1-D float64 NumPy arrays in SI units. Errors derive from
 :mod:`mrfault.records`.
 """
 
-from . import io, records, thresholds
+from . import bearings, io, records, thresholds
 from ._core import (
     Alarm,
     Detection,
@@ -86,6 +86,7 @@ __all__ = [
     "evaluate",
     "evaluate_roc",
     "evaluate_summary",
+    "bearings",
     "io",
     "records",
     "roc_table",
