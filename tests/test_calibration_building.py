@@ -10,8 +10,9 @@ end, so a calibration absorbs what the detector would otherwise read as a fault:
 - **hysteresis shape off the design**: the yielding lead-rubber bearing of
   ``tests/test_calibration_default.py`` (plant ``n`` = 3 and 10, model 2), calibrated by
   the default ``identify`` from the building set's channels: no false alarm on the other
-  records, and a -0.1 fault found within 0.5 s. Met for ``n`` = 3; for ``n`` = 10 not
-  yet (marked, strict: see ``N10_NOT_MET``).
+  records, and a -0.1 fault found within 0.5 s, for ``n`` = 3 and 10. For ``n`` = 10 this
+  needs the fit's velocity to follow ``x`` (``mrfault._fit_velocity``): the fused ``v``'s
+  integral wanders off ``x`` and the fit took ``n`` = 15.3 (one false alarm) before.
 
 Sensors as the issue's Targets: LVDT 0.1 mm, every accelerometer 0.01 m/s^2 rms, each its
 own seeded stream (``mf.SensorNoise``). docs/calibration-and-files.md has the figures.
@@ -110,16 +111,7 @@ def test_building_set_mass_or_kappa_3_percent_off(off: str) -> None:
         assert abs(size - DELTA_A) <= WEAK_RECORD_SIZE_TOLERANCE
 
 
-#: Not met yet, measured: from the building set's channels the default fit finds
-#: n = 15.3 for the plant's 10 (9.8 from the paper's x, v, phi), and El Centro 180 then
-#: raises one false alarm. Strict: the day it passes, the mark must go.
-N10_NOT_MET = pytest.mark.xfail(
-    strict=True,
-    reason="building set, plant n = 10: n fitted 15.3, one false alarm (El Centro 180)",
-)
-
-
-@pytest.mark.parametrize("n_plant", [3.0, pytest.param(10.0, marks=N10_NOT_MET)])
+@pytest.mark.parametrize("n_plant", [3.0, 10.0])
 def test_building_set_yielding_bearing_off_the_design_shape(n_plant: float) -> None:
     design, plant = lead_rubber(2.0), lead_rubber(n_plant)
     ident = _calibrate(design, plant)
@@ -134,3 +126,35 @@ def test_building_set_yielding_bearing_off_the_design_shape(n_plant: float) -> N
               f"(true parameters: {true_delay:.3f} s)")  # fmt: skip
         assert alarms == 0
         assert delay <= max(FOUND_WITHIN, true_delay + CALIBRATION_DELAY_MARGIN)
+
+
+#: The LVDT's noise [m]: the displacement the fit's velocity implies must wander from the
+#: true one by less than this, peak to peak (a constant offset is no drift: eq (2) is
+#: inverted for w(0) at the first sample).
+SIGMA_X = NOISE["x"]
+#: How far the fused velocity's integral wanders from the true x, at least, for the test
+#: to show the drift it removes (measured 0.9 mm on Loma Prieta 090; 5 LVDT sigmas).
+FUSED_DRIFT_AT_LEAST = 5 * SIGMA_X
+
+
+def test_fit_velocity_follows_x_where_the_fused_one_drifts() -> None:
+    from mrfault import _core
+    from mrfault._fit_velocity import displacement_consistent_velocity
+
+    plant = lead_rubber(10.0)
+    sim = mf.simulate(records.load(COMMISSIONING), params=plant)
+    dt = float(sim.t[1] - sim.t[0])
+    # The building front end's own x and fused v, as mf.detect sees them.
+    x, v, _, _ = _core._observer_inputs(
+        sim.t.size, dt=dt, params=plant, a_floors=None, floors=0, masses=None, offline=True,
+        **_channels(sim, 2010),
+    )
+
+    def drift(vel: np.ndarray) -> float:
+        implied = x[0] + np.concatenate([[0.0], np.cumsum(0.5 * (vel[1:] + vel[:-1])) * dt])
+        return float(np.ptp(implied - sim.x))
+
+    fused, fit = drift(v), drift(displacement_consistent_velocity(x, v, dt))
+    print(f"peak-to-peak of x(0) + int v - x: fused {fused * 1e3:.3f} mm, fit's {fit * 1e3:.3f} mm")
+    assert fused > FUSED_DRIFT_AT_LEAST
+    assert fit < SIGMA_X

@@ -31,6 +31,7 @@ import numpy as np
 from ._core import Identification, IsolatorParams
 from ._core import identify as _identify_xvphi
 from ._errors import InputError
+from ._fit_velocity import displacement_consistent_velocity
 
 __all__ = [
     "COLUMNS",
@@ -103,9 +104,10 @@ def _front_end_inputs(
         )
     floors = 0 if a_floors is None else a_floors.shape[1]
     flat = None if a_floors is None else np.ascontiguousarray(a_floors).ravel()
+    dt = float((t[-1] - t[0]) / (t.size - 1))
     x, v, phi, _set = _core._observer_inputs(
         t.size,
-        dt=float((t[-1] - t[0]) / (t.size - 1)),
+        dt=dt,
         params=design.replace(m=m),
         a_floors=flat,
         floors=floors,
@@ -113,6 +115,10 @@ def _front_end_inputs(
         offline=True,
         **channels,
     )
+    fused = "x" in channels and "v" not in channels and "a_base" in channels
+    if fused and np.all(np.isfinite(x)) and np.all(np.isfinite(v)):
+        # The fused v's integral wanders off x; eq (3) must follow x (_fit_velocity).
+        v = displacement_consistent_velocity(x, v, dt)
     return x, v, phi
 
 
@@ -140,7 +146,11 @@ def identify(
     Marquardt on the force error, ``fixed=None``: the record chooses the free parameters);
     this function first turns the channels into ``x, v, Phi`` through the core's sensor
     front end, offline, as :func:`mrfault.detect` does (docs/sensors.md), so that the
-    calibration and the detector see the same ``v`` and ``Phi``.
+    calibration and the detector see the same ``v`` and ``Phi``. Where ``v`` is fused from
+    ``x`` and accelerations (the building set), the fit drives eq (3) with that ``v``
+    whose integral is pulled onto ``x`` below the fusion's 1 Hz crossover: the fused
+    ``v``'s low-frequency error would otherwise drift ``w`` against ``x``
+    (docs/calibration-and-files.md).
 
     Parameters
     ----------
