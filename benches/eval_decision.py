@@ -8,6 +8,14 @@ sampled at 1 kHz and 200 Hz (every 5th sample of a 1 kHz simulation). Healthy ru
 six records and the vertical components (``--healthy-seeds`` seeds each, so that every
 rate sees at least 2 h of noisy shaking, start-up included).
 
+The protocol's two repetitions (``benches/mrbench/protocols.py``):
+- ``--records stochastic --count 6``: six synthetic records of ``mf.records.stochastic``
+  instead of the PEER records (healthy runs on the same six; no vertical components), e.g.
+  ``--healthy-seeds 42`` for 2.1 h per rate;
+- ``--isolator yielding``: the lead-rubber bearing ``mf.bearings.lead_rubber_bearing()``
+  (yield displacement 1.5 cm, post-yield period 2.5 s, ``Qd/W`` 0.11) as plant and, exact,
+  as the detector's model.
+
 Per run, from ``mf.detect`` with ``stage=``:
 - delay: from the onset to when a streaming Monitor returns the first alarm (any fault
   verdict, ``FAULT`` included) raised within 3 s of the onset: its first sample's time plus
@@ -23,14 +31,17 @@ Per run, from ``mf.detect`` with ``stage=``:
 from __future__ import annotations
 
 import argparse
+import os
+import sys
 import time
 
 import mrfault as mf
 import numpy as np
-from mrfault.cli.commands import EVALUATE_RECORDS
 from mrfault.evaluation import arias_quarter
 
-RECORDS = list(EVALUATE_RECORDS)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mrbench import protocols  # noqa: E402
+
 VERTICAL = ["el_centro_1940_up", "loma_prieta_1989_corralitos_up",
             "san_fernando_1971_pacoima_dam_up"]
 SIZES = {"stiffness": (-0.02, -0.03, -0.05, -0.1, -0.2),
@@ -83,10 +94,10 @@ def score(res, t0, kind, delta_a, lag):
     return out
 
 
-def run(stages, records, seeds, healthy_seeds, rates):
+def run(stages, records, seeds, healthy_seeds, rates, params, vertical=VERTICAL):
     rows = []
-    for name in records + VERTICAL:
-        gm = mf.records.load(name)
+    for name in records + [r for r in vertical if r not in records]:
+        gm = protocols.load(name)
         t0 = arias_quarter(np.asarray(gm.accel), gm.dt)
         cases = [(None, 0.0)]
         if name in records:
@@ -96,12 +107,12 @@ def run(stages, records, seeds, healthy_seeds, rates):
             if kind is not None:
                 fault = getattr(mf.Fault, kind)(delta_a=delta_a, start=t0,
                                                 end=t0 + FAULT_SECONDS)
-            sim = mf.simulate(gm, fault=fault, dt=1e-3)
+            sim = mf.simulate(gm, params=params, fault=fault, dt=1e-3)
             for every in rates:
                 for seed in (seeds if kind is not None else healthy_seeds):
                     data = measured(sim, every, seed)
                     for label, options in stages.items():
-                        res = mf.detect(*data, **options)
+                        res = mf.detect(*data, params=params, **options)
                         row = score(res, t0, kind, delta_a, options.get("lag", 20))
                         row.update(stage=label, record=name, kind=kind, delta_a=delta_a,
                                    rate=1000 // every, hours=(data[0][-1] - data[0][0]) / 3600)
@@ -142,6 +153,61 @@ def table(rows, stages, rates):
                   f"runs: {sum(r['false'] for r in before)}\n")
 
 
+def summary(rows, stages, rates):
+    """One line per stage and rate: the columns of docs/decision-stages.md's table."""
+    print("| rate | stage | median delay, stiffness -0.05 / damping +0.05 [s] "
+          "| median delay, |dA| >= 0.1, stiffness / damping [s] "
+          "| median delay to the right kind, -0.05 / +0.05 [s] | kind right (first named) "
+          "| revised | smallest |dA| within 0.5 s in >= 90 % | false alarms "
+          "| median size error |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+
+    def med(values):
+        values = np.asarray(values, dtype=float)
+        return np.nanmedian(values) if np.isfinite(values).any() else np.nan
+
+    for every in rates:
+        rate = 1000 // every
+        for label in stages:
+            sel = [r for r in rows if r["stage"] == label and r["rate"] == rate]
+            faulty = [r for r in sel if r["kind"] is not None]
+
+            def case(kind, delta_a, key="delay", sel=faulty):
+                return [r.get(key, np.nan) for r in sel
+                        if r["kind"] == kind and r["delta_a"] == delta_a]
+
+            big = {k: [med(case(k, d)) for d in ds if abs(d) >= 0.1] for k, ds in SIZES.items()}
+            named = [r for r in faulty if np.isfinite(r["delay"])]
+            right = sum(r["kind_right"] for r in named)
+            revised = sum(r["revised"] for r in named)
+            smallest = np.nan
+            for size in sorted({abs(d) for ds in SIZES.values() for d in ds}, reverse=True):
+                ok = all(
+                    np.mean(np.nan_to_num(case(k, d), nan=np.inf) <= PROMPT) >= 0.9
+                    for k, ds in SIZES.items() for d in ds if abs(d) == size
+                )
+                if not ok:
+                    break
+                smallest = size
+            healthy = [r for r in sel if r["kind"] is None]
+            false = sum(r["false"] for r in healthy)
+            early = sum(r["false"] for r in faulty)
+            hours = sum(r["hours"] for r in healthy)
+            errors = [abs(med(case(k, d, "error"))) for k, ds in SIZES.items() for d in ds]
+            print(f"| {rate} Hz | {label} "
+                  f"| {med(case('stiffness', -0.05)):.3f} / {med(case('damping', 0.05)):.3f} "
+                  f"| {min(big['stiffness']):.3f}-{max(big['stiffness']):.3f} / "
+                  f"{min(big['damping']):.3f}-{max(big['damping']):.3f} "
+                  f"| {med(case('stiffness', -0.05, 'kind_delay')):.3f} / "
+                  f"{med(case('damping', 0.05, 'kind_delay')):.3f} "
+                  f"| {100 * right / max(len(named), 1):.1f} % ({right}/{len(named)}) "
+                  f"| {100 * revised / max(len(named), 1):.1f} % "
+                  f"| {smallest:.2f} "
+                  f"| {false} in {hours:.2f} h; {early} before the onsets "
+                  f"| <= {np.nanmax(errors):.4f} |")
+    print()
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
@@ -149,8 +215,14 @@ def main() -> None:
     parser.add_argument("--lag", type=int, default=20, help="the monitor's lag, both stages")
     parser.add_argument("--glr-lag", type=int, default=None,
                         help="another lag for a second GLR column (e.g. 3)")
+    parser.add_argument("--records", choices=("peer", "stochastic"), default="peer")
+    parser.add_argument("--count", type=int, default=6, help="stochastic records")
+    parser.add_argument("--isolator", choices=("paper", "yielding"), default="paper")
     args = parser.parse_args()
-    records = RECORDS[:3] if args.quick else RECORDS
+    records = protocols.record_names(args.records, args.count)
+    records = records[:3] if args.quick else records
+    vertical = VERTICAL if args.records == "peer" else []
+    params = protocols.isolator(args.isolator)
     seeds = (1,) if args.quick else (1, 2, 3)
     healthy_seeds = tuple(range(1, 1 + (2 if args.quick else args.healthy_seeds)))
     stages = {"sequential": {"stage": "sequential", "lag": args.lag},
@@ -159,8 +231,10 @@ def main() -> None:
         stages[f"glr lag {args.glr_lag}"] = {"stage": "glr", "lag": args.glr_lag}
     rates = (1, 5)
     started = time.perf_counter()
-    rows = run(stages, records, seeds, healthy_seeds, rates)
-    print(f"{len(rows)} runs in {time.perf_counter() - started:.0f} s\n")
+    rows = run(stages, records, seeds, healthy_seeds, rates, params, vertical)
+    print(f"records {args.records} ({len(records)}), isolator {args.isolator}: "
+          f"{len(rows)} runs in {time.perf_counter() - started:.0f} s\n")
+    summary(rows, stages, rates)
     table(rows, stages, rates)
 
 
