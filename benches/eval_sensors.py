@@ -19,13 +19,17 @@ Prints, per set and rate: faults found within 0.5 s (1 s for the accelerometer s
 dA >= 0.05 (0.1 for the accelerometer sets, the issue's targets) of both kinds, false
 alarm events and healthy hours, and the median absolute size error; and the base-only
 force error ``rms(-m a_base - c v - Phi) / rms(Phi)`` on the 5-storey building.
-``--quick``: two records, one seed, 1 kHz.
+``--quick``: two records, one seed, 1 kHz. ``--records stochastic --count 6``: six
+synthetic records of ``mf.records.stochastic`` instead of the PEER records
+(``benches/mrbench/protocols.py``), the held-out check of the derived sets' decision
+defaults, which were chosen on the PEER records.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
 import sys
 from concurrent.futures import ProcessPoolExecutor
@@ -33,7 +37,9 @@ from concurrent.futures import ProcessPoolExecutor
 import mrfault as mf
 import numpy as np
 from mrfault import evaluation as ev
-from mrfault.cli.commands import EVALUATE_RECORDS
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mrbench import protocols  # noqa: E402
 
 FAULTS = (
     ("stiffness", -0.05),
@@ -101,8 +107,8 @@ def measured(sim, seed: int, every: int) -> dict:
 
 def run_record(job: tuple) -> list[dict]:
     """Every scenario of one record, seed and rate (plain data in and out)."""
-    record, seed, rate, sets, faults = job
-    gm = mf.records.load(record)
+    record, index, seed, rate, sets, faults = job
+    gm = protocols.load(record)
     t0 = ev.arias_quarter(np.asarray(gm.accel), gm.dt)
     storeys = mf.Superstructure.uniform()
     masses = storeys.detector_masses()
@@ -113,7 +119,7 @@ def run_record(job: tuple) -> list[dict]:
             delta_a=fault[1], start=t0, end=t0 + DURATION)
         rigid = mf.simulate(gm, fault=f)
         building = mf.simulate(gm, fault=f, superstructure=storeys)
-        scenario_seed = 1000 * seed + EVALUATE_RECORDS.index(record)
+        scenario_seed = 1000 * seed + index
         meas = {"rigid": measured(rigid, scenario_seed, every),
                 "building": measured(building, scenario_seed, every)}
         for name in sets:
@@ -133,7 +139,7 @@ def base_only_error(records) -> list[float]:
     storeys = mf.Superstructure.uniform()
     out = []
     for record in records:
-        sim = mf.simulate(mf.records.load(record), superstructure=storeys)
+        sim = mf.simulate(protocols.load(record), superstructure=storeys)
         err = -p.m * np.asarray(sim.a_base) - p.c * np.asarray(sim.v) - np.asarray(sim.phi)
         out.append(float(np.sqrt(np.mean(err**2)) / np.sqrt(np.mean(np.asarray(sim.phi) ** 2))))
     return out
@@ -173,13 +179,17 @@ def main() -> int:
     parser.add_argument("--sets", default=",".join(SETS))
     parser.add_argument("--healthy-only", action="store_true",
                         help="no faults: false alarms over more healthy hours (use --seeds)")
+    parser.add_argument("--records", choices=("peer", "stochastic"), default="peer")
+    parser.add_argument("--count", type=int, default=6, help="stochastic records")
     args = parser.parse_args()
-    records = EVALUATE_RECORDS[:2] if args.quick else EVALUATE_RECORDS
+    records = protocols.record_names(args.records, args.count)
+    records = records[:2] if args.quick else records
     seeds = 1 if args.quick else args.seeds
     rates = (1000,) if args.quick else (1000, 200)
     sets = tuple(args.sets.split(","))
     faults = () if args.healthy_only else FAULTS
-    jobs = [(r, s, rate, sets, faults) for r in records for s in range(seeds) for rate in rates]
+    jobs = [(r, i, s, rate, sets, faults) for i, r in enumerate(records)
+            for s in range(seeds) for rate in rates]
     rows: list[dict] = []
     with ProcessPoolExecutor(args.workers) as pool:
         for chunk in pool.map(run_record, jobs):
