@@ -140,7 +140,9 @@ class MonitorRunner:
         self.counts: Counter[str] = Counter()
         self.recent: deque[tuple[float, ...]] = deque(maxlen=RECENT_ROWS)
         self.latencies: deque[tuple[float, int]] = deque(maxlen=LATENCY_BLOCKS)
-        self.open_event: dict[str, Any] | None = None
+        # The open alarms by the sensor they name (None: the isolator's): a sensor alarm
+        # and an isolator alarm may be open at once.
+        self.open_events: dict[str | None, dict[str, Any]] = {}
         self.last_arrival: float | None = None  # wall clock
         self.last_t: float | None = None
         self.passed_resume = False
@@ -195,9 +197,10 @@ class MonitorRunner:
                     self.thresholds,
                 )
                 self.monitor.set_thresholds(self.thresholds)
-            events = self.monitor.events
-            if events and events[-1].end is None:
-                self.open_event = self._row(events[-1])
+            for event in self.monitor.events:
+                if event.end is None:
+                    row = self._row(event)
+                    self.open_events[row["sensor"]] = row
             log.info(
                 "%s: resuming after sample %d (t = %r s) from the checkpoint in %s",
                 self.name,
@@ -384,11 +387,12 @@ class MonitorRunner:
         self._decide(self._values, self._block_start)
         seen = self._block_start + self._placed - lag  # real and bridged samples before it
         t_from = self.t0 + seen * self.dt  # the first sample the monitor did not see
-        if self.open_event is not None:
-            closed = {**self.open_event, "end": t_from}
-            known = self.known.get(closed["start"])
+        for open_event in self.open_events.values():
+            closed = {**open_event, "end": t_from}
+            key = (closed["sensor"], closed["start"])
+            known = self.known.get(key)
             if known is None or known[1] is None:  # not closed already (by a run replayed)
-                self.known[closed["start"]] = (closed["kind"], t_from)
+                self.known[key] = (closed["kind"], t_from)
                 self.store.write_block(self.name, [closed], [])
                 if self.hook is not None:
                     self.hook.fire(closed, "close")
@@ -398,7 +402,7 @@ class MonitorRunner:
                     t_from,
                     closed,
                 )
-            self.open_event = None
+        self.open_events.clear()
         if self.report is not None:
             self.report.flush()
         self.samples_before += self._taken
@@ -480,7 +484,8 @@ class MonitorRunner:
         rows = []
         for event in res.events:
             row = self._row(event)
-            known = self.known.get(row["start"])
+            key = (row["sensor"], row["start"])
+            known = self.known.get(key)
             if known is not None and known[1] is not None:
                 continue  # closed already (a replay): never reopened
             if known is None:
@@ -491,11 +496,12 @@ class MonitorRunner:
                 changes.append((row, "revise"))
             if known is not None and row["end"] is not None:
                 changes.append((row, "close"))
-            self.known[row["start"]] = (row["kind"], row["end"])
+            self.known[key] = (row["kind"], row["end"])
             rows.append(row)
-            self.open_event = row if row["end"] is None else None
-        if res.events and res.events[-1].end is not None:
-            self.open_event = None
+            if row["end"] is None:
+                self.open_events[row["sensor"]] = row
+            elif self.open_events.get(row["sensor"], {}).get("start") == row["start"]:
+                del self.open_events[row["sensor"]]
         self.counts["samples"] += len(block)
         checkpoint = None
         now = time.monotonic()
@@ -565,11 +571,21 @@ class MonitorRunner:
                 checkpoint.last_t,
             )
 
+    @property
+    def open_event(self) -> dict[str, Any] | None:
+        """The open alarm to show first: the isolator's if one is open, else the latest
+        raised sensor alarm, None when no alarm is open."""
+        if None in self.open_events:
+            return self.open_events[None]
+        if not self.open_events:
+            return None
+        return max(self.open_events.values(), key=lambda row: row["raised"])
+
     def state(self) -> str:
         """``"no data"``, ``"alarm"``, ``"warming up"`` or ``"healthy"``."""
         if self.last_arrival is None or time.time() - self.last_arrival > self.cfg.quiet_after:
             return "no data"
-        if self.open_event is not None:
+        if self.open_events:
             return "alarm"
         return "healthy"
 
@@ -595,6 +611,7 @@ class MonitorRunner:
             "name": self.name,
             "state": self.state(),
             "alarm": self.open_event,
+            "alarms": list(self.open_events.values()),
             "samples": self.samples_before + self._taken,
             "sensor_set": self.monitor.sensor_set,
             "channels": list(self.parser.channels),

@@ -5,10 +5,13 @@ Tables:
 ``events``
     One row per alarm event: ``monitor``, ``sensor`` (NULL for the paper's sensor set),
     ``kind``, ``start``, ``raised``, ``end`` (NULL while open), ``delta_a``, ``ci_low``,
-    ``ci_high``; times in the stream's own clock [s]. Keyed by ``(monitor, start)``: a
-    replay writes the same rows again, and a closed row is never reopened. A database
-    written before the ``sensor`` column existed gains it on opening (``ALTER TABLE``;
-    its rows' sensor is NULL).
+    ``ci_high``; times in the stream's own clock [s]. ``sensor`` is the channel a sensor
+    alarm names (``Alarm.sensor``), NULL for an isolator alarm. Keyed by ``(monitor,
+    sensor, start)`` (a unique index, NULL-safe through ``coalesce``): a replay writes the
+    same rows again, a closed row is never reopened, and a sensor alarm and an isolator
+    alarm that start at one instant are two rows. A database of an earlier layout is
+    brought up to this one on opening (the ``sensor`` column added, the key widened by a
+    rebuild of the table in one transaction).
 ``trend``
     The decimated trend (10 Hz by default): ``t``, the channels ``x, v, phi``, the
     ``smoothed_residual``, the estimates ``stiffness, damping``, the ``verdict`` code,
@@ -75,13 +78,16 @@ TREND_COLUMNS = (
 #: One trend row, every column.
 _INSERT_TREND = f"INSERT OR REPLACE INTO trend VALUES ({', '.join('?' * len(TREND_COLUMNS))})"
 
-SCHEMA = """
+EVENTS_SCHEMA = """
 CREATE TABLE IF NOT EXISTS events (
     monitor TEXT NOT NULL, sensor TEXT, kind TEXT NOT NULL,
     start REAL NOT NULL, raised REAL NOT NULL, "end" REAL,
-    delta_a REAL, ci_low REAL, ci_high REAL,
-    PRIMARY KEY (monitor, start)
+    delta_a REAL, ci_low REAL, ci_high REAL
 );
+CREATE UNIQUE INDEX IF NOT EXISTS events_key ON events (monitor, coalesce(sensor, ''), start);
+"""
+
+SCHEMA = """
 CREATE TABLE IF NOT EXISTS trend (
     monitor TEXT NOT NULL, t REAL NOT NULL, x REAL, v REAL, phi REAL,
     smoothed_residual REAL, stiffness REAL, damping REAL, verdict INTEGER,
@@ -125,13 +131,35 @@ def _real(value: float | None) -> float | None:
     return None if value is None or math.isnan(value) else value
 
 
-def _migrate(db: sqlite3.Connection) -> None:
-    """Bring a database of an earlier layout up to this one (the ``events`` table of the
-    first service had no ``sensor`` column, the ``trend`` of the paper's set only no
-    accelerations)."""
-    columns = {row[1] for row in db.execute("PRAGMA table_info(events)")}
-    if "sensor" not in columns:
-        db.execute("ALTER TABLE events ADD COLUMN sensor TEXT")
+def _migrate_events(db: sqlite3.Connection) -> None:
+    """Bring an ``events`` table of an earlier layout up to this one, in one transaction:
+    the first service's had no ``sensor`` column, and the first layouts keyed it by
+    ``(monitor, start)`` as the table's primary key, which a sensor alarm and an isolator
+    alarm of one instant would share."""
+    columns = {row[1]: row[5] for row in db.execute("PRAGMA table_info(events)")}
+    if not columns:
+        return  # a new file
+    db.execute("BEGIN IMMEDIATE")
+    try:
+        if "sensor" not in columns:
+            db.execute("ALTER TABLE events ADD COLUMN sensor TEXT")
+        if any(columns.values()):
+            # SQLite cannot drop a primary key in place: copy the rows into a new table.
+            db.execute("ALTER TABLE events RENAME TO events_keyed_by_start")
+            for statement in EVENTS_SCHEMA.split(";"):
+                if statement.strip():
+                    db.execute(statement)
+            names = ", ".join(f'"{c}"' for c in EVENT_COLUMNS)
+            db.execute(f"INSERT INTO events ({names}) SELECT {names} FROM events_keyed_by_start")
+            db.execute("DROP TABLE events_keyed_by_start")
+        db.execute("COMMIT")
+    except BaseException:
+        db.execute("ROLLBACK")
+        raise
+
+
+def _migrate_trend(db: sqlite3.Connection) -> None:
+    """The ``trend`` of the paper's set only had no accelerations."""
     trend = {row[1] for row in db.execute("PRAGMA table_info(trend)")}
     for name in ("a_base", "a_ground"):
         if name not in trend:
@@ -152,8 +180,9 @@ class Store:
         self._local = threading.local()
         self._write_lock = threading.Lock()
         db = self._connection()
-        db.executescript(SCHEMA)
-        _migrate(db)
+        _migrate_events(db)
+        db.executescript(EVENTS_SCHEMA + SCHEMA)
+        _migrate_trend(db)
         db.commit()
 
     def _connection(self) -> sqlite3.Connection:
@@ -178,12 +207,15 @@ class Store:
         )
         return None if row is None else Checkpoint(row[0], row[1], row[2], bytes(row[3]))
 
-    def known_events(self, monitor: str) -> dict[float, tuple[str, float | None]]:
-        """``start -> (kind, end)`` of the events stored for `monitor`."""
+    def known_events(
+        self, monitor: str
+    ) -> dict[tuple[str | None, float], tuple[str, float | None]]:
+        """``(sensor, start) -> (kind, end)`` of the events stored for `monitor` (the key
+        of the table: ``sensor`` None for an isolator alarm)."""
         rows = self._connection().execute(
-            'SELECT start, kind, "end" FROM events WHERE monitor = ?', (monitor,)
+            'SELECT sensor, start, kind, "end" FROM events WHERE monitor = ?', (monitor,)
         )
-        return {start: (kind, end) for start, kind, end in rows}
+        return {(sensor, start): (kind, end) for sensor, start, kind, end in rows}
 
     def write_block(
         self,
@@ -201,7 +233,8 @@ class Store:
                     db.execute(
                         'INSERT INTO events (monitor, sensor, kind, start, raised, "end", '
                         "delta_a, ci_low, ci_high) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?) "
-                        "ON CONFLICT (monitor, start) DO UPDATE SET kind = excluded.kind, "
+                        "ON CONFLICT (monitor, coalesce(sensor, ''), start) "
+                        "DO UPDATE SET kind = excluded.kind, "
                         'raised = excluded.raised, "end" = excluded."end", '
                         "delta_a = excluded.delta_a, ci_low = excluded.ci_low, "
                         "ci_high = excluded.ci_high",
