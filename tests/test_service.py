@@ -243,9 +243,13 @@ def test_an_outage_longer_than_max_gap_restarts_the_monitor_and_loses_nothing(
         trend = dict(con.execute("SELECT t, x FROM trend").fetchall())
     # The samples before the outage were decided (6.000 s is 10 before its start) ...
     assert trend[rows[6000, 0]] == rows[6000, 1]
-    # ... and after it the clock is the stream's own: a trend row's time carries its x
-    # (the 10 Hz rows are counted from the restart, at 9.010 s).
-    assert trend[rows[OUTAGE_TO + 3000, 0]] == rows[OUTAGE_TO + 3000, 1]
+    # ... and after it the clock is the stream's own: a trend row's time carries its x,
+    # and the 10 Hz rows keep the stream's grid (multiples of 0.1 s), though the Monitor
+    # restarted at 9.010 s.
+    assert trend[rows[OUTAGE_TO + 2990, 0]] == rows[OUTAGE_TO + 2990, 1]
+    assert rows[OUTAGE_TO + 3000, 0] not in trend
+    after = [t for t in trend if t > rows[OUTAGE_TO, 0]]
+    assert after and all(round(t / 1e-3) % 100 == 0 for t in after)
     # The alarm open when the data stopped is closed at the outage's start; it began as
     # the uninterrupted run's first alarm (the same samples before it).
     events = events_table(db)

@@ -455,7 +455,10 @@ class MonitorRunner:
         nan_row = (math.nan,) * len(at)
         if len(res):
             index = np.rint(res.t / self.dt).astype(np.int64)
-            keep = np.nonzero(index % self.decimation == 0)[0]
+            # The trend's grid is the stream clock's (multiples of the trend interval), so
+            # it keeps its phase across a restart at an outage, whose clock starts anew.
+            stream_index = np.rint((t0 + res.t) / self.dt).astype(np.int64)
+            keep = np.nonzero(stream_index % self.decimation == 0)[0]
             for i in keep:
                 j = index[i] - inputs_start
                 got = inputs[j] if 0 <= j < len(inputs) else None
