@@ -158,3 +158,17 @@ def test_fit_velocity_follows_x_where_the_fused_one_drifts() -> None:
     print(f"peak-to-peak of x(0) + int v - x: fused {fused * 1e3:.3f} mm, fit's {fit * 1e3:.3f} mm")
     assert fused > FUSED_DRIFT_AT_LEAST
     assert fit < SIGMA_X
+
+
+def test_fit_velocity_crossover_is_the_front_ends() -> None:
+    # The fit's low-pass mirrors the building front end's crossover (one number in two
+    # languages): read the Rust constant from its source.
+    import re
+    from pathlib import Path
+
+    from mrfault import _fit_velocity
+
+    source = Path(__file__).resolve().parent.parent / "crates/mrfault-core/src/sensors/building.rs"
+    found = re.search(r"pub const CROSSOVER_HZ: f64 = ([0-9.eE+-]+);", source.read_text())
+    assert found is not None
+    assert float(found.group(1)) == _fit_velocity.CROSSOVER_HZ
