@@ -1207,6 +1207,36 @@ INPUT_ERRORS = [
         "`min_pga` must be a number [g], got '0.1'",
     ),
     case(
+        "records.stochastic",
+        lambda: mf.records.stochastic(1, arias_intensity=-1.0),
+        mf.ParameterError,
+        "`arias_intensity` = -1.0 is out of range: must be finite and > 0 [m/s]",
+    ),
+    case(
+        "records.stochastic",
+        lambda: mf.records.stochastic(1, duration=10.0, peak_time=10.0),
+        mf.ParameterError,
+        "`peak_time` = 10.0 is out of range: must be < duration = 10.0 [s]",
+    ),
+    case(
+        "records.stochastic",
+        lambda: mf.records.stochastic(-1),
+        mf.InputError,
+        "`seed` must be an integer >= 0, got -1",
+    ),
+    case(
+        "bearings.lead_rubber_bearing",
+        lambda: mf.bearings.lead_rubber_bearing(0.0),
+        mf.ParameterError,
+        "n must be finite and > 0, got 0.0",
+    ),
+    case(
+        "bearings.lead_rubber_bearing",
+        lambda: mf.bearings.lead_rubber_bearing(yield_displacement=NAN),
+        mf.ParameterError,
+        "yield_displacement must be finite and > 0, got nan",
+    ),
+    case(
         "evaluate_roc",
         lambda: mf.evaluate_roc([GM], thresholds=[0.01, INF]),
         mf.ParameterError,
