@@ -16,7 +16,8 @@ use mrfault_core::sensors::accelerometers::{
 use mrfault_core::sensors::front_end::{Channel, FrontEnd, SensorSet};
 use mrfault_core::sensors::lab::LAB_MIN_VELOCITY;
 use mrfault_core::sensors::monitor::push_block;
-use mrfault_core::sensors::monitor::SensorMonitor;
+use mrfault_core::sensors::monitor::{PaperMonitor, SensorMonitor};
+use mrfault_core::DecisionStage;
 use mrfault_core::sensors::offline::ChannelColumns;
 use mrfault_core::sensors::redundant::{RedundantFrontEnd, RedundantMonitor};
 use mrfault_core::sensors::sets::SensorFrontEnd;
@@ -235,11 +236,43 @@ enum Engine {
     Controlled(ControlledMonitor),
     /// The redundant set (load cell and accelerometers) with its sensor test.
     Redundant(RedundantMonitor),
+    /// The redundant set with the GLR decision stage.
+    GlrRedundant(RedundantMonitor<GlrTest>),
 }
 
 /// The passive monitor with the GLR decision stage.
 type GlrMonitor =
     Monitor<LyapunovObserver, BoucWenHealthyModel, CubicSplineDifferentiator, GlrTest>;
+
+/// A GLR monitor behind a sensor front end (its checkpoint, kind 7).
+type GlrSensorMonitor = SensorMonitor<SensorFrontEnd, GlrTest>;
+
+/// `update` of a redundant-set monitor, with either decision stage.
+fn redundant_update<Dc: DecisionStage>(
+    py: Python<'_>,
+    r: &mut RedundantMonitor<Dc>,
+    values: [Option<f64>; 5],
+    a_floors: Option<Bound<'_, PyAny>>,
+    u: Option<f64>,
+) -> PyResult<Option<PyStep>> {
+    let channels = set_channels_of(
+        py,
+        SensorSet::Redundant,
+        r.front.floors(),
+        values,
+        a_floors.as_ref(),
+    )?;
+    if u.is_some() {
+        return Err(parameter_error(
+            py,
+            "`u`: the redundant set has no control input".into(),
+        ));
+    }
+    let Some(step) = r.update(&channels).or_raise(py)? else {
+        return Ok(None);
+    };
+    Ok(Some(PyStep::of(py, &step, None)?))
+}
 
 impl Engine {
     /// The detector (inside whichever monitor).
@@ -249,6 +282,7 @@ impl Engine {
             Engine::Glr(m) => m.detector(),
             Engine::Controlled(c) => c.monitor().detector(),
             Engine::Redundant(r) => r.monitor.detector(),
+            Engine::GlrRedundant(r) => r.monitor.detector(),
         }
     }
 
@@ -259,6 +293,7 @@ impl Engine {
             Engine::Glr(m) => m.open_event(),
             Engine::Controlled(c) => c.open_event(),
             Engine::Redundant(r) => r.monitor.open_event(),
+            Engine::GlrRedundant(r) => r.monitor.open_event(),
         }
     }
 
@@ -269,6 +304,25 @@ impl Engine {
             Engine::Glr(m) => m.closed_events(),
             Engine::Controlled(c) => c.closed_events(),
             Engine::Redundant(r) => r.monitor.closed_events(),
+            Engine::GlrRedundant(r) => r.monitor.closed_events(),
+        }
+    }
+
+    /// The redundant set's front end, with either stage.
+    fn redundant_front(&self) -> Option<&RedundantFrontEnd> {
+        match self {
+            Engine::Redundant(r) => Some(&r.front),
+            Engine::GlrRedundant(r) => Some(&r.front),
+            _ => None,
+        }
+    }
+
+    /// Samples between an input and its decision of a redundant-set monitor.
+    fn redundant_lag(&self) -> Option<usize> {
+        match self {
+            Engine::Redundant(r) => Some(r.lag()),
+            Engine::GlrRedundant(r) => Some(r.lag()),
+            _ => None,
         }
     }
 }
@@ -324,11 +378,10 @@ impl PyMonitor {
                 let (set, floors) =
                     SensorSet::from_channels(names.iter().map(String::as_str)).or_raise(py)?;
                 if set == SensorSet::Redundant {
-                    if damper.is_some() || lookahead.is_some() || stage.as_deref() == Some("glr") {
+                    if damper.is_some() || lookahead.is_some() {
                         return Err(parameter_error(
                             py,
-                            "`channels`: the redundant set takes the sequential stage, no \
-                             damper and no lookahead"
+                            "`channels`: the redundant set takes no damper and no lookahead"
                                 .into(),
                         ));
                     }
@@ -354,6 +407,12 @@ impl PyMonitor {
                         regression,
                         acceleration,
                     };
+                    let choice = StageOptions {
+                        stage: stage.clone(),
+                        false_alarm_interval,
+                        baseline: baseline.clone(),
+                    }
+                    .choice(py, &options)?;
                     let settings = options.settings(py)?;
                     let gains = gains_or_default(gains);
                     let front = RedundantFrontEnd::new(
@@ -365,13 +424,22 @@ impl PyMonitor {
                     )
                     .and_then(|f| f.with_event_capacity(max_events))
                     .or_raise(py)?;
-                    let monitor = Monitor::new(&params, &gains, dt, lag, &settings)
-                        .and_then(|m| m.with_event_capacity(max_events))
-                        .or_raise(py)?;
-                    return Ok(Self {
-                        inner: Engine::Redundant(RedundantMonitor::new(front, monitor)),
-                        front: None,
-                    });
+                    let inner = match choice {
+                        StageChoice::Sequential => Engine::Redundant(RedundantMonitor::new(
+                            front,
+                            Monitor::new(&params, &gains, dt, lag, &settings)
+                                .and_then(|m| m.with_event_capacity(max_events))
+                                .or_raise(py)?,
+                        )),
+                        StageChoice::Glr(glr) => Engine::GlrRedundant(RedundantMonitor::new(
+                            front,
+                            Detector::new(&params, &gains, dt, lag)
+                                .and_then(|d| GlrMonitor::with_stages(d, &glr))
+                                .and_then(|m| m.with_event_capacity(max_events))
+                                .or_raise(py)?,
+                        )),
+                    };
+                    return Ok(Self { inner, front: None });
                 }
                 if set == SensorSet::Paper {
                     None
@@ -437,15 +505,6 @@ impl PyMonitor {
             baseline,
         };
         let choice = stage.choice(py, &options)?;
-        if front.is_some() && matches!(choice, StageChoice::Glr(_)) {
-            // The sensor-set checkpoint (kind 4) holds a sequential monitor's payload.
-            return Err(parameter_error(
-                py,
-                "`channels`: stage='glr' takes the paper's set (x, v, phi) only, for now \
-                 (use stage='sequential' with other sensor sets)"
-                    .into(),
-            ));
-        }
         let settings = options.settings(py)?;
         let gains = gains_or_default(gains);
         let inner = match (damper, choice) {
@@ -487,8 +546,8 @@ impl PyMonitor {
     /// front end's look-ahead).
     #[getter]
     fn lag(&self) -> usize {
-        if let Engine::Redundant(r) = &self.inner {
-            return r.lag();
+        if let Some(lag) = self.inner.redundant_lag() {
+            return lag;
         }
         self.inner.detector().lag() + self.front.as_ref().map_or(0, FrontEnd::lookahead)
     }
@@ -496,7 +555,7 @@ impl PyMonitor {
     /// The sensor set: ``"paper"``, ``"lab"``, ``"building"`` or ``"accelerometers"``.
     #[getter]
     fn sensor_set(&self) -> &'static str {
-        if matches!(self.inner, Engine::Redundant(_)) {
+        if self.inner.redundant_front().is_some() {
             return SensorSet::Redundant.name();
         }
         self.front.as_ref().map_or("paper", |f| f.set().name())
@@ -547,7 +606,9 @@ impl PyMonitor {
     #[getter]
     fn damper(&self) -> Option<PyMRDamper> {
         match &self.inner {
-            Engine::Passive(_) | Engine::Glr(_) | Engine::Redundant(_) => None,
+            Engine::Passive(_) | Engine::Glr(_) | Engine::Redundant(_) | Engine::GlrRedundant(_) => {
+                None
+            }
             Engine::Controlled(c) => Some(PyMRDamper {
                 inner: *c.damper(),
                 params: *c.monitor().detector().params(),
@@ -561,8 +622,8 @@ impl PyMonitor {
     fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let events = self.inner.closed_events().iter();
         let mut list = alarm_list(py, events.chain(self.inner.open_event()))?;
-        if let Engine::Redundant(r) = &self.inner {
-            for a in r.front.closed_alarms().chain(r.front.open_alarm()) {
+        if let Some(front) = self.inner.redundant_front() {
+            for a in front.closed_alarms().chain(front.open_alarm()) {
                 list.push(PyAlarm::of_sensor(py, a)?);
             }
             list.sort_by(|a, b| a.raised_at().total_cmp(&b.raised_at()));
@@ -578,7 +639,7 @@ impl PyMonitor {
             Engine::Passive(m) => m.decision_stage().settings(),
             Engine::Redundant(r) => r.monitor.decision_stage().settings(),
             Engine::Controlled(c) => c.monitor().decision_stage().settings(),
-            Engine::Glr(_) => return None,
+            Engine::Glr(_) | Engine::GlrRedundant(_) => return None,
         };
         let [k, c] = settings.thresholds;
         Some((k, c))
@@ -608,7 +669,7 @@ impl PyMonitor {
             Engine::Passive(m) => m.set_thresholds(new).or_raise(py),
             Engine::Controlled(c) => c.set_thresholds(new).or_raise(py),
             Engine::Redundant(r) => r.monitor.set_thresholds(new).or_raise(py),
-            Engine::Glr(_) => Err(parameter_error(
+            Engine::Glr(_) | Engine::GlrRedundant(_) => Err(parameter_error(
                 py,
                 "`threshold`: stage='glr' decides on a likelihood ratio, it has no size \
                  thresholds to set"
@@ -626,10 +687,10 @@ impl PyMonitor {
     /// How many closed events were let go to keep ``max_events``.
     #[getter]
     fn discarded_events(&self) -> u64 {
-        let sensor = match &self.inner {
-            Engine::Redundant(r) => r.front.let_go(),
-            _ => 0,
-        };
+        let sensor = self
+            .inner
+            .redundant_front()
+            .map_or(0, RedundantFrontEnd::let_go);
         self.inner.closed_events().let_go() + sensor
     }
 
@@ -683,26 +744,12 @@ impl PyMonitor {
         a_ground: Option<f64>,
         a_floors: Option<Bound<'_, PyAny>>,
     ) -> PyResult<Option<PyStep>> {
-        if let Engine::Redundant(r) = &mut self.inner {
-            let channels = set_channels_of(
-                py,
-                SensorSet::Redundant,
-                r.front.floors(),
-                [x, v, phi, a_base, a_ground],
-                a_floors.as_ref(),
-            )?;
-            if u.is_some() {
-                return Err(parameter_error(
-                    py,
-                    "`u`: the redundant set has no control input".into(),
-                ));
-            }
-            let Some(step) = r.update(&channels).or_raise(py)? else {
-                return Ok(None);
-            };
-            return Ok(Some(PyStep::of(py, &step, None)?));
-        }
         let values = [x, v, phi, a_base, a_ground];
+        match &mut self.inner {
+            Engine::Redundant(r) => return redundant_update(py, r, values, a_floors, u),
+            Engine::GlrRedundant(r) => return redundant_update(py, r, values, a_floors, u),
+            _ => {}
+        }
         let sample = match (&mut self.front, values, &a_floors) {
             // The paper's set, the common path: no front end, no channel table.
             (None, [Some(x), Some(v), Some(phi), None, None], None) => Sample::passive(x, v, phi),
@@ -743,7 +790,7 @@ impl PyMonitor {
                 };
                 (step.step, Some(step))
             }
-            Engine::Redundant(_) => unreachable!("decided above"),
+            Engine::Redundant(_) | Engine::GlrRedundant(_) => unreachable!("decided above"),
         };
         Ok(Some(PyStep::of(py, &step, voltage.as_ref())?))
     }
@@ -820,7 +867,7 @@ impl PyMonitor {
             BlockColumns::Decisions
         };
         let given = [x, v, phi, a_base, a_ground];
-        if matches!(self.inner, Engine::Redundant(_)) {
+        if self.inner.redundant_front().is_some() {
             if u.is_some() {
                 return Err(parameter_error(
                     py,
@@ -864,7 +911,7 @@ impl PyMonitor {
                     || monitor.update_block_with(&x, &v, &phi, &u, &mut out, &mut trace, columns);
                 (if detach { py.detach(run) } else { run() }, Some(trace))
             }
-            Engine::Redundant(_) => unreachable!("refused above"),
+            Engine::Redundant(_) | Engine::GlrRedundant(_) => unreachable!("refused above"),
         };
         result.or_raise(py)?;
         match trace {
@@ -893,6 +940,8 @@ impl PyMonitor {
             Engine::Glr(m) => m.reset(),
             Engine::Controlled(c) => c.reset(),
             Engine::Redundant(r) => r.reset(),
+            Engine::GlrRedundant(r) if keep_baseline => r.start_record(),
+            Engine::GlrRedundant(r) => r.reset(),
         }
     }
 
@@ -904,6 +953,11 @@ impl PyMonitor {
     fn learned_baseline(&self) -> Option<(f64, f64, f64)> {
         match &self.inner {
             Engine::Glr(m) => m.decision_stage().baseline().map(|([s, d], t)| (s, d, t)),
+            Engine::GlrRedundant(r) => r
+                .monitor
+                .decision_stage()
+                .baseline()
+                .map(|([s, d], t)| (s, d, t)),
             _ => None,
         }
     }
@@ -921,9 +975,11 @@ impl PyMonitor {
         let bytes = match (&self.inner, &self.front) {
             (Engine::Passive(m), Some(front)) => SensorMonitor::checkpoint(m, front),
             (Engine::Passive(m), None) => m.to_bytes(),
-            (Engine::Glr(m), _) => m.to_bytes(),
+            (Engine::Glr(m), Some(front)) => GlrSensorMonitor::glr_checkpoint(m, front),
+            (Engine::Glr(m), None) => m.to_bytes(),
             (Engine::Controlled(c), _) => c.to_bytes(),
             (Engine::Redundant(r), _) => r.to_bytes(),
+            (Engine::GlrRedundant(r), _) => r.to_bytes(),
         };
         PyBytes::new(py, &bytes)
     }
@@ -953,6 +1009,16 @@ impl PyMonitor {
         let (inner, front) = if GlrMonitor::is_glr_checkpoint(data) {
             (
                 Engine::Glr(GlrMonitor::from_glr_bytes(data).or_raise(py)?),
+                None,
+            )
+        } else if GlrSensorMonitor::is_glr_checkpoint(data) {
+            let restored = GlrSensorMonitor::from_glr_bytes(data).or_raise(py)?;
+            (Engine::Glr(restored.monitor), Some(restored.front))
+        } else if RedundantMonitor::<GlrTest>::is_glr_checkpoint(data) {
+            (
+                Engine::GlrRedundant(
+                    RedundantMonitor::<GlrTest>::from_glr_bytes(data).or_raise(py)?,
+                ),
                 None,
             )
         } else if ControlledMonitor::is_checkpoint(data) {
@@ -1012,9 +1078,8 @@ impl PyMonitor {
         u: Option<&Bound<'_, PyAny>>,
         columns: BlockColumns,
     ) -> PyResult<PyDetection> {
-        let (Some(front), Engine::Passive(monitor)) = (&mut self.front, &mut self.inner) else {
-            // A sensor set is refused at construction with a damper or stage='glr'.
-            unreachable!("a sensor-set Monitor is a sequential passive one");
+        let Some(front) = &mut self.front else {
+            unreachable!("called for a sensor-set monitor only");
         };
         let [x, v, phi, a_base, a_ground, a_floors] =
             block_channels(py, front.set(), front.floors(), given, a_floors)?;
@@ -1045,19 +1110,13 @@ impl PyMonitor {
             a_floors: a_floors.as_deref(),
         };
         let mut out = Detection::for_block(n, columns);
-        let (mut sx, mut sv, mut sphi) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        let mut run = || -> mrfault_core::Result<()> {
-            let made = push_block(front, &channels, n, [&mut sx, &mut sv, &mut sphi])?;
-            // The front end makes no sample for its first `lookahead` inputs since a
-            // reset, then one per input: the samples made are the block's last `made`.
-            let u = u.as_deref().map(|u| &u[n - made..]);
-            let (x, v, phi) = (&sx[..made], &sv[..made], &sphi[..made]);
-            monitor.update_block_with(x, v, phi, u, &mut out, columns)
-        };
-        let result = if n >= DETACH_MIN_SAMPLES {
-            py.detach(run)
-        } else {
-            run()
+        let u = u.as_deref();
+        let result = match &mut self.inner {
+            Engine::Passive(m) => sensor_block(py, front, m, &channels, n, u, &mut out, columns),
+            Engine::Glr(m) => sensor_block(py, front, m, &channels, n, u, &mut out, columns),
+            // A sensor set is refused at construction with a damper; the redundant set
+            // has no separate front end.
+            _ => unreachable!("a sensor-set Monitor is a passive one"),
         };
         result.or_raise(py)?;
         PyDetection::new(py, out)
@@ -1076,10 +1135,10 @@ impl PyMonitor {
         a_floors: Option<&Bound<'_, PyAny>>,
         columns: BlockColumns,
     ) -> PyResult<PyDetection> {
-        let Engine::Redundant(monitor) = &mut self.inner else {
-            unreachable!("called for the redundant set only");
+        let floors = match &self.inner.redundant_front() {
+            Some(front) => front.floors(),
+            None => unreachable!("called for the redundant set only"),
         };
-        let floors = monitor.front.floors();
         let [x, v, phi, a_base, a_ground, a_floors] =
             block_channels(py, SensorSet::Redundant, floors, given, a_floors)?;
         let n = [&x, &v, &phi, &a_base, &a_ground]
@@ -1098,12 +1157,13 @@ impl PyMonitor {
         };
         let mut out = Detection::for_block(n, columns);
         let mut sensor_alarms = Vec::new();
-        let mut run =
-            || monitor.update_block_with(&channels, n, &mut out, &mut sensor_alarms, columns);
-        let result = if n >= DETACH_MIN_SAMPLES {
-            py.detach(run)
-        } else {
-            run()
+        let alarms = &mut sensor_alarms;
+        let result = match &mut self.inner {
+            Engine::Redundant(m) => redundant_block(py, m, &channels, n, &mut out, alarms, columns),
+            Engine::GlrRedundant(m) => {
+                redundant_block(py, m, &channels, n, &mut out, alarms, columns)
+            }
+            _ => unreachable!("called for the redundant set only"),
         };
         result.or_raise(py)?;
         let res = PyDetection::new(py, out)?;
@@ -1111,6 +1171,53 @@ impl PyMonitor {
             res.merge_sensor_alarms(py, &sensor_alarms)?;
         }
         Ok(res)
+    }
+}
+
+/// A block of a sensor-set monitor, with either stage: the channels through `front`
+/// into buffers made once for the block (none per sample), then `monitor`'s block path.
+#[allow(clippy::too_many_arguments)] // the block's inputs and outputs
+fn sensor_block<Dc: DecisionStage + Send>(
+    py: Python<'_>,
+    front: &mut SensorFrontEnd,
+    monitor: &mut PaperMonitor<Dc>,
+    channels: &ChannelColumns<'_>,
+    n: usize,
+    u: Option<&[f64]>,
+    out: &mut Detection,
+    columns: BlockColumns,
+) -> mrfault_core::Result<()> {
+    let (mut sx, mut sv, mut sphi) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut run = || -> mrfault_core::Result<()> {
+        let made = push_block(front, channels, n, [&mut sx, &mut sv, &mut sphi])?;
+        // The front end makes no sample for its first `lookahead` inputs since a
+        // reset, then one per input: the samples made are the block's last `made`.
+        let u = u.map(|u| &u[n - made..]);
+        let (x, v, phi) = (&sx[..made], &sv[..made], &sphi[..made]);
+        monitor.update_block_with(x, v, phi, u, out, columns)
+    };
+    if n >= DETACH_MIN_SAMPLES {
+        py.detach(run)
+    } else {
+        run()
+    }
+}
+
+/// A block of a redundant-set monitor, with either stage, in the core's block path.
+fn redundant_block<Dc: DecisionStage + Send>(
+    py: Python<'_>,
+    monitor: &mut RedundantMonitor<Dc>,
+    channels: &ChannelColumns<'_>,
+    n: usize,
+    out: &mut Detection,
+    sensor_alarms: &mut Vec<mrfault_core::sensors::redundant::SensorAlarm>,
+    columns: BlockColumns,
+) -> mrfault_core::Result<()> {
+    let mut run = || monitor.update_block_with(channels, n, out, sensor_alarms, columns);
+    if n >= DETACH_MIN_SAMPLES {
+        py.detach(run)
+    } else {
+        run()
     }
 }
 

@@ -5,7 +5,9 @@
 //!
 //! Envelope (little-endian): magic `b"MRFAULT\0"`, format version `u32`, kind `u32`
 //! (`1` detector, `2` monitor, `3` controlled monitor, `4` monitor behind a sensor front
-//! end, `5` GLR monitor, `6` monitor behind the redundant set's front end), payload length `u32`, payload, FNV-1a 64-bit checksum `u64`
+//! end, `5` GLR monitor, `6` monitor behind the redundant set's front end, `7` GLR monitor
+//! behind a sensor front end, `8` GLR monitor behind the redundant set's front end),
+//! payload length `u32`, payload, FNV-1a 64-bit checksum `u64`
 //! of everything before it. The payload is [`bincode`] (fixed-width little-endian
 //! integers) of a struct that derives serde: the construction arguments (from which every
 //! derived constant is rebuilt) followed by what evolves. Loading checks the envelope,
@@ -50,7 +52,9 @@ const MAGIC: &[u8; 8] = b"MRFAULT\0";
 /// events' raised time, 7 the closed events (a bounded [`EventLog`]) and the sensor-set
 /// monitor (kind 4: a monitor's payload and its sensor front end) and the GLR monitor
 /// (kind 5), 8 the GLR's prefix sums (kinds 1-4 unchanged from 7) and the redundant-set
-/// monitor (kind 6).
+/// monitor (kind 6); then, in the same version, the GLR monitor behind a sensor front end
+/// (kind 7) and behind the redundant set's (kind 8), new kinds whose payloads are the
+/// GLR monitor's (kind 5) and the front end's as kinds 4 and 6 store them.
 pub const CHECKPOINT_VERSION: u32 = 8;
 /// The version [`v7`] migrates (a GLR monitor's; the other kinds' payloads are version 8's).
 const VERSION_7: u32 = 7;
@@ -70,6 +74,12 @@ const GLR_MONITOR_KIND: u32 = 5;
 /// sensor test and sensor alarms, then the sensor state of the samples awaiting their
 /// decision (new in version 8, so it has no migration).
 const REDUNDANT_KIND: u32 = 6;
+/// A [`SensorMonitor`] with the GLR stage: kind 4's layout with kind 5's monitor (new in
+/// version 8, no migration).
+const GLR_SENSOR_KIND: u32 = 7;
+/// A [`RedundantMonitor`] with the GLR stage: kind 6's layout with kind 5's monitor (new
+/// in version 8, no migration).
+const GLR_REDUNDANT_KIND: u32 = 8;
 
 /// A detector's checkpoint payload.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -133,6 +143,21 @@ struct RedundantPayload {
     ring: Vec<bool>,
 }
 
+/// A GLR sensor-set monitor's payload (kind 7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct GlrSensorPayload {
+    monitor: GlrMonitorPayload,
+    front: SensorFrontEnd,
+}
+
+/// A GLR redundant-set monitor's payload (kind 8).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct GlrRedundantPayload {
+    monitor: GlrMonitorPayload,
+    front: RedundantSnapshot,
+    ring: Vec<bool>,
+}
+
 /// FNV-1a, 64 bit: small, dependency-free, and catches any corrupted byte.
 fn fnv1a(bytes: &[u8]) -> u64 {
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
@@ -158,6 +183,8 @@ fn kind_name(kind: u32) -> &'static str {
         SENSOR_KIND => "a sensor-set monitor",
         GLR_MONITOR_KIND => "a GLR monitor",
         REDUNDANT_KIND => "a redundant-set monitor",
+        GLR_SENSOR_KIND => "a GLR sensor-set monitor",
+        GLR_REDUNDANT_KIND => "a GLR redundant-set monitor",
         _ => "an unknown kind of",
     }
 }
@@ -351,14 +378,7 @@ impl GlrMonitor {
 
     /// The monitor's complete state as bytes, its learned baseline included.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let payload = GlrMonitorPayload {
-            detector: DetectorPayload::of(&self.detector),
-            settings: *self.decision.settings(),
-            decision: self.decision.snapshot(),
-            alarms: self.alarms,
-            events: self.events.snapshot(),
-        };
-        seal(GLR_MONITOR_KIND, &payload)
+        seal(GLR_MONITOR_KIND, &GlrMonitorPayload::of(self))
     }
 
     /// A GLR monitor restored from [`Self::to_bytes`]; it continues bit-identically.
@@ -376,19 +396,132 @@ impl GlrMonitor {
         } else {
             decode::<GlrMonitorPayload>(payload)?
         };
-        let detector = payload.detector.restore()?;
-        let mut monitor = GlrMonitor::with_stages(detector, &payload.settings)?;
-        if !payload.decision.is_finite() {
+        payload.restore()
+    }
+}
+
+impl GlrMonitorPayload {
+    fn of(monitor: &GlrMonitor) -> Self {
+        Self {
+            detector: DetectorPayload::of(&monitor.detector),
+            settings: *monitor.decision.settings(),
+            decision: monitor.decision.snapshot(),
+            alarms: monitor.alarms,
+            events: monitor.events.snapshot(),
+        }
+    }
+
+    /// The GLR monitor it describes, rebuilt and restored.
+    fn restore(&self) -> Result<GlrMonitor> {
+        let detector = self.detector.restore()?;
+        let mut monitor = GlrMonitor::with_stages(detector, &self.settings)?;
+        if !self.decision.is_finite() {
             return Err(corrupt("holds a non-finite state value"));
         }
-        monitor
-            .decision
-            .restore(&payload.decision)
-            .map_err(corrupt)?;
-        monitor.alarms = payload.alarms;
-        monitor.events = EventLog::restore(&payload.events).map_err(corrupt)?;
+        monitor.decision.restore(&self.decision).map_err(corrupt)?;
+        monitor.alarms = self.alarms;
+        monitor.events = EventLog::restore(&self.events).map_err(corrupt)?;
         Ok(monitor)
     }
+}
+
+/// `Err` for a kind new in version 8 found in an older version's envelope.
+fn new_in_version_8(version: u32, what: &str) -> Result<()> {
+    if version == CHECKPOINT_VERSION {
+        return Ok(());
+    }
+    Err(corrupt(format!(
+        "is a version-{version} {what} checkpoint, a kind that version did not have"
+    )))
+}
+
+impl SensorMonitor<SensorFrontEnd, GlrTest> {
+    /// Whether `bytes` announce a GLR sensor-set monitor's checkpoint (kind 7; the rest
+    /// is checked by [`Self::from_glr_bytes`]).
+    pub fn is_glr_checkpoint(bytes: &[u8]) -> bool {
+        has_kind(bytes, GLR_SENSOR_KIND)
+    }
+
+    /// The complete state of the GLR `monitor` behind `front` as bytes, its learned
+    /// baseline included.
+    pub fn glr_checkpoint(monitor: &GlrMonitor, front: &SensorFrontEnd) -> Vec<u8> {
+        seal(
+            GLR_SENSOR_KIND,
+            &GlrSensorPayload {
+                monitor: GlrMonitorPayload::of(monitor),
+                front: front.clone(),
+            },
+        )
+    }
+
+    /// Its complete state as bytes.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        Self::glr_checkpoint(&self.monitor, &self.front)
+    }
+
+    /// A GLR sensor-set monitor restored from [`Self::to_bytes`]; it continues
+    /// bit-identically. (Named apart from [`SensorMonitor::from_bytes`], as
+    /// [`GlrMonitor::from_glr_bytes`] is.)
+    ///
+    /// Errors as [`SensorMonitor::from_bytes`].
+    pub fn from_glr_bytes(bytes: &[u8]) -> Result<Self> {
+        let (version, payload) = open(bytes, GLR_SENSOR_KIND)?;
+        new_in_version_8(version, "GLR sensor-set")?;
+        let payload = decode::<GlrSensorPayload>(payload)?;
+        let monitor = payload.monitor.restore()?;
+        payload
+            .front
+            .check_restored(monitor.dt())
+            .map_err(corrupt)?;
+        Ok(SensorMonitor::new(payload.front, monitor))
+    }
+}
+
+impl RedundantMonitor<GlrTest> {
+    /// Whether `bytes` announce a GLR redundant-set monitor's checkpoint (kind 8; the
+    /// rest is checked by [`Self::from_glr_bytes`]).
+    pub fn is_glr_checkpoint(bytes: &[u8]) -> bool {
+        has_kind(bytes, GLR_REDUNDANT_KIND)
+    }
+
+    /// Its complete state as bytes: the GLR monitor (its learned baseline included), the
+    /// front end with its sensor test and sensor alarms, the sensor state of the samples
+    /// awaiting their decision.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        seal(
+            GLR_REDUNDANT_KIND,
+            &GlrRedundantPayload {
+                monitor: GlrMonitorPayload::of(&self.monitor),
+                front: self.front.snapshot(),
+                ring: self.ring.to_vec(),
+            },
+        )
+    }
+
+    /// A GLR redundant-set monitor restored from [`Self::to_bytes`]; it continues
+    /// bit-identically.
+    ///
+    /// Errors as [`RedundantMonitor::from_bytes`].
+    pub fn from_glr_bytes(bytes: &[u8]) -> Result<Self> {
+        let (version, payload) = open(bytes, GLR_REDUNDANT_KIND)?;
+        new_in_version_8(version, "GLR redundant-set")?;
+        let payload = decode::<GlrRedundantPayload>(payload)?;
+        let monitor = payload.monitor.restore()?;
+        let front =
+            RedundantFrontEnd::restore(&payload.front, monitor.detector().params(), monitor.dt())
+                .map_err(corrupt)?;
+        let mut restored = RedundantMonitor::new(front, monitor);
+        if payload.ring.len() != restored.ring.len() {
+            return Err(corrupt("holds a sensor ring of the wrong length"));
+        }
+        restored.ring.copy_from_slice(&payload.ring);
+        Ok(restored)
+    }
+}
+
+/// Whether `bytes` start with the magic and carry `kind` in the kind field.
+fn has_kind(bytes: &[u8], kind: u32) -> bool {
+    bytes.len() >= HEADER_LEN && &bytes[..8] == MAGIC && bytes[12..16] == kind.to_le_bytes()
 }
 
 impl ControlledMonitor {

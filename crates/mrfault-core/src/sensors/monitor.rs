@@ -3,7 +3,13 @@
 //! after it.
 
 use crate::decision::monitor::{Monitor, MonitorStep};
+use crate::decision::glr::GlrTest;
+use crate::decision::sequential::SequentialTest;
+use crate::detector::healthy::BoucWenHealthyModel;
+use crate::detector::observer::LyapunovObserver;
+use crate::detector::spline::CubicSplineDifferentiator;
 use crate::error::Result;
+use crate::stages::DecisionStage;
 use crate::sensors::front_end::{Channels, FrontEnd};
 use crate::sensors::offline::ChannelColumns;
 use crate::sensors::sets::SensorFrontEnd;
@@ -34,18 +40,24 @@ pub fn push_block(
     Ok(made)
 }
 
-/// Front end + monitor.
+/// The paper's detector with the decision stage `Dc`: what a sensor-set monitor feeds
+/// (the sequential test by default, or the GLR).
+pub type PaperMonitor<Dc = SequentialTest> =
+    Monitor<LyapunovObserver, BoucWenHealthyModel, CubicSplineDifferentiator, Dc>;
+
+/// Front end + monitor, generic over the monitor's decision stage (checkpoint kind 4
+/// with the sequential test, 7 with the GLR).
 #[derive(Debug, Clone, PartialEq)]
-pub struct SensorMonitor<F = SensorFrontEnd> {
+pub struct SensorMonitor<F = SensorFrontEnd, Dc = SequentialTest> {
     /// The front end.
     pub front: F,
     /// The monitor it feeds.
-    pub monitor: Monitor,
+    pub monitor: PaperMonitor<Dc>,
 }
 
-impl<F: FrontEnd> SensorMonitor<F> {
+impl<F: FrontEnd, Dc: DecisionStage> SensorMonitor<F, Dc> {
     /// `monitor` fed by `front`.
-    pub fn new(front: F, monitor: Monitor) -> Self {
+    pub fn new(front: F, monitor: PaperMonitor<Dc>) -> Self {
         Self { front, monitor }
     }
 
@@ -68,5 +80,14 @@ impl<F: FrontEnd> SensorMonitor<F> {
     pub fn reset(&mut self) {
         self.front.reset();
         self.monitor.reset();
+    }
+}
+
+impl<F: FrontEnd> SensorMonitor<F, GlrTest> {
+    /// Starts a new record (the next earthquake): the front end as freshly built, the
+    /// monitor's [`Monitor::start_record`] (the GLR's learned baseline kept).
+    pub fn start_record(&mut self) {
+        self.front.reset();
+        self.monitor.start_record();
     }
 }

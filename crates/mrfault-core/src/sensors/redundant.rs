@@ -26,7 +26,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::decision::alarm::AlarmEvent;
 use crate::decision::event_log::{DEFAULT_EVENT_CAPACITY, MAX_EVENT_CAPACITY};
-use crate::decision::monitor::{BlockColumns, Monitor, MonitorStep};
+use crate::decision::monitor::{BlockColumns, MonitorStep};
+use crate::decision::glr::GlrTest;
+use crate::decision::sequential::SequentialTest;
 use crate::decision::verdict::Verdict;
 use crate::detector::spline::MAX_LAG;
 use crate::error::{Error, Result};
@@ -36,7 +38,9 @@ use crate::sensors::base_shear::BaseShear;
 use crate::sensors::force_paths::{ForcePathState, ForcePathTest, PathDecision, SensorChannel};
 use crate::sensors::front_end::{Channels, FrontEnd, DROPOUT};
 use crate::sensors::lab::{default_lookahead, LabFrontEnd};
+use crate::sensors::monitor::PaperMonitor;
 use crate::sensors::offline::ChannelColumns;
+use crate::stages::DecisionStage;
 
 /// Two-sided 95 % quantile of the normal distribution, for the gain's interval.
 const Z_95: f64 = 1.959_963_984_540_054;
@@ -395,21 +399,24 @@ impl FrontEnd for RedundantFrontEnd {
 /// longest lag.
 const RING: usize = MAX_LAG + 1;
 
-/// The redundant front end before a [`Monitor`], the verdicts merged
-/// ([`merged_verdict`]); checkpoint kind 6.
+/// The redundant front end before a monitor, the verdicts merged ([`merged_verdict`]);
+/// generic over the monitor's decision stage (checkpoint kind 6 with the sequential
+/// test, 8 with the GLR). The sensor test runs before the decision stage, so a sensor's
+/// gain change is named [`Verdict::Sensor`] and the isolator judged on the other path,
+/// whether the stage tests against the model or against a learned baseline.
 #[derive(Debug, Clone, PartialEq)]
-pub struct RedundantMonitor {
+pub struct RedundantMonitor<Dc = SequentialTest> {
     /// The front end and its sensor test.
     pub front: RedundantFrontEnd,
     /// The isolator's monitor.
-    pub monitor: Monitor,
+    pub monitor: PaperMonitor<Dc>,
     /// Whether a sensor alarm was open at each of the last [`RING`] samples.
     pub(crate) ring: [bool; RING],
 }
 
-impl RedundantMonitor {
+impl<Dc: DecisionStage> RedundantMonitor<Dc> {
     /// `monitor` fed by `front`.
-    pub fn new(front: RedundantFrontEnd, monitor: Monitor) -> Self {
+    pub fn new(front: RedundantFrontEnd, monitor: PaperMonitor<Dc>) -> Self {
         Self {
             front,
             monitor,
@@ -424,7 +431,7 @@ impl RedundantMonitor {
 
     /// Takes in one sample's channels; returns what is decided about the sample `lag()`
     /// back (its verdict merged), or `None` while warming up. Errors as
-    /// [`Monitor::update`].
+    /// [`crate::decision::monitor::Monitor::update`].
     #[inline]
     pub fn update(&mut self, channels: &Channels) -> Result<Option<MonitorStep>> {
         let Some(sample) = self.front.push(channels) else {
@@ -444,14 +451,14 @@ impl RedundantMonitor {
     /// Feeds a block of `n` samples' channels (`channels`: `x, phi, a_base, a_ground`,
     /// and `a_floors` with floors), as `n` calls of [`Self::update`]: each sample decided
     /// is appended to the `columns` chosen of `out`, the isolator's events that changed to
-    /// `out.events` (as [`Monitor::update_block_with`]) and the sensor alarms that changed
+    /// `out.events` (as [`crate::decision::monitor::Monitor::update_block_with`]) and the sensor alarms that changed
     /// to `sensor_alarms` (opened as they stood when raised, closed, and the open one as
     /// it stands at the block's end; an alarm already there with the same onset is
     /// replaced). Stops at the first error, with `out` holding every sample decided before
     /// it. Nothing is allocated per sample beyond the outputs' growth.
     ///
     /// Errors: `Input` naming a column of the wrong length, or one the set takes and is
-    /// not given, before any sample is taken in; then as [`Monitor::update`].
+    /// not given, before any sample is taken in; then as [`crate::decision::monitor::Monitor::update`].
     pub fn update_block_with(
         &mut self,
         channels: &ChannelColumns<'_>,
@@ -527,6 +534,18 @@ impl RedundantMonitor {
     pub fn reset(&mut self) {
         self.front.reset();
         self.monitor.reset();
+        self.ring = [false; RING];
+    }
+}
+
+impl RedundantMonitor<GlrTest> {
+    /// Starts a new record (the next earthquake): the front end and its sensor test as
+    /// freshly built (the test commissions its gains again on the new record), the
+    /// monitor's [`crate::decision::monitor::Monitor::start_record`] (the GLR's learned
+    /// baseline kept).
+    pub fn start_record(&mut self) {
+        self.front.reset();
+        self.monitor.start_record();
         self.ring = [false; RING];
     }
 }
