@@ -17,10 +17,10 @@ use mrfault_core::sensors::front_end::{Channel, FrontEnd, SensorSet};
 use mrfault_core::sensors::lab::LAB_MIN_VELOCITY;
 use mrfault_core::sensors::monitor::push_block;
 use mrfault_core::sensors::monitor::{PaperMonitor, SensorMonitor};
-use mrfault_core::DecisionStage;
 use mrfault_core::sensors::offline::ChannelColumns;
 use mrfault_core::sensors::redundant::{RedundantFrontEnd, RedundantMonitor};
 use mrfault_core::sensors::sets::SensorFrontEnd;
+use mrfault_core::DecisionStage;
 use pyo3::types::{PyAny, PyBytes, PyFloat, PyList};
 
 use crate::arrays::{floor_rows, samples};
@@ -381,8 +381,7 @@ impl PyMonitor {
                     if damper.is_some() || lookahead.is_some() {
                         return Err(parameter_error(
                             py,
-                            "`channels`: the redundant set takes no damper and no lookahead"
-                                .into(),
+                            "`channels`: the redundant set takes no damper and no lookahead".into(),
                         ));
                     }
                     if floors != masses.is_some() {
@@ -606,9 +605,10 @@ impl PyMonitor {
     #[getter]
     fn damper(&self) -> Option<PyMRDamper> {
         match &self.inner {
-            Engine::Passive(_) | Engine::Glr(_) | Engine::Redundant(_) | Engine::GlrRedundant(_) => {
-                None
-            }
+            Engine::Passive(_)
+            | Engine::Glr(_)
+            | Engine::Redundant(_)
+            | Engine::GlrRedundant(_) => None,
             Engine::Controlled(c) => Some(PyMRDamper {
                 inner: *c.damper(),
                 params: *c.monitor().detector().params(),

@@ -2,17 +2,17 @@
 //! time and no allocation. The decision on a sample comes `lag + lookahead` samples
 //! after it.
 
-use crate::decision::monitor::{Monitor, MonitorStep};
 use crate::decision::glr::GlrTest;
+use crate::decision::monitor::{Monitor, MonitorStep};
 use crate::decision::sequential::SequentialTest;
 use crate::detector::healthy::BoucWenHealthyModel;
 use crate::detector::observer::LyapunovObserver;
 use crate::detector::spline::CubicSplineDifferentiator;
 use crate::error::Result;
-use crate::stages::DecisionStage;
 use crate::sensors::front_end::{Channels, FrontEnd};
 use crate::sensors::offline::ChannelColumns;
 use crate::sensors::sets::SensorFrontEnd;
+use crate::stages::DecisionStage;
 
 /// A block of `n` samples' channels through a streaming `front` (not reset: it goes on
 /// from the samples it holds), as `n` calls of [`FrontEnd::push`]: the observer's samples

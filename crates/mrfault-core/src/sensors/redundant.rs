@@ -26,8 +26,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::decision::alarm::AlarmEvent;
 use crate::decision::event_log::{DEFAULT_EVENT_CAPACITY, MAX_EVENT_CAPACITY};
-use crate::decision::monitor::{BlockColumns, MonitorStep};
 use crate::decision::glr::GlrTest;
+use crate::decision::monitor::{BlockColumns, MonitorStep};
 use crate::decision::sequential::SequentialTest;
 use crate::decision::verdict::Verdict;
 use crate::detector::spline::MAX_LAG;
