@@ -22,9 +22,11 @@ parameters), then the baseline learned on the same record.
 On each later record: the healthy run's false alarms (any isolator event), and a fault of
 ``|dA| = 0.05`` (stiffness -0.05, damping +0.05) from a quarter of the record's Arias
 intensity for 10 s, found when the first alarm after the onset is returned (its time plus
-the monitor's lag, as the issue counts delay) within 0.5 s; an alarm before the onset is
-a false alarm too. Then how much shaking each record needs before its baseline is
-learned (seconds of record, fraction of its Arias intensity, rms velocity until then).
+the monitor's lag, as the issue counts delay) within 0.5 s and no alarm came before the
+onset (counted apart: a false alarm, and one that may be open when the fault starts).
+Then how much shaking each record needs before its baseline is learned (seconds of
+record, fraction of its Arias intensity, rms velocity until then). ``--sets``: the GLR on
+the lab, building and redundant sensor sets instead, each baseline, at 1 kHz.
 """
 
 from __future__ import annotations
@@ -127,9 +129,12 @@ def run_condition(name, plant, model, gain, calibrate, rate, seeds):
                 gm = mf.records.load(record)
                 onset = arias_quarter(np.asarray(gm.accel), gm.dt)
                 faults += 1
-                early += int((alarm & (tt < onset)).any())
+                before = bool((alarm & (tt < onset)).any())
+                early += int(before)
                 after = alarm & (tt >= onset)
-                if after.any():
+                # Found: a first alarm after the onset, none before it (an alarm already
+                # open at the onset finds nothing).
+                if after.any() and not before:
                     delay = tt[np.argmax(after)] - onset + LAG * dt
                     delays.append(delay)
                     found += int(delay <= WITHIN)
@@ -170,15 +175,64 @@ def learning_shaking(rate, seeds):
     return rows
 
 
+def sensor_sets(seeds):
+    """The GLR on the derived and redundant sensor sets (``x, phi``; ``x, a_base,
+    a_ground``; ``x, phi, a_base, a_ground``; accelerometers 0.01 m/s^2), each baseline,
+    each record learning from itself (offline ``detect``): healthy runs with an isolator
+    alarm, and stiffness -0.05 from 5 s after the Arias quarter (once the baseline is
+    learned) found within 0.5 s with nothing before it."""
+    sets = {"lab": ("x", "phi"), "building": ("x", "a_base", "a_ground"),
+            "redundant": ("x", "phi", "a_base", "a_ground")}
+    counts = {}
+    for r, record in enumerate(EVALUATE_RECORDS):
+        gm = mf.records.load(record)
+        onset = arias_quarter(np.asarray(gm.accel), gm.dt) + 5.0
+        for kind in (None, "stiffness"):
+            fault = None if kind is None else mf.Fault.stiffness(
+                delta_a=-SIZE, start=onset, end=onset + LENGTH)
+            sim = mf.simulate(gm, fault=fault)
+            for seed in seeds:
+                noise = mf.SensorNoise(x=NOISE[0], v=NOISE[1], phi=NOISE[2], a=1e-2,
+                                       seed=10 * r + seed)
+                x, v, phi = noise.apply(sim)
+                a_ground, a_base, _ = noise.accelerations(sim)
+                channels = {"x": x, "phi": phi, "a_base": a_base, "a_ground": a_ground}
+                for name, names in sets.items():
+                    for baseline in ("model", "learned"):
+                        res = mf.detect(sim.t, **{c: channels[c] for c in names},
+                                        stage="glr", baseline=baseline)
+                        tt, alarm = np.asarray(res.t), isolator_alarms(res)
+                        c = counts.setdefault((name, baseline), [0, 0, 0, 0])
+                        if kind is None:
+                            c[0] += int(alarm.any())
+                            c[1] += 1
+                            continue
+                        after = alarm & (tt >= onset)
+                        clean = not (alarm & (tt < onset)).any()
+                        c[2] += int(clean and after.any()
+                                    and tt[np.argmax(after)] - onset + LAG * 1e-3 <= WITHIN)
+                        c[3] += 1
+    print("| set | baseline | healthy runs with an alarm | stiffness -0.05 found within 0.5 s |")
+    print("|---|---|---|---|")
+    for (name, baseline), c in counts.items():
+        print(f"| {name} | {baseline} | {c[0]} / {c[1]} | {c[2]} / {c[3]} |", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--rates", type=int, nargs="+", default=[1000, 200])
+    parser.add_argument("--sets", action="store_true",
+                        help="only the sensor sets' table (1 kHz, paper isolator)")
     args = parser.parse_args()
     seeds = range(1, args.seeds + 1)
     start = time.time()
-    print("| condition | rate | false alarms / healthy runs | found within 0.5 s | "
-          "median delay [s] | alarm before onset | not learned |")
+    if args.sets:
+        sensor_sets(seeds)
+        print(f"\n{time.time() - start:.0f} s")
+        return
+    print("| condition | rate | false alarm events / healthy runs | found within 0.5 s | "
+          "median delay [s] | fault runs with an alarm before the onset | not learned |")
     print("|---|---|---|---|---|---|---|")
     for rate in args.rates:
         for name, plant, model, gain, calibrate in plants():
