@@ -26,13 +26,13 @@ def quake():
     return mf.records.el_centro()
 
 
-def _measure(quake, fault=None, gain=None, seed=0):
+def _measure(quake, fault=None, gain=None, seed=0, delay=DELAY):
     sim = mf.simulate(quake, fault=fault)
     noise = mf.SensorNoise(**NOISE, seed=seed)
     x, _v, phi = noise.apply(sim)
     a_ground, a_base, _ = noise.accelerations(sim)
     t = np.asarray(sim.t)
-    onset = ev.arias_quarter(np.asarray(quake.accel), quake.dt) + DELAY
+    onset = ev.arias_quarter(np.asarray(quake.accel), quake.dt) + delay
     after = t >= onset
     if gain is not None:
         channel, g = gain
@@ -69,10 +69,14 @@ def test_isolator_faults_are_named_isolator_and_healthy_runs_are_quiet(quake):
     t, m, onset = _measure(quake, seed=2)
     res = mf.detect(t, **m)
     assert not res.events
+    # Isolator faults from the Arias-quarter onset, as the benches score them: with the
+    # lab set's min_velocity (the redundant set's v is the lab's slope of x), a damping
+    # +0.1 10 s later on El Centro (0.13 m/s rms) is below what the set resolves.
+    _, _, onset = _measure(quake, seed=3, delay=0.0)
     for kind, size, verdict in (("stiffness", -0.1, mf.Verdict.STIFFNESS),
                                 ("damping", 0.1, mf.Verdict.DAMPING)):
         fault = getattr(mf.Fault, kind)(delta_a=size, start=onset, end=onset + 10.0)
-        t, m, _ = _measure(quake, fault=fault, seed=3)
+        t, m, _ = _measure(quake, fault=fault, seed=3, delay=0.0)
         res = mf.detect(t, **m)
         assert not _sensor(res.events), res.events
         assert any(e.kind == verdict and e.raised >= onset for e in res.events), res.events

@@ -1,8 +1,9 @@
 """The derived sensor sets' drift control and decision defaults (docs/sensors.md).
 
 - The accelerometers-only set decides with ``threshold`` 0.05 and ``min_velocity`` 0.04
-  offline (0.05 streaming), the lab set with ``min_velocity`` 0.03, where the caller
-  gives none; in :func:`mrfault.detect` and in the :class:`mrfault.Monitor` alike.
+  offline (0.05 streaming), the lab and redundant sets with ``min_velocity`` 0.03, where
+  the caller gives none; in :func:`mrfault.detect` and in the :class:`mrfault.Monitor`
+  alike, both reading the core's one rule (``SensorSet::decision_defaults``).
 - Offline, the integrated ``x`` is not fitted over the whole record: a fault that leaves
   the bearing displaced (damping +0.2 on San Fernando 164) raised false alarms *before*
   its onset when a least-squares line was removed from ``x``.
@@ -62,6 +63,8 @@ def el_centro() -> dict[str, np.ndarray]:
         (("a_base", "a_ground"), "offline", {"threshold": 0.05, "min_velocity": 0.04}),
         (("a_base", "a_ground"), "streaming", {"threshold": 0.05, "min_velocity": 0.05}),
         (("x", "phi"), "offline", {"min_velocity": 0.03}),
+        # The redundant set's v is the lab set's slope of x: the lab set's default.
+        (("x", "phi", "a_base", "a_ground"), "offline", {"min_velocity": 0.03}),
     ],
 )
 def test_detect_applies_the_set_defaults(el_centro, channels, drift, expected) -> None:
@@ -74,6 +77,32 @@ def test_detect_applies_the_set_defaults(el_centro, channels, drift, expected) -
     # The paper's defaults decide differently on the same inputs (so the test can fail).
     paper = mf.detect(m["t"], **given, drift=drift, threshold=0.025, min_velocity=0.01)
     assert not np.array_equal(default.verdict, paper.verdict)
+
+
+def test_the_core_rule_is_the_one_both_read() -> None:
+    assert _core._decision_defaults("paper", offline=True) == (None, None)
+    assert _core._decision_defaults("building", offline=False) == (None, None)
+    assert _core._decision_defaults("lab", offline=True) == (None, 0.03)
+    assert _core._decision_defaults("redundant", offline=False) == (None, 0.03)
+    assert _core._decision_defaults("accelerometers", offline=True) == (0.05, 0.04)
+    assert _core._decision_defaults("accelerometers", offline=False) == (0.05, 0.05)
+    with pytest.raises(mf.InputError, match="`set`"):
+        _core._decision_defaults("bridge", offline=True)
+
+
+def test_the_redundant_monitor_takes_the_lab_min_velocity(el_centro) -> None:
+    m = el_centro
+    channels = ("x", "phi", "a_base", "a_ground")
+    dt = float(m["t"][1] - m["t"][0])
+    given = {c: m[c] for c in channels}
+
+    def verdicts(**options):
+        mon = mf.Monitor(dt=dt, channels=channels, **options)
+        return np.asarray(mon.update_many(**given).verdict)
+
+    default = verdicts()
+    np.testing.assert_array_equal(default, verdicts(min_velocity=0.03))
+    assert not np.array_equal(default, verdicts(min_velocity=0.01))
 
 
 def test_a_displaced_bearing_raises_no_alarm_before_its_fault() -> None:

@@ -40,6 +40,7 @@ __all__ = [
     "ACCELEROMETER_THRESHOLD",
     "LAB_MIN_VELOCITY",
     "__version__",
+    "_decision_defaults",
     "_merge_sensor_alarms",
     "_observer_inputs",
     "_redundant_inputs",
@@ -2317,6 +2318,11 @@ def _redundant_inputs(
     given ``x, phi, a_base, a_ground``): ``x``, ``v`` (the least-squares slope of ``x``),
     the trusted path's ``phi``, whether a sensor alarm was open at each sample, and the
     sensor alarms.
+    """
+def _decision_defaults(set: str, *, offline: bool) -> tuple[float | None, float | None]:
+    """A sensor set's own decision defaults ``(threshold, min_velocity)`` (internal:
+    :func:`mrfault.detect`; ``Monitor`` reads the same rule), each None where the
+    decision stage keeps its own; `offline` for a whole record, else streaming.
     """
 def _observer_inputs(
     n: int,

@@ -79,6 +79,7 @@ def detect(
             a_ground=a_ground, a_floors=floor_values, floors=floors, masses=masses,
             false_alarm_interval=option["false_alarm_interval"],
         )
+        _set_defaults(options, "redundant", True)
         res = _core.detect(t_arr, x_in, v_in, phi_in, **options)
         return _core._merge_sensor_alarms(res, sensor_open, alarms)
     x_in, v_in, phi_in, _set = _core._observer_inputs(
@@ -86,20 +87,18 @@ def detect(
         a_ground=a_ground, a_floors=floor_values, floors=floors, masses=masses,
         lookahead=lookahead, offline=drift == "offline",
     )
-    # The derived sets' own defaults, for the noise of their derived v and x
-    # (sensors/lab.rs, sensors/accelerometers.rs); the Monitor applies the same.
-    if _set == "accelerometers":
-        if options.get("threshold") is None:
-            options["threshold"] = _core.ACCELEROMETER_THRESHOLD
-        options.setdefault(
-            "min_velocity",
-            _core.ACCELEROMETER_MIN_VELOCITY
-            if drift == "offline"
-            else _core.ACCELEROMETER_STREAMING_MIN_VELOCITY,
-        )
-    elif _set == "lab":
-        options.setdefault("min_velocity", _core.LAB_MIN_VELOCITY)
+    _set_defaults(options, _set, drift == "offline")
     return _core.detect(t_arr, x_in, v_in, phi_in, **options)
+
+
+def _set_defaults(options: dict, set_name: str, offline: bool) -> None:
+    """The set's own decision defaults where `options` gives none (the core's rule,
+    shared with ``Monitor``: the noise of a derived ``v`` and ``x``)."""
+    threshold, min_velocity = _core._decision_defaults(set_name, offline=offline)
+    if threshold is not None and options.get("threshold") is None:
+        options["threshold"] = threshold
+    if min_velocity is not None:
+        options.setdefault("min_velocity", min_velocity)
 
 
 _SENSOR_PARAMETERS = """a_base, a_ground : array_like, optional

@@ -82,6 +82,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sensor_noise::PySensorNoise>()?;
     m.add_class::<superstructure::PySuperstructure>()?;
     m.add_function(wrap_pyfunction!(sensors::_observer_inputs, m)?)?;
+    m.add_function(wrap_pyfunction!(sensors::_decision_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(sensors::_redundant_inputs, m)?)?;
     m.add_function(wrap_pyfunction!(detect::_merge_sensor_alarms, m)?)?;
     m.add_class::<detect::PyDetection>()?;

@@ -10,11 +10,7 @@ use pyo3::prelude::*;
 use crate::decision_options::{DecisionOptions, StageChoice, StageOptions};
 use crate::sensors::{channels_of, front_end, set_channels_of};
 use mrfault_core::decision::sequential::SequentialSettings;
-use mrfault_core::sensors::accelerometers::{
-    ACCELEROMETER_STREAMING_MIN_VELOCITY, ACCELEROMETER_THRESHOLD,
-};
 use mrfault_core::sensors::front_end::{Channel, FrontEnd, SensorSet};
-use mrfault_core::sensors::lab::LAB_MIN_VELOCITY;
 use mrfault_core::sensors::monitor::push_block;
 use mrfault_core::sensors::monitor::SensorMonitor;
 use mrfault_core::sensors::offline::ChannelColumns;
@@ -281,6 +277,23 @@ fn missing_voltage(py: Python<'_>) -> PyErr {
     )
 }
 
+/// `threshold` and `min_velocity` as given, else the sensor set's own defaults (the
+/// core's rule, [`SensorSet::decision_defaults`], streaming), else the sequential stage's.
+fn set_defaults<'py>(
+    py: Python<'py>,
+    set: Option<SensorSet>,
+    threshold: Option<Bound<'py, PyAny>>,
+    min_velocity: Option<f64>,
+) -> (Option<Bound<'py, PyAny>>, f64) {
+    let defaults = set.map(|s| s.decision_defaults(false)).unwrap_or_default();
+    let threshold =
+        threshold.or_else(|| defaults.threshold.map(|t| PyFloat::new(py, t).into_any()));
+    let min_velocity = min_velocity
+        .or(defaults.min_velocity)
+        .unwrap_or(SequentialSettings::default().min_velocity);
+    (threshold, min_velocity)
+}
+
 #[pymethods]
 impl PyMonitor {
     #[new]
@@ -343,11 +356,12 @@ impl PyMonitor {
                             },
                         ));
                     }
+                    let (threshold, min_velocity) =
+                        set_defaults(py, Some(set), threshold, min_velocity);
                     let options = DecisionOptions {
                         memory,
                         threshold,
-                        min_velocity: min_velocity
-                            .unwrap_or(SequentialSettings::default().min_velocity),
+                        min_velocity,
                         smoothing,
                         warmup,
                         confirm,
@@ -408,19 +422,12 @@ impl PyMonitor {
                 "`damper`: its params differ from the monitor's `params`".into(),
             ));
         }
-        // The derived sets' own decision defaults (the noise of their derived v and x:
-        // sensors/lab.rs, sensors/accelerometers.rs); the others keep the paper's.
-        let (threshold, min_velocity) = match front.as_ref().map(SensorFrontEnd::set) {
-            Some(SensorSet::Accelerometers) => (
-                threshold.or_else(|| Some(PyFloat::new(py, ACCELEROMETER_THRESHOLD).into_any())),
-                min_velocity.unwrap_or(ACCELEROMETER_STREAMING_MIN_VELOCITY),
-            ),
-            Some(SensorSet::Lab) => (threshold, min_velocity.unwrap_or(LAB_MIN_VELOCITY)),
-            _ => (
-                threshold,
-                min_velocity.unwrap_or(SequentialSettings::default().min_velocity),
-            ),
-        };
+        let (threshold, min_velocity) = set_defaults(
+            py,
+            front.as_ref().map(SensorFrontEnd::set),
+            threshold,
+            min_velocity,
+        );
         let options = DecisionOptions {
             memory,
             threshold,

@@ -195,6 +195,22 @@ pub fn _observer_inputs(
     ))
 }
 
+/// A sensor set's own decision defaults ``(threshold, min_velocity)`` (internal:
+/// :func:`mrfault.detect`; ``Monitor`` reads the same rule), each None where the
+/// decision stage keeps its own; `offline` for a whole record, else streaming.
+#[pyfunction]
+#[pyo3(signature = (set, *, offline))]
+pub fn _decision_defaults(
+    py: Python<'_>,
+    set: &str,
+    offline: bool,
+) -> PyResult<(Option<f64>, Option<f64>)> {
+    let d = SensorSet::from_name(set)
+        .or_raise(py)?
+        .decision_defaults(offline);
+    Ok((d.threshold, d.min_velocity))
+}
+
 /// `(x, v, phi, sensor_open, alarms)` of the redundant set.
 type RedundantColumns = (
     Py<PyArray1<f64>>,

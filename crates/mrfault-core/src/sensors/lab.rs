@@ -192,6 +192,39 @@ impl LabFrontEnd {
     }
 }
 
+impl LabFrontEnd {
+    /// Takes in a sample's `x` and a value carried alongside it (held in the rings as
+    /// [`FrontEnd::push`] holds them) and returns the value carried `lookahead` samples
+    /// back, without a slope: a second payload in step with another front end's, which
+    /// computes the one slope of the same `x`. `None` while filling, as `push`.
+    #[inline(always)]
+    pub(crate) fn carry(&mut self, x: f64, value: f64) -> Option<f64> {
+        let len = self.phi.len();
+        let slot = (self.pushed % len as u64) as usize;
+        self.x[slot] = x;
+        self.x[slot + len] = x;
+        self.phi[slot] = value;
+        self.pushed += 1;
+        let l = self.lookahead as u64;
+        if self.pushed <= l {
+            return None;
+        }
+        self.returned += 1;
+        Some(self.phi[((self.pushed - 1 - l) % len as u64) as usize])
+    }
+
+    /// The next value carried after the last sample, as [`FrontEnd::drain`] for
+    /// [`Self::carry`].
+    pub(crate) fn drain_carried(&mut self) -> Option<f64> {
+        if self.returned >= self.pushed {
+            return None;
+        }
+        let i = self.returned;
+        self.returned += 1;
+        Some(self.phi[(i % self.phi.len() as u64) as usize])
+    }
+}
+
 impl FrontEnd for LabFrontEnd {
     fn lookahead(&self) -> usize {
         self.lookahead

@@ -65,8 +65,10 @@ pub fn merged_verdict(isolator: Verdict, sensor_open: bool) -> Verdict {
 /// The front end of the redundant set, with its sensor test and sensor alarms.
 #[derive(Debug, PartialEq)]
 pub struct RedundantFrontEnd {
-    /// The slope of `x` with the load cell's force carried along, and with the inertia
-    /// `sum m_i a_i` carried along (the same `x`, so the same `v`).
+    /// The slope of `x` with the load cell's force carried along, and the inertia
+    /// `sum m_i a_i` delayed in step with it ([`LabFrontEnd::carry`]: the same `x`, so
+    /// the one slope serves both paths; computing it twice cost 280 instructions per
+    /// sample).
     load: LabFrontEnd,
     inertia: LabFrontEnd,
     shear: BaseShear,
@@ -98,7 +100,7 @@ impl Clone for RedundantFrontEnd {
 pub struct RedundantSnapshot {
     /// The slope of `x` carrying the load cell's force, settings and state.
     pub load: LabFrontEnd,
-    /// The slope of `x` carrying the inertia `sum m_i a_i`.
+    /// The inertia `sum m_i a_i` delayed in step with `load` (its slope sums unused).
     pub inertia: LabFrontEnd,
     /// The masses and damping of the acceleration path.
     pub shear: BaseShear,
@@ -337,11 +339,11 @@ impl RedundantFrontEnd {
     /// The sample `lookahead` back from the two slopes: the sensor test on it, its alarm
     /// events, and the detector's input with the trusted force.
     #[inline(always)]
-    fn emit(&mut self, load: Sample, inertia: Sample) -> Sample {
+    fn emit(&mut self, load: Sample, inertia: f64) -> Sample {
         let time = self.index as f64 * self.dt;
         self.index += 1;
-        // The inertia's slope is the load cell's: the same x, the same window.
-        let phi_accel = -inertia.phi - self.shear.c * load.v;
+        // A dropout of the slope (NaN v) makes the acceleration path's force NaN too.
+        let phi_accel = -inertia - self.shear.c * load.v;
         let decision = self.test.update(load.x, load.v, load.phi, phi_accel);
         self.follow(time, &decision);
         if !(load.is_finite() && phi_accel.is_finite()) {
@@ -368,15 +370,15 @@ impl FrontEnd for RedundantFrontEnd {
         } else {
             f64::NAN
         };
-        // Both slopes take every sample (in step: the same x, the same window).
-        let carried = self.inertia.push(&Channels { phi: inertia, ..*c });
+        // Both take every sample, in step: the inertia comes out with its sample's slope.
+        let carried = self.inertia.carry(c.x, inertia);
         let load = self.load.push(c)?;
-        Some(self.emit(load, carried.unwrap_or(DROPOUT)))
+        Some(self.emit(load, carried.unwrap_or(f64::NAN)))
     }
 
     fn drain(&mut self) -> Option<Sample> {
         let load = self.load.drain()?;
-        let carried = self.inertia.drain().unwrap_or(DROPOUT);
+        let carried = self.inertia.drain_carried().unwrap_or(f64::NAN);
         Some(self.emit(load, carried))
     }
 
