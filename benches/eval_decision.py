@@ -17,6 +17,7 @@ Per run, from ``mf.detect`` with ``stage=``:
   revised: the named kind changes while that alarm is raised;
 - within 0.5 s: the first alarm's delay is at most 0.5 s;
 - false alarms: events raised before the onset, and every event of a healthy run;
+- noise: seeded per record and seed (``noise_stream``), so no two records share it;
 - size error: median estimate of the fault's kind over the onset + 2 s to + 10 s, minus dA.
 """
 
@@ -24,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import time
+import zlib
 
 import mrfault as mf
 import numpy as np
@@ -43,9 +45,19 @@ KINDS = {"stiffness": int(mf.Verdict.STIFFNESS), "damping": int(mf.Verdict.DAMPI
 NAMED = (int(mf.Verdict.STIFFNESS), int(mf.Verdict.DAMPING))
 
 
-def measured(sim, every, seed):
+def noise_stream(seed, record):
+    """The sensor noise's generator of one record and seed: independent across records.
+    Seeded by the seed alone, every record of a seed drew the same Gaussian stream, and
+    the same stretch of load-cell noise sat at sample ``k`` of every record whose
+    ``2 len + k`` agreed; over 0.1 s ``x`` and ``v`` are nearly polynomial in time, so the
+    GLR's statistic there hardly depends on the record, and one stretch of noise raised
+    a false alarm on five healthy records at once (docs/decision-stages.md, "The tail")."""
+    return np.random.default_rng([seed, zlib.crc32(record.encode())])
+
+
+def measured(sim, every, seed, record):
     t, x, v, phi = (np.asarray(a)[::every] for a in (sim.t, sim.x, sim.v, sim.phi))
-    rng = np.random.default_rng(seed)
+    rng = noise_stream(seed, record)
     return (t, x + NOISE[0] * rng.standard_normal(len(t)),
             v + NOISE[1] * rng.standard_normal(len(t)),
             phi + NOISE[2] * rng.standard_normal(len(t)))
@@ -99,7 +111,7 @@ def run(stages, records, seeds, healthy_seeds, rates):
             sim = mf.simulate(gm, fault=fault, dt=1e-3)
             for every in rates:
                 for seed in (seeds if kind is not None else healthy_seeds):
-                    data = measured(sim, every, seed)
+                    data = measured(sim, every, seed, name)
                     for label, options in stages.items():
                         res = mf.detect(*data, **options)
                         row = score(res, t0, kind, delta_a, options.get("lag", 20))

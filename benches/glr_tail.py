@@ -54,11 +54,12 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=10)
     args = parser.parse_args()
     started = time.perf_counter()
-    sims = [mf.simulate(mf.records.load(name), dt=1e-3) for name in RECORDS + VERTICAL]
+    sims = [(name, mf.simulate(mf.records.load(name), dt=1e-3)) for name in RECORDS + VERTICAL]
     for every in (1, 5):
         dt = 1e-3 * every
         counts, seconds = [], 0.0
-        runs = [measured(sim, every, seed) for sim in sims for seed in range(1, 1 + args.seeds)]
+        runs = [measured(sim, every, seed, name) for name, sim in sims
+                for seed in range(1, 1 + args.seeds)]
         seconds = sum(float(r[0][-1] - r[0][0]) for r in runs)
         for tau in INTERVALS:
             counts.append(sum(len(mf.detect(*r, stage="glr", false_alarm_interval=tau).events)
@@ -71,6 +72,12 @@ def main() -> None:
         kappa = 1.0 / (2.0 * b)
         h_default = h2(DEFAULT_INTERVAL, dt)
         rate = math.exp(a - b * h_default)
+        # The chi-square(2) slope b = 1/2 imposed, its level fitted (Poisson: counts over
+        # exp(-h/2)): the extrapolation the theory of eq (G1) allows.
+        tail_counts = sum(counts[i] for i in tail)
+        level = math.log(max(tail_counts, 1e-300)
+                         / (seconds * sum(math.exp(-0.5 * hs[i]) for i in tail)))
+        theory_rate = math.exp(level - 0.5 * h_default)
         print(f"## {1000 // every} Hz: {seconds / 3600:.2f} h of healthy shaking per setting\n")
         print("| false_alarm_interval [s] | h2 | false alarms | measured mean time between "
               "[s] | Bonferroni bound [s] | fitted tail [s] |")
@@ -82,7 +89,11 @@ def main() -> None:
         print(f"\ntail: rate(h) = exp({a:.2f} - h / {1.0 / b:.2f}) per s, kappa = {kappa:.2f} "
               f"(chi-square: 1); at the default (tau = {DEFAULT_INTERVAL:g} s, "
               f"h2 = {h_default:.1f}): mean time between false alarms {1.0 / rate:.3g} s "
-              f"= {1.0 / rate / 3600:.3g} h\n")
+              f"= {1.0 / rate / 3600:.3g} h")
+        print(f"with the chi-square slope 1/2 and the level fitted to the same counts: "
+              f"rate(h) = exp({level:.2f} - h / 2); at the default {1.0 / theory_rate:.3g} s "
+              f"= {1.0 / theory_rate / 3.15e7:.3g} years (Bonferroni bound: "
+              f"{DEFAULT_INTERVAL / 3.15e7:.3g})\n")
     print(f"({time.perf_counter() - started:.0f} s)")
 
 

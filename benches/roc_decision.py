@@ -29,10 +29,10 @@ SEQUENTIAL_THRESHOLDS = (0.008, 0.01, 0.015, 0.02, 0.025, 0.035)
 
 def point(options, sims, rates, healthy_seeds, seeds):
     delays, false, hours = [], 0, 0.0
-    for (_name, kind, delta_a, t0), sim in sims.items():
+    for (name, kind, delta_a, t0), sim in sims.items():
         for every in rates:
             for seed in (healthy_seeds if kind is None else seeds):
-                data = measured(sim, every, seed)
+                data = measured(sim, every, seed, name)
                 res = mf.detect(*data, **options)
                 row = score(res, t0, kind, delta_a, options["lag"])
                 if kind is None:
