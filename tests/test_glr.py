@@ -198,3 +198,26 @@ def test_a_closed_events_size_is_the_faults():
             assert closed, (kind, seed)
             event = closed[0]
             assert abs(event.delta_a - size) <= SIZE_ERROR, (kind, seed, event)
+
+
+# Runs at 200 Hz whose onset the likelihood dated 0.1 s before a stiffness fault (eq G4):
+# the anchored fit then held 75 ms of rows from before it, and the first name was damping
+# until more rows revised it. The anchored fit now starts at the latest onset of the
+# onset's confidence set (G5).
+DATED_EARLY = (("loma_prieta_1989_corralitos_000", -0.05, 2),
+               ("loma_prieta_1989_corralitos_000", -0.1, 2),
+               ("san_fernando_1971_pacoima_dam_254", -0.1, 1))
+
+
+@pytest.mark.parametrize(("name", "size", "seed"), DATED_EARLY)
+def test_a_fault_dated_early_is_first_named_its_kind(name, size, seed):
+    gm = records.load(name)
+    t0 = mf.evaluation.arias_quarter(np.asarray(gm.accel), gm.dt)
+    fault = mf.Fault.stiffness(delta_a=size, start=t0, end=t0 + 10.0)
+    res = mf.detect(*noisy(mf.simulate(gm, fault=fault, dt=1e-3), seed, every=5), stage="glr")
+    t, verdict = np.asarray(res.t), np.asarray(res.verdict)
+    named = verdict[(t >= t0) & np.isin(verdict, (int(mf.Verdict.STIFFNESS),
+                                                  int(mf.Verdict.DAMPING)))]
+    assert len(named), "never named"
+    assert named[0] == int(mf.Verdict.STIFFNESS)
+    assert (named == int(mf.Verdict.STIFFNESS)).all(), "revised"

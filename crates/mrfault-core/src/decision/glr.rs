@@ -72,7 +72,9 @@
 //! **Onset.** When the alarm rises, the onset is re-estimated by maximum likelihood over
 //! the last 0.4 s of rows: for each candidate row `j` the regressors are `X_i - X_j` from
 //! `j` on and zero before (G4), the `Y` level free; the `j` whose fit explains most is
-//! the onset, and the anchored fit starts [`ONSET_GUARD`] after it.
+//! the onset. The anchored fit starts at the latest `j` whose fit explains at most
+//! [`ONSET_CONFIDENCE`] `sigma^2` less (G5: the onset's confidence set, by the likelihood
+//! ratio), and [`ONSET_GUARD`] after the onset at least.
 
 use serde::{Deserialize, Serialize};
 
@@ -101,11 +103,22 @@ pub const ONSET_SPACING: f64 = 0.02;
 /// Least rows in a window: its fit has three parameters (level and two sizes).
 const MIN_WINDOW_ROWS: usize = 4;
 
-/// Seconds after the dated onset (G4) whose rows the anchored fit leaves out: half the
-/// shortest window. The onset trades off against a large stiffness size over a few rows
-/// (the two regressors nearly parallel), and was dated up to 20 ms early on the records
-/// (damping faults at 200 Hz); rows from before the true onset in the anchored fit then
-/// named a damping fault stiffness (sizes of 2 to 20) for up to 0.2 s.
+/// The level of the onset's confidence set (G5): the chi-square(1) point exceeded with
+/// probability 1 %, the misnaming rate the kind may have (issue 21: the named kind right
+/// in at least 99 % of runs). The anchored fit starts at the latest onset the data do not
+/// reject at this level, so that it holds rows from before the change no more often: the
+/// onset trades off against the two sizes over a few tenths of a second (the regressors
+/// nearly parallel), and an onset dated 0.1 s early at 200 Hz put rows from before a
+/// stiffness fault into the anchored fit, which named it damping (3 of 180 runs).
+pub const ONSET_CONFIDENCE: f64 = 6.635;
+
+/// Seconds after the dated onset (G4) whose rows the anchored fit leaves out at least,
+/// whatever the confidence set (G5): half the shortest window. The onset trades off
+/// against a large stiffness size over a few rows (the two regressors nearly parallel),
+/// and was dated up to 20 ms early on the records (damping faults at 200 Hz) with the
+/// data rejecting the true onset (a bias, not the noise the set covers); rows from before
+/// the true onset in the anchored fit then named a damping fault stiffness (sizes of 2
+/// to 20) for up to 0.2 s.
 pub const ONSET_GUARD: f64 = 0.5 * WINDOW_SECONDS[0];
 
 /// The time constant [s] of the noise variance's running mean: long against the
@@ -277,10 +290,11 @@ pub struct GlrTest {
     /// The prefix slot of the last row (derived from the row count).
     head: usize,
     warmup_rows: u64,
-    /// Rows after the dated onset that the anchored fit leaves out ([`ONSET_GUARD`]).
-    guard_rows: u64,
     /// The indifference zone of the test (0 against the model).
     indifference: f64,
+    /// Rows after the dated onset that the anchored fit leaves out at least
+    /// ([`ONSET_GUARD`]).
+    guard_rows: u64,
     /// The standard error a learned baseline must reach: `LEARNED_INDIFFERENCE /
     /// sqrt(h1)`.
     baseline_precision: f64,
@@ -500,10 +514,11 @@ impl GlrTest {
         }
     }
 
-    /// Raises an alarm: dates its onset (eq G4) and starts the anchored fit there.
+    /// Raises an alarm: dates its onset (eq G4) and starts the anchored fit at the latest
+    /// onset of its confidence set (G5), [`ONSET_GUARD`] after the dated one at least.
     fn raise(&mut self) {
-        let onset = self.onset_estimate();
-        let start = onset + self.guard_rows;
+        let (onset, latest) = self.onset_estimate();
+        let start = latest.max(onset + self.guard_rows);
         let mut sums = RowSums::new(self.row(self.state.rows - 1).y);
         for i in start..self.state.rows {
             sums.add(self.row(i));
@@ -516,15 +531,51 @@ impl GlrTest {
         s.supported = sums;
     }
 
-    /// The onset of maximum likelihood over the ring's rows (eq G4): for each candidate
-    /// row `j`, the regressors are `X_i - X_j` from `j` on and zero before it (the change
-    /// starts there, the level of `Y` is free), and the onset is the `j` whose fit
-    /// explains most. One backward pass of suffix sums, once per alarm.
-    fn onset_estimate(&self) -> u64 {
-        let k = self.state.rows;
-        let first = k
+    /// The onset of maximum likelihood over the ring's rows (eq G4) and the latest onset
+    /// of its confidence set (G5): one backward pass of suffix sums finds the largest sum
+    /// of squares explained, a second the latest candidate within `ONSET_CONFIDENCE
+    /// sigma^2` of it (once per alarm).
+    fn onset_estimate(&self) -> (u64, u64) {
+        let (mut best, mut best_j) = (f64::NEG_INFINITY, u64::MAX);
+        self.onset_profile(|j, explained| {
+            if explained > best {
+                best = explained;
+                best_j = j;
+            }
+            true
+        });
+        let first = self.onset_candidates_from();
+        if best_j == u64::MAX {
+            return (first, first);
+        }
+        let floor = best - ONSET_CONFIDENCE * self.state.sigma2;
+        let mut latest = best_j;
+        // From the newest candidate back: the first within the level is the latest.
+        self.onset_profile(|j, explained| {
+            if explained >= floor {
+                latest = j;
+                return false;
+            }
+            true
+        });
+        (best_j, latest.max(best_j))
+    }
+
+    /// The oldest candidate onset: the ring's oldest row, or the clearing's.
+    fn onset_candidates_from(&self) -> u64 {
+        self.state
+            .rows
             .saturating_sub(self.ring.len() as u64)
-            .max(self.state.fresh_from);
+            .max(self.state.fresh_from)
+    }
+
+    /// The sum of squares explained with the onset at each candidate row `j`, newest
+    /// first, handed to `visit` until it returns `false`: the regressors are `X_i - X_j`
+    /// from `j` on and zero before it (the change starts there, the level of `Y` is
+    /// free; eq G4).
+    fn onset_profile(&self, mut visit: impl FnMut(u64, f64) -> bool) {
+        let k = self.state.rows;
+        let first = self.onset_candidates_from();
         let m = (k - first) as f64;
         let [b0, b1] = self.state.baseline;
         let last = self.row(k - 1);
@@ -533,7 +584,6 @@ impl GlrTest {
         let sy_all: f64 = (first..k).map(|i| relative(self.row(i))).sum();
         // Suffix sums from j to k - 1: n, s, d, y, ss, sd, dd, sy, dy.
         let mut t = [0.0f64; 9];
-        let (mut best, mut best_j) = (f64::NEG_INFINITY, first);
         for j in (first..k).rev() {
             let r = self.row(j);
             let y = relative(r);
@@ -568,13 +618,11 @@ impl GlrTest {
                 n: m,
             };
             if let Some(fit) = moments.fit() {
-                if fit.explained > best {
-                    best = fit.explained;
-                    best_j = j;
+                if !visit(j, fit.explained) {
+                    return;
                 }
             }
         }
-        best_j
     }
 
     /// Names (or revises) the kind from the anchored fit (eq G3), and clears the alarm
@@ -739,6 +787,7 @@ impl DecisionStage for GlrTest {
                 self.raise();
             }
         } else if self.state.rows > self.state.onset + self.guard_rows {
+            // Rows after the start (G5's latest onset is before this row).
             self.state.anchored.add(&row);
         }
         if self.state.alarm != 0 {
