@@ -1661,7 +1661,8 @@ class Monitor:
         window-limited GLR on the integrated equation, which needs no derivative, raises
         ``Verdict.FAULT`` first and names the kind when the data separate the two
         (docs/decision-stages.md). The GLR reads `min_velocity` and `warmup` and
-        ignores the sequential test's other options; it takes no `damper`.
+        ignores the sequential test's other options; it takes every sensor set
+        (`channels`, the redundant set's sensor test before it) and no `damper`.
     false_alarm_interval : float, default 3.15e7
         ``stage="glr"``: the mean time [s] between false alarms its thresholds guarantee
         at least (one year by default), > 1.
@@ -1928,7 +1929,8 @@ class Monitor:
             With ``stage="glr", baseline="learned"``: keep the learned baseline, so that
             the next record (the next earthquake) is tested against it from its first
             rows on (the monitor may have been restored from a checkpoint of the earlier
-            one). Ignored by the other stages.
+            one); a sensor front end, and the redundant set's sensor test, start afresh.
+            Ignored by the other stages.
         """
     def to_bytes(self) -> bytes:
         """The monitor's complete state as bytes (a versioned, checksummed checkpoint), with
