@@ -50,6 +50,7 @@ fn allocations_during(f: impl FnOnce()) -> usize {
 fn main() {
     stepping_allocates_nothing_and_batches_allocate_only_their_outputs();
     every_sensor_set_steps_without_allocating();
+    the_glr_behind_a_front_end_steps_without_allocating();
     eprintln!("allocations: every check passed");
 }
 
@@ -539,4 +540,64 @@ fn every_sensor_set_steps_without_allocating() {
         .collect();
     assert_eq!(alarms, kept);
     assert_eq!(count, 0, "the redundant set's block path allocates");
+}
+
+/// The GLR stage behind a sensor front end and behind the redundant set's, with a
+/// learned baseline carried to each next pass of the record (`start_record`): nothing is
+/// allocated per sample, nor by starting a record.
+fn the_glr_behind_a_front_end_steps_without_allocating() {
+    use mrfault_core::sensors::front_end::{Channels, SensorSet};
+    use mrfault_core::sensors::monitor::SensorMonitor;
+    use mrfault_core::sensors::redundant::{RedundantFrontEnd, RedundantMonitor};
+    use mrfault_core::sensors::sets::SensorFrontEnd;
+    use mrfault_core::{Baseline, Detector};
+
+    let p = IsolatorParams::default();
+    let g = DetectorGains::default();
+    let gm = synthetic_quake(3, 12.0, 0.01, 3.0);
+    let sim = mrfault_core::simulate(&gm, &p, None, 1e-3, None).unwrap();
+    let n = sim.t.len();
+    let settings = GlrSettings {
+        baseline: Baseline::Learned,
+        ..GlrSettings::default()
+    };
+    let glr = || {
+        Monitor::<_, _, _, GlrTest>::with_stages(
+            Detector::new(&p, &g, 1e-3, 20).unwrap(),
+            &settings,
+        )
+        .unwrap()
+    };
+    let channels = |k: usize| Channels {
+        x: sim.x[k],
+        v: sim.v[k],
+        phi: sim.phi[k],
+        a_base: -(p.c * sim.v[k] + sim.phi[k]) / p.m,
+        a_ground: -sim.f[k] / p.m,
+        ..Channels::default()
+    };
+    let front = SensorFrontEnd::new(SensorSet::Lab, 1e-3, &p, 20, 0, None, None).unwrap();
+    let mut lab = SensorMonitor::new(front, glr());
+    let front = RedundantFrontEnd::new(1e-3, &p, 20, None, 3.15e7).unwrap();
+    let mut redundant = RedundantMonitor::new(front, glr());
+    let mut decided = 0usize;
+    let count = allocations_during(|| {
+        for j in 0..100_000 {
+            let k = j % n;
+            if k == 0 && j > 0 {
+                lab.start_record();
+                redundant.start_record();
+            }
+            let ch = channels(k);
+            decided += usize::from(lab.update(&ch).unwrap().is_some());
+            decided += usize::from(redundant.update(&ch).unwrap().is_some());
+        }
+        std::hint::black_box(decided);
+    });
+    eprintln!("glr behind the lab and redundant front ends: {count} allocations in 2e5 samples");
+    assert!(
+        lab.monitor.decision_stage().baseline().is_some(),
+        "never learned"
+    );
+    assert_eq!(count, 0, "the GLR behind a front end allocates");
 }
