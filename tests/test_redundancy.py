@@ -116,3 +116,32 @@ def test_alarm_fields_are_checked():
         mf.Alarm(6, 1.0, 1.0, None, 0.02, (0.01, 0.03))
     with pytest.raises(mf.ParameterError, match="sensor"):
         mf.Alarm(1, 1.0, 1.0, None, 0.02, (0.01, 0.03), sensor="phi")
+
+
+def test_the_isolator_verdict_waits_while_the_paths_disagree():
+    # benches/eval_redundancy.py's Loma Prieta 000 run of seed 2 at 200 Hz (noise seed
+    # 1000 * 2 + the record's index 2): a load cell +2 % from the Arias-quarter onset.
+    # The paths disagree within 0.05 s, but the test names the load cell only 2.6 s
+    # later (both paths' gains then stray 0.013 from their commissioned ones, the
+    # model's own misfit as strong shaking begins); before the isolator's verdict waited
+    # for it, a stiffness alarm of +0.05 rose 0.29 s after the change.
+    gm = mf.records.load("loma_prieta_1989_corralitos_000")
+    sim = mf.simulate(gm)
+    noise = mf.SensorNoise(**NOISE, seed=2002)
+    x, _v, phi = noise.apply(sim)
+    a_ground, a_base, _ = noise.accelerations(sim)
+    every = 5
+    t = np.ascontiguousarray(np.asarray(sim.t)[::every])
+    m = {k: np.ascontiguousarray(c[::every]) for k, c in
+         (("x", x), ("phi", phi), ("a_base", a_base), ("a_ground", a_ground))}  # fmt: skip
+    onset = ev.arias_quarter(np.asarray(gm.accel), gm.dt)
+    m["phi"][t >= onset] *= 1.02
+    res = mf.detect(t, **m)
+    sensor = _sensor(res.events)
+    assert sensor and sensor[0].sensor == "phi" and sensor[0].raised > onset + 2.0, sensor
+    assert not _isolator(res.events), res.events
+    # The streaming monitor holds the same way.
+    mon = mf.Monitor(dt=float(t[1] - t[0]), channels=("x", "phi", "a_base", "a_ground"))
+    mon.update_many(**m)
+    assert [e.sensor for e in _sensor(mon.events)] == ["phi"]
+    assert not _isolator(mon.events), mon.events

@@ -41,6 +41,7 @@ __all__ = [
     "LAB_MIN_VELOCITY",
     "__version__",
     "_decision_defaults",
+    "_detect_held",
     "_merge_sensor_alarms",
     "_observer_inputs",
     "_redundant_inputs",
@@ -2290,6 +2291,33 @@ def simulate(
     >>> len(sim), float(sim.t[-1])
     (5001, 5.0)
     """
+def _detect_held(
+    t: npt.ArrayLike,
+    x: npt.ArrayLike,
+    v: npt.ArrayLike,
+    phi: npt.ArrayLike,
+    hold: Sequence[bool],
+    *,
+    params: IsolatorParams | None = None,
+    gains: DetectorGains | None = None,
+    dt: float | None = None,
+    lag: int = 20,
+    memory: float = 0.3,
+    threshold: _Threshold | None = None,
+    min_velocity: float = 0.01,
+    smoothing: float = 3.0,
+    warmup: float = 0.5,
+    confirm: float = 0.05,
+    regression: Literal["equation-error", "paper"] | None = None,
+    acceleration: Literal["velocity", "observer"] | None = None,
+    stage: Literal["sequential", "glr"] | None = None,
+    false_alarm_interval: float = 3.15e7,
+    baseline: Literal["model", "learned"] | None = None,
+) -> Detection:
+    """:func:`detect` of the redundant set's trusted path with the decision stage holding
+    where `hold` is true (internal: :func:`mrfault.detect` given ``x, phi, a_base,
+    a_ground``; the isolator's verdict waits while the force paths are in dispute).
+    """
 def _merge_sensor_alarms(
     res: Detection, sensor_open: Sequence[bool], alarms: Sequence[Alarm]
 ) -> Detection:
@@ -2313,11 +2341,14 @@ def _redundant_inputs(
     floors: int = 0,
     masses: npt.ArrayLike | None = None,
     false_alarm_interval: float = 3.15e7,
-) -> tuple[_FloatArray, _FloatArray, _FloatArray, npt.NDArray[np.bool_], list[Alarm]]:
+) -> tuple[
+    _FloatArray, _FloatArray, _FloatArray, npt.NDArray[np.bool_], npt.NDArray[np.bool_], list[Alarm]
+]:
     """The redundant set's detector inputs over a record (internal: :func:`mrfault.detect`
     given ``x, phi, a_base, a_ground``): ``x``, ``v`` (the least-squares slope of ``x``),
-    the trusted path's ``phi``, whether a sensor alarm was open at each sample, and the
-    sensor alarms.
+    the trusted path's ``phi``, whether a sensor alarm was open at each sample, where the
+    decision stage of lag `lag` holds (the force paths in dispute when the sample is
+    decided), and the sensor alarms.
     """
 def _decision_defaults(set: str, *, offline: bool) -> tuple[float | None, float | None]:
     """A sensor set's own decision defaults ``(threshold, min_velocity)`` (internal:

@@ -74,13 +74,18 @@ def detect(
         if lookahead is not None:
             problem = "the redundant set looks no sample ahead"
             raise InputError(f"input `lookahead` is invalid: {problem}", "lookahead", problem)
-        x_in, v_in, phi_in, sensor_open, alarms = _core._redundant_inputs(
+        x_in, v_in, phi_in, sensor_open, held, alarms = _core._redundant_inputs(
             t_arr.size, dt=step, params=params, lag=lag, x=x, phi=phi, a_base=a_base,
             a_ground=a_ground, a_floors=floor_values, floors=floors, masses=masses,
             false_alarm_interval=option["false_alarm_interval"],
         )
         _set_defaults(options, "redundant", True)
-        res = _core.detect(t_arr, x_in, v_in, phi_in, **options)
+        if options.get("out") is not None:
+            problem = "is not supported with the redundant set (its verdict merges sensor alarms)"
+            raise InputError(f"input `out` is invalid: {problem}", "out", problem)
+        options.pop("out", None)
+        # While the force paths are in dispute the isolator's verdict waits (held).
+        res = _core._detect_held(t_arr, x_in, v_in, phi_in, held, **options)
         return _core._merge_sensor_alarms(res, sensor_open, alarms)
     x_in, v_in, phi_in, _set = _core._observer_inputs(
         t_arr.size, dt=step, params=params, lag=lag, x=x, v=v, phi=phi, a_base=a_base,

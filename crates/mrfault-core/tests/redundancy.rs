@@ -252,3 +252,17 @@ fn offline_inputs_equal_the_streaming_front_end() {
     }
     assert_eq!(k, ch.len() - again.lookahead());
 }
+
+#[test]
+fn a_decision_holds_where_the_paths_were_in_dispute_when_it_was_made() {
+    use mrfault_core::sensors::redundant::held_decisions;
+    // The decision on sample j is made when sample j + lag has come in; the last lag
+    // samples take the record's last state.
+    let disputed = [false, false, true, true, false, false, true];
+    assert_eq!(
+        held_decisions(&disputed, 2),
+        [true, true, false, false, true, true, true]
+    );
+    assert_eq!(held_decisions(&disputed, 0), disputed);
+    assert!(held_decisions(&[], 3).is_empty());
+}

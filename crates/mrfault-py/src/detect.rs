@@ -610,6 +610,58 @@ pub fn detect(
 }
 }
 
+with_decision_options! {
+/// :func:`detect` of the redundant set's trusted path with the decision stage holding
+/// where `hold` is true (internal: :func:`mrfault.detect` given ``x, phi, a_base,
+/// a_ground``; the isolator's verdict waits while the force paths are in dispute).
+#[pyfunction]
+#[allow(clippy::too_many_arguments)] // the signals and the stages' keyword options
+signature = (t, x, v, phi, hold, *, params=None, gains=None, dt=None, lag=20) + staged;
+pub fn _detect_held(
+    py: Python<'_>,
+    t: &Bound<'_, PyAny>,
+    x: &Bound<'_, PyAny>,
+    v: &Bound<'_, PyAny>,
+    phi: &Bound<'_, PyAny>,
+    hold: Vec<bool>,
+    params: Option<&Bound<'_, PyIsolatorParams>>,
+    gains: Option<&Bound<'_, PyDetectorGains>>,
+    dt: Option<f64>,
+    lag: usize
+) + options, stage -> PyResult<Py<PyDetection>> {
+    use mrfault_core::offline::detect::detect_with_hold;
+    let params = params_or_default(params);
+    let gains = gains_or_default(gains);
+    let (t, x, v, phi) = (
+        samples(t, "t")?,
+        samples(x, "x")?,
+        samples(v, "v")?,
+        samples(phi, "phi")?,
+    );
+    let choice = stage.choice(py, &options)?;
+    let settings = options.settings(py)?;
+    let detection = py
+        .detach(|| {
+            let step = sampling_step(&t, dt)?;
+            match choice {
+                StageChoice::Glr(glr) => {
+                    let monitor = Monitor::<_, _, _, mrfault_core::GlrTest>::with_stages(
+                        mrfault_core::Detector::new(&params, &gains, step, lag)?,
+                        &glr,
+                    )?;
+                    detect_with_hold(&monitor, &t, &x, &v, &phi, &hold)
+                }
+                StageChoice::Sequential => {
+                    let monitor = Monitor::new(&params, &gains, step, lag, &settings)?;
+                    detect_with_hold(&monitor, &t, &x, &v, &phi, &hold)
+                }
+            }
+        })
+        .or_raise(py)?;
+    Py::new(py, PyDetection::new(py, detection)?)
+}
+}
+
 /// The redundant set's sensor alarms merged into a detection of its trusted path
 /// (internal: :func:`mrfault.detect`): each sample's verdict by the core's rule (the
 /// isolator's fault if named, else ``SENSOR`` while a sensor alarm is open at it), its

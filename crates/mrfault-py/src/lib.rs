@@ -85,6 +85,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sensors::_decision_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(sensors::_redundant_inputs, m)?)?;
     m.add_function(wrap_pyfunction!(detect::_merge_sensor_alarms, m)?)?;
+    m.add_function(wrap_pyfunction!(detect::_detect_held, m)?)?;
     m.add_class::<detect::PyDetection>()?;
     m.add_class::<detector::PyDetector>()?;
     m.add_class::<monitor::PyMonitor>()?;

@@ -12,7 +12,7 @@ use crate::arrays::{samples, to_numpy};
 use crate::errors::{real, to_py_err, OrRaise};
 use crate::params::{params_or_default, PyIsolatorParams};
 use crate::verdict::PyAlarm;
-use mrfault_core::sensors::redundant::{redundant_inputs, RedundantFrontEnd};
+use mrfault_core::sensors::redundant::{held_decisions, redundant_inputs, RedundantFrontEnd};
 
 /// The set named by which channels are given, and whether floors are.
 pub(crate) fn set_of(
@@ -217,13 +217,15 @@ type RedundantColumns = (
     Py<PyArray1<f64>>,
     Py<PyArray1<f64>>,
     Py<PyArray1<bool>>,
+    Py<PyArray1<bool>>,
     Vec<PyAlarm>,
 );
 
 /// The redundant set's detector inputs over a record (internal: :func:`mrfault.detect`
 /// given ``x, phi, a_base, a_ground``): ``x``, ``v`` (the least-squares slope of ``x``),
-/// the trusted path's ``phi``, whether a sensor alarm was open at each sample, and the
-/// sensor alarms.
+/// the trusted path's ``phi``, whether a sensor alarm was open at each sample, where the
+/// decision stage of lag `lag` holds (the force paths in dispute when the sample is
+/// decided), and the sensor alarms.
 #[pyfunction]
 #[pyo3(signature = (n, *, dt, params=None, lag=20, x, phi, a_base, a_ground, a_floors=None, floors=0, masses=None, false_alarm_interval=3.15e7))]
 #[allow(clippy::too_many_arguments)]
@@ -285,6 +287,7 @@ pub fn _redundant_inputs(
         to_numpy(py, v),
         to_numpy(py, phi),
         PyArray1::from_vec(py, out.sensor_open).unbind(),
+        PyArray1::from_vec(py, held_decisions(&out.disputed, lag)).unbind(),
         alarms,
     ))
 }

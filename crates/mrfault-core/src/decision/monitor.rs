@@ -225,14 +225,34 @@ where
         result
     }
 
+    /// [`Self::update`], the decision stage taking the sample decided as invalid (it
+    /// holds) if `hold`; the output's `valid` stays the detector's.
+    #[inline(always)]
+    pub(crate) fn update_held(
+        &mut self,
+        sample: Sample,
+        hold: bool,
+    ) -> Result<Option<MonitorStep>> {
+        let Some(output) = self.detector.advance(sample)? else {
+            return Ok(None);
+        };
+        Ok(Some(self.decide_held(output, hold)))
+    }
+
     /// The decision and alarm change for one detector output.
     #[inline(always)]
     pub(crate) fn decide(&mut self, output: DetectorOutput) -> MonitorStep {
+        self.decide_held(output, false)
+    }
+
+    /// [`Self::decide`], holding the decision stage if `hold`.
+    #[inline(always)]
+    fn decide_held(&mut self, output: DetectorOutput, hold: bool) -> MonitorStep {
         let (decision, change) = self.decide_input(
             output.time,
             &DecisionInput {
                 residual: output.residual,
-                valid: output.valid,
+                valid: output.valid && !hold,
                 v: output.input.v,
                 x: output.input.x,
                 accel: output.signals.y_hat_dot,

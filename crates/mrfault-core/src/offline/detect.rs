@@ -493,6 +493,39 @@ where
     Ok(out)
 }
 
+/// [`detect_with`] with the decision stage holding where `hold` is true (it takes those
+/// samples as invalid, as a dropout's; the `valid` column stays the detector's): the
+/// redundant set's isolator verdict waiting while its force paths are in dispute
+/// ([`crate::sensors::redundant`]).
+///
+/// Errors: as [`detect_with`], and `Input` naming `hold` unless it has the length of `t`.
+pub fn detect_with_hold<O, H, Df, Dc>(
+    monitor: &Monitor<O, H, Df, Dc>,
+    t: &[f64],
+    x: &[f64],
+    v: &[f64],
+    phi: &[f64],
+    hold: &[bool],
+) -> Result<Detection>
+where
+    O: DisturbanceObserver,
+    H: HealthyModel,
+    Df: Differentiator,
+    Dc: DecisionStage,
+{
+    check_offline_inputs(monitor, t, x, v, phi, None, GridChecked::No)?;
+    if hold.len() != t.len() {
+        return Err(Error::Input {
+            name: "hold",
+            problem: format!("has length {}, must match t ({})", hold.len(), t.len()),
+        });
+    }
+    let mut out = Detection::default();
+    out.set_len(t.len());
+    offline_pass(monitor, t, x, v, phi, None, Some(hold), out.columns_mut())?;
+    Ok(out)
+}
+
 /// [`detect_with`] into a caller-owned `out`, resized in place as [`detect_into`] does.
 ///
 /// Errors: as [`detect_with`]; after an argument error `out` is unchanged.
@@ -537,7 +570,7 @@ where
 {
     check_offline_inputs(monitor, t, x, v, phi, u, GridChecked::No)?;
     out.check_len(t.len())?;
-    offline_pass(monitor, t, x, v, phi, u, out)
+    offline_pass(monitor, t, x, v, phi, u, None, out)
 }
 
 /// [`detect_with`] into a [`Detection`], the time grid checked unless the caller did.
@@ -560,7 +593,7 @@ where
 {
     check_offline_inputs(monitor, t, x, v, phi, u, grid)?;
     out.set_len(t.len());
-    offline_pass(monitor, t, x, v, phi, u, out.columns_mut())
+    offline_pass(monitor, t, x, v, phi, u, None, out.columns_mut())
 }
 
 /// The samples of the offline detector's inputs, cut to the record's length.
@@ -659,7 +692,8 @@ fn usable<I: IsolatorModel>(isolator: &I, y: &Sample) -> bool {
 }
 
 /// The offline detector over inputs [`check_offline_inputs`] has accepted, into columns
-/// of their length.
+/// of their length (the decision stage holding where `hold` is true).
+#[allow(clippy::too_many_arguments)] // the signals, the holds and the output
 fn offline_pass<O, H, Df, Dc, V>(
     monitor: &Monitor<O, H, Df, Dc>,
     t: &[f64],
@@ -667,6 +701,7 @@ fn offline_pass<O, H, Df, Dc, V>(
     v: &[f64],
     phi: &[f64],
     u: Option<&[f64]>,
+    hold: Option<&[bool]>,
     mut out: DetectionColumns<'_, V>,
 ) -> Result<()>
 where
@@ -745,7 +780,7 @@ where
                 std::borrow::Cow::Owned(repaired),
             )
         };
-    finish_offline(&mut monitor, &x_used, &v_used, out)
+    finish_offline(&mut monitor, &x_used, &v_used, hold, out)
 }
 
 /// The detector's divergence dated with the time of the sample it happened at.
@@ -761,11 +796,13 @@ pub(crate) fn at_sample(e: Error, time: f64) -> Error {
 /// validity at every sample (`out.t` the times), `x_used` and `v_used` the displacement
 /// and velocity each decision sees.
 /// Fills in the spline's `w_hat'`, the residual (16), the decisions, the events and the
-/// dropout count.
+/// dropout count. Where `hold` is true the decision stage takes the sample as invalid
+/// (it holds; the `valid` column stays the detector's).
 pub(crate) fn finish_offline<O, H, Df, Dc, V>(
     monitor: &mut Monitor<O, H, Df, Dc>,
     x_used: &[f64],
     v_used: &[f64],
+    hold: Option<&[bool]>,
     out: DetectionColumns<'_, V>,
 ) -> Result<()>
 where
@@ -822,7 +859,7 @@ where
             t[i],
             &DecisionInput {
                 residual: residual[i],
-                valid: valid[i],
+                valid: valid[i] && !hold.is_some_and(|h| h[i]),
                 v: v_used[i],
                 x: x_used[i],
                 accel: y_hat_dot[i],

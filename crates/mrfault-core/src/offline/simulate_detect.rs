@@ -196,7 +196,7 @@ where
     match state {
         Fused::Running => {
             out.valid.fill(true);
-            finish_offline(&mut monitor, &sim.x, &sim.v, out)
+            finish_offline(&mut monitor, &sim.x, &sim.v, None, out)
         }
         Fused::Failed(e) => Err(e),
         Fused::Sequential => {

@@ -358,6 +358,14 @@ impl ForcePathTest {
         self.state.pending
     }
 
+    /// Whether the paths disagree and no sensor is named yet (the test is naming one):
+    /// under the single-fault assumption a sensor is then faulty, so the isolator's
+    /// verdict waits ([`crate::sensors::redundant`]).
+    #[inline(always)]
+    pub fn disputed(&self) -> bool {
+        self.state.pending.is_some()
+    }
+
     /// `z^2` of (P2), or `None` before the noise estimate has warmed up or while the
     /// model's force has been zero.
     #[inline(always)]

@@ -188,6 +188,13 @@ impl RedundantFrontEnd {
         self.open.is_some()
     }
 
+    /// Whether the force paths disagree and the sensor test is still naming the sensor:
+    /// the isolator's verdict waits meanwhile ([`RedundantMonitor::update`]).
+    #[inline(always)]
+    pub fn disputed(&self) -> bool {
+        self.test.disputed()
+    }
+
     /// The same front end keeping `capacity` closed sensor alarms (the monitor's
     /// `max_events`); any it held are forgotten.
     ///
@@ -435,7 +442,10 @@ impl RedundantMonitor {
         // The sample emitted is number index - 1 (the monitor counts it from 0 as well).
         let index = (self.front.index - 1) as usize;
         self.ring[index % RING] = self.front.sensor_open();
-        let Some(mut step) = self.monitor.update(sample)? else {
+        // While the paths are in dispute a sensor is faulty (single-fault assumption):
+        // the isolator's decision stage holds until the test names it or lets it go.
+        let held = self.front.disputed();
+        let Some(mut step) = self.monitor.update_held(sample, held)? else {
             return Ok(None);
         };
         let open = self.ring[step.output.index as usize % RING];
@@ -570,6 +580,10 @@ pub struct RedundantInputs {
     pub observer: [Vec<f64>; 3],
     /// Whether a sensor alarm was open at each sample.
     pub sensor_open: Vec<bool>,
+    /// Whether the force paths were in dispute after each sample
+    /// ([`RedundantFrontEnd::disputed`]); the decision on sample `j` holds where it is
+    /// true at sample `j + lag` ([`held_decisions`]), as the streaming monitor's.
+    pub disputed: Vec<bool>,
     /// The sensor alarms in time order (closed ones, then the open one).
     pub alarms: Vec<SensorAlarm>,
 }
@@ -590,6 +604,7 @@ pub fn redundant_inputs(
     let mut out = RedundantInputs {
         observer: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
         sensor_open: vec![false; n],
+        disputed: vec![false; n],
         alarms: Vec::new(),
     };
     let mut closed_before = 0;
@@ -600,6 +615,7 @@ pub fn redundant_inputs(
             out.observer[1][k] = s.v;
             out.observer[2][k] = s.phi;
             out.sensor_open[k] = front.sensor_open();
+            out.disputed[k] = front.disputed();
         }
         k += 1;
         // Every closed alarm, even beyond the ring's capacity.
@@ -622,4 +638,15 @@ pub fn redundant_inputs(
     out.alarms.extend(front.open);
     front.reset();
     Ok(out)
+}
+
+/// Where the decision stage holds, per sample, for a detector of lag `lag`: the decision
+/// on sample `j` is made when sample `j + lag` has come in, so it holds where the paths
+/// were in dispute then (the streaming [`RedundantMonitor`]'s rule); the last `lag`
+/// samples, decided after the record's end, take its last state.
+pub fn held_decisions(disputed: &[bool], lag: usize) -> Vec<bool> {
+    let last = disputed.last().copied().unwrap_or(false);
+    (0..disputed.len())
+        .map(|j| disputed.get(j + lag).copied().unwrap_or(last))
+        .collect()
 }
