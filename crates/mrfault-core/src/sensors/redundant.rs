@@ -16,6 +16,17 @@
 //! there is one, else [`Verdict::Sensor`] while a sensor alarm is open at that sample,
 //! else the isolator's verdict ([`merged_verdict`]).
 //!
+//! **The isolator's verdict waits while the paths are in dispute.** From the sample the
+//! paths disagree until the test names a sensor or lets the disagreement go
+//! ([`RedundantFrontEnd::disputed`]), a sensor is faulty under the single-fault
+//! assumption, so the isolator's decision stage holds (it takes the samples decided then
+//! as invalid, as a dropout's; [`RedundantMonitor::update`], and offline
+//! [`held_decisions`] with [`crate::offline::detect::detect_with_hold`]). Without it, on
+//! Loma Prieta 000 at 200 Hz a load cell's +2 % raised a stiffness alarm 0.29 s after
+//! the change, while the test, disputing from 0.05 s, named the load cell only 2.6 s
+//! later (both paths' gains strayed 0.013 from commissioning as strong shaking began).
+//! An isolator fault moves both paths together: no dispute, nothing held.
+//!
 //! Causal within the lag: the front end looks the lab slope's `L` samples ahead (at most
 //! the detector's lag), so the verdict on a sample combines the monitor's decision on it
 //! (`lag + L` samples later) with the sensor test's state at it.
