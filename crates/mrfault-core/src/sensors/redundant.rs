@@ -16,6 +16,17 @@
 //! there is one, else [`Verdict::Sensor`] while a sensor alarm is open at that sample,
 //! else the isolator's verdict ([`merged_verdict`]).
 //!
+//! **The isolator's verdict waits while the paths are in dispute.** From the sample the
+//! paths disagree until the test names a sensor or lets the disagreement go
+//! ([`RedundantFrontEnd::disputed`]), a sensor is faulty under the single-fault
+//! assumption, so the isolator's decision stage holds (it takes the samples decided then
+//! as invalid, as a dropout's; [`RedundantMonitor::update`], and offline
+//! [`held_decisions`] with [`crate::offline::detect::detect_with_hold`]). Without it, on
+//! Loma Prieta 000 at 200 Hz a load cell's +2 % raised a stiffness alarm 0.29 s after
+//! the change, while the test, disputing from 0.05 s, named the load cell only 2.6 s
+//! later (both paths' gains strayed 0.013 from commissioning as strong shaking began).
+//! An isolator fault moves both paths together: no dispute, nothing held.
+//!
 //! Causal within the lag: the front end looks the lab slope's `L` samples ahead (at most
 //! the detector's lag), so the verdict on a sample combines the monitor's decision on it
 //! (`lag + L` samples later) with the sensor test's state at it.
@@ -190,6 +201,13 @@ impl RedundantFrontEnd {
     /// Whether a sensor alarm is open now.
     pub fn sensor_open(&self) -> bool {
         self.open.is_some()
+    }
+
+    /// Whether the force paths disagree and the sensor test is still naming the sensor:
+    /// the isolator's verdict waits meanwhile ([`RedundantMonitor::update`]).
+    #[inline(always)]
+    pub fn disputed(&self) -> bool {
+        self.test.disputed()
     }
 
     /// The same front end keeping `capacity` closed sensor alarms (the monitor's
@@ -442,7 +460,10 @@ impl<Dc: DecisionStage> RedundantMonitor<Dc> {
         // The sample emitted is number index - 1 (the monitor counts it from 0 as well).
         let index = (self.front.index - 1) as usize;
         self.ring[index % RING] = self.front.sensor_open();
-        let Some(mut step) = self.monitor.update(sample)? else {
+        // While the paths are in dispute a sensor is faulty (single-fault assumption):
+        // the isolator's decision stage holds until the test names it or lets it go.
+        let held = self.front.disputed();
+        let Some(mut step) = self.monitor.update_held(sample, held)? else {
             return Ok(None);
         };
         let open = self.ring[step.output.index as usize % RING];
@@ -589,6 +610,10 @@ pub struct RedundantInputs {
     pub observer: [Vec<f64>; 3],
     /// Whether a sensor alarm was open at each sample.
     pub sensor_open: Vec<bool>,
+    /// Whether the force paths were in dispute after each sample
+    /// ([`RedundantFrontEnd::disputed`]); the decision on sample `j` holds where it is
+    /// true at sample `j + lag` ([`held_decisions`]), as the streaming monitor's.
+    pub disputed: Vec<bool>,
     /// The sensor alarms in time order (closed ones, then the open one).
     pub alarms: Vec<SensorAlarm>,
 }
@@ -609,6 +634,7 @@ pub fn redundant_inputs(
     let mut out = RedundantInputs {
         observer: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
         sensor_open: vec![false; n],
+        disputed: vec![false; n],
         alarms: Vec::new(),
     };
     let mut closed_before = 0;
@@ -619,6 +645,7 @@ pub fn redundant_inputs(
             out.observer[1][k] = s.v;
             out.observer[2][k] = s.phi;
             out.sensor_open[k] = front.sensor_open();
+            out.disputed[k] = front.disputed();
         }
         k += 1;
         // Every closed alarm, even beyond the ring's capacity.
@@ -641,4 +668,15 @@ pub fn redundant_inputs(
     out.alarms.extend(front.open);
     front.reset();
     Ok(out)
+}
+
+/// Where the decision stage holds, per sample, for a detector of lag `lag`: the decision
+/// on sample `j` is made when sample `j + lag` has come in, so it holds where the paths
+/// were in dispute then (the streaming [`RedundantMonitor`]'s rule); the last `lag`
+/// samples, decided after the record's end, take its last state.
+pub fn held_decisions(disputed: &[bool], lag: usize) -> Vec<bool> {
+    let last = disputed.last().copied().unwrap_or(false);
+    (0..disputed.len())
+        .map(|j| disputed.get(j + lag).copied().unwrap_or(last))
+        .collect()
 }
