@@ -13,8 +13,10 @@ The same rows without sensor noise give the noise ``e = Y - Y_clean``. Printed p
   white noise); the noise-free rows' statistic (a model error's non-centrality); the
   noisy statistic (G1) with the stage's ``sigma^2``, its mean (2 for chi-square(2)) and
   its exceedances of 6, 10, 14 over ``exp(-h / 2)``;
-- the same statistic with one noise source at a time (load cell, LVDT, velocity), which
-  says where an excess comes from.
+- the same statistic with one or two noise sources (load cell, LVDT), which says where an
+  excess comes from, and a control: white Gaussian noise of the load cell's size added to
+  the noise-free ``Y``, regressors noise-free, whose statistic is exactly chi-square(2)
+  (its ratios show the runs' own scatter).
 
 Each record and seed draws its own noise (``eval_decision.noise_stream``).
 """
@@ -32,7 +34,7 @@ WINDOW_SECONDS = (0.05, 0.1, 0.2, 0.4)
 LEVELS = (6.0, 10.0, 14.0)
 #: Which sources are on: (x, v, phi).
 SOURCES = {"all": (1, 1, 1), "load cell": (0, 0, 1), "LVDT": (1, 0, 0),
-           "load cell + LVDT": (1, 0, 1)}
+           "load cell + LVDT": (1, 0, 1), "white control": None}
 
 
 def rows(t, x, v, phi, p):
@@ -82,9 +84,13 @@ def main() -> None:
             for seed in range(1, 1 + args.seeds):
                 rng = noise_stream(seed, name)
                 noise = [sd * rng.standard_normal(len(t)) for sd in NOISE]
+                white = NOISE[2] / ((1 - p.alpha0) * p.D * p.kappa) * rng.standard_normal(len(y0))
                 for src, on in SOURCES.items():
-                    y, s, d = rows(t, *(a + k * e for a, k, e in zip((x, v, phi), on, noise)),
-                                   p)
+                    if on is None:
+                        y, s, d = y0 + white, s0, d0
+                    else:
+                        y, s, d = rows(t, *(a + k * e for a, k, e in zip((x, v, phi), on, noise)),
+                                       p)
                     sigma2 = 0.5 * np.mean(np.diff(y) ** 2)
                     for n in lengths:
                         st = statistic(y, s, d, n, sigma2)

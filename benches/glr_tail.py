@@ -25,28 +25,43 @@ import numpy as np
 from eval_decision import RECORDS, VERTICAL, measured
 from mrfault.evaluation import arias_quarter  # noqa: F401  (the protocol's module)
 
-#: Lowered settings [s]: h2 = 2 ln(4 tau / dt) from 18 to 40 at 1 kHz.
-INTERVALS = (2.0, 10.0, 1e2, 1e3, 1e4, 1e5)
+#: Lowered settings [s]: h2 = 2 ln(n_tests tau) from 16 to 38 at 1 kHz (half decades in the tail).
+INTERVALS = (2.0, 10.0, 1e2, 3e2, 1e3, 3e3, 1e4, 1e5)
 DEFAULT_INTERVAL = 3.15e7
-WINDOWS = 4
+#: The GLR's windows [s] and the spacing of their tests (``WINDOW_SECONDS`` and
+#: ``ONSET_SPACING`` of decision/glr.rs).
+WINDOW_SECONDS = (0.05, 0.1, 0.2, 0.4)
+ONSET_SPACING = 0.02
+
+
+def tests_per_second(dt: float) -> float:
+    """The tests (G1) the stage makes per second: window ``w`` every ``step_w`` rows."""
+    rows = [max(4, round(w / dt)) for w in WINDOW_SECONDS]
+    return sum(1.0 / (max(1, math.floor(n * ONSET_SPACING)) * dt) for n in rows)
 
 
 def h2(tau: float, dt: float) -> float:
-    return 2.0 * math.log(WINDOWS * tau / dt)
+    """Eq (G2): Bonferroni over the tests actually made."""
+    return 2.0 * math.log(tests_per_second(dt) * tau)
+
+
+#: Half the chi-square(1) 95 % point: the profile likelihood's drop at a 95 % interval.
+PROFILE_DROP = 0.5 * 3.841
 
 
 def fit_tail(hs, counts, seconds):
     """Poisson maximum likelihood of ``log rate = a - b h``: for each slope ``b`` the
-    level ``a`` is closed-form; ``b`` on a fine grid (a profile likelihood)."""
+    level ``a`` is closed-form; ``b`` on a fine grid (a profile likelihood). Returns
+    ``a``, ``b`` and the ``(a, b)`` pairs of the slopes in the 95 % interval."""
     hs, counts = np.asarray(hs, float), np.asarray(counts, float)
-    best = (-np.inf, 0.0, 0.0)
+    profile = []
     for b in np.linspace(0.01, 1.0, 9901):
         a = math.log(max(counts.sum(), 1e-300) / (seconds * np.exp(-b * hs).sum()))
         mu = seconds * np.exp(a - b * hs)
-        loglik = float(np.sum(counts * np.log(mu) - mu))
-        if loglik > best[0]:
-            best = (loglik, a, b)
-    return best[1], best[2]
+        profile.append((float(np.sum(counts * np.log(mu) - mu)), a, b))
+    best = max(profile)
+    interval = [(a, b) for loglik, a, b in profile if loglik >= best[0] - PROFILE_DROP]
+    return best[1], best[2], interval
 
 
 def main() -> None:
@@ -65,10 +80,10 @@ def main() -> None:
             counts.append(sum(len(mf.detect(*r, stage="glr", false_alarm_interval=tau).events)
                               for r in runs))
         hs = [h2(tau, dt) for tau in INTERVALS]
-        # The fit on the points that are in the tail: h above 25 (tau >= 100 s at 1 kHz),
-        # where alarms no longer overlap (each alarm lasts at least the 0.4 s window).
-        tail = [i for i, h in enumerate(hs) if h >= 25.0]
-        a, b = fit_tail([hs[i] for i in tail], [counts[i] for i in tail], seconds)
+        # The fit on the points that are in the tail: tau >= 100 s, at most one alarm in
+        # 100 s, where alarms (each at least the 0.4 s window long) no longer overlap.
+        tail = [i for i, tau in enumerate(INTERVALS) if tau >= 100.0]
+        a, b, interval = fit_tail([hs[i] for i in tail], [counts[i] for i in tail], seconds)
         kappa = 1.0 / (2.0 * b)
         h_default = h2(DEFAULT_INTERVAL, dt)
         rate = math.exp(a - b * h_default)
@@ -90,6 +105,11 @@ def main() -> None:
               f"(chi-square: 1); at the default (tau = {DEFAULT_INTERVAL:g} s, "
               f"h2 = {h_default:.1f}): mean time between false alarms {1.0 / rate:.3g} s "
               f"= {1.0 / rate / 3600:.3g} h")
+        # The mean time at the default over the slopes of the 95 % interval.
+        spread = [1.0 / math.exp(ai - bi * h_default) for ai, bi in interval]
+        print(f"95 % interval of the slope: {interval[0][1]:.3f}-{interval[-1][1]:.3f}; "
+              f"of the mean time between false alarms at the default: "
+              f"{min(spread) / 3.15e7:.3g}-{max(spread) / 3.15e7:.3g} years")
         print(f"with the chi-square slope 1/2 and the level fitted to the same counts: "
               f"rate(h) = exp({level:.2f} - h / 2); at the default {1.0 / theory_rate:.3g} s "
               f"= {1.0 / theory_rate / 3.15e7:.3g} years (Bonferroni bound: "

@@ -17,12 +17,14 @@
 //! windows of 0.05, 0.1, 0.2 and 0.4 s ([`WINDOW_SECONDS`]) and the test is their
 //! maximum; an alarm `FAULT` rises when it reaches `h2`.
 //!
-//! **The threshold from a false-alarm rate.** Counting every sample and window as a test
-//! of its own (Bonferroni; the windows overlap, so the true rate is lower), the mean time
-//! between false alarms is at least `tau` when
+//! **The threshold from a false-alarm rate.** Counting every test the stage makes as one
+//! of its own (Bonferroni over the tests actually made: window `w` is tested every
+//! `step_w` rows, [`ONSET_SPACING`]; the windows overlap, so the true rate is lower), the
+//! mean time between false alarms is at least `tau` when
 //!
 //! ```text
-//! (G2)  n_windows exp(-h2 / 2) / dt = 1 / tau,   h2 = 2 ln(n_windows tau / dt)
+//! (G2)  n_tests exp(-h2 / 2) = 1 / tau,   h2 = 2 ln(n_tests tau),
+//!       n_tests = sum_w 1 / (step_w dt)  tests per second
 //! ```
 //!
 //! `tau` is [`GlrSettings::false_alarm_interval`]; `sigma^2` is measured on the data as
@@ -188,9 +190,29 @@ impl GlrSettings {
     }
 }
 
-/// `h2` of eq (G2): the chi-square(2) level of `n_windows` tests per sample.
+/// `h2` of eq (G2): the chi-square(2) level of the tests the windows make per second
+/// ([`tests_per_second`]).
 pub fn two_dof_threshold(false_alarm_interval: f64, dt: f64) -> f64 {
-    2.0 * (WINDOW_SECONDS.len() as f64 * false_alarm_interval / dt).ln()
+    2.0 * (tests_per_second(dt) * false_alarm_interval).ln()
+}
+
+/// The window lengths [rows] at step `dt` ([`WINDOW_SECONDS`]).
+fn window_rows(dt: f64) -> [usize; 4] {
+    WINDOW_SECONDS.map(|s| ((s / dt).round() as usize).max(MIN_WINDOW_ROWS))
+}
+
+/// Rows between a window's tests ([`ONSET_SPACING`]).
+fn test_steps(lengths: [usize; 4]) -> [u64; 4] {
+    lengths.map(|n| ((n as f64 * ONSET_SPACING).floor() as u64).max(1))
+}
+
+/// The tests (G1) the stage makes per second at step `dt`: window `w` every `step_w`
+/// rows (1875 at 1 kHz, 800 at 200 Hz).
+pub fn tests_per_second(dt: f64) -> f64 {
+    test_steps(window_rows(dt))
+        .iter()
+        .map(|&step| 1.0 / (step as f64 * dt))
+        .sum()
 }
 
 /// `h1`: the chi-square(1) level exceeded with probability `p = dt / tau`, from Mills'
@@ -317,7 +339,7 @@ impl GlrTest {
     pub fn new(settings: &GlrSettings, context: &DecisionContext) -> Result<Self> {
         settings.validate()?;
         let dt = context.dt;
-        let lengths = WINDOW_SECONDS.map(|s| ((s / dt).round() as usize).max(MIN_WINDOW_ROWS));
+        let lengths = window_rows(dt);
         let longest = lengths[lengths.len() - 1];
         let v_floor = settings.min_velocity / context.d;
         Ok(Self {
@@ -328,7 +350,7 @@ impl GlrTest {
             baseline_precision: LEARNED_INDIFFERENCE
                 / one_dof_threshold(settings.false_alarm_interval, dt).sqrt(),
             lengths,
-            steps: lengths.map(|n| ((n as f64 * ONSET_SPACING).floor() as u64).max(1)),
+            steps: test_steps(lengths),
             head: 0,
             warmup_rows: (settings.warmup / dt).ceil() as u64,
             guard_rows: (ONSET_GUARD / dt).round() as u64,
@@ -913,11 +935,15 @@ where
 mod tests {
     use super::*;
 
-    /// Eq (G2) at 1 kHz and a year: `2 ln(4 * 3.15e7 / 1e-3)`.
+    /// Eq (G2) at 1 kHz and a year: windows of 50, 100, 200 and 400 rows tested every
+    /// 1, 2, 4 and 8 rows, `1000 (1 + 1/2 + 1/4 + 1/8) = 1875` tests per second; at
+    /// 200 Hz every window every row, 800.
     #[test]
     fn thresholds_follow_the_false_alarm_rate() {
+        assert!((tests_per_second(1e-3) - 1875.0).abs() < 1e-9);
+        assert!((tests_per_second(5e-3) - 800.0).abs() < 1e-9);
         let h2 = two_dof_threshold(3.15e7, 1e-3);
-        assert!((h2 - 2.0 * (1.26e11f64).ln()).abs() < 1e-9);
+        assert!((h2 - 2.0 * (1875.0 * 3.15e7f64).ln()).abs() < 1e-9);
         // h1: Mills' bound at the level must equal p (bisection to 1e-12 relative).
         let h1 = one_dof_threshold(3.15e7, 1e-3);
         let z = h1.sqrt();
