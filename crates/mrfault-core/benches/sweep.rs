@@ -22,7 +22,7 @@ use std::hint::black_box;
 
 use mrfault_core::{
     score_scalar, sweep_with, DetectorGains, Dispatch, Fault, FaultKind, IsolatorParams, Scoring,
-    SensorNoiseSettings, SequentialSettings, SweepScenario, SweepSetup,
+    SensorNoiseSettings, SequentialSettings, SweepScenario, SweepSetup, SweepStage,
 };
 
 const SCENARIOS: usize = 64;
@@ -101,6 +101,7 @@ fn main() {
         gains: DetectorGains::default(),
         lag: 20,
         settings: SequentialSettings::default(),
+        stage: SweepStage::Sequential,
         dt: 1e-3,
     };
     // `MODE-quiet`: exact sensors, to separate the noise streams' share of a step.

@@ -100,5 +100,7 @@ pub use stages::{
     Decision, DecisionContext, DecisionInput, DecisionStage, Differentiator, DisturbanceObserver,
     HealthyModel, IsolatorModel,
 };
-pub use sweep::kernel::{score_scalar, sweep, sweep_with, Dispatch, SweepScenario, SweepSetup};
+pub use sweep::kernel::{
+    score_scalar, sweep, sweep_with, Dispatch, SweepScenario, SweepSetup, SweepStage,
+};
 pub use sweep::scenario_metrics::{MetricsAccumulator, ScenarioMetrics, Scoring};

@@ -16,7 +16,7 @@ use mrfault_core::{
     simulate_into, sweep, ControlLaw, ControlledMonitor, Detection, Detector, DetectorGains, Fault,
     FaultKind, GlrSettings, GlrTest, IsolatorParams, Monitor, MrDamper, Sample, Scoring,
     SensorNoise, SensorNoiseSettings, SequentialSettings, Simulation, SweepScenario, SweepSetup,
-    VoltageTest, VoltageTestSettings,
+    SweepStage, VoltageTest, VoltageTestSettings,
 };
 
 struct Counting;
@@ -355,7 +355,7 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
             delta_a: -0.2,
         },
     };
-    let sweep_allocs = |seconds: f64, warm: bool| {
+    let sweep_allocs = |stage: SweepStage, seconds: f64, warm: bool| {
         let ground = synthetic_quake(1, seconds, 0.01, 3.0);
         let setup = SweepSetup {
             ground: &ground,
@@ -363,6 +363,7 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
             gains: g,
             lag: 20,
             settings: SequentialSettings::default(),
+            stage,
             dt: 1e-3,
         };
         let cases = vec![scenario.clone(); if warm { 64 } else { 8 }];
@@ -370,15 +371,27 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
             std::hint::black_box(sweep(&setup, &cases, None).unwrap());
         })
     };
-    // Every thread of the global pool gets buffers for the longer record first.
-    for _ in 0..3 {
-        sweep_allocs(12.0, true);
+    // Both decision stages (the GLR's lanes copy a fresh stage, ring and all, per group).
+    for stage in [
+        SweepStage::Sequential,
+        SweepStage::Glr(mrfault_core::GlrSettings::default()),
+    ] {
+        // Every thread of the global pool gets buffers for the longer record first.
+        for _ in 0..3 {
+            sweep_allocs(stage, 12.0, true);
+        }
+        // The fewest of a few calls: rayon's queues allocate now and then whatever the
+        // work.
+        let fewest = |seconds: f64| {
+            (0..5)
+                .map(|_| sweep_allocs(stage, seconds, false))
+                .min()
+                .unwrap()
+        };
+        let (short, long) = (fewest(3.0), fewest(12.0));
+        eprintln!("sweep {stage:?}: {short} allocations for 3 s of 8 scenarios, {long} for 12 s");
+        assert_eq!(short, long);
     }
-    // The fewest of a few calls: rayon's queues allocate now and then whatever the work.
-    let fewest = |seconds: f64| (0..5).map(|_| sweep_allocs(seconds, false)).min().unwrap();
-    let (short, long) = (fewest(3.0), fewest(12.0));
-    eprintln!("sweep: {short} allocations for 3 s of 8 scenarios, {long} for 12 s");
-    assert_eq!(short, long);
 }
 
 /// Every sensor front end behind a monitor: 10^5 samples each, resets included, counted

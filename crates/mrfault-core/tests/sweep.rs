@@ -6,8 +6,9 @@
 mod common;
 
 use mrfault_core::{
-    score_scalar, sweep_with, DetectorGains, Dispatch, Error, Fault, FaultKind, IsolatorParams,
-    ScenarioMetrics, Scoring, SensorNoiseSettings, SequentialSettings, SweepScenario, SweepSetup,
+    score_scalar, sweep_with, Baseline, DetectorGains, Dispatch, Error, Fault, FaultKind,
+    GlrSettings, IsolatorParams, ScenarioMetrics, Scoring, SensorNoiseSettings, SequentialSettings,
+    SweepScenario, SweepSetup, SweepStage,
 };
 
 /// A grid of 21 scenarios (three lane groups, the last one partial): healthy and faulty,
@@ -82,6 +83,7 @@ fn every_dispatch_level_equals_the_scalar_path() {
         gains: DetectorGains::default(),
         lag: 20,
         settings: SequentialSettings::default(),
+        stage: SweepStage::Sequential,
         dt: 1e-3,
     };
     for noisy in [true, false] {
@@ -115,6 +117,97 @@ fn every_dispatch_level_equals_the_scalar_path() {
     }
 }
 
+/// The GLR stage (`detect(stage="glr")`) in the kernel's lanes: the integral rows in
+/// lanes, the test per lane; every level, both baselines, noisy and exact sensors.
+#[test]
+fn the_glr_stage_at_every_dispatch_level_equals_the_scalar_path() {
+    let ground = common::synthetic_quake(3, 16.0, 0.01, 3.0);
+    for baseline in [Baseline::Model, Baseline::Learned] {
+        let setup = SweepSetup {
+            ground: &ground,
+            model: IsolatorParams::default(),
+            gains: DetectorGains::default(),
+            lag: 20,
+            settings: SequentialSettings::default(),
+            stage: SweepStage::Glr(GlrSettings {
+                baseline,
+                ..GlrSettings::default()
+            }),
+            dt: 1e-3,
+        };
+        for noisy in [true, false] {
+            let cases = scenarios(4.0, 10.0, noisy);
+            let reference: Vec<ScenarioMetrics> = cases
+                .iter()
+                .map(|s| score_scalar(&setup, s).unwrap())
+                .collect();
+            // The grid must exercise the GLR's metrics: detections and their delays,
+            // the kind, sizes (not only agree on undetermined runs). With exact sensors
+            // the noise variance the thresholds scale with is rounding, and every run
+            // alarms from the start: bits to compare, not a detection to check.
+            let detected = reference.iter().filter(|m| m.detected).count();
+            println!(
+                "{baseline:?}, noisy {noisy}: {detected} of {} detected",
+                cases.len()
+            );
+            if noisy {
+                assert!(detected > 0, "{baseline:?}: {reference:?}");
+                assert!(reference.iter().any(|m| m.delta_a_error.is_finite()));
+                // (The GLR's first alarm is FAULT, so `kind_right` is false: its event's
+                // kind, named later, is the one to check.)
+                assert!(reference.iter().any(|m| m.event_kind_right == Some(true)));
+            }
+            for level in Dispatch::available() {
+                for threads in [1, 2] {
+                    let got = sweep_with(&setup, &cases, Some(threads), level).unwrap();
+                    assert_eq!(got.len(), cases.len());
+                    for (i, (g, r)) in got.iter().zip(&reference).enumerate() {
+                        let g = g.as_ref().unwrap();
+                        assert!(
+                            !g.scalar,
+                            "{baseline:?} {level:?}, noisy {noisy}: scenario {i} fell back"
+                        );
+                        assert!(
+                            same(g, r),
+                            "{baseline:?} {level:?}, noisy {noisy}, scenario {i}:\n{g:?}\n{r:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The GLR's kernel is not the sequential one: on the same scenarios the two stages give
+/// different metrics (so a kernel that ignored the stage would fail the test above only
+/// if the scalar path did too).
+#[test]
+fn the_glr_and_sequential_stages_give_different_metrics() {
+    let ground = common::synthetic_quake(3, 16.0, 0.01, 3.0);
+    let sequential = SweepSetup {
+        ground: &ground,
+        model: IsolatorParams::default(),
+        gains: DetectorGains::default(),
+        lag: 20,
+        settings: SequentialSettings::default(),
+        stage: SweepStage::Sequential,
+        dt: 1e-3,
+    };
+    let glr = SweepSetup {
+        stage: SweepStage::Glr(GlrSettings::default()),
+        ..sequential.clone()
+    };
+    let cases = scenarios(4.0, 10.0, true);
+    let a = sweep_with(&sequential, &cases, Some(1), Dispatch::best()).unwrap();
+    let b = sweep_with(&glr, &cases, Some(1), Dispatch::best()).unwrap();
+    let differ = a
+        .iter()
+        .zip(&b)
+        .filter(|(a, b)| !same(a.as_ref().unwrap(), b.as_ref().unwrap()))
+        .count();
+    assert!(differ > cases.len() / 2, "only {differ} scenarios differ");
+}
+
 #[test]
 fn a_diverging_lane_is_rerun_on_the_scalar_path_and_reports_its_error() {
     let ground = common::synthetic_quake(5, 12.0, 0.01, 3.0);
@@ -124,6 +217,7 @@ fn a_diverging_lane_is_rerun_on_the_scalar_path_and_reports_its_error() {
         gains: DetectorGains::default(),
         lag: 20,
         settings: SequentialSettings::default(),
+        stage: SweepStage::Sequential,
         dt: 1e-3,
     };
     let mut cases = scenarios(3.0, 6.0, true);
@@ -160,6 +254,7 @@ fn a_level_the_processor_lacks_and_zero_threads_are_refused() {
         gains: DetectorGains::default(),
         lag: 20,
         settings: SequentialSettings::default(),
+        stage: SweepStage::Sequential,
         dt: 1e-3,
     };
     let e = sweep_with(&setup, &[], Some(0), Dispatch::Baseline).unwrap_err();

@@ -129,6 +129,7 @@ pub fn sweep<'py>(
         gains: gains_or_default(gains),
         lag,
         settings,
+        stage: mrfault_core::SweepStage::Sequential,
         dt,
     };
     let results = py

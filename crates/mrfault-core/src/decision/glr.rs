@@ -719,6 +719,25 @@ impl DecisionStage for GlrTest {
         let Some(row) = self.integral.push(input.x, input.v, input.w_hat) else {
             return Decision::UNDETERMINED;
         };
+        self.decide_row(row)
+    }
+
+    fn reset(&mut self) {
+        self.integral.reset();
+        self.ring.fill(IntegralRow::default());
+        self.prefix.fill([0.0; 10]);
+        self.head = 0;
+        self.state = GlrState::default();
+    }
+}
+
+impl GlrTest {
+    /// The decision on a row of eq (I1) built outside the stage (the sweep's lanes build
+    /// eight samples' rows at once, [`IntegralRegression`] over `F64x8`): what
+    /// [`DecisionStage::decide`] does once its own regression has made the row. The
+    /// stage's own regression is then left untouched.
+    #[inline]
+    pub(crate) fn decide_row(&mut self, row: IntegralRow) -> Decision {
         self.take_in(row);
         if self.state.rows < self.warmup_rows {
             return Decision::UNDETERMINED;
@@ -749,14 +768,6 @@ impl DecisionStage for GlrTest {
             self.hold_sizes(longest);
         }
         self.decision()
-    }
-
-    fn reset(&mut self) {
-        self.integral.reset();
-        self.ring.fill(IntegralRow::default());
-        self.prefix.fill([0.0; 10]);
-        self.head = 0;
-        self.state = GlrState::default();
     }
 }
 

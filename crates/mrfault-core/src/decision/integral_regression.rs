@@ -25,52 +25,75 @@
 //! independent of `Y_k`'s: the statistic's mean is back at 2.0 (measured, 6 runs). That
 //! costs one sample of delay: the row of sample `k - 1` is complete when sample `k` arrives.
 
+use crate::lane::Real;
 use crate::model::bouc_wen::BoucWen;
 
-/// One regression row of eq (I1): the integrated signal and the two instruments.
+/// One regression row of eq (I1): the integrated signal and the two instruments (in
+/// `T`: `f64`, or one row per lane of [`crate::lane::F64x8`] in the sweep).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-pub struct IntegralRow {
+pub struct IntegralRow<T = f64> {
     /// `Y = w_hat - ∫ h(v, w_hat) dt` [-].
-    pub y: f64,
+    pub y: T,
     /// Stiffness regressor `x / D` (the neighbours' mean) [-].
-    pub xs: f64,
+    pub xs: T,
     /// Damping regressor `v / D` (the neighbours' mean) [1/s].
-    pub xd: f64,
+    pub xd: T,
+}
+
+impl IntegralRow<crate::lane::F64x8> {
+    /// Lane `l`'s row.
+    #[inline(always)]
+    pub(crate) fn lane(&self, l: usize) -> IntegralRow {
+        IntegralRow {
+            y: self.y[l],
+            xs: self.xs[l],
+            xd: self.xd[l],
+        }
+    }
 }
 
 /// The evolving state of an [`IntegralRegression`].
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-pub(crate) struct IntegralState {
+pub(crate) struct IntegralState<T = f64> {
     /// Samples taken in.
     pub(crate) seen: u64,
     /// `∫ h dt` up to the last sample.
-    pub(crate) integral: f64,
+    pub(crate) integral: T,
     /// The healthy rate at the last sample.
-    pub(crate) last_rate: f64,
+    pub(crate) last_rate: T,
     /// `Y` of the last sample (its row waits for the next sample's instruments).
-    pub(crate) last_y: f64,
+    pub(crate) last_y: T,
     /// `x`, `v` of the last two samples, newest last.
-    pub(crate) x: [f64; 2],
-    pub(crate) v: [f64; 2],
+    pub(crate) x: [T; 2],
+    pub(crate) v: [T; 2],
 }
 
-/// Builds the rows of eq (I1) sample by sample, allocation-free.
+/// Builds the rows of eq (I1) sample by sample, allocation-free; in `T` (`f64`, or eight
+/// scenarios side by side in the sweep's lanes: the same operations, branch-free, so
+/// every lane's row has the scalar row's bits).
 #[derive(Debug, Clone, PartialEq)]
-pub struct IntegralRegression {
-    law: BoucWen,
-    inv_d: f64,
-    half_dt: f64,
-    pub(crate) state: IntegralState,
+pub struct IntegralRegression<T = f64> {
+    law: BoucWen<T>,
+    inv_d: T,
+    half_dt: T,
+    pub(crate) state: IntegralState<T>,
 }
 
 impl IntegralRegression {
     /// Rows for samples `dt` apart of an isolator with hysteresis law `law` and yield
     /// displacement `d`.
     pub fn new(law: BoucWen, d: f64, dt: f64) -> Self {
+        Self::splat(&law, d, dt)
+    }
+}
+
+impl<T: Real> IntegralRegression<T> {
+    /// The rows of [`IntegralRegression::new`] in every lane of `T` (one model, shared).
+    pub(crate) fn splat(law: &BoucWen, d: f64, dt: f64) -> Self {
         Self {
-            law,
-            inv_d: 1.0 / d,
-            half_dt: 0.5 * dt,
+            law: BoucWen::splat(law),
+            inv_d: T::splat(1.0 / d),
+            half_dt: T::splat(0.5 * dt),
             state: IntegralState::default(),
         }
     }
@@ -83,13 +106,14 @@ impl IntegralRegression {
     /// Takes in one sample's measured `x`, `v` and recovered `w_hat`; returns the row of
     /// the sample before it (none for the first sample).
     #[inline(always)]
-    pub fn push(&mut self, x: f64, v: f64, w_hat: f64) -> Option<IntegralRow> {
+    pub fn push(&mut self, x: T, v: T, w_hat: T) -> Option<IntegralRow<T>> {
         let s = &mut self.state;
         let rate = self.law.rate(v, w_hat);
         if s.seen > 0 {
-            s.integral += self.half_dt * (s.last_rate + rate);
+            s.integral = s.integral + self.half_dt * (s.last_rate + rate);
         }
         let y = w_hat - s.integral;
+        let half = T::splat(0.5);
         let row = match s.seen {
             0 => None,
             // The first row has no earlier neighbour: the next sample alone.
@@ -100,8 +124,8 @@ impl IntegralRegression {
             }),
             _ => Some(IntegralRow {
                 y: s.last_y,
-                xs: 0.5 * (s.x[0] + x) * self.inv_d,
-                xd: 0.5 * (s.v[0] + v) * self.inv_d,
+                xs: half * (s.x[0] + x) * self.inv_d,
+                xd: half * (s.v[0] + v) * self.inv_d,
             }),
         };
         s.x = [s.x[1], x];

@@ -50,6 +50,7 @@ use std::cell::RefCell;
 use rayon::prelude::*;
 
 use crate::decision::alarm::{record_event, AlarmEvent, AlarmTracker};
+use crate::decision::glr::{GlrSettings, GlrTest};
 use crate::decision::monitor::Monitor;
 use crate::decision::sequential::{EstimatedSizes, SequentialSettings, SequentialTest};
 use crate::detector::healthy::BoucWenHealthyModel;
@@ -69,6 +70,7 @@ use crate::offline::simulate::{bouc_wen_bound, plant_substeps, simulate};
 use crate::sample::Measured;
 use crate::sensors::noise::{SensorNoise, SensorNoiseSettings};
 use crate::stages::{DecisionStage, Differentiator};
+use crate::sweep::glr_lanes::{decide_glr_lanes, GlrInputs, GlrLanes, GlrOutputs};
 use crate::sweep::lane_health::LaneHealth;
 #[cfg(target_arch = "x86_64")]
 use crate::sweep::lane_noise::avx2::Avx2Words;
@@ -86,10 +88,23 @@ pub struct SweepSetup<'a> {
     pub gains: DetectorGains,
     /// The differentiator's lag [samples].
     pub lag: usize,
-    /// The decision stage's settings.
+    /// The sequential decision stage's settings.
     pub settings: SequentialSettings,
+    /// The decision stage.
+    pub stage: SweepStage,
     /// Simulation and sampling step [s] (the sensors measure every simulated sample).
     pub dt: f64,
+}
+
+/// The decision stage a sweep scores, as `detect(stage=...)` names it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum SweepStage {
+    /// The sequential test ([`SequentialTest`]) with the setup's `settings`.
+    #[default]
+    Sequential,
+    /// The GLR on the integrated equation ([`GlrTest`]) with these settings (the setup's
+    /// `settings` are then only checked).
+    Glr(GlrSettings),
 }
 
 /// One scenario: the plant, its fault, its sensors and how it is scored.
@@ -215,8 +230,8 @@ pub fn sweep_with(
 }
 
 /// One scenario on the scalar path: [`simulate`], [`SensorNoise::measure`] and
-/// [`detect_with`] (the paper's detector and the sequential test with the setup's
-/// options), then the same reduction. The reference the kernel is tested against, and its fallback.
+/// [`detect_with`] (the paper's detector and the setup's stage with its options), then the
+/// same reduction. The reference the kernel is tested against, and its fallback.
 pub fn score_scalar(setup: &SweepSetup<'_>, scenario: &SweepScenario) -> Result<ScenarioMetrics> {
     let sim = simulate(
         setup.ground,
@@ -227,8 +242,16 @@ pub fn score_scalar(setup: &SweepSetup<'_>, scenario: &SweepScenario) -> Result<
     )?;
     let m = SensorNoise::new(&scenario.noise)?.measure(&sim, 1)?;
     let step = uniform_step(&m.t)?;
-    let monitor = sweep_monitor(setup, step)?;
-    let d = detect_with(&monitor, &m.t, &m.x, &m.v, &m.phi, None)?;
+    let d = match &setup.stage {
+        SweepStage::Sequential => {
+            detect_with(&sweep_monitor(setup, step)?, &m.t, &m.x, &m.v, &m.phi, None)?
+        }
+        SweepStage::Glr(settings) => {
+            let detector = Detector::new(&setup.model, &setup.gains, step, setup.lag)?;
+            let monitor = GlrSweepMonitor::with_stages(detector, settings)?;
+            detect_with(&monitor, &m.t, &m.x, &m.v, &m.phi, None)?
+        }
+    };
     let mut acc = MetricsAccumulator::default();
     acc.start(&scenario.scoring);
     for i in 0..d.len() {
@@ -251,6 +274,10 @@ pub fn score_scalar(setup: &SweepSetup<'_>, scenario: &SweepScenario) -> Result<
 type SweepMonitor =
     Monitor<LyapunovObserver, BoucWenHealthyModel, CubicSplineDifferentiator, SequentialTest>;
 
+/// The same detector with the GLR stage ([`SweepStage::Glr`]).
+type GlrSweepMonitor =
+    Monitor<LyapunovObserver, BoucWenHealthyModel, CubicSplineDifferentiator, GlrTest>;
+
 /// The monitor of `setup` for samples `step` apart.
 fn sweep_monitor(setup: &SweepSetup<'_>, step: f64) -> Result<SweepMonitor> {
     SweepMonitor::with_stages(
@@ -266,6 +293,8 @@ struct Grid {
     /// The detector's step as `detect` derives it from the time column.
     step: f64,
     monitor: SweepMonitor,
+    /// The GLR's lanes when the setup's stage is the GLR (pass 1 then keeps `x`).
+    glr: Option<GlrLanes>,
     /// Whether the detector takes one RK4 step per sample (else: scalar path only).
     lanes_fit: bool,
 }
@@ -285,6 +314,13 @@ impl Grid {
             setup.dt
         };
         let monitor = sweep_monitor(setup, step)?;
+        let glr = match &setup.stage {
+            SweepStage::Sequential => None,
+            SweepStage::Glr(settings) => Some(GlrLanes::new(
+                settings,
+                &monitor.detector().decision_context(),
+            )?),
+        };
         let lanes_fit = monitor.detector().substeps() == 1
             && steps + 1 >= crate::detector::spline::MIN_SPLINE_SAMPLES
             && steps < u32::MAX as usize;
@@ -292,6 +328,7 @@ impl Grid {
             steps,
             step,
             monitor,
+            glr,
             lanes_fit,
         })
     }
@@ -349,6 +386,8 @@ struct Buffers {
     /// `y_hat'` and `w_h'` per sample, in lanes.
     signals: Vec<[F64x8; 2]>,
     v: Vec<F64x8>,
+    /// The measured `x` per sample, in lanes (kept for the GLR only).
+    x: Vec<F64x8>,
     /// Each lane's `w_hat`, contiguous for its spline (written per lane in pass 1: a
     /// strided pass per lane over the samples cost more than the spline).
     w_hat: Box<[Vec<f64>; LANES]>,
@@ -362,7 +401,7 @@ struct Buffers {
 }
 
 /// Alarm events reserved per lane up front (as `detect` reserves them).
-const EVENTS_RESERVED: usize = 16;
+pub(crate) const EVENTS_RESERVED: usize = 16;
 
 thread_local! {
     static BUFFERS: RefCell<Buffers> = RefCell::new(Buffers::default());
@@ -414,7 +453,27 @@ fn run_group(
                 }
                 let scoring: [Option<&Scoring>; LANES] =
                     std::array::from_fn(|l| group.get(l).map(|s| &s.scoring));
-                let decided = decide_lanes(dispatch, setup, grid, &scoring, &flagged, buffers);
+                // The seam that chooses the stage.
+                let decided = match &grid.glr {
+                    None => decide_lanes(dispatch, setup, grid, &scoring, &flagged, buffers),
+                    Some(glr) => decide_glr_lanes(
+                        dispatch,
+                        glr,
+                        setup.dt,
+                        &scoring,
+                        &flagged,
+                        &GlrInputs {
+                            x: &buffers.x,
+                            v: &buffers.v,
+                            w_hat: &buffers.w_hat,
+                            signals: &buffers.signals,
+                        },
+                        &mut GlrOutputs {
+                            events: &mut buffers.events,
+                            metrics: &mut buffers.metrics,
+                        },
+                    ),
+                };
                 for (l, metrics) in decided.into_iter().enumerate() {
                     if let Some(metrics) = metrics {
                         out[l] = Some(Ok(metrics));
@@ -571,6 +630,11 @@ fn fused_pass_generic(
     let (dt, steps, len) = (setup.dt, grid.steps, grid.steps + 1);
     buffers.signals.clear();
     buffers.v.clear();
+    buffers.x.clear();
+    let keep_x = grid.glr.is_some();
+    if keep_x {
+        buffers.x.reserve(len);
+    }
     for w in buffers.w_hat.iter_mut() {
         w.clear();
         w.reserve(len);
@@ -617,6 +681,9 @@ fn fused_pass_generic(
             buffers.w_hat[l].push(w_hat[l]);
         }
         buffers.v.push(measured.v);
+        if keep_x {
+            buffers.x.push(measured.x);
+        }
         previous = measured;
         if k == steps {
             break;
