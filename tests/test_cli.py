@@ -895,6 +895,28 @@ def test_evaluate_quick_writes_the_report_the_rows_and_the_curve(tmp_path, capsy
     assert "### Operating characteristic (threshold swept)" in report
 
 
+def test_evaluate_stage_glr_measures_the_glr(tmp_path, capsys):
+    # --stage glr: the grid is mf.evaluate(stage="glr")'s, and the report says so.
+    pd = pytest.importorskip("pandas", reason="mrfault evaluate needs mrfault[evaluate]")
+    path = tmp_path / "quake.AT2"
+    write_at2(path, synthetic_accel(RECORD_DURATION, RECORD_DT, RECORD_PGA_G, SEED), RECORD_DT)
+    out = tmp_path / "report"
+    code, _, err = run(capsys, "evaluate", "--quick", "--records", path, "--out", out,
+                       "--stage", "glr", "--no-roc")
+    assert code == 0, err
+    assert "'stage': 'glr'" in (out / "report.md").read_text()
+    rows = pd.read_csv(out / "scenarios.csv")
+    label = rows["record"].iloc[0]
+    faults = [(k, d) for k, d in zip(rows["kind"], rows["delta_a"]) if k != "healthy"]
+    expected = mf.evaluate([(label, mf.records.read_at2(str(path)))], faults=faults,
+                           stage="glr")
+    csv_digits = 1e-12  # scenarios.csv prints floats to 17 digits: a round trip, no more
+    np.testing.assert_allclose(rows["delay"], expected["delay"], rtol=csv_digits)
+    assert rows["detected"].any()
+    code, _, err = run(capsys, "evaluate", "--stage", "cusum", "--out", tmp_path)
+    assert code == 2 and "invalid choice: 'cusum'" in err
+
+
 def test_evaluate_refuses_a_bad_process_count(tmp_path, capsys):
     code, _, err = run(capsys, "evaluate", "--processes", "0", "--out", tmp_path)
     assert_one_line_error(code, err, "--processes must be >= 1")

@@ -76,3 +76,60 @@ def test_bad_kernel_arguments_are_named() -> None:
         _core._sweep(RECORD, [], dispatch="sse9")
     with pytest.raises(mf.ParameterError, match="threads"):
         _core._sweep(RECORD, [], threads=0)
+
+
+@pytest.mark.parametrize("baseline", ["model", "learned"])
+def test_the_glr_stage_through_the_kernel_equals_the_scalar_path(
+    monkeypatch: pytest.MonkeyPatch, baseline: str
+) -> None:
+    # stage="glr": the integral rows in the kernel's lanes, the test per lane; the rows
+    # must be the scalar path's (mf.detect(stage="glr") and _score), faulty and healthy.
+    grid = dict(GRID, noise=[evaluation.DEFAULT_NOISE], mismatch=[None], stage="glr",
+                baseline=baseline)
+    fused = mf.evaluate([RECORD], **grid)
+    scalar = _scalar(monkeypatch, **grid)
+    assert len(fused) == 5 * 2
+    assert (fused["kind"] == "healthy").sum() == 2
+    # The grid exercises the GLR's metrics: detections with delays, the event's kind.
+    assert fused["detected"].any() and np.isfinite(fused["delay"]).any()
+    assert fused["event_kind_right"].fillna(False).astype(bool).any()
+    pd.testing.assert_frame_equal(fused, scalar, check_exact=True)
+    # ... and they are the GLR's, not the sequential stage's.
+    sequential = mf.evaluate([RECORD], **dict(grid, stage="sequential", baseline="model"))
+    assert not fused["delay"].equals(sequential["delay"])
+
+
+def test_the_kernel_runs_the_glr_in_lanes_not_on_the_scalar_path() -> None:
+    noise = mf.SensorNoise(x=1e-4, v=1e-3, phi=1e3, seed=7)
+    scenarios = [
+        (None, fault, noise, 5.0, 6.0, 3.0, 0.5)
+        for fault in (None, mf.Fault.stiffness(delta_a=-0.05, start=5.0, end=11.0),
+                      mf.Fault.damping(delta_a=0.05, start=5.0, end=11.0))
+    ]
+    for level in _core._sweep_levels():
+        metrics = _core._sweep(RECORD, scenarios, stage="glr", dispatch=level)
+        assert [m[-1] for m in metrics] == [False] * 3, level  # the path flag
+        assert metrics[1][1] and metrics[2][1], metrics  # both faults detected
+    with pytest.raises(mf.ParameterError, match="stage"):
+        _core._sweep(RECORD, scenarios, stage="cusum")
+    with pytest.raises(mf.ParameterError, match="false_alarm_interval"):
+        _core._sweep(RECORD, scenarios, stage="glr", false_alarm_interval=0.5)
+
+
+def test_evaluate_roc_sweeps_the_glr_false_alarm_interval() -> None:
+    # With stage="glr" the ROC's thresholds are false_alarm_interval values: each point
+    # is evaluate's grid at that interval.
+    grid = dict(faults=[("stiffness", -0.05)], seeds=1, onset=5.0, duration=6.0,
+                stage="glr")
+    roc = mf.evaluate_roc([RECORD], [10.0, 1e5], **grid)
+    assert sorted(roc["threshold"].unique()) == [10.0, 1e5]
+    for interval in (10.0, 1e5):
+        summary = mf.evaluate_summary(
+            mf.evaluate([RECORD], false_alarm_interval=interval, **grid)
+        )
+        row = roc[roc["threshold"] == interval].iloc[0]
+        alarms = summary.false_alarms.iloc[0]
+        assert row["false_alarm_events"] == alarms["false_alarm_events"]
+        assert row["median_delay"] == summary.detection["median_delay"].iloc[0]
+    with pytest.raises(mf.InputError, match="false_alarm_interval"):
+        mf.evaluate_roc([RECORD], [10.0], false_alarm_interval=100.0, **grid)

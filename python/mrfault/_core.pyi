@@ -2667,6 +2667,9 @@ def _sweep(
     confirm: float | None = None,
     regression: Literal["equation-error", "paper"] | None = None,
     acceleration: Literal["velocity", "observer"] | None = None,
+    stage: Literal["sequential", "glr"] | None = None,
+    false_alarm_interval: float | None = None,
+    baseline: Literal["model", "learned"] | None = None,
     threads: int | None = None,
     dispatch: Literal["baseline", "avx2", "avx512"] | None = None,
 ) -> list[
@@ -2675,8 +2678,9 @@ def _sweep(
     """Runs scenarios of one record through the fused kernel (simulation at ``dt``, sensors
     on every sample, ``detect``'s stages and options; an option left None takes the
     core's default, as ``detect``'s) and returns each one's metrics as
-    ``mrfault.evaluation`` scores them. Raises the first failing scenario's error, as the
-    scalar path would.
+    ``mrfault.evaluation`` scores them; ``stage``, ``false_alarm_interval`` and ``baseline``
+    choose the decision stage as ``detect``'s do (the GLR's rows in lanes, its test per
+    lane). Raises the first failing scenario's error, as the scalar path would.
     """
 def _sweep_levels() -> list[str]:
     """The kernel's dispatch levels this processor has, baseline first."""

@@ -34,7 +34,8 @@ Scoring (the rules of ``benches/eval_noise.py``):
 
 Scenarios at the simulation's rate run through the core's fused sweep kernel (one call per
 record and chunk: eight scenarios in SIMD lanes, scored in Rust by the same rules, the same
-bits); other rates through the functions named above.
+bits), with either decision stage (``stage="sequential"`` or ``stage="glr"``, as
+:func:`mrfault.detect` takes it); other rates through the functions named above.
 
 Scenarios are shipped to an executor in chunks of plain data (a record's samples, the
 parameters, numbers and dicts) to top-level functions, so any
@@ -600,7 +601,8 @@ def evaluate(
         Show a tqdm progress bar over the chunks (if tqdm is installed).
     **decision_options
         Passed to every :func:`mrfault.detect` call (``threshold``, ``memory``,
-        ``confirm``, ...).
+        ``confirm``, ..., and the stage: ``stage="glr"`` with its ``false_alarm_interval``
+        and ``baseline`` measures the GLR, in the kernel as on the scalar path).
 
     Returns
     -------

@@ -160,11 +160,15 @@ def evaluate_roc(records: Any, thresholds: Iterable[float], **evaluate_options: 
     records : list
         As for :func:`mrfault.evaluate`.
     thresholds : list of float
-        Thresholds on |dA| (both kinds), each finite and > 0; duplicates run once.
+        The setting swept, each finite and > 0; duplicates run once. For the sequential
+        stage (the default) thresholds on |dA| (both kinds); with ``stage="glr"`` the
+        GLR's ``false_alarm_interval`` [s] (each > 1), the mean time between false alarms
+        its thresholds are derived from (docs/decision-stages.md, eq G2).
     **evaluate_options
         Any other argument of :func:`mrfault.evaluate` (``faults``, ``noise``, ``seeds``,
-        ``rates``, ``executor``, decision options...), the same for every threshold;
-        ``healthy`` must stay True (the false-alarm runs) and ``threshold`` is this
+        ``rates``, ``executor``, decision options, ``stage``...), the same for every
+        threshold; ``healthy`` must stay True (the false-alarm runs) and the swept
+        setting (``threshold``, or ``false_alarm_interval`` with ``stage="glr"``) is this
         function's to set.
 
     Returns
@@ -175,13 +179,14 @@ def evaluate_roc(records: Any, thresholds: Iterable[float], **evaluate_options: 
     Raises
     ------
     ParameterError, InputError
-        A bad threshold, ``threshold=`` or ``healthy=False`` given, or what
+        A bad threshold, the swept setting or ``healthy=False`` given, or what
         :func:`mrfault.evaluate` raises.
     """
     chosen = _thresholds(thresholds)
-    if "threshold" in evaluate_options:
+    swept = "false_alarm_interval" if evaluate_options.get("stage") == "glr" else "threshold"
+    if swept in evaluate_options:
         raise InputError(
-            "`threshold` is set by `thresholds`: give the list there", "threshold",
+            f"`{swept}` is set by `thresholds`: give the list there", swept,
             "set by thresholds",
         )
     if evaluate_options.get("healthy", True) is not True:
@@ -190,7 +195,7 @@ def evaluate_roc(records: Any, thresholds: Iterable[float], **evaluate_options: 
             "healthy",
             "must be True",
         )
-    frames = {h: evaluate(records, threshold=h, **evaluate_options) for h in chosen}
+    frames = {h: evaluate(records, **{swept: h}, **evaluate_options) for h in chosen}
     return roc_table(frames)
 
 

@@ -2,12 +2,12 @@
 //! entry is `mf.evaluate`).
 
 use mrfault_core::{
-    sweep_with, Dispatch, Error, ScenarioMetrics, Scoring, SequentialSettings, SweepScenario,
-    SweepSetup,
+    sweep_with, Dispatch, Error, GlrSettings, ScenarioMetrics, Scoring, SequentialSettings,
+    SweepScenario, SweepSetup, SweepStage,
 };
 use pyo3::prelude::*;
 
-use crate::decision_options::DecisionOptions;
+use crate::decision_options::{DecisionOptions, StageChoice, StageOptions};
 use crate::errors::{to_py_err, type_error, OrRaise};
 use crate::fault::PyFault;
 use crate::ground_motion::PyGroundMotion;
@@ -45,10 +45,11 @@ type MetricsTuple = (
 /// Runs scenarios of one record through the fused kernel (simulation at ``dt``, sensors
 /// on every sample, ``detect``'s stages and options; an option left None takes the
 /// core's default, as ``detect``'s) and returns each one's metrics as
-/// ``mrfault.evaluation`` scores them. Raises the first failing scenario's error, as the
-/// scalar path would.
+/// ``mrfault.evaluation`` scores them; ``stage``, ``false_alarm_interval`` and ``baseline``
+/// choose the decision stage as ``detect``'s do (the GLR's rows in lanes, its test per
+/// lane). Raises the first failing scenario's error, as the scalar path would.
 #[pyfunction]
-#[pyo3(name = "_sweep", signature = (ground_motion, scenarios, *, params=None, gains=None, dt=1e-3, lag=20, memory=None, threshold=None, min_velocity=None, smoothing=None, warmup=None, confirm=None, regression=None, acceleration=None, threads=None, dispatch=None))]
+#[pyo3(name = "_sweep", signature = (ground_motion, scenarios, *, params=None, gains=None, dt=1e-3, lag=20, memory=None, threshold=None, min_velocity=None, smoothing=None, warmup=None, confirm=None, regression=None, acceleration=None, stage=None, false_alarm_interval=None, baseline=None, threads=None, dispatch=None))]
 #[allow(clippy::too_many_arguments)] // detect's keyword options
 pub fn sweep<'py>(
     py: Python<'py>,
@@ -66,13 +67,16 @@ pub fn sweep<'py>(
     confirm: Option<f64>,
     regression: Option<String>,
     acceleration: Option<String>,
+    stage: Option<String>,
+    false_alarm_interval: Option<f64>,
+    baseline: Option<String>,
     threads: Option<usize>,
     dispatch: Option<String>,
 ) -> PyResult<Vec<MetricsTuple>> {
     // Unset options take the core's defaults, which `detect`'s keywords repeat: the kernel
     // cannot drift from `detect` when a default changes.
     let defaults = SequentialSettings::default();
-    let settings = DecisionOptions {
+    let options = DecisionOptions {
         memory: memory.unwrap_or(defaults.memory),
         threshold,
         min_velocity: min_velocity.unwrap_or(defaults.min_velocity),
@@ -81,8 +85,19 @@ pub fn sweep<'py>(
         confirm: confirm.unwrap_or(defaults.confirm),
         regression,
         acceleration,
-    }
-    .settings(py)?;
+    };
+    let settings = options.settings(py)?;
+    let stage = match (StageOptions {
+        stage,
+        false_alarm_interval: false_alarm_interval
+            .unwrap_or(GlrSettings::default().false_alarm_interval),
+        baseline,
+    })
+    .choice(py, &options)?
+    {
+        StageChoice::Sequential => SweepStage::Sequential,
+        StageChoice::Glr(glr) => SweepStage::Glr(glr),
+    };
     let dispatch = match dispatch.as_deref() {
         None => Dispatch::best(),
         Some("baseline") => Dispatch::Baseline,
@@ -129,7 +144,7 @@ pub fn sweep<'py>(
         gains: gains_or_default(gains),
         lag,
         settings,
-        stage: mrfault_core::SweepStage::Sequential,
+        stage,
         dt,
     };
     let results = py

@@ -8,6 +8,7 @@ Files are read and written by :mod:`mrfault.io`.
 from __future__ import annotations
 
 import argparse
+import inspect as _inspect
 import math as _math
 import os as _os
 import sys as _sys
@@ -440,6 +441,12 @@ EVALUATE_MIN_PGA = 0.1
 #: the default.
 EVALUATE_ROC_THRESHOLDS = (0.002, 0.005, 0.01, 0.015, 0.05)
 
+#: ``mrfault evaluate --stage glr``'s operating characteristic: the GLR's
+#: false_alarm_interval [s] swept (eq G2 of docs/decision-stages.md), from where false
+#: alarms show in an hour of shaking to well beyond it.
+EVALUATE_ROC_INTERVALS = (10.0, 100.0, 1000.0, 1e5)
+
+
 
 def _roc_faults(sizes: dict[str, tuple[float, ...]]) -> list[tuple[str, float]]:
     """The ROC's faults: the two smallest sizes of each kind, where the threshold matters."""
@@ -453,7 +460,7 @@ def evaluate(args: argparse.Namespace) -> int:
 
     from mrfault.evaluation import DEFAULT_NOISE
 
-    from .evaluate_report import labelled_summary, write_report
+    from .evaluate_report import THRESHOLD_LABEL, labelled_summary, write_report
 
     mf = _mf()
     if args.processes < 1:
@@ -477,8 +484,19 @@ def evaluate(args: argparse.Namespace) -> int:
         for name, *_ in DECISION_FLAGS
         if getattr(args, f"decision_{name}") is not None
     }
+    if args.stage is not None:
+        settings["stage"] = args.stage
+    glr = args.stage == "glr"
+    # What the operating characteristic sweeps: the threshold on |dA|, or the GLR's
+    # false-alarm interval (its default, mrfault.detect's).
+    interval = _inspect.signature(mf.detect).parameters["false_alarm_interval"].default
+    swept, swept_default, swept_grid = (
+        ("false_alarm_interval", float(interval), EVALUATE_ROC_INTERVALS)
+        if glr
+        else ("threshold", DEFAULT_THRESHOLD, EVALUATE_ROC_THRESHOLDS)
+    )
     roc_thresholds = (
-        [] if args.no_roc else sorted(set(args.roc_thresholds or EVALUATE_ROC_THRESHOLDS))
+        [] if args.no_roc else sorted(set(args.roc_thresholds or swept_grid))
     )
     if any(not (_math.isfinite(h) and h > 0) for h in roc_thresholds):
         raise CliError("--roc-thresholds must be finite and > 0")
@@ -506,8 +524,8 @@ def evaluate(args: argparse.Namespace) -> int:
         grid_seconds = time.perf_counter() - started
         roc = None
         if roc_thresholds:
-            own = settings.get("threshold")
-            options = {k: v for k, v in settings.items() if k != "threshold"}
+            own = settings.get(swept)
+            options = {k: v for k, v in settings.items() if k != swept}
             frames = {}
             for h in roc_thresholds:
                 if own is not None and h == own:
@@ -518,12 +536,12 @@ def evaluate(args: argparse.Namespace) -> int:
                     seeds=seeds,
                     executor=pool,
                     chunk_size=chunk(roc_faults),
-                    threshold=h,
+                    **{swept: h},
                     **options,
                 )
             # The grid itself is the ROC's point at its own threshold (the default if
             # none was given): its rows of the ROC's faults, no second run.
-            own_h = own if own is not None else DEFAULT_THRESHOLD
+            own_h = own if own is not None else swept_default
             frames[own_h] = frame[_healthy_or(frame, roc_faults)]
             roc = mf.roc_table(frames)
     finally:
@@ -546,16 +564,19 @@ def evaluate(args: argparse.Namespace) -> int:
         f"{grid_seconds:.1f} s on {args.processes} process(es); with the operating "
         f"characteristic, {seconds:.1f} s in all."
     )
+    swept_text = "s of false_alarm_interval (the GLR's)" if glr else "on |dA| (both kinds)"
     roc_grid = (
         f"The same records, seeds and noise, healthy runs and faults "
         f"{', '.join(f'{k} {d:+g}' for k, d in roc_faults)}, at thresholds "
-        f"{', '.join(f'{h:g}' for h in sorted(roc['threshold'].unique()))} on |dA| "
-        f"(both kinds); other decision options as above."
+        f"{', '.join(f'{h:g}' for h in sorted(roc['threshold'].unique()))} {swept_text}; "
+        f"other decision options as above."
         if roc is not None
         else ""
     )
     noise = [DEFAULT_NOISE]  # the grid's one setting (evaluate's default)
-    for path in write_report(out, heading, grid, frame, summary, roc, roc_grid, noise):
+    swept_label = "false_alarm_interval [s]" if glr else THRESHOLD_LABEL
+    for path in write_report(out, heading, grid, frame, summary, roc, roc_grid, noise,
+                             swept_label):
         note(f"wrote {path}")
     print(labelled_summary(summary, noise).to_markdown())
     return EXIT_OK

@@ -218,7 +218,11 @@ def delay_curve(frame: Any, path: Path) -> bool:
     return True
 
 
-def roc_figure(roc: Any) -> Any:
+#: The x axis of the operating characteristic: what its ``threshold`` column holds.
+THRESHOLD_LABEL = "threshold on |dA| [-]"
+
+
+def roc_figure(roc: Any, swept: str = THRESHOLD_LABEL) -> Any:
     """The operating characteristic against the threshold: false alarms per healthy hour
     above, detection probability of each fault size below.
 
@@ -229,6 +233,9 @@ def roc_figure(roc: Any) -> Any:
     ----------
     roc : pandas.DataFrame
         What :func:`mrfault.roc_table` returned.
+    swept : str, optional
+        The x axis's label: what the ``threshold`` column holds (the GLR's sweep holds
+        its ``false_alarm_interval``).
 
     Returns
     -------
@@ -272,16 +279,16 @@ def roc_figure(roc: Any) -> Any:
     bottom.set_xticks(sorted(roc["threshold"].unique()))
     bottom.xaxis.set_major_formatter(FormatStrFormatter("%g"))
     bottom.xaxis.set_minor_formatter(NullFormatter())
-    bottom.set_xlabel("threshold on |dA| [-]")
+    bottom.set_xlabel(swept)
     bottom.legend(fontsize=8)
     for ax in (top, bottom):
         ax.grid(True, alpha=0.3)
     return fig
 
 
-def roc_curve(roc: Any, path: Path) -> bool:
+def roc_curve(roc: Any, path: Path, swept: str = THRESHOLD_LABEL) -> bool:
     """:func:`roc_figure` as a PNG; False without matplotlib or rows."""
-    fig = roc_figure(roc)
+    fig = roc_figure(roc, swept)
     if fig is None:
         return False
     _save(_pyplot(), fig, path)
@@ -298,10 +305,11 @@ def _roc_markdown(roc: Any) -> str:
 
 
 def write_report(out: Path, heading: str, grid: str, frame: Any, summary: Any,
-                 roc: Any, roc_grid: str, noise: Any = (None,)) -> list[Path]:
+                 roc: Any, roc_grid: str, noise: Any = (None,),
+                 swept: str = THRESHOLD_LABEL) -> list[Path]:
     """``out/report.md`` with the tables and the figures drawn; returns the files
     written (the report last). ``noise`` is the evaluation's list of noise settings: the
-    tables show them, not their indices."""
+    tables show them, not their indices; ``swept`` what the ROC's thresholds are."""
     written = []
     lines = [heading, "", grid, "", labelled_summary(summary, noise).to_markdown()]
     figures = [
@@ -316,7 +324,7 @@ def write_report(out: Path, heading: str, grid: str, frame: Any, summary: Any,
     if roc is not None:
         lines += ["### Operating characteristic (threshold swept)", "", roc_grid, "",
                   _roc_markdown(roc), ""]
-        if roc_curve(roc, out / "roc.png"):
+        if roc_curve(roc, out / "roc.png", swept):
             alt = "false alarms and detection probability against the threshold"
             lines += [f"![{alt}](roc.png)", ""]
             written.append(out / "roc.png")

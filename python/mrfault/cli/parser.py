@@ -528,6 +528,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=1,
         help="worker processes (a ProcessPoolExecutor; default: %(default)s, in this process)",
     )
+    ev.add_argument(
+        "--stage",
+        choices=("sequential", "glr"),
+        default=None,
+        help="the decision stage measured (default: mrfault.detect's, sequential); with "
+        "glr the operating characteristic sweeps its false_alarm_interval [s] (--roc-"
+        "thresholds then lists intervals; default: 10 100 1000 1e5 and the grid's own)",
+    )
     _add_decision_flags(ev)
     ev.set_defaults(command_name="evaluate")
 

@@ -23,8 +23,10 @@ use crate::error::Result;
 use crate::lane::{F64x8, Real, LANES};
 use crate::model::bouc_wen::BoucWen;
 use crate::stages::{Decision, DecisionContext, DecisionStage};
-use crate::sweep::kernel::Dispatch;
-use crate::sweep::scenario_metrics::{MetricsAccumulator, ScenarioMetrics, Scoring};
+use crate::sweep::dispatch::Dispatch;
+use crate::sweep::scenario_metrics::{
+    MetricsAccumulator, ScenarioMetrics, Scoring, EVENTS_RESERVED,
+};
 
 /// How much larger than `max |w_hat| / dt` the spline's slopes can be, at the very most.
 /// The not-a-knot slopes solve a tridiagonal system whose right side is `3 / dt` times
@@ -152,7 +154,7 @@ fn decide_generic(
     let mut alarms: [AlarmTracker; LANES] = std::array::from_fn(|_| AlarmTracker::default());
     for l in 0..LANES {
         out.events[l].clear();
-        out.events[l].reserve(crate::sweep::kernel::EVENTS_RESERVED);
+        out.events[l].reserve(EVENTS_RESERVED);
         if let Some(scoring) = scoring[l] {
             out.metrics[l].start(scoring);
             out.metrics[l].reserve(len);

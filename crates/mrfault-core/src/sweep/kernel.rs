@@ -70,12 +70,15 @@ use crate::offline::simulate::{bouc_wen_bound, plant_substeps, simulate};
 use crate::sample::Measured;
 use crate::sensors::noise::{SensorNoise, SensorNoiseSettings};
 use crate::stages::{DecisionStage, Differentiator};
+pub use crate::sweep::dispatch::Dispatch;
 use crate::sweep::glr_lanes::{decide_glr_lanes, GlrInputs, GlrLanes, GlrOutputs};
 use crate::sweep::lane_health::LaneHealth;
 #[cfg(target_arch = "x86_64")]
 use crate::sweep::lane_noise::avx2::Avx2Words;
 use crate::sweep::lane_noise::{LaneNoise, CHUNK};
-use crate::sweep::scenario_metrics::{MetricsAccumulator, ScenarioMetrics, Scoring};
+use crate::sweep::scenario_metrics::{
+    MetricsAccumulator, ScenarioMetrics, Scoring, EVENTS_RESERVED,
+};
 
 /// What every scenario of a sweep shares: the record, the detector and its rate.
 #[derive(Debug, Clone)]
@@ -118,50 +121,6 @@ pub struct SweepScenario {
     pub noise: SensorNoiseSettings,
     /// The scoring rules.
     pub scoring: Scoring,
-}
-
-/// Which build of the fused pass runs; every level gives the same bits.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Dispatch {
-    /// The crate's target (SSE2 on x86-64): two lanes per instruction.
-    Baseline,
-    /// AVX2: four lanes per instruction.
-    Avx2,
-    /// AVX-512F: eight lanes per instruction.
-    Avx512,
-}
-
-impl Dispatch {
-    /// The levels this processor can run, baseline first.
-    pub fn available() -> Vec<Dispatch> {
-        let mut out = vec![Dispatch::Baseline];
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                out.push(Dispatch::Avx2);
-            }
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                out.push(Dispatch::Avx512);
-            }
-        }
-        out
-    }
-
-    /// The widest level available.
-    pub fn best() -> Dispatch {
-        *Self::available()
-            .last()
-            .expect("the baseline is always there")
-    }
-
-    /// Its name: `"baseline"`, `"avx2"` or `"avx512"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Dispatch::Baseline => "baseline",
-            Dispatch::Avx2 => "avx2",
-            Dispatch::Avx512 => "avx512",
-        }
-    }
 }
 
 /// [`sweep_with`] at the widest dispatch level available.
@@ -399,9 +358,6 @@ struct Buffers {
     events: Box<[Vec<AlarmEvent>; LANES]>,
     metrics: Box<[MetricsAccumulator; LANES]>,
 }
-
-/// Alarm events reserved per lane up front (as `detect` reserves them).
-pub(crate) const EVENTS_RESERVED: usize = 16;
 
 thread_local! {
     static BUFFERS: RefCell<Buffers> = RefCell::new(Buffers::default());

@@ -5,6 +5,7 @@
 //! [`kernel`] dispatches at run time (baseline, AVX2, AVX-512F) and falls back to the
 //! scalar path for a lane that diverges; every lane equals the scalar path bit for bit.
 
+pub(crate) mod dispatch;
 pub(crate) mod glr_lanes;
 pub mod kernel;
 pub(crate) mod lane_health;

@@ -23,6 +23,9 @@ use crate::decision::alarm::AlarmEvent;
 use crate::decision::verdict::Verdict;
 use crate::model::fault::FaultKind;
 
+/// Alarm events reserved per lane up front (as `detect` reserves them).
+pub(crate) const EVENTS_RESERVED: usize = 16;
+
 /// How a scenario is scored: its fault window and the evaluation's rules.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Scoring {
