@@ -172,6 +172,13 @@ def checkpoint_with(offset: int, value: bytes) -> bytes:
 
 
 PARAMETER_ERRORS = [
+    # The lead-rubber bearing's data-sheet quantities (mf.bearings).
+    case(
+        "bearings.lead_rubber_bearing",
+        lambda: mf.bearings.lead_rubber_bearing(yield_displacement=0.0),
+        mf.ParameterError,
+        "yield_displacement",
+    ),
     # IsolatorParams: every bound of docs/method.md section 1, NaN and +-inf.
     case("IsolatorParams", lambda: mf.IsolatorParams(m=0.0), mf.ParameterError, "`m` = 0"),
     case("IsolatorParams", lambda: mf.IsolatorParams(m=-1.0), mf.ParameterError, "`m` = -1"),
