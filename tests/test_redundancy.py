@@ -26,13 +26,13 @@ def quake():
     return mf.records.el_centro()
 
 
-def _measure(quake, fault=None, gain=None, seed=0):
+def _measure(quake, fault=None, gain=None, seed=0, delay=DELAY):
     sim = mf.simulate(quake, fault=fault)
     noise = mf.SensorNoise(**NOISE, seed=seed)
     x, _v, phi = noise.apply(sim)
     a_ground, a_base, _ = noise.accelerations(sim)
     t = np.asarray(sim.t)
-    onset = ev.arias_quarter(np.asarray(quake.accel), quake.dt) + DELAY
+    onset = ev.arias_quarter(np.asarray(quake.accel), quake.dt) + delay
     after = t >= onset
     if gain is not None:
         channel, g = gain
@@ -69,10 +69,14 @@ def test_isolator_faults_are_named_isolator_and_healthy_runs_are_quiet(quake):
     t, m, onset = _measure(quake, seed=2)
     res = mf.detect(t, **m)
     assert not res.events
+    # Isolator faults from the Arias-quarter onset, as the benches score them: with the
+    # lab set's min_velocity (the redundant set's v is the lab's slope of x), a damping
+    # +0.1 10 s later on El Centro (0.13 m/s rms) is below what the set resolves.
+    _, _, onset = _measure(quake, seed=3, delay=0.0)
     for kind, size, verdict in (("stiffness", -0.1, mf.Verdict.STIFFNESS),
                                 ("damping", 0.1, mf.Verdict.DAMPING)):
         fault = getattr(mf.Fault, kind)(delta_a=size, start=onset, end=onset + 10.0)
-        t, m, _ = _measure(quake, fault=fault, seed=3)
+        t, m, _ = _measure(quake, fault=fault, seed=3, delay=0.0)
         res = mf.detect(t, **m)
         assert not _sensor(res.events), res.events
         assert any(e.kind == verdict and e.raised >= onset for e in res.events), res.events
@@ -112,3 +116,32 @@ def test_alarm_fields_are_checked():
         mf.Alarm(6, 1.0, 1.0, None, 0.02, (0.01, 0.03))
     with pytest.raises(mf.ParameterError, match="sensor"):
         mf.Alarm(1, 1.0, 1.0, None, 0.02, (0.01, 0.03), sensor="phi")
+
+
+def test_the_isolator_verdict_waits_while_the_paths_disagree():
+    # benches/eval_redundancy.py's Loma Prieta 000 run of seed 2 at 200 Hz (noise seed
+    # 1000 * 2 + the record's index 2): a load cell +2 % from the Arias-quarter onset.
+    # The paths disagree within 0.05 s, but the test names the load cell only 2.6 s
+    # later (both paths' gains then stray 0.013 from their commissioned ones, the
+    # model's own misfit as strong shaking begins); before the isolator's verdict waited
+    # for it, a stiffness alarm of +0.05 rose 0.29 s after the change.
+    gm = mf.records.load("loma_prieta_1989_corralitos_000")
+    sim = mf.simulate(gm)
+    noise = mf.SensorNoise(**NOISE, seed=2002)
+    x, _v, phi = noise.apply(sim)
+    a_ground, a_base, _ = noise.accelerations(sim)
+    every = 5
+    t = np.ascontiguousarray(np.asarray(sim.t)[::every])
+    m = {k: np.ascontiguousarray(c[::every]) for k, c in
+         (("x", x), ("phi", phi), ("a_base", a_base), ("a_ground", a_ground))}  # fmt: skip
+    onset = ev.arias_quarter(np.asarray(gm.accel), gm.dt)
+    m["phi"][t >= onset] *= 1.02
+    res = mf.detect(t, **m)
+    sensor = _sensor(res.events)
+    assert sensor and sensor[0].sensor == "phi" and sensor[0].raised > onset + 2.0, sensor
+    assert not _isolator(res.events), res.events
+    # The streaming monitor holds the same way.
+    mon = mf.Monitor(dt=float(t[1] - t[0]), channels=("x", "phi", "a_base", "a_ground"))
+    mon.update_many(**m)
+    assert [e.sensor for e in _sensor(mon.events)] == ["phi"]
+    assert not _isolator(mon.events), mon.events

@@ -40,6 +40,8 @@ __all__ = [
     "ACCELEROMETER_THRESHOLD",
     "LAB_MIN_VELOCITY",
     "__version__",
+    "_decision_defaults",
+    "_detect_held",
     "_merge_sensor_alarms",
     "_observer_inputs",
     "_redundant_inputs",
@@ -1660,7 +1662,8 @@ class Monitor:
         window-limited GLR on the integrated equation, which needs no derivative, raises
         ``Verdict.FAULT`` first and names the kind when the data separate the two
         (docs/decision-stages.md). The GLR reads `min_velocity` and `warmup` and
-        ignores the sequential test's other options; it takes no `damper`.
+        ignores the sequential test's other options; it takes every sensor set
+        (`channels`, the redundant set's sensor test before it) and no `damper`.
     false_alarm_interval : float, default 3.15e7
         ``stage="glr"``: the mean time [s] between false alarms its thresholds guarantee
         at least (one year by default), > 1.
@@ -1927,7 +1930,8 @@ class Monitor:
             With ``stage="glr", baseline="learned"``: keep the learned baseline, so that
             the next record (the next earthquake) is tested against it from its first
             rows on (the monitor may have been restored from a checkpoint of the earlier
-            one). Ignored by the other stages.
+            one); a sensor front end, and the redundant set's sensor test, start afresh.
+            Ignored by the other stages.
         """
     def to_bytes(self) -> bytes:
         """The monitor's complete state as bytes (a versioned, checksummed checkpoint), with
@@ -2289,6 +2293,33 @@ def simulate(
     >>> len(sim), float(sim.t[-1])
     (5001, 5.0)
     """
+def _detect_held(
+    t: npt.ArrayLike,
+    x: npt.ArrayLike,
+    v: npt.ArrayLike,
+    phi: npt.ArrayLike,
+    hold: Sequence[bool],
+    *,
+    params: IsolatorParams | None = None,
+    gains: DetectorGains | None = None,
+    dt: float | None = None,
+    lag: int = 20,
+    memory: float = 0.3,
+    threshold: _Threshold | None = None,
+    min_velocity: float = 0.01,
+    smoothing: float = 3.0,
+    warmup: float = 0.5,
+    confirm: float = 0.05,
+    regression: Literal["equation-error", "paper"] | None = None,
+    acceleration: Literal["velocity", "observer"] | None = None,
+    stage: Literal["sequential", "glr"] | None = None,
+    false_alarm_interval: float = 3.15e7,
+    baseline: Literal["model", "learned"] | None = None,
+) -> Detection:
+    """:func:`detect` of the redundant set's trusted path with the decision stage holding
+    where `hold` is true (internal: :func:`mrfault.detect` given ``x, phi, a_base,
+    a_ground``; the isolator's verdict waits while the force paths are in dispute).
+    """
 def _merge_sensor_alarms(
     res: Detection, sensor_open: Sequence[bool], alarms: Sequence[Alarm]
 ) -> Detection:
@@ -2312,11 +2343,19 @@ def _redundant_inputs(
     floors: int = 0,
     masses: npt.ArrayLike | None = None,
     false_alarm_interval: float = 3.15e7,
-) -> tuple[_FloatArray, _FloatArray, _FloatArray, npt.NDArray[np.bool_], list[Alarm]]:
+) -> tuple[
+    _FloatArray, _FloatArray, _FloatArray, npt.NDArray[np.bool_], npt.NDArray[np.bool_], list[Alarm]
+]:
     """The redundant set's detector inputs over a record (internal: :func:`mrfault.detect`
     given ``x, phi, a_base, a_ground``): ``x``, ``v`` (the least-squares slope of ``x``),
-    the trusted path's ``phi``, whether a sensor alarm was open at each sample, and the
-    sensor alarms.
+    the trusted path's ``phi``, whether a sensor alarm was open at each sample, where the
+    decision stage of lag `lag` holds (the force paths in dispute when the sample is
+    decided), and the sensor alarms.
+    """
+def _decision_defaults(set: str, *, offline: bool) -> tuple[float | None, float | None]:
+    """A sensor set's own decision defaults ``(threshold, min_velocity)`` (internal:
+    :func:`mrfault.detect`; ``Monitor`` reads the same rule), each None where the
+    decision stage keeps its own; `offline` for a whole record, else streaming.
     """
 def _observer_inputs(
     n: int,
@@ -2667,6 +2706,9 @@ def _sweep(
     confirm: float | None = None,
     regression: Literal["equation-error", "paper"] | None = None,
     acceleration: Literal["velocity", "observer"] | None = None,
+    stage: Literal["sequential", "glr"] | None = None,
+    false_alarm_interval: float | None = None,
+    baseline: Literal["model", "learned"] | None = None,
     threads: int | None = None,
     dispatch: Literal["baseline", "avx2", "avx512"] | None = None,
 ) -> list[
@@ -2675,8 +2717,9 @@ def _sweep(
     """Runs scenarios of one record through the fused kernel (simulation at ``dt``, sensors
     on every sample, ``detect``'s stages and options; an option left None takes the
     core's default, as ``detect``'s) and returns each one's metrics as
-    ``mrfault.evaluation`` scores them. Raises the first failing scenario's error, as the
-    scalar path would.
+    ``mrfault.evaluation`` scores them; ``stage``, ``false_alarm_interval`` and ``baseline``
+    choose the decision stage as ``detect``'s do (the GLR's rows in lanes, its test per
+    lane). Raises the first failing scenario's error, as the scalar path would.
     """
 def _sweep_levels() -> list[str]:
     """The kernel's dispatch levels this processor has, baseline first."""

@@ -74,32 +74,36 @@ def detect(
         if lookahead is not None:
             problem = "the redundant set looks no sample ahead"
             raise InputError(f"input `lookahead` is invalid: {problem}", "lookahead", problem)
-        x_in, v_in, phi_in, sensor_open, alarms = _core._redundant_inputs(
+        x_in, v_in, phi_in, sensor_open, held, alarms = _core._redundant_inputs(
             t_arr.size, dt=step, params=params, lag=lag, x=x, phi=phi, a_base=a_base,
             a_ground=a_ground, a_floors=floor_values, floors=floors, masses=masses,
             false_alarm_interval=option["false_alarm_interval"],
         )
-        res = _core.detect(t_arr, x_in, v_in, phi_in, **options)
+        _set_defaults(options, "redundant", True)
+        if options.get("out") is not None:
+            problem = "is not supported with the redundant set (its verdict merges sensor alarms)"
+            raise InputError(f"input `out` is invalid: {problem}", "out", problem)
+        options.pop("out", None)
+        # While the force paths are in dispute the isolator's verdict waits (held).
+        res = _core._detect_held(t_arr, x_in, v_in, phi_in, held, **options)
         return _core._merge_sensor_alarms(res, sensor_open, alarms)
     x_in, v_in, phi_in, _set = _core._observer_inputs(
         t_arr.size, dt=step, params=params, lag=lag, x=x, v=v, phi=phi, a_base=a_base,
         a_ground=a_ground, a_floors=floor_values, floors=floors, masses=masses,
         lookahead=lookahead, offline=drift == "offline",
     )
-    # The derived sets' own defaults, for the noise of their derived v and x
-    # (sensors/lab.rs, sensors/accelerometers.rs); the Monitor applies the same.
-    if _set == "accelerometers":
-        if options.get("threshold") is None:
-            options["threshold"] = _core.ACCELEROMETER_THRESHOLD
-        options.setdefault(
-            "min_velocity",
-            _core.ACCELEROMETER_MIN_VELOCITY
-            if drift == "offline"
-            else _core.ACCELEROMETER_STREAMING_MIN_VELOCITY,
-        )
-    elif _set == "lab":
-        options.setdefault("min_velocity", _core.LAB_MIN_VELOCITY)
+    _set_defaults(options, _set, drift == "offline")
     return _core.detect(t_arr, x_in, v_in, phi_in, **options)
+
+
+def _set_defaults(options: dict, set_name: str, offline: bool) -> None:
+    """The set's own decision defaults where `options` gives none (the core's rule,
+    shared with ``Monitor``: the noise of a derived ``v`` and ``x``)."""
+    threshold, min_velocity = _core._decision_defaults(set_name, offline=offline)
+    if threshold is not None and options.get("threshold") is None:
+        options["threshold"] = threshold
+    if min_velocity is not None:
+        options.setdefault("min_velocity", min_velocity)
 
 
 _SENSOR_PARAMETERS = """a_base, a_ground : array_like, optional

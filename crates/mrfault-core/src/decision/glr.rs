@@ -17,12 +17,14 @@
 //! windows of 0.05, 0.1, 0.2 and 0.4 s ([`WINDOW_SECONDS`]) and the test is their
 //! maximum; an alarm `FAULT` rises when it reaches `h2`.
 //!
-//! **The threshold from a false-alarm rate.** Counting every sample and window as a test
-//! of its own (Bonferroni; the windows overlap, so the true rate is lower), the mean time
-//! between false alarms is at least `tau` when
+//! **The threshold from a false-alarm rate.** Counting every test the stage makes as one
+//! of its own (Bonferroni over the tests actually made: window `w` is tested every
+//! `step_w` rows, [`ONSET_SPACING`]; the windows overlap, so the true rate is lower), the
+//! mean time between false alarms is at least `tau` when
 //!
 //! ```text
-//! (G2)  n_windows exp(-h2 / 2) / dt = 1 / tau,   h2 = 2 ln(n_windows tau / dt)
+//! (G2)  n_tests exp(-h2 / 2) = 1 / tau,   h2 = 2 ln(n_tests tau),
+//!       n_tests = sum_w 1 / (step_w dt)  tests per second
 //! ```
 //!
 //! `tau` is [`GlrSettings::false_alarm_interval`]; `sigma^2` is measured on the data as
@@ -72,7 +74,9 @@
 //! **Onset.** When the alarm rises, the onset is re-estimated by maximum likelihood over
 //! the last 0.4 s of rows: for each candidate row `j` the regressors are `X_i - X_j` from
 //! `j` on and zero before (G4), the `Y` level free; the `j` whose fit explains most is
-//! the onset, and the anchored fit starts [`ONSET_GUARD`] after it.
+//! the onset. The anchored fit starts at the latest `j` whose fit explains at most
+//! [`ONSET_CONFIDENCE`] `sigma^2` less (G5: the onset's confidence set, by the likelihood
+//! ratio), and [`ONSET_GUARD`] after the onset at least.
 
 use serde::{Deserialize, Serialize};
 
@@ -101,11 +105,22 @@ pub const ONSET_SPACING: f64 = 0.02;
 /// Least rows in a window: its fit has three parameters (level and two sizes).
 const MIN_WINDOW_ROWS: usize = 4;
 
-/// Seconds after the dated onset (G4) whose rows the anchored fit leaves out: half the
-/// shortest window. The onset trades off against a large stiffness size over a few rows
-/// (the two regressors nearly parallel), and was dated up to 20 ms early on the records
-/// (damping faults at 200 Hz); rows from before the true onset in the anchored fit then
-/// named a damping fault stiffness (sizes of 2 to 20) for up to 0.2 s.
+/// The level of the onset's confidence set (G5): the chi-square(1) point exceeded with
+/// probability 1 %, the misnaming rate the kind may have (issue 21: the named kind right
+/// in at least 99 % of runs). The anchored fit starts at the latest onset the data do not
+/// reject at this level, so that it holds rows from before the change no more often: the
+/// onset trades off against the two sizes over a few tenths of a second (the regressors
+/// nearly parallel), and an onset dated 0.1 s early at 200 Hz put rows from before a
+/// stiffness fault into the anchored fit, which named it damping (3 of 180 runs).
+pub const ONSET_CONFIDENCE: f64 = 6.635;
+
+/// Seconds after the dated onset (G4) whose rows the anchored fit leaves out at least,
+/// whatever the confidence set (G5): half the shortest window. The onset trades off
+/// against a large stiffness size over a few rows (the two regressors nearly parallel),
+/// and was dated up to 20 ms early on the records (damping faults at 200 Hz) with the
+/// data rejecting the true onset (a bias, not the noise the set covers); rows from before
+/// the true onset in the anchored fit then named a damping fault stiffness (sizes of 2
+/// to 20) for up to 0.2 s.
 pub const ONSET_GUARD: f64 = 0.5 * WINDOW_SECONDS[0];
 
 /// The time constant [s] of the noise variance's running mean: long against the
@@ -175,9 +190,29 @@ impl GlrSettings {
     }
 }
 
-/// `h2` of eq (G2): the chi-square(2) level of `n_windows` tests per sample.
+/// `h2` of eq (G2): the chi-square(2) level of the tests the windows make per second
+/// ([`tests_per_second`]).
 pub fn two_dof_threshold(false_alarm_interval: f64, dt: f64) -> f64 {
-    2.0 * (WINDOW_SECONDS.len() as f64 * false_alarm_interval / dt).ln()
+    2.0 * (tests_per_second(dt) * false_alarm_interval).ln()
+}
+
+/// The window lengths [rows] at step `dt` ([`WINDOW_SECONDS`]).
+fn window_rows(dt: f64) -> [usize; 4] {
+    WINDOW_SECONDS.map(|s| ((s / dt).round() as usize).max(MIN_WINDOW_ROWS))
+}
+
+/// Rows between a window's tests ([`ONSET_SPACING`]).
+fn test_steps(lengths: [usize; 4]) -> [u64; 4] {
+    lengths.map(|n| ((n as f64 * ONSET_SPACING).floor() as u64).max(1))
+}
+
+/// The tests (G1) the stage makes per second at step `dt`: window `w` every `step_w`
+/// rows (1875 at 1 kHz, 800 at 200 Hz).
+pub fn tests_per_second(dt: f64) -> f64 {
+    test_steps(window_rows(dt))
+        .iter()
+        .map(|&step| 1.0 / (step as f64 * dt))
+        .sum()
 }
 
 /// `h1`: the chi-square(1) level exceeded with probability `p = dt / tau`, from Mills'
@@ -277,10 +312,11 @@ pub struct GlrTest {
     /// The prefix slot of the last row (derived from the row count).
     head: usize,
     warmup_rows: u64,
-    /// Rows after the dated onset that the anchored fit leaves out ([`ONSET_GUARD`]).
-    guard_rows: u64,
     /// The indifference zone of the test (0 against the model).
     indifference: f64,
+    /// Rows after the dated onset that the anchored fit leaves out at least
+    /// ([`ONSET_GUARD`]).
+    guard_rows: u64,
     /// The standard error a learned baseline must reach: `LEARNED_INDIFFERENCE /
     /// sqrt(h1)`.
     baseline_precision: f64,
@@ -303,7 +339,7 @@ impl GlrTest {
     pub fn new(settings: &GlrSettings, context: &DecisionContext) -> Result<Self> {
         settings.validate()?;
         let dt = context.dt;
-        let lengths = WINDOW_SECONDS.map(|s| ((s / dt).round() as usize).max(MIN_WINDOW_ROWS));
+        let lengths = window_rows(dt);
         let longest = lengths[lengths.len() - 1];
         let v_floor = settings.min_velocity / context.d;
         Ok(Self {
@@ -314,7 +350,7 @@ impl GlrTest {
             baseline_precision: LEARNED_INDIFFERENCE
                 / one_dof_threshold(settings.false_alarm_interval, dt).sqrt(),
             lengths,
-            steps: lengths.map(|n| ((n as f64 * ONSET_SPACING).floor() as u64).max(1)),
+            steps: test_steps(lengths),
             head: 0,
             warmup_rows: (settings.warmup / dt).ceil() as u64,
             guard_rows: (ONSET_GUARD / dt).round() as u64,
@@ -500,10 +536,11 @@ impl GlrTest {
         }
     }
 
-    /// Raises an alarm: dates its onset (eq G4) and starts the anchored fit there.
+    /// Raises an alarm: dates its onset (eq G4) and starts the anchored fit at the latest
+    /// onset of its confidence set (G5), [`ONSET_GUARD`] after the dated one at least.
     fn raise(&mut self) {
-        let onset = self.onset_estimate();
-        let start = onset + self.guard_rows;
+        let (onset, latest) = self.onset_estimate();
+        let start = latest.max(onset + self.guard_rows);
         let mut sums = RowSums::new(self.row(self.state.rows - 1).y);
         for i in start..self.state.rows {
             sums.add(self.row(i));
@@ -516,15 +553,51 @@ impl GlrTest {
         s.supported = sums;
     }
 
-    /// The onset of maximum likelihood over the ring's rows (eq G4): for each candidate
-    /// row `j`, the regressors are `X_i - X_j` from `j` on and zero before it (the change
-    /// starts there, the level of `Y` is free), and the onset is the `j` whose fit
-    /// explains most. One backward pass of suffix sums, once per alarm.
-    fn onset_estimate(&self) -> u64 {
-        let k = self.state.rows;
-        let first = k
+    /// The onset of maximum likelihood over the ring's rows (eq G4) and the latest onset
+    /// of its confidence set (G5): one backward pass of suffix sums finds the largest sum
+    /// of squares explained, a second the latest candidate within `ONSET_CONFIDENCE
+    /// sigma^2` of it (once per alarm).
+    fn onset_estimate(&self) -> (u64, u64) {
+        let (mut best, mut best_j) = (f64::NEG_INFINITY, u64::MAX);
+        self.onset_profile(|j, explained| {
+            if explained > best {
+                best = explained;
+                best_j = j;
+            }
+            true
+        });
+        let first = self.onset_candidates_from();
+        if best_j == u64::MAX {
+            return (first, first);
+        }
+        let floor = best - ONSET_CONFIDENCE * self.state.sigma2;
+        let mut latest = best_j;
+        // From the newest candidate back: the first within the level is the latest.
+        self.onset_profile(|j, explained| {
+            if explained >= floor {
+                latest = j;
+                return false;
+            }
+            true
+        });
+        (best_j, latest.max(best_j))
+    }
+
+    /// The oldest candidate onset: the ring's oldest row, or the clearing's.
+    fn onset_candidates_from(&self) -> u64 {
+        self.state
+            .rows
             .saturating_sub(self.ring.len() as u64)
-            .max(self.state.fresh_from);
+            .max(self.state.fresh_from)
+    }
+
+    /// The sum of squares explained with the onset at each candidate row `j`, newest
+    /// first, handed to `visit` until it returns `false`: the regressors are `X_i - X_j`
+    /// from `j` on and zero before it (the change starts there, the level of `Y` is
+    /// free; eq G4).
+    fn onset_profile(&self, mut visit: impl FnMut(u64, f64) -> bool) {
+        let k = self.state.rows;
+        let first = self.onset_candidates_from();
         let m = (k - first) as f64;
         let [b0, b1] = self.state.baseline;
         let last = self.row(k - 1);
@@ -533,7 +606,6 @@ impl GlrTest {
         let sy_all: f64 = (first..k).map(|i| relative(self.row(i))).sum();
         // Suffix sums from j to k - 1: n, s, d, y, ss, sd, dd, sy, dy.
         let mut t = [0.0f64; 9];
-        let (mut best, mut best_j) = (f64::NEG_INFINITY, first);
         for j in (first..k).rev() {
             let r = self.row(j);
             let y = relative(r);
@@ -568,13 +640,11 @@ impl GlrTest {
                 n: m,
             };
             if let Some(fit) = moments.fit() {
-                if fit.explained > best {
-                    best = fit.explained;
-                    best_j = j;
+                if !visit(j, fit.explained) {
+                    return;
                 }
             }
         }
-        best_j
     }
 
     /// Names (or revises) the kind from the anchored fit (eq G3), and clears the alarm
@@ -719,6 +789,25 @@ impl DecisionStage for GlrTest {
         let Some(row) = self.integral.push(input.x, input.v, input.w_hat) else {
             return Decision::UNDETERMINED;
         };
+        self.decide_row(row)
+    }
+
+    fn reset(&mut self) {
+        self.integral.reset();
+        self.ring.fill(IntegralRow::default());
+        self.prefix.fill([0.0; 10]);
+        self.head = 0;
+        self.state = GlrState::default();
+    }
+}
+
+impl GlrTest {
+    /// The decision on a row of eq (I1) built outside the stage (the sweep's lanes build
+    /// eight samples' rows at once, [`IntegralRegression`] over `F64x8`): what
+    /// [`DecisionStage::decide`] does once its own regression has made the row. The
+    /// stage's own regression is then left untouched.
+    #[inline]
+    pub(crate) fn decide_row(&mut self, row: IntegralRow) -> Decision {
         self.take_in(row);
         if self.state.rows < self.warmup_rows {
             return Decision::UNDETERMINED;
@@ -739,6 +828,7 @@ impl DecisionStage for GlrTest {
                 self.raise();
             }
         } else if self.state.rows > self.state.onset + self.guard_rows {
+            // Rows after the start (G5's latest onset is before this row).
             self.state.anchored.add(&row);
         }
         if self.state.alarm != 0 {
@@ -749,14 +839,6 @@ impl DecisionStage for GlrTest {
             self.hold_sizes(longest);
         }
         self.decision()
-    }
-
-    fn reset(&mut self) {
-        self.integral.reset();
-        self.ring.fill(IntegralRow::default());
-        self.prefix.fill([0.0; 10]);
-        self.head = 0;
-        self.state = GlrState::default();
     }
 }
 
@@ -864,11 +946,15 @@ where
 mod tests {
     use super::*;
 
-    /// Eq (G2) at 1 kHz and a year: `2 ln(4 * 3.15e7 / 1e-3)`.
+    /// Eq (G2) at 1 kHz and a year: windows of 50, 100, 200 and 400 rows tested every
+    /// 1, 2, 4 and 8 rows, `1000 (1 + 1/2 + 1/4 + 1/8) = 1875` tests per second; at
+    /// 200 Hz every window every row, 800.
     #[test]
     fn thresholds_follow_the_false_alarm_rate() {
+        assert!((tests_per_second(1e-3) - 1875.0).abs() < 1e-9);
+        assert!((tests_per_second(5e-3) - 800.0).abs() < 1e-9);
         let h2 = two_dof_threshold(3.15e7, 1e-3);
-        assert!((h2 - 2.0 * (1.26e11f64).ln()).abs() < 1e-9);
+        assert!((h2 - 2.0 * (1875.0 * 3.15e7f64).ln()).abs() < 1e-9);
         // h1: Mills' bound at the level must equal p (bisection to 1e-12 relative).
         let h1 = one_dof_threshold(3.15e7, 1e-3);
         let z = h1.sqrt();

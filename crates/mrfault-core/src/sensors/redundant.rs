@@ -16,6 +16,17 @@
 //! there is one, else [`Verdict::Sensor`] while a sensor alarm is open at that sample,
 //! else the isolator's verdict ([`merged_verdict`]).
 //!
+//! **The isolator's verdict waits while the paths are in dispute.** From the sample the
+//! paths disagree until the test names a sensor or lets the disagreement go
+//! ([`RedundantFrontEnd::disputed`]), a sensor is faulty under the single-fault
+//! assumption, so the isolator's decision stage holds (it takes the samples decided then
+//! as invalid, as a dropout's; [`RedundantMonitor::update`], and offline
+//! [`held_decisions`] with [`crate::offline::detect::detect_with_hold`]). Without it, on
+//! Loma Prieta 000 at 200 Hz a load cell's +2 % raised a stiffness alarm 0.29 s after
+//! the change, while the test, disputing from 0.05 s, named the load cell only 2.6 s
+//! later (both paths' gains strayed 0.013 from commissioning as strong shaking began).
+//! An isolator fault moves both paths together: no dispute, nothing held.
+//!
 //! Causal within the lag: the front end looks the lab slope's `L` samples ahead (at most
 //! the detector's lag), so the verdict on a sample combines the monitor's decision on it
 //! (`lag + L` samples later) with the sensor test's state at it.
@@ -26,7 +37,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::decision::alarm::AlarmEvent;
 use crate::decision::event_log::{DEFAULT_EVENT_CAPACITY, MAX_EVENT_CAPACITY};
-use crate::decision::monitor::{BlockColumns, Monitor, MonitorStep};
+use crate::decision::glr::GlrTest;
+use crate::decision::monitor::{BlockColumns, MonitorStep};
+use crate::decision::sequential::SequentialTest;
 use crate::decision::verdict::Verdict;
 use crate::detector::spline::MAX_LAG;
 use crate::error::{Error, Result};
@@ -36,7 +49,9 @@ use crate::sensors::base_shear::BaseShear;
 use crate::sensors::force_paths::{ForcePathState, ForcePathTest, PathDecision, SensorChannel};
 use crate::sensors::front_end::{Channels, FrontEnd, DROPOUT};
 use crate::sensors::lab::{default_lookahead, LabFrontEnd};
+use crate::sensors::monitor::PaperMonitor;
 use crate::sensors::offline::ChannelColumns;
+use crate::stages::DecisionStage;
 
 /// Two-sided 95 % quantile of the normal distribution, for the gain's interval.
 const Z_95: f64 = 1.959_963_984_540_054;
@@ -65,8 +80,10 @@ pub fn merged_verdict(isolator: Verdict, sensor_open: bool) -> Verdict {
 /// The front end of the redundant set, with its sensor test and sensor alarms.
 #[derive(Debug, PartialEq)]
 pub struct RedundantFrontEnd {
-    /// The slope of `x` with the load cell's force carried along, and with the inertia
-    /// `sum m_i a_i` carried along (the same `x`, so the same `v`).
+    /// The slope of `x` with the load cell's force carried along, and the inertia
+    /// `sum m_i a_i` delayed in step with it ([`LabFrontEnd::carry`]: the same `x`, so
+    /// the one slope serves both paths; computing it twice cost 280 instructions per
+    /// sample).
     load: LabFrontEnd,
     inertia: LabFrontEnd,
     shear: BaseShear,
@@ -98,7 +115,7 @@ impl Clone for RedundantFrontEnd {
 pub struct RedundantSnapshot {
     /// The slope of `x` carrying the load cell's force, settings and state.
     pub load: LabFrontEnd,
-    /// The slope of `x` carrying the inertia `sum m_i a_i`.
+    /// The inertia `sum m_i a_i` delayed in step with `load` (its slope sums unused).
     pub inertia: LabFrontEnd,
     /// The masses and damping of the acceleration path.
     pub shear: BaseShear,
@@ -184,6 +201,13 @@ impl RedundantFrontEnd {
     /// Whether a sensor alarm is open now.
     pub fn sensor_open(&self) -> bool {
         self.open.is_some()
+    }
+
+    /// Whether the force paths disagree and the sensor test is still naming the sensor:
+    /// the isolator's verdict waits meanwhile ([`RedundantMonitor::update`]).
+    #[inline(always)]
+    pub fn disputed(&self) -> bool {
+        self.test.disputed()
     }
 
     /// The same front end keeping `capacity` closed sensor alarms (the monitor's
@@ -337,11 +361,11 @@ impl RedundantFrontEnd {
     /// The sample `lookahead` back from the two slopes: the sensor test on it, its alarm
     /// events, and the detector's input with the trusted force.
     #[inline(always)]
-    fn emit(&mut self, load: Sample, inertia: Sample) -> Sample {
+    fn emit(&mut self, load: Sample, inertia: f64) -> Sample {
         let time = self.index as f64 * self.dt;
         self.index += 1;
-        // The inertia's slope is the load cell's: the same x, the same window.
-        let phi_accel = -inertia.phi - self.shear.c * load.v;
+        // A dropout of the slope (NaN v) makes the acceleration path's force NaN too.
+        let phi_accel = -inertia - self.shear.c * load.v;
         let decision = self.test.update(load.x, load.v, load.phi, phi_accel);
         self.follow(time, &decision);
         if !(load.is_finite() && phi_accel.is_finite()) {
@@ -368,15 +392,15 @@ impl FrontEnd for RedundantFrontEnd {
         } else {
             f64::NAN
         };
-        // Both slopes take every sample (in step: the same x, the same window).
-        let carried = self.inertia.push(&Channels { phi: inertia, ..*c });
+        // Both take every sample, in step: the inertia comes out with its sample's slope.
+        let carried = self.inertia.carry(c.x, inertia);
         let load = self.load.push(c)?;
-        Some(self.emit(load, carried.unwrap_or(DROPOUT)))
+        Some(self.emit(load, carried.unwrap_or(f64::NAN)))
     }
 
     fn drain(&mut self) -> Option<Sample> {
         let load = self.load.drain()?;
-        let carried = self.inertia.drain().unwrap_or(DROPOUT);
+        let carried = self.inertia.drain_carried().unwrap_or(f64::NAN);
         Some(self.emit(load, carried))
     }
 
@@ -395,21 +419,24 @@ impl FrontEnd for RedundantFrontEnd {
 /// longest lag.
 const RING: usize = MAX_LAG + 1;
 
-/// The redundant front end before a [`Monitor`], the verdicts merged
-/// ([`merged_verdict`]); checkpoint kind 6.
+/// The redundant front end before a monitor, the verdicts merged ([`merged_verdict`]);
+/// generic over the monitor's decision stage (checkpoint kind 6 with the sequential
+/// test, 8 with the GLR). The sensor test runs before the decision stage, so a sensor's
+/// gain change is named [`Verdict::Sensor`] and the isolator judged on the other path,
+/// whether the stage tests against the model or against a learned baseline.
 #[derive(Debug, Clone, PartialEq)]
-pub struct RedundantMonitor {
+pub struct RedundantMonitor<Dc = SequentialTest> {
     /// The front end and its sensor test.
     pub front: RedundantFrontEnd,
     /// The isolator's monitor.
-    pub monitor: Monitor,
+    pub monitor: PaperMonitor<Dc>,
     /// Whether a sensor alarm was open at each of the last [`RING`] samples.
     pub(crate) ring: [bool; RING],
 }
 
-impl RedundantMonitor {
+impl<Dc: DecisionStage> RedundantMonitor<Dc> {
     /// `monitor` fed by `front`.
-    pub fn new(front: RedundantFrontEnd, monitor: Monitor) -> Self {
+    pub fn new(front: RedundantFrontEnd, monitor: PaperMonitor<Dc>) -> Self {
         Self {
             front,
             monitor,
@@ -424,7 +451,7 @@ impl RedundantMonitor {
 
     /// Takes in one sample's channels; returns what is decided about the sample `lag()`
     /// back (its verdict merged), or `None` while warming up. Errors as
-    /// [`Monitor::update`].
+    /// [`crate::decision::monitor::Monitor::update`].
     #[inline]
     pub fn update(&mut self, channels: &Channels) -> Result<Option<MonitorStep>> {
         let Some(sample) = self.front.push(channels) else {
@@ -433,7 +460,10 @@ impl RedundantMonitor {
         // The sample emitted is number index - 1 (the monitor counts it from 0 as well).
         let index = (self.front.index - 1) as usize;
         self.ring[index % RING] = self.front.sensor_open();
-        let Some(mut step) = self.monitor.update(sample)? else {
+        // While the paths are in dispute a sensor is faulty (single-fault assumption):
+        // the isolator's decision stage holds until the test names it or lets it go.
+        let held = self.front.disputed();
+        let Some(mut step) = self.monitor.update_held(sample, held)? else {
             return Ok(None);
         };
         let open = self.ring[step.output.index as usize % RING];
@@ -444,14 +474,14 @@ impl RedundantMonitor {
     /// Feeds a block of `n` samples' channels (`channels`: `x, phi, a_base, a_ground`,
     /// and `a_floors` with floors), as `n` calls of [`Self::update`]: each sample decided
     /// is appended to the `columns` chosen of `out`, the isolator's events that changed to
-    /// `out.events` (as [`Monitor::update_block_with`]) and the sensor alarms that changed
+    /// `out.events` (as [`crate::decision::monitor::Monitor::update_block_with`]) and the sensor alarms that changed
     /// to `sensor_alarms` (opened as they stood when raised, closed, and the open one as
     /// it stands at the block's end; an alarm already there with the same onset is
     /// replaced). Stops at the first error, with `out` holding every sample decided before
     /// it. Nothing is allocated per sample beyond the outputs' growth.
     ///
     /// Errors: `Input` naming a column of the wrong length, or one the set takes and is
-    /// not given, before any sample is taken in; then as [`Monitor::update`].
+    /// not given, before any sample is taken in; then as [`crate::decision::monitor::Monitor::update`].
     pub fn update_block_with(
         &mut self,
         channels: &ChannelColumns<'_>,
@@ -531,6 +561,18 @@ impl RedundantMonitor {
     }
 }
 
+impl RedundantMonitor<GlrTest> {
+    /// Starts a new record (the next earthquake): the front end and its sensor test as
+    /// freshly built (the test commissions its gains again on the new record), the
+    /// monitor's [`crate::decision::monitor::Monitor::start_record`] (the GLR's learned
+    /// baseline kept).
+    pub fn start_record(&mut self) {
+        self.front.reset();
+        self.monitor.start_record();
+        self.ring = [false; RING];
+    }
+}
+
 /// Appends `alarm` to `alarms`, or replaces the last one if it is the same alarm (the
 /// same onset and sensor), as [`crate::decision::alarm::record_event`] does for events.
 fn record_sensor_alarm(alarms: &mut Vec<SensorAlarm>, alarm: SensorAlarm) {
@@ -568,6 +610,10 @@ pub struct RedundantInputs {
     pub observer: [Vec<f64>; 3],
     /// Whether a sensor alarm was open at each sample.
     pub sensor_open: Vec<bool>,
+    /// Whether the force paths were in dispute after each sample
+    /// ([`RedundantFrontEnd::disputed`]); the decision on sample `j` holds where it is
+    /// true at sample `j + lag` ([`held_decisions`]), as the streaming monitor's.
+    pub disputed: Vec<bool>,
     /// The sensor alarms in time order (closed ones, then the open one).
     pub alarms: Vec<SensorAlarm>,
 }
@@ -588,6 +634,7 @@ pub fn redundant_inputs(
     let mut out = RedundantInputs {
         observer: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
         sensor_open: vec![false; n],
+        disputed: vec![false; n],
         alarms: Vec::new(),
     };
     let mut closed_before = 0;
@@ -598,6 +645,7 @@ pub fn redundant_inputs(
             out.observer[1][k] = s.v;
             out.observer[2][k] = s.phi;
             out.sensor_open[k] = front.sensor_open();
+            out.disputed[k] = front.disputed();
         }
         k += 1;
         // Every closed alarm, even beyond the ring's capacity.
@@ -620,4 +668,15 @@ pub fn redundant_inputs(
     out.alarms.extend(front.open);
     front.reset();
     Ok(out)
+}
+
+/// Where the decision stage holds, per sample, for a detector of lag `lag`: the decision
+/// on sample `j` is made when sample `j + lag` has come in, so it holds where the paths
+/// were in dispute then (the streaming [`RedundantMonitor`]'s rule); the last `lag`
+/// samples, decided after the record's end, take its last state.
+pub fn held_decisions(disputed: &[bool], lag: usize) -> Vec<bool> {
+    let last = disputed.last().copied().unwrap_or(false);
+    (0..disputed.len())
+        .map(|j| disputed.get(j + lag).copied().unwrap_or(last))
+        .collect()
 }
