@@ -100,16 +100,6 @@ pub enum SensorSet {
     Redundant,
 }
 
-/// A sensor set's own defaults for the decision stage ([`SensorSet::decision_defaults`]):
-/// `None` keeps the stage's own.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct DecisionDefaults {
-    /// The alarm threshold on |dA| (both kinds).
-    pub threshold: Option<f64>,
-    /// The velocity below which samples carry no weight [m/s].
-    pub min_velocity: Option<f64>,
-}
-
 /// A channel a sample can carry, by its name in the Python API.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Channel {
@@ -251,37 +241,6 @@ impl SensorSet {
                 rest.join(", ")
             ),
         })
-    }
-
-    /// The set's own decision defaults (`offline`: a whole record, else streaming), for
-    /// the noise its derived `v` and `x` carry: the lab set's `min_velocity` for the lab
-    /// and redundant sets (the redundant set's `v` is the lab set's slope of `x`,
-    /// [`crate::sensors::redundant`], so it carries the same noise; with the paper's
-    /// 0.01 m/s it raised 1 isolator false alarm in 1.19 healthy hours at 200 Hz,
-    /// `benches/eval_redundancy.py --healthy-only --seeds 16`, and 0 with 0.03), the
-    /// accelerometers-only set's threshold and `min_velocity`; `None` keeps the decision
-    /// stage's own. The one place the rule lives: `mf.detect` and `mf.Monitor` read it.
-    pub fn decision_defaults(self, offline: bool) -> DecisionDefaults {
-        use crate::sensors::accelerometers::{
-            ACCELEROMETER_MIN_VELOCITY, ACCELEROMETER_STREAMING_MIN_VELOCITY,
-            ACCELEROMETER_THRESHOLD,
-        };
-        use crate::sensors::lab::LAB_MIN_VELOCITY;
-        match self {
-            Self::Paper | Self::Building => DecisionDefaults::default(),
-            Self::Lab | Self::Redundant => DecisionDefaults {
-                threshold: None,
-                min_velocity: Some(LAB_MIN_VELOCITY),
-            },
-            Self::Accelerometers => DecisionDefaults {
-                threshold: Some(ACCELEROMETER_THRESHOLD),
-                min_velocity: Some(if offline {
-                    ACCELEROMETER_MIN_VELOCITY
-                } else {
-                    ACCELEROMETER_STREAMING_MIN_VELOCITY
-                }),
-            },
-        }
     }
 
     /// The set of a name as [`Self::name`] spells it.
