@@ -16,6 +16,8 @@ peers and stops if that does not reproduce them.
 Default subset: three records (one per earthquake), stiffness -0.05 / -0.1 / -0.2, damping
 +0.05 / +0.2, healthy; 2 seeds; 1 kHz and 200 Hz; the first 15 s of each record (filterpy
 costs hundreds of µs per sample). ``--quick``: El Centro, 1 seed, 1 kHz, 10 s.
+``--six``: the six records of ``mrfault evaluate`` (issue 21's protocol); ``--rates`` and
+``--faults`` (``kind:dA`` pairs) choose a subset.
 
 CPU per sample: medians of ``--repeats`` runs in this process, interleaved, on El Centro's
 healthy noisy samples at 1 kHz: the peers on a ``PEER_TIMING_SAMPLES`` slice of strong
@@ -61,12 +63,12 @@ DETECTORS = ("mrfault", "mrfault glr", "ukf4", "ukf2")
 PEERS = ("ukf4", "ukf2")
 
 
-def _scenarios(records, r, seeds, rates, record_seconds):
+def _scenarios(records, r, seeds, rates, record_seconds, faults):
     """mf.evaluate's loops for record ``r`` of ``records``, one noise setting and no
     mismatch: (label, ground motion, onset, kind, dA, seed, noise seed, rate)."""
     label, gm = ev._records(list(records), record_seconds)[r]
     t0 = ev.arias_quarter(np.asarray(gm.accel), gm.dt)
-    for kind, delta_a in [(None, 0.0)] + list(FAULTS):
+    for kind, delta_a in [(None, 0.0)] + list(faults):
         for seed in range(seeds):
             noise_seed = ev._noise_seed(0, r, seed, 0, 0)
             for rate in rates:
@@ -96,13 +98,13 @@ def _tail_median(t, estimate, t0):
     return float(np.median(estimate[tail])) if tail.any() else math.nan
 
 
-def run_record(records, r, seeds, rates, record_seconds):
+def run_record(records, r, seeds, rates, record_seconds, faults=FAULTS):
     """Rows per detector (dicts with ev.COLUMNS, and ``reading``: a peer's median
     ``dA_hat`` over the size window) for every scenario of record ``r``."""
     rows = {name: [] for name in DETECTORS}
     sim, simulated = None, None
     for label, gm, t0, kind, delta_a, seed, noise_seed, rate in _scenarios(
-        records, r, seeds, rates, record_seconds
+        records, r, seeds, rates, record_seconds, faults
     ):
         if simulated != (kind, delta_a):
             fault = None
@@ -126,6 +128,10 @@ def run_record(records, r, seeds, rates, record_seconds):
         results["ukf2"] = (decide(t, est2, v), est2)
         for name, (res, estimate) in results.items():
             row = _row(label, t0, kind, delta_a, seed, noise_seed, rate, t, ev._score(res, *score))
+            if name.startswith("mrfault"):
+                # As mf.evaluate counts it: a streaming Monitor returns a sample's decision
+                # its lag later. The peers are causal filters: no lag.
+                row["delay"] += ev._DEFAULT_LAG / rate
             row["reading"] = math.nan if estimate is None else _tail_median(t, estimate, t0)
             rows[name].append(row)
     return rows
@@ -134,7 +140,7 @@ def run_record(records, r, seeds, rates, record_seconds):
 def run_grid(args):
     """Every record's rows, one process per record with ``--workers`` > 1."""
     jobs = [
-        (args.records, r, args.seeds, args.rates, args.record_seconds)
+        (args.records, r, args.seeds, args.rates, args.record_seconds, args.faults)
         for r in range(len(args.records))
     ]
     rows = {name: [] for name in DETECTORS}
@@ -156,7 +162,7 @@ def check_against_evaluate(args, frame) -> None:
     """mf.evaluate on the same subset must give this script's mrfault rows."""
     reference = mf.evaluate(
         list(args.records),
-        faults=FAULTS,
+        faults=args.faults,
         seeds=args.seeds,
         rates=tuple(args.rates),
         record_seconds=args.record_seconds,
@@ -245,11 +251,13 @@ def print_table(summaries, cpu, args) -> None:
     for rate in args.rates:
         print(f"### {rate} Hz\n")
         print(
-            "| case | detected | within 0.5 s | median delay [s] | kind right | median dA error |"
+            "| case | detected | within 0.5 s | median delay [s] | kind right (first alarm "
+            "sample / its event) | median dA error |"
         )
         print("|---|---|---|---|---|---|")
-        for kind, delta_a in FAULTS:
+        for kind, delta_a in args.faults:
             cells = {k: [] for k in ("p", "w", "d", "k", "e")}
+            events_right = []
             for name in DETECTORS:
                 table = summaries[name].detection
                 row = table[
@@ -261,7 +269,11 @@ def print_table(summaries, cpu, args) -> None:
                 cells["w"].append(_fmt(row["within_0_5_s"]))
                 cells["d"].append(_fmt(row["median_delay"]))
                 cells["k"].append(_fmt(row["kind_right"]))
+                events_right.append(_fmt(row["event_kind_right"]))
                 cells["e"].append(_fmt(row["median_size_error"], 4, signed=True))
+            # The GLR's first alarm sample says FAULT (kind not yet named): its event's
+            # kind is the one it names.
+            cells["k"] = [f"{a} ({b})" for a, b in zip(cells["k"], events_right)]
             print(
                 f"| {kind} {delta_a:+.2f} | "
                 + " | ".join(" / ".join(c) for c in cells.values())
@@ -300,7 +312,7 @@ def print_readings(frames, args) -> None:
         parts = []
         for name in PEERS:
             frame = frames[name]
-            for delta_a in sorted({d for k, d in FAULTS if k == "damping"}):
+            for delta_a in sorted({d for k, d in args.faults if k == "damping"}):
                 pick = (
                     (frame["rate"] == rate)
                     & (frame["kind"] == "damping")
@@ -324,9 +336,19 @@ def main(argv=None) -> int:
     parser.add_argument(
         "--workers", type=int, default=1, help="processes for the grid (one record each)"
     )
+    parser.add_argument("--six", action="store_true",
+                        help="the six records of mrfault evaluate instead of three")
+    parser.add_argument("--rates", type=int, nargs="+", default=[1000, 200])
+    parser.add_argument("--faults", nargs="+", default=None, metavar="KIND:DA",
+                        help="a subset of the faults, e.g. stiffness:-0.05 damping:0.05")
     args = parser.parse_args(argv)
-    args.records = RECORDS
-    args.rates = (1000, 200)
+    args.records = tuple(EVALUATE_RECORDS) if args.six else RECORDS
+    args.rates = tuple(args.rates)
+    args.faults = (
+        tuple((k, float(d)) for k, d in (f.split(":") for f in args.faults))
+        if args.faults
+        else FAULTS
+    )
     if args.quick:
         args.records, args.seeds, args.rates = RECORDS[:1], 1, (1000,)
         args.record_seconds = 10.0

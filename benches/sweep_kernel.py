@@ -6,6 +6,8 @@ each, scored as ``mf.evaluate`` scores them. Printed side by side from one proce
 
 - the kernel (``_core._sweep``, what ``mf.evaluate`` calls) on 1 and 2 threads at the
   widest dispatch level, and on 2 threads at each level;
+- the same with the GLR stage (``stage="glr"``, its rows in lanes and its test per lane)
+  on 1 and 2 threads at the widest level, and its time over the sequential stage's;
 - the scalar path it replaced (``mf.simulate`` -> ``SensorNoise.measure`` ->
   ``mf.detect``, then the NumPy scoring), on a subset, per scenario-step;
 
@@ -69,6 +71,10 @@ def main() -> None:
         modes[f"kernel {level}, 2 threads"] = (
             lambda level=level: _core._sweep(gm, cases, threads=2, dispatch=level)
         )
+    for threads in (1, 2):
+        modes[f"glr kernel {best}, {threads} thread{'s' if threads > 1 else ''}"] = (
+            lambda threads=threads: _core._sweep(gm, cases, threads=threads, stage="glr")
+        )
     if not args.best_only:
         modes["scalar path (subset)"] = lambda: scalar(gm, subset)
     sizes = {name: (args.scalar_scenarios if name.startswith("scalar") else args.scenarios)
@@ -96,6 +102,12 @@ def main() -> None:
     two = statistics.median(times[f"kernel {best}, 2 threads"])
     print(f"scaling 1 -> 2 threads ({best}): {one / two:.2f}x (target >= 1.9)")
     print(f"1000 scenarios on 2 threads: {two * 1000 / args.scenarios:.3f} s (target <= 0.4 s)")
+    for threads in ("1 thread", "2 threads"):
+        glr = statistics.median(times[f"glr kernel {best}, {threads}"])
+        sequential = statistics.median(times[f"kernel {best}, {threads}"])
+        print(f"glr / sequential, {threads}: {glr / sequential:.2f}x "
+              f"(1000 scenarios: {glr * 1000 / args.scenarios:.3f} s against "
+              f"{sequential * 1000 / args.scenarios:.3f} s; issue 21's target <= 1.20x)")
 
 
 if __name__ == "__main__":

@@ -296,11 +296,14 @@ class BoucWenUKF:
 class PeerAlarm:
     """One alarm of a peer: the kind is always 1 (``mf.Verdict.STIFFNESS``), the only one
     a filter tracking A can name; ``start`` is its first exceedance [s], ``end`` the first
-    sample back under the threshold (None if it lasts to the end)."""
+    sample back under the threshold (None if it lasts to the end), ``raised`` when the
+    debounce raised it [s] (as ``mf.Alarm.raised``, which ``mrfault.evaluation`` scores
+    false alarms by)."""
 
     start: float
     end: float | None
     delta_a: float
+    raised: float
     kind: int = 1
 
 
@@ -386,5 +389,6 @@ def decide(
             continue
         verdict[first + need - 1 : stop] = 1
         end = float(t[stop]) if stop < len(t) else None
-        events.append(PeerAlarm(float(t[first]), end, float(np.mean(delta_a[first:stop]))))
+        events.append(PeerAlarm(float(t[first]), end, float(np.mean(delta_a[first:stop])),
+                                float(t[first + need - 1])))
     return PeerDetection(t, delta_a, verdict, events)

@@ -7,10 +7,13 @@
 //! - `scalar`: `simulate` -> `SensorNoise::measure` -> `detect_with` -> the same metrics
 //!   (the path `mf.evaluate` took before the kernel), one scenario at a time;
 //! - `sweep-LEVEL-THREADS`: the kernel at a dispatch level on 1 or 2 threads;
-//! - either with `-quiet` appended: exact sensors (no noise streams drawn).
+//! - either with `-quiet` appended: exact sensors (no noise streams drawn);
+//! - either with `-glr` appended (before `-quiet`): the GLR stage (`SweepStage::Glr`, its
+//!   rows in lanes and its test per lane) instead of the sequential one.
 //!
 //! Without MODE it prints the median of 5 runs of each, in ns per scenario-step and as
-//! a ratio against `scalar` measured in the same run. With MODE it runs that one once (for
+//! a ratio against `scalar` measured in the same run, for both stages (the GLR's modes
+//! with `-glr`, and the GLR over the sequential stage per mode). With MODE it runs that one once (for
 //! `valgrind --tool=callgrind`, whose instruction counts do not depend on the load of this
 //! shared machine).
 
@@ -21,8 +24,9 @@ use std::time::Instant;
 use std::hint::black_box;
 
 use mrfault_core::{
-    score_scalar, sweep_with, DetectorGains, Dispatch, Fault, FaultKind, IsolatorParams, Scoring,
-    SensorNoiseSettings, SequentialSettings, SweepScenario, SweepSetup, SweepStage,
+    score_scalar, sweep_with, DetectorGains, Dispatch, Fault, FaultKind, GlrSettings,
+    IsolatorParams, Scoring, SensorNoiseSettings, SequentialSettings, SweepScenario, SweepSetup,
+    SweepStage,
 };
 
 const SCENARIOS: usize = 64;
@@ -79,6 +83,15 @@ fn wanted_quiet() -> bool {
         .is_some_and(|a| a.ends_with("-quiet"))
 }
 
+/// The stage a mode's name asks for (`-glr` in it: the GLR).
+fn stage_of(name: &str) -> SweepStage {
+    if name.contains("-glr") {
+        SweepStage::Glr(GlrSettings::default())
+    } else {
+        SweepStage::Sequential
+    }
+}
+
 fn run(setup: &SweepSetup<'_>, cases: &[SweepScenario], mode: Option<(Dispatch, usize)>) {
     match mode {
         None => {
@@ -113,7 +126,14 @@ fn main() {
         .collect();
     let all = modes();
     if let Some(name) = wanted.first() {
-        let name = &name.trim_end_matches("-quiet").to_owned();
+        let setup = SweepSetup {
+            stage: stage_of(name),
+            ..setup.clone()
+        };
+        let name = &name
+            .trim_end_matches("-quiet")
+            .trim_end_matches("-glr")
+            .to_owned();
         let (_, mode) = all.iter().find(|(n, _)| n == name).unwrap_or_else(|| {
             panic!(
                 "unknown mode {name}; one of {:?}",
@@ -125,13 +145,30 @@ fn main() {
     }
     let steps = (gm.duration() / 1e-3).round() as usize + 1;
     let elements = (SCENARIOS * steps) as f64;
+    // Both stages' modes, the GLR's named with `-glr`.
+    let glr_setup = SweepSetup {
+        stage: stage_of("-glr"),
+        ..setup.clone()
+    };
+    let all: Vec<(String, Option<(Dispatch, usize)>)> = all
+        .iter()
+        .cloned()
+        .chain(all.iter().map(|(n, m)| (format!("{n}-glr"), *m)))
+        .collect();
+    let setup_of = |name: &str| {
+        if name.ends_with("-glr") {
+            &glr_setup
+        } else {
+            &setup
+        }
+    };
     // Interleaved runs: every mode sees the same share of the machine's load.
     let mut times: Vec<Vec<f64>> = vec![Vec::new(); all.len()];
     run(&setup, &cases, all[1].1); // warm the per-thread buffers
     for _ in 0..RUNS {
-        for (i, (_, mode)) in all.iter().enumerate() {
+        for (i, (name, mode)) in all.iter().enumerate() {
             let start = Instant::now();
-            run(&setup, &cases, *mode);
+            run(setup_of(name), &cases, *mode);
             times[i].push(start.elapsed().as_nanos() as f64 / elements);
         }
     }
@@ -144,22 +181,35 @@ fn main() {
         .collect();
     println!("{SCENARIOS} scenarios x {steps} steps, median of {RUNS} interleaved runs");
     println!(
-        "{:<20} {:>14} {:>14} {:>16}",
-        "mode", "ns/scen-step", "x scalar", "x its 1 thread"
+        "{:<24} {:>14} {:>14} {:>16} {:>14}",
+        "mode", "ns/scen-step", "x scalar", "x its 1 thread", "glr / seq"
     );
     for (i, (name, mode)) in all.iter().enumerate() {
         let one = match mode {
             Some((level, 2)) => all
                 .iter()
-                .position(|(_, m)| *m == Some((*level, 1)))
+                .position(|(n, m)| {
+                    *m == Some((*level, 1)) && n.ends_with("-glr") == name.ends_with("-glr")
+                })
                 .map(|j| format!("{:.2}", medians[j] / medians[i]))
                 .unwrap_or_default(),
             _ => String::new(),
         };
+        // Against the same mode with the other stage (the scalar path's, for `scalar`).
+        let over = name
+            .strip_suffix("-glr")
+            .and_then(|base| all.iter().position(|(n, _)| n == base))
+            .map(|j| format!("{:.2}", medians[i] / medians[j]))
+            .unwrap_or_default();
+        let against = if name.ends_with("-glr") {
+            all.len() / 2
+        } else {
+            0
+        };
         println!(
-            "{name:<20} {:>14.1} {:>14.2} {one:>16}",
+            "{name:<24} {:>14.1} {:>14.2} {one:>16} {over:>14}",
             medians[i],
-            medians[0] / medians[i]
+            medians[against] / medians[i]
         );
     }
 }
