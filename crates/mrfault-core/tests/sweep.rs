@@ -135,7 +135,14 @@ fn the_glr_stage_at_every_dispatch_level_equals_the_scalar_path() {
             }),
             dt: 1e-3,
         };
-        for noisy in [true, false] {
+        // Noisy sensors, and exact ones with the model's baseline only (to keep the debug
+        // build's run short).
+        let noise_settings: &[bool] = if baseline == Baseline::Model {
+            &[true, false]
+        } else {
+            &[true]
+        };
+        for &noisy in noise_settings {
             let cases = scenarios(4.0, 10.0, noisy);
             let reference: Vec<ScenarioMetrics> = cases
                 .iter()
@@ -157,21 +164,25 @@ fn the_glr_stage_at_every_dispatch_level_equals_the_scalar_path() {
                 // kind, named later, is the one to check.)
                 assert!(reference.iter().any(|m| m.event_kind_right == Some(true)));
             }
-            for level in Dispatch::available() {
-                for threads in [1, 2] {
-                    let got = sweep_with(&setup, &cases, Some(threads), level).unwrap();
-                    assert_eq!(got.len(), cases.len());
-                    for (i, (g, r)) in got.iter().zip(&reference).enumerate() {
-                        let g = g.as_ref().unwrap();
-                        assert!(
-                            !g.scalar,
-                            "{baseline:?} {level:?}, noisy {noisy}: scenario {i} fell back"
-                        );
-                        assert!(
-                            same(g, r),
-                            "{baseline:?} {level:?}, noisy {noisy}, scenario {i}:\n{g:?}\n{r:?}"
-                        );
-                    }
+            // Every level on one thread, the widest on two as well (the groups' order
+            // across threads is the sequential test's concern, tested above).
+            let runs = Dispatch::available()
+                .into_iter()
+                .map(|level| (level, 1))
+                .chain([(Dispatch::best(), 2)]);
+            for (level, threads) in runs {
+                let got = sweep_with(&setup, &cases, Some(threads), level).unwrap();
+                assert_eq!(got.len(), cases.len());
+                for (i, (g, r)) in got.iter().zip(&reference).enumerate() {
+                    let g = g.as_ref().unwrap();
+                    assert!(
+                        !g.scalar,
+                        "{baseline:?} {level:?}, noisy {noisy}: scenario {i} fell back"
+                    );
+                    assert!(
+                        same(g, r),
+                        "{baseline:?} {level:?}, noisy {noisy}, scenario {i}:\n{g:?}\n{r:?}"
+                    );
                 }
             }
         }
