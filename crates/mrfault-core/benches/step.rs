@@ -11,12 +11,63 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, Criterion, Throughput};
 use mrfault_core::{
-    detect, detect_into, simulate, simulate_detect, simulate_detect_into, simulate_into, Detection,
-    Detector, DetectorGains, Fault, FaultKind, GroundMotion, IsolatorParams, Monitor, Sample,
-    SequentialSettings, Simulation,
+    detect, detect_into, simulate, simulate_detect, simulate_detect_into, simulate_into,
+    BlockColumns, Detection, Detector, DetectorGains, Fault, FaultKind, GroundMotion,
+    IsolatorParams, Monitor, Sample, SequentialSettings, Simulation,
 };
 
 const BUDGET_NS: f64 = 1e6; // one sample at 1 kHz
+
+/// Samples per block of the block rows: one second of a 1 kHz DAQ loop, as
+/// `benches/monitor_block.py` feeds `update_many`.
+const BLOCK: usize = 1000;
+
+/// `Detector::step_many` over the record in blocks of [`BLOCK`] (what `Detector.update_many`
+/// runs), never inlined so that callgrind names it.
+#[inline(never)]
+fn detector_blocks(det: &mut Detector, sim: &Simulation, out: &mut [f64]) {
+    det.reset();
+    for start in (0..sim.t.len()).step_by(BLOCK) {
+        let end = (start + BLOCK).min(sim.t.len());
+        let r = &mut out[start..end];
+        det.step_many(
+            &sim.x[start..end],
+            &sim.v[start..end],
+            &sim.phi[start..end],
+            r,
+            None,
+        )
+        .unwrap();
+    }
+    black_box(out);
+}
+
+/// `Monitor::update_block_with` over the record in blocks of [`BLOCK`], each into a fresh
+/// block result as `Monitor.update_many` makes it, every column.
+#[inline(never)]
+fn monitor_blocks_all(monitor: &mut Monitor, sim: &Simulation) {
+    monitor_blocks(monitor, sim, BlockColumns::All);
+}
+
+/// The same with the decision columns only (`signals=False`).
+#[inline(never)]
+fn monitor_blocks_light(monitor: &mut Monitor, sim: &Simulation) {
+    monitor_blocks(monitor, sim, BlockColumns::Decisions);
+}
+
+#[inline(always)]
+fn monitor_blocks(monitor: &mut Monitor, sim: &Simulation, columns: BlockColumns) {
+    monitor.reset();
+    for start in (0..sim.t.len()).step_by(BLOCK) {
+        let end = (start + BLOCK).min(sim.t.len());
+        let mut out = Detection::for_block(end - start, columns);
+        let (x, v, phi) = (&sim.x[start..end], &sim.v[start..end], &sim.phi[start..end]);
+        monitor
+            .update_block_with(x, v, phi, None, &mut out, columns)
+            .unwrap();
+        black_box(&out);
+    }
+}
 
 fn scenario() -> (GroundMotion, Fault, Simulation) {
     let gm = common::chirp(3001); // 30 s
@@ -69,6 +120,7 @@ fn budget_summary() {
     // store lands in memory that is already mapped.
     let (mut sim_out, mut det_out) = (Simulation::default(), Detection::default());
     let (mut fused_sim, mut fused_det) = (Simulation::default(), Detection::default());
+    let mut residuals = vec![0.0; n];
     let runs = 31;
     let rows = [
         (
@@ -89,6 +141,18 @@ fn budget_summary() {
                     black_box(monitor.update(sample).unwrap());
                 }
             }),
+        ),
+        (
+            "Detector::step_many",
+            median_ns(runs, n, || detector_blocks(&mut det, &sim, &mut residuals)),
+        ),
+        (
+            "Monitor block, all",
+            median_ns(runs, n, || monitor_blocks_all(&mut monitor, &sim)),
+        ),
+        (
+            "Monitor block, light",
+            median_ns(runs, n, || monitor_blocks_light(&mut monitor, &sim)),
         ),
         (
             "simulate, per step",
@@ -153,7 +217,7 @@ fn budget_summary() {
         );
     }
     // Measured in this run, so the ratio survives a loaded machine better than the times.
-    let (sim_ns, det_ns, fused_ns) = (rows[2].1, rows[3].1, rows[4].1);
+    let (sim_ns, det_ns, fused_ns) = (rows[5].1, rows[6].1, rows[7].1);
     println!(
         "simulate + detect / simulate_detect: {:.2} ({:.1} ns against {fused_ns:.1} ns per step)",
         (sim_ns + det_ns) / fused_ns,
@@ -162,9 +226,15 @@ fn budget_summary() {
     let ratio = |fresh: f64, reused: f64| fresh / reused;
     println!(
         "fresh / reused outputs: simulate {:.2}, detect {:.2}, simulate_detect {:.2}",
-        ratio(rows[2].1, rows[5].1),
-        ratio(rows[3].1, rows[6].1),
-        ratio(rows[4].1, rows[7].1)
+        ratio(rows[5].1, rows[8].1),
+        ratio(rows[6].1, rows[9].1),
+        ratio(rows[7].1, rows[10].1)
+    );
+    // Issue 19's block target: the monitor's block path at most 1.5x the detector's.
+    println!(
+        "Monitor block / Detector::step_many: all columns {:.2}, decisions only {:.2}",
+        rows[3].1 / rows[2].1,
+        rows[4].1 / rows[2].1
     );
 }
 

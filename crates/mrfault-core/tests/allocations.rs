@@ -103,6 +103,29 @@ fn stepping_allocates_nothing_and_batches_allocate_only_their_outputs() {
     );
     assert_eq!(count, 0);
 
+    // Its block path (`Monitor.update_many`): into results made with room for the block,
+    // as the bindings make them, both column choices; nothing per sample or per block.
+    for columns in [
+        mrfault_core::BlockColumns::All,
+        mrfault_core::BlockColumns::Decisions,
+    ] {
+        let n = sim.t.len();
+        let mut out = mrfault_core::Detection::for_block(n, columns);
+        monitor.reset();
+        let count = allocations_during(|| {
+            monitor
+                .update_block_with(&sim.x, &sim.v, &sim.phi, None, &mut out, columns)
+                .unwrap();
+        });
+        eprintln!(
+            "monitor, update_block_with {columns:?}: {count} allocations for {n} samples, {} events",
+            out.events.len()
+        );
+        assert!(!out.events.is_empty(), "the block raised no alarm");
+        assert_eq!(out.t.len(), n - 20);
+        assert_eq!(count, 0, "the monitor's block path allocates");
+    }
+
     // The GLR decision stage likewise (its ring is allocated when it is built).
     let mut monitor = Monitor::<_, _, _, GlrTest>::with_stages(
         Detector::new(&p, &g, 1e-3, 20).unwrap(),

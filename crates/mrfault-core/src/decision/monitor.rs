@@ -203,6 +203,8 @@ where
             }
         }
         let dropped_before = self.detector.dropped_samples();
+        // The steps gathered a few dozen rows at a time and appended a slice per column.
+        let mut block = out.append_steps(columns);
         let result = (|| {
             for j in 0..n {
                 let sample = Sample {
@@ -212,12 +214,12 @@ where
                     u: u.map_or(0.0, |u| u[j]),
                 };
                 if let Some(step) = self.update(sample)? {
-                    out.push_step(&step, columns);
-                    out.push_events(&step, self.alarms.open());
+                    block.push(&step, self.alarms.open());
                 }
             }
             Ok(())
         })();
+        block.finish();
         if let Some(open) = self.alarms.open() {
             crate::decision::alarm::record_event(&mut out.events, *open);
         }

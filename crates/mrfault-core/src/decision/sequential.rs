@@ -73,9 +73,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::decision::estimator::{
-    EstimatorSettings, EstimatorSnapshot, FaultEstimate, FaultEstimator,
-};
+use crate::decision::estimator::{EstimatorSettings, EstimatorSnapshot, FaultEstimator};
 use crate::decision::lowpass::{ButterworthLowPass, FilterStates, NOISE_BANDWIDTH_PER_CUTOFF};
 use crate::decision::verdict::Verdict;
 use crate::error::{check_param, Result};
@@ -464,23 +462,28 @@ impl SequentialTest {
             (sigma2 * p[2] / det).sqrt() * self.stderr_scale,
             (sigma2 * p[0] / det).sqrt() * self.stderr_scale,
         ];
-        let ratio = [anchored[0].abs() / h[0], anchored[1].abs() / h[1]];
-        let (larger, smaller) = (ratio[0].max(ratio[1]), ratio[0].min(ratio[1]));
-        let named = usize::from(ratio[1] > ratio[0]);
-        // The kind only once one clearly dominates: raising an alarm of the wrong kind
-        // and revising it later is worse for an operator than raising it a little later.
-        // And only for a significant size: when the shaking fades the estimate's noise
-        // outgrows any fixed threshold, and a size within its noise is no evidence.
-        let clear = s.anchored_v2 >= self.alarm_velocity2 * s.anchored_n
-            && larger >= 1.0
-            && larger >= KIND_DOMINANCE * smaller
-            && anchored[named].abs() >= SIGNIFICANCE * s.anchored_stderr[named];
         // A new alarm also waits until the anchored fit spans a quarter period of the
         // cut-off past the smear: shorter fits named damping faults stiffness.
         let anchored_long_enough = s.rising - smear >= self.anchor_span;
-        if clear && (s.alarm != 0 || (s.cusum >= ceiling && anchored_long_enough)) {
-            // A raised alarm follows the anchored estimate's kind as evidence accrues.
-            s.alarm = if named == 1 { 2 } else { 1 };
+        // Whether the anchored estimate may raise or re-name an alarm at all; only then is
+        // it weighed (most samples with `g` above zero are below the ceiling).
+        if s.alarm != 0 || (s.cusum >= ceiling && anchored_long_enough) {
+            let ratio = [anchored[0].abs() / h[0], anchored[1].abs() / h[1]];
+            let (larger, smaller) = (ratio[0].max(ratio[1]), ratio[0].min(ratio[1]));
+            let named = usize::from(ratio[1] > ratio[0]);
+            // The kind only once one clearly dominates: raising an alarm of the wrong kind
+            // and revising it later is worse for an operator than raising it a little
+            // later. And only for a significant size: when the shaking fades the
+            // estimate's noise outgrows any fixed threshold, and a size within its noise
+            // is no evidence.
+            let clear = s.anchored_v2 >= self.alarm_velocity2 * s.anchored_n
+                && larger >= 1.0
+                && larger >= KIND_DOMINANCE * smaller
+                && anchored[named].abs() >= SIGNIFICANCE * s.anchored_stderr[named];
+            if clear {
+                // A raised alarm follows the anchored estimate's kind as evidence accrues.
+                s.alarm = if named == 1 { 2 } else { 1 };
+            }
         }
         if s.alarm != 0 && s.rising >= self.settle {
             let k = usize::from(s.alarm - 1);
@@ -515,12 +518,20 @@ impl DecisionStage for SequentialTest {
             input.accel,
         );
         // The detector hands over finite values only; should one slip through, the sample
-        // is skipped like an invalid one.
-        let Ok(estimate) = self.estimator.update(e, v, accel) else {
+        // is skipped like an invalid one (as `FaultEstimator::update` refuses it).
+        if !(e.is_finite() && v.is_finite() && accel.is_finite()) {
             return self.held();
-        };
+        }
+        // The least squares' solution straight, as the sweep's lanes take it: the test
+        // reads its sizes and standard errors, never the estimator's own verdict.
+        let mean_v2 = self.estimator.take_in(e, v, accel);
+        let solution = self.estimator.solve(mean_v2);
+        let sizes = solution.determined.then_some(EstimatedSizes {
+            theta: solution.theta,
+            stderr: solution.stderr,
+        });
         let weight = self.estimator.last_weight();
-        self.decide_estimated(e, v, accel, EstimatedSizes::of(&estimate), weight)
+        self.decide_estimated(e, v, accel, sizes, weight)
     }
 
     fn reset(&mut self) {
@@ -576,23 +587,13 @@ impl<T: Real> Smoothing<T> {
 }
 
 /// A determined estimate's sizes and their (white-misfit) standard errors: all the test
-/// reads of a [`FaultEstimate`] (its verdict only says whether it is determined).
+/// reads of the forgetting least squares' solution (of a [`crate::FaultEstimate`], whose
+/// verdict only says whether it is determined).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct EstimatedSizes {
     /// `[stiffness, damping]`.
     pub(crate) theta: [f64; 2],
     pub(crate) stderr: [f64; 2],
-}
-
-impl EstimatedSizes {
-    /// The sizes of `estimate`, `None` when it is undetermined.
-    #[inline(always)]
-    pub(crate) fn of(estimate: &FaultEstimate) -> Option<Self> {
-        (estimate.verdict != Verdict::Undetermined).then_some(Self {
-            theta: [estimate.stiffness, estimate.damping],
-            stderr: estimate.stderr,
-        })
-    }
 }
 
 impl SequentialTest {

@@ -200,6 +200,133 @@ impl VerdictSlot for i8 {
     }
 }
 
+/// Rows a [`BlockAppend`] gathers before it appends them to the columns.
+const APPEND_ROWS: usize = 64;
+
+/// Steps appended to a [`Detection`] as [`Detection::push_step`] and
+/// [`Detection::push_events`] append them, bit for bit, but gathered [`APPEND_ROWS`] at a
+/// time in fixed arrays and appended a slice per column: a sample costs a store per
+/// column instead of a `push` with its capacity check and length update. The rows
+/// gathered reach the columns at [`BlockAppend::finish`] (and whenever the arrays are
+/// full); the events go to the result at once.
+pub(crate) struct BlockAppend<'a> {
+    out: &'a mut Detection,
+    columns: BlockColumns,
+    /// Rows gathered and not yet appended.
+    filled: usize,
+    /// The signal columns' rows (with [`BlockColumns::All`]): `f_hat`, `y_hat`,
+    /// `y_hat_dot`, `x_h`, `y_h`, `w_h`, `w_hat`, `w_hat_dot`, `w_h_dot`.
+    signals: [[f64; APPEND_ROWS]; 9],
+    /// `t`, `residual`, `smoothed_residual`, `stiffness`, `damping`.
+    values: [[f64; APPEND_ROWS]; 5],
+    valid: [bool; APPEND_ROWS],
+    verdict: [Verdict; APPEND_ROWS],
+    alarm: [bool; APPEND_ROWS],
+}
+
+impl Detection {
+    /// An appender of steps to this result's `columns` (see [`BlockAppend`]).
+    pub(crate) fn append_steps(&mut self, columns: BlockColumns) -> BlockAppend<'_> {
+        BlockAppend {
+            out: self,
+            columns,
+            filled: 0,
+            signals: [[0.0; APPEND_ROWS]; 9],
+            values: [[0.0; APPEND_ROWS]; 5],
+            valid: [false; APPEND_ROWS],
+            verdict: [Verdict::default(); APPEND_ROWS],
+            alarm: [false; APPEND_ROWS],
+        }
+    }
+}
+
+impl BlockAppend<'_> {
+    /// Appends one step as `push_step` then `push_events` would (`open` is the monitor's
+    /// open event).
+    #[inline(always)]
+    pub(crate) fn push(&mut self, step: &MonitorStep, open: Option<&AlarmEvent>) {
+        if self.filled == APPEND_ROWS {
+            self.flush();
+        }
+        let i = self.filled;
+        let (o, d) = (&step.output, &step.decision);
+        if self.columns == BlockColumns::All {
+            let s = &o.signals;
+            let row = [
+                s.f_hat,
+                s.y_hat,
+                s.y_hat_dot,
+                s.x_h,
+                s.y_h,
+                s.w_h,
+                s.w_hat,
+                o.w_hat_dot,
+                s.w_h_dot,
+            ];
+            for (column, value) in self.signals.iter_mut().zip(row) {
+                column[i] = value;
+            }
+        }
+        let row = [o.time, o.residual, d.smoothed, d.stiffness, d.damping];
+        for (column, value) in self.values.iter_mut().zip(row) {
+            column[i] = value;
+        }
+        self.valid[i] = o.valid;
+        self.verdict[i] = d.verdict;
+        self.alarm[i] = d.alarm();
+        self.filled = i + 1;
+        if let Some(closed) = step.change.closed {
+            record_event(&mut self.out.events, closed);
+        }
+        if step.change.opened {
+            if let Some(open) = open {
+                record_event(&mut self.out.events, *open);
+            }
+        }
+    }
+
+    /// Appends the rows gathered to the columns.
+    #[inline(never)]
+    fn flush(&mut self) {
+        let (n, out) = (self.filled, &mut *self.out);
+        if self.columns == BlockColumns::All {
+            let signals = [
+                &mut out.f_hat,
+                &mut out.y_hat,
+                &mut out.y_hat_dot,
+                &mut out.x_h,
+                &mut out.y_h,
+                &mut out.w_h,
+                &mut out.w_hat,
+                &mut out.w_hat_dot,
+                &mut out.w_h_dot,
+            ];
+            for (column, rows) in signals.into_iter().zip(&self.signals) {
+                column.extend_from_slice(&rows[..n]);
+            }
+        }
+        let values = [
+            &mut out.t,
+            &mut out.residual,
+            &mut out.smoothed_residual,
+            &mut out.stiffness,
+            &mut out.damping,
+        ];
+        for (column, rows) in values.into_iter().zip(&self.values) {
+            column.extend_from_slice(&rows[..n]);
+        }
+        out.valid.extend_from_slice(&self.valid[..n]);
+        out.verdict.extend_from_slice(&self.verdict[..n]);
+        out.alarm.extend_from_slice(&self.alarm[..n]);
+        self.filled = 0;
+    }
+
+    /// Appends what is still gathered: the columns as `push_step` would have left them.
+    pub(crate) fn finish(mut self) {
+        self.flush();
+    }
+}
+
 /// The columns of a [`Detection`] as caller-owned slices, all of one length (the
 /// record's), and its events and dropout count: where [`detect_with_columns`] writes (the
 /// Python bindings hand it the buffers of the NumPy arrays of an earlier result).
