@@ -49,9 +49,18 @@ def measured(sim, seed: int, every: int) -> dict:
     return {k: np.ascontiguousarray(v[::every]) for k, v in out.items()}
 
 
+#: The decision stage (``--stage``), set in each worker by ``_use_stage``.
+STAGE = "sequential"
+
+
+def _use_stage(stage: str) -> None:
+    global STAGE
+    STAGE = stage
+
+
 def detect(m: dict):
     return mf.detect(m["t"], x=m["x"], phi=m["phi"], a_base=m["a_base"],
-                     a_ground=m["a_ground"])
+                     a_ground=m["a_ground"], stage=STAGE)
 
 
 def split(events):
@@ -133,6 +142,8 @@ def main() -> int:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--healthy-only", action="store_true",
                         help="no changes: false alarms over more healthy hours (use --seeds)")
+    parser.add_argument("--stage", choices=("sequential", "glr"), default="sequential",
+                        help="the isolator's decision stage")
     args = parser.parse_args()
     records = EVALUATE_RECORDS[:2] if args.quick else EVALUATE_RECORDS
     seeds = 1 if args.quick else args.seeds
@@ -140,7 +151,8 @@ def main() -> int:
     jobs = [(r, s, rate, args.healthy_only) for r in records for s in range(seeds)
             for rate in rates]
     rows: list[dict] = []
-    with ProcessPoolExecutor(args.workers) as pool:
+    print(f"stage: {args.stage}")
+    with ProcessPoolExecutor(args.workers, initializer=_use_stage, initargs=(args.stage,)) as pool:
         for chunk in pool.map(run_record, jobs):
             rows.extend(chunk)
     summarise(rows)
