@@ -266,3 +266,17 @@ def race_to_the_alarm(service: Service, browser: Any, timeout: float = 60.0) -> 
         time.sleep(0.02)
     assert decided is not None and shown is not None, f"no alarm within {timeout} s"
     return shown - decided
+
+
+class DecidedEventsOnly:
+    """A stand-in for a Monitor's block result that decided no sample and reports only
+    the events that changed (tests that drive ``MonitorRunner._decide`` with a stand-in
+    Monitor)."""
+
+    t = smoothed_residual = stiffness = damping = verdict = np.empty(0)
+
+    def __init__(self, events: list[object]) -> None:
+        self.events = events
+
+    def __len__(self) -> int:
+        return 0

@@ -12,7 +12,7 @@ from types import SimpleNamespace
 import numpy as np
 from mrfault.service import MonitorConfig, MonitorRunner, Store
 from mrfault.service.store import EVENT_COLUMNS
-from service_support import events_table
+from service_support import DecidedEventsOnly, events_table
 
 NAN = float("nan")
 
@@ -49,15 +49,6 @@ def test_the_runner_keeps_both_open_and_closes_each(tmp_path: Path) -> None:
     with the same start to the sample needs a fault of the isolator and of a sensor at one
     instant), then the sensor's closing, then the isolator's."""
 
-    class Decided:  # no sample decided, only the events that changed
-        t = smoothed_residual = stiffness = damping = verdict = np.empty(0)
-
-        def __init__(self, events: list[object]) -> None:
-            self.events = events
-
-        def __len__(self) -> int:
-            return 0
-
     class Both:
         lag, samples_seen, thresholds = 0, 0, (0.025, 0.025)
         dropped_samples = discarded_events = 0
@@ -70,7 +61,7 @@ def test_the_runner_keeps_both_open_and_closes_each(tmp_path: Path) -> None:
             ]
 
         def update_many(self, x: np.ndarray, v: np.ndarray, phi: np.ndarray) -> object:
-            return Decided(self.blocks.pop(0))
+            return DecidedEventsOnly(self.blocks.pop(0))
 
         def to_bytes(self) -> bytes:
             return b""

@@ -18,7 +18,7 @@ from mrfault.service import MonitorConfig, MonitorRunner, Store, load_toml
 from mrfault.service.config import ConfigError
 from mrfault.service.hooks import Hook
 from mrfault.service.sources import StdinSource
-from service_support import events_table, lines_of, quake_channels
+from service_support import DecidedEventsOnly, events_table, lines_of, quake_channels
 
 
 @pytest.fixture(scope="module")
@@ -257,15 +257,6 @@ def test_the_hook_is_told_of_a_revision_of_the_kind(tmp_path: Path) -> None:
     close. The Monitor is a stand-in here that reports those event changes: a real
     revision needs a fault of both kinds at once."""
 
-    class Decided:  # no sample decided, only the events that changed
-        t = smoothed_residual = stiffness = damping = verdict = np.empty(0)
-
-        def __init__(self, events: list[object]) -> None:
-            self.events = events
-
-        def __len__(self) -> int:
-            return 0
-
     class Revising:
         lag, samples_seen, thresholds = 0, 0, (0.025, 0.025)
         dropped_samples = discarded_events = 0
@@ -279,7 +270,7 @@ def test_the_hook_is_told_of_a_revision_of_the_kind(tmp_path: Path) -> None:
 
         def update_many(self, x: np.ndarray, v: np.ndarray, phi: np.ndarray) -> object:
             self.samples_seen += len(x)
-            return Decided(self.events.pop(0))
+            return DecidedEventsOnly(self.events.pop(0))
 
         def to_bytes(self) -> bytes:
             return b""
